@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.16)
+project(diffkin VERSION 0.1.0 LANGUAGES CXX)
+
+option(DIFFKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_library(diffkin INTERFACE)
+add_library(diffkin::diffkin ALIAS diffkin)
+target_compile_features(diffkin INTERFACE cxx_std_17)
+target_include_directories(diffkin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(diffkin INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS diffkin EXPORT diffkinTargets)
+install(DIRECTORY include/diffkin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT diffkinTargets NAMESPACE diffkin:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
+configure_package_config_file(cmake/diffkinConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/diffkinConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
+
+if(DIFFKIN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_executable(diffkin_tests
+    tests/test_so3_se3.cpp
+    tests/test_vectors.cpp
+    tests/test_properties.cpp
+    tests/test_errors.cpp
+    tests/test_lesson.cpp)
+  target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest_main)
+  target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(diffkin_tests PRIVATE
+    DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
+    DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+  add_executable(diffkin_alloc_test tests/test_no_allocation.cpp)
+  target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest_main)
+  target_compile_definitions(diffkin_alloc_test PRIVATE
+    DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+  include(GoogleTest)
+  gtest_discover_tests(diffkin_tests)
+  gtest_discover_tests(diffkin_alloc_test)
+endif()

@@ -1,0 +1,13 @@
+// diffkin: differential kinematics of serial manipulators. One include for the whole
+// library. Conventions: spec/CONVENTIONS.md.
+#pragma once
+
+#include "error.hpp"
+#include "so3.hpp"
+#include "se3.hpp"
+#include "joint.hpp"
+#include "dh.hpp"
+#include "poe.hpp"
+#include "robot.hpp"
+#include "jacobian.hpp"
+#include "io.hpp"

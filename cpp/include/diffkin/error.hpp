@@ -1,0 +1,46 @@
+// diffkin: the one exception type, with the stable error codes of spec/CONVENTIONS.md §9.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace diffkin {
+
+/// Stable error codes (spec/CONVENTIONS.md §9). Every language uses the same strings.
+namespace errc {
+inline constexpr const char* io_error = "io_error";
+inline constexpr const char* json_syntax = "json_syntax";
+inline constexpr const char* missing_field = "missing_field";
+inline constexpr const char* unknown_field = "unknown_field";
+inline constexpr const char* wrong_type = "wrong_type";
+inline constexpr const char* wrong_shape = "wrong_shape";
+inline constexpr const char* non_finite = "non_finite";
+inline constexpr const char* model_form = "model_form";
+inline constexpr const char* empty_chain = "empty_chain";
+inline constexpr const char* unknown_convention = "unknown_convention";
+inline constexpr const char* unknown_joint_type = "unknown_joint_type";
+inline constexpr const char* unknown_form = "unknown_form";
+inline constexpr const char* unknown_angle_unit = "unknown_angle_unit";
+inline constexpr const char* bad_screw_axis = "bad_screw_axis";
+inline constexpr const char* bad_prismatic_axis = "bad_prismatic_axis";
+inline constexpr const char* not_rigid = "not_rigid";
+inline constexpr const char* q_shape = "q_shape";
+inline constexpr const char* unknown_frame = "unknown_frame";
+inline constexpr const char* unknown_order = "unknown_order";
+}  // namespace errc
+
+/// Thrown for every invalid input. what() says where (file, field path, joint), what was
+/// expected and what came; code() is one of the strings in diffkin::errc.
+class Error : public std::invalid_argument {
+ public:
+  Error(std::string code, const std::string& message)
+      : std::invalid_argument(message), code_(std::move(code)) {}
+
+  /// The stable error code, e.g. "not_rigid".
+  const std::string& code() const noexcept { return code_; }
+
+ private:
+  std::string code_;
+};
+
+}  // namespace diffkin

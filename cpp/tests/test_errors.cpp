@@ -1,0 +1,115 @@
+// Bad input: each error code of spec/CONVENTIONS.md §9, and messages that say where.
+#include "support.hpp"
+
+namespace diffkin::test {
+namespace {
+
+std::string code_of(const std::string& model_text) {
+  try {
+    load_json(model_text, "test.json");
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("test.json: ", 0), 0u) << e.what();
+    return e.code();
+  }
+  return "no error";
+}
+
+const std::string kJoint = R"({"type": "revolute", "a": 1, "alpha": 0, "d": 0, "theta": 0})";
+const std::string kIdentity = "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]";
+
+std::string dh_model(const std::string& joints, const std::string& extra = "") {
+  return R"({"dh": {"convention": "standard", "joints": [)" + joints + "]}" + extra + "}";
+}
+
+std::string poe_model(const std::string& screws, const std::string& M = kIdentity) {
+  return R"({"poe": {"form": "space", "screws": [)" + screws + R"(], "M": )" + M + "}}";
+}
+
+TEST(Errors, JsonSyntax) {
+  EXPECT_EQ(code_of(""), "json_syntax");
+  EXPECT_EQ(code_of(dh_model(kJoint).substr(0, 30)), "json_syntax");
+  EXPECT_EQ(code_of(dh_model(kJoint) + " x"), "json_syntax");
+  EXPECT_EQ(code_of(R"({"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": NaN}]}})"), "json_syntax");
+  try {
+    load_json("{\n  \"dh\": ,\n}", "bad.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Errors, StructureAndTypes) {
+  EXPECT_EQ(code_of("[]"), "wrong_type");
+  EXPECT_EQ(code_of("{}"), "model_form");
+  EXPECT_EQ(code_of(R"({"dh": {"convention": "standard", "joints": []}, "poe": {}})"), "model_form");
+  EXPECT_EQ(code_of(R"({"dh": {"joints": []}})"), "missing_field");
+  EXPECT_EQ(code_of(dh_model(R"({"type": "revolute", "a": 1, "alpha": 0, "d": 0})")), "missing_field");
+  EXPECT_EQ(code_of(dh_model(R"({"type": "revolute", "a": "1", "alpha": 0, "d": 0, "theta": 0})")), "wrong_type");
+  EXPECT_EQ(code_of(dh_model(R"({"type": "revolute", "a": 1, "alpah": 0, "d": 0, "theta": 0})")), "unknown_field");
+  EXPECT_EQ(code_of(dh_model(kJoint, R"(, "colour": "red")")), "unknown_field");
+  EXPECT_EQ(code_of(dh_model("")), "empty_chain");
+  EXPECT_EQ(code_of(dh_model(kJoint, R"(, "base": [[1,0,0],[0,1,0],[0,0,1]])")), "wrong_shape");
+  EXPECT_EQ(code_of(poe_model("[0,0,1,0,0]")), "wrong_shape");
+}
+
+TEST(Errors, Values) {
+  EXPECT_EQ(code_of(dh_model(R"({"type": "revolute", "a": 1e999, "alpha": 0, "d": 0, "theta": 0})")), "non_finite");
+  EXPECT_EQ(code_of(dh_model(R"({"type": "spherical", "a": 1, "alpha": 0, "d": 0, "theta": 0})")), "unknown_joint_type");
+  EXPECT_EQ(code_of(R"({"dh": {"convention": "craig", "joints": [)" + kJoint + "]}}"), "unknown_convention");
+  EXPECT_EQ(code_of(R"({"poe": {"form": "spatial", "screws": [[0,0,1,0,0,0]], "M": )" + kIdentity + "}}"), "unknown_form");
+  EXPECT_EQ(code_of(dh_model(kJoint, R"(, "angle_unit": "grad")")), "unknown_angle_unit");
+  EXPECT_EQ(code_of(poe_model("[0,0,2,0,0,0]")), "bad_screw_axis");
+  EXPECT_EQ(code_of(poe_model("[0,0,0,0,0,0]")), "bad_prismatic_axis");
+  EXPECT_EQ(code_of(poe_model("[0,0,0,0,0,2]")), "bad_prismatic_axis");
+  EXPECT_EQ(code_of(poe_model("[0,0,1,0,0,0]", "[[1,0,0,0],[0,1,0,0],[0,0,1.001,0],[0,0,0,1]]")), "not_rigid");
+  EXPECT_EQ(code_of(poe_model("[0,0,1,0,0,0]", "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1,1]]")), "not_rigid");
+  EXPECT_EQ(code_of(dh_model(kJoint, R"(, "tool": [[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]])")), "not_rigid");
+  EXPECT_EQ(code_of(dh_model(kJoint)), "no error");
+}
+
+TEST(Errors, MessagesNameTheField) {
+  try {
+    load_json(poe_model("[0,0,1,0,0,0],[0,0,0.5,0,0,0]"), "arm.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), "bad_screw_axis");
+    EXPECT_NE(std::string(e.what()).find("arm.json: poe.screws[1]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0.5"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Errors, MissingFile) {
+  try {
+    load("/nonexistent/robot.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), "io_error");
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.json"), std::string::npos);
+  }
+}
+
+TEST(Errors, BadQ) {
+  const Robot robot = load_json(dh_model(kJoint + "," + kJoint), "two.json");
+  Workspace ws(robot);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 2);
+  const auto code = [&](const Eigen::VectorXd& q) {
+    try {
+      robot.jacobian(q, Frame::Space, ws, J);
+    } catch (const Error& e) {
+      return e.code();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(code(Eigen::VectorXd::Zero(3)), "q_shape");
+  EXPECT_EQ(code(Eigen::Vector2d(0.1, std::nan(""))), "non_finite");
+  EXPECT_EQ(code(Eigen::Vector2d(0.1, INFINITY)), "non_finite");
+  EXPECT_EQ(code(Eigen::Vector2d(0.1, 0.2)), "no error");
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_wrong(6, 3);
+  EXPECT_THROW(robot.jacobian(Eigen::Vector2d(0, 0), Frame::Space, ws, J_wrong), Error);
+  const Robot other = load_json(dh_model(kJoint), "one.json");
+  Workspace ws_other(other);
+  EXPECT_THROW(robot.fk(Eigen::Vector2d(0, 0), ws_other), Error);
+}
+
+}  // namespace
+}  // namespace diffkin::test
