@@ -60,7 +60,7 @@ TEST(Se3, ExpHandlesNonUnitOmega) {
 TEST(Se3, LogRoundTrips) {
   std::mt19937 rng(2);
   std::normal_distribution<double> normal;
-  for (double angle : {0.0, 1e-9, 1e-5, 0.7, 2.5, M_PI - 1e-8, M_PI}) {
+  for (double angle : {0.0, 1e-9, 1e-5, 1e-4, 0.0099, 1e-2, 0.7, 2.5, M_PI - 1e-8, M_PI}) {
     for (int k = 0; k < 20; ++k) {
       Vector6d V;
       V << Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * angle,
@@ -68,7 +68,7 @@ TEST(Se3, LogRoundTrips) {
       const Eigen::Matrix4d T = se3::exp(V);
       const Vector6d V_back = se3::log(T);
       ASSERT_TRUE(V_back.allFinite());
-      expect_near(se3::exp(V_back), T, 1e-10, "exp(log T) at angle " + std::to_string(angle));
+      expect_near(se3::exp(V_back), T, 1e-12, "exp(log T) at angle " + std::to_string(angle));
       if (angle < M_PI - 1e-3) expect_near(V_back, V, 1e-9, "log(exp V)");
     }
   }

@@ -43,11 +43,12 @@ inline Eigen::Matrix4d exp(const Vector6d& V) {
   const double t2 = w.squaredNorm();
   const double t = std::sqrt(t2);
   double b, c;
-  if (t < 1e-4) {
-    b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
-    c = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0;
+  if (t < 1e-2) {
+    b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0 - t2 * t2 * t2 / 40320.0;
+    c = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0 - t2 * t2 * t2 / 362880.0;
   } else {
-    b = (1.0 - std::cos(t)) / t2;
+    const double half_sin = std::sin(0.5 * t);
+    b = 2.0 * half_sin * half_sin / t2;
     c = (t - std::sin(t)) / (t2 * t);
   }
   const Eigen::Matrix3d W = so3::hat(w);
@@ -63,9 +64,10 @@ inline Vector6d log(const Eigen::Matrix4d& T) {
   const Eigen::Vector3d w = so3::log(T.topLeftCorner<3, 3>());
   const double t2 = w.squaredNorm();
   const double t = std::sqrt(t2);
-  // V^-1 = I - [w]/2 + k [w]^2 with k = (1 - t sin t / (2 (1 - cos t))) / t^2.
-  const double k = t < 1e-4 ? 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
-                            : (1.0 - t * std::sin(t) / (2.0 * (1.0 - std::cos(t)))) / t2;
+  // V^-1 = I - [w]/2 + k [w]^2, k = (1 - t sin t / (2 (1 - cos t))) / t^2 = (1 - (t/2) cot(t/2)) / t^2,
+  // by its series below 1e-2 where the closed form cancels.
+  const double k = t < 1e-2 ? 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0
+                            : (1.0 - 0.5 * t / std::tan(0.5 * t)) / t2;
   const Eigen::Matrix3d W = so3::hat(w);
   Vector6d V;
   V.segment<3>(ANGULAR) = w;

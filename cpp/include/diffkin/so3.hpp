@@ -41,8 +41,9 @@ inline Eigen::Matrix3d exp(const Eigen::Vector3d& w) {
     a = 1.0 - theta2 / 6.0 + theta2 * theta2 / 120.0;
     b = 0.5 - theta2 / 24.0 + theta2 * theta2 / 720.0;
   } else {
+    const double half_sin = std::sin(0.5 * theta);
     a = std::sin(theta) / theta;
-    b = (1.0 - std::cos(theta)) / theta2;
+    b = 2.0 * half_sin * half_sin / theta2;  // (1 - cos) / theta^2 without cancellation
   }
   const Eigen::Matrix3d W = hat(w);
   return Eigen::Matrix3d::Identity() + a * W + b * W * W;
