@@ -1,0 +1,756 @@
+"""Generate the reference vectors spec/vectors/*.json from peer libraries.
+
+Run from the repository root, in the peers' virtual environment:
+
+    python3 -m venv .venv-peers
+    .venv-peers/bin/pip install -r spec/requirements-peers.txt
+    .venv-peers/bin/python spec/generate_vectors.py
+
+Every stored quantity (T, J_space, J_body, J_hybrid) comes from the peers, never from
+diffkin. Each one is computed by Pinocchio ("pin") and by at least one independent peer
+(roboticstoolbox "rtb" for DH robots, modern_robotics "mr" for PoE robots), converted to
+the conventions of spec/CONVENTIONS.md (order wv, the frame relations of section 4), and
+the script aborts unless they agree to TOLERANCE. The stored numbers are Pinocchio's.
+
+The DH robots are read from models/*.json, and those files are checked against the
+built-in models of roboticstoolbox (and the Panda also against example-robot-data's
+URDF) before any vector is written.
+"""
+
+import importlib.metadata
+import json
+import math
+import sys
+from pathlib import Path
+
+import modern_robotics as mr
+import numpy as np
+import pinocchio as pin
+import roboticstoolbox as rtb
+from spatialmath import SE3
+
+ROOT = Path(__file__).resolve().parent.parent
+MODELS = ROOT / "models"
+VECTORS = ROOT / "spec" / "vectors"
+
+TOLERANCE = 1e-9
+SINGULAR_VALUE_ZERO = 1e-9
+BOOK_PRINT_TOLERANCE = 1e-8
+MR_NEAR_ZERO = 1e-6
+PRISMATIC_RANGE = (0.3, 1.3)
+QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
+LINEAR = 3
+ALL_ROWS = list(range(6))
+
+PEER_PACKAGES = {"pin": "pin", "rtb": "roboticstoolbox-python", "mr": "modern_robotics"}
+
+PEER_MAPPING = {
+    "pin": "Pinocchio: T = oMf of the end-effector frame; J_space = getFrameJacobian WORLD, "
+    "J_body = LOCAL, J_hybrid = LOCAL_WORLD_ALIGNED, each reordered vw -> wv",
+    "rtb": "roboticstoolbox DHRobot: T = fkine; J_hybrid = jacob0, J_body = jacobe, each "
+    "reordered vw -> wv; J_space = J_hybrid shifted to the world origin, "
+    "[[I, 0], [[p], I]] J_hybrid",
+    "mr": "modern_robotics: T = FKinSpace / FKinBody; J_space = JacobianSpace, J_body = "
+    "JacobianBody (with B_i = Ad_{M^-1} S_i or S_i = Ad_M B_i), J_hybrid = J_space shifted "
+    "to p, [[I, 0], [-[p], I]] J_space",
+}
+
+FLAG_NOTES = {
+    "random": "q drawn from a seeded uniform distribution: revolute joints in [-pi, pi), "
+    "prismatic joints in [0.3, 1.3) m",
+    "zero": "the home configuration q = 0",
+    "lesson": "the lesson's configuration of the planar 2R, q = (0.5, -0.3)",
+    "singular": "a singular configuration: the Jacobian loses rank (its smallest singular "
+    "value is below 1e-9); for the planar 2R the rank of the rows (v_x, v_y) of J_hybrid, "
+    "the lesson's 2x2 position Jacobian",
+    "small_angle": "joint values of 1e-7, where exp/log formulas need their small-angle "
+    "branches. modern_robotics rounds |omega theta| < 1e-6 to no rotation in MatrixExp6, "
+    "so it is not a peer for these cases",
+    "theta_pi": "q1 = pi, where rotations by pi test the trigonometry of exp",
+    "book": "the worked example of Modern Robotics (Lynch and Park), the JacobianSpace and "
+    "JacobianBody examples; the stored Jacobian also matches the book's printed values "
+    "to 1e-8",
+    "pitch": "screw joints with non-zero pitch h = w . v",
+    "modified_dh": "modified (Craig) DH parameters",
+    "prismatic": "the robot has a prismatic joint",
+    "base_tool": "non-identity base and tool transforms",
+}
+
+BOOK_SCREWS = [
+    [0.0, 0.0, 1.0, 0.0, 0.2, 0.2],
+    [1.0, 0.0, 0.0, 2.0, 0.0, 3.0],
+    [0.0, 1.0, 0.0, 0.0, 2.0, 1.0],
+    [1.0, 0.0, 0.0, 0.2, 0.3, 0.4],
+]
+BOOK_THETA = [0.2, 1.1, 0.1, 1.2]
+BOOK_JACOBIAN_SPACE = [
+    [0.0, 0.98006658, -0.09011564, 0.95749426],
+    [0.0, 0.19866933, 0.4445544, 0.28487557],
+    [1.0, 0.0, 0.89120736, -0.04528405],
+    [0.0, 1.95218638, -2.21635216, -0.51161537],
+    [0.2, 0.43654132, -2.43712573, 2.77535713],
+    [0.2, 2.96026613, 3.23573065, 2.22512443],
+]
+BOOK_JACOBIAN_BODY = [
+    [-0.04528405, 0.99500417, 0.0, 1.0],
+    [0.74359313, 0.09304865, 0.36235775, 0.0],
+    [-0.66709716, 0.03617541, -0.93203909, 0.0],
+    [2.32586047, 1.66809, 0.56410831, 0.2],
+    [-1.44321167, 2.94561275, 1.43306521, 0.3],
+    [-2.06639565, 1.82881722, -1.58868628, 0.4],
+]
+
+# Rigid transforms chosen for the vectors. Their rotations have exact decimal entries
+# and are not symmetric, so a transposed rotation cannot pass unnoticed.
+BOOK_M = [
+    [0.36, 0.48, -0.8, 1.0],
+    [-0.8, 0.6, 0.0, 2.0],
+    [0.48, 0.64, 0.6, 0.5],
+    [0.0, 0.0, 0.0, 1.0],
+]
+TILTED_BASE = [
+    [0.36, 0.48, -0.8, 0.5],
+    [0.8, -0.6, 0.0, -0.25],
+    [-0.48, -0.64, -0.6, 2.4],
+    [0.0, 0.0, 0.0, 1.0],
+]
+ANGLED_TOOL = [
+    [0.6, 0.0, 0.8, 0.02],
+    [0.0, 1.0, 0.0, -0.03],
+    [-0.8, 0.0, 0.6, 0.12],
+    [0.0, 0.0, 0.0, 1.0],
+]
+
+
+class VectorError(Exception):
+    """A peer disagreement or a failed check; the message says where and by how much."""
+
+
+# ----------------------------------------------------------------------------------------
+# Small math helpers (conventions only: reordering and the exact relations of section 4)
+
+
+def vw_to_wv(J):
+    """Reorder a 6xn Jacobian from (v, omega) rows to (omega, v) rows."""
+    return np.vstack([J[3:], J[:3]])
+
+
+def skew(p):
+    """The matrix [p] with [p] x = p x x."""
+    return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
+
+
+def shift_reference_point(J, point):
+    """Move the reference point of a wv Jacobian by point: [[I, 0], [-[point], I]] J."""
+    shifted = J.copy()
+    shifted[3:] -= skew(point) @ J[:3]
+    return shifted
+
+
+def max_abs_difference(a, b):
+    """The largest entrywise |a - b|."""
+    return float(np.max(np.abs(np.asarray(a) - np.asarray(b))))
+
+
+# ----------------------------------------------------------------------------------------
+# Model files
+
+
+def load_model(name):
+    """Read models/<name>.json."""
+    with open(MODELS / f"{name}.json", encoding="utf-8") as f:
+        return json.load(f)
+
+
+def transform(model, key):
+    """The model's base or tool as a 4x4 array (identity when absent)."""
+    return np.array(model.get(key, np.eye(4)), dtype=float)
+
+
+def dh_joints(model):
+    """The DH joints with alpha and theta converted to radians."""
+    scale = math.pi / 180.0 if model.get("angle_unit", "rad") == "deg" else 1.0
+    return [
+        dict(joint, alpha=joint["alpha"] * scale, theta=joint["theta"] * scale)
+        for joint in model["dh"]["joints"]
+    ]
+
+
+def joint_types(model):
+    """The joint types, in order; PoE screws here are revolute or screw joints."""
+    if "dh" in model:
+        return [joint["type"] for joint in model["dh"]["joints"]]
+    return ["revolute"] * len(model["poe"]["screws"])
+
+
+# ----------------------------------------------------------------------------------------
+# Pinocchio
+
+
+def pin_dh_link(joint, convention):
+    """The fixed part C_i of a DH row, as a pin.SE3 (spec/CONVENTIONS.md section 6.3)."""
+    rz = pin.SE3(pin.utils.rotate("z", joint["theta"]), np.zeros(3))
+    tz = pin.SE3(np.eye(3), np.array([0.0, 0.0, joint["d"]]))
+    tx = pin.SE3(np.eye(3), np.array([joint["a"], 0.0, 0.0]))
+    rx = pin.SE3(pin.utils.rotate("x", joint["alpha"]), np.zeros(3))
+    return rz * tz * tx * rx if convention == "standard" else rx * tx * rz * tz
+
+
+def pin_model_dh(model):
+    """A Pinocchio chain of RZ/PZ joints for a DH model, with an end-effector frame "ee".
+
+    Standard DH: A_i(q) = J(q_i) C_i, so joint i sits at C_{i-1}. Modified DH:
+    A_i(q) = C_i J(q_i), so joint i sits at C_i.
+    """
+    convention = model["dh"]["convention"]
+    robot = pin.Model()
+    parent = 0
+    placement = pin.SE3(transform(model, "base"))
+    for i, joint in enumerate(dh_joints(model), start=1):
+        link = pin_dh_link(joint, convention)
+        if convention == "modified":
+            placement = placement * link
+        joint_model = pin.JointModelPZ() if joint["type"] == "prismatic" else pin.JointModelRZ()
+        parent = robot.addJoint(parent, joint_model, placement, f"joint{i}")
+        placement = link if convention == "standard" else pin.SE3.Identity()
+    end = placement * pin.SE3(transform(model, "tool"))
+    robot.addFrame(pin.Frame("ee", parent, end, pin.FrameType.OP_FRAME))
+    return robot
+
+
+def space_screws_vw(model):
+    """The PoE screws in the space form at home, each as a Pinocchio (v, omega) vector."""
+    screws = [np.array(s, dtype=float) for s in model["poe"]["screws"]]
+    vw = [np.concatenate([s[3:], s[:3]]) for s in screws]
+    if model["poe"]["form"] == "body":
+        ad_m = pin.SE3(np.array(model["poe"]["M"], dtype=float)).action
+        vw = [ad_m @ s for s in vw]
+    return vw
+
+
+def pin_model_poe(model):
+    """A Pinocchio chain for a PoE model of revolute and screw joints.
+
+    Joint i is placed, with world-parallel axes, at the point r_i = w_i x v_i of its axis
+    nearest the origin, and moves about w_i with pitch h_i = w_i . v_i
+    (JointModelRevoluteUnaligned, or JointModelHelicalUnaligned when h_i != 0).
+    """
+    if "base" in model or "tool" in model:
+        raise VectorError(f"{model['name']}: PoE models with base or tool are not supported")
+    robot = pin.Model()
+    parent = 0
+    previous = np.zeros(3)
+    for i, screw in enumerate(space_screws_vw(model), start=1):
+        v, w = screw[:3], screw[3:]
+        point, pitch = np.cross(w, v), float(w @ v)
+        if pitch == 0.0:
+            joint_model = pin.JointModelRevoluteUnaligned(w)
+        else:
+            joint_model = pin.JointModelHelicalUnaligned(w, pitch)
+        placement = pin.SE3(np.eye(3), point - previous)
+        parent = robot.addJoint(parent, joint_model, placement, f"joint{i}")
+        previous = point
+    end = pin.SE3(np.eye(3), -previous) * pin.SE3(np.array(model["poe"]["M"], dtype=float))
+    robot.addFrame(pin.Frame("ee", parent, end, pin.FrameType.OP_FRAME))
+    return robot
+
+
+def pin_peer(model):
+    """Pinocchio's T and Jacobians (order wv) as a function of q."""
+    robot = pin_model_dh(model) if "dh" in model else pin_model_poe(model)
+    data = robot.createData()
+    frame = robot.getFrameId("ee")
+
+    def evaluate(q):
+        q = np.asarray(q, dtype=float)
+        pin.framesForwardKinematics(robot, data, q)
+
+        def jacobian(reference_frame):
+            return vw_to_wv(pin.computeFrameJacobian(robot, data, q, frame, reference_frame))
+
+        return {
+            "T": data.oMf[frame].homogeneous.copy(),
+            "J_space": jacobian(pin.WORLD),
+            "J_body": jacobian(pin.LOCAL),
+            "J_hybrid": jacobian(pin.LOCAL_WORLD_ALIGNED),
+        }
+
+    return evaluate
+
+
+# ----------------------------------------------------------------------------------------
+# roboticstoolbox
+
+
+def rtb_robot(model):
+    """A roboticstoolbox DHRobot for a DH model (theta or d offsets as rtb's offset)."""
+    modified = model["dh"]["convention"] == "modified"
+    revolute = rtb.RevoluteMDH if modified else rtb.RevoluteDH
+    prismatic = rtb.PrismaticMDH if modified else rtb.PrismaticDH
+    links = []
+    for joint in dh_joints(model):
+        if joint["type"] == "prismatic":
+            link = prismatic(theta=joint["theta"], a=joint["a"], alpha=joint["alpha"],
+                             offset=joint["d"])
+        else:
+            link = revolute(d=joint["d"], a=joint["a"], alpha=joint["alpha"],
+                            offset=joint["theta"])
+        links.append(link)
+    return rtb.DHRobot(links, name=model.get("name", ""),
+                       base=SE3(transform(model, "base")), tool=SE3(transform(model, "tool")))
+
+
+def rtb_peer(model):
+    """roboticstoolbox's T and Jacobians (order wv) as a function of q."""
+    robot = rtb_robot(model)
+
+    def evaluate(q):
+        T = robot.fkine(q).A
+        hybrid = vw_to_wv(robot.jacob0(q))
+        return {
+            "T": T,
+            "J_space": shift_reference_point(hybrid, -T[:3, 3]),
+            "J_body": vw_to_wv(robot.jacobe(q)),
+            "J_hybrid": hybrid,
+        }
+
+    return evaluate
+
+
+# ----------------------------------------------------------------------------------------
+# modern_robotics
+
+
+def mr_peer(model):
+    """modern_robotics' T and Jacobians (order wv) as a function of q.
+
+    It declines (returns None) for q with a joint value 0 < |q_i| < 1e-6, which its
+    MatrixExp6 rounds to no rotation at all.
+    """
+    M = np.array(model["poe"]["M"], dtype=float)
+    screws = np.array(model["poe"]["screws"], dtype=float).T
+    if model["poe"]["form"] == "space":
+        space, body = screws, mr.Adjoint(mr.TransInv(M)) @ screws
+    else:
+        space, body = mr.Adjoint(M) @ screws, screws
+
+    def evaluate(q):
+        q = np.asarray(q, dtype=float)
+        if np.any((q != 0.0) & (np.abs(q) < MR_NEAR_ZERO)):
+            return None
+        if model["poe"]["form"] == "space":
+            T = mr.FKinSpace(M, space, q)
+        else:
+            T = mr.FKinBody(M, body, q)
+        J_space = mr.JacobianSpace(space, q)
+        return {
+            "T": T,
+            "J_space": J_space,
+            "J_body": mr.JacobianBody(body, q),
+            "J_hybrid": shift_reference_point(J_space, T[:3, 3]),
+        }
+
+    return evaluate
+
+
+# ----------------------------------------------------------------------------------------
+# Checks of the model files against peers' built-in models
+
+
+def check_fk(label, expected, actual, qs):
+    """Assert that two FK functions agree to TOLERANCE at every q in qs."""
+    for q in qs:
+        difference = max_abs_difference(expected(q), actual(q))
+        if difference > TOLERANCE:
+            raise VectorError(f"{label}: FK differs by {difference:.3e} at q = {q.tolist()}")
+
+
+def check_model_files():
+    """Check models/*.json against rtb's built-in DH models and example-robot-data's Panda.
+
+    rtb's Panda puts the flange offset into d7 and adds its hand as a tool,
+    Tz(0.103 m) Rz(-45 deg); models/panda.json ends at the flange, so rtb's tool is
+    removed for the comparison.
+    """
+    rng = np.random.default_rng(2024)
+    builtin_panda = rtb.models.DH.Panda()
+    builtin_panda.tool = SE3()
+    builtins = {
+        "puma560": rtb.models.DH.Puma560(),
+        "stanford": rtb.models.DH.Stanford(),
+        "panda": builtin_panda,
+    }
+    for name, builtin in builtins.items():
+        model = load_model(name)
+        qs = [random_q(rng, joint_types(model)) for _ in range(5)]
+        label = f"models/{name}.json vs rtb.models.DH.{type(builtin).__name__}()"
+        for peer_name, peer in (("rtb", rtb_peer(model)), ("pin", pin_peer(model))):
+            check_fk(f"{label}, {peer_name}", lambda q: builtin.fkine(q).A,
+                     lambda q: peer(q)["T"], qs)
+    panda = pin_peer(load_model("panda"))
+    qs = [random_q(rng, ["revolute"] * 7) for _ in range(5)]
+    check_fk("models/panda.json (pin) vs panda_link8 of example-robot-data", urdf_panda_flange(),
+             lambda q: panda(q)["T"], qs)
+
+
+def urdf_panda_flange():
+    """FK of frame panda_link8 (the flange) of example-robot-data's panda.urdf."""
+    files = importlib.metadata.files("example-robot-data")
+    urdf = next(f for f in files if f.name == "panda.urdf" and "panda_description" in str(f))
+    robot = pin.buildModelFromUrdf(str(urdf.locate()))
+    data = robot.createData()
+    frame = robot.getFrameId("panda_link8")
+
+    def fk(q):
+        pin.framesForwardKinematics(robot, data, np.concatenate([q, np.zeros(robot.nq - 7)]))
+        return data.oMf[frame].homogeneous
+
+    return fk
+
+
+# ----------------------------------------------------------------------------------------
+# Cases
+
+
+def random_q(rng, types):
+    """One q drawn as FLAG_NOTES["random"] says."""
+    return np.array([
+        rng.uniform(*PRISMATIC_RANGE) if kind == "prismatic" else rng.uniform(-math.pi, math.pi)
+        for kind in types
+    ])
+
+
+def case(q, comment, flags, printed=None):
+    """A case specification: q, its comment and flags, and values printed in a book."""
+    return {"q": [float(x) for x in q], "comment": comment, "flags": list(flags),
+            "printed": printed or {}}
+
+
+def random_cases(seed, types, count):
+    """count cases with seeded random q."""
+    rng = np.random.default_rng(seed)
+    return [case(random_q(rng, types), f"random q (seed {seed}, draw {k + 1})", ["random"])
+            for k in range(count)]
+
+
+def standard_cases(seed, types, singular, small_angle_is_singular=False):
+    """Random q, q = 0 (singular for every spatial robot here), every joint at 1e-7,
+    q1 = pi with the other joints random, and the given singular cases."""
+    rng = np.random.default_rng(seed + 1)
+    theta_pi = random_q(rng, types)
+    theta_pi[0] = math.pi
+    small_angle = ["small_angle"] + (["singular"] if small_angle_is_singular else [])
+    return random_cases(seed, types, 5) + [
+        case(np.zeros(len(types)), "home configuration q = 0", ["zero", "singular"]),
+        case(np.full(len(types), 1e-7), "every joint at 1e-7", small_angle),
+        case(theta_pi, "q1 = pi, the other joints random", ["theta_pi"]),
+    ] + singular
+
+
+# ----------------------------------------------------------------------------------------
+# Evaluating and checking one case
+
+
+def evaluate_case(case_id, peers, spec):
+    """Run every peer on the case's q; return Pinocchio's values and who agreed.
+
+    Every peer that answers must agree with Pinocchio on every quantity, and every
+    quantity must be agreed by at least two peers.
+    """
+    results = {name: peer(spec["q"]) for name, peer in peers.items()}
+    reference = results["pin"]
+    agreed_by = {}
+    for quantity in QUANTITIES:
+        agreed_by[quantity] = ["pin"]
+        for name, result in results.items():
+            if name == "pin" or result is None:
+                continue
+            difference = max_abs_difference(reference[quantity], result[quantity])
+            if difference > TOLERANCE:
+                raise VectorError(f"{case_id}: {quantity}: pin and {name} differ by "
+                                  f"{difference:.3e} (tolerance {TOLERANCE})")
+            agreed_by[quantity].append(name)
+        if len(agreed_by[quantity]) < 2:
+            raise VectorError(f"{case_id}: {quantity}: no second peer answered")
+    return reference, agreed_by
+
+
+def check_singularity(case_id, spec, values, rows):
+    """Assert that a case is flagged singular exactly when the rows of J_hybrid lose rank."""
+    J = values["J_hybrid"][rows]
+    smallest = np.linalg.svd(J, compute_uv=False)[-1]
+    if ("singular" in spec["flags"]) != (smallest <= SINGULAR_VALUE_ZERO):
+        raise VectorError(f"{case_id}: smallest singular value {smallest:.3e} does not "
+                          f"match flags {spec['flags']}")
+
+
+def check_printed(case_id, spec, values):
+    """Assert that a case matches the values printed in the book, where it has them."""
+    for quantity, printed in spec["printed"].items():
+        difference = max_abs_difference(values[quantity], printed)
+        if difference > BOOK_PRINT_TOLERANCE:
+            raise VectorError(f"{case_id}: {quantity} differs from the book's printed "
+                              f"value by {difference:.3e}")
+
+
+def build_case(case_id, spec, group_spec):
+    """The JSON object of one case, after every check has passed."""
+    values, agreed_by = evaluate_case(case_id, group_spec["peers"], spec)
+    check_singularity(case_id, spec, values, group_spec["singular_rows"])
+    check_printed(case_id, spec, values)
+    entry = {"id": case_id, "comment": spec["comment"],
+             "flags": spec["flags"] + group_spec["flags"], "q": spec["q"]}
+    entry.update({quantity: values[quantity].tolist() for quantity in QUANTITIES})
+    entry["agreed_by"] = agreed_by
+    return entry
+
+
+# ----------------------------------------------------------------------------------------
+# The vector files
+
+
+def group(model, comment, peers, cases, flags=(), singular_rows=ALL_ROWS):
+    """A group specification: a model, the peers that evaluate it, its cases, the flags
+    of all its cases, and the rows of J_hybrid whose rank defines "singular"."""
+    return {"model": model, "comment": comment, "peers": peers, "cases": cases,
+            "flags": list(flags), "singular_rows": singular_rows}
+
+
+def dh_group(model, comment, cases, **options):
+    """A group of a DH model, evaluated by Pinocchio and roboticstoolbox."""
+    return group(model, comment, {"pin": pin_peer(model), "rtb": rtb_peer(model)}, cases,
+                 **options)
+
+
+def poe_group(model, comment, cases, extra_peers=None, **options):
+    """A group of a PoE model, evaluated by Pinocchio, modern_robotics and extra_peers."""
+    peers = {"pin": pin_peer(model), "mr": mr_peer(model), **(extra_peers or {})}
+    return group(model, comment, peers, cases, **options)
+
+
+def planar2r_file():
+    """The lesson's planar 2R, as its DH model file and as a PoE space-form model."""
+    dh_model = load_model("planar2r")
+    poe_model = {
+        "name": "planar 2R (PoE, space form)",
+        "source": "The lesson's planar 2R arm in space-form PoE: S1 = (0,0,1,0,0,0), "
+                  "S2 = (0,0,1,0,-1,0), M = translation (1.8, 0, 0); the same arm as "
+                  "models/planar2r.json.",
+        "poe": {"form": "space",
+                "screws": [[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0, -1.0, 0.0]],
+                "M": [[1.0, 0.0, 0.0, 1.8], [0.0, 1.0, 0.0, 0.0],
+                      [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]},
+    }
+    cases = [
+        case([0.5, -0.3], "the lesson's configuration", ["lesson"]),
+        case([0.0, 0.0], "home configuration q = 0, arm stretched out along x",
+             ["zero", "singular"]),
+        case([0.7, 0.0], "q2 = 0, arm stretched out", ["singular"]),
+        case([-1.2, math.pi], "q2 = pi, arm folded back", ["singular"]),
+        case([1e-7, 1e-7], "both joints at 1e-7", ["small_angle"]),
+        case([math.pi, 0.4], "q1 = pi", ["theta_pi"]),
+    ] + random_cases(2, ["revolute"] * 2, 4)
+    position_rows = [LINEAR, LINEAR + 1]
+    return (
+        "The lesson's planar 2R arm (a1 = 1 m, a2 = 0.8 m), described twice: by the standard "
+        "DH model models/planar2r.json and by a space-form PoE model. Both groups hold the "
+        "same q and, being the same arm, the same values.",
+        [
+            dh_group(dh_model, "models/planar2r.json (standard DH).", cases,
+                     singular_rows=position_rows),
+            poe_group(poe_model, "Space-form PoE model of the same arm. Peers: pin, mr, "
+                      "and rtb evaluating models/planar2r.json (the same arm).", cases,
+                      extra_peers={"rtb": rtb_peer(dh_model)}, singular_rows=position_rows),
+        ],
+    )
+
+
+def modern_robotics_file():
+    """The Modern Robotics JacobianSpace and JacobianBody examples, with pitched screws."""
+    groups = []
+    for form, seed, printed in (("space", 7, BOOK_JACOBIAN_SPACE),
+                                ("body", 8, BOOK_JACOBIAN_BODY)):
+        example = f"Jacobian{form.capitalize()}"
+        quantity = f"J_{form}"
+        model = {
+            "name": f"Modern Robotics {example} example",
+            "source": f"K. M. Lynch and F. C. Park, Modern Robotics (2017): the screw list "
+                      f"and thetalist of the {example} example (modern_robotics 1.1.1), as "
+                      f"{form}-form screws. M is not from the book; it was chosen for these "
+                      f"vectors.",
+            "poe": {"form": form, "screws": BOOK_SCREWS, "M": BOOK_M},
+        }
+        cases = [case(BOOK_THETA, f"the book's thetalist; {quantity} is the book's output",
+                      ["book"], printed={quantity: printed})]
+        cases += random_cases(seed, ["revolute"] * 4, 5)
+        groups.append(poe_group(
+            model,
+            f"The book's {example} example: its screw list as {form}-form screws. The book "
+            f"gives no M; this group uses a rigid M of our choice (rotation rows "
+            f"(0.36, 0.48, -0.8), (-0.8, 0.6, 0), (0.48, 0.64, 0.6), translation "
+            f"(1, 2, 0.5)), which changes T and the other Jacobians but not {quantity}.",
+            cases, flags=["pitch"]))
+    return (
+        "The Jacobian examples of Modern Robotics (Lynch and Park): four screw joints with "
+        "pitch, once in space form and once in body form, at the book's thetalist and at "
+        "random q.",
+        groups,
+    )
+
+
+def wrist_singular_case():
+    """The wrist singularity of a 6R arm with a spherical wrist: q5 = 0."""
+    return case([0.4, -0.9, 0.6, 1.1, 0.0, -0.5],
+                "wrist singularity: q5 = 0 aligns the axes of joints 4 and 6", ["singular"])
+
+
+def puma560_file():
+    """The PUMA 560, as models/puma560.json and again with a base and a tool."""
+    model = load_model("puma560")
+    types = joint_types(model)
+    mounted = dict(model, name="PUMA 560, tilted base and angled tool",
+                   source=model["source"] + " Base and tool chosen for these vectors.",
+                   base=TILTED_BASE, tool=ANGLED_TOOL)
+    mounted_cases = random_cases(561, types, 3) + [
+        case(np.zeros(6), "home configuration q = 0", ["zero", "singular"]),
+        wrist_singular_case(),
+    ]
+    return (
+        "The PUMA 560 (standard DH, angles in degrees in the model file), as "
+        "models/puma560.json and mounted on a tilted base with an angled tool.",
+        [
+            dh_group(model, "models/puma560.json.",
+                     standard_cases(560, types, [wrist_singular_case()])),
+            dh_group(mounted, "models/puma560.json with a non-identity base and tool.",
+                     mounted_cases, flags=["base_tool"]),
+        ],
+    )
+
+
+def panda_file():
+    """The Franka Emika Panda (modified DH, flange as the tool)."""
+    model = load_model("panda")
+    singular = case([0.3, 0.0, -0.4, 0.0, 0.5, 1.2, -0.7],
+                    "q2 = q4 = 0: the axes of joints 1, 3 and 5 coincide", ["singular"])
+    return (
+        "The Franka Emika Panda (modified DH), models/panda.json, end effector at the flange.",
+        [dh_group(model, "models/panda.json (modified DH; tool = flange, Tz(0.107 m)).",
+                  standard_cases(7, joint_types(model), [singular]), flags=["modified_dh"])],
+    )
+
+
+def stanford_file():
+    """The Stanford arm (standard DH, prismatic joint 3)."""
+    model = load_model("stanford")
+    return (
+        "The Stanford arm (standard DH, prismatic joint 3), models/stanford.json. With "
+        "q3 = 0 the wrist centre lies on the axis of joint 2 and the arm is singular, so "
+        "q = 0 is singular, and so (to 1e-9) is the small-angle case with q3 = 1e-7 m.",
+        [dh_group(model, "models/stanford.json (joint 3 prismatic, q3 in metres).",
+                  standard_cases(1969, joint_types(model), [wrist_singular_case()],
+                                 small_angle_is_singular=True),
+                  flags=["prismatic"])],
+    )
+
+
+VECTOR_FILES = {
+    "planar2r": planar2r_file,
+    "modern_robotics": modern_robotics_file,
+    "puma560": puma560_file,
+    "panda": panda_file,
+    "stanford": stanford_file,
+}
+
+
+def peer_versions(names):
+    """The installed versions of the named peers."""
+    return {name: importlib.metadata.version(PEER_PACKAGES[name]) for name in names}
+
+
+def conventions(peer_names):
+    """The conventions block of a vector file."""
+    return {
+        "document": "spec/CONVENTIONS.md",
+        "order": "wv: rows (omega_x, omega_y, omega_z, v_x, v_y, v_z)",
+        "matrices": "nested lists of rows (row-major)",
+        "q": "radians for revolute and screw joints, metres for prismatic joints",
+        "T": "T_w_e(q) = base * T_chain(q) * tool",
+        "J_space": "[V_s] = Tdot T^-1: omega and the velocity of the body point at the "
+                   "world origin, world coordinates",
+        "J_body": "[V_b] = T^-1 Tdot: omega and the velocity of the end-effector origin, "
+                  "end-effector coordinates",
+        "J_hybrid": "omega and pdot (velocity of the end-effector origin), world coordinates",
+        "peers": {name: PEER_MAPPING[name] for name in peer_names},
+    }
+
+
+def build_file(stem, description, group_specs):
+    """The JSON object of one vector file; case ids run stem-1, stem-2, ... over groups."""
+    groups, count = [], 0
+    for group_spec in group_specs:
+        cases = []
+        for spec in group_spec["cases"]:
+            count += 1
+            cases.append(build_case(f"{stem}-{count}", spec, group_spec))
+        groups.append({"model": group_spec["model"], "comment": group_spec["comment"],
+                       "cases": cases})
+    all_cases = [entry for g in groups for entry in g["cases"]]
+    flags = {flag for entry in all_cases for flag in entry["flags"]}
+    peers = sorted({name for entry in all_cases for names in entry["agreed_by"].values()
+                    for name in names})
+    return {
+        "schema": "diffkin-vectors/1",
+        "generator": "spec/generate_vectors.py",
+        "peers": peer_versions(peers),
+        "description": description,
+        "conventions": conventions(peers),
+        "tolerance": {"abs": TOLERANCE},
+        "notes": {flag: note for flag, note in FLAG_NOTES.items() if flag in flags},
+        "number_of_cases": count,
+        "groups": groups,
+    }
+
+
+# ----------------------------------------------------------------------------------------
+# Output
+
+
+def is_flat(value):
+    """True for a JSON value written on one line: a scalar, or a list or object of
+    scalars."""
+    if not isinstance(value, (list, dict)):
+        return True
+    items = value.values() if isinstance(value, dict) else value
+    return all(not isinstance(item, (list, dict)) for item in items)
+
+
+def to_json(value, indent=0):
+    """Pretty JSON with 2-space indentation that keeps flat lists and objects (matrix
+    rows, DH joints) on one line; floats are written by repr, which round-trips."""
+    pad, inner = "  " * indent, "  " * (indent + 1)
+    if is_flat(value):
+        return json.dumps(value, ensure_ascii=False, allow_nan=False)
+    if isinstance(value, dict):
+        items = [f"{inner}{json.dumps(key)}: {to_json(item, indent + 1)}"
+                 for key, item in value.items()]
+        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+    items = [inner + to_json(item, indent + 1) for item in value]
+    return "[\n" + ",\n".join(items) + "\n" + pad + "]"
+
+
+def main():
+    """Check the model files, then build, check and write every vector file."""
+    try:
+        check_model_files()
+        files = {stem: build_file(stem, *make()) for stem, make in VECTOR_FILES.items()}
+    except VectorError as error:
+        sys.exit(f"generate_vectors.py: check failed, nothing written: {error}")
+    VECTORS.mkdir(parents=True, exist_ok=True)
+    for stem, content in files.items():
+        path = VECTORS / f"{stem}.json"
+        path.write_text(to_json(content) + "\n", encoding="utf-8")
+        print(f"{path.relative_to(ROOT)}: {content['number_of_cases']} cases")
+
+
+if __name__ == "__main__":
+    main()
