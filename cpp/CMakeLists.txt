@@ -2,6 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 project(diffkin VERSION 0.1.0 LANGUAGES CXX)
 
 option(DIFFKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DIFFKIN_INSTALL "Install the headers and the CMake package" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -14,6 +15,7 @@ target_include_directories(diffkin INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(diffkin INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
 
+if(DIFFKIN_INSTALL)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS diffkin EXPORT diffkinTargets)
@@ -27,6 +29,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/diffkinConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
+endif()
 
 if(DIFFKIN_BUILD_TESTS)
   enable_testing()

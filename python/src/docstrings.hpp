@@ -1,0 +1,93 @@
+// Docstrings of the Python API. Conventions are defined once in spec/CONVENTIONS.md.
+#pragma once
+
+namespace doc {
+
+inline constexpr const char* robot = R"(An immutable serial manipulator.
+
+Build one with :func:`diffkin.load`, :meth:`Robot.from_dh` or :meth:`Robot.from_poe`.
+Every description is compiled to the same canonical chain (spec/CONVENTIONS.md §6.3),
+so every method works the same for DH and PoE robots.)";
+
+inline constexpr const char* from_dh = R"(A robot from Denavit-Hartenberg parameters.
+
+Args:
+    joints: a sequence of dicts ``{"type": "revolute" | "prismatic", "a", "alpha", "d",
+        "theta"}``, or an (n, 4) array of rows ``(a, alpha, d, theta)`` of revolute joints.
+    convention: ``"standard"`` (A = Rz Tz Tx Rx) or ``"modified"`` (Craig, A = Rx Tx Rz Tz);
+        spec/CONVENTIONS.md §6.2.
+    base, tool: optional 4x4 rigid transforms; T = base A_1 ... A_n tool.
+    angle_unit: ``"rad"`` or ``"deg"`` for alpha and theta (q is always in radians).
+    name: the robot's name.
+
+Raises:
+    DiffkinError: with the field path, e.g. ``dh.joints[2].alpha``, and a code of
+        spec/CONVENTIONS.md §9 (non_finite, unknown_joint_type, unknown_convention,
+        not_rigid, missing_field, wrong_type, empty_chain).)";
+
+inline constexpr const char* from_poe = R"(A robot from product-of-exponentials screws.
+
+Args:
+    screws: (n, 6) array, one screw per row in order (omega, v). omega unit: revolute
+        (pitch omega.v = 0) or screw joint; omega = 0 with unit v: prismatic.
+    M: (4, 4) home pose of the end effector.
+    form: ``"space"`` (T = e^[S1]q1 ... e^[Sn]qn M) or ``"body"`` (T = M e^[B1]q1 ... e^[Bn]qn).
+    base, tool: optional 4x4 rigid transforms; T = base T_poe tool.
+    name: the robot's name.
+
+Raises:
+    DiffkinError: bad_screw_axis, bad_prismatic_axis, not_rigid, non_finite, wrong_shape,
+        unknown_form, naming the screw, e.g. ``poe.screws[1]``.)";
+
+inline constexpr const char* fk = R"(The end-effector pose T_w_e(q).
+
+Args:
+    q: (n,) joint values in radians (metres for prismatic joints), or (N, n) for a batch.
+
+Returns:
+    (4, 4) float64, or (N, 4, 4) for a batch.
+
+Raises:
+    DiffkinError: q_shape for a wrong shape, non_finite for NaN or inf in q.)";
+
+inline constexpr const char* frames = R"(The base and the n link frames in world coordinates.
+
+For DH robots these are the DH frames, frames[i] = base A_1 ... A_i; for PoE robots the
+joint frames (spec/CONVENTIONS.md §6.4).
+
+Args:
+    q: (n,) or (N, n) joint values.
+
+Returns:
+    (n + 1, 4, 4) float64, or (N, n + 1, 4, 4) for a batch.)";
+
+inline constexpr const char* jacobian = R"(The 6 x n geometric Jacobian at q.
+
+Args:
+    q: (n,) joint values in radians (metres for prismatic joints), or (N, n) for a batch.
+    frame: ``"space"`` (Js: [V_s] = Tdot T^-1), ``"body"`` (Jb = Ad(T^-1) Js) or
+        ``"hybrid"`` (omega and the velocity of the end-effector origin, both in world
+        coordinates; the classical DH z x (o_n - o_j) form). spec/CONVENTIONS.md §4 has
+        the definitions and a table of the equivalent peer calls.
+    order: ``"wv"`` for rows (omega, v) or ``"vw"`` for rows (v, omega), the order of
+        Pinocchio, roboticstoolbox and KDL.
+
+Returns:
+    (6, n) float64, or (N, 6, n) for a batch; columns per radian (per metre for
+    prismatic joints).
+
+Raises:
+    DiffkinError: q_shape, non_finite, unknown_frame, unknown_order.)";
+
+inline constexpr const char* screws = R"(The screws at home, (n, 6) rows (omega, v).
+
+Args:
+    form: ``"space"`` (in the base frame) or ``"body"`` (in the home end-effector frame,
+        before the tool).)";
+
+inline constexpr const char* home = "The home pose M of the PoE form, (4, 4): T(0) = base M tool.";
+
+inline constexpr const char* to_poe = R"(The same robot described by PoE screws in ``form`` ("space" or "body"),
+with the same base and tool.)";
+
+}  // namespace doc

@@ -1,0 +1,43 @@
+"""Every case of every spec/vectors file, whose values come from peer libraries."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import diffkin as dk
+from conftest import SPEC
+
+FILES = sorted((SPEC / "vectors").glob("*.json"))
+
+
+def cases():
+    for path in FILES:
+        data = json.loads(path.read_text())
+        for group in data["groups"]:
+            for case in group["cases"]:
+                yield pytest.param(group["model"], case, data["tolerance"]["abs"], id=f"{path.stem}:{case['id']}")
+
+
+def test_vector_files_are_present() -> None:
+    assert len(FILES) >= 5
+    for path in FILES:
+        data = json.loads(path.read_text())
+        assert data["schema"] == "diffkin-vectors/1"
+        assert data["number_of_cases"] == sum(len(g["cases"]) for g in data["groups"])
+        flags = {flag for g in data["groups"] for c in g["cases"] for flag in c["flags"]}
+        assert flags <= set(data["notes"]), f"{path.name}: flags without a note: {flags - set(data['notes'])}"
+
+
+@pytest.mark.parametrize("model, case, tol", list(cases()))
+def test_case(model: dict, case: dict, tol: float) -> None:
+    robot = dk.load_model(model, source=case["id"])
+    q = np.array(case["q"])
+    np.testing.assert_allclose(robot.fk(q), case["T"], rtol=0, atol=tol)
+    for key, frame in (("J_space", "space"), ("J_body", "body"), ("J_hybrid", "hybrid")):
+        expected = np.array(case[key])
+        np.testing.assert_allclose(robot.jacobian(q, frame), expected, rtol=0, atol=tol, err_msg=key)
+        np.testing.assert_allclose(robot.jacobian(q, frame, order="vw"), np.vstack([expected[3:], expected[:3]]),
+                                   rtol=0, atol=tol, err_msg=key + " vw")
