@@ -113,3 +113,43 @@ TEST(Errors, BadQ) {
 
 }  // namespace
 }  // namespace diffkin::test
+
+namespace diffkin::test {
+namespace {
+
+/// Loads a corpus case's model (raw text or object) and evaluates its q, if any.
+void evaluate(const nlohmann::json& c) {
+  const std::string source = c.at("id").get<std::string>() + ".json";
+  const nlohmann::json& input = c.at("input");
+  const Robot robot = input.is_string() ? load_json(input.get<std::string>(), source) : from_json(input, source);
+  nlohmann::json qs;
+  if (c.contains("q")) qs = c["q"];
+  if (c.contains("q_text")) qs = io_detail::parse(c["q_text"].get<std::string>(), source + " q");
+  Workspace ws(robot);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, robot.dof());
+  for (const auto& q_json : qs) {
+    const std::vector<double> q = q_json.get<std::vector<double>>();
+    robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data(), q.size()), Frame::Hybrid, ws, J);
+  }
+}
+
+TEST(Errors, InvalidCorpus) {
+  int cases = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(DIFFKIN_SPEC_DIR "/vectors/invalid")) {
+    const nlohmann::json file = read_json_file(entry.path());
+    for (const auto& c : file.at("cases")) {
+      const std::string id = c.at("id").get<std::string>();
+      try {
+        evaluate(c);
+        ADD_FAILURE() << id << ": no error, expected " << c.at("expected_error");
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), c.at("expected_error").get<std::string>()) << id << ": " << e.what();
+      }
+      ++cases;
+    }
+  }
+  EXPECT_GE(cases, 25);
+}
+
+}  // namespace
+}  // namespace diffkin::test

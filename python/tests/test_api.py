@@ -1,0 +1,95 @@
+"""The shape of the Python API: inputs, batches, conversions, frames()."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import diffkin as dk
+from conftest import MODELS
+
+
+@pytest.fixture
+def puma() -> dk.Robot:
+    return dk.load(MODELS / "puma560.json")
+
+
+def test_sequences_and_arrays_give_the_same_result(puma: dk.Robot) -> None:
+    q = [0.1, -0.4, 0.3, 1.0, -0.2, 0.5]
+    np.testing.assert_array_equal(puma.jacobian(q), puma.jacobian(np.array(q)))
+    np.testing.assert_array_equal(puma.jacobian(tuple(q)), puma.jacobian(np.array(q)))
+    np.testing.assert_array_equal(puma.jacobian([0, 1, 0, 0, 2, 0]), puma.jacobian(np.array([0.0, 1.0, 0, 0, 2.0, 0])))
+    np.testing.assert_array_equal(puma.fk(np.array(q)[::1]), puma.fk(q))
+    assert puma.jacobian(q).dtype == np.float64
+
+
+def test_batches_equal_single_evaluations(puma: dk.Robot) -> None:
+    rng = np.random.default_rng(0)
+    Q = rng.uniform(-np.pi, np.pi, (7, 6))
+    Q_strided = np.asfortranarray(Q)
+    for frame in ("space", "body", "hybrid"):
+        for order in ("wv", "vw"):
+            batch = puma.jacobian(Q_strided, frame, order)
+            assert batch.shape == (7, 6, 6)
+            for k in range(7):
+                np.testing.assert_array_equal(batch[k], puma.jacobian(Q[k], frame, order))
+    assert puma.fk(Q).shape == (7, 4, 4) and puma.frames(Q).shape == (7, 7, 4, 4)
+    np.testing.assert_array_equal(puma.fk(Q)[3], puma.fk(Q[3]))
+    np.testing.assert_array_equal(puma.frames(Q)[3], puma.frames(Q[3]))
+
+
+def test_order_vw_swaps_the_halves(puma: dk.Robot) -> None:
+    q = np.linspace(-1, 1, 6)
+    J_wv, J_vw = puma.jacobian(q, "hybrid", "wv"), puma.jacobian(q, "hybrid", "vw")
+    np.testing.assert_array_equal(J_vw[:3], J_wv[dk.LINEAR:dk.LINEAR + 3])
+    np.testing.assert_array_equal(J_vw[3:], J_wv[dk.ANGULAR:dk.ANGULAR + 3])
+
+
+def test_frames_are_the_dh_frames(puma: dk.Robot) -> None:
+    model = json.loads((MODELS / "puma560.json").read_text())
+    q = np.array([0.3, -0.2, 0.5, 1.1, -0.7, 0.4])
+    frames = puma.frames(q)
+    assert frames.shape == (7, 4, 4)
+    T = np.eye(4)
+    for i, row in enumerate(model["dh"]["joints"]):
+        theta, alpha = np.radians(row["theta"]) + q[i], np.radians(row["alpha"])
+        ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+        A = np.array([[ct, -st * ca, st * sa, row["a"] * ct], [st, ct * ca, -ct * sa, row["a"] * st],
+                      [0, sa, ca, row["d"]], [0, 0, 0, 1]])
+        T = T @ A
+        np.testing.assert_allclose(frames[i + 1], T, atol=1e-14)
+    np.testing.assert_allclose(puma.fk(q), T, atol=1e-14)
+
+
+def test_from_dh_accepts_rows_and_dicts() -> None:
+    rows = [[1.0, 0.0, 0.0, 0.0], [0.8, 0.0, 0.0, 0.0]]
+    dicts = [{"type": "revolute", "a": a, "alpha": al, "d": d, "theta": th} for a, al, d, th in rows]
+    q = [0.5, -0.3]
+    np.testing.assert_array_equal(dk.Robot.from_dh(rows).jacobian(q), dk.Robot.from_dh(dicts).jacobian(q))
+    deg = dk.Robot.from_dh([[0, 90, 0.1, 30]], angle_unit="deg")
+    rad = dk.Robot.from_dh([[0, np.pi / 2, 0.1, np.pi / 6]])
+    np.testing.assert_allclose(deg.fk([0.2]), rad.fk([0.2]), atol=1e-15)
+
+
+def test_to_poe_round_trip_keeps_base_and_tool(puma: dk.Robot) -> None:
+    base = dk.se3.exp([0.1, 0.2, 0.3, 1.0, 2.0, 3.0])
+    tool = dk.se3.exp([0.0, 0.5, 0.0, 0.0, 0.0, 0.2])
+    model = json.loads((MODELS / "puma560.json").read_text())
+    robot = dk.load_model({**model, "base": base.tolist(), "tool": tool.tolist()})
+    q = np.linspace(-1, 1, 6)
+    for form in ("space", "body"):
+        poe = robot.to_poe(form)
+        np.testing.assert_allclose(poe.base, base, atol=1e-15)
+        np.testing.assert_allclose(poe.tool, tool, atol=1e-15)
+        again = dk.Robot.from_poe(poe.screws(form), poe.home(), form=form, base=poe.base, tool=poe.tool)
+        np.testing.assert_allclose(again.jacobian(q, "body"), robot.jacobian(q, "body"), atol=1e-12)
+        assert poe.name == "PUMA 560"
+
+
+def test_joint_types_and_pitch() -> None:
+    robot = dk.Robot.from_poe([[0, 0, 1, 0, 0, 0.1], [0, 0, 0, 1, 0, 0], [1, 0, 0, 0, 0, 0]], np.eye(4))
+    assert robot.joint_types == ["screw", "prismatic", "revolute"]
+    assert robot.pitches == pytest.approx([0.1, 0.0, 0.0])
+    assert robot.dof == 3 and "dof=3" in repr(robot)
