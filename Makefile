@@ -1,0 +1,49 @@
+# diffkin: the two commands of the README, and their parts.
+#   make demo   FK and the three Jacobians of a built-in robot (installs what it needs)
+#   make test   every test of every language (installs what it needs)
+
+PYTHON := .venv/bin/python
+CPP_BUILD := build/cpp
+
+.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples setup vectors
+
+demo: setup
+	$(PYTHON) examples/demo.py
+
+setup:
+	scripts/setup python
+
+test: test-cpp test-python test-examples test-conformance test-java test-consumer
+	@echo "make test: all suites passed"
+
+test-cpp:
+	scripts/setup system
+	cmake -S cpp -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build $(CPP_BUILD)
+	cd $(CPP_BUILD) && ctest --output-on-failure
+
+test-python: setup
+	$(PYTHON) -m pytest -q python/tests
+
+test-examples: setup
+	for example in examples/*.py; do echo "$$example"; $(PYTHON) "$$example" >/dev/null || exit 1; done
+
+test-conformance: setup
+	python3 spec/conformance/check.py python
+	if [ -x java/conformance ]; then python3 spec/conformance/check.py java; fi
+
+test-java:
+	if [ -f java/pom.xml ]; then cd java && mvn -q -B test; fi
+
+test-consumer:
+	scripts/setup system
+	rm -rf build/consumer build/prefix
+	cmake -S cpp -B build/consumer/diffkin -G Ninja -DDIFFKIN_BUILD_TESTS=OFF -DCMAKE_INSTALL_PREFIX=$(CURDIR)/build/prefix >/dev/null
+	cmake --install build/consumer/diffkin >/dev/null
+	cmake -S examples/cpp-consumer -B build/consumer/app -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/build/prefix >/dev/null
+	cmake --build build/consumer/app
+	build/consumer/app/consumer models/puma560.json
+
+vectors:
+	scripts/setup peers
+	.venv-peers/bin/python spec/generate_vectors.py

@@ -1,0 +1,91 @@
+"""Checks an implementation's conformance runner against spec/vectors.
+
+    python3 spec/conformance/check.py LANG
+
+Sends every group of every vector file, and every case of spec/vectors/invalid, to
+`spec/conformance/run LANG` and compares the answers with the stored peer values and
+error codes. Standard library only; prints 'N passed, N failed' and exits non-zero on
+any failure.
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import subprocess
+import sys
+
+SPEC = pathlib.Path(__file__).resolve().parents[1]
+RUN = SPEC / "conformance" / "run"
+QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
+
+
+def run(lang: str, request_text: str) -> tuple[dict, int]:
+    done = subprocess.run([str(RUN), lang], input=request_text, capture_output=True, text=True, timeout=600)
+    try:
+        return json.loads(done.stdout), done.returncode
+    except json.JSONDecodeError:
+        return {"unreadable": done.stdout[-500:], "stderr": done.stderr[-2000:]}, done.returncode
+
+
+def max_difference(a, b) -> float:
+    if isinstance(a, list):
+        if not isinstance(b, list) or len(a) != len(b):
+            return float("inf")
+        return max((max_difference(x, y) for x, y in zip(a, b)), default=0.0)
+    return abs(a - b)
+
+
+def check_vectors(lang: str) -> tuple[list[str], int]:
+    failures, count = [], 0
+    for path in sorted((SPEC / "vectors").glob("*.json")):
+        data = json.loads(path.read_text())
+        tol = data["tolerance"]["abs"]
+        for group in data["groups"]:
+            request = {"model": group["model"], "q": [c["q"] for c in group["cases"]]}
+            response, status = run(lang, json.dumps(request))
+            results = response.get("results", [])
+            if status != 0 or len(results) != len(group["cases"]):
+                failures.append(f"{path.name}: status {status}: {json.dumps(response)[:500]}")
+                continue
+            for case, result in zip(group["cases"], results):
+                count += 1
+                errors = {key: max_difference(result.get(key), case[key]) for key in QUANTITIES}
+                wrong = {key: error for key, error in errors.items() if not error <= tol}
+                if wrong:
+                    failures.append(f"{path.name}:{case['id']}: differs from the peers by {wrong}")
+    return failures, count
+
+
+def check_invalid(lang: str) -> tuple[list[str], int]:
+    failures, count = [], 0
+    for path in sorted((SPEC / "vectors" / "invalid").glob("*.json")):
+        for case in json.loads(path.read_text())["cases"]:
+            count += 1
+            model = case["input"] if isinstance(case["input"], str) else json.dumps(case["input"])
+            q = case.get("q_text") or json.dumps(case.get("q", []))
+            response, status = run(lang, '{"model": ' + model + ', "q": ' + q + "}")
+            code = response.get("error", {}).get("code")
+            if status != 1 or code != case["expected_error"]:
+                failures.append(f"invalid/{path.name}:{case['id']}: expected {case['expected_error']}, "
+                                f"got status {status} and {json.dumps(response)[:300]}")
+    return failures, count
+
+
+def main() -> int:
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    lang = sys.argv[1]
+    vector_failures, vector_count = check_vectors(lang)
+    invalid_failures, invalid_count = check_invalid(lang)
+    failures = vector_failures + invalid_failures
+    for failure in failures:
+        print(f"FAIL {failure}")
+    total = vector_count + invalid_count
+    print(f"conformance-{lang}: {total - len(failures)} passed, {len(failures)} failed")
+    return 1 if failures or total == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
