@@ -1,0 +1,28 @@
+package io.github.diffkin;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+
+import java.nio.file.Path;
+import org.junit.jupiter.api.Test;
+
+/** The usage example of java/README.md, run as written there. */
+class ReadmeExampleTest {
+    @Test
+    void example() {
+        Path modelFile = Fixtures.repo().resolve("models/puma560.json");
+        // --- README example begins
+        Robot puma = ModelLoader.load(modelFile);        // immutable, share it freely
+        Workspace ws = puma.newWorkspace();              // one per thread
+        double[] q = {0.1, -0.4, 0.3, 0.0, 0.5, 0.2};    // radians
+        double[] T_w_e = new double[16];                 // row-major 4x4
+        double[] J_hybrid = new double[6 * puma.dof()];  // row-major 6 x n
+
+        puma.fk(q, ws, T_w_e);
+        puma.jacobian(q, Frame.HYBRID, Order.WV, ws, J_hybrid);
+        double vx_joint2 = J_hybrid[puma.dof() * Twist.LINEAR + 1];  // row v_x, column of joint 2
+        // --- README example ends
+        assertEquals(1.0, T_w_e[15]);
+        double[] J_vw = puma.jacobian(q, Frame.HYBRID, Order.VW, ws, new double[36]);
+        assertEquals(J_vw[puma.dof() * Order.VW.linear() + 1], vx_joint2, "v_x of joint 2 in either order");
+    }
+}
