@@ -6,6 +6,8 @@ option(DIFFKIN_INSTALL "Install the headers and the CMake package" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyxml2 REQUIRED)
+include(GNUInstallDirs)
 
 add_library(diffkin INTERFACE)
 add_library(diffkin::diffkin ALIAS diffkin)
@@ -13,13 +15,17 @@ target_compile_features(diffkin INTERFACE cxx_std_17)
 target_include_directories(diffkin INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(diffkin INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(diffkin INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
+# Where diffkin::load("ur5") finds the built-in models: the source tree, or the installed copy.
+target_compile_definitions(diffkin INTERFACE
+  "$<BUILD_INTERFACE:DIFFKIN_MODELS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/../models\">"
+  "$<INSTALL_INTERFACE:DIFFKIN_MODELS_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/diffkin/models\">")
 
 if(DIFFKIN_INSTALL)
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS diffkin EXPORT diffkinTargets)
 install(DIRECTORY include/diffkin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ../models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/diffkin/models FILES_MATCHING PATTERN "*.json")
 install(EXPORT diffkinTargets NAMESPACE diffkin:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
 configure_package_config_file(cmake/diffkinConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake

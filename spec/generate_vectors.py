@@ -21,6 +21,7 @@ import importlib.metadata
 import json
 import math
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import modern_robotics as mr
@@ -74,6 +75,7 @@ FLAG_NOTES = {
     "modified_dh": "modified (Craig) DH parameters",
     "prismatic": "the robot has a prismatic joint",
     "base_tool": "non-identity base and tool transforms",
+    "urdf": "a URDF model, imported between two links; its path is relative to the vector file",
 }
 
 BOOK_SCREWS = [
@@ -393,11 +395,15 @@ def check_model_files():
              lambda q: panda(q)["T"], qs)
 
 
+def example_robot_data_urdf(name, folder):
+    """The path of a URDF shipped by the example-robot-data package."""
+    files = importlib.metadata.files("example-robot-data")
+    return Path(next(f for f in files if f.name == name and folder in str(f)).locate())
+
+
 def urdf_panda_flange():
     """FK of frame panda_link8 (the flange) of example-robot-data's panda.urdf."""
-    files = importlib.metadata.files("example-robot-data")
-    urdf = next(f for f in files if f.name == "panda.urdf" and "panda_description" in str(f))
-    robot = pin.buildModelFromUrdf(str(urdf.locate()))
+    robot = pin.buildModelFromUrdf(str(example_robot_data_urdf("panda.urdf", "panda_description")))
     data = robot.createData()
     frame = robot.getFrameId("panda_link8")
 
@@ -653,12 +659,117 @@ def stanford_file():
     )
 
 
+# ----------------------------------------------------------------------------------------
+# URDF import: example-robot-data's UR5 and Panda, evaluated by Pinocchio and roboticstoolbox
+
+
+URDF_ROBOTS = {
+    # stem: (file, folder in example-robot-data, base link, tip link, dof, whether every
+    # joint at 1e-7 is singular: the UR5's wrist is, at q5 ~ 0; the Panda's smallest
+    # singular value there is 8e-8)
+    "ur5": ("ur5_robot.urdf", "ur_description", "base_link", "tool0", 6, True),
+    "panda": ("panda.urdf", "panda_description", "panda_link0", "panda_link8", 7, False),
+}
+
+
+def kinematic_copy(source, destination):
+    """Copy a URDF without its <visual> and <collision> elements (whose package:// mesh
+    paths the peers would try to resolve); the kinematics are untouched."""
+    tree = ET.parse(source)
+    for link in tree.getroot().findall("link"):
+        for child in list(link):
+            if child.tag in ("visual", "collision"):
+                link.remove(child)
+    destination.parent.mkdir(parents=True, exist_ok=True)
+    tree.write(destination, encoding="unicode", xml_declaration=True)
+
+
+def pin_urdf_peer(path, base, tip, joint_names):
+    """Pinocchio's T_base_tip and Jacobians (order wv, relative to the base link) for the
+    chain joints joint_names, the other joints of the URDF held at 0."""
+    robot = pin.buildModelFromUrdf(str(path))
+    data = robot.createData()
+    base_id, tip_id = robot.getFrameId(base), robot.getFrameId(tip)
+    columns = [robot.joints[robot.getJointId(name)].idx_v for name in joint_names]
+
+    def evaluate(q):
+        q_full = pin.neutral(robot)
+        q_full[columns] = q
+        pin.framesForwardKinematics(robot, data, q_full)
+        T_w_base = data.oMf[base_id]
+        Ad_base_w = T_w_base.inverse().action  # (v, w) order, as Pinocchio's Jacobians
+
+        def jacobian(reference):
+            return pin.computeFrameJacobian(robot, data, q_full, tip_id, reference)[:, columns]
+
+        rotate = np.kron(np.eye(2), T_w_base.rotation.T)
+        return {
+            "T": (T_w_base.inverse() * data.oMf[tip_id]).homogeneous,
+            "J_space": vw_to_wv(Ad_base_w @ jacobian(pin.WORLD)),
+            "J_body": vw_to_wv(jacobian(pin.LOCAL)),
+            "J_hybrid": vw_to_wv(rotate @ jacobian(pin.LOCAL_WORLD_ALIGNED)),
+        }
+
+    return evaluate
+
+
+def rtb_urdf_peer(path, base, tip):
+    """roboticstoolbox's T_base_tip and Jacobians (order wv) from its own URDF reader."""
+    robot = rtb.Robot.URDF(str(path))
+
+    def evaluate(q):
+        q_full = np.zeros(robot.n)
+        q_full[: len(q)] = q
+        T = robot.fkine(q_full, start=base, end=tip).A
+        hybrid = vw_to_wv(robot.jacob0(q_full, start=base, end=tip))
+        return {
+            "T": T,
+            "J_space": shift_reference_point(hybrid, -T[:3, 3]),
+            "J_body": vw_to_wv(robot.jacobe(q_full, start=base, end=tip)),
+            "J_hybrid": hybrid,
+        }
+
+    return evaluate
+
+
+def urdf_file():
+    """example-robot-data's UR5 and Panda URDFs, imported between two links."""
+    groups = []
+    for stem, (name, folder, base, tip, dof, small_angle_singular) in URDF_ROBOTS.items():
+        copy = VECTORS / "urdf" / f"{stem}.urdf"
+        kinematic_copy(example_robot_data_urdf(name, folder), copy)
+        joints = [j.get("name") for j in ET.parse(copy).getroot().findall("joint")
+                  if j.get("type") in ("revolute", "continuous", "prismatic")][:dof]
+        model = {"name": f"{stem} (URDF)",
+                 "source": f"{name} of example-robot-data "
+                           f"{importlib.metadata.version('example-robot-data')}, copied "
+                           f"without its visual and collision elements",
+                 "urdf": {"path": f"urdf/{stem}.urdf", "base": base, "tip": tip}}
+        peers = {"pin": pin_urdf_peer(copy, base, tip, joints), "rtb": rtb_urdf_peer(copy, base, tip)}
+        original = pin_urdf_peer(example_robot_data_urdf(name, folder), base, tip, joints)
+        cases = standard_cases(5000 + dof, ["revolute"] * dof, [],
+                               small_angle_is_singular=small_angle_singular)
+        for spec in cases:
+            difference = max_abs_difference(original(spec["q"])["T"], peers["pin"](spec["q"])["T"])
+            if difference > TOLERANCE:
+                raise VectorError(f"{stem}: the kinematic copy moves the tip by {difference:.3e}")
+        groups.append(group(model, f"{name}, the chain from {base} to {tip}; the model's "
+                                   f"path is relative to spec/vectors.", peers, cases,
+                            flags=["urdf"]))
+    return (
+        "URDF import: the UR5 and Franka Panda URDFs of example-robot-data, taken between "
+        "two links. Values are relative to the base link.",
+        groups,
+    )
+
+
 VECTOR_FILES = {
     "planar2r": planar2r_file,
     "modern_robotics": modern_robotics_file,
     "puma560": puma560_file,
     "panda": panda_file,
     "stanford": stanford_file,
+    "urdf": urdf_file,
 }
 
 

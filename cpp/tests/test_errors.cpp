@@ -117,19 +117,34 @@ TEST(Errors, BadQ) {
 namespace diffkin::test {
 namespace {
 
-/// Loads a corpus case's model (raw text or object) and evaluates its q, if any.
+/// The model a corpus case's "generate" entry describes.
+nlohmann::json generated_model(const nlohmann::json& spec) {
+  EXPECT_EQ(spec.at("kind"), "dh_chain");
+  const nlohmann::json row = {{"type", "revolute"}, {"a", spec.at("a")}, {"alpha", spec.at("alpha")}, {"d", 0.0}, {"theta", 0.0}};
+  return {{"dh", {{"convention", "standard"}, {"joints", nlohmann::json(spec.at("joints").get<std::size_t>(), row)}}}};
+}
+
+/// Loads a corpus case's URDF, model (raw text or object) or generated model, and
+/// evaluates its q (default: q = 0 for a generated model).
 void evaluate(const nlohmann::json& c) {
-  const std::string source = c.at("id").get<std::string>() + ".json";
-  const nlohmann::json& input = c.at("input");
-  const Robot robot = input.is_string() ? load_json(input.get<std::string>(), source) : from_json(input, source);
-  nlohmann::json qs;
+  const std::string id = c.at("id").get<std::string>();
+  const std::string source = id + ".json";
+  const auto robot = [&] {
+    if (c.contains("urdf")) return urdf::from_urdf(c["urdf"].get<std::string>(), c.value("base", ""), c.value("tip", ""), id + ".urdf");
+    if (c.contains("generate")) return from_json(generated_model(c["generate"]), source);
+    const nlohmann::json& input = c.at("input");
+    return input.is_string() ? load_json(input.get<std::string>(), source) : from_json(input, source);
+  }();
+  nlohmann::json qs = nlohmann::json::array({std::vector<double>(robot.dof(), 0.0)});
   if (c.contains("q")) qs = c["q"];
   if (c.contains("q_text")) qs = io_detail::parse(c["q_text"].get<std::string>(), source + " q");
   Workspace ws(robot);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, robot.dof());
   for (const auto& q_json : qs) {
     const std::vector<double> q = q_json.get<std::vector<double>>();
-    robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data(), q.size()), Frame::Hybrid, ws, J);
+    const Eigen::Map<const Eigen::VectorXd> q_map(q.data(), q.size());
+    robot.jacobian(q_map, Frame::Hybrid, ws, J);
+    EXPECT_TRUE(J.allFinite() && robot.fk(q_map, ws).allFinite()) << id;
   }
 }
 
@@ -139,6 +154,11 @@ TEST(Errors, InvalidCorpus) {
     const nlohmann::json file = read_json_file(entry.path());
     for (const auto& c : file.at("cases")) {
       const std::string id = c.at("id").get<std::string>();
+      if (c.at("expected_error").is_null()) {
+        evaluate(c);
+        ++cases;
+        continue;
+      }
       try {
         evaluate(c);
         ADD_FAILURE() << id << ": no error, expected " << c.at("expected_error");

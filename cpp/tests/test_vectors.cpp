@@ -22,7 +22,7 @@ TEST(Vectors, EveryCaseMatchesThePeers) {
     const double tol = file.at("tolerance").at("abs").get<double>();
     int file_cases = 0;
     for (const auto& group : file.at("groups")) {
-      const Robot robot = from_json(group.at("model"), path.string());
+      const Robot robot = from_json(group.at("model"), path.string(), path.parent_path().string());
       for (const auto& c : group.at("cases")) {
         const std::string id = path.filename().string() + ":" + c.at("id").get<std::string>();
         const Eigen::VectorXd q = matrix_from_json(nlohmann::json::array({c.at("q")})).row(0).transpose();

@@ -15,7 +15,7 @@ from . import _core
 _core._register_error_type(DiffkinError)
 
 from ._core import Robot  # noqa: E402
-from ._io import load, load_json, load_model  # noqa: E402
+from ._io import load, load_json, load_model, load_urdf, models, save, to_model, to_urdf, validate_model  # noqa: E402
 from . import se3, so3  # noqa: E402
 
 ANGULAR = 0
@@ -24,4 +24,5 @@ LINEAR = 3
 """Row offset of the linear half (v) of a twist in order "wv"."""
 
 __version__ = "0.1.0"
-__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "se3", "so3"]
+__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
+           "to_model", "to_urdf", "validate_model"]

@@ -1,34 +1,86 @@
-"""Reading robots from model files and model objects (spec/CONVENTIONS.md §8)."""
+"""Reading and writing robots: model files (spec/CONVENTIONS.md §8), URDF and built-in
+models. Model JSON is parsed strictly, checked against spec/model.schema.json with
+jsonschema, then checked semantically by the core (unit axes, rigid transforms, ...)."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
+import pathlib
 from typing import Any, Mapping
+
+import jsonschema
 
 from ._core import Robot
 from ._errors import DiffkinError
 
+_PACKAGE = pathlib.Path(__file__).resolve().parent
+_ENUM_CODES = {"convention": "unknown_convention", "type": "unknown_joint_type", "form": "unknown_form",
+               "angle_unit": "unknown_angle_unit"}
+# At equal depth, report what the C++ and Java readers report first.
+_PRIORITY = {"additionalProperties": 0, "required": 1, "oneOf": 3}
 
-def load(path: str | os.PathLike[str]) -> Robot:
-    """A robot from a model file.
+
+def _models_dir() -> pathlib.Path:
+    """The built-in models: shipped in the package, or the repository's models/ folder."""
+    installed = _PACKAGE / "models"
+    return installed if installed.is_dir() else _PACKAGE.parents[1] / "models"
+
+
+def models() -> list[str]:
+    """The names of the built-in models, sorted: each loads with ``dk.load(name)``."""
+    return sorted(path.stem for path in _models_dir().glob("*.json"))
+
+
+@functools.cache
+def _validator() -> jsonschema.Draft202012Validator:
+    schema_path = _PACKAGE / "model.schema.json"
+    if not schema_path.exists():
+        schema_path = _PACKAGE.parents[1] / "spec" / "model.schema.json"
+    return jsonschema.Draft202012Validator(json.loads(schema_path.read_text()))
+
+
+def _path_string(path) -> str:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "model"
+
+
+def _schema_error(error: jsonschema.ValidationError, source: str) -> DiffkinError:
+    """A jsonschema error as a DiffkinError with the stable code of spec/CONVENTIONS.md §9."""
+    path = list(error.absolute_path)
+    where = _path_string(path)
+    kind = error.validator
+    if kind == "required":
+        code = "missing_field"
+    elif kind == "additionalProperties":
+        code = "unknown_field"
+    elif kind == "type":
+        code = "wrong_type"
+    elif kind == "enum":
+        code = _ENUM_CODES.get(str(path[-1]) if path else "", "wrong_type")
+    elif kind == "oneOf":
+        code = "model_form"
+    elif kind == "minItems" and error.instance == [] and path and path[-1] in ("joints", "screws"):
+        code = "empty_chain"
+    else:
+        code = "wrong_shape"
+    return DiffkinError(code, f"{source}: {where}: {error.message}")
+
+
+def validate_model(model: Any, source: str = "<model>") -> None:
+    """Checks a model object against spec/model.schema.json.
 
     Raises:
-        DiffkinError: io_error if the file cannot be read; json_syntax with line and column
-            for malformed JSON; the codes of spec/CONVENTIONS.md §9 for invalid content.
-            Every message starts with the path.
+        DiffkinError: missing_field, unknown_field, wrong_type, wrong_shape, model_form,
+            empty_chain or an unknown_* code, naming the field path.
     """
-    return Robot._load(os.fspath(path))
-
-
-def load_json(text: str, source: str = "<string>") -> Robot:
-    """A robot from model JSON text; ``source`` names it in error messages."""
-    return Robot._load_json(text, source)
-
-
-def load_model(model: Mapping[str, Any], source: str = "<model>") -> Robot:
-    """A robot from a model object already parsed from JSON (a dict)."""
-    return Robot._from_model(model, source)
+    errors = list(_validator().iter_errors(model))
+    if errors:
+        first = min(errors, key=lambda e: (-len(e.absolute_path), _PRIORITY.get(e.validator, 2)))
+        raise _schema_error(first, source)
 
 
 def parse_strict(text: str, source: str) -> Any:
@@ -41,3 +93,93 @@ def parse_strict(text: str, source: str) -> Any:
         return json.loads(text, parse_constant=reject)
     except json.JSONDecodeError as e:
         raise DiffkinError("json_syntax", f"{source}: not well-formed JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
+
+
+def _read(path: pathlib.Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise DiffkinError("io_error", f"{path}: cannot read the file: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise DiffkinError("io_error", f"{path}: not UTF-8 text: {e}") from None
+
+
+def load(path_or_name: str | os.PathLike[str], base: str | None = None, tip: str | None = None) -> Robot:
+    """A robot from a model file (.json), a URDF (.urdf, .xml) or a built-in model's name.
+
+    Args:
+        path_or_name: a path, or a name of :func:`models` such as ``"ur5"``.
+        base, tip: for a URDF, the links the chain runs between (default: the root and
+            the only leaf).
+
+    Raises:
+        DiffkinError: io_error if it cannot be read (listing the built-in names for an
+            unknown name); the codes of spec/CONVENTIONS.md §9 for its content, each
+            message starting with the path.
+    """
+    path = pathlib.Path(path_or_name)
+    if not path.exists() and path.suffix == "" and path.parent == pathlib.Path("."):
+        if str(path_or_name) not in models():
+            raise DiffkinError("io_error", f"{path_or_name}: no such file or built-in model; built-in models: "
+                                           + ", ".join(models()))
+        path = _models_dir() / f"{path_or_name}.json"
+    if path.suffix in (".urdf", ".xml"):
+        return load_urdf(_read(path), base, tip, str(path))
+    if base is not None or tip is not None:
+        raise DiffkinError("wrong_type", f"{path}: base and tip links apply to URDF files only")
+    return load_json(_read(path), str(path), base_dir=str(path.parent))
+
+
+def load_urdf(text: str, base: str | None = None, tip: str | None = None, source: str = "<urdf>") -> Robot:
+    """A robot from URDF text: the chain from link ``base`` to link ``tip`` (default: the root
+    and the only leaf). Fixed joints fold into their neighbours; revolute, continuous and
+    prismatic joints keep their names, limits and mimics (spec/CONVENTIONS.md §6.5).
+
+    Raises:
+        DiffkinError: xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,
+            duplicate_name, not_in_chain (listing the candidate links), unsupported_joint,
+            zero_axis, bad_mimic, bad_limits, naming the joint or link.
+    """
+    return Robot._from_urdf(text, base or "", tip or "", source)
+
+
+def load_json(text: str, source: str = "<string>", base_dir: str | os.PathLike[str] = "") -> Robot:
+    """A robot from model JSON text; ``source`` names it in error messages and relative URDF
+    paths resolve against ``base_dir``."""
+    return load_model(parse_strict(text, source), source, base_dir)
+
+
+def load_model(model: Mapping[str, Any], source: str = "<model>", base_dir: str | os.PathLike[str] = "") -> Robot:
+    """A robot from a model object already parsed from JSON (a dict)."""
+    validate_model(model, source)
+    return Robot._from_model(model, source, os.fspath(base_dir))
+
+
+def to_model(robot: Robot) -> dict[str, Any]:
+    """The robot as a model object in PoE space form, with its base, tool, joint names,
+    limits and mimics: ``load_model(to_model(robot))`` is the same robot."""
+    return json.loads(robot._to_model_json())
+
+
+def to_urdf(robot: Robot) -> str:
+    """The robot as URDF text, links ``base_link`` to ``tool0``.
+
+    Raises:
+        DiffkinError: unsupported_joint for a screw joint, which URDF cannot describe.
+    """
+    return robot._to_urdf()
+
+
+def save(robot: Robot, path: str | os.PathLike[str]) -> None:
+    """Writes the robot as a model file (.json, PoE form) or a URDF (.urdf), by extension."""
+    path = pathlib.Path(path)
+    if path.suffix == ".json":
+        text = json.dumps(to_model(robot), indent=2) + "\n"
+    elif path.suffix == ".urdf":
+        text = to_urdf(robot)
+    else:
+        raise DiffkinError("wrong_type", f"{path}: expected a .json or .urdf file name")
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as e:
+        raise DiffkinError("io_error", f"{path}: cannot write the file: {e.strerror or e}") from None

@@ -54,11 +54,12 @@ Array frames(PyRobot& self, nb::handle q_in) {
   const InArray q = as_q(q_in, self.robot.dof());
   const int n = self.robot.dof();
   const size_t N = q.ndim() == 1 ? 1 : q.shape(0);
-  Array out = q.ndim() == 1 ? new_array({size_t(n + 1), 4, 4}) : new_array({N, size_t(n + 1), 4, 4});
+  const size_t count = size_t(self.robot.chain_size()) + 1;
+  Array out = q.ndim() == 1 ? new_array({count, 4, 4}) : new_array({N, count, 4, 4});
   diffkin::Workspace ws(self.robot);
   for (size_t k = 0; k < N; ++k) {
     const auto poses = self.robot.frames(Eigen::Map<const Eigen::VectorXd>(q.data() + n * k, n), ws);
-    for (int i = 0; i <= n; ++i) RowMajor4(out.data() + 16 * ((n + 1) * k + i)) = poses[i];
+    for (size_t i = 0; i < count; ++i) RowMajor4(out.data() + 16 * (count * k + i)) = poses[i];
   }
   return out;
 }
@@ -90,13 +91,18 @@ NB_MODULE(_core, m) {
             return PyRobot(diffkin::from_json(poe_model(screws, M, form, base, tool, name), "Robot.from_poe"));
           }, "screws"_a, "M"_a, "form"_a = "space", "base"_a = nb::none(), "tool"_a = nb::none(), "name"_a = "",
           doc::from_poe)
-      .def_static("_from_model", [](nb::handle model, const std::string& source) {
-            return PyRobot(diffkin::from_json(to_json(model, ""), source));
-          }, "model"_a, "source"_a)
-      .def_static("_load_json", [](const std::string& text, const std::string& source) {
-            return PyRobot(diffkin::load_json(text, source));
-          }, "text"_a, "source"_a)
-      .def_static("_load", [](const std::string& path) { return PyRobot(diffkin::load(path)); }, "path"_a)
+      .def_static("_from_model", [](nb::handle model, const std::string& source, const std::string& base_dir) {
+            return PyRobot(diffkin::from_json(to_json(model, ""), source, base_dir));
+          }, "model"_a, "source"_a, "base_dir"_a)
+      .def_static("_load", [](const std::string& path, const std::string& base, const std::string& tip) {
+            return PyRobot(diffkin::load(path, base, tip));
+          }, "path"_a, "base"_a, "tip"_a)
+      .def_static("_from_urdf", [](const std::string& text, const std::string& base, const std::string& tip,
+                                   const std::string& source) {
+            return PyRobot(diffkin::urdf::from_urdf(text, base, tip, source));
+          }, "text"_a, "base"_a, "tip"_a, "source"_a)
+      .def("_to_model_json", [](const PyRobot& self) { return diffkin::to_json(self.robot).dump(); })
+      .def("_to_urdf", [](const PyRobot& self) { return diffkin::to_urdf(self.robot); })
       .def_prop_ro("dof", [](const PyRobot& self) { return self.robot.dof(); }, "The number of joints n.")
       .def_prop_ro("name", [](const PyRobot& self) { return self.robot.name(); }, "The robot's name.")
       .def_prop_ro("base", [](const PyRobot& self) { return matrix_out(self.robot.base()); }, nb::rv_policy::move,
@@ -113,6 +119,35 @@ NB_MODULE(_core, m) {
             for (int i = 0; i < self.robot.dof(); ++i) pitches.push_back(self.robot.pitch(i));
             return pitches;
           }, "Each joint's pitch in m/rad (0 unless a screw joint).")
+      .def_prop_ro("chain_size", [](const PyRobot& self) { return self.robot.chain_size(); },
+                   "The number of moving joints in the chain, mimic followers included (>= dof).")
+      .def_prop_ro("joint_names", [](const PyRobot& self) {
+            std::vector<std::string> names;
+            for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.joint_info()[self.robot.chain_index(k)].name);
+            return names;
+          }, "The names of the dof independent joints, the entries of q.")
+      .def_prop_ro("limits", [](const PyRobot& self) {
+            Array out = new_array({size_t(self.robot.dof()), 2});
+            for (int k = 0; k < self.robot.dof(); ++k) {
+              const diffkin::JointInfo& info = self.robot.joint_info()[self.robot.chain_index(k)];
+              out.data()[2 * k] = info.lower;
+              out.data()[2 * k + 1] = info.upper;
+            }
+            return out;
+          }, nb::rv_policy::move, "(dof, 2) lower and upper limits of q in rad or m; -inf/inf where unlimited.")
+      .def_prop_ro("mimics", [](const PyRobot& self) {
+            nb::list out;
+            for (const diffkin::JointInfo& info : self.robot.joint_info()) {
+              if (!info.mimic) continue;
+              nb::dict entry;
+              entry["joint"] = info.name;
+              entry["leader"] = self.robot.joint_info()[info.mimic->leader].name;
+              entry["multiplier"] = info.mimic->multiplier;
+              entry["offset"] = info.mimic->offset;
+              out.append(entry);
+            }
+            return out;
+          }, "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
       .def("fk", &fk, "q"_a, doc::fk)
       .def("frames", &frames, "q"_a, doc::frames)
       .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", doc::jacobian)

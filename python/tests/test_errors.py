@@ -14,15 +14,27 @@ CORPUS = [case for path in sorted((SPEC / "vectors" / "invalid").glob("*.json"))
           for case in json.loads(path.read_text())["cases"]]
 
 
+def generated_model(spec: dict) -> dict:
+    """The model a corpus case's "generate" entry describes."""
+    assert spec["kind"] == "dh_chain"
+    row = {"type": "revolute", "a": spec["a"], "alpha": spec["alpha"], "d": 0.0, "theta": 0.0}
+    return {"dh": {"convention": "standard", "joints": [row] * spec["joints"]}}
+
+
 def evaluate(case: dict) -> None:
-    """Loads the case's model (raw text or object) and evaluates its q, if any."""
+    """Loads the case's URDF, model (raw text or object) or generated model, and evaluates
+    its q (default: q = 0 for a generated model)."""
     source = f"{case['id']}.json"
-    model = case["input"]
-    robot = dk.load_json(model, source) if isinstance(model, str) else dk.load_model(model, source)
-    if "q" in case or "q_text" in case:
-        qs = case["q"] if "q" in case else json.loads(case["q_text"])
-        for q in qs:
-            robot.jacobian(q, "hybrid")
+    if "urdf" in case:
+        robot = dk.load_urdf(case["urdf"], case.get("base"), case.get("tip"), source=f"{case['id']}.urdf")
+    elif "generate" in case:
+        robot = dk.load_model(generated_model(case["generate"]), source)
+    else:
+        model = case["input"]
+        robot = dk.load_json(model, source) if isinstance(model, str) else dk.load_model(model, source)
+    qs = case["q"] if "q" in case else json.loads(case["q_text"]) if "q_text" in case else [np.zeros(robot.dof)]
+    for q in qs:
+        assert np.all(np.isfinite(robot.jacobian(q, "hybrid"))) and np.all(np.isfinite(robot.fk(q)))
 
 
 def test_corpus_is_present() -> None:
@@ -31,6 +43,9 @@ def test_corpus_is_present() -> None:
 
 @pytest.mark.parametrize("case", CORPUS, ids=[c["id"] for c in CORPUS])
 def test_invalid_case(case: dict) -> None:
+    if case["expected_error"] is None:
+        evaluate(case)
+        return
     with pytest.raises(dk.DiffkinError) as error:
         evaluate(case)
     assert error.value.code == case["expected_error"], str(error.value)

@@ -33,7 +33,10 @@ def test_vector_models_validate() -> None:
 
 def test_structurally_invalid_models_are_rejected() -> None:
     cases = [c for p in sorted((SPEC / "vectors" / "invalid").glob("*.json")) for c in json.loads(p.read_text())["cases"]]
-    structural = [c for c in cases if c["expected_error"] in STRUCTURAL and not isinstance(c["input"], str)]
+    # poe.joints must be as long as poe.screws: a relation between two arrays, checked by the
+    # loaders, not by the schema.
+    structural = [c for c in cases if c["expected_error"] in STRUCTURAL and isinstance(c.get("input"), dict)
+                  and c["id"] != "poe-joints-length"]
     assert len(structural) >= 10
     for case in structural:
         assert not VALIDATOR.is_valid(case["input"]), case["id"]

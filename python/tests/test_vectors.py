@@ -33,7 +33,7 @@ def test_vector_files_are_present() -> None:
 
 @pytest.mark.parametrize("model, case, tol", list(cases()))
 def test_case(model: dict, case: dict, tol: float) -> None:
-    robot = dk.load_model(model, source=case["id"])
+    robot = dk.load_model(model, source=case["id"], base_dir=SPEC / "vectors")
     q = np.array(case["q"])
     np.testing.assert_allclose(robot.fk(q), case["T"], rtol=0, atol=tol)
     for key, frame in (("J_space", "space"), ("J_body", "body"), ("J_hybrid", "hybrid")):

@@ -42,7 +42,10 @@ def check_vectors(lang: str) -> tuple[list[str], int]:
         data = json.loads(path.read_text())
         tol = data["tolerance"]["abs"]
         for group in data["groups"]:
-            request = {"model": group["model"], "q": [c["q"] for c in group["cases"]]}
+            model = dict(group["model"])
+            if "urdf" in model:  # the runner resolves relative paths against its own folder
+                model["urdf"] = dict(model["urdf"], path=str(path.parent / model["urdf"]["path"]))
+            request = {"model": model, "q": [c["q"] for c in group["cases"]]}
             response, status = run(lang, json.dumps(request))
             results = response.get("results", [])
             if status != 0 or len(results) != len(group["cases"]):
@@ -61,6 +64,8 @@ def check_invalid(lang: str) -> tuple[list[str], int]:
     failures, count = [], 0
     for path in sorted((SPEC / "vectors" / "invalid").glob("*.json")):
         for case in json.loads(path.read_text())["cases"]:
+            if "input" not in case or case["expected_error"] is None:
+                continue  # URDF text and generated models are not requests; each suite runs them
             count += 1
             model = case["input"] if isinstance(case["input"], str) else json.dumps(case["input"])
             q = case.get("q_text") or json.dumps(case.get("q", []))

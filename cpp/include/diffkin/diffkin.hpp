@@ -10,4 +10,5 @@
 #include "poe.hpp"
 #include "robot.hpp"
 #include "jacobian.hpp"
+#include "urdf.hpp"
 #include "io.hpp"

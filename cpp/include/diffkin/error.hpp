@@ -27,6 +27,16 @@ inline constexpr const char* not_rigid = "not_rigid";
 inline constexpr const char* q_shape = "q_shape";
 inline constexpr const char* unknown_frame = "unknown_frame";
 inline constexpr const char* unknown_order = "unknown_order";
+inline constexpr const char* bad_limits = "bad_limits";
+inline constexpr const char* duplicate_name = "duplicate_name";
+inline constexpr const char* bad_mimic = "bad_mimic";
+inline constexpr const char* zero_axis = "zero_axis";
+inline constexpr const char* xml_syntax = "xml_syntax";
+inline constexpr const char* urdf_cycle = "urdf_cycle";
+inline constexpr const char* urdf_two_parents = "urdf_two_parents";
+inline constexpr const char* urdf_missing_link = "urdf_missing_link";
+inline constexpr const char* not_in_chain = "not_in_chain";
+inline constexpr const char* unsupported_joint = "unsupported_joint";
 }  // namespace errc
 
 /// Thrown for every invalid input. what() says where (file, field path, joint), what was

@@ -1,25 +1,33 @@
 // diffkin::io: model files (spec/CONVENTIONS.md §8), read with nlohmann-json.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "robot.hpp"
+#include "urdf.hpp"
 
 namespace diffkin {
 namespace io_detail {
 
 using nlohmann::json;
 
+inline std::string read_file(const std::string& path);
+
 /// Reads one model object, prefixing every error with its source and field path.
 class ModelReader {
  public:
-  explicit ModelReader(std::string source) : source_(std::move(source)) {}
+  ModelReader(std::string source, std::filesystem::path base_dir)
+      : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
 
   [[noreturn]] void fail(const char* code, const std::string& path, const std::string& what) const {
     throw Error(code, source_ + ": " + path + ": " + what);
@@ -77,7 +85,7 @@ class ModelReader {
   }
 
   Robot read(const json& model) const {
-    expect_object(model, "model", {"name", "source", "angle_unit", "dh", "poe", "base", "tool"});
+    expect_object(model, "model", {"name", "source", "angle_unit", "dh", "poe", "urdf", "base", "tool"});
     double angle_scale = 1.0;
     if (model.contains("angle_unit")) {
       const std::string unit = string(model["angle_unit"], "angle_unit");
@@ -91,13 +99,15 @@ class ModelReader {
     if (model.contains("source")) string(model["source"], "source");
     const Eigen::Matrix4d base = model.contains("base") ? matrix4(model["base"], "base") : Eigen::Matrix4d::Identity();
     const Eigen::Matrix4d tool = model.contains("tool") ? matrix4(model["tool"], "tool") : Eigen::Matrix4d::Identity();
-    const bool has_dh = model.contains("dh"), has_poe = model.contains("poe");
-    if (has_dh == has_poe) {
-      fail(errc::model_form, "model", has_dh ? "gives both \"dh\" and \"poe\"; expected exactly one"
-                                             : "gives neither \"dh\" nor \"poe\"; expected exactly one");
+    const int forms = int(model.contains("dh")) + int(model.contains("poe")) + int(model.contains("urdf"));
+    if (forms != 1) {
+      fail(errc::model_form, "model", std::string("gives ") + (forms == 0 ? "none" : "more than one") +
+                                          " of \"dh\", \"poe\" and \"urdf\"; expected exactly one");
     }
     try {
-      Robot robot = has_dh ? read_dh(model["dh"], angle_scale, base, tool) : read_poe(model["poe"], base, tool);
+      Robot robot = model.contains("dh")    ? read_dh(model["dh"], angle_scale, base, tool)
+                    : model.contains("poe") ? read_poe(model["poe"], angle_scale, base, tool)
+                                            : read_urdf(model["urdf"], base, tool);
       return robot.with_name(model.value("name", ""));
     } catch (const Error& e) {
       if (std::string(e.what()).rfind(source_ + ": ", 0) == 0) throw;
@@ -124,7 +134,7 @@ class ModelReader {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const std::string path = "dh.joints[" + std::to_string(i) + "]";
       const json& row = rows[i];
-      expect_object(row, path, {"type", "a", "alpha", "d", "theta"});
+      expect_object(row, path, {"type", "a", "alpha", "d", "theta", "name", "limits", "mimic"});
       DHJoint joint;
       const std::string type = string(field(row, path, "type"), path + ".type");
       if (type == "revolute") {
@@ -140,11 +150,51 @@ class ModelReader {
       joint.theta = angle_scale * number(field(row, path, "theta"), path + ".theta");
       joints.push_back(joint);
     }
-    return Robot::from_dh(joints, convention, base, tool);
+    const Robot robot = Robot::from_dh(joints, convention, base, tool);
+    return robot.with_joint_info(read_joint_info(rows, "dh.joints", robot, angle_scale));
   }
 
-  Robot read_poe(const json& poe, const Eigen::Matrix4d& base, const Eigen::Matrix4d& tool) const {
-    expect_object(poe, "poe", {"form", "screws", "M"});
+  /// Names, limits and mimics from one object per chain joint (DH rows or poe.joints).
+  std::vector<JointInfo> read_joint_info(const json& rows, const std::string& path, const Robot& robot,
+                                         double angle_scale) const {
+    std::vector<JointInfo> info(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string at = path + "[" + std::to_string(i) + "]";
+      const json& row = rows[i];
+      const double scale = robot.joint_type(static_cast<int>(i)) == JointType::Prismatic ? 1.0 : angle_scale;
+      if (row.contains("name")) info[i].name = string(row["name"], at + ".name");
+      if (row.contains("limits")) {
+        const json& limits = array(row["limits"], at + ".limits", 2);
+        info[i].lower = scale * number(limits[0], at + ".limits[0]");
+        info[i].upper = scale * number(limits[1], at + ".limits[1]");
+      }
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (!rows[i].contains("mimic")) continue;
+      const std::string at = path + "[" + std::to_string(i) + "].mimic";
+      const json& mimic = rows[i]["mimic"];
+      expect_object(mimic, at, {"joint", "multiplier", "offset"});
+      const std::string leader = string(field(mimic, at, "joint"), at + ".joint");
+      const auto it = std::find_if(info.begin(), info.end(), [&](const JointInfo& j) { return j.name == leader; });
+      if (it == info.end()) fail(errc::bad_mimic, at + ".joint", "no joint is named \"" + leader + "\"");
+      const double scale = robot.joint_type(static_cast<int>(i)) == JointType::Prismatic ? 1.0 : angle_scale;
+      info[i].mimic = Mimic{static_cast<int>(it - info.begin()),
+                            mimic.contains("multiplier") ? number(mimic["multiplier"], at + ".multiplier") : 1.0,
+                            mimic.contains("offset") ? scale * number(mimic["offset"], at + ".offset") : 0.0};
+    }
+    return info;
+  }
+
+  Robot read_urdf(const json& urdf, const Eigen::Matrix4d& base, const Eigen::Matrix4d& tool) const {
+    expect_object(urdf, "urdf", {"path", "base", "tip"});
+    const std::filesystem::path path = base_dir_ / string(field(urdf, "urdf", "path"), "urdf.path");
+    const std::string base_link = urdf.contains("base") ? string(urdf["base"], "urdf.base") : "";
+    const std::string tip_link = urdf.contains("tip") ? string(urdf["tip"], "urdf.tip") : "";
+    return urdf::from_urdf(read_file(path.string()), base_link, tip_link, path.string()).with_base_tool(base, tool);
+  }
+
+  Robot read_poe(const json& poe, double angle_scale, const Eigen::Matrix4d& base, const Eigen::Matrix4d& tool) const {
+    expect_object(poe, "poe", {"form", "screws", "M", "joints"});
     const std::string form_name = string(field(poe, "poe", "form"), "poe.form");
     PoeForm form;
     if (form_name == "space") {
@@ -162,11 +212,28 @@ class ModelReader {
       for (int k = 0; k < 6; ++k) screws(i, k) = number(row[k], path + "[" + std::to_string(k) + "]");
     }
     const Eigen::Matrix4d M = matrix4(field(poe, "poe", "M"), "poe.M");
-    return Robot::from_poe(screws, M, form, base, tool);
+    const Robot robot = Robot::from_poe(screws, M, form, base, tool);
+    if (!poe.contains("joints")) return robot;
+    const json& joints = array(poe["joints"], "poe.joints", rows.size());
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      expect_object(joints[i], "poe.joints[" + std::to_string(i) + "]", {"name", "limits", "mimic"});
+    }
+    return robot.with_joint_info(read_joint_info(joints, "poe.joints", robot, angle_scale));
   }
 
   std::string source_;
+  std::filesystem::path base_dir_;
 };
+
+/// The whole content of a file, or Error(io_error) naming it.
+inline std::string read_file(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error(errc::io_error, path + ": cannot open the file for reading");
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (file.bad()) throw Error(errc::io_error, path + ": read failed");
+  return text.str();
+}
 
 /// Parses JSON text strictly, mapping the parser's errors to diffkin codes.
 inline json parse(const std::string& text, const std::string& source) {
@@ -184,25 +251,160 @@ inline json parse(const std::string& text, const std::string& source) {
 
 }  // namespace io_detail
 
-/// A Robot from a parsed model object (spec/CONVENTIONS.md §8). `source` names it in errors.
-inline Robot from_json(const nlohmann::json& model, const std::string& source = "<model>") {
-  return io_detail::ModelReader(source).read(model);
+/// A Robot from a parsed model object (spec/CONVENTIONS.md §8). `source` names it in errors;
+/// a relative URDF path resolves against `base_dir`.
+inline Robot from_json(const nlohmann::json& model, const std::string& source = "<model>",
+                       const std::string& base_dir = "") {
+  return io_detail::ModelReader(source, base_dir).read(model);
 }
 
 /// A Robot from model JSON text. `source` names it in errors (a file name, "<stdin>").
-inline Robot load_json(const std::string& text, const std::string& source = "<string>") {
-  return from_json(io_detail::parse(text, source), source);
+inline Robot load_json(const std::string& text, const std::string& source = "<string>",
+                       const std::string& base_dir = "") {
+  return from_json(io_detail::parse(text, source), source, base_dir);
 }
 
-/// A Robot from a model file. Throws Error(io_error) if it cannot be read, and the codes
-/// of spec/CONVENTIONS.md §9 for its content, each message starting with the path.
-inline Robot load(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw Error(errc::io_error, path + ": cannot open the file for reading");
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw Error(errc::io_error, path + ": read failed");
-  return load_json(text.str(), path);
+/// The folder of the built-in models: $DIFFKIN_MODELS_DIR, else the one this build knows.
+inline std::string models_dir() {
+  if (const char* dir = std::getenv("DIFFKIN_MODELS_DIR"); dir && *dir) return dir;
+#ifdef DIFFKIN_MODELS_DIR
+  return DIFFKIN_MODELS_DIR;
+#else
+  throw Error(errc::io_error, "the built-in models are not installed; set DIFFKIN_MODELS_DIR");
+#endif
+}
+
+/// The names of the built-in models, sorted ("planar2r", "puma560", "ur5", ...).
+inline std::vector<std::string> models() {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(models_dir(), error)) {
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  }
+  if (error) throw Error(errc::io_error, models_dir() + ": " + error.message());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// A Robot from a model file (.json), a URDF (.urdf: the chain from link `base` to link
+/// `tip`, empty for the root and the only leaf), or the name of a built-in model ("ur5").
+/// Throws Error(io_error) if it cannot be read, and the codes of spec/CONVENTIONS.md §9
+/// for its content, each message starting with the path.
+inline Robot load(const std::string& path_or_name, const std::string& base = "", const std::string& tip = "") {
+  std::filesystem::path path(path_or_name);
+  if (!path.has_parent_path() && !path.has_extension() && !std::filesystem::exists(path)) {
+    path = std::filesystem::path(models_dir()) / (path_or_name + ".json");
+    if (!std::filesystem::exists(path)) {
+      std::string names;
+      for (const std::string& name : models()) names += (names.empty() ? "" : ", ") + name;
+      throw Error(errc::io_error, path_or_name + ": no such file or built-in model; built-in models: " + names);
+    }
+  }
+  const std::string text = io_detail::read_file(path.string());
+  if (path.extension() == ".urdf" || path.extension() == ".xml") return urdf::from_urdf(text, base, tip, path.string());
+  if (!base.empty() || !tip.empty()) {
+    throw Error(errc::wrong_type, path.string() + ": base and tip links apply to URDF files only");
+  }
+  return load_json(text, path.string(), path.parent_path().string());
+}
+
+namespace io_detail {
+
+inline nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace io_detail
+
+/// The robot as a model object in PoE space form with its base, tool, joint names, limits
+/// and mimics (spec/CONVENTIONS.md §8): from_json(to_json(robot)) is the same robot.
+inline nlohmann::json to_json(const Robot& robot) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const JointInfo& info : robot.joint_info()) {
+    nlohmann::json joint = {{"name", info.name}};
+    if (std::isfinite(info.lower) || std::isfinite(info.upper)) {
+      if (!std::isfinite(info.lower) || !std::isfinite(info.upper)) {
+        throw Error(errc::bad_limits, "joint \"" + info.name + "\": a model file holds two finite limits or none");
+      }
+      joint["limits"] = {info.lower, info.upper};
+    }
+    if (info.mimic) {
+      joint["mimic"] = {{"joint", robot.joint_info()[info.mimic->leader].name},
+                        {"multiplier", info.mimic->multiplier}, {"offset", info.mimic->offset}};
+    }
+    joints.push_back(joint);
+  }
+  nlohmann::json model = {{"poe", {{"form", "space"}, {"screws", io_detail::matrix_json(robot.screws(PoeForm::Space))},
+                                   {"M", io_detail::matrix_json(robot.home())}, {"joints", joints}}},
+                          {"base", io_detail::matrix_json(robot.base())},
+                          {"tool", io_detail::matrix_json(robot.tool())}};
+  if (!robot.name().empty()) model["name"] = robot.name();
+  return model;
+}
+
+/// The robot as URDF text: links "base_link", one link per chain joint (its joint frame),
+/// and "tool0"; revolute joints with finite limits as "revolute", without as "continuous".
+/// Loading it with base "base_link" and tip "tool0" gives the same T(q) and Jacobians.
+/// Throws Error(unsupported_joint) for a screw joint, which URDF cannot describe.
+inline std::string to_urdf(const Robot& robot) {
+  const auto number = [](double x) {
+    std::ostringstream out;
+    out << std::setprecision(17) << x;
+    return out.str();
+  };
+  const auto origin = [&](const Eigen::Matrix4d& T) {
+    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+    const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
+    double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
+    if (std::hypot(R(0, 0), R(1, 0)) < 1e-12) {  // gimbal lock: put the whole turn in yaw
+      roll = 0.0;
+      yaw = std::atan2(-R(0, 1), R(1, 1));
+    }
+    return "<origin xyz=\"" + number(T(0, 3)) + " " + number(T(1, 3)) + " " + number(T(2, 3)) + "\" rpy=\"" +
+           number(roll) + " " + number(pitch) + " " + number(yaw) + "\"/>";
+  };
+  // The chain's fixed transforms, recovered from the joint frames at q = 0.
+  const std::vector<Eigen::Matrix4d> frames_home = robot.chain_frames_home();
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\"?>\n<robot name=\"" << (robot.name().empty() ? "robot" : robot.name()) << "\">\n";
+  out << "  <link name=\"base_link\"/>\n";
+  std::string parent = "base_link";
+  Eigen::Matrix4d T_w_parent = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < robot.chain_size(); ++i) {
+    const JointInfo& info = robot.joint_info()[i];
+    const JointType type = robot.joint_type(i);
+    if (type == JointType::Screw) {
+      throw Error(errc::unsupported_joint, "joint \"" + info.name + "\": a screw joint (pitch " + number(robot.pitch(i)) +
+                                               " m/rad) has no URDF equivalent");
+    }
+    const bool limited = std::isfinite(info.lower) && std::isfinite(info.upper);
+    const std::string child = "link" + std::to_string(i + 1);
+    const char* urdf_type = type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";
+    out << "  <link name=\"" << child << "\"/>\n  <joint name=\"" << info.name << "\" type=\"" << urdf_type << "\">\n"
+        << "    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n    "
+        << origin(se3::inverse(T_w_parent) * frames_home[i]) << "\n    <axis xyz=\"0 0 1\"/>\n";
+    if (limited) {
+      out << "    <limit lower=\"" << number(info.lower) << "\" upper=\"" << number(info.upper)
+          << "\" effort=\"0\" velocity=\"0\"/>\n";
+    }
+    if (info.mimic) {
+      out << "    <mimic joint=\"" << robot.joint_info()[info.mimic->leader].name << "\" multiplier=\""
+          << number(info.mimic->multiplier) << "\" offset=\"" << number(info.mimic->offset) << "\"/>\n";
+    }
+    out << "  </joint>\n";
+    parent = child;
+    T_w_parent = frames_home[i];
+  }
+  out << "  <link name=\"tool0\"/>\n  <joint name=\"tool0_fixed\" type=\"fixed\">\n    <parent link=\"" << parent
+      << "\"/>\n    <child link=\"tool0\"/>\n    " << origin(se3::inverse(T_w_parent) * frames_home.back())
+      << "\n  </joint>\n</robot>\n";
+  return out.str();
 }
 
 }  // namespace diffkin

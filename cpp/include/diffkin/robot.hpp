@@ -5,8 +5,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -23,6 +26,32 @@ enum class Frame { Space, Body, Hybrid };
 /// The order of a twist's halves: WV = (omega, v), VW = (v, omega).
 enum class Order { WV, VW };
 
+/// A joint that follows another: q_follower = multiplier * q_leader + offset (URDF <mimic>).
+struct Mimic {
+  int leader = -1;  // index of the leading joint in the chain
+  double multiplier = 1.0;
+  double offset = 0.0;  // rad or m
+};
+
+/// What a model says about one joint of the chain besides its motion: a name, limits
+/// (rad or m; infinite when absent) and, for a follower, whom it follows.
+struct JointInfo {
+  std::string name;
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  std::optional<Mimic> mimic;
+};
+
+/// One joint of the canonical chain (spec/CONVENTIONS.md §6.3): the fixed transform F from
+/// the previous joint frame to this one, the joint's motion about its local z axis, and L
+/// from this joint frame to link frame i (§6.4).
+struct ChainJoint {
+  Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
+  JointType type = JointType::Revolute;
+  double pitch = 0.0;  // m/rad, Screw joints only
+};
+
 class Robot;
 
 /// Per-evaluation buffers for one Robot, reused across calls so that fk and jacobian
@@ -31,8 +60,8 @@ class Workspace {
  public:
   explicit Workspace(const Robot& robot);
 
-  /// The number of joints this workspace was made for.
-  int dof() const { return static_cast<int>(axes_w_.cols()); }
+  /// The number of chain joints this workspace was made for.
+  int chain_size() const { return static_cast<int>(axes_w_.cols()); }
 
  private:
   friend class Robot;
@@ -91,7 +120,7 @@ class Robot {
       robot.links_.push_back(link);
     }
     robot.F_end_ = convention == DHConvention::Standard ? C[n - 1] * T_tool : T_tool;
-    return robot;
+    return robot.finish();
   }
 
   /// A robot from n screws (rows (omega, v)) and the home pose M, in space or body form
@@ -122,11 +151,106 @@ class Robot {
       G_prev = G;
     }
     robot.F_end_ = G_prev.inverse() * Eigen::Isometry3d(base) * T_b_M * Eigen::Isometry3d(tool);
+    return robot.finish();
+  }
+
+  /// A robot from its canonical chain: T(q) = base F_1 J_1(q_1) ... F_n J_n(q_n) F_end tool.
+  /// Throws Error (empty_chain, not_rigid, non_finite).
+  static Robot from_chain(const std::vector<ChainJoint>& joints, const Eigen::Isometry3d& F_end,
+                          const Eigen::Matrix4d& base = Eigen::Matrix4d::Identity(),
+                          const Eigen::Matrix4d& tool = Eigen::Matrix4d::Identity()) {
+    if (joints.empty()) throw Error(errc::empty_chain, "chain: a robot needs at least one joint");
+    se3::check_rigid(F_end.matrix(), "chain end");
+    Robot robot;
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      se3::check_rigid(joints[i].F.matrix(), "chain joint " + std::to_string(i));
+      robot.links_.push_back({joints[i].F, joints[i].L, joints[i].type, joints[i].pitch});
+    }
+    robot.F_end_ = F_end;
+    return robot.finish().with_base_tool(base, tool);
+  }
+
+  /// This robot between a further base and tool: T'(q) = base T(q) tool.
+  /// Throws Error (not_rigid, non_finite) naming "base" or "tool".
+  Robot with_base_tool(const Eigen::Matrix4d& base, const Eigen::Matrix4d& tool) const {
+    se3::check_rigid(base, "base");
+    se3::check_rigid(tool, "tool");
+    Robot robot = *this;
+    robot.links_.front().F = Eigen::Isometry3d(base) * links_.front().F;
+    robot.F_end_ = F_end_ * Eigen::Isometry3d(tool);
+    robot.base_ = base * base_;
+    robot.tool_ = tool_ * tool;
     return robot;
   }
 
-  /// The number of joints n.
-  int dof() const { return static_cast<int>(links_.size()); }
+  /// The same robot with names, limits and mimic relations for its chain joints, one
+  /// JointInfo per chain joint (chain_size()). Followers leave the robot's degrees of
+  /// freedom: dof() counts the independent joints, in chain order. Throws Error
+  /// (wrong_shape, bad_limits, duplicate_name, bad_mimic) naming the joint.
+  Robot with_joint_info(std::vector<JointInfo> info) const {
+    const int n = chain_size();
+    if (static_cast<int>(info.size()) != n) {
+      throw Error(errc::wrong_shape, "joints: expected " + std::to_string(n) + " entries, got " + std::to_string(info.size()));
+    }
+    std::unordered_map<std::string, int> seen;
+    for (int i = 0; i < n; ++i) {
+      JointInfo& joint = info[i];
+      if (joint.name.empty()) joint.name = "joint" + std::to_string(i + 1);
+      const std::string where = "joint " + std::to_string(i) + " (\"" + joint.name + "\")";
+      if (!seen.emplace(joint.name, i).second) {
+        throw Error(errc::duplicate_name, where + ": the name is already used by joint " + std::to_string(seen[joint.name]));
+      }
+      if (std::isnan(joint.lower) || std::isnan(joint.upper) || joint.lower > joint.upper) {
+        std::ostringstream msg;
+        msg << where << ": limits: expected lower <= upper, got [" << joint.lower << ", " << joint.upper << "]";
+        throw Error(errc::bad_limits, msg.str());
+      }
+      if (joint.mimic) {
+        const Mimic& m = *joint.mimic;
+        if (m.leader < 0 || m.leader >= n || m.leader == i) {
+          throw Error(errc::bad_mimic, where + ": mimics joint index " + std::to_string(m.leader) + ", which is not another joint of the chain");
+        }
+        if (info[m.leader].mimic) {
+          throw Error(errc::bad_mimic, where + ": mimics joint " + std::to_string(m.leader) + ", which is itself a follower");
+        }
+        if (!std::isfinite(m.multiplier) || !std::isfinite(m.offset)) {
+          throw Error(errc::non_finite, where + ": mimic multiplier and offset must be finite");
+        }
+      }
+    }
+    Robot robot = *this;
+    robot.joints_ = std::move(info);
+    robot.variables_.clear();
+    robot.has_mimic_ = false;
+    std::vector<int> variable_of(n, -1);
+    for (int i = 0; i < n; ++i) {
+      if (!robot.joints_[i].mimic) {
+        variable_of[i] = static_cast<int>(robot.variables_.size());
+        robot.variables_.push_back(i);
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      Link& link = robot.links_[i];
+      const auto& mimic = robot.joints_[i].mimic;
+      link.variable = mimic ? variable_of[mimic->leader] : variable_of[i];
+      link.multiplier = mimic ? mimic->multiplier : 1.0;
+      link.offset = mimic ? mimic->offset : 0.0;
+      robot.has_mimic_ = robot.has_mimic_ || mimic.has_value();
+    }
+    return robot;
+  }
+
+  /// The number of independent joint variables n (the length of q, the columns of J).
+  int dof() const { return static_cast<int>(variables_.size()); }
+
+  /// The number of moving joints in the chain, followers (mimic joints) included.
+  int chain_size() const { return static_cast<int>(links_.size()); }
+
+  /// Names, limits and mimic relations of the chain joints (chain_size() entries).
+  const std::vector<JointInfo>& joint_info() const { return joints_; }
+
+  /// The chain index of independent joint variable k.
+  int chain_index(int k) const { return variables_.at(k); }
 
   /// The robot's name ("" when none was given).
   const std::string& name() const { return name_; }
@@ -142,7 +266,7 @@ class Robot {
   const Eigen::Matrix4d& base() const { return base_; }
   const Eigen::Matrix4d& tool() const { return tool_; }
 
-  /// Joint i's type and pitch (m/rad; 0 unless Screw), i in [0, dof).
+  /// Chain joint i's type and pitch (m/rad; 0 unless Screw), i in [0, chain_size()).
   JointType joint_type(int i) const { return links_.at(i).type; }
   double pitch(int i) const { return links_.at(i).pitch; }
 
@@ -153,17 +277,17 @@ class Robot {
     return forward(q, ws).matrix();
   }
 
-  /// The base and the n link frames in world coordinates, n + 1 poses
-  /// (spec/CONVENTIONS.md §6.4). Allocates the returned vector.
+  /// The base and the link frame of each chain joint in world coordinates, chain_size() + 1
+  /// poses (spec/CONVENTIONS.md §6.4). Allocates the returned vector.
   std::vector<Eigen::Matrix4d> frames(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
     std::vector<Eigen::Matrix4d> out;
     out.reserve(links_.size() + 1);
     out.push_back(base_);
     Eigen::Isometry3d T_w_j = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < dof(); ++i) {
+    for (int i = 0; i < chain_size(); ++i) {
       T_w_j = T_w_j * links_[i].F;
-      apply_joint(links_[i], q[i], T_w_j);
+      apply_joint(links_[i], joint_value(links_[i], q), T_w_j);
       out.push_back((T_w_j * links_[i].L).matrix());
     }
     return out;
@@ -189,7 +313,8 @@ class Robot {
     const Eigen::Matrix3d R_e_w = T_w_e.linear().transpose();
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
-    for (int i = 0; i < dof(); ++i) {
+    if (has_mimic_) J.setZero();
+    for (int i = 0; i < chain_size(); ++i) {
       const Eigen::Vector3d z = ws.axes_w_.col(i);
       const Eigen::Vector3d o = ws.origins_w_.col(i);
       Eigen::Vector3d w, v;
@@ -204,17 +329,23 @@ class Robot {
         w = R_e_w * w;
         v = R_e_w * v;
       }
-      J.template block<3, 1>(row_w, i) = w;
-      J.template block<3, 1>(row_v, i) = v;
+      const Link& link = links_[i];
+      if (has_mimic_) {
+        J.template block<3, 1>(row_w, link.variable) += link.multiplier * w;
+        J.template block<3, 1>(row_v, link.variable) += link.multiplier * v;
+      } else {
+        J.template block<3, 1>(row_w, i) = w;
+        J.template block<3, 1>(row_v, i) = v;
+      }
     }
   }
 
-  /// The screws of this robot at home, one row (omega, v) each: in the base frame (Space)
-  /// or in the home end-effector frame before the tool (Body).
+  /// The screws of the chain joints at home, one row (omega, v) each (chain_size() rows):
+  /// in the base frame (Space) or in the home end-effector frame before the tool (Body).
   Screws screws(PoeForm form) const {
-    Screws S(dof(), 6);
+    Screws S(chain_size(), 6);
     Eigen::Isometry3d G = Eigen::Isometry3d(se3::inverse(base_));
-    for (int i = 0; i < dof(); ++i) {
+    for (int i = 0; i < chain_size(); ++i) {
       G = G * links_[i].F;
       Vector6d local = Vector6d::Zero();
       if (links_[i].type == JointType::Prismatic) {
@@ -228,6 +359,19 @@ class Robot {
     return form == PoeForm::Space ? S : poe::space_to_body(S, home());
   }
 
+  /// The world poses of the chain's joint frames at q = 0, then the end-effector pose
+  /// T(0): chain_size() + 1 poses. Joint values are all zero, mimic offsets not applied.
+  std::vector<Eigen::Matrix4d> chain_frames_home() const {
+    std::vector<Eigen::Matrix4d> out;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (const Link& link : links_) {
+      T = T * link.F;
+      out.push_back(T.matrix());
+    }
+    out.push_back((T * F_end_).matrix());
+    return out;
+  }
+
   /// The home pose M of the PoE form: T(0) = base M tool.
   Eigen::Matrix4d home() const {
     Eigen::Isometry3d T = Eigen::Isometry3d(se3::inverse(base_));
@@ -237,7 +381,7 @@ class Robot {
 
   /// The same robot described by PoE screws in the given form, with the same base and tool.
   Robot to_poe(PoeForm form) const {
-    return from_poe(screws(form), home(), form, base_, tool_).with_name(name_);
+    return from_poe(screws(form), home(), form, base_, tool_).with_joint_info(joints_).with_name(name_);
   }
 
  private:
@@ -246,9 +390,19 @@ class Robot {
     Eigen::Isometry3d L;  // this joint frame to link frame i (spec/CONVENTIONS.md §6.4)
     JointType type;
     double pitch;
+    int variable = 0;  // the entry of q that drives this joint
+    double multiplier = 1.0;  // joint value = multiplier * q[variable] + offset
+    double offset = 0.0;
   };
 
   Robot() = default;
+
+  /// Every factory ends here: default names and no limits or mimics.
+  Robot finish() const { return with_joint_info(std::vector<JointInfo>(links_.size())); }
+
+  static double joint_value(const Link& link, const Eigen::Ref<const Eigen::VectorXd>& q) {
+    return link.multiplier * q[link.variable] + link.offset;
+  }
 
   /// A frame with z along the unit `direction` and origin at `point`.
   static Eigen::Isometry3d frame_on_axis(const Eigen::Vector3d& direction, const Eigen::Vector3d& point) {
@@ -288,9 +442,9 @@ class Robot {
         throw Error(errc::non_finite, msg.str());
       }
     }
-    if (ws.dof() != dof()) {
+    if (ws.chain_size() != chain_size()) {
       std::ostringstream msg;
-      msg << "workspace: made for a robot with " << ws.dof() << " joints, this robot has " << dof();
+      msg << "workspace: made for a chain of " << ws.chain_size() << " joints, this robot has " << chain_size();
       throw Error(errc::wrong_shape, msg.str());
     }
   }
@@ -298,16 +452,20 @@ class Robot {
   /// Walks the chain at q, storing each joint axis and origin in ws; returns T_w_e.
   Eigen::Isometry3d forward(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     Eigen::Isometry3d T_w_j = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < dof(); ++i) {
-      T_w_j = T_w_j * links_[i].F;
+    for (int i = 0; i < chain_size(); ++i) {
+      const Link& link = links_[i];
+      T_w_j = T_w_j * link.F;
       ws.axes_w_.col(i) = T_w_j.linear().col(2);
       ws.origins_w_.col(i) = T_w_j.translation();
-      apply_joint(links_[i], q[i], T_w_j);
+      apply_joint(link, has_mimic_ ? joint_value(link, q) : q[i], T_w_j);
     }
     return T_w_j * F_end_;
   }
 
   std::vector<Link> links_;
+  std::vector<JointInfo> joints_;  // one per link
+  std::vector<int> variables_;     // chain index of each independent joint
+  bool has_mimic_ = false;
   Eigen::Isometry3d F_end_ = Eigen::Isometry3d::Identity();
   Eigen::Matrix4d base_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d tool_ = Eigen::Matrix4d::Identity();
@@ -315,6 +473,6 @@ class Robot {
 };
 
 inline Workspace::Workspace(const Robot& robot)
-    : axes_w_(3, robot.dof()), origins_w_(3, robot.dof()) {}
+    : axes_w_(3, robot.chain_size()), origins_w_(3, robot.chain_size()) {}
 
 }  // namespace diffkin

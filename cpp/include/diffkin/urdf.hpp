@@ -1,0 +1,282 @@
+// diffkin::urdf: the serial chain between two links of a URDF, read with tinyxml2, and
+// a robot written back as URDF. Conventions: spec/CONVENTIONS.md §6.5.
+#pragma once
+
+#include <tinyxml2.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "robot.hpp"
+
+namespace diffkin {
+namespace urdf {
+namespace detail {
+
+struct UrdfJoint {
+  std::string name, type, parent, child;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // URDF's default axis
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  bool has_mimic = false;
+  std::string mimic_leader;
+  double mimic_multiplier = 1.0, mimic_offset = 0.0;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const char* code, const std::string& what) const {
+    throw Error(code, source_ + ": " + what);
+  }
+
+  /// Up to `count` numbers from a space-separated attribute, or `fallback` when absent.
+  std::vector<double> numbers(const tinyxml2::XMLElement* e, const char* attribute, std::size_t count,
+                              const std::vector<double>& fallback, const std::string& where) const {
+    const char* text = e ? e->Attribute(attribute) : nullptr;
+    if (!text) return fallback;
+    std::istringstream in(text);
+    std::vector<double> values;
+    std::string token;
+    while (in >> token) {
+      char* end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0') {
+        fail(errc::wrong_type, where + " " + attribute + ": expected numbers, got \"" + text + "\"");
+      }
+      if (!std::isfinite(value)) fail(errc::non_finite, where + " " + attribute + ": expected finite numbers, got \"" + text + "\"");
+      values.push_back(value);
+    }
+    if (values.size() != count) {
+      fail(errc::wrong_shape, where + " " + attribute + ": expected " + std::to_string(count) + " numbers, got \"" + text + "\"");
+    }
+    return values;
+  }
+
+  double number(const tinyxml2::XMLElement* e, const char* attribute, double fallback, const std::string& where) const {
+    return numbers(e, attribute, 1, {fallback}, where)[0];
+  }
+
+  std::string name(const tinyxml2::XMLElement* e, const std::string& where) const {
+    const char* text = e ? e->Attribute(e->Name() == std::string("parent") || e->Name() == std::string("child") ? "link" : "name") : nullptr;
+    if (!text || !*text) fail(errc::missing_field, where + ": the name is missing");
+    return text;
+  }
+
+  Eigen::Isometry3d origin(const tinyxml2::XMLElement* joint, const std::string& where) const {
+    const tinyxml2::XMLElement* e = joint->FirstChildElement("origin");
+    const std::vector<double> xyz = numbers(e, "xyz", 3, {0, 0, 0}, where + " <origin>");
+    const std::vector<double> rpy = numbers(e, "rpy", 3, {0, 0, 0}, where + " <origin>");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() << xyz[0], xyz[1], xyz[2];
+    T.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX())).toRotationMatrix();
+    return T;
+  }
+
+  UrdfJoint joint(const tinyxml2::XMLElement* e) const {
+    UrdfJoint j;
+    j.name = name(e, "<joint>");
+    const std::string where = "joint \"" + j.name + "\"";
+    const char* type = e->Attribute("type");
+    if (!type) fail(errc::missing_field, where + ": the type is missing");
+    j.type = type;
+    j.parent = name(e->FirstChildElement("parent"), where + " <parent>");
+    j.child = name(e->FirstChildElement("child"), where + " <child>");
+    j.origin = origin(e, where);
+    const std::vector<double> axis = numbers(e->FirstChildElement("axis"), "xyz", 3, {1, 0, 0}, where + " <axis>");
+    j.axis << axis[0], axis[1], axis[2];
+    if (const tinyxml2::XMLElement* limit = e->FirstChildElement("limit"); limit && j.type != "continuous") {
+      j.lower = number(limit, "lower", 0.0, where + " <limit>");
+      j.upper = number(limit, "upper", 0.0, where + " <limit>");
+    }
+    if (const tinyxml2::XMLElement* mimic = e->FirstChildElement("mimic")) {
+      j.has_mimic = true;
+      const char* leader = mimic->Attribute("joint");
+      if (!leader) fail(errc::bad_mimic, where + " <mimic>: the leading joint is missing");
+      j.mimic_leader = leader;
+      j.mimic_multiplier = number(mimic, "multiplier", 1.0, where + " <mimic>");
+      j.mimic_offset = number(mimic, "offset", 0.0, where + " <mimic>");
+    }
+    return j;
+  }
+
+  /// The robot along the chain from link `base` to link `tip` (empty: the root and the only leaf).
+  Robot read(const std::string& text, std::string base, std::string tip) const {
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+      fail(errc::xml_syntax, std::string("not well-formed XML at line ") + std::to_string(doc.ErrorLineNum()) + ": " +
+                                 (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
+    }
+    const tinyxml2::XMLElement* robot = doc.RootElement();
+    if (!robot || std::string(robot->Name()) != "robot") fail(errc::missing_field, "expected a <robot> root element");
+    std::set<std::string> links;
+    for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+      if (!links.insert(name(e, "<link>")).second) fail(errc::duplicate_name, "link \"" + name(e, "<link>") + "\" is defined twice");
+    }
+    std::map<std::string, UrdfJoint> joints;          // by name
+    std::map<std::string, std::string> parent_joint;  // child link -> joint name
+    for (const auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      UrdfJoint j = joint(e);
+      for (const std::string& link : {j.parent, j.child}) {
+        if (!links.count(link)) fail(errc::urdf_missing_link, "joint \"" + j.name + "\" names link \"" + link + "\", which is not defined");
+      }
+      if (parent_joint.count(j.child)) {
+        fail(errc::urdf_two_parents, "link \"" + j.child + "\" has two parents, through joints \"" + parent_joint[j.child] +
+                                         "\" and \"" + j.name + "\"");
+      }
+      parent_joint[j.child] = j.name;
+      const std::string joint_name = j.name;
+      if (!joints.emplace(joint_name, std::move(j)).second) fail(errc::duplicate_name, "joint \"" + joint_name + "\" is defined twice");
+    }
+    check_acyclic(links, joints, parent_joint);
+    if (base.empty()) base = root(links, parent_joint);
+    if (tip.empty()) tip = only_leaf(links, joints, base);
+    for (const auto& [role, link] : {std::pair<const char*, std::string>{"base", base}, {"tip", tip}}) {
+      if (!links.count(link)) fail(errc::not_in_chain, std::string(role) + " link \"" + link + "\" is not in the URDF; links: " + list(links));
+    }
+    std::vector<const UrdfJoint*> chain;  // base to tip
+    for (std::string link = tip; link != base;) {
+      const auto it = parent_joint.find(link);
+      if (it == parent_joint.end()) {
+        fail(errc::not_in_chain, "tip link \"" + tip + "\" is not a descendant of base link \"" + base +
+                                     "\"; descendants of \"" + base + "\": " + list(descendants(joints, base)));
+      }
+      chain.push_back(&joints.at(it->second));
+      link = chain.back()->parent;
+    }
+    std::reverse(chain.begin(), chain.end());
+    const char* robot_name = robot->Attribute("name");
+    return build(chain, joints).with_name(robot_name ? robot_name : "");
+  }
+
+ private:
+  static std::string list(const std::set<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out.empty() ? "(none)" : out;
+  }
+
+  void check_acyclic(const std::set<std::string>& links, const std::map<std::string, UrdfJoint>& joints,
+                     const std::map<std::string, std::string>& parent_joint) const {
+    std::set<std::string> rooted;  // links whose chain of parents ends at a root
+    for (const std::string& start : links) {
+      std::vector<std::string> path;
+      std::set<std::string> on_path;
+      std::string link = start;
+      while (!rooted.count(link)) {
+        if (!on_path.insert(link).second) fail(errc::urdf_cycle, "the links form a cycle through link \"" + link + "\"");
+        path.push_back(link);
+        const auto it = parent_joint.find(link);
+        if (it == parent_joint.end()) break;
+        link = joints.at(it->second).parent;
+      }
+      rooted.insert(path.begin(), path.end());
+    }
+  }
+
+  std::string root(const std::set<std::string>& links, const std::map<std::string, std::string>& parent_joint) const {
+    std::set<std::string> roots;
+    for (const std::string& link : links) {
+      if (!parent_joint.count(link)) roots.insert(link);
+    }
+    if (roots.size() != 1) fail(errc::not_in_chain, "no base link given and the URDF has " + std::to_string(roots.size()) + " roots: " + list(roots));
+    return *roots.begin();
+  }
+
+  static std::set<std::string> descendants(const std::map<std::string, UrdfJoint>& joints, const std::string& base) {
+    std::set<std::string> found{base}, out;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const auto& [name, j] : joints) {
+        if (found.count(j.parent) && found.insert(j.child).second) {
+          out.insert(j.child);
+          grew = true;
+        }
+      }
+    }
+    return out;
+  }
+
+  std::string only_leaf(const std::set<std::string>& links, const std::map<std::string, UrdfJoint>& joints,
+                        const std::string& base) const {
+    std::set<std::string> parents, leaves;
+    for (const auto& [name, j] : joints) parents.insert(j.parent);
+    for (const std::string& link : descendants(joints, base)) {
+      if (!parents.count(link)) leaves.insert(link);
+    }
+    if (leaves.size() != 1) fail(errc::not_in_chain, "no tip link given and the tree under \"" + base + "\" has " +
+                                                         std::to_string(leaves.size()) + " leaves: " + list(leaves));
+    (void)links;
+    return *leaves.begin();
+  }
+
+  /// A rotation taking z to the unit vector `axis`.
+  static Eigen::Matrix3d align_z(const Eigen::Vector3d& axis) {
+    return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  }
+
+  Robot build(const std::vector<const UrdfJoint*>& chain, const std::map<std::string, UrdfJoint>& joints) const {
+    std::vector<ChainJoint> links;
+    std::vector<JointInfo> info;
+    std::map<std::string, int> index;  // moving joint name -> chain index
+    Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();
+    for (const UrdfJoint* j : chain) {
+      const std::string where = "joint \"" + j->name + "\"";
+      if (j->type == "fixed") {
+        pending = pending * j->origin;
+        continue;
+      }
+      if (j->type != "revolute" && j->type != "continuous" && j->type != "prismatic") {
+        fail(errc::unsupported_joint, where + ": type \"" + j->type + "\" is not a serial-manipulator joint (revolute, continuous, prismatic or fixed)");
+      }
+      const double norm = j->axis.norm();
+      if (norm <= kZeroTolerance) fail(errc::zero_axis, where + " <axis>: the axis is zero");
+      Eigen::Isometry3d A = Eigen::Isometry3d::Identity();
+      A.linear() = align_z(j->axis / norm);
+      links.push_back({pending * j->origin * A, A.inverse(), j->type == "prismatic" ? JointType::Prismatic : JointType::Revolute, 0.0});
+      pending = A.inverse();
+      info.push_back({j->name, j->lower, j->upper, std::nullopt});
+      index[j->name] = static_cast<int>(links.size()) - 1;
+    }
+    for (std::size_t i = 0, k = 0; i < chain.size(); ++i) {
+      const UrdfJoint* j = chain[i];
+      if (!index.count(j->name)) continue;
+      if (j->has_mimic) {
+        const auto leader = index.find(j->mimic_leader);
+        if (leader == index.end()) {
+          fail(errc::bad_mimic, "joint \"" + j->name + "\" mimics \"" + j->mimic_leader + "\", which is " +
+                                    (joints.count(j->mimic_leader) ? "not a moving joint of the chain" : "not in the URDF"));
+        }
+        info[k].mimic = Mimic{leader->second, j->mimic_multiplier, j->mimic_offset};
+      }
+      ++k;
+    }
+    if (links.empty()) fail(errc::empty_chain, "the chain has no moving joint");
+    return Robot::from_chain(links, pending).with_joint_info(info);
+  }
+
+  std::string source_;
+};
+
+}  // namespace detail
+
+/// A robot from URDF text: the chain from link `base` to link `tip` (empty strings: the
+/// root and the only leaf). Fixed joints fold into the neighbouring transforms; revolute,
+/// continuous and prismatic joints move about their (normalised) axes; <limit> and <mimic>
+/// are kept. Throws Error (xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,
+/// duplicate_name, not_in_chain, unsupported_joint, zero_axis, bad_mimic, ...) naming the
+/// source and the joint or link.
+inline Robot from_urdf(const std::string& text, const std::string& base = "", const std::string& tip = "",
+                       const std::string& source = "<urdf>") {
+  return detail::Reader(source).read(text, base, tip);
+}
+
+}  // namespace urdf
+}  // namespace diffkin
