@@ -133,7 +133,7 @@ def load(path_or_name: str | os.PathLike[str], base: str | None = None, tip: str
 def load_urdf(text: str, base: str | None = None, tip: str | None = None, source: str = "<urdf>") -> Robot:
     """A robot from URDF text: the chain from link ``base`` to link ``tip`` (default: the root
     and the only leaf). Fixed joints fold into their neighbours; revolute, continuous and
-    prismatic joints keep their names, limits and mimics (spec/CONVENTIONS.md §6.5).
+    prismatic joints keep their names, limits and mimics (spec/CONVENTIONS.md §6.4).
 
     Raises:
         DiffkinError: xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,

@@ -53,7 +53,7 @@ Raises:
 inline constexpr const char* frames = R"(The base and the n link frames in world coordinates.
 
 For DH robots these are the DH frames, frames[i] = base A_1 ... A_i; for PoE robots the
-joint frames (spec/CONVENTIONS.md §6.4).
+joint frames (spec/CONVENTIONS.md §6.6).
 
 Args:
     q: (n,) or (N, n) joint values.

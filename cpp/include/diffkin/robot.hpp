@@ -44,7 +44,7 @@ struct JointInfo {
 
 /// One joint of the canonical chain (spec/CONVENTIONS.md §6.3): the fixed transform F from
 /// the previous joint frame to this one, the joint's motion about its local z axis, and L
-/// from this joint frame to link frame i (§6.4).
+/// from this joint frame to link frame i (§6.6).
 struct ChainJoint {
   Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
@@ -278,7 +278,7 @@ class Robot {
   }
 
   /// The base and the link frame of each chain joint in world coordinates, chain_size() + 1
-  /// poses (spec/CONVENTIONS.md §6.4). Allocates the returned vector.
+  /// poses (spec/CONVENTIONS.md §6.6). Allocates the returned vector.
   std::vector<Eigen::Matrix4d> frames(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
     std::vector<Eigen::Matrix4d> out;
@@ -387,7 +387,7 @@ class Robot {
  private:
   struct Link {
     Eigen::Isometry3d F;  // fixed transform from the previous joint frame to this joint frame
-    Eigen::Isometry3d L;  // this joint frame to link frame i (spec/CONVENTIONS.md §6.4)
+    Eigen::Isometry3d L;  // this joint frame to link frame i (spec/CONVENTIONS.md §6.6)
     JointType type;
     double pitch;
     int variable = 0;  // the entry of q that drives this joint

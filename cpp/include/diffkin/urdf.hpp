@@ -1,5 +1,5 @@
 // diffkin::urdf: the serial chain between two links of a URDF, read with tinyxml2, and
-// a robot written back as URDF. Conventions: spec/CONVENTIONS.md §6.5.
+// a robot written back as URDF. Conventions: spec/CONVENTIONS.md §6.4, §6.5.
 #pragma once
 
 #include <tinyxml2.h>
