@@ -45,7 +45,9 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_vectors.cpp
     tests/test_properties.cpp
     tests/test_errors.cpp
-    tests/test_lesson.cpp)
+    tests/test_lesson.cpp
+    tests/test_io.cpp
+    tests/test_analysis.cpp)
   target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest_main)
   target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
   target_compile_definitions(diffkin_tests PRIVATE

@@ -1,0 +1,145 @@
+"""URDF import, mimic joints and export: against closed forms and the same robot built
+another way (the values of the URDF robots against the peers are in spec/vectors/urdf.json)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import diffkin as dk
+from conftest import MODELS, SPEC
+
+URDF = SPEC / "vectors" / "urdf"
+
+
+def chain_urdf(extra_follower: str = "") -> str:
+    """Three revolute joints about different axes; joint 'c' follows 'a' when asked."""
+    mimic = f'<mimic joint="a" {extra_follower}/>' if extra_follower else ""
+    return f"""<robot name="three">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="tip"/>
+  <joint name="a" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3" rpy="0.1 0.2 0.3"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="b" type="continuous"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.4 0 0" rpy="0 0.5 0"/><axis xyz="0 1 1"/></joint>
+  <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 0.2 0.1"/><axis xyz="-1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>{mimic}</joint>
+  <joint name="flange" type="fixed"><parent link="l3"/><child link="tip"/><origin xyz="0 0 0.15" rpy="0 0 1.0"/></joint>
+</robot>"""
+
+
+def rot(axis: str, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    R = {"x": [[1, 0, 0], [0, c, -s], [0, s, c]], "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]], "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}[axis]
+    return np.array(R)
+
+
+def transform(xyz=(0, 0, 0), rpy=(0, 0, 0)) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = rot("z", rpy[2]) @ rot("y", rpy[1]) @ rot("x", rpy[0])
+    T[:3, 3] = xyz
+    return T
+
+
+def turn(axis, angle: float) -> np.ndarray:
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    return dk.se3.exp(np.concatenate([axis * angle, np.zeros(3)]))
+
+
+def test_urdf_fk_is_the_product_of_its_origins_and_axes() -> None:
+    robot = dk.load_urdf(chain_urdf())
+    q = np.array([0.7, -0.4, 0.9])
+    expected = (transform((0, 0, 0.3), (0.1, 0.2, 0.3)) @ turn([0, 0, 1], q[0]) @ transform((0.4, 0, 0), (0, 0.5, 0))
+                @ turn([0, 1, 1], q[1]) @ transform((0, 0.2, 0.1)) @ turn([-1, 0, 0], q[2]) @ transform((0, 0, 0.15), (0, 0, 1.0)))
+    np.testing.assert_allclose(robot.fk(q), expected, atol=1e-14)
+    assert robot.name == "three" and robot.joint_names == ["a", "b", "c"]
+    np.testing.assert_allclose(robot.limits, [[-2, 2], [-np.inf, np.inf], [-1, 1]])
+    frames = robot.frames(q)
+    np.testing.assert_allclose(frames[1], transform((0, 0, 0.3), (0.1, 0.2, 0.3)) @ turn([0, 0, 1], q[0]), atol=1e-14)
+
+
+def test_mimic_columns_add_to_the_leader() -> None:
+    free = dk.load_urdf(chain_urdf())
+    follower = dk.load_urdf(chain_urdf('multiplier="-1.5" offset="0.2"'))
+    assert follower.dof == 2 and follower.chain_size == 3 and follower.joint_names == ["a", "b"]
+    assert follower.mimics == [{"joint": "c", "leader": "a", "multiplier": -1.5, "offset": 0.2}]
+    q = np.array([0.7, -0.4])
+    q_chain = np.array([q[0], q[1], -1.5 * q[0] + 0.2])
+    np.testing.assert_allclose(follower.fk(q), free.fk(q_chain), atol=1e-15)
+    for frame in ("space", "body", "hybrid"):
+        J_free = free.jacobian(q_chain, frame)
+        expected = np.column_stack([J_free[:, 0] - 1.5 * J_free[:, 2], J_free[:, 1]])
+        np.testing.assert_allclose(follower.jacobian(q, frame), expected, atol=1e-14)
+
+
+def test_urdf_base_and_tip_select_the_chain() -> None:
+    ur5 = dk.load(URDF / "ur5.urdf", base="base_link", tip="tool0")
+    assert ur5.dof == 6 and ur5.joint_names[0] == "shoulder_pan_joint"
+    wrist = dk.load(URDF / "ur5.urdf", base="base_link", tip="wrist_1_link")
+    assert wrist.dof == 4
+    with pytest.raises(dk.DiffkinError, match="descendants of \"wrist_1_link\": .*tool0") as error:
+        dk.load(URDF / "ur5.urdf", base="wrist_1_link", tip="shoulder_link")
+    assert error.value.code == "not_in_chain"
+    with pytest.raises(dk.DiffkinError, match="3 leaves: panda_hand_tcp, panda_leftfinger, panda_rightfinger"):
+        dk.load(URDF / "panda.urdf")
+    with pytest.raises(dk.DiffkinError, match="mimics \"panda_finger_joint1\", which is not a moving joint of the chain") as error:
+        dk.load(URDF / "panda.urdf", tip="panda_rightfinger")
+    assert error.value.code == "bad_mimic"
+
+
+def test_model_base_and_tool_apply_to_the_urdf_form() -> None:
+    base, tool = transform((1, 2, 3), (0.1, 0, 0.4)), transform((0, 0, 0.2), (0, 0.3, 0))
+    plain = dk.load(URDF / "ur5.urdf", base="base_link", tip="tool0")
+    mounted = dk.load_model({"urdf": {"path": "ur5.urdf", "base": "base_link", "tip": "tool0"},
+                             "base": base.tolist(), "tool": tool.tolist()}, base_dir=URDF)
+    q = np.linspace(-1, 1, 6)
+    np.testing.assert_allclose(mounted.fk(q), base @ plain.fk(q) @ tool, atol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda", "stanford", "iiwa14", "planar3r"])
+def test_json_and_urdf_round_trips(name: str, tmp_path) -> None:
+    robot = dk.load(name)
+    dk.save(robot, tmp_path / "r.json")
+    dk.save(robot, tmp_path / "r.urdf")
+    again_json = dk.load(tmp_path / "r.json")
+    again_urdf = dk.load(tmp_path / "r.urdf", base="base_link", tip="tool0")
+    q = np.random.default_rng(1).uniform(-1, 1, robot.dof)
+    for again in (again_json, again_urdf):
+        np.testing.assert_allclose(again.fk(q), robot.fk(q), atol=1e-12)
+        for frame in ("space", "body", "hybrid"):
+            np.testing.assert_allclose(again.jacobian(q, frame), robot.jacobian(q, frame), atol=1e-12)
+        assert again.joint_names == robot.joint_names
+    finite = np.isfinite(robot.limits)
+    np.testing.assert_allclose(again_json.limits[finite], robot.limits[finite], atol=1e-15)
+    assert json.loads((tmp_path / "r.json").read_text())["poe"]["form"] == "space"
+
+
+def test_mimic_round_trips(tmp_path) -> None:
+    robot = dk.load_urdf(chain_urdf('multiplier="2" offset="0.1"'))
+    for suffix in (".json", ".urdf"):
+        dk.save(robot, tmp_path / f"m{suffix}")
+        again = dk.load(tmp_path / f"m{suffix}", **({"base": "base_link", "tip": "tool0"} if suffix == ".urdf" else {}))
+        assert again.mimics == robot.mimics
+        np.testing.assert_allclose(again.jacobian([0.3, 0.4], "body"), robot.jacobian([0.3, 0.4], "body"), atol=1e-12)
+
+
+def test_screw_joints_have_no_urdf() -> None:
+    robot = dk.Robot.from_poe([[0, 0, 1, 0, 0, 0.1]], np.eye(4))
+    with pytest.raises(dk.DiffkinError) as error:
+        dk.to_urdf(robot)
+    assert error.value.code == "unsupported_joint"
+    assert dk.load_model(dk.to_model(robot)).pitches == pytest.approx([0.1])
+
+
+def test_dh_joint_fields() -> None:
+    model = json.loads((MODELS / "planar2r.json").read_text())
+    model["dh"]["joints"][0].update(name="shoulder", limits=[-90, 90])
+    model["dh"]["joints"][1].update(name="elbow", mimic={"joint": "shoulder", "multiplier": 0.5, "offset": 10})
+    model["angle_unit"] = "deg"
+    robot = dk.load_model(model)
+    assert robot.dof == 1 and robot.joint_names == ["shoulder"]
+    np.testing.assert_allclose(robot.limits, [[-np.pi / 2, np.pi / 2]])
+    q1 = 0.4
+    q2 = 0.5 * q1 + np.radians(10)
+    np.testing.assert_allclose(robot.fk([q1])[:2, 3], [np.cos(q1) + 0.8 * np.cos(q1 + q2), np.sin(q1) + 0.8 * np.sin(q1 + q2)], atol=1e-15)
