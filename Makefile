@@ -1,11 +1,12 @@
 # diffkin: the two commands of the README, and their parts.
 #   make demo   FK and the three Jacobians of a built-in robot (installs what it needs)
 #   make test   every test of every language (installs what it needs)
+#   make docs   the documentation site, into build/site (mkdocs build --strict)
 
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples setup vectors
+.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -13,7 +14,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-consumer
+test: test-cpp test-python test-examples test-conformance test-java test-consumer docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -27,6 +28,9 @@ test-python: setup
 
 test-examples: setup
 	for example in examples/*.py; do echo "$$example"; $(PYTHON) "$$example" >/dev/null || exit 1; done
+
+docs: setup
+	NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict --quiet
 
 test-conformance: setup
 	python3 spec/conformance/check.py python

@@ -1,0 +1,396 @@
+"""The ``diffkin`` command: the kinematics of a robot from the terminal.
+
+    diffkin fk puma560 --q 0,-0.5,0.8,0,0.6,0
+    diffkin jacobian planar2r --q 30,-20 --deg --frame hybrid --format json
+
+ROBOT is a built-in name (``diffkin models`` lists them), a model file (.json), or a URDF
+with ``--base`` and ``--tip`` link names. ``--q`` takes the joint values separated by
+commas or spaces, in radians (metres for prismatic joints), or in degrees with ``--deg``;
+without it, q = 0. Output is an aligned table, or ``--format json|csv`` for scripts; JSON
+and CSV carry full precision and q in radians. Conventions: spec/CONVENTIONS.md.
+
+Exit status: 0 on success; 1 for a diffkin error, printed as the one line
+``diffkin: error [code]: message`` on standard error; 2 for a usage error; 3 when
+``check`` fails or ``equivalent`` finds the robots different.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import pathlib
+import sys
+from typing import Any, Callable, Sequence
+
+import click
+import numpy as np
+from numpy.typing import NDArray
+from rich import box
+from rich.console import Console
+from rich.progress import Progress
+from rich.table import Table
+
+import diffkin as dk
+
+FAILED = 3
+"""Exit status of a check that failed or of robots that are not equivalent."""
+
+TWIST_ROWS = {"wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
+              "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z")}
+"""Row labels of a Jacobian in each order (spec/CONVENTIONS.md §2)."""
+
+
+class JointValues(click.ParamType):
+    """A vector of numbers written as ``0.1,-0.5,0.3`` or ``"0.1 -0.5 0.3"``."""
+
+    name = "q1,q2,..."
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> NDArray[np.float64]:
+        if isinstance(value, np.ndarray):
+            return value
+        tokens = str(value).replace(",", " ").split()
+        if not tokens:
+            self.fail("expected numbers separated by commas, e.g. 0.1,-0.5,0.3", param, ctx)
+        numbers = []
+        for token in tokens:
+            try:
+                numbers.append(float(token))
+            except ValueError:
+                self.fail(f"{token!r} is not a number", param, ctx)
+        return np.array(numbers)
+
+
+def joint_values(robot: dk.Robot, q: NDArray[np.float64] | None, deg: bool) -> NDArray[np.float64]:
+    """q in radians and metres: zeros when not given; degrees converted for non-prismatic joints."""
+    if q is None:
+        return np.zeros(robot.dof)
+    if len(q) != robot.dof:
+        raise dk.DiffkinError("q_shape", f"--q: {robot.name} has {robot.dof} joints, got {len(q)} values")
+    if not deg:
+        return q
+    angular = np.array([kind != "prismatic" for kind in robot.joint_types])
+    return np.where(angular, np.deg2rad(q), q)
+
+
+def _cell(value: Any, precision: int) -> str:
+    """A table cell: floats rounded to ``precision`` decimals, without a sign on zero."""
+    if isinstance(value, (float, np.floating)):
+        text = f"{value:.{precision}f}"
+        return text[1:] if text.startswith("-") and float(text) == 0 else text
+    return str(value)
+
+
+def emit(fmt: str, header: Sequence[str], rows: Sequence[Sequence[Any]], record: dict[str, Any],
+         title: str, precision: int) -> None:
+    """Prints one result as an aligned table, a JSON object (``record``) or CSV (``header`` and ``rows``)."""
+    if fmt == "json":
+        click.echo(json.dumps(record))
+    elif fmt == "csv":
+        writer = csv.writer(sys.stdout, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows([repr(float(x)) if isinstance(x, (float, np.floating)) else x for x in row] for row in rows)
+    else:
+        table = Table(*header, box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
+        for column, first in zip(table.columns, rows[0] if rows else ()):
+            column.justify = "right" if isinstance(first, (int, float, np.number)) else "left"
+        for row in rows:
+            table.add_row(*(_cell(x, precision) for x in row))
+        console = Console(highlight=False, width=None if sys.stdout.isatty() else 1000)
+        console.print(title, soft_wrap=True)
+        console.print(table)
+
+
+def _q_text(q: NDArray[np.float64], precision: int) -> str:
+    return "(" + ", ".join(_cell(float(x), precision) for x in q) + ")"
+
+
+def robot_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """ROBOT and the URDF link options."""
+    command = click.option("--tip", metavar="LINK", help="URDF only: the end-effector link.")(command)
+    command = click.option("--base", metavar="LINK", help="URDF only: the base link.")(command)
+    return click.argument("robot")(command)
+
+
+def q_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """--q and --deg."""
+    command = click.option("--deg", is_flag=True, help="--q is in degrees (prismatic joints stay in metres).")(command)
+    return click.option("--q", type=JointValues(), help="Joint values, e.g. 0.1,-0.5,0.3 (default: all zero).")(command)
+
+
+def output_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """--format and --precision."""
+    command = click.option("--precision", type=click.IntRange(0, 17), default=4, show_default=True,
+                           help="Decimals in tables.")(command)
+    return click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
+                        show_default=True, help="Output format.")(command)
+
+
+def picture_path(ctx: click.Context, param: click.Parameter, value: str | None) -> str | None:
+    """Checks that a picture's file name ends in .png or .svg."""
+    if value is not None and pathlib.Path(value).suffix.lower() not in (".png", ".svg"):
+        raise click.BadParameter(f"{value}: the picture's name must end in .png or .svg", ctx, param)
+    return value
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(dk.__version__, prog_name="diffkin")
+def app() -> None:
+    """Differential kinematics of serial manipulators: FK, Jacobians, checks, pictures.
+
+    ROBOT is a built-in name (see `diffkin models`), a model file, or a URDF with
+    --base and --tip. Conventions: spec/CONVENTIONS.md.
+    """
+
+
+@app.command()
+@robot_options
+@q_options
+@output_options
+def fk(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
+       fmt: str, precision: int) -> None:
+    """The end-effector pose T_w_e(q): columns x_e, y_e, z_e and the position p."""
+    arm = dk.load(robot, base=base, tip=tip)
+    q = joint_values(arm, q, deg)
+    T_w_e = arm.fk(q)
+    rows = [[label, *map(float, T_w_e[i])] for i, label in enumerate(("x", "y", "z", ""))]
+    emit(fmt, ["row", "x_e", "y_e", "z_e", "p"], rows, {"robot": arm.name, "q": q.tolist(), "T": T_w_e.tolist()},
+         f"T_w_e of {arm.name} at q = {_q_text(q, precision)}", precision)
+
+
+@app.command()
+@robot_options
+@q_options
+@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="space", show_default=True,
+              help="space: [V_s] = Tdot T^-1; body: Ad(T^-1) Js; hybrid: the DH z x (o_n - o_j) form.")
+@click.option("--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True,
+              help="Rows (omega, v) or (v, omega).")
+@output_options
+def jacobian(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
+             frame: str, order: str, fmt: str, precision: int) -> None:
+    """The 6 x n geometric Jacobian in the space, body or hybrid frame (spec/CONVENTIONS.md §4)."""
+    arm = dk.load(robot, base=base, tip=tip)
+    q = joint_values(arm, q, deg)
+    J = arm.jacobian(q, frame, order)
+    rows = [[label, *map(float, J[i])] for i, label in enumerate(TWIST_ROWS[order])]
+    record = {"robot": arm.name, "q": q.tolist(), "frame": frame, "order": order, f"J_{frame}": J.tolist()}
+    emit(fmt, ["row", *(f"q_{j + 1}" for j in range(arm.dof))], rows, record,
+         f"J_{frame} of {arm.name} at q = {_q_text(q, precision)}, order {order}", precision)
+
+
+@app.command()
+@robot_options
+@q_options
+@click.option("--tolerance", type=float, help="Largest accepted error of every entry (default: tied to each step).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random q when --q is not given.")
+@output_options
+def check(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
+          tolerance: float | None, seed: int, fmt: str, precision: int) -> None:
+    """Checks the Jacobians, J-dot and the Hessian against central finite differences of FK.
+
+    Without --q the check runs at a random configuration within the joint limits. Exit
+    status 3 when it fails. See diffkin.check.
+    """
+    arm = dk.load(robot, base=base, tip=tip)
+    report = dk.check(arm, None if q is None else joint_values(arm, q, deg), tolerance=tolerance, seed=seed)
+    if fmt == "table":
+        click.echo(str(report).rstrip())
+    else:
+        rows = [[e.quantity, e.frame, e.order, c + 1, float(e.errors[c]), float(e.tolerances[c]), e.passed]
+                for e in report.entries for c in range(len(e.errors))]
+        record = {"robot": arm.name, "q": report.q.tolist(), "passed": report.passed,
+                  "entries": [{"quantity": e.quantity, "frame": e.frame, "order": e.order, "passed": e.passed,
+                               "errors": e.errors.tolist(), "tolerances": e.tolerances.tolist()}
+                              for e in report.entries]}
+        emit(fmt, ["quantity", "frame", "order", "column", "error", "tolerance", "passed"], rows, record, "", precision)
+    if not report.passed:
+        click.get_current_context().exit(FAILED)
+
+
+@app.command()
+@click.argument("robot_a")
+@click.argument("robot_b")
+@click.option("--samples", type=click.IntRange(1), default=100, show_default=True, help="Random configurations compared.")
+@click.option("--base-offset", is_flag=True, help="Allow a constant transform before the chain.")
+@click.option("--tool-offset", is_flag=True, help="Allow a constant transform after the chain.")
+@click.option("--tolerance", type=float, default=1e-9, show_default=True, help="Largest accepted difference.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random configurations.")
+@output_options
+def equivalent(robot_a: str, robot_b: str, samples: int, base_offset: bool, tool_offset: bool, tolerance: float,
+               seed: int, fmt: str, precision: int) -> None:
+    """Whether two robots have the same FK and Jacobians. Exit status 3 when they differ.
+
+    Each of ROBOT_A and ROBOT_B is a built-in name, a model file or a URDF (between its
+    root and its only leaf). See diffkin.equivalent.
+    """
+    report = dk.equivalent(dk.load(robot_a), dk.load(robot_b), samples, base_offset=base_offset,
+                           tool_offset=tool_offset, seed=seed, tolerance=tolerance)
+    if fmt == "table":
+        click.echo(str(report).rstrip())
+    else:
+        record = {"equivalent": report.equivalent, "reason": report.reason, "errors": report.errors,
+                  "worst_error": report.worst_error,
+                  "worst_q": None if report.worst_q is None else report.worst_q.tolist()}
+        emit(fmt, ["quantity", "max_difference"], [[name, float(error)] for name, error in report.errors.items()],
+             record, "", precision)
+    if not report.equivalent:
+        click.get_current_context().exit(FAILED)
+
+
+@app.command()
+@click.argument("source")
+@click.argument("target", type=click.Path(dir_okay=False, writable=True))
+@click.option("--base", metavar="LINK", help="URDF source only: the base link.")
+@click.option("--tip", metavar="LINK", help="URDF source only: the end-effector link.")
+def convert(source: str, target: str, base: str | None, tip: str | None) -> None:
+    """Converts a robot to a model file (.json, PoE screws) or a URDF (.urdf), by TARGET's extension.
+
+    SOURCE is a ROBOT: a built-in name, a DH or PoE model file, or a URDF.
+    """
+    dk.save(dk.load(source, base=base, tip=tip), target)
+
+
+JOINT_LETTERS = {"revolute": "R", "prismatic": "P", "screw": "H"}
+
+
+@app.command()
+@output_options
+def models(fmt: str, precision: int) -> None:
+    """The built-in robots, usable as ROBOT by name."""
+    robots = {name: dk.load(name) for name in dk.models()}
+    rows = [[name, arm.name, arm.dof, "".join(JOINT_LETTERS[kind] for kind in arm.joint_types)]
+            for name, arm in robots.items()]
+    record = {"models": [{"name": name, "robot": arm.name, "dof": arm.dof, "joints": arm.joint_types}
+                         for name, arm in robots.items()]}
+    emit(fmt, ["name", "robot", "dof", "joints"], rows, record,
+         "Built-in robots (joints: R revolute, P prismatic, H screw)", precision)
+
+
+def measure_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """--measure and --part of a manipulability."""
+    command = click.option("--part", type=click.Choice(list(dk.analysis.PARTS)), default="translational",
+                           show_default=True, help="The rows of the Jacobian measured.")(command)
+    return click.option("--measure", type=click.Choice(dk.analysis.MEASURES), default="yoshikawa", show_default=True,
+                        help="yoshikawa: sqrt det(A A^T); condition: s_max / s_min; inverse_condition: "
+                             "s_min / s_max; min_singular_value: s_min; isotropy (see diffkin.manipulability).")(command)
+
+
+@app.command()
+@robot_options
+@q_options
+@measure_options
+@click.option("--length", type=float, help="For --part full: a characteristic length (m) that divides the linear rows.")
+@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,
+              help="The Jacobian measured.")
+@output_options
+def manipulability(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
+                   measure: str, part: str, length: float | None, frame: str, fmt: str, precision: int) -> None:
+    """A manipulability measure of the Jacobian at q."""
+    arm = dk.load(robot, base=base, tip=tip)
+    q = joint_values(arm, q, deg)
+    value = float(dk.manipulability(arm, q, measure=measure, part=part, length=length, frame=frame))
+    record = {"robot": arm.name, "q": q.tolist(), "measure": measure, "part": part, "frame": frame, "value": value}
+    emit(fmt, ["measure", "part", "frame", "value"], [[measure, part, frame, value]], record,
+         f"Manipulability of {arm.name} at q = {_q_text(q, precision)}", precision)
+
+
+@app.command()
+@robot_options
+@q_options
+@click.option("-o", "--output", required=True, callback=picture_path, help="The picture, .png or .svg.")
+@click.option("--ellipsoid", is_flag=True,
+              help="Add the velocity manipulability ellipsoid at the end effector (an ellipse for planar arms).")
+@click.option("--screws", is_flag=True, help="Add the columns of the space Jacobian drawn as screw axes.")
+def plot(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, output: str,
+         ellipsoid: bool, screws: bool) -> None:
+    """Draws the arm at q: links, joint axes and frames; planar arms in their plane."""
+    from . import plots
+
+    arm = dk.load(robot, base=base, tip=tip)
+    q = joint_values(arm, q, deg)
+    ax = plots.plot_arm(arm, q)
+    if ellipsoid:
+        plots.plot_ellipsoid(arm, q, ax=ax)
+    if screws:
+        plots.plot_screws(arm, q, ax=ax)
+    ax.figure.savefig(output)
+
+
+SWEEP_CHUNK = 512
+"""Configurations evaluated per step of the progress bar."""
+
+
+@app.command()
+@robot_options
+@q_options
+@click.option("--joints", nargs=2, type=click.IntRange(1), default=(1, 2), show_default=True,
+              help="The two joints swept, counted from 1.")
+@click.option("--range", "limits", nargs=2, type=float,
+              help="LO HI of both swept joints, degrees with --deg (default: each joint's limits; where it has "
+                   "none, -pi pi, or -1 1 m for a prismatic joint).")
+@click.option("--steps", type=click.IntRange(2, 1000), default=60, show_default=True, help="Grid points per swept joint.")
+@measure_options
+@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True, allow_dash=True), default="-",
+              help="The CSV file (default: standard output).")
+@click.option("--plot", "picture", callback=picture_path, help="A heat map, .png or .svg.")
+@click.option("--space", type=click.Choice(["auto", "joint", "workspace"]), default="auto", show_default=True,
+              help="Heat map over the two joint values or over the end-effector positions; auto: workspace for planar arms.")
+def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
+          joints: tuple[int, int], limits: tuple[float, float] | None, steps: int, measure: str, part: str,
+          output: str, picture: str | None, space: str) -> None:
+    """Manipulability over a grid of two joints, the others held at --q: a CSV and a heat map.
+
+    CSV columns: q_1 ... q_n (radians), the end-effector position x, y, z, and the measure.
+    """
+    from . import plots
+
+    arm = dk.load(robot, base=base, tip=tip)
+    q_fixed = joint_values(arm, q, deg)
+    swept = tuple(j - 1 for j in joints)
+    if max(swept) >= arm.dof or swept[0] == swept[1]:
+        raise click.BadParameter(f"{joints}: two different joints of 1..{arm.dof}", param_hint="--joints")
+    if limits:
+        ranges = [np.deg2rad(limits) if deg and arm.joint_types[j] != "prismatic" else limits for j in swept]
+    else:
+        ranges = dk.analysis.sampling_limits(arm)[list(swept)]
+    Q = plots.joint_grid(q_fixed, swept, [np.linspace(lo, hi, steps) for lo, hi in ranges])
+    values, positions = np.empty(len(Q)), np.empty((len(Q), 3))
+    console = Console(stderr=True)
+    with Progress(console=console, transient=True, disable=not console.is_terminal) as progress:
+        task = progress.add_task(f"{measure} of {arm.name}", total=len(Q))
+        for start in range(0, len(Q), SWEEP_CHUNK):
+            chunk = slice(start, start + SWEEP_CHUNK)
+            values[chunk] = dk.manipulability(arm, Q[chunk], measure=measure, part=part)
+            positions[chunk] = arm.fk(Q[chunk])[:, :3, 3]
+            progress.advance(task, len(Q[chunk]))
+    with click.open_file(output, "w") as out:
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow([*(f"q_{j + 1}" for j in range(arm.dof)), "x", "y", "z", measure])
+        writer.writerows(map(repr, row) for row in np.column_stack([Q, positions, values]).tolist())
+    if picture:
+        ax = plots.plot_manipulability_map(arm, Q, values, joints=swept, space=space, label=measure,
+                                           log=measure == "condition")
+        ax.figure.savefig(picture)
+
+
+def _error_line(error: Exception) -> str:
+    """The one line printed for a diffkin or operating-system error."""
+    if isinstance(error, dk.DiffkinError):
+        return f"diffkin: error [{error.code}]: {error}"
+    where = f"{error.filename}: " if isinstance(error, OSError) and error.filename else ""
+    return f"diffkin: error [io_error]: {where}{getattr(error, 'strerror', None) or error}"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line ``argv`` (default: sys.argv[1:]) and returns its exit status."""
+    try:
+        status = app.main(args=argv, prog_name="diffkin", standalone_mode=False)
+    except click.ClickException as error:
+        error.show()
+        return error.exit_code
+    except click.Abort:
+        click.echo("diffkin: aborted", err=True)
+        return 1
+    except (dk.DiffkinError, OSError) as error:
+        click.echo(_error_line(error), err=True)
+        return 1
+    return status if isinstance(status, int) else 0
