@@ -12,13 +12,13 @@ final class Check {
     private Check() {
     }
 
-    /** Buffer length, a programming error when wrong. */
+    /** {@code wrong_shape} check of an array's length (an output buffer, a transform). */
     static void length(double[] a, int n, String name) {
         if (a == null) {
-            throw new IllegalArgumentException(name + ": expected double[" + n + "], got null");
+            throw new DiffkinException("wrong_shape", name + ": expected double[" + n + "], got null");
         }
         if (a.length != n) {
-            throw new IllegalArgumentException(
+            throw new DiffkinException("wrong_shape",
                     name + ": expected double[" + n + "], got double[" + a.length + "]");
         }
     }

@@ -14,6 +14,7 @@ import java.util.Set;
  * reads {@code {"model": <model object>, "q": [[q_1, ..., q_n], ...]}} on standard input and
  * writes {@code {"results": [{"T", "J_space", "J_body", "J_hybrid"}, ...]}} (order wv, nested
  * row-major lists) and exits 0, or writes {@code {"error": {"code", "message"}}} and exits 1.
+ * A relative {@code urdf.path} resolves against the working directory.
  */
 public final class Conformance {
     private static final ObjectMapper JSON = new ObjectMapper();
@@ -50,7 +51,7 @@ public final class Conformance {
         JsonNode root = ModelLoader.parse(request, SOURCE);
         Where where = Where.root(SOURCE);
         ModelLoader.requireObject(root, where, Set.of("model", "q"));
-        Robot robot = ModelLoader.fromTree(ModelLoader.field(root, "model", where), where.at("model"));
+        Robot robot = ModelLoader.fromTree(ModelLoader.field(root, "model", where), where.at("model"), null);
         JsonNode qs = ModelLoader.field(root, "q", where);
         if (!qs.isArray()) {
             throw where.at("q").error("q_shape", "expected a list of joint vectors, got " + ModelLoader.kind(qs));

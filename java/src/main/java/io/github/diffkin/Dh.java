@@ -71,11 +71,17 @@ final class Dh {
                     "expected \"revolute\" or \"prismatic\", got "
                             + (j.type() == null ? "null" : Names.quote(j.type().id())));
         }
-        Check.finite(j.a(), wj.at("a").toString());
-        Check.finite(j.alpha(), wj.at("alpha").toString());
-        Check.finite(j.d(), wj.at("d").toString());
-        Check.finite(j.theta(), wj.at("theta").toString());
+        finite(j.a(), wj, "a");
+        finite(j.alpha(), wj, "alpha");
+        finite(j.d(), wj, "d");
+        finite(j.theta(), wj, "theta");
         return j.type();
+    }
+
+    private static void finite(double x, Where wj, String field) {
+        if (!Double.isFinite(x)) {
+            throw wj.at(field).error("non_finite", "expected a finite number, got " + x);
+        }
     }
 
     private static void putProduct(double[] A, double[] B, double[] out, int off) {

@@ -1,16 +1,16 @@
 package io.github.diffkin;
 
 /**
- * The one exception that diffkin throws for invalid input: a model, a model file, or a
- * {@code q} that does not pass validation.
+ * The one exception that diffkin throws for invalid input: a model, a model file, a URDF, a
+ * {@code q}, or an output buffer that does not pass validation.
  *
  * <p>{@link #code()} is one of the stable codes of spec/CONVENTIONS.md, section 9
  * ({@code "json_syntax"}, {@code "bad_screw_axis"}, {@code "q_shape"}, ...). The message
  * names where the error happened (file or source, field path such as
  * {@code dh.joints[2].alpha}, joint index), what was expected and what came.
  *
- * <p>Misuse of output buffers or workspaces (a {@code double[]} of the wrong length) is a
- * programming error, not invalid input, and throws {@link IllegalArgumentException}.
+ * <p>An output array of the wrong length and a workspace too small for the robot throw it
+ * with {@code wrong_shape}, as in C++.
  */
 public final class DiffkinException extends RuntimeException {
     private static final long serialVersionUID = 1L;

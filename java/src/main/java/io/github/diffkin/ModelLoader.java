@@ -8,22 +8,33 @@ import com.fasterxml.jackson.databind.DeserializationFeature;
 import com.fasterxml.jackson.databind.JsonNode;
 import com.fasterxml.jackson.databind.ObjectMapper;
 import com.fasterxml.jackson.databind.json.JsonMapper;
+import com.fasterxml.jackson.databind.node.ArrayNode;
+import com.fasterxml.jackson.databind.node.ObjectNode;
 import java.io.IOException;
+import java.io.UncheckedIOException;
+import java.net.URISyntaxException;
 import java.nio.charset.StandardCharsets;
+import java.nio.file.FileSystemNotFoundException;
 import java.nio.file.Files;
+import java.nio.file.InvalidPathException;
 import java.nio.file.Path;
+import java.security.CodeSource;
 import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.Iterator;
 import java.util.List;
 import java.util.Set;
+import java.util.stream.Stream;
 
 /**
- * The {@code io} module: reads model files (spec/CONVENTIONS.md, section 8) strictly, and
- * reports every problem with a code of section 9 and a message naming the source, the field
- * path (for example {@code dh.joints[2].alpha}), what was expected and what came.
+ * The {@code io} module: reads model files (spec/CONVENTIONS.md, section 8) strictly, URDF
+ * files (section 6.4) and the built-in models by name, writes any robot back as a model or a
+ * URDF, and reports every problem with a code of section 9 and a message naming the source,
+ * the field path (for example {@code dh.joints[2].alpha}), what was expected and what came.
  *
- * <p>With {@code "angle_unit": "deg"} the DH angles {@code alpha} and {@code theta} of the
- * file are converted to radians; joint values {@code q} are always radians.
+ * <p>With {@code "angle_unit": "deg"} the DH angles {@code alpha} and {@code theta}, and the
+ * limits and mimic offsets of revolute joints, are converted to radians; joint values
+ * {@code q} are always radians.
  */
 public final class ModelLoader {
     private static final ObjectMapper JSON = JsonMapper.builder()
@@ -34,39 +45,238 @@ public final class ModelLoader {
             .build();
 
     private static final Set<String> MODEL_FIELDS =
-            Set.of("name", "source", "angle_unit", "dh", "poe", "base", "tool");
+            Set.of("name", "source", "angle_unit", "dh", "poe", "urdf", "base", "tool");
     private static final Set<String> DH_FIELDS = Set.of("convention", "joints");
-    private static final Set<String> JOINT_FIELDS = Set.of("type", "a", "alpha", "d", "theta");
-    private static final Set<String> POE_FIELDS = Set.of("form", "screws", "M");
+    private static final Set<String> JOINT_FIELDS =
+            Set.of("type", "a", "alpha", "d", "theta", "name", "limits", "mimic");
+    private static final Set<String> POE_FIELDS = Set.of("form", "screws", "M", "joints");
+    private static final Set<String> POE_JOINT_FIELDS = Set.of("name", "limits", "mimic");
+    private static final Set<String> MIMIC_FIELDS = Set.of("joint", "multiplier", "offset");
+    private static final Set<String> URDF_FIELDS = Set.of("path", "base", "tip");
     private static final JointType[] DH_JOINT_TYPES = {JointType.REVOLUTE, JointType.PRISMATIC};
+
+    /** The system property that names the folder of the built-in models. */
+    public static final String MODELS_DIR_PROPERTY = "diffkin.models.dir";
+    /** The environment variable that names it when the property is not set. */
+    public static final String MODELS_DIR_ENV = "DIFFKIN_MODELS_DIR";
 
     private ModelLoader() {
     }
 
     /**
-     * @param path a model file, UTF-8 JSON
+     * {@link #load(Path, String, String)} with the default links of a URDF.
+     *
+     * @param path a model file (UTF-8 JSON) or a URDF ({@code .urdf}, {@code .xml})
      * @return the robot it describes
-     * @throws DiffkinException {@code io_error} when it cannot be read, or any code of
-     *                          section 9 for its content
      */
     public static Robot load(Path path) {
-        String text;
-        try {
-            text = Files.readString(path, StandardCharsets.UTF_8);
-        } catch (IOException | RuntimeException e) {
-            throw new DiffkinException("io_error", path + ": cannot read the file: " + e);
-        }
-        return loadJson(text, path.toString());
+        return load(path, null, null);
     }
 
     /**
+     * A robot from a model file, whose relative URDF paths resolve against its folder, or
+     * from a URDF ({@code .urdf}, {@code .xml}): the chain from link {@code base} to link
+     * {@code tip}.
+     *
+     * @param path a model file (UTF-8 JSON) or a URDF
+     * @param base a URDF's base link; null or empty for its only root
+     * @param tip  a URDF's tip link; null or empty for the only leaf below {@code base}
+     * @return the robot it describes
+     * @throws DiffkinException {@code io_error} when it cannot be read, {@code wrong_type}
+     *                          for links given with a model file, or any code of section 9
+     *                          for its content, the message starting with the path
+     */
+    public static Robot load(Path path, String base, String tip) {
+        String text = read(path);
+        String name = path.getFileName() == null ? "" : path.getFileName().toString();
+        if (name.endsWith(".urdf") || name.endsWith(".xml")) {
+            return Urdf.read(text, base, tip, path.toString());
+        }
+        if (given(base) || given(tip)) {
+            throw new DiffkinException("wrong_type", path + ": base and tip links apply to URDF files only");
+        }
+        return loadJson(text, path.toString(), path.getParent());
+    }
+
+    /**
+     * {@link #load(String, String, String)} with the default links of a URDF.
+     *
+     * @param pathOrName a file, or the name of a built-in model such as {@code "puma560"}
+     * @return the robot it describes
+     */
+    public static Robot load(String pathOrName) {
+        return load(pathOrName, null, null);
+    }
+
+    /**
+     * A robot from a file, as {@link #load(Path, String, String)}, or from a built-in model:
+     * a name with no folder and no extension that is not an existing file loads
+     * {@code <modelsDir()>/<name>.json}.
+     *
+     * @param pathOrName a file, or a name of {@link #models()}
+     * @param base       a URDF's base link, or null
+     * @param tip        a URDF's tip link, or null
+     * @return the robot it describes
+     * @throws DiffkinException {@code io_error} for a file that cannot be read or an unknown
+     *                          name (listing the built-in names), and the codes of
+     *                          {@link #load(Path, String, String)}
+     */
+    public static Robot load(String pathOrName, String base, String tip) {
+        Path path = path(pathOrName, null);
+        String file = path.getFileName() == null ? "" : path.getFileName().toString();
+        if (path.getParent() == null && file.lastIndexOf('.') <= 0 && !Files.exists(path)) {
+            path = modelsDir().resolve(pathOrName + ".json");
+            if (!Files.exists(path)) {
+                throw new DiffkinException("io_error", pathOrName
+                        + ": no such file or built-in model; built-in models: " + String.join(", ", models()));
+            }
+        }
+        return load(path, base, tip);
+    }
+
+    /**
+     * {@link #loadJson(String, String, Path)} with relative URDF paths resolved against the
+     * working directory.
+     *
      * @param text   the JSON text of a model
      * @param source what to call it in messages (a file name), or null
      * @return the robot it describes
-     * @throws DiffkinException a code of section 9
      */
     public static Robot loadJson(String text, String source) {
-        return fromTree(parse(text, source), Where.root(source));
+        return loadJson(text, source, null);
+    }
+
+    /**
+     * @param text    the JSON text of a model
+     * @param source  what to call it in messages (a file name), or null
+     * @param baseDir the folder a relative {@code urdf.path} resolves against; null for the
+     *                working directory
+     * @return the robot it describes
+     * @throws DiffkinException a code of section 9
+     */
+    public static Robot loadJson(String text, String source, Path baseDir) {
+        return fromTree(parse(text, source), Where.root(source), baseDir);
+    }
+
+    /**
+     * A robot from URDF text (section 6.4): the chain from link {@code base} to link
+     * {@code tip}. Fixed joints fold into the neighbouring transforms; revolute, continuous and
+     * prismatic joints move about their normalised axes; names, limits and mimics are kept;
+     * the robot is named after {@code <robot name>}. Only the {@code <link>} and
+     * {@code <joint>} children of {@code <robot>} are read, and a DOCTYPE declaration is
+     * refused, so no external entity is ever resolved.
+     *
+     * @param text   URDF text
+     * @param base   the base link; null or empty for the only root
+     * @param tip    the tip link; null or empty for the only leaf below {@code base}
+     * @param source what to call the text in messages, or null for {@code <urdf>}
+     * @return the robot along the chain
+     * @throws DiffkinException {@code xml_syntax} (with the line), {@code urdf_cycle},
+     *                          {@code urdf_two_parents}, {@code urdf_missing_link},
+     *                          {@code duplicate_name}, {@code not_in_chain} (listing the
+     *                          candidate links), {@code unsupported_joint}, {@code zero_axis},
+     *                          {@code bad_mimic}, {@code bad_limits}, {@code empty_chain},
+     *                          {@code missing_field}, and {@code wrong_type},
+     *                          {@code wrong_shape} or {@code non_finite} for bad numbers
+     */
+    public static Robot loadUrdf(String text, String base, String tip, String source) {
+        return Urdf.read(text, base, tip, source);
+    }
+
+    /**
+     * The folder of the built-in models: the system property {@value #MODELS_DIR_PROPERTY},
+     * else the environment variable {@value #MODELS_DIR_ENV}, else, when diffkin runs from
+     * the repository's {@code java/target}, the repository's {@code models/}.
+     *
+     * @return the folder
+     * @throws DiffkinException {@code io_error} when none of them gives one
+     */
+    public static Path modelsDir() {
+        String dir = System.getProperty(MODELS_DIR_PROPERTY);
+        if (!given(dir)) {
+            dir = System.getenv(MODELS_DIR_ENV);
+        }
+        if (given(dir)) {
+            return path(dir, null);
+        }
+        Path models = repositoryModels();
+        if (models == null) {
+            throw new DiffkinException("io_error", "the built-in models are not installed; set the system property "
+                    + MODELS_DIR_PROPERTY + " or the environment variable " + MODELS_DIR_ENV);
+        }
+        return models;
+    }
+
+    /**
+     * @return the names of the built-in models, sorted: each loads with {@link #load(String)}
+     * @throws DiffkinException {@code io_error} when the folder cannot be listed
+     */
+    public static List<String> models() {
+        Path dir = modelsDir();
+        try (Stream<Path> files = Files.list(dir)) {
+            return files.map(file -> file.getFileName().toString()).filter(file -> file.endsWith(".json"))
+                    .map(file -> file.substring(0, file.length() - ".json".length())).sorted().toList();
+        } catch (IOException | UncheckedIOException e) {
+            throw new DiffkinException("io_error", dir + ": cannot list the built-in models: " + e);
+        }
+    }
+
+    /**
+     * The robot as a model in PoE space form with its base, tool, name and its chain joints'
+     * names, limits and mimics (section 8): {@code loadJson(toJson(robot), ...)} has the same
+     * {@code T(q)}, Jacobians and joint information.
+     *
+     * @param robot any robot
+     * @return the model, pretty-printed JSON
+     * @throws DiffkinException {@code bad_limits} for a joint with one finite limit, which a
+     *                          model file cannot hold
+     */
+    public static String toJson(Robot robot) {
+        ObjectNode model = JSON.createObjectNode();
+        if (!robot.name().isEmpty()) {
+            model.put("name", robot.name());
+        }
+        ObjectNode poe = model.putObject("poe").put("form", PoeForm.SPACE.id());
+        ArrayNode screws = poe.putArray("screws");
+        for (double[] screw : robot.screws(PoeForm.SPACE)) {
+            ArrayNode row = screws.addArray();
+            Arrays.stream(screw).forEach(row::add);
+        }
+        putMatrix(poe.putArray("M"), robot.home());
+        ArrayNode joints = poe.putArray("joints");
+        List<JointInfo> info = robot.jointInfo();
+        for (JointInfo j : info) {
+            ObjectNode joint = joints.addObject().put("name", j.name());
+            if (Double.isFinite(j.lower()) || Double.isFinite(j.upper())) {
+                if (!j.limited()) {
+                    throw new DiffkinException("bad_limits", "joint " + Names.quote(j.name())
+                            + ": a model file holds two finite limits or none, got [" + j.lower() + ", " + j.upper() + "]");
+                }
+                joint.putArray("limits").add(j.lower()).add(j.upper());
+            }
+            if (j.mimic() != null) {
+                joint.putObject("mimic").put("joint", info.get(j.mimic().leader()).name())
+                        .put("multiplier", j.mimic().multiplier()).put("offset", j.mimic().offset());
+            }
+        }
+        putMatrix(model.putArray("base"), robot.base());
+        putMatrix(model.putArray("tool"), robot.tool());
+        return model.toPrettyString();
+    }
+
+    /**
+     * The robot as URDF text (section 8): links {@code base_link}, {@code link1}, ...,
+     * {@code tool0}, one per chain joint, with the joints' names, limits and mimics; revolute
+     * joints with two finite limits are {@code revolute}, others {@code continuous}.
+     * {@code loadUrdf(toUrdf(robot), "base_link", "tool0", ...)} has the same {@code T(q)} and
+     * Jacobians, base and tool folded into the chain.
+     *
+     * @param robot any robot without screw joints
+     * @return the URDF text
+     * @throws DiffkinException {@code unsupported_joint} for a screw joint, which URDF cannot describe
+     */
+    public static String toUrdf(Robot robot) {
+        return Urdf.write(robot);
     }
 
     /**
@@ -103,35 +313,161 @@ public final class ModelLoader {
         return reason.replace("[Source: REDACTED (`StreamReadFeature.INCLUDE_SOURCE_IN_LOCATION` disabled); ", "[");
     }
 
-    /** Reads a model object found at {@code where}. */
-    static Robot fromTree(JsonNode model, Where where) {
+    /** Reads a model object found at {@code where}; a relative URDF path resolves against {@code baseDir}. */
+    static Robot fromTree(JsonNode model, Where where, Path baseDir) {
         requireObject(model, where, MODEL_FIELDS);
         optionalText(model, "name", where);
         optionalText(model, "source", where);
         double angleScale = angleScale(model, where);
-        JsonNode dh = model.get("dh"), poe = model.get("poe");
-        if ((dh == null) == (poe == null)) {
-            throw where.error("model_form", "expected exactly one of \"dh\" and \"poe\", got "
-                    + (dh == null ? "neither" : "both"));
+        JsonNode dh = model.get("dh"), poe = model.get("poe"), urdf = model.get("urdf");
+        int forms = (dh == null ? 0 : 1) + (poe == null ? 0 : 1) + (urdf == null ? 0 : 1);
+        if (forms != 1) {
+            throw where.error("model_form", "expected exactly one of \"dh\", \"poe\" and \"urdf\", got "
+                    + (forms == 0 ? "none" : forms + " of them"));
         }
         double[] base = optionalMatrix4(model, "base", where);
         double[] tool = optionalMatrix4(model, "tool", where);
-        if (dh != null) {
-            Where at = where.at("dh");
-            requireObject(dh, at, DH_FIELDS);
-            DHConvention convention = Names.choice(DHConvention.values(),
-                    text(field(dh, "convention", at), at.at("convention")),
-                    "unknown_convention", at.at("convention").toString());
-            List<DHJoint> joints = joints(field(dh, "joints", at), at.at("joints"), angleScale);
-            return Dh.compile(joints, convention, base, tool, at, where);
-        }
+        Robot robot = dh != null ? dh(dh, where, angleScale, base, tool)
+                : poe != null ? poe(poe, where, angleScale, base, tool)
+                : urdf(urdf, where, baseDir, base, tool);
+        return model.has("name") ? robot.withName(model.get("name").textValue()) : robot;
+    }
+
+    private static Robot dh(JsonNode dh, Where where, double angleScale, double[] base, double[] tool) {
+        Where at = where.at("dh");
+        requireObject(dh, at, DH_FIELDS);
+        DHConvention convention = Names.choice(DHConvention.values(),
+                text(field(dh, "convention", at), at.at("convention")),
+                "unknown_convention", at.at("convention"));
+        JsonNode rows = field(dh, "joints", at);
+        List<DHJoint> joints = joints(rows, at.at("joints"), angleScale);
+        return withJointFields(Dh.compile(joints, convention, base, tool, at, where), rows, at.at("joints"), angleScale);
+    }
+
+    private static Robot poe(JsonNode poe, Where where, double angleScale, double[] base, double[] tool) {
         Where at = where.at("poe");
         requireObject(poe, at, POE_FIELDS);
         PoeForm form = Names.choice(PoeForm.values(), text(field(poe, "form", at), at.at("form")),
-                "unknown_form", at.at("form").toString());
+                "unknown_form", at.at("form"));
         double[][] screws = screws(field(poe, "screws", at), at.at("screws"));
         double[] M = matrix4(field(poe, "M", at), at.at("M"));
-        return Poe.compile(screws, M, form, base, tool, at, where);
+        Robot robot = Poe.compile(screws, M, form, base, tool, at, where);
+        JsonNode joints = poe.get("joints");
+        if (joints == null) {
+            return robot;
+        }
+        Where wj = at.at("joints");
+        requireArray(joints, wj);
+        if (joints.size() != screws.length) {
+            throw wj.error("wrong_shape", "expected " + screws.length + " entries, one per screw, got " + joints.size());
+        }
+        for (int i = 0; i < joints.size(); i++) {
+            requireObject(joints.get(i), wj.index(i), POE_JOINT_FIELDS);
+        }
+        return withJointFields(robot, joints, wj, angleScale);
+    }
+
+    private static Robot urdf(JsonNode urdf, Where where, Path baseDir, double[] base, double[] tool) {
+        Where at = where.at("urdf");
+        requireObject(urdf, at, URDF_FIELDS);
+        Path file = path(text(field(urdf, "path", at), at.at("path")), baseDir);
+        String link0 = urdf.has("base") ? text(urdf.get("base"), at.at("base")) : null;
+        String link1 = urdf.has("tip") ? text(urdf.get("tip"), at.at("tip")) : null;
+        String text;
+        try {
+            text = read(file);
+        } catch (DiffkinException e) {
+            throw at.at("path").error(e.code(), e.getMessage());
+        }
+        return Urdf.read(text, link0, link1, Names.prefix(where.source()) + file).withBaseTool(base, tool);
+    }
+
+    /**
+     * Names, limits and mimics from one object per chain joint (DH rows or
+     * {@code poe.joints}, at {@code where}); revolute limits and offsets in the file's angle unit.
+     */
+    private static Robot withJointFields(Robot robot, JsonNode rows, Where where, double angleScale) {
+        JointInfo[] info = new JointInfo[rows.size()];
+        for (int i = 0; i < info.length; i++) {
+            JsonNode row = rows.get(i);
+            Where at = where.index(i);
+            double scale = robot.jointType(i) == JointType.PRISMATIC ? 1 : angleScale;
+            String name = row.has("name") ? text(row.get("name"), at.at("name")) : null;
+            double[] limits = row.has("limits") ? vector(row.get("limits"), at.at("limits"), 2)
+                    : new double[] {Double.NEGATIVE_INFINITY, Double.POSITIVE_INFINITY};
+            info[i] = new JointInfo(name, scale * limits[0], scale * limits[1], null);
+        }
+        for (int i = 0; i < info.length; i++) {
+            if (rows.get(i).has("mimic")) {
+                double scale = robot.jointType(i) == JointType.PRISMATIC ? 1 : angleScale;
+                Mimic mimic = mimic(rows.get(i).get("mimic"), where.index(i).at("mimic"), info, scale);
+                info[i] = new JointInfo(info[i].name(), info[i].lower(), info[i].upper(), mimic);
+            }
+        }
+        return robot.withJointInfo(List.of(info), where + ": ");
+    }
+
+    /** A mimic object; its leader is the first joint with that name in the file. */
+    private static Mimic mimic(JsonNode node, Where at, JointInfo[] info, double scale) {
+        requireObject(node, at, MIMIC_FIELDS);
+        String leader = text(field(node, "joint", at), at.at("joint"));
+        int index = 0;
+        while (index < info.length && !leader.equals(info[index].name())) {
+            index++;
+        }
+        if (index == info.length) {
+            throw at.at("joint").error("bad_mimic", "no joint is named " + Names.quote(leader));
+        }
+        double multiplier = node.has("multiplier") ? number(node.get("multiplier"), at.at("multiplier")) : 1;
+        double offset = node.has("offset") ? scale * number(node.get("offset"), at.at("offset")) : 0;
+        return new Mimic(index, multiplier, offset);
+    }
+
+    /** The whole text of a UTF-8 file. */
+    private static String read(Path path) {
+        try {
+            return Files.readString(path, StandardCharsets.UTF_8);
+        } catch (IOException | RuntimeException e) {
+            throw new DiffkinException("io_error", path + ": cannot read the file: " + e);
+        }
+    }
+
+    /** {@code text} as a path, against {@code dir} when it is relative and {@code dir} is not null. */
+    private static Path path(String text, Path dir) {
+        try {
+            return dir == null ? Path.of(text) : dir.resolve(text);
+        } catch (InvalidPathException e) {
+            throw new DiffkinException("io_error", text + ": not a file path: " + e.getMessage());
+        }
+    }
+
+    private static boolean given(String s) {
+        return s != null && !s.isEmpty();
+    }
+
+    /** {@code models/} beside the {@code java/} folder whose {@code target/} holds these classes, or null. */
+    private static Path repositoryModels() {
+        CodeSource code = ModelLoader.class.getProtectionDomain().getCodeSource();
+        if (code == null) {
+            return null;
+        }
+        try {
+            for (Path p = Path.of(code.getLocation().toURI()); p != null && p.getParent() != null; p = p.getParent()) {
+                if (p.getFileName().toString().equals("target")) {
+                    Path models = p.getParent().resolveSibling("models");
+                    return Files.isDirectory(models) ? models : null;
+                }
+            }
+        } catch (URISyntaxException | IllegalArgumentException | FileSystemNotFoundException e) {
+            return null;
+        }
+        return null;
+    }
+
+    private static void putMatrix(ArrayNode rows, double[] T) {
+        for (int i = 0; i < 4; i++) {
+            rows.addArray().add(T[4 * i]).add(T[4 * i + 1]).add(T[4 * i + 2]).add(T[4 * i + 3]);
+        }
     }
 
     private static double angleScale(JsonNode model, Where where) {
@@ -158,7 +494,7 @@ public final class ModelLoader {
             Where at = where.index(i);
             requireObject(j, at, JOINT_FIELDS);
             JointType type = Names.choice(DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")),
-                    "unknown_joint_type", at.at("type").toString());
+                    "unknown_joint_type", at.at("type"));
             joints.add(new DHJoint(type,
                     number(field(j, "a", at), at.at("a")),
                     number(field(j, "alpha", at), at.at("alpha")) * angleScale,

@@ -21,10 +21,11 @@ final class Names {
     }
 
     /**
+     * @param where a name or a {@link Where}, spelt out only in the message
      * @return the constant named {@code id}
      * @throws DiffkinException {@code code}, naming {@code where}, the names expected and {@code id}
      */
-    static <E extends Named> E choice(E[] values, String id, String code, String where) {
+    static <E extends Named> E choice(E[] values, String id, String code, Object where) {
         StringBuilder expected = new StringBuilder();
         for (int i = 0; i < values.length; i++) {
             if (values[i].id().equals(id)) {

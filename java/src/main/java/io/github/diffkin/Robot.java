@@ -1,24 +1,33 @@
 package io.github.diffkin;
 
+import java.util.Arrays;
+import java.util.HashMap;
 import java.util.List;
+import java.util.Map;
+import java.util.stream.IntStream;
 
 /**
- * A serial manipulator, {@code T(q) = base · T_chain(q) · tool}, compiled from a DH table or
- * a product of exponentials to the canonical chain
+ * A serial manipulator, {@code T(q) = base · T_chain(q) · tool}, compiled from a DH table, a
+ * product of exponentials or a URDF chain to the canonical chain
  * {@code T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_{n+1}} of spec/CONVENTIONS.md, section 6.3.
+ *
+ * <p>Every chain joint has a name, limits and possibly a leader it follows (section 6.5):
+ * {@link #chainSize()} counts the chain joints, {@link #dof()} the independent ones, which are
+ * the entries of {@code q} and the columns of a Jacobian, in chain order.
  *
  * <p>Immutable and thread-safe: share one robot between threads, and give each thread its
  * own {@link Workspace}. With a workspace, {@link #fk}, {@link #frames} and
  * {@link #jacobian} allocate nothing: they write into caller-provided {@code double[]}.
  *
  * <p>Arrays: a transform is a row-major 4x4 {@code double[16]} ({@code T[4 * i + j]});
- * a Jacobian is a row-major 6 x n {@code double[6 * n]} ({@code J[n * row + joint]}), rows
- * in the {@link Order} asked for; {@code q} is in radians (revolute, screw) or metres
+ * a Jacobian is a row-major 6 x dof {@code double[6 * dof]} ({@code J[dof * row + joint]}),
+ * rows in the {@link Order} asked for; {@code q} is in radians (revolute, screw) or metres
  * (prismatic). Invalid models and {@code q} throw {@link DiffkinException} with the codes of
- * section 9; output arrays or workspaces of the wrong size throw
- * {@link IllegalArgumentException}.
+ * section 9, and so do output arrays of the wrong length and workspaces too small for the
+ * robot ({@code wrong_shape}).
  */
 public final class Robot {
+    /** The chain size. */
     private final int n;
     /** {@code F_1 .. F_{n+1}}, 16 entries each. */
     private final double[] F;
@@ -28,9 +37,27 @@ public final class Robot {
     private final double[] linkOffsets;
     private final double[] T_w_base;
     private final double[] T_ee_tool;
+    private final JointInfo[] joints;
+    private final String name;
+    /** The chain index of each independent joint, in chain order. */
+    private final int[] variables;
+    /** Null without followers; else the entry of {@code q} (the Jacobian column) that drives chain joint i. */
+    private final int[] column;
+    /** With followers, joint value {@code i} is {@code multiplier[i] * q[column[i]] + offset[i]}. */
+    private final double[] multiplier;
+    private final double[] offset;
 
+    /** A chain with default joint names, no limits and no followers. */
     Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
           double[] T_w_base, double[] T_ee_tool) {
+        this(F, types, pitch, linkOffsets, T_w_base, T_ee_tool,
+                IntStream.range(0, types.length).mapToObj(i -> JointInfo.unlimited(defaultName(i)))
+                        .toArray(JointInfo[]::new), "");
+    }
+
+    /** {@code joints} are checked, one per chain joint, named. */
+    private Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
+                  double[] T_w_base, double[] T_ee_tool, JointInfo[] joints, String name) {
         this.n = types.length;
         this.F = F;
         this.types = types;
@@ -38,6 +65,25 @@ public final class Robot {
         this.linkOffsets = linkOffsets;
         this.T_w_base = T_w_base;
         this.T_ee_tool = T_ee_tool;
+        this.joints = joints;
+        this.name = name;
+        this.variables = IntStream.range(0, n).filter(i -> joints[i].mimic() == null).toArray();
+        boolean followers = variables.length < n;
+        this.column = followers ? new int[n] : null;
+        this.multiplier = followers ? new double[n] : null;
+        this.offset = followers ? new double[n] : null;
+        if (followers) {
+            int[] variableOf = new int[n];
+            for (int k = 0; k < variables.length; k++) {
+                variableOf[variables[k]] = k;
+            }
+            for (int i = 0; i < n; i++) {
+                Mimic m = joints[i].mimic();
+                column[i] = variableOf[m == null ? i : m.leader()];
+                multiplier[i] = m == null ? 1 : m.multiplier();
+                offset[i] = m == null ? 0 : m.offset();
+            }
+        }
     }
 
     /**
@@ -47,7 +93,8 @@ public final class Robot {
      * @param convention standard or modified
      * @param base       row-major 4x4 {@code T_w_0}, or null for the identity
      * @param tool       row-major 4x4 from the last DH frame to the end effector, or null
-     * @return the robot; its {@link #frames} are the DH frames
+     * @return the robot, its joints named {@code joint1, joint2, ...}, without limits or
+     *         followers ({@link #withJointInfo} adds them); its {@link #frames} are the DH frames
      * @throws DiffkinException {@code empty_chain}, {@code unknown_joint_type},
      *                          {@code unknown_convention}, {@code non_finite},
      *                          {@code wrong_shape}, {@code not_rigid}
@@ -67,7 +114,9 @@ public final class Robot {
      * @param form   space or body
      * @param base   row-major 4x4 {@code T_w_base}, or null for the identity
      * @param tool   row-major 4x4, or null for the identity
-     * @return the robot; its {@link #frames} are the joint frames of section 6.3
+     * @return the robot, its joints named {@code joint1, joint2, ...}, without limits or
+     *         followers ({@link #withJointInfo} adds them); its {@link #frames} are the joint
+     *         frames of section 6.3
      * @throws DiffkinException {@code empty_chain}, {@code bad_screw_axis},
      *                          {@code bad_prismatic_axis}, {@code unknown_form},
      *                          {@code non_finite}, {@code wrong_shape}, {@code not_rigid}
@@ -77,20 +126,162 @@ public final class Robot {
         return Poe.compile(screws, M, form, base, tool, Where.root(null), Where.root(null));
     }
 
-    /** @return the number of joints n */
+    /**
+     * The same robot with names, limits and mimic relations (section 6.5), one entry per chain
+     * joint. Followers leave the degrees of freedom: {@link #dof()} counts the independent
+     * joints, in chain order.
+     *
+     * @param info {@link #chainSize()} entries; a null or empty name is {@code joint<i + 1>}
+     * @return the robot with that information
+     * @throws DiffkinException {@code wrong_shape} (another number of entries),
+     *                          {@code wrong_type} (a null entry), {@code duplicate_name},
+     *                          {@code bad_limits} (lower > upper, NaN), {@code bad_mimic} (a
+     *                          leader out of range, the joint itself, or a follower),
+     *                          {@code non_finite} (multiplier, offset), naming the joint
+     */
+    public Robot withJointInfo(List<JointInfo> info) {
+        return withJointInfo(info, "");
+    }
+
+    /** {@link #withJointInfo(List)}, with {@code prefix} before every message. */
+    Robot withJointInfo(List<JointInfo> info, String prefix) {
+        if (info == null || info.size() != n) {
+            throw new DiffkinException("wrong_shape", prefix + "joints: expected " + n + " entries, got "
+                    + (info == null ? "null" : info.size()));
+        }
+        for (int i = 0; i < n; i++) {
+            if (info.get(i) == null) {
+                throw new DiffkinException("wrong_type", prefix + "joint " + i + ": expected a JointInfo, got null");
+            }
+        }
+        JointInfo[] named = new JointInfo[n];
+        Map<String, Integer> seen = new HashMap<>();
+        for (int i = 0; i < n; i++) {
+            JointInfo j = info.get(i);
+            String id = j.name() == null || j.name().isEmpty() ? defaultName(i) : j.name();
+            Integer before = seen.putIfAbsent(id, i);
+            if (before != null) {
+                throw jointError("duplicate_name", prefix, i, id, "the name is already used by joint " + before);
+            }
+            if (Double.isNaN(j.lower()) || Double.isNaN(j.upper()) || j.lower() > j.upper()) {
+                throw jointError("bad_limits", prefix, i, id,
+                        "limits: expected lower <= upper, got [" + j.lower() + ", " + j.upper() + "]");
+            }
+            checkMimic(info, i, prefix, id);
+            named[i] = new JointInfo(id, j.lower(), j.upper(), j.mimic());
+        }
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, named, name);
+    }
+
+    private void checkMimic(List<JointInfo> info, int i, String prefix, String id) {
+        Mimic m = info.get(i).mimic();
+        if (m == null) {
+            return;
+        }
+        if (m.leader() < 0 || m.leader() >= n || m.leader() == i) {
+            throw jointError("bad_mimic", prefix, i, id, "mimics joint index " + m.leader()
+                    + ", which is not another joint of the chain");
+        }
+        if (info.get(m.leader()).mimic() != null) {
+            throw jointError("bad_mimic", prefix, i, id, "mimics joint " + m.leader() + ", which is itself a follower");
+        }
+        if (!Double.isFinite(m.multiplier()) || !Double.isFinite(m.offset())) {
+            throw jointError("non_finite", prefix, i, id, "mimic multiplier and offset must be finite, got "
+                    + m.multiplier() + " and " + m.offset());
+        }
+    }
+
+    private static DiffkinException jointError(String code, String prefix, int i, String id, String what) {
+        return new DiffkinException(code, prefix + "joint " + i + " (" + Names.quote(id) + "): " + what);
+    }
+
+    /**
+     * This robot between a further base and tool: {@code T'(q) = base T(q) tool}; its frames
+     * move with the base.
+     *
+     * @param base row-major 4x4, or null for the identity
+     * @param tool row-major 4x4, or null for the identity
+     * @return the robot, with {@code base() = base · base()} and {@code tool() = tool() · tool}
+     * @throws DiffkinException {@code wrong_shape}, {@code non_finite}, {@code not_rigid},
+     *                          naming {@code base} or {@code tool}
+     */
+    public Robot withBaseTool(double[] base, double[] tool) {
+        double[] B = transformOrIdentity(base, Where.root(null).at("base"));
+        double[] T = transformOrIdentity(tool, Where.root(null).at("tool"));
+        double[] F2 = F.clone();
+        SE3.multiply(B, 0, F, 0, F2, 0);
+        SE3.multiply(F, 16 * n, T, 0, F2, 16 * n);
+        return new Robot(F2, types, pitch, linkOffsets, SE3.multiply(B, T_w_base, new double[16]),
+                SE3.multiply(T_ee_tool, T, new double[16]), joints, name);
+    }
+
+    /**
+     * @param name the robot's name, or null for none
+     * @return the same robot with that name
+     */
+    public Robot withName(String name) {
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, name == null ? "" : name);
+    }
+
+    /** @return the robot's name, {@code ""} when none was given */
+    public String name() {
+        return name;
+    }
+
+    /** @return the number of independent joints: the length of {@code q}, the columns of a Jacobian */
     public int dof() {
+        return variables.length;
+    }
+
+    /** @return the number of moving chain joints, mimic followers included ({@code >= dof()}) */
+    public int chainSize() {
         return n;
     }
 
     /**
-     * @param i joint index, 0-based
-     * @return the type of joint {@code i}, as classified from its screw
+     * @param k independent joint index, 0-based, below {@link #dof()}
+     * @return its chain index
+     */
+    public int chainIndex(int k) {
+        return variables[k];
+    }
+
+    /**
+     * @param i chain joint index, 0-based, below {@link #chainSize()}
+     * @return the type of chain joint {@code i}, as classified from its screw
      */
     public JointType jointType(int i) {
         return types[i];
     }
 
-    /** @return a workspace sized for this robot */
+    /**
+     * @param i chain joint index, 0-based, below {@link #chainSize()}
+     * @return its pitch in m/rad, 0 unless {@link JointType#SCREW}
+     */
+    public double pitch(int i) {
+        return pitch[i];
+    }
+
+    /** @return names, limits and mimics of the {@link #chainSize()} chain joints, unmodifiable */
+    public List<JointInfo> jointInfo() {
+        return List.of(joints);
+    }
+
+    /** @return the names of the {@link #dof()} independent joints, the entries of {@code q} */
+    public List<String> jointNames() {
+        return IntStream.of(variables).mapToObj(i -> joints[i].name()).toList();
+    }
+
+    /**
+     * @return {@link #dof()} new arrays {@code {lower, upper}}, the limits of {@code q} in rad
+     *         or m, infinite where unlimited
+     */
+    public double[][] limits() {
+        return IntStream.of(variables).mapToObj(i -> new double[] {joints[i].lower(), joints[i].upper()})
+                .toArray(double[][]::new);
+    }
+
+    /** @return a workspace sized for this robot's chain */
     public Workspace newWorkspace() {
         return new Workspace(n);
     }
@@ -98,11 +289,11 @@ public final class Robot {
     /**
      * End-effector pose {@code T_w_e(q)}.
      *
-     * @param q   n joint values
+     * @param q   {@link #dof()} joint values
      * @param ws  this thread's workspace
      * @param out {@code double[16]}, row-major
      * @return {@code out}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape}
      */
     public double[] fk(double[] q, Workspace ws, double[] out) {
         Check.length(out, 16, "fk out");
@@ -112,17 +303,18 @@ public final class Robot {
     }
 
     /**
-     * World poses of the base and the links (section 6.4): {@code frames[0]} is the base,
-     * {@code frames[i]} link {@code i}'s frame: the DH frame for DH robots, the joint frame
+     * World poses of the base and the links (section 6.6), one per chain joint, followers
+     * included: {@code frames[0]} is the base, {@code frames[i]} link {@code i}'s frame: the
+     * DH frame for DH robots, the URDF link frame for URDF robots, the joint frame
      * {@code T_w_ji} for PoE robots. A PoE joint frame has z along the joint axis, its origin
      * at home at the point of the axis nearest the base origin (the base origin itself for a
      * prismatic joint) and a fixed x axis perpendicular to z.
      *
-     * @param q   n joint values
+     * @param q   {@link #dof()} joint values
      * @param ws  this thread's workspace
-     * @param out {@code double[16 * (n + 1)]}: pose {@code i}, row-major, at {@code out[16 i ..]}
+     * @param out {@code double[16 * (chainSize() + 1)]}: pose {@code i}, row-major, at {@code out[16 i ..]}
      * @return {@code out}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape}
      */
     public double[] frames(double[] q, Workspace ws, double[] out) {
         Check.length(out, 16 * (n + 1), "frames out");
@@ -131,16 +323,17 @@ public final class Robot {
     }
 
     /**
-     * Geometric Jacobian in {@code frame} (section 4), {@code V = J qdot}.
+     * Geometric Jacobian in {@code frame} (section 4), {@code V = J qdot}; a follower's column,
+     * times its multiplier, is added to its leader's (section 6.5).
      *
-     * @param q     n joint values
+     * @param q     {@link #dof()} joint values
      * @param frame space ({@code Js}), body ({@code Jb}) or hybrid ({@code Jh})
      * @param order row order of the twist halves
      * @param ws    this thread's workspace
-     * @param out   {@code double[6 * n]}, row-major 6 x n; columns per radian or per metre
+     * @param out   {@code double[6 * dof()]}, row-major 6 x dof; columns per radian or per metre
      * @return {@code out}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code unknown_frame}
-     *                          or {@code unknown_order} for a null frame or order
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape},
+     *                          {@code unknown_frame} or {@code unknown_order} for a null frame or order
      */
     public double[] jacobian(double[] q, Frame frame, Order order, Workspace ws, double[] out) {
         if (frame == null) {
@@ -149,9 +342,9 @@ public final class Robot {
         if (order == null) {
             throw new DiffkinException("unknown_order", "order: expected wv or vw, got null");
         }
-        Check.length(out, 6 * n, "jacobian out");
+        Check.length(out, 6 * variables.length, "jacobian out");
         walk(q, ws, null);
-        Jacobian.fill(types, pitch, ws.T, ws.z, ws.o, frame, order, out);
+        Jacobian.fill(types, pitch, column, multiplier, variables.length, ws.T, ws.z, ws.o, frame, order, out);
         return out;
     }
 
@@ -164,25 +357,26 @@ public final class Robot {
     }
 
     /**
-     * Screws of this robot at home (section 6.1), whatever its description.
+     * Screws of the chain joints at home (section 6.1), whatever the description: all chain
+     * values zero, mimic offsets not applied.
      *
      * @param form space: {@code S_i} in the base frame; body: {@code B_i = Ad_{M^-1} S_i}
-     * @return n new arrays {@code (wx, wy, wz, vx, vy, vz)}
+     * @return {@link #chainSize()} new arrays {@code (wx, wy, wz, vx, vy, vz)}
      */
     public double[][] screws(PoeForm form) {
         if (form == null) {
             throw new DiffkinException("unknown_form", "form: expected space or body, got null");
         }
-        double[] J_space = jacobian(new double[n], Frame.SPACE, Order.WV, newWorkspace(), new double[6 * n]);
+        double[] frames = chainFramesHome();
         double[] T_base_w = SE3.inverse(T_w_base, new double[16]);
         double[] M_inv = SE3.inverse(home(), new double[16]);
-        double[][] screws = new double[n][6];
-        double[] column = new double[6];
+        double[] G = new double[16];
+        double[][] screws = new double[n][];
         for (int i = 0; i < n; i++) {
-            for (int r = 0; r < 6; r++) {
-                column[r] = J_space[r * n + i];
-            }
-            SE3.adjointTimes(T_base_w, column, screws[i]);
+            SE3.multiply(T_base_w, 0, frames, 16 * i, G, 0);
+            double[] local = types[i] == JointType.PRISMATIC
+                    ? new double[] {0, 0, 0, 0, 0, 1} : new double[] {0, 0, 1, 0, 0, pitch[i]};
+            screws[i] = SE3.adjointTimes(G, local, new double[6]);
             if (form == PoeForm.BODY) {
                 SE3.adjointTimes(M_inv, screws[i], screws[i]);
             }
@@ -190,11 +384,27 @@ public final class Robot {
         return screws;
     }
 
-    /** @return a new {@code double[16]}, the home pose {@code M = T_chain(0)} in the base frame, before the tool */
+    /**
+     * @return a new {@code double[16]}, the home pose {@code M} in the base frame, before the
+     *         tool: {@code T = base M tool} with all chain values zero (mimic offsets not applied)
+     */
     public double[] home() {
-        double[] T_w_e = fk(new double[n], newWorkspace(), new double[16]);
+        double[] frames = chainFramesHome();
+        double[] T_w_e = Arrays.copyOfRange(frames, 16 * n, 16 * n + 16);
         double[] T_base_e = SE3.multiply(SE3.inverse(T_w_base, new double[16]), T_w_e, new double[16]);
         return SE3.multiply(T_base_e, SE3.inverse(T_ee_tool, new double[16]), new double[16]);
+    }
+
+    /**
+     * The world poses of the joint frames with all chain values zero, then the end-effector
+     * pose: {@code F_1}, {@code F_1 F_2}, ..., {@code F_1 ... F_{n+1}}, {@code 16 * (n + 1)} entries.
+     */
+    double[] chainFramesHome() {
+        double[] out = F.clone();
+        for (int i = 1; i <= n; i++) {
+            SE3.multiply(out, 16 * (i - 1), F, 16 * i, out, 16 * i);
+        }
+        return out;
     }
 
     /** @return a new {@code double[16]}, the base transform */
@@ -208,14 +418,14 @@ public final class Robot {
     }
 
     /**
-     * The same robot described as a product of exponentials: equal {@link #fk} and
-     * Jacobians; its {@link #frames} are joint frames.
+     * The same robot described as a product of exponentials, with the same names, limits,
+     * mimics and name: equal {@link #fk} and Jacobians; its {@link #frames} are joint frames.
      *
      * @param form the form of the description
-     * @return {@code fromPoe(screws(form), home(), form, base(), tool())}
+     * @return {@code fromPoe(screws(form), home(), form, base(), tool())} with this joint information
      */
     public Robot toPoe(PoeForm form) {
-        return fromPoe(screws(form), home(), form, T_w_base, T_ee_tool);
+        return fromPoe(screws(form), home(), form, T_w_base, T_ee_tool).withJointInfo(jointInfo()).withName(name);
     }
 
     /** Checks a base or tool transform; null is the identity. */
@@ -227,6 +437,10 @@ public final class Robot {
         return T.clone();
     }
 
+    private static String defaultName(int i) {
+        return "joint" + (i + 1);
+    }
+
     /**
      * Walks the canonical chain: leaves {@code T_w_e} in {@code ws.T}, each joint's world
      * axis and a point on it in {@code ws.z}, {@code ws.o}, and the link frames in
@@ -234,10 +448,10 @@ public final class Robot {
      */
     private void walk(double[] q, Workspace ws, double[] framesOut) {
         if (ws == null) {
-            throw new IllegalArgumentException("Workspace: expected a workspace, got null");
+            throw new DiffkinException("wrong_shape", "workspace: expected a workspace, got null");
         }
         ws.require(n);
-        Check.q(q, n);
+        Check.q(q, variables.length);
         double[] T = ws.T;
         System.arraycopy(F, 0, T, 0, 16);
         if (framesOut != null) {
@@ -249,7 +463,7 @@ public final class Robot {
             }
             ws.z[3 * i] = T[2]; ws.z[3 * i + 1] = T[6]; ws.z[3 * i + 2] = T[10];
             ws.o[3 * i] = T[3]; ws.o[3 * i + 1] = T[7]; ws.o[3 * i + 2] = T[11];
-            move(T, types[i], pitch[i], q[i]);
+            move(T, types[i], pitch[i], column == null ? q[i] : multiplier[i] * q[column[i]] + offset[i]);
             if (framesOut != null) {
                 storeFrame(T, i, framesOut);
             }

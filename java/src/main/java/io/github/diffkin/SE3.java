@@ -10,7 +10,8 @@ package io.github.diffkin;
  * assumed rigid (last row {@code 0 0 0 1}) and are not checked. An adjoint is a row-major
  * {@code double[36]}. Each function writes into {@code out} and returns it; {@code out} may
  * be an input array except where stated. Arrays of the wrong length throw
- * {@link IllegalArgumentException}.
+ * {@link DiffkinException} {@code wrong_shape}; an {@code out} that must not alias an input
+ * but does throws {@link IllegalArgumentException}.
  */
 public final class SE3 {
     private SE3() {

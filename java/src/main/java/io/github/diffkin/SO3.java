@@ -7,7 +7,7 @@ package io.github.diffkin;
  * <p>A vector is a {@code double[3]}; a rotation or skew matrix is a row-major
  * {@code double[9]}, {@code R[3 * i + j]} = row {@code i}, column {@code j}. Each function
  * writes into {@code out} and returns it; {@code out} may be the input array. Angles are in
- * radians. Arrays of the wrong length throw {@link IllegalArgumentException}.
+ * radians. Arrays of the wrong length throw {@link DiffkinException} {@code wrong_shape}.
  */
 public final class SO3 {
     /** Below this angle the series forms replace the closed forms. */

@@ -4,7 +4,10 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 
 import com.fasterxml.jackson.databind.JsonNode;
+import com.fasterxml.jackson.databind.ObjectMapper;
+import com.fasterxml.jackson.databind.node.ObjectNode;
 import java.nio.file.Files;
+import java.nio.file.Path;
 import org.junit.jupiter.api.Test;
 
 /** The request and response of spec/CONVENTIONS.md, section 11. */
@@ -41,5 +44,19 @@ class ConformanceTest {
         assertEquals("model_form", e.code());
         assertEquals("unknown_field", assertThrows(DiffkinException.class,
                 () -> Conformance.respond("{\"model\": {}, \"qs\": []}")).code());
+    }
+
+    @Test
+    void answersUrdfModelsByAbsolutePath() throws Exception {
+        Path ur5 = Fixtures.repo().resolve("spec/vectors/urdf/ur5.urdf");
+        ObjectMapper json = new ObjectMapper();
+        ObjectNode request = json.createObjectNode();
+        request.putObject("model").putObject("urdf").put("path", ur5.toString()).put("base", "base_link").put("tip", "tool0");
+        request.putArray("q").addArray().add(0.1).add(-0.5).add(0.9).add(0.2).add(-0.3).add(0.4);
+        JsonNode result = Conformance.respond(json.writeValueAsString(request)).get("results").get(0);
+        Robot robot = ModelLoader.load(ur5, "base_link", "tool0");
+        double[] q = {0.1, -0.5, 0.9, 0.2, -0.3, 0.4};
+        Fixtures.assertClose(robot.jacobian(q, Frame.BODY, robot.newWorkspace(), new double[36]),
+                Fixtures.rowMajor(result.get("J_body")), 6, 0, "J_body");
     }
 }

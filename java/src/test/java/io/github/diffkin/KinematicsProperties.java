@@ -192,17 +192,18 @@ class KinematicsProperties {
         }
     }
 
-    /** FK and the three Jacobians of two robots agree at {@code q}. */
+    /** FK and the three Jacobians of two robots agree at {@code q}, and so do their joint types. */
     static void assertSameKinematics(Robot expected, Robot actual, double[] q, double tol) {
         int n = expected.dof();
         assertEquals(n, actual.dof(), "dof");
-        Workspace ws = new Workspace(n);
+        assertEquals(expected.chainSize(), actual.chainSize(), "chainSize");
+        Workspace ws = new Workspace(expected.chainSize());
         Fixtures.assertClose(expected.fk(q, ws, new double[16]), actual.fk(q, ws, new double[16]), 4, tol, "T");
         for (Frame frame : Frame.values()) {
             Fixtures.assertClose(expected.jacobian(q, frame, Order.WV, ws, new double[6 * n]),
                     actual.jacobian(q, frame, Order.WV, ws, new double[6 * n]), n, tol, "J " + frame);
         }
-        for (int i = 0; i < n; i++) {
+        for (int i = 0; i < expected.chainSize(); i++) {
             assertEquals(expected.jointType(i), actual.jointType(i), "joint " + i + " type");
         }
     }

@@ -1,11 +1,13 @@
 package io.github.diffkin;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.nio.file.Path;
+import java.util.List;
 import org.junit.jupiter.api.Test;
 
-/** The usage example of java/README.md, run as written there. */
+/** The usage examples of java/README.md, run as written there. */
 class ReadmeExampleTest {
     @Test
     void example() {
@@ -24,5 +26,22 @@ class ReadmeExampleTest {
         assertEquals(1.0, T_w_e[15]);
         double[] J_vw = puma.jacobian(q, Frame.HYBRID, Order.VW, ws, new double[36]);
         assertEquals(J_vw[puma.dof() * Order.VW.linear() + 1], vx_joint2, "v_x of joint 2 in either order");
+    }
+
+    @Test
+    void urdfNamesAndExport() {
+        Path urdfFile = Fixtures.repo().resolve("spec/vectors/urdf/panda.urdf");
+        // --- README URDF example begins
+        Robot ur5 = ModelLoader.load("ur5");                                // a built-in model, by name
+        Robot panda = ModelLoader.load(urdfFile, "panda_link0", "panda_link8");  // a URDF chain
+        List<String> names = panda.jointNames();   // "panda_joint1", ...: the entries of q
+        double[][] limits = panda.limits();        // {lower, upper} of each entry, rad or m
+        String model = ModelLoader.toJson(panda);  // PoE space form, with names and limits
+        String urdf = ModelLoader.toUrdf(ur5);     // links base_link, link1, ..., tool0
+        // --- README URDF example ends
+        assertEquals("panda_joint1", names.get(0));
+        assertEquals(-2.8973, limits[0][0]);
+        assertEquals(panda.jointInfo(), ModelLoader.loadJson(model, "panda.json").jointInfo());
+        assertTrue(urdf.contains("<link name=\"tool0\"/>"), urdf);
     }
 }

@@ -126,9 +126,11 @@ class ValidationTest {
 
     @Test
     void modelForm() {
-        assertCode("model_form", "{\"name\": \"x\"}", "neither");
+        assertCode("model_form", "{\"name\": \"x\"}", "\"urdf\"", "got none");
         assertCode("model_form", "{\"dh\": {\"convention\": \"standard\", \"joints\": [" + JOINT + "]}, "
-                + poe("[0,0,1,0,0,0]", I4).substring(1), "both");
+                + poe("[0,0,1,0,0,0]", I4).substring(1), "got 2 of them");
+        assertCode("model_form", "{\"urdf\": {\"path\": \"x.urdf\"}, " + poe("[0,0,1,0,0,0]", I4).substring(1),
+                "got 2 of them");
     }
 
     @Test
@@ -211,14 +213,27 @@ class ValidationTest {
     }
 
     @Test
-    void buffersOfTheWrongSize() {
+    void buffersAndWorkspacesOfTheWrongSize() {
         Robot robot = ModelLoader.loadJson(dh(JOINT + ", " + JOINT), "model.json");
-        assertThrows(IllegalArgumentException.class, () -> robot.fk(new double[2], robot.newWorkspace(), new double[9]));
-        assertThrows(IllegalArgumentException.class,
-                () -> robot.jacobian(new double[2], Frame.SPACE, robot.newWorkspace(), new double[6]));
-        assertThrows(IllegalArgumentException.class, () -> robot.fk(new double[2], new Workspace(1), new double[16]));
+        assertWrongShape(() -> robot.fk(new double[2], robot.newWorkspace(), new double[9]), "fk out", "double[9]");
+        assertWrongShape(() -> robot.jacobian(new double[2], Frame.SPACE, robot.newWorkspace(), new double[6]),
+                "jacobian out", "double[12]");
+        assertWrongShape(() -> robot.frames(new double[2], robot.newWorkspace(), null), "frames out", "null");
+        assertWrongShape(() -> robot.fk(new double[2], new Workspace(1), new double[16]), "workspace", "2");
+        assertWrongShape(() -> robot.fk(new double[2], null, new double[16]), "workspace");
+        assertWrongShape(() -> new Workspace(0), "capacity");
+        assertWrongShape(() -> SE3.inverse(new double[9], new double[16]), "double[16]");
         double[] A = SE3.identity(new double[16]);
         assertThrows(IllegalArgumentException.class, () -> SE3.multiply(A, A, A));
+        robot.fk(new double[2], new Workspace(5), new double[16]);
+    }
+
+    private static void assertWrongShape(org.junit.jupiter.api.function.Executable call, String... mentions) {
+        DiffkinException e = assertThrows(DiffkinException.class, call);
+        assertEquals("wrong_shape", e.code(), e.getMessage());
+        for (String m : mentions) {
+            assertTrue(e.getMessage().contains(m), "mentions " + m + ": " + e.getMessage());
+        }
     }
 
     @Test

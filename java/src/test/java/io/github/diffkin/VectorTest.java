@@ -3,14 +3,19 @@ package io.github.diffkin;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertThrows;
-import static org.junit.jupiter.api.Assumptions.assumeTrue;
+import static org.junit.jupiter.api.Assertions.assertTimeout;
+import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import com.fasterxml.jackson.databind.JsonNode;
 import com.fasterxml.jackson.databind.ObjectMapper;
+import com.fasterxml.jackson.databind.node.ArrayNode;
+import com.fasterxml.jackson.databind.node.ObjectNode;
 import java.io.IOException;
 import java.nio.file.Files;
 import java.nio.file.Path;
+import java.time.Duration;
 import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.List;
 import java.util.stream.Stream;
 import org.junit.jupiter.api.DynamicContainer;
@@ -20,8 +25,9 @@ import org.junit.jupiter.api.TestFactory;
 
 /**
  * The peer-generated vectors of spec/vectors (CONVENTIONS.md, section 10): every case's T,
- * J_space, J_body and J_hybrid to the file's tolerance.abs, and order vw as the row swap;
- * and the invalid inputs of spec/vectors/invalid, when that directory exists.
+ * J_space, J_body and J_hybrid to the file's tolerance.abs, and order vw as the row swap,
+ * with URDF paths relative to spec/vectors; and every case of spec/vectors/invalid: models,
+ * URDF texts, joint values, and generated inputs that must load and evaluate.
  */
 class VectorTest {
     private static final ObjectMapper JSON = new ObjectMapper();
@@ -48,7 +54,7 @@ class VectorTest {
         for (int g = 0; g < groups.size(); g++) {
             JsonNode group = groups.get(g);
             String source = file.getFileName() + " groups[" + g + "].model";
-            Robot robot = ModelLoader.loadJson(group.get("model").toString(), source);
+            Robot robot = ModelLoader.loadJson(group.get("model").toString(), source, VECTORS);
             for (JsonNode c : group.get("cases")) {
                 count++;
                 cases.add(DynamicTest.dynamicTest(c.get("id").asText(), () -> checkCase(robot, c, tol)));
@@ -78,10 +84,6 @@ class VectorTest {
     @TestFactory
     Stream<DynamicNode> invalidInputs() throws IOException {
         Path dir = VECTORS.resolve("invalid");
-        if (!Files.isDirectory(dir)) {
-            return Stream.of(DynamicTest.dynamicTest("spec/vectors/invalid",
-                    () -> assumeTrue(false, dir + " does not exist: no invalid-input vectors to run")));
-        }
         List<Path> files = jsonFiles(dir);
         assertFalse(files.isEmpty(), "no invalid-input files in " + dir);
         List<DynamicNode> nodes = new ArrayList<>();
@@ -113,28 +115,33 @@ class VectorTest {
     }
 
     /**
-     * A case without q is an invalid model; with {@code q} (a list of joint vectors) or
-     * {@code q_text} (that list as raw JSON) a valid model and invalid joint values, checked
-     * through the conformance request and, for {@code q}, through the Robot API.
+     * A case with {@code urdf} is URDF text read between {@code base} and {@code tip}; with
+     * {@code generate} a model the test builds; otherwise {@code input} is a model, with
+     * {@code q} (a list of joint vectors) or {@code q_text} (that list as raw JSON) invalid
+     * joint values for it, checked through the conformance request and, for {@code q},
+     * through the Robot API. An {@code expected_error} of null means it must load and
+     * evaluate at q (default 0) with finite results.
      */
     private static void checkInvalid(JsonNode c) {
-        JsonNode input = c.get("input");
-        String text = input.isTextual() ? input.textValue() : input.toString();
         String id = c.get("id").asText();
-        String code = c.get("expected_error").asText();
-        if (!c.has("q") && !c.has("q_text")) {
-            assertCode(code, () -> ModelLoader.loadJson(text, id), id);
+        JsonNode expected = c.get("expected_error");
+        if (expected.isNull()) {
+            assertTimeout(Duration.ofSeconds(30), () -> evaluate(robot(c), c.has("q") ? c.get("q") : null, id),
+                    id + ": bounded time");
             return;
         }
+        String code = expected.asText();
+        if (!c.has("input") || !c.has("q") && !c.has("q_text")) {
+            assertCode(code, () -> robot(c), id);
+            return;
+        }
+        String text = modelText(c.get("input"));
         String qs = c.has("q_text") ? c.get("q_text").textValue() : c.get("q").toString();
         assertCode(code, () -> Conformance.respond("{\"model\": " + text + ", \"q\": " + qs + "}"), id + " request");
         if (c.has("q")) {
-            Robot robot = ModelLoader.loadJson(text, id);
+            Robot robot = robot(c);
             for (JsonNode q : c.get("q")) {
-                double[] values = new double[q.size()];
-                for (int i = 0; i < values.length; i++) {
-                    values[i] = q.get(i).doubleValue();
-                }
+                double[] values = vector(q);
                 assertCode(code, () -> robot.fk(values, robot.newWorkspace(), new double[16]), id + " fk");
                 for (Frame frame : Frame.values()) {
                     assertCode(code, () -> robot.jacobian(values, frame, robot.newWorkspace(),
@@ -142,6 +149,63 @@ class VectorTest {
                 }
             }
         }
+    }
+
+    /** The robot of a case: its URDF text, its generated model or its input model. */
+    private static Robot robot(JsonNode c) {
+        String id = c.get("id").asText();
+        if (c.has("urdf")) {
+            return ModelLoader.loadUrdf(c.get("urdf").textValue(), c.path("base").textValue(),
+                    c.path("tip").textValue(), id + ".urdf");
+        }
+        if (c.has("generate")) {
+            return ModelLoader.fromTree(generated(c.get("generate")), Where.root(id), null);
+        }
+        return ModelLoader.loadJson(modelText(c.get("input")), id);
+    }
+
+    private static String modelText(JsonNode input) {
+        return input.isTextual() ? input.textValue() : input.toString();
+    }
+
+    /** A {@code dh_chain}: that many standard DH revolute rows with the given a and alpha. */
+    private static JsonNode generated(JsonNode spec) {
+        assertEquals("dh_chain", spec.get("kind").asText(), "generate.kind");
+        ObjectNode dh = JSON.createObjectNode().putObject("dh").put("convention", "standard");
+        ArrayNode rows = dh.putArray("joints");
+        for (int i = 0; i < spec.get("joints").intValue(); i++) {
+            rows.addObject().put("type", "revolute").put("a", spec.get("a").doubleValue())
+                    .put("alpha", spec.get("alpha").doubleValue()).put("d", 0.0).put("theta", 0.0);
+        }
+        return JSON.createObjectNode().set("dh", dh);
+    }
+
+    /** fk and the three Jacobians at each q (default: q = 0) are finite. */
+    private static void evaluate(Robot robot, JsonNode qs, String id) {
+        List<double[]> configurations = new ArrayList<>();
+        if (qs == null) {
+            configurations.add(new double[robot.dof()]);
+        } else {
+            qs.forEach(q -> configurations.add(vector(q)));
+        }
+        Workspace ws = robot.newWorkspace();
+        double[] T = new double[16];
+        double[] J = new double[6 * robot.dof()];
+        for (double[] q : configurations) {
+            assertTrue(Arrays.stream(robot.fk(q, ws, T)).allMatch(Double::isFinite), id + ": finite T");
+            for (Frame frame : Frame.values()) {
+                assertTrue(Arrays.stream(robot.jacobian(q, frame, ws, J)).allMatch(Double::isFinite),
+                        id + ": finite J " + frame);
+            }
+        }
+    }
+
+    private static double[] vector(JsonNode q) {
+        double[] values = new double[q.size()];
+        for (int i = 0; i < values.length; i++) {
+            values[i] = q.get(i).doubleValue();
+        }
+        return values;
     }
 
     private static void assertCode(String code, org.junit.jupiter.api.function.Executable call, String what) {

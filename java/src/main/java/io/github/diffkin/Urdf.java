@@ -1,0 +1,490 @@
+package io.github.diffkin;
+
+import java.io.IOException;
+import java.io.StringReader;
+import java.util.ArrayDeque;
+import java.util.ArrayList;
+import java.util.Arrays;
+import java.util.Collections;
+import java.util.Deque;
+import java.util.HashMap;
+import java.util.HashSet;
+import java.util.List;
+import java.util.Map;
+import java.util.Set;
+import java.util.TreeMap;
+import java.util.TreeSet;
+import java.util.regex.Matcher;
+import java.util.regex.Pattern;
+import javax.xml.XMLConstants;
+import javax.xml.parsers.DocumentBuilder;
+import javax.xml.parsers.DocumentBuilderFactory;
+import javax.xml.parsers.ParserConfigurationException;
+import org.w3c.dom.Element;
+import org.w3c.dom.Node;
+import org.xml.sax.InputSource;
+import org.xml.sax.SAXException;
+import org.xml.sax.SAXParseException;
+import org.xml.sax.helpers.DefaultHandler;
+
+/**
+ * The {@code urdf} module: the serial chain between two links of a URDF (spec/CONVENTIONS.md,
+ * sections 6.4 and 6.5), read with the JDK's DOM parser, and a robot written back as URDF.
+ * Every error message starts with the source.
+ */
+final class Urdf {
+    /** What C's {@code strtod} reads as a decimal number. */
+    private static final Pattern NUMBER = Pattern.compile("[+-]?(\\d+\\.?\\d*|\\.\\d+)([eE][+-]?\\d+)?");
+    /** What {@code strtod} reads as a hexadecimal number; Java needs its binary exponent. */
+    private static final Pattern HEX = Pattern.compile("[+-]?0[xX]([\\da-fA-F]+\\.?[\\da-fA-F]*|\\.[\\da-fA-F]+)([pP][+-]?\\d+)?");
+    /** What {@code strtod} reads as an infinity or a NaN. */
+    private static final Pattern NOT_FINITE = Pattern.compile("[+-]?(inf|infinity|nan)", Pattern.CASE_INSENSITIVE);
+    private static final Set<String> MOVING = Set.of("revolute", "continuous", "prismatic");
+
+    /** One {@code <joint>}; {@code leader} is null without a {@code <mimic>}. */
+    private record Joint(String name, String type, String parent, String child, double[] origin, double[] axis,
+                         double lower, double upper, String leader, double multiplier, double offset) {
+    }
+
+    /** The links (sorted), the joints by name (sorted), and the joint above each child link. */
+    private record Tree(Set<String> links, Map<String, Joint> joints, Map<String, String> parentJoint) {
+    }
+
+    private final String source;
+
+    private Urdf(String source) {
+        this.source = source;
+    }
+
+    /**
+     * @param text   URDF text
+     * @param base   the link the chain starts at; null or empty for the only root
+     * @param tip    the link the chain ends at; null or empty for the only leaf below {@code base}
+     * @param source what to call the text in messages; null for {@code <urdf>}
+     * @return the robot along the chain, named after {@code <robot name>}
+     */
+    static Robot read(String text, String base, String tip, String source) {
+        return new Urdf(source == null ? "<urdf>" : source).robot(text, base, tip);
+    }
+
+    private DiffkinException fail(String code, String what) {
+        return new DiffkinException(code, source + ": " + what);
+    }
+
+    private Robot robot(String text, String base, String tip) {
+        Element robot = parse(text);
+        if (!robot.getTagName().equals("robot")) {
+            throw fail("missing_field", "expected a <robot> root element, got <" + robot.getTagName() + ">");
+        }
+        Tree tree = tree(robot);
+        checkAcyclic(tree);
+        String from = base == null || base.isEmpty() ? root(tree) : base;
+        String to = tip == null || tip.isEmpty() ? onlyLeaf(tree.joints(), from) : tip;
+        requireLink("base", from, tree.links());
+        requireLink("tip", to, tree.links());
+        return build(chain(tree, from, to), tree.joints()).withName(robot.getAttribute("name"));
+    }
+
+    /** The {@code <link>} and {@code <joint>} children of {@code <robot>}, checked to form a forest. */
+    private Tree tree(Element robot) {
+        Tree tree = new Tree(new TreeSet<>(), new TreeMap<>(), new HashMap<>());
+        for (Element e : children(robot, "link")) {
+            String link = name(e, "<link>");
+            if (!tree.links().add(link)) {
+                throw fail("duplicate_name", "link " + Names.quote(link) + " is defined twice");
+            }
+        }
+        for (Element e : children(robot, "joint")) {
+            Joint j = joint(e);
+            for (String link : List.of(j.parent(), j.child())) {
+                if (!tree.links().contains(link)) {
+                    throw fail("urdf_missing_link", "joint " + Names.quote(j.name()) + " names link "
+                            + Names.quote(link) + ", which is not defined");
+                }
+            }
+            String other = tree.parentJoint().putIfAbsent(j.child(), j.name());
+            if (other != null) {
+                throw fail("urdf_two_parents", "link " + Names.quote(j.child()) + " has two parents, through joints "
+                        + Names.quote(other) + " and " + Names.quote(j.name()));
+            }
+            if (tree.joints().putIfAbsent(j.name(), j) != null) {
+                throw fail("duplicate_name", "joint " + Names.quote(j.name()) + " is defined twice");
+            }
+        }
+        return tree;
+    }
+
+    /** The joints from link {@code from} down to link {@code to}, in chain order. */
+    private List<Joint> chain(Tree tree, String from, String to) {
+        List<Joint> chain = new ArrayList<>();
+        for (String link = to; !link.equals(from); link = chain.get(chain.size() - 1).parent()) {
+            String joint = tree.parentJoint().get(link);
+            if (joint == null) {
+                throw fail("not_in_chain", "tip link " + Names.quote(to) + " is not a descendant of base link "
+                        + Names.quote(from) + "; descendants of " + Names.quote(from) + ": "
+                        + list(descendants(tree.joints(), from)));
+            }
+            chain.add(tree.joints().get(joint));
+        }
+        Collections.reverse(chain);
+        return chain;
+    }
+
+    /** Parses with DOCTYPE declarations refused, so no external entity or DTD is ever read. */
+    private Element parse(String text) {
+        try {
+            DocumentBuilderFactory factory = DocumentBuilderFactory.newInstance();
+            factory.setFeature("http://apache.org/xml/features/disallow-doctype-decl", true);
+            factory.setFeature(XMLConstants.FEATURE_SECURE_PROCESSING, true);
+            factory.setAttribute(XMLConstants.ACCESS_EXTERNAL_DTD, "");
+            factory.setAttribute(XMLConstants.ACCESS_EXTERNAL_SCHEMA, "");
+            factory.setXIncludeAware(false);
+            factory.setExpandEntityReferences(false);
+            DocumentBuilder builder = factory.newDocumentBuilder();
+            builder.setErrorHandler(new DefaultHandler());
+            return builder.parse(new InputSource(new StringReader(text))).getDocumentElement();
+        } catch (SAXParseException e) {
+            String line = e.getLineNumber() > 0 ? " at line " + e.getLineNumber() : "";
+            throw fail("xml_syntax", "not well-formed XML" + line + ": " + e.getMessage());
+        } catch (SAXException | IOException e) {
+            throw fail("xml_syntax", "not well-formed XML: " + e.getMessage());
+        } catch (ParserConfigurationException e) {
+            throw new IllegalStateException("the JDK's XML parser refuses the secure configuration", e);
+        }
+    }
+
+    private static List<Element> children(Element parent, String tag) {
+        List<Element> out = new ArrayList<>();
+        for (Node node = parent.getFirstChild(); node != null; node = node.getNextSibling()) {
+            if (node instanceof Element e && e.getTagName().equals(tag)) {
+                out.add(e);
+            }
+        }
+        return out;
+    }
+
+    private static Element child(Element parent, String tag) {
+        List<Element> found = children(parent, tag);
+        return found.isEmpty() ? null : found.get(0);
+    }
+
+    /** The {@code link} attribute of a {@code <parent>} or {@code <child>}, else the {@code name}. */
+    private String name(Element e, String where) {
+        String attribute = e != null && (e.getTagName().equals("parent") || e.getTagName().equals("child"))
+                ? "link" : "name";
+        if (e == null || e.getAttribute(attribute).isEmpty()) {
+            throw fail("missing_field", where + ": the name is missing");
+        }
+        return e.getAttribute(attribute);
+    }
+
+    /** {@code count} space-separated numbers of an attribute, or {@code fallback} when it is absent. */
+    private double[] numbers(Element e, String attribute, int count, double[] fallback, String where) {
+        if (e == null || !e.hasAttribute(attribute)) {
+            return fallback;
+        }
+        String text = e.getAttribute(attribute);
+        String[] tokens = text.isBlank() ? new String[0] : text.strip().split("\\s+");
+        double[] values = new double[tokens.length];
+        String at = where + " " + attribute + ": expected ";
+        for (int i = 0; i < tokens.length; i++) {
+            Matcher hex = HEX.matcher(tokens[i]);
+            if (NUMBER.matcher(tokens[i]).matches()) {
+                values[i] = Double.parseDouble(tokens[i]);
+            } else if (hex.matches()) {
+                values[i] = Double.parseDouble(hex.group(2) == null ? tokens[i] + "p0" : tokens[i]);
+            } else if (NOT_FINITE.matcher(tokens[i]).matches()) {
+                values[i] = Double.NaN;
+            } else {
+                throw fail("wrong_type", at + "numbers, got " + Names.quote(text));
+            }
+            if (!Double.isFinite(values[i])) {
+                throw fail("non_finite", at + "finite numbers, got " + Names.quote(text));
+            }
+        }
+        if (values.length != count) {
+            throw fail("wrong_shape", at + count + " numbers, got " + Names.quote(text));
+        }
+        return values;
+    }
+
+    private double number(Element e, String attribute, double fallback, String where) {
+        return numbers(e, attribute, 1, new double[] {fallback}, where)[0];
+    }
+
+    /** {@code <origin xyz rpy>} as {@code T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)}, row-major. */
+    private double[] origin(Element joint, String where) {
+        Element e = child(joint, "origin");
+        double[] p = numbers(e, "xyz", 3, new double[3], where + " <origin>");
+        double[] rpy = numbers(e, "rpy", 3, new double[3], where + " <origin>");
+        double cr = Math.cos(rpy[0]), sr = Math.sin(rpy[0]);
+        double cp = Math.cos(rpy[1]), sp = Math.sin(rpy[1]);
+        double cy = Math.cos(rpy[2]), sy = Math.sin(rpy[2]);
+        return new double[] {
+            cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, p[0],
+            sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, p[1],
+            -sp, cp * sr, cp * cr, p[2],
+            0, 0, 0, 1};
+    }
+
+    private Joint joint(Element e) {
+        String name = name(e, "<joint>");
+        String where = "joint " + Names.quote(name);
+        if (!e.hasAttribute("type")) {
+            throw fail("missing_field", where + ": the type is missing");
+        }
+        String type = e.getAttribute("type");
+        String parent = name(child(e, "parent"), where + " <parent>");
+        String childLink = name(child(e, "child"), where + " <child>");
+        double[] origin = origin(e, where);
+        double[] axis = numbers(child(e, "axis"), "xyz", 3, new double[] {1, 0, 0}, where + " <axis>");
+        Element limit = child(e, "limit");
+        boolean limited = limit != null && !type.equals("continuous");
+        double lower = limited ? number(limit, "lower", 0, where + " <limit>") : Double.NEGATIVE_INFINITY;
+        double upper = limited ? number(limit, "upper", 0, where + " <limit>") : Double.POSITIVE_INFINITY;
+        Element mimic = child(e, "mimic");
+        if (mimic == null) {
+            return new Joint(name, type, parent, childLink, origin, axis, lower, upper, null, 1, 0);
+        }
+        if (!mimic.hasAttribute("joint")) {
+            throw fail("bad_mimic", where + " <mimic>: the leading joint is missing");
+        }
+        return new Joint(name, type, parent, childLink, origin, axis, lower, upper, mimic.getAttribute("joint"),
+                number(mimic, "multiplier", 1, where + " <mimic>"), number(mimic, "offset", 0, where + " <mimic>"));
+    }
+
+    private void checkAcyclic(Tree tree) {
+        Set<String> rooted = new HashSet<>();
+        for (String start : tree.links()) {
+            Set<String> path = new HashSet<>();
+            for (String link = start; link != null && !rooted.contains(link); ) {
+                if (!path.add(link)) {
+                    throw fail("urdf_cycle", "the links form a cycle through link " + Names.quote(link));
+                }
+                String joint = tree.parentJoint().get(link);
+                link = joint == null ? null : tree.joints().get(joint).parent();
+            }
+            rooted.addAll(path);
+        }
+    }
+
+    private String root(Tree tree) {
+        Set<String> roots = new TreeSet<>(tree.links());
+        roots.removeAll(tree.parentJoint().keySet());
+        if (roots.size() != 1) {
+            throw fail("not_in_chain", "no base link given and the URDF has " + roots.size() + " roots: " + list(roots));
+        }
+        return roots.iterator().next();
+    }
+
+    /** The links below {@code base}, sorted. */
+    private static Set<String> descendants(Map<String, Joint> joints, String base) {
+        Map<String, List<String>> childrenOf = new HashMap<>();
+        for (Joint j : joints.values()) {
+            childrenOf.computeIfAbsent(j.parent(), k -> new ArrayList<>()).add(j.child());
+        }
+        Set<String> out = new TreeSet<>();
+        Deque<String> todo = new ArrayDeque<>(List.of(base));
+        while (!todo.isEmpty()) {
+            for (String child : childrenOf.getOrDefault(todo.pop(), List.of())) {
+                if (out.add(child)) {
+                    todo.push(child);
+                }
+            }
+        }
+        return out;
+    }
+
+    private String onlyLeaf(Map<String, Joint> joints, String base) {
+        Set<String> leaves = descendants(joints, base);
+        joints.values().forEach(j -> leaves.remove(j.parent()));
+        if (leaves.size() != 1) {
+            throw fail("not_in_chain", "no tip link given and the tree under " + Names.quote(base) + " has "
+                    + leaves.size() + " leaves: " + list(leaves));
+        }
+        return leaves.iterator().next();
+    }
+
+    private void requireLink(String role, String link, Set<String> links) {
+        if (!links.contains(link)) {
+            throw fail("not_in_chain", role + " link " + Names.quote(link) + " is not in the URDF; links: " + list(links));
+        }
+    }
+
+    private static String list(Set<String> names) {
+        return names.isEmpty() ? "(none)" : String.join(", ", names);
+    }
+
+    /**
+     * The canonical chain: fixed joints fold into the next {@code F}; a moving joint's frame is
+     * its URDF frame turned by {@code A} so that z is the axis, and {@code L = A^-1} turns it
+     * back to the URDF link frame.
+     */
+    private Robot build(List<Joint> chain, Map<String, Joint> joints) {
+        List<Joint> moving = new ArrayList<>();
+        List<double[]> F = new ArrayList<>();
+        List<double[]> L = new ArrayList<>();
+        double[] pending = SE3.identity(new double[16]);
+        for (Joint j : chain) {
+            if (j.type().equals("fixed")) {
+                pending = SE3.multiply(pending, j.origin(), new double[16]);
+                continue;
+            }
+            String where = "joint " + Names.quote(j.name());
+            if (!MOVING.contains(j.type())) {
+                throw fail("unsupported_joint", where + ": type " + Names.quote(j.type())
+                        + " is not a serial-manipulator joint (revolute, continuous, prismatic or fixed)");
+            }
+            double[] a = j.axis();
+            double norm = Math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+            if (norm <= Check.ZERO_TOL) {
+                throw fail("zero_axis", where + " <axis>: the axis is zero");
+            }
+            double[] A = alignZ(new double[] {a[0] / norm, a[1] / norm, a[2] / norm});
+            F.add(SE3.multiply(SE3.multiply(pending, j.origin(), new double[16]), A, new double[16]));
+            pending = SE3.inverse(A, new double[16]);
+            L.add(pending);
+            moving.add(j);
+        }
+        List<JointInfo> info = jointInfo(moving, joints);
+        if (moving.isEmpty()) {
+            throw fail("empty_chain", "the chain has no moving joint");
+        }
+        F.add(pending);
+        JointType[] types = moving.stream()
+                .map(j -> j.type().equals("prismatic") ? JointType.PRISMATIC : JointType.REVOLUTE)
+                .toArray(JointType[]::new);
+        return new Robot(concat(F, "chain joint "), types, new double[types.length], concat(L, "link offset "),
+                SE3.identity(new double[16]), SE3.identity(new double[16])).withJointInfo(info, source + ": ");
+    }
+
+    /** The transforms one after the other, each checked rigid and finite. */
+    private double[] concat(List<double[]> transforms, String what) {
+        double[] out = new double[16 * transforms.size()];
+        for (int i = 0; i < transforms.size(); i++) {
+            Check.rigid(transforms.get(i), source + ": " + what + i);
+            System.arraycopy(transforms.get(i), 0, out, 16 * i, 16);
+        }
+        return out;
+    }
+
+    private List<JointInfo> jointInfo(List<Joint> moving, Map<String, Joint> joints) {
+        Map<String, Integer> index = new HashMap<>();
+        for (int i = 0; i < moving.size(); i++) {
+            index.put(moving.get(i).name(), i);
+        }
+        List<JointInfo> info = new ArrayList<>();
+        for (Joint j : moving) {
+            Mimic mimic = null;
+            if (j.leader() != null) {
+                Integer leader = index.get(j.leader());
+                if (leader == null) {
+                    throw fail("bad_mimic", "joint " + Names.quote(j.name()) + " mimics " + Names.quote(j.leader())
+                            + ", which is " + (joints.containsKey(j.leader())
+                            ? "not a moving joint of the chain" : "not in the URDF"));
+                }
+                mimic = new Mimic(leader, j.multiplier(), j.offset());
+            }
+            info.add(new JointInfo(j.name(), j.lower(), j.upper(), mimic));
+        }
+        return info;
+    }
+
+    /**
+     * A rotation taking z to the unit vector {@code a}, as Eigen's
+     * {@code Quaternion::FromTwoVectors(z, a)} computes it (so that C++ and Java export the
+     * same joint frames), as a row-major 4x4 transform.
+     */
+    static double[] alignZ(double[] a) {
+        double c = a[2];
+        double x, y, w;
+        if (c < -1 + 1e-12) {
+            double ax = -a[1], ay = a[0], norm = Math.hypot(ax, ay);
+            double w2 = (1 + Math.max(c, -1)) * 0.5, s = Math.sqrt(1 - w2);
+            x = norm == 0 ? s : ax / norm * s;
+            y = norm == 0 ? 0 : ay / norm * s;
+            w = Math.sqrt(w2);
+        } else {
+            double s = Math.sqrt((1 + c) * 2);
+            x = -a[1] / s;
+            y = a[0] / s;
+            w = s * 0.5;
+        }
+        double tx = 2 * x, ty = 2 * y;
+        double twx = tx * w, twy = ty * w, txx = tx * x, txy = ty * x, tyy = ty * y;
+        return new double[] {
+            1 - tyy, txy, twy, 0,
+            txy, 1 - txx, -twx, 0,
+            -twy, twx, 1 - (txx + tyy), 0,
+            0, 0, 0, 1};
+    }
+
+    /**
+     * The robot as URDF text (spec/CONVENTIONS.md, section 8): links {@code base_link}, one
+     * link per chain joint (its joint frame) and {@code tool0}; revolute joints with two
+     * finite limits as {@code revolute}, others as {@code continuous}. Read from
+     * {@code base_link} to {@code tool0} it gives the same {@code T(q)} and Jacobians.
+     *
+     * @throws DiffkinException {@code unsupported_joint} for a screw joint
+     */
+    static String write(Robot robot) {
+        double[] home = robot.chainFramesHome();
+        List<JointInfo> info = robot.jointInfo();
+        StringBuilder out = new StringBuilder("<?xml version=\"1.0\"?>\n<robot name=\"")
+                .append(escape(robot.name().isEmpty() ? "robot" : robot.name())).append("\">\n")
+                .append("  <link name=\"base_link\"/>\n");
+        String parent = "base_link";
+        double[] T_parent_w = SE3.identity(new double[16]);
+        double[] origin = new double[16];
+        for (int i = 0; i < robot.chainSize(); i++) {
+            JointInfo j = info.get(i);
+            if (robot.jointType(i) == JointType.SCREW) {
+                throw new DiffkinException("unsupported_joint", "joint " + Names.quote(j.name())
+                        + ": a screw joint (pitch " + robot.pitch(i) + " m/rad) has no URDF equivalent");
+            }
+            String child = "link" + (i + 1);
+            String type = robot.jointType(i) == JointType.PRISMATIC ? "prismatic" : j.limited() ? "revolute" : "continuous";
+            SE3.multiply(T_parent_w, 0, home, 16 * i, origin, 0);
+            out.append("  <link name=\"").append(child).append("\"/>\n  <joint name=\"").append(escape(j.name()))
+                    .append("\" type=\"").append(type).append("\">\n    <parent link=\"").append(parent)
+                    .append("\"/>\n    <child link=\"").append(child).append("\"/>\n    ").append(origin(origin))
+                    .append("\n    <axis xyz=\"0 0 1\"/>\n");
+            if (j.limited()) {
+                out.append("    <limit lower=\"").append(number(j.lower())).append("\" upper=\"").append(number(j.upper()))
+                        .append("\" effort=\"0\" velocity=\"0\"/>\n");
+            }
+            if (j.mimic() != null) {
+                out.append("    <mimic joint=\"").append(escape(info.get(j.mimic().leader()).name()))
+                        .append("\" multiplier=\"").append(number(j.mimic().multiplier()))
+                        .append("\" offset=\"").append(number(j.mimic().offset())).append("\"/>\n");
+            }
+            out.append("  </joint>\n");
+            parent = child;
+            SE3.inverse(Arrays.copyOfRange(home, 16 * i, 16 * i + 16), T_parent_w);
+        }
+        SE3.multiply(T_parent_w, 0, home, 16 * robot.chainSize(), origin, 0);
+        return out.append("  <link name=\"tool0\"/>\n  <joint name=\"tool0_fixed\" type=\"fixed\">\n    <parent link=\"")
+                .append(parent).append("\"/>\n    <child link=\"tool0\"/>\n    ").append(origin(origin))
+                .append("\n  </joint>\n</robot>\n").toString();
+    }
+
+    /** {@code <origin xyz rpy/>} of a transform, with the whole turn in yaw at gimbal lock. */
+    private static String origin(double[] T) {
+        double cosPitch = Math.hypot(T[0], T[4]);
+        double pitch = Math.atan2(-T[8], cosPitch);
+        boolean lock = cosPitch < 1e-12;
+        double roll = lock ? 0 : Math.atan2(T[9], T[10]);
+        double yaw = lock ? Math.atan2(-T[1], T[5]) : Math.atan2(T[4], T[0]);
+        return "<origin xyz=\"" + number(T[3]) + " " + number(T[7]) + " " + number(T[11]) + "\" rpy=\""
+                + number(roll) + " " + number(pitch) + " " + number(yaw) + "\"/>";
+    }
+
+    /** The shortest decimal that reads back as {@code x}. */
+    private static String number(double x) {
+        return x == Math.rint(x) && Math.abs(x) < 1e15 ? Long.toString((long) x) : Double.toString(x);
+    }
+
+    private static String escape(String s) {
+        return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("\"", "&quot;");
+    }
+}
