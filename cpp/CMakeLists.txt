@@ -3,6 +3,7 @@ project(diffkin VERSION 0.1.0 LANGUAGES CXX)
 
 option(DIFFKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DIFFKIN_INSTALL "Install the headers and the CMake package" ON)
+option(DIFFKIN_BUILD_TOOLS "Build the conformance runner" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -37,6 +38,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
 endif()
 
+if(DIFFKIN_BUILD_TOOLS)
+  add_executable(diffkin_conformance tools/conformance.cpp)
+  target_link_libraries(diffkin_conformance PRIVATE diffkin)
+endif()
+
 if(DIFFKIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -47,8 +53,9 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_errors.cpp
     tests/test_lesson.cpp
     tests/test_io.cpp
+    tests/test_batch.cpp
     tests/test_analysis.cpp)
-  target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest_main)
+  target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest_main pthread)
   target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
   target_compile_definitions(diffkin_tests PRIVATE
     DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"

@@ -3,6 +3,13 @@
 #include "common.hpp"
 #include "docstrings.hpp"
 
+#include <cstring>
+
+// fk and jacobian, the hot calls, read q and create their results through numpy's C API:
+// a few tens of nanoseconds, where the generic ndarray path costs hundreds.
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+
 using namespace nb::literals;
 using namespace dkpy;
 
@@ -10,43 +17,93 @@ namespace {
 
 nb::object error_type;  // diffkin.DiffkinError, registered by the package at import
 
-Array fk(PyRobot& self, nb::handle q_in) {
-  const InArray q = as_q(q_in, self.robot.dof());
+/// q as a C-contiguous float64 numpy array of shape (dof,) or (N, dof); such arrays pass
+/// through, anything else is converted by numpy. Throws Error(q_shape).
+nb::object q_array(nb::handle q, int dof) {
+  nb::object array;
+  PyObject* obj = q.ptr();
+  if (PyArray_Check(obj) && PyArray_TYPE(reinterpret_cast<PyArrayObject*>(obj)) == NPY_DOUBLE &&
+      PyArray_IS_C_CONTIGUOUS(reinterpret_cast<PyArrayObject*>(obj))) {
+    array = nb::borrow(q);
+  } else {
+    PyObject* converted = PyArray_FROMANY(obj, NPY_DOUBLE, 0, 0, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
+    if (!converted) {
+      PyErr_Clear();
+      raise(diffkin::errc::q_shape, "q: expected an array of joint values, got " +
+                                        std::string(nb::str(nb::type_name(q.type())).c_str()));
+    }
+    array = nb::steal(converted);
+  }
+  PyArrayObject* a = reinterpret_cast<PyArrayObject*>(array.ptr());
+  const int ndim = PyArray_NDIM(a);
+  if ((ndim != 1 && ndim != 2) || PyArray_DIM(a, ndim - 1) != dof) {
+    std::string shape = "(";
+    for (int i = 0; i < ndim; ++i) shape += (i ? ", " : "") + std::to_string(PyArray_DIM(a, i));
+    shape += ndim == 1 ? ",)" : ")";
+    raise(diffkin::errc::q_shape, "q: expected shape (" + std::to_string(dof) + ",) or (N, " + std::to_string(dof) +
+                                      "), got " + shape);
+  }
+  return array;
+}
+
+/// A new uninitialised C-ordered float64 numpy array.
+nb::object empty(std::initializer_list<npy_intp> shape) {
+  PyObject* array = PyArray_SimpleNew(static_cast<int>(shape.size()), const_cast<npy_intp*>(shape.begin()), NPY_DOUBLE);
+  if (!array) throw nb::python_error();
+  return nb::steal(array);
+}
+
+double* data_of(const nb::object& array) { return static_cast<double*>(PyArray_DATA(reinterpret_cast<PyArrayObject*>(array.ptr()))); }
+npy_intp rows_of(const nb::object& array) { return PyArray_DIM(reinterpret_cast<PyArrayObject*>(array.ptr()), 0); }
+bool is_batch(const nb::object& array) { return PyArray_NDIM(reinterpret_cast<PyArrayObject*>(array.ptr())) == 2; }
+
+diffkin::Frame frame_named(const char* name) {
+  if (!std::strcmp(name, "space")) return diffkin::Frame::Space;
+  if (!std::strcmp(name, "body")) return diffkin::Frame::Body;
+  if (!std::strcmp(name, "hybrid")) return diffkin::Frame::Hybrid;
+  return frame_of(name);  // raises unknown_frame
+}
+
+diffkin::Order order_named(const char* name) {
+  if (!std::strcmp(name, "wv")) return diffkin::Order::WV;
+  if (!std::strcmp(name, "vw")) return diffkin::Order::VW;
+  return order_of(name);  // raises unknown_order
+}
+
+nb::object fk(PyRobot& self, nb::handle q_in) {
   const int n = self.robot.dof();
-  if (q.ndim() == 1) {
-    Array out = new_array({4, 4});
-    RowMajor4(out.data()) = self.robot.fk(Eigen::Map<const Eigen::VectorXd>(q.data(), n), self.ws);
+  const nb::object q = q_array(q_in, n);
+  if (!is_batch(q)) {
+    nb::object out = empty({4, 4});
+    RowMajor4(data_of(out)) = self.robot.fk(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), self.ws);
     return out;
   }
-  const size_t N = q.shape(0);
-  Array out = new_array({N, 4, 4});
+  const npy_intp N = rows_of(q);
+  nb::object out = empty({N, 4, 4});
+  double* T = data_of(out);
+  const double* Q = data_of(q);
   nb::gil_scoped_release release;
-  diffkin::Workspace ws(self.robot);
-  for (size_t k = 0; k < N; ++k) {
-    RowMajor4(out.data() + 16 * k) = self.robot.fk(Eigen::Map<const Eigen::VectorXd>(q.data() + n * k, n), ws);
-  }
+  self.robot.fk_batch(Q, N, T);
   return out;
 }
 
-Array jacobian(PyRobot& self, nb::handle q_in, const std::string& frame_name, const std::string& order_name) {
-  const diffkin::Frame frame = frame_of(frame_name);
-  const diffkin::Order order = order_of(order_name);
-  const InArray q = as_q(q_in, self.robot.dof());
+nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name) {
+  const diffkin::Frame frame = frame_named(frame_name);
+  const diffkin::Order order = order_named(order_name);
   const int n = self.robot.dof();
-  if (q.ndim() == 1) {
-    Array out = new_array({6, size_t(n)});
-    RowMajor6X J(out.data(), 6, n);
-    self.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data(), n), frame, self.ws, J, order);
+  const nb::object q = q_array(q_in, n);
+  if (!is_batch(q)) {
+    nb::object out = empty({6, n});
+    RowMajor6X J(data_of(out), 6, n);
+    self.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), frame, self.ws, J, order);
     return out;
   }
-  const size_t N = q.shape(0);
-  Array out = new_array({N, 6, size_t(n)});
+  const npy_intp N = rows_of(q);
+  nb::object out = empty({N, 6, n});
+  double* J = data_of(out);
+  const double* Q = data_of(q);
   nb::gil_scoped_release release;
-  diffkin::Workspace ws(self.robot);
-  for (size_t k = 0; k < N; ++k) {
-    RowMajor6X J(out.data() + 6 * n * k, 6, n);
-    self.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data() + n * k, n), frame, ws, J, order);
-  }
+  self.robot.jacobian_batch(Q, N, frame, J, nullptr, order);
   return out;
 }
 
@@ -66,8 +123,11 @@ Array frames(PyRobot& self, nb::handle q_in) {
 
 }  // namespace
 
+void bind_analysis(nb::module_& m);  // python/src/analysis.cpp
+
 NB_MODULE(_core, m) {
   m.doc() = "Compiled core of diffkin. Use the package diffkin, not this module.";
+  if (_import_array() < 0) throw nb::python_error();
 
   m.def("_register_error_type", [](nb::object type) { error_type = type; });
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
@@ -148,9 +208,12 @@ NB_MODULE(_core, m) {
             }
             return out;
           }, "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
-      .def("fk", &fk, "q"_a, doc::fk)
+      .def("fk", &fk, "q"_a, nb::sig("def fk(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]"), doc::fk)
       .def("frames", &frames, "q"_a, doc::frames)
-      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", doc::jacobian)
+      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv",
+           nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: str = 'space', order: str = 'wv') "
+                   "-> numpy.typing.NDArray[numpy.float64]"),
+           doc::jacobian)
       .def("screws", [](const PyRobot& self, const std::string& form) {
             return matrix_out(self.robot.screws(form_of(form)));
           }, "form"_a = "space", doc::screws)
@@ -200,4 +263,6 @@ NB_MODULE(_core, m) {
     diffkin::se3::check_rigid(T, "T");
     return matrix_out(diffkin::se3::inverse(T));
   });
+
+  bind_analysis(m);
 }

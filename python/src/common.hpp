@@ -24,12 +24,13 @@ using RowMajor4 = Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>;
 
 [[noreturn]] inline void raise(const char* code, const std::string& message) { throw diffkin::Error(code, message); }
 
-/// A new C-ordered float64 numpy array of the given shape, zero-filled.
+/// A new C-ordered float64 numpy array of the given shape, uninitialised: every caller
+/// writes all of it.
 inline Array new_array(std::initializer_list<size_t> shape_list) {
   std::vector<size_t> shape(shape_list);
   size_t size = 1;
   for (size_t s : shape) size *= s;
-  double* data = new double[size]();
+  double* data = new double[size];
   nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<double*>(p); });
   return Array(data, shape.size(), shape.data(), owner);
 }

@@ -91,7 +91,7 @@ def test_nan_in_a_batch_names_the_joint() -> None:
     robot = dk.load(MODELS / "puma560.json")
     q = np.zeros((3, 6))
     q[2, 4] = np.nan
-    with pytest.raises(dk.DiffkinError, match=r"q\[4\]"):
+    with pytest.raises(dk.DiffkinError, match=r"q\[2\]\[4\]"):
         robot.jacobian(q)
 
 

@@ -7,14 +7,17 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <algorithm>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "dh.hpp"
 #include "joint.hpp"
+#include "kernel.hpp"
 #include "poe.hpp"
 #include "se3.hpp"
 
@@ -61,12 +64,23 @@ class Workspace {
   explicit Workspace(const Robot& robot);
 
   /// The number of chain joints this workspace was made for.
-  int chain_size() const { return static_cast<int>(axes_w_.cols()); }
+  int chain_size() const { return static_cast<int>(axes_w_.size() / 3); }
+
+  /// The end-effector pose T_w_e of the latest fk or jacobian call on this workspace.
+  Eigen::Matrix4d end_effector() const {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) T(row, col) = T_w_e_.R[3 * col + row];
+    }
+    for (int row = 0; row < 3; ++row) T(row, 3) = T_w_e_.p[row];
+    return T;
+  }
 
  private:
   friend class Robot;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> axes_w_;     // z of joint frame i, world coordinates
-  Eigen::Matrix<double, 3, Eigen::Dynamic> origins_w_;  // origin of joint frame i, world coordinates
+  std::vector<double> value_, sin_, cos_;  // per chain joint, padded to whole SIMD packs
+  std::vector<double> axes_w_, origins_w_;  // z and origin of joint frame i, world coordinates, 3 per joint
+  kernel::Pose<double> T_w_e_{};
 };
 
 /// An immutable serial manipulator, compiled from any description into the canonical chain
@@ -180,6 +194,7 @@ class Robot {
     robot.F_end_ = F_end_ * Eigen::Isometry3d(tool);
     robot.base_ = base * base_;
     robot.tool_ = tool_ * tool;
+    robot.compile();
     return robot;
   }
 
@@ -237,6 +252,7 @@ class Robot {
       link.offset = mimic ? mimic->offset : 0.0;
       robot.has_mimic_ = robot.has_mimic_ || mimic.has_value();
     }
+    robot.compile();
     return robot;
   }
 
@@ -274,7 +290,8 @@ class Robot {
   /// Allocation-free. Throws Error(q_shape, non_finite, wrong_shape).
   Eigen::Matrix4d fk(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
-    return forward(q, ws).matrix();
+    forward(q.data(), ws);
+    return ws.end_effector();
   }
 
   /// The base and the link frame of each chain joint in world coordinates, chain_size() + 1
@@ -308,36 +325,41 @@ class Robot {
       msg << "jacobian output: expected a 6 x " << dof() << " matrix, got " << J.rows() << " x " << J.cols();
       throw Error(errc::wrong_shape, msg.str());
     }
-    const Eigen::Isometry3d T_w_e = forward(q, ws);
-    const Eigen::Vector3d p = T_w_e.translation();
-    const Eigen::Matrix3d R_e_w = T_w_e.linear().transpose();
+    forward(q.data(), ws);
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
-    if (has_mimic_) J.setZero();
+    if (chain_.has_mimic) J.setZero();
     for (int i = 0; i < chain_size(); ++i) {
-      const Eigen::Vector3d z = ws.axes_w_.col(i);
-      const Eigen::Vector3d o = ws.origins_w_.col(i);
-      Eigen::Vector3d w, v;
-      if (links_[i].type == JointType::Prismatic) {
-        w.setZero();
-        v = z;
-      } else {
-        w = z;
-        v = (frame == Frame::Space ? o.cross(z) : z.cross(p - o)) + links_[i].pitch * z;
-      }
-      if (frame == Frame::Body) {
-        w = R_e_w * w;
-        v = R_e_w * v;
-      }
-      const Link& link = links_[i];
-      if (has_mimic_) {
-        J.template block<3, 1>(row_w, link.variable) += link.multiplier * w;
-        J.template block<3, 1>(row_v, link.variable) += link.multiplier * v;
-      } else {
-        J.template block<3, 1>(row_w, i) = w;
-        J.template block<3, 1>(row_v, i) = v;
+      double w[3], v[3];
+      kernel::column(chain_, i, static_cast<int>(frame), &ws.axes_w_[3 * i], &ws.origins_w_[3 * i], ws.T_w_e_, w, v);
+      const int col = chain_.variable[i];
+      const double m = chain_.multiplier[i];
+      for (int k = 0; k < 3; ++k) {
+        if (chain_.has_mimic) {
+          J(row_w + k, col) += m * w[k];
+          J(row_v + k, col) += m * v[k];
+        } else {
+          J(row_w + k, col) = w[k];
+          J(row_v + k, col) = v[k];
+        }
       }
     }
+  }
+
+  /// FK of N configurations at once: Q row-major (N, dof), T_out row-major (N, 4, 4).
+  /// SIMD across configurations, `threads` cores (0: all). Equals fk() to 1e-12.
+  /// Throws Error(non_finite) naming the configuration and joint.
+  void fk_batch(const double* Q, std::size_t N, double* T_out, int threads = 0) const {
+    batch(Q, N, Frame::Space, Order::WV, nullptr, T_out, threads);
+  }
+
+  /// Jacobians of N configurations at once: Q row-major (N, dof), J_out row-major
+  /// (N, 6, dof), and, unless null, T_out row-major (N, 4, 4). SIMD across configurations,
+  /// `threads` cores (0: all). Equals jacobian() to 1e-12.
+  /// Throws Error(non_finite) naming the configuration and joint.
+  void jacobian_batch(const double* Q, std::size_t N, Frame frame, double* J_out, double* T_out = nullptr,
+                      Order order = Order::WV, int threads = 0) const {
+    batch(Q, N, frame, order, J_out, T_out, threads);
   }
 
   /// The screws of the chain joints at home, one row (omega, v) each (chain_size() rows):
@@ -435,11 +457,13 @@ class Robot {
       msg << "q: expected " << dof() << " joint values, got " << q.size();
       throw Error(errc::q_shape, msg.str());
     }
-    for (int i = 0; i < dof(); ++i) {
-      if (!std::isfinite(q[i])) {
-        std::ostringstream msg;
-        msg << "q[" << i << "]: expected a finite joint value, got " << q[i];
-        throw Error(errc::non_finite, msg.str());
+    if (!std::isfinite((q.array() - q.array()).sum())) {  // NaN unless every entry is finite
+      for (int i = 0; i < dof(); ++i) {
+        if (!std::isfinite(q[i])) {
+          std::ostringstream msg;
+          msg << "q[" << i << "]: expected a finite joint value, got " << q[i];
+          throw Error(errc::non_finite, msg.str());
+        }
       }
     }
     if (ws.chain_size() != chain_size()) {
@@ -449,17 +473,179 @@ class Robot {
     }
   }
 
-  /// Walks the chain at q, storing each joint axis and origin in ws; returns T_w_e.
-  Eigen::Isometry3d forward(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
-    Eigen::Isometry3d T_w_j = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < chain_size(); ++i) {
-      const Link& link = links_[i];
-      T_w_j = T_w_j * link.F;
-      ws.axes_w_.col(i) = T_w_j.linear().col(2);
-      ws.origins_w_.col(i) = T_w_j.translation();
-      apply_joint(link, has_mimic_ ? joint_value(link, q) : q[i], T_w_j);
+  /// Walks the chain at q (dof values), filling ws: axes, origins and T_w_e. The sines and
+  /// cosines of all joints come from one vector call; each joint then turns two columns
+  /// of the running pose in place and multiplies it by the next fixed transform.
+  void forward(const double* q, Workspace& ws) const {
+    const int n = chain_size();
+    for (int i = 0; i < n; ++i) ws.value_[i] = chain_.multiplier[i] * q[chain_.variable[i]] + chain_.offset[i];
+    kernel::sincos_padded(ws.value_.data(), ws.sin_.data(), ws.cos_.data(), n);
+    Eigen::Matrix4d poses[2];
+    poses[0] = F4_[0];
+    for (int i = 0; i < n; ++i) {
+      Eigen::Matrix4d& A = poses[i & 1];
+      Eigen::Map<Eigen::Vector3d>(&ws.axes_w_[3 * i]) = A.col(2).head<3>();
+      Eigen::Map<Eigen::Vector3d>(&ws.origins_w_[3 * i]) = A.col(3).head<3>();
+      const kernel::Chain::Kind kind = chain_.kind[i];
+      if (kind != kernel::Chain::Prismatic) {
+        const double c = ws.cos_[i], s = ws.sin_[i];
+        const Eigen::Vector4d x = A.col(0);
+        A.col(0) = c * x + s * A.col(1);
+        A.col(1) = c * A.col(1) - s * x;
+      }
+      if (kind != kernel::Chain::Revolute) {
+        A.col(3) += ((kind == kernel::Chain::Screw ? chain_.pitch[i] : 1.0) * ws.value_[i]) * A.col(2);
+      }
+      poses[(i + 1) & 1].noalias() = A * (i + 1 < n ? F4_[i + 1] : F4_end_);
     }
-    return T_w_j * F_end_;
+    const Eigen::Matrix4d& E = poses[n & 1];
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) ws.T_w_e_.R[3 * col + row] = E(row, col);
+    }
+    for (int row = 0; row < 3; ++row) ws.T_w_e_.p[row] = E(row, 3);
+  }
+
+  /// Rebuilds the compiled chain from links_ and joints_; every change of either ends here.
+  void compile() {
+    const auto put = [](const Eigen::Isometry3d& T, double* out) {
+      for (int col = 0; col < 3; ++col) {
+        for (int row = 0; row < 3; ++row) out[3 * col + row] = T.linear()(row, col);
+      }
+      for (int row = 0; row < 3; ++row) out[9 + row] = T.translation()[row];
+    };
+    kernel::Chain chain;
+    chain.F.resize(12 * links_.size());
+    for (std::size_t i = 0; i < links_.size(); ++i) {
+      const Link& link = links_[i];
+      put(link.F, &chain.F[12 * i]);
+      chain.kind.push_back(link.type == JointType::Prismatic ? kernel::Chain::Prismatic
+                           : link.type == JointType::Screw   ? kernel::Chain::Screw
+                                                             : kernel::Chain::Revolute);
+      chain.pitch.push_back(link.pitch);
+      chain.variable.push_back(link.variable);
+      chain.multiplier.push_back(link.multiplier);
+      chain.offset.push_back(link.offset);
+    }
+    put(F_end_, chain.F_end);
+    chain.has_mimic = has_mimic_;
+    chain_ = std::move(chain);
+    F4_.clear();
+    for (const Link& link : links_) F4_.push_back(link.F.matrix());
+    F4_end_ = F_end_.matrix();
+  }
+
+  /// The batched FK and Jacobians: chunks of kernel::kLanes configurations through the
+  /// SIMD kernel, the rest through the single path, split over threads.
+  void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out, int threads) const {
+    const int n = dof();
+    for (std::size_t k = 0; k < N; ++k) {
+      for (int j = 0; j < n; ++j) {
+        if (!std::isfinite(Q[k * n + j])) {
+          std::ostringstream msg;
+          msg << "q[" << k << "][" << j << "]: expected a finite joint value, got " << Q[k * n + j];
+          throw Error(errc::non_finite, msg.str());
+        }
+      }
+    }
+    const std::size_t chunks = (N + kernel::kLanes - 1) / kernel::kLanes;
+    const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+    std::size_t workers = threads > 0 ? std::size_t(threads) : hardware;
+    workers = std::max<std::size_t>(1, std::min(workers, chunks / 64));  // >= 512 configurations each
+    const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
+      BatchBuffers buffers(chain_size());
+      Workspace ws(*this);
+      for (std::size_t chunk = first_chunk; chunk < last_chunk; ++chunk) {
+        const std::size_t k0 = chunk * kernel::kLanes;
+        if (k0 + kernel::kLanes <= N) {
+          evaluate_pack(Q, k0, frame, order, J_out, T_out, buffers);
+        } else {
+          for (std::size_t k = k0; k < N; ++k) evaluate_one(Q + k * n, k, frame, order, J_out, T_out, ws);
+        }
+      }
+    };
+    if (workers == 1) {
+      run(0, chunks);
+      return;
+    }
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(run, chunks * t / workers, chunks * (t + 1) / workers);
+    for (std::thread& thread : pool) thread.join();
+  }
+
+  struct BatchBuffers {
+    explicit BatchBuffers(int n) : value(n), sin(n), cos(n), axes(3 * n), origins(3 * n) {}
+    std::vector<kernel::Pack> value, sin, cos, axes, origins;
+  };
+
+  static void store_pose(const kernel::Pose<double>& E, double* T) {
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) T[4 * row + col] = E.R[3 * col + row];
+      T[4 * row + 3] = E.p[row];
+    }
+    T[12] = T[13] = T[14] = 0.0;
+    T[15] = 1.0;
+  }
+
+  void evaluate_one(const double* q, std::size_t k, Frame frame, Order order, double* J_out, double* T_out,
+                    Workspace& ws) const {
+    const int n = dof();
+    if (J_out) {
+      Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J(J_out + 6 * n * k, 6, n);
+      jacobian(Eigen::Map<const Eigen::VectorXd>(q, n), frame, ws, J, order);
+    } else {
+      forward(q, ws);
+    }
+    if (T_out) store_pose(ws.T_w_e_, T_out + 16 * k);
+  }
+
+  void evaluate_pack(const double* Q, std::size_t k0, Frame frame, Order order, double* J_out, double* T_out,
+                     BatchBuffers& b) const {
+    using kernel::Pack;
+    const int n = dof(), m = chain_size();
+    for (int i = 0; i < m; ++i) {
+      const int var = chain_.variable[i];
+      const Pack q([&](auto lane) { return Q[(k0 + lane) * n + var]; });
+      b.value[i] = chain_.multiplier[i] * q + chain_.offset[i];
+      kernel::sincos(b.value[i], b.sin[i], b.cos[i]);
+      if (kernel::stdx::any_of(kernel::stdx::abs(b.value[i]) > kernel::kSincosRange)) {
+        for (int lane = 0; lane < kernel::kLanes; ++lane) {
+          b.sin[i][lane] = std::sin(b.value[i][lane]);
+          b.cos[i][lane] = std::cos(b.value[i][lane]);
+        }
+      }
+    }
+    const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
+    if (T_out) {
+      for (int lane = 0; lane < kernel::kLanes; ++lane) {
+        kernel::Pose<double> E_lane;
+        for (int k = 0; k < 9; ++k) E_lane.R[k] = E.R[k][lane];
+        for (int k = 0; k < 3; ++k) E_lane.p[k] = E.p[k][lane];
+        store_pose(E_lane, T_out + 16 * (k0 + lane));
+      }
+    }
+    if (!J_out) return;
+    const int row_w = order == Order::WV ? ANGULAR : LINEAR;
+    const int row_v = order == Order::WV ? LINEAR : ANGULAR;
+    double* J0 = J_out + 6 * n * k0;
+    if (chain_.has_mimic) std::fill(J0, J0 + 6 * n * kernel::kLanes, 0.0);
+    for (int i = 0; i < m; ++i) {
+      Pack w[3], v[3];
+      kernel::column(chain_, i, static_cast<int>(frame), &b.axes[3 * i], &b.origins[3 * i], E, w, v);
+      const int col = chain_.variable[i];
+      const double mult = chain_.multiplier[i];
+      for (int lane = 0; lane < kernel::kLanes; ++lane) {
+        double* J = J0 + 6 * n * lane;
+        for (int k = 0; k < 3; ++k) {
+          if (chain_.has_mimic) {
+            J[(row_w + k) * n + col] += mult * w[k][lane];
+            J[(row_v + k) * n + col] += mult * v[k][lane];
+          } else {
+            J[(row_w + k) * n + col] = w[k][lane];
+            J[(row_v + k) * n + col] = v[k][lane];
+          }
+        }
+      }
+    }
   }
 
   std::vector<Link> links_;
@@ -467,12 +653,16 @@ class Robot {
   std::vector<int> variables_;     // chain index of each independent joint
   bool has_mimic_ = false;
   Eigen::Isometry3d F_end_ = Eigen::Isometry3d::Identity();
+  kernel::Chain chain_;  // compiled from links_ and joints_ by compile(): the batched kernels
+  std::vector<Eigen::Matrix4d> F4_;  // and the single path: F_i as 4x4
+  Eigen::Matrix4d F4_end_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d base_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d tool_ = Eigen::Matrix4d::Identity();
   std::string name_;
 };
 
 inline Workspace::Workspace(const Robot& robot)
-    : axes_w_(3, robot.chain_size()), origins_w_(3, robot.chain_size()) {}
+    : value_(kernel::padded(robot.chain_size()), 0.0), sin_(value_.size()), cos_(value_.size()),
+      axes_w_(3 * robot.chain_size()), origins_w_(3 * robot.chain_size()) {}
 
 }  // namespace diffkin
