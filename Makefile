@@ -34,6 +34,7 @@ docs: setup
 
 test-conformance: setup
 	python3 spec/conformance/check.py python
+	python3 spec/conformance/check.py cpp
 	if [ -x java/conformance ]; then python3 spec/conformance/check.py java; fi
 
 test-java:
