@@ -2,11 +2,12 @@
 #   make demo   FK and the three Jacobians of a built-in robot (installs what it needs)
 #   make test   every test of every language (installs what it needs)
 #   make docs   the documentation site, into build/site (mkdocs build --strict)
+#   make bench  diffkin against the peers, side by side; writes docs/performance.md
 
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors
+.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors bench
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -48,6 +49,14 @@ test-consumer:
 	cmake -S examples/cpp-consumer -B build/consumer/app -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/build/prefix >/dev/null
 	cmake --build build/consumer/app
 	build/consumer/app/consumer models/puma560.json
+
+# Benchmarks (not part of test): diffkin against Pinocchio, KDL, roboticstoolbox and
+# modern_robotics in one run; writes docs/performance.md and its plots.
+bench:
+	scripts/setup bench
+	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
+	cmake --build build/bench
+	.venv-peers/bin/python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
 
 vectors:
 	scripts/setup peers

@@ -24,10 +24,13 @@ inline Pack select(const Pack::mask_type& mask, const Pack& a, const Pack& b) {
   stdx::where(mask, out) = a;
   return out;
 }
-inline double round_nearest(double x) { return std::nearbyint(x); }
-inline Pack round_nearest(const Pack& x) { return stdx::nearbyint(x); }
-inline double floor_of(double x) { return std::floor(x); }
-inline Pack floor_of(const Pack& x) { return stdx::floor(x); }
+/// x rounded to the nearest integer, for |x| < 2^51: adding and removing 1.5 * 2^52 leaves
+/// no fraction bits (two additions, the same for every T).
+template <class T>
+inline T round_nearest(const T& x) {
+  constexpr double shifter = 6755399441055744.0;
+  return (x + shifter) - shifter;
+}
 
 /// |x| beyond which the three-part reduction below loses accuracy; such angles go to std::sin.
 inline constexpr double kSincosRange = 1e5;
@@ -54,7 +57,7 @@ inline void sincos(const T& x, T& s, T& c) {
                                                 z * (2.48015872894767294178e-05 +
                                                      z * (-2.75573143513906633035e-07 +
                                                           z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  const T quadrant = k - 4.0 * floor_of(k * 0.25);  // 0, 1, 2 or 3
+  const T quadrant = k - 4.0 * round_nearest(k * 0.25 - 0.375);  // k mod 4: 0, 1, 2 or 3
   const auto odd = (quadrant == 1.0) || (quadrant == 3.0);
   const T s0 = select(odd, cos_r, sin_r);
   const T c0 = select(odd, sin_r, cos_r);

@@ -548,17 +548,17 @@ class Robot {
       }
     }
     const std::size_t chunks = (N + kernel::kLanes - 1) / kernel::kLanes;
-    const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+    static const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());  // reads /sys: once
     std::size_t workers = threads > 0 ? std::size_t(threads) : hardware;
     workers = std::max<std::size_t>(1, std::min(workers, chunks / 64));  // >= 512 configurations each
     const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
       BatchBuffers buffers(chain_size());
-      Workspace ws(*this);
       for (std::size_t chunk = first_chunk; chunk < last_chunk; ++chunk) {
         const std::size_t k0 = chunk * kernel::kLanes;
         if (k0 + kernel::kLanes <= N) {
           evaluate_pack(Q, k0, frame, order, J_out, T_out, buffers);
         } else {
+          Workspace ws(*this);
           for (std::size_t k = k0; k < N; ++k) evaluate_one(Q + k * n, k, frame, order, J_out, T_out, ws);
         }
       }
@@ -615,11 +615,16 @@ class Robot {
       }
     }
     const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
+    // Each pack goes to memory whole, then its lanes to their configurations.
+    alignas(64) double lanes[6][kernel::kLanes];
     if (T_out) {
+      alignas(64) double pose[12][kernel::kLanes];
+      for (int k = 0; k < 9; ++k) E.R[k].copy_to(pose[k], kernel::stdx::vector_aligned);
+      for (int k = 0; k < 3; ++k) E.p[k].copy_to(pose[9 + k], kernel::stdx::vector_aligned);
       for (int lane = 0; lane < kernel::kLanes; ++lane) {
         kernel::Pose<double> E_lane;
-        for (int k = 0; k < 9; ++k) E_lane.R[k] = E.R[k][lane];
-        for (int k = 0; k < 3; ++k) E_lane.p[k] = E.p[k][lane];
+        for (int k = 0; k < 9; ++k) E_lane.R[k] = pose[k][lane];
+        for (int k = 0; k < 3; ++k) E_lane.p[k] = pose[9 + k][lane];
         store_pose(E_lane, T_out + 16 * (k0 + lane));
       }
     }
@@ -631,17 +636,19 @@ class Robot {
     for (int i = 0; i < m; ++i) {
       Pack w[3], v[3];
       kernel::column(chain_, i, static_cast<int>(frame), &b.axes[3 * i], &b.origins[3 * i], E, w, v);
+      for (int k = 0; k < 3; ++k) {
+        w[k].copy_to(lanes[row_w + k], kernel::stdx::vector_aligned);
+        v[k].copy_to(lanes[row_v + k], kernel::stdx::vector_aligned);
+      }
       const int col = chain_.variable[i];
       const double mult = chain_.multiplier[i];
       for (int lane = 0; lane < kernel::kLanes; ++lane) {
-        double* J = J0 + 6 * n * lane;
-        for (int k = 0; k < 3; ++k) {
+        double* J = J0 + 6 * n * lane + col;
+        for (int row = 0; row < 6; ++row) {
           if (chain_.has_mimic) {
-            J[(row_w + k) * n + col] += mult * w[k][lane];
-            J[(row_v + k) * n + col] += mult * v[k][lane];
+            J[row * n] += mult * lanes[row][lane];
           } else {
-            J[(row_w + k) * n + col] = w[k][lane];
-            J[(row_v + k) * n + col] = v[k][lane];
+            J[row * n] = lanes[row][lane];
           }
         }
       }

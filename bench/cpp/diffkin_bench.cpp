@@ -1,0 +1,153 @@
+// diffkin against Pinocchio and KDL in one run: FK plus the hybrid or space Jacobian of the
+// UR5 and Panda URDFs, chains of 6 to 100 joints, and batches. Every peer's answer is
+// checked against diffkin's before anything is timed.
+#include <benchmark/benchmark.h>
+
+#include <diffkin/io.hpp>
+#include <iostream>
+#include <random>
+
+#include "peers.hpp"
+
+namespace {
+
+struct Model {
+  std::string name;
+  diffkin::Robot robot;
+};
+
+std::vector<Model>& models() {
+  static std::vector<Model> all;
+  return all;
+}
+
+/// The robot's canonical chain as plain numbers (all joints revolute).
+bench::Chain plain_chain(const diffkin::Robot& robot) {
+  const std::vector<Eigen::Matrix4d> G = robot.chain_frames_home();
+  bench::Chain chain;
+  Eigen::Matrix4d previous = Eigen::Matrix4d::Identity();
+  const auto rows = [](const Eigen::Matrix4d& F) {
+    std::array<double, 12> out;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) out[4 * r + c] = F(r, c);
+    }
+    return out;
+  };
+  for (int i = 0; i < robot.chain_size(); ++i) {
+    chain.F.push_back(rows(diffkin::se3::inverse(previous) * G[i]));
+    previous = G[i];
+  }
+  chain.F_end = rows(diffkin::se3::inverse(previous) * G.back());
+  return chain;
+}
+
+/// A chain of n revolute joints with seeded random fixed transforms of about 0.1 m.
+diffkin::Robot random_chain(int n) {
+  std::mt19937 rng(n);
+  std::normal_distribution<double> normal;
+  std::vector<diffkin::ChainJoint> joints(n);
+  for (auto& joint : joints) {
+    Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
+    joint.F.linear() = Eigen::AngleAxisd(normal(rng), axis.normalized()).toRotationMatrix();
+    joint.F.translation() = 0.1 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+  }
+  Eigen::Isometry3d end = Eigen::Isometry3d::Identity();
+  end.translation() << 0.0, 0.0, 0.1;
+  return diffkin::Robot::from_chain(joints, end);
+}
+
+void check_peer(const Model& model, const char* peer, bench::Result (*evaluate)(const std::string&, const std::vector<double>&)) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  diffkin::Workspace ws(model.robot);
+  const int n = model.robot.dof();
+  Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> J(6, n);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> q(n);
+    for (double& x : q) x = angle(rng);
+    model.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, J, diffkin::Order::VW);
+    const Eigen::Matrix4d T = ws.end_effector();
+    const bench::Result result = evaluate(model.name, q);
+    double error = 0.0;
+    for (int k = 0; k < 6 * n; ++k) error = std::max(error, std::abs(J.data()[k] - result.J[k]));
+    for (int k = 0; k < 16; ++k) error = std::max(error, std::abs(T(k / 4, k % 4) - result.T[k]));
+    if (!(error < 1e-12)) {
+      std::cerr << "diffkin_bench: " << peer << " and diffkin differ by " << error << " on " << model.name << "\n";
+      std::exit(1);
+    }
+  }
+}
+
+void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, bool jacobian) {
+  diffkin::Workspace ws(*robot);
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(robot->dof(), 0.2, -0.6);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, robot->dof());
+  Eigen::Matrix4d T;
+  for (auto _ : state) {
+    if (jacobian) {
+      robot->jacobian(q, frame, ws, J);
+      T = ws.end_effector();
+    } else {
+      T = robot->fk(q, ws);
+    }
+    benchmark::DoNotOptimize(J.data());
+    benchmark::DoNotOptimize(T.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void batch(benchmark::State& state, const diffkin::Robot* robot, int threads) {
+  const std::size_t N = state.range(0);
+  const int n = robot->dof();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::vector<double> Q(N * n), J(N * 6 * n), T(N * 16);
+  for (double& x : Q) x = angle(rng);
+  for (auto _ : state) {
+    robot->jacobian_batch(Q.data(), N, diffkin::Frame::Hybrid, J.data(), T.data(), diffkin::Order::WV, threads);
+    benchmark::DoNotOptimize(J.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * N);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string urdf_dir = DIFFKIN_SPEC_DIR "/vectors/urdf";
+  models().push_back({"ur5", diffkin::load(urdf_dir + "/ur5.urdf", "base_link", "tool0")});
+  models().push_back({"panda", diffkin::load(urdf_dir + "/panda.urdf", "panda_link0", "panda_link8")});
+  std::vector<std::pair<std::string, bench::Chain>> chains;
+  for (int n : {6, 12, 25, 50, 100}) {
+    models().push_back({"chain" + std::to_string(n), random_chain(n)});
+  }
+  for (const Model& model : models()) {
+    if (model.name.rfind("chain", 0) == 0) chains.emplace_back(model.name, plain_chain(model.robot));
+  }
+  std::vector<std::pair<std::string, bench::Chain>> kdl_chains = chains;
+  kdl_chains.emplace_back("ur5", plain_chain(models()[0].robot));
+  kdl_chains.emplace_back("panda", plain_chain(models()[1].robot));
+  bench::register_pinocchio(urdf_dir, chains);
+  bench::register_kdl(kdl_chains);
+  for (const Model& model : models()) {
+    check_peer(model, "Pinocchio", bench::pinocchio_hybrid);
+    check_peer(model, "KDL", bench::kdl_hybrid);
+    const diffkin::Robot* robot = &model.robot;
+    benchmark::RegisterBenchmark(("single/hybrid/" + model.name + "/diffkin").c_str(),
+                                 [robot](benchmark::State& s) { single(s, robot, diffkin::Frame::Hybrid, true); });
+    benchmark::RegisterBenchmark(("single/space/" + model.name + "/diffkin").c_str(),
+                                 [robot](benchmark::State& s) { single(s, robot, diffkin::Frame::Space, true); });
+    benchmark::RegisterBenchmark(("single/fk/" + model.name + "/diffkin").c_str(),
+                                 [robot](benchmark::State& s) { single(s, robot, diffkin::Frame::Space, false); });
+  }
+  for (int threads : {1, 0}) {
+    const diffkin::Robot* ur5 = &models()[0].robot;
+    benchmark::RegisterBenchmark(("batch/hybrid/ur5/diffkin/threads:" + std::string(threads ? "1" : "all")).c_str(),
+                                 [ur5, threads](benchmark::State& s) { batch(s, ur5, threads); })
+        ->RangeMultiplier(8)->Range(8, 32768)->UseRealTime();
+  }
+  std::cerr << "diffkin_bench: Pinocchio and KDL agree with diffkin to 1e-12 on every model\n";
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}

@@ -1,0 +1,195 @@
+"""Runs the benchmarks side by side and writes docs/performance.md with its plots.
+
+    python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
+
+`make bench` builds what this needs and calls it. The C++ binary times diffkin, Pinocchio
+and KDL in one process (Google Benchmark, medians of repetitions); bench/python/bench.py
+times the Python APIs in one process. The page reports each time and its ratio to
+Pinocchio's, with the machine and the versions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import pathlib
+import platform
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+IMAGES = DOCS / "img"
+
+
+def run_cpp(binary: str) -> dict[str, float]:
+    """Median real time per iteration (ns) of every C++ benchmark, and items per second."""
+    out = subprocess.run([binary, "--benchmark_format=json", "--benchmark_repetitions=5",
+                          "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2s"],
+                         capture_output=True, text=True, check=True)
+    times = {}
+    for entry in json.loads(out.stdout)["benchmarks"]:
+        if entry.get("aggregate_name") != "median":
+            continue
+        name = entry["run_name"].removesuffix("/real_time")
+        if "items_per_second" in entry:
+            times[name] = 1e9 / entry["items_per_second"]  # ns per configuration
+        else:
+            times[name] = entry["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[entry["time_unit"]]
+    return times
+
+
+def machine() -> str:
+    model = "unknown processor"
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = os.getloadavg()[0]
+    return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; load average {load:.2f} at the start"
+
+
+def versions(python_results: dict) -> str:
+    def dpkg(package: str) -> str:
+        done = subprocess.run(["dpkg-query", "-W", "-f=${Version}", package], capture_output=True, text=True)
+        return done.stdout or "?"
+
+    gxx = subprocess.run(["g++", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+    parts = [f"{name} {version}" for name, version in python_results["versions"].items()]
+    parts += [f"KDL {dpkg('liborocos-kdl-dev')}", f"Google Benchmark {dpkg('libbenchmark-dev')}", gxx]
+    return ", ".join(parts)
+
+
+def ratio(a: float | None, b: float | None) -> str:
+    return f"{a / b:.2f}" if a and b else "n/a"
+
+
+def ns(value: float | None) -> str:
+    if value is None:
+        return "n/a"
+    return f"{value:.0f} ns" if value < 1e4 else f"{value / 1e3:.1f} us"
+
+
+def plots(cpp: dict[str, float], python_results: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    IMAGES.mkdir(exist_ok=True)
+    dofs = [6, 12, 25, 50, 100]
+    figure, axes = plt.subplots(figsize=(6, 4))
+    for peer, style in (("diffkin", "o-"), ("pinocchio", "s--"), ("kdl", "^:")):
+        times = [cpp.get(f"single/hybrid/chain{n}/{peer}") for n in dofs]
+        axes.plot(dofs, [t / n for t, n in zip(times, dofs)], style, label=peer)
+    axes.set_xlabel("joints")
+    axes.set_ylabel("FK + hybrid Jacobian, ns per joint")
+    axes.set_yscale("log")
+    axes.legend()
+    axes.set_title("Time per joint against chain length (C++)")
+    figure.tight_layout()
+    figure.savefig(IMAGES / "performance-dof.png", dpi=120)
+    figure, axes = plt.subplots(figsize=(6, 4))
+    sizes = [8, 64, 512, 4096, 32768]
+    for threads in ("1", "all"):
+        axes.plot(sizes, [cpp.get(f"batch/hybrid/ur5/diffkin/threads:{threads}/{N}") for N in sizes], "o-",
+                  label=f"C++, threads: {threads}")
+    python_batch = python_results["batch"]["ur5"]
+    axes.plot([1000, 10000, 100000], [python_batch[f"diffkin/{N}"] * 1e9 for N in (1000, 10000, 100000)], "s--",
+              label="Python")
+    axes.axhline(cpp["single/hybrid/ur5/diffkin"], color="grey", linestyle=":", label="one configuration, C++")
+    axes.set_xscale("log")
+    axes.set_yscale("log")
+    axes.set_xlabel("configurations in the batch")
+    axes.set_ylabel("ns per configuration")
+    axes.legend()
+    axes.set_title("UR5 FK + hybrid Jacobian in batches")
+    figure.tight_layout()
+    figure.savefig(IMAGES / "performance-batch.png", dpi=120)
+
+
+def page(cpp: dict[str, float], python_results: dict, command: str) -> str:
+    lines = ["# Performance", "",
+             "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
+             "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
+             "times drift between runs; the ratios, taken in the same process, are what to compare.", "",
+             f"- Machine: {machine()}", f"- Versions: {versions(python_results)}",
+             f"- Date: {datetime.date.today().isoformat()}", f"- Command: `{command}` (`make bench`)", "",
+             "## C++, one configuration: FK plus the Jacobian", "",
+             "The UR5 and Franka Panda from example-robot-data's URDFs (the Panda's finger joints locked in "
+             "Pinocchio's model). diffkin's `jacobian()` computes the end-effector pose with the Jacobian; "
+             "Pinocchio's `computeFrameJacobian` and KDL's `ChainFkSolverPos_recursive` + `ChainJntToJacSolver` "
+             "likewise. Target: at most 0.5 of Pinocchio's time.", "",
+             "| robot | Jacobian | diffkin | Pinocchio | KDL | diffkin / Pinocchio |", "|---|---|---|---|---|---|"]
+    for robot in ("ur5", "panda"):
+        for frame in ("hybrid", "space"):
+            d, p, k = (cpp.get(f"single/{frame}/{robot}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
+            lines.append(f"| {robot} | {frame} | {ns(d)} | {ns(p)} | {ns(k) if frame == 'hybrid' else 'n/a'} | {ratio(d, p)} |")
+        d, p = cpp.get(f"single/fk/{robot}/diffkin"), cpp.get(f"single/fk/{robot}/pinocchio")
+        lines.append(f"| {robot} | FK only | {ns(d)} | {ns(p)} | | {ratio(d, p)} |")
+    lines += ["", "## C++, chains of 6 to 100 joints", "",
+              "Seeded random chains of revolute joints (the same chain for every library). The time per joint "
+              "stays about constant: the cost is linear in the number of joints.", "",
+              "| joints | diffkin | per joint | Pinocchio | KDL | diffkin / Pinocchio |", "|---|---|---|---|---|---|"]
+    for n in (6, 12, 25, 50, 100):
+        d, p, k = (cpp.get(f"single/hybrid/chain{n}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
+        lines.append(f"| {n} | {ns(d)} | {d / n:.1f} ns | {ns(p)} | {ns(k)} | {ratio(d, p)} |")
+    lines += ["", "![time per joint against the number of joints](img/performance-dof.png)", "",
+              "## C++, batches", "",
+              "`Robot::jacobian_batch`: FK and the hybrid Jacobian of N UR5 configurations, SIMD across "
+              "configurations (`std::experimental::simd`, 8 doubles with AVX-512) and threads across the cores. "
+              "Each result equals the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; "
+              "per core, multiply the threaded figure by the cores used. Target: 30 ns per configuration per core.", "",
+              "| configurations | 1 thread | all cores |", "|---|---|---|"]
+    for N in (8, 64, 512, 4096, 32768):
+        lines.append(f"| {N} | {ns(cpp.get(f'batch/hybrid/ur5/diffkin/threads:1/{N}'))} | "
+                     f"{ns(cpp.get(f'batch/hybrid/ur5/diffkin/threads:all/{N}'))} |")
+    lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
+              "## Python", "",
+              "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "
+              "roboticstoolbox's `ETS.jacob0` and modern_robotics' `FKinSpace` + `JacobianSpace`, one configuration "
+              "per call, in one process. Target: at most Pinocchio's time.", "",
+              "| robot | diffkin | Pinocchio | roboticstoolbox | modern_robotics | diffkin / Pinocchio |",
+              "|---|---|---|---|---|---|"]
+    for robot, times in python_results["single"].items():
+        t = {peer: value * 1e9 for peer, value in times.items()}
+        lines.append(f"| {robot} | {ns(t['diffkin'])} | {ns(t['pinocchio'])} | {ns(t['roboticstoolbox'])} | "
+                     f"{ns(t['modern_robotics'])} | {ratio(t['diffkin'], t['pinocchio'])} |")
+    lines += ["", "Batches: `robot.jacobian(Q)` for Q of shape (N, n), the GIL released, against the C++ batch "
+              "(target: at most twice the C++ time per configuration).", "",
+              "| robot | N | Python, per configuration | C++ (all cores, 32768) | Python / C++ |", "|---|---|---|---|---|"]
+    cpp_batch = cpp.get("batch/hybrid/ur5/diffkin/threads:all/32768")
+    for robot, batch in python_results["batch"].items():
+        for N in (1000, 10000, 100000):
+            value = batch[f"diffkin/{N}"] * 1e9
+            lines.append(f"| {robot} | {N} | {ns(value)} | {ns(cpp_batch) if robot == 'ur5' else 'n/a'} | "
+                         f"{ratio(value, cpp_batch) if robot == 'ur5' else 'n/a'} |")
+        pk = batch.get("pytorch_kinematics/1000")
+        lines.append(f"| {robot} | pytorch_kinematics, 1000 | {ns(pk * 1e9) if pk else 'not installed'} | | |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cpp", required=True, help="the diffkin_bench binary")
+    parser.add_argument("--python", default=sys.executable, help="a Python with diffkin and the peers")
+    args = parser.parse_args()
+    command = f"python bench/report.py --cpp {args.cpp} --python {args.python}"
+    cpp = run_cpp(args.cpp)
+    python_results = json.loads(subprocess.run([args.python, str(ROOT / "bench" / "python" / "bench.py")],
+                                               capture_output=True, text=True, check=True).stdout)
+    plots(cpp, python_results)
+    (DOCS / "performance.md").write_text(page(cpp, python_results, command))
+    (ROOT / "build").mkdir(exist_ok=True)
+    (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
+    print((DOCS / "performance.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
