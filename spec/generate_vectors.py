@@ -669,6 +669,7 @@ URDF_ROBOTS = {
     # singular value there is 8e-8)
     "ur5": ("ur5_robot.urdf", "ur_description", "base_link", "tool0", 6, True),
     "panda": ("panda.urdf", "panda_description", "panda_link0", "panda_link8", 7, False),
+    "ur10": ("ur10_robot.urdf", "ur_description", "base_link", "tool0", 6, True),
 }
 
 

@@ -108,7 +108,7 @@ class ModelReader {
       Robot robot = model.contains("dh")    ? read_dh(model["dh"], angle_scale, base, tool)
                     : model.contains("poe") ? read_poe(model["poe"], angle_scale, base, tool)
                                             : read_urdf(model["urdf"], base, tool);
-      return robot.with_name(model.value("name", ""));
+      return model.contains("name") ? robot.with_name(model["name"].get<std::string>()) : robot;
     } catch (const Error& e) {
       if (std::string(e.what()).rfind(source_ + ": ", 0) == 0) throw;
       throw Error(e.code(), source_ + ": " + e.what());
