@@ -44,10 +44,12 @@ TEST(NoAllocation, FkAndJacobian) {
 }
 
 TEST(NoAllocation, CounterCounts) {
+  // A direct call of the replaceable operator new, which the compiler may not elide as it
+  // may a new-expression.
   const long before = allocations.load();
-  auto* p = new std::vector<double>(10);
-  delete p;
-  EXPECT_GE(allocations.load() - before, 2);
+  void* p = ::operator new(64);
+  ::operator delete(p);
+  EXPECT_EQ(allocations.load() - before, 1);
 }
 
 }  // namespace

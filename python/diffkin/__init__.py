@@ -17,6 +17,10 @@ _core._register_error_type(DiffkinError)
 from ._core import Robot  # noqa: E402
 from ._io import load, load_json, load_model, load_urdf, models, save, to_model, to_urdf, validate_model  # noqa: E402
 from . import se3, so3  # noqa: E402
+from . import analysis  # noqa: E402
+from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityReport,  # noqa: E402
+                       analytic_jacobian, check, ellipsoid, equivalent, hessian, jacobian_dot,
+                       manipulability, manipulability_gradient, singularities)
 
 ANGULAR = 0
 """Row offset of the angular half (omega) of a twist in order "wv"."""
@@ -26,3 +30,6 @@ LINEAR = 3
 __version__ = "0.1.0"
 __all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
            "to_model", "to_urdf", "validate_model"]
+__all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
+            "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
+            "singularities"]

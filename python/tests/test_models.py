@@ -69,3 +69,20 @@ def test_limits_and_names_are_read_in_degrees() -> None:
     assert robot.joint_names == [f"axis{i}" for i in range(1, 7)]
     np.testing.assert_allclose(robot.limits[2], np.radians([-110.0, 70.0]))
     assert np.all(np.isinf(dk.load("planar2r").limits))
+
+
+URDF = MODELS.parent / "spec" / "vectors" / "urdf"
+
+
+@pytest.mark.parametrize("name, urdf, base, tip", [("ur5", "ur5.urdf", "base_link", "tool0"),
+                                                    ("ur10", "ur10.urdf", "base_link", "tool0"),
+                                                    ("panda", "panda.urdf", "panda_link0", "panda_link8")])
+def test_built_in_models_are_their_urdfs_up_to_base_and_tool(name: str, urdf: str, base: str, tip: str) -> None:
+    """example-robot-data's URDF of the same robot: equal once a constant base and tool
+    offset are allowed. The UR URDFs turn base_link half a turn about z and tool0 against
+    the DH frame 6; the Panda's DH model ends at the flange, panda_link8."""
+    built_in, from_urdf = dk.load(name), dk.load(URDF / urdf, base=base, tip=tip)
+    report = dk.equivalent(built_in, from_urdf, samples=50, base_offset=True, tool_offset=True)
+    assert report.equivalent, str(report)
+    if name.startswith("ur"):
+        assert not dk.equivalent(built_in, from_urdf, samples=5).equivalent

@@ -10,5 +10,6 @@
 #include "poe.hpp"
 #include "robot.hpp"
 #include "jacobian.hpp"
+#include "analysis.hpp"
 #include "urdf.hpp"
 #include "io.hpp"
