@@ -61,3 +61,4 @@ bench:
 vectors:
 	scripts/setup peers
 	.venv-peers/bin/python spec/generate_vectors.py
+	.venv-peers/bin/python spec/generate_analysis_vectors.py

@@ -68,4 +68,6 @@ nav:
   - Which Jacobian do I have?: which-jacobian.md
   - The lesson, worked and checked: lesson.md
   - The lesson's errata: errata.md
+  - Analysis: analysis.md
+  - Performance: performance.md
   - API reference: api.md
