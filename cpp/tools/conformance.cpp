@@ -6,15 +6,7 @@
 
 namespace {
 
-nlohmann::json matrix(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
+using diffkin::io_detail::matrix_json;
 
 nlohmann::json respond(const std::string& text) {
   const nlohmann::json request = diffkin::io_detail::parse(text, "<stdin>");
@@ -36,11 +28,11 @@ nlohmann::json respond(const std::string& text) {
       if (!qs[k][j].is_number()) throw diffkin::Error(diffkin::errc::wrong_type, where + "[" + std::to_string(j) + "]: expected a number");
       q[j] = qs[k][j].get<double>();
     }
-    nlohmann::json result = {{"T", matrix(robot.fk(q, ws))}};
+    nlohmann::json result = {{"T", matrix_json(robot.fk(q, ws))}};
     for (const auto& [key, frame] : {std::pair<const char*, diffkin::Frame>{"J_space", diffkin::Frame::Space},
                                      {"J_body", diffkin::Frame::Body}, {"J_hybrid", diffkin::Frame::Hybrid}}) {
       robot.jacobian(q, frame, ws, J);
-      result[key] = matrix(J);
+      result[key] = matrix_json(J);
     }
     results.push_back(result);
   }
