@@ -56,6 +56,7 @@ bench:
 	scripts/setup bench
 	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
 	cmake --build build/bench
+	cd java && mvn -q -B -f bench/pom.xml package
 	.venv-peers/bin/python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
 
 vectors:

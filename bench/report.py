@@ -41,6 +41,18 @@ def run_cpp(binary: str) -> dict[str, float]:
     return times
 
 
+def run_java(jar: pathlib.Path) -> dict[str, float] | None:
+    """JMH's time (ns/op) and allocation (B/op) of one UR5 hybrid Jacobian, if the jar exists."""
+    if not jar.exists():
+        return None
+    result = ROOT / "build" / "jmh.json"
+    subprocess.run(["java", "-jar", str(jar), "-f", "1", "-wi", "3", "-i", "5", "-w", "1s", "-r", "1s",
+                    "-prof", "gc", "-rf", "json", "-rff", str(result)], capture_output=True, text=True, check=True)
+    entry = json.loads(result.read_text())[0]
+    return {"ns": entry["primaryMetric"]["score"], "error": entry["primaryMetric"]["scoreError"],
+            "bytes": entry["secondaryMetrics"]["gc.alloc.rate.norm"]["score"]}
+
+
 def machine() -> str:
     model = "unknown processor"
     try:
@@ -113,7 +125,7 @@ def plots(cpp: dict[str, float], python_results: dict) -> None:
     figure.savefig(IMAGES / "performance-batch.png", dpi=120)
 
 
-def page(cpp: dict[str, float], python_results: dict, command: str) -> str:
+def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | None, command: str) -> str:
     lines = ["# Performance", "",
              "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
              "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
@@ -171,6 +183,16 @@ def page(cpp: dict[str, float], python_results: dict, command: str) -> str:
                          f"{ratio(value, cpp_batch) if robot == 'ur5' else 'n/a'} |")
         pk = batch.get("pytorch_kinematics/1000")
         lines.append(f"| {robot} | pytorch_kinematics, 1000 | {ns(pk * 1e9) if pk else 'not installed'} | | |")
+    lines += ["", "## Java", "",
+              "JMH (`java/bench`, `-prof gc`) on one UR5 hybrid Jacobian (the standard-DH UR5) in the same run, "
+              "against the C++ time above. Targets: at most 1.5 times the C++ time, about 0 B/op.", ""]
+    if java:
+        cpp_ur5 = cpp.get("single/hybrid/ur5/diffkin")
+        lines += ["| Java | allocation | C++ | Java / C++ |", "|---|---|---|---|",
+                  f"| {java['ns']:.0f} ± {java['error']:.0f} ns | {java['bytes']:.3f} B/op | {ns(cpp_ur5)} | "
+                  f"{ratio(java['ns'], cpp_ur5)} |"]
+    else:
+        lines.append("Not measured: the JMH jar is missing (`cd java && mvn -q -f bench/pom.xml package`).")
     return "\n".join(lines) + "\n"
 
 
@@ -183,8 +205,9 @@ def main() -> int:
     cpp = run_cpp(args.cpp)
     python_results = json.loads(subprocess.run([args.python, str(ROOT / "bench" / "python" / "bench.py")],
                                                capture_output=True, text=True, check=True).stdout)
+    java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     plots(cpp, python_results)
-    (DOCS / "performance.md").write_text(page(cpp, python_results, command))
+    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command))
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
     print((DOCS / "performance.md").read_text())
