@@ -59,7 +59,7 @@ TEST(Io, MimicColumnsAddToTheLeader) {
 }
 
 TEST(Io, ExportRoundTrips) {
-  for (const std::string& name : {"ur5", "panda", "stanford", "iiwa14"}) {
+  for (const std::string name : {"ur5", "panda", "stanford", "iiwa14"}) {
     const Robot robot = load(name);
     const Robot from_model = from_json(to_json(robot));
     const Robot from_urdf = urdf::from_urdf(to_urdf(robot), "base_link", "tool0");

@@ -17,7 +17,7 @@ dka::Measure measure_of(const std::string& name) {
     if (name == dka::to_string(m)) return m;
   }
   if (name == "min_singular") return dka::Measure::MinSingularValue;  // the CLI's name
-  raise(dka::errc::unknown_measure, "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
+  raise(diffkin::errc::unknown_measure, "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
                                     "\"min_singular_value\" or \"isotropy\", got \"" + name + "\"");
 }
 
@@ -26,18 +26,18 @@ dka::Representation representation_of(const std::string& name) {
                                 dka::Representation::ExponentialCoordinates, dka::Representation::Quaternion}) {
     if (name == dka::to_string(r)) return r;
   }
-  raise(dka::errc::unknown_representation,
+  raise(diffkin::errc::unknown_representation,
         "representation: expected \"rpy\", \"zyx\", \"exp\" or \"quat\", got \"" + name + "\"");
 }
 
 dka::EllipsoidKind kind_of(const std::string& name) {
   if (name == "velocity") return dka::EllipsoidKind::Velocity;
   if (name == "force") return dka::EllipsoidKind::Force;
-  raise(dka::errc::unknown_ellipsoid, "kind: expected \"velocity\" or \"force\", got \"" + name + "\"");
+  raise(diffkin::errc::unknown_ellipsoid, "kind: expected \"velocity\" or \"force\", got \"" + name + "\"");
 }
 
 dka::Task task_of(int mask, double length, const std::string& frame) {
-  if (mask < 1 || mask > 63) raise(dka::errc::unknown_part, "part: expected a non-empty set of rows 0..5");
+  if (mask < 1 || mask > 63) raise(diffkin::errc::unknown_part, "part: expected a non-empty set of rows 0..5");
   return dka::Task(dka::Rows(static_cast<unsigned long>(mask)), frame_of(frame), length);
 }
 

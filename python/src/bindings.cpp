@@ -57,19 +57,6 @@ double* data_of(const nb::object& array) { return static_cast<double*>(PyArray_D
 npy_intp rows_of(const nb::object& array) { return PyArray_DIM(reinterpret_cast<PyArrayObject*>(array.ptr()), 0); }
 bool is_batch(const nb::object& array) { return PyArray_NDIM(reinterpret_cast<PyArrayObject*>(array.ptr())) == 2; }
 
-diffkin::Frame frame_named(const char* name) {
-  if (!std::strcmp(name, "space")) return diffkin::Frame::Space;
-  if (!std::strcmp(name, "body")) return diffkin::Frame::Body;
-  if (!std::strcmp(name, "hybrid")) return diffkin::Frame::Hybrid;
-  return frame_of(name);  // raises unknown_frame
-}
-
-diffkin::Order order_named(const char* name) {
-  if (!std::strcmp(name, "wv")) return diffkin::Order::WV;
-  if (!std::strcmp(name, "vw")) return diffkin::Order::VW;
-  return order_of(name);  // raises unknown_order
-}
-
 nb::object fk(PyRobot& self, nb::handle q_in) {
   const int n = self.robot.dof();
   const nb::object q = q_array(q_in, n);
@@ -88,8 +75,8 @@ nb::object fk(PyRobot& self, nb::handle q_in) {
 }
 
 nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name) {
-  const diffkin::Frame frame = frame_named(frame_name);
-  const diffkin::Order order = order_named(order_name);
+  const diffkin::Frame frame = frame_of(frame_name);
+  const diffkin::Order order = order_of(order_name);
   const int n = self.robot.dof();
   const nb::object q = q_array(q_in, n);
   if (!is_batch(q)) {
@@ -107,16 +94,17 @@ nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, cons
   return out;
 }
 
-Array frames(PyRobot& self, nb::handle q_in) {
-  const InArray q = as_q(q_in, self.robot.dof());
+nb::object frames(PyRobot& self, nb::handle q_in) {
   const int n = self.robot.dof();
-  const size_t N = q.ndim() == 1 ? 1 : q.shape(0);
-  const size_t count = size_t(self.robot.chain_size()) + 1;
-  Array out = q.ndim() == 1 ? new_array({count, 4, 4}) : new_array({N, count, 4, 4});
-  diffkin::Workspace ws(self.robot);
-  for (size_t k = 0; k < N; ++k) {
-    const auto poses = self.robot.frames(Eigen::Map<const Eigen::VectorXd>(q.data() + n * k, n), ws);
-    for (size_t i = 0; i < count; ++i) RowMajor4(out.data() + 16 * (count * k + i)) = poses[i];
+  const nb::object q = q_array(q_in, n);
+  const npy_intp N = is_batch(q) ? rows_of(q) : 1;
+  const npy_intp count = self.robot.chain_size() + 1;
+  nb::object out = is_batch(q) ? empty({N, count, 4, 4}) : empty({count, 4, 4});
+  double* T = data_of(out);
+  const double* Q = data_of(q);
+  for (npy_intp k = 0; k < N; ++k) {
+    const auto poses = self.robot.frames(Eigen::Map<const Eigen::VectorXd>(Q + n * k, n), self.ws);
+    for (npy_intp i = 0; i < count; ++i) RowMajor4(T + 16 * (count * k + i)) = poses[i];
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <diffkin/diffkin.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace nb = nanobind;
@@ -41,44 +42,23 @@ inline std::string shape_string(const InArray& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-/// q as a contiguous float64 array: numpy arrays pass through, sequences go through numpy.
-inline InArray as_q(nb::handle q, int dof) {
-  InArray array;
-  if (!nb::try_cast(q, array, false)) {
-    nb::object converted;
-    try {
-      converted = nb::module_::import_("numpy").attr("ascontiguousarray")(q, "dtype"_a = "float64");
-    } catch (nb::python_error& e) {
-      raise(diffkin::errc::q_shape, "q: expected an array of joint values, got " +
-                                        std::string(nb::str(nb::type_name(q.type())).c_str()));
-    }
-    array = nb::cast<InArray>(converted);
-  }
-  const bool ok = (array.ndim() == 1 || array.ndim() == 2) && array.shape(array.ndim() - 1) == size_t(dof);
-  if (!ok) {
-    raise(diffkin::errc::q_shape, "q: expected shape (" + std::to_string(dof) + ",) or (N, " +
-                                      std::to_string(dof) + "), got " + shape_string(array));
-  }
-  return array;
-}
-
-inline diffkin::Frame frame_of(const std::string& name) {
+inline diffkin::Frame frame_of(std::string_view name) {
   if (name == "space") return diffkin::Frame::Space;
   if (name == "body") return diffkin::Frame::Body;
   if (name == "hybrid") return diffkin::Frame::Hybrid;
-  raise(diffkin::errc::unknown_frame, "frame: expected \"space\", \"body\" or \"hybrid\", got \"" + name + "\"");
+  raise(diffkin::errc::unknown_frame, "frame: expected \"space\", \"body\" or \"hybrid\", got \"" + std::string(name) + "\"");
 }
 
-inline diffkin::Order order_of(const std::string& name) {
+inline diffkin::Order order_of(std::string_view name) {
   if (name == "wv") return diffkin::Order::WV;
   if (name == "vw") return diffkin::Order::VW;
-  raise(diffkin::errc::unknown_order, "order: expected \"wv\" or \"vw\", got \"" + name + "\"");
+  raise(diffkin::errc::unknown_order, "order: expected \"wv\" or \"vw\", got \"" + std::string(name) + "\"");
 }
 
-inline diffkin::PoeForm form_of(const std::string& name) {
+inline diffkin::PoeForm form_of(std::string_view name) {
   if (name == "space") return diffkin::PoeForm::Space;
   if (name == "body") return diffkin::PoeForm::Body;
-  raise(diffkin::errc::unknown_form, "form: expected \"space\" or \"body\", got \"" + name + "\"");
+  raise(diffkin::errc::unknown_form, "form: expected \"space\" or \"body\", got \"" + std::string(name) + "\"");
 }
 
 /// A Python object (dict, list, tuple, numpy array, number, string, bool, None) as JSON.

@@ -29,19 +29,6 @@
 namespace diffkin {
 namespace analysis {
 
-/// Error codes added by this module (stable strings; spec/CONVENTIONS.md §9 and
-/// docs/analysis.md). Every other input error uses the codes of diffkin::errc.
-namespace errc {
-inline constexpr const char* unknown_measure = "unknown_measure";
-inline constexpr const char* unknown_part = "unknown_part";
-inline constexpr const char* unknown_representation = "unknown_representation";
-inline constexpr const char* unknown_ellipsoid = "unknown_ellipsoid";
-inline constexpr const char* out_of_range = "out_of_range";
-inline constexpr const char* representation_singular = "representation_singular";
-inline constexpr const char* not_differentiable = "not_differentiable";
-inline constexpr const char* mimic_unsupported = "mimic_unsupported";
-}  // namespace errc
-
 /// Relative tolerance on singular values below which a direction counts as lost.
 inline constexpr double kSingularTolerance = 1e-9;
 /// Distance to a representation singularity (|cos pitch|, pi - |phi|) that raises.

@@ -37,6 +37,15 @@ inline constexpr const char* urdf_two_parents = "urdf_two_parents";
 inline constexpr const char* urdf_missing_link = "urdf_missing_link";
 inline constexpr const char* not_in_chain = "not_in_chain";
 inline constexpr const char* unsupported_joint = "unsupported_joint";
+// diffkin::analysis
+inline constexpr const char* unknown_measure = "unknown_measure";
+inline constexpr const char* unknown_part = "unknown_part";
+inline constexpr const char* unknown_representation = "unknown_representation";
+inline constexpr const char* unknown_ellipsoid = "unknown_ellipsoid";
+inline constexpr const char* out_of_range = "out_of_range";
+inline constexpr const char* representation_singular = "representation_singular";
+inline constexpr const char* not_differentiable = "not_differentiable";
+inline constexpr const char* mimic_unsupported = "mimic_unsupported";
 }  // namespace errc
 
 /// Thrown for every invalid input. what() says where (file, field path, joint), what was

@@ -3,6 +3,7 @@
 // lane). Robot uses it; users call Robot's methods.
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
 #include <experimental/simd>
@@ -97,12 +98,12 @@ struct Pose {
   T p[3];
 };
 
-/// The compiled chain: T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_end, each F as 12 doubles
-/// (column-major R, then p), with each joint's kind and its drive from q.
+/// The compiled chain: T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_end, with each joint's kind
+/// and its drive from q.
 struct Chain {
   enum Kind : unsigned char { Revolute, Prismatic, Screw };
-  std::vector<double> F;  // 12 per joint
-  double F_end[12];
+  std::vector<Eigen::Matrix4d> F;  // one per joint
+  Eigen::Matrix4d F_end = Eigen::Matrix4d::Identity();
   std::vector<Kind> kind;
   std::vector<double> pitch;
   std::vector<int> variable;  // joint value = multiplier * q[variable] + offset
@@ -111,16 +112,17 @@ struct Chain {
   int size() const { return static_cast<int>(kind.size()); }
 };
 
-/// out = A * F, for F given as 12 constants.
+/// out = A * F for a rigid F (column-major 4x4 constants).
 template <class T>
-inline void compose(const Pose<T>& A, const double* F, Pose<T>& out) {
+inline void compose(const Pose<T>& A, const Eigen::Matrix4d& F_in, Pose<T>& out) {
+  const double* F = F_in.data();
   for (int col = 0; col < 3; ++col) {
     for (int row = 0; row < 3; ++row) {
-      out.R[3 * col + row] = A.R[row] * F[3 * col] + A.R[3 + row] * F[3 * col + 1] + A.R[6 + row] * F[3 * col + 2];
+      out.R[3 * col + row] = A.R[row] * F[4 * col] + A.R[3 + row] * F[4 * col + 1] + A.R[6 + row] * F[4 * col + 2];
     }
   }
   for (int row = 0; row < 3; ++row) {
-    out.p[row] = A.p[row] + A.R[row] * F[9] + A.R[3 + row] * F[10] + A.R[6 + row] * F[11];
+    out.p[row] = A.p[row] + A.R[row] * F[12] + A.R[3 + row] * F[13] + A.R[6 + row] * F[14];
   }
 }
 
@@ -130,10 +132,12 @@ inline void compose(const Pose<T>& A, const double* F, Pose<T>& out) {
 template <class T>
 inline Pose<T> forward(const Chain& chain, const T* value, const T* s, const T* c, T* axes, T* origins) {
   Pose<T> poses[2];
-  for (int k = 0; k < 9; ++k) poses[0].R[k] = chain.F[k];
-  for (int k = 0; k < 3; ++k) poses[0].p[k] = chain.F[9 + k];
+  for (int col = 0; col < 3; ++col) {
+    for (int row = 0; row < 3; ++row) poses[0].R[3 * col + row] = chain.F[0](row, col);
+  }
+  for (int k = 0; k < 3; ++k) poses[0].p[k] = chain.F[0](k, 3);
   for (int i = 0; i < chain.size(); ++i) {
-    if (i > 0) compose(poses[(i - 1) & 1], &chain.F[12 * i], poses[i & 1]);
+    if (i > 0) compose(poses[(i - 1) & 1], chain.F[i], poses[i & 1]);
     Pose<T>& A = poses[i & 1];
     for (int k = 0; k < 3; ++k) {
       axes[3 * i + k] = A.R[6 + k];

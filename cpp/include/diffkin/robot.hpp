@@ -481,7 +481,7 @@ class Robot {
     for (int i = 0; i < n; ++i) ws.value_[i] = chain_.multiplier[i] * q[chain_.variable[i]] + chain_.offset[i];
     kernel::sincos_padded(ws.value_.data(), ws.sin_.data(), ws.cos_.data(), n);
     Eigen::Matrix4d poses[2];
-    poses[0] = F4_[0];
+    poses[0] = chain_.F[0];
     for (int i = 0; i < n; ++i) {
       Eigen::Matrix4d& A = poses[i & 1];
       Eigen::Map<Eigen::Vector3d>(&ws.axes_w_[3 * i]) = A.col(2).head<3>();
@@ -496,7 +496,7 @@ class Robot {
       if (kind != kernel::Chain::Revolute) {
         A.col(3) += ((kind == kernel::Chain::Screw ? chain_.pitch[i] : 1.0) * ws.value_[i]) * A.col(2);
       }
-      poses[(i + 1) & 1].noalias() = A * (i + 1 < n ? F4_[i + 1] : F4_end_);
+      poses[(i + 1) & 1].noalias() = A * (i + 1 < n ? chain_.F[i + 1] : chain_.F_end);
     }
     const Eigen::Matrix4d& E = poses[n & 1];
     for (int col = 0; col < 3; ++col) {
@@ -507,17 +507,9 @@ class Robot {
 
   /// Rebuilds the compiled chain from links_ and joints_; every change of either ends here.
   void compile() {
-    const auto put = [](const Eigen::Isometry3d& T, double* out) {
-      for (int col = 0; col < 3; ++col) {
-        for (int row = 0; row < 3; ++row) out[3 * col + row] = T.linear()(row, col);
-      }
-      for (int row = 0; row < 3; ++row) out[9 + row] = T.translation()[row];
-    };
     kernel::Chain chain;
-    chain.F.resize(12 * links_.size());
-    for (std::size_t i = 0; i < links_.size(); ++i) {
-      const Link& link = links_[i];
-      put(link.F, &chain.F[12 * i]);
+    for (const Link& link : links_) {
+      chain.F.push_back(link.F.matrix());
       chain.kind.push_back(link.type == JointType::Prismatic ? kernel::Chain::Prismatic
                            : link.type == JointType::Screw   ? kernel::Chain::Screw
                                                              : kernel::Chain::Revolute);
@@ -526,12 +518,9 @@ class Robot {
       chain.multiplier.push_back(link.multiplier);
       chain.offset.push_back(link.offset);
     }
-    put(F_end_, chain.F_end);
+    chain.F_end = F_end_.matrix();
     chain.has_mimic = has_mimic_;
     chain_ = std::move(chain);
-    F4_.clear();
-    for (const Link& link : links_) F4_.push_back(link.F.matrix());
-    F4_end_ = F_end_.matrix();
   }
 
   /// The batched FK and Jacobians: chunks of kernel::kLanes configurations through the
@@ -660,9 +649,7 @@ class Robot {
   std::vector<int> variables_;     // chain index of each independent joint
   bool has_mimic_ = false;
   Eigen::Isometry3d F_end_ = Eigen::Isometry3d::Identity();
-  kernel::Chain chain_;  // compiled from links_ and joints_ by compile(): the batched kernels
-  std::vector<Eigen::Matrix4d> F4_;  // and the single path: F_i as 4x4
-  Eigen::Matrix4d F4_end_ = Eigen::Matrix4d::Identity();
+  kernel::Chain chain_;  // compiled from links_ and joints_ by compile()
   Eigen::Matrix4d base_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d tool_ = Eigen::Matrix4d::Identity();
   std::string name_;
