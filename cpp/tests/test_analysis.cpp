@@ -259,7 +259,7 @@ TEST(Analysis, ManipulabilityGradientsMatchFiniteDifferences) {
         try {
           gradient = an::manipulability_gradient(robot, q, measure, task);
         } catch (const Error& e) {
-          EXPECT_EQ(e.code(), an::errc::not_differentiable);
+          EXPECT_EQ(e.code(), diffkin::errc::not_differentiable);
           continue;
         }
         an::AnalysisWorkspace ws(robot);
@@ -417,12 +417,12 @@ TEST(Analysis, RepresentationSingularitiesAreErrors) {
   for (double angle : {M_PI / 2, -M_PI / 2}) {
     for (an::Representation r : {an::Representation::RPY, an::Representation::ZYX}) {
       expect_error([&] { an::analytic_jacobian(pitch, VectorXd::Constant(1, angle), r); },
-                   an::errc::representation_singular, "pitch");
+                   diffkin::errc::representation_singular, "pitch");
     }
     EXPECT_TRUE(an::analytic_jacobian(pitch, VectorXd::Constant(1, angle), an::Representation::Quaternion).allFinite());
   }
   expect_error([&] { an::analytic_jacobian(yaw, VectorXd::Constant(1, M_PI), an::Representation::ExponentialCoordinates); },
-               an::errc::representation_singular, "not unique");
+               diffkin::errc::representation_singular, "not unique");
   EXPECT_EQ(an::representation_margin(Eigen::Matrix3d::Identity(), an::Representation::Quaternion),
             std::numeric_limits<double>::infinity());
   const MatrixXd near = an::analytic_jacobian(pitch, VectorXd::Constant(1, M_PI / 2 - 1e-6), an::Representation::ZYX);
@@ -530,20 +530,20 @@ TEST(Analysis, BadInputRaisesStableCodes) {
   bad[3] = std::numeric_limits<double>::quiet_NaN();
   expect_error([&] { an::hessian(puma, bad, Frame::Body, ws, ws.H); }, diffkin::errc::non_finite, "q[3]");
   expect_error([&] { an::manipulability(jacobian(puma, q, Frame::Hybrid), an::Measure::Yoshikawa, an::Part::Full, -1.0); },
-               an::errc::out_of_range, "length");
+               diffkin::errc::out_of_range, "length");
   expect_error([&] { an::manipulability(puma, q, an::Measure::Yoshikawa, an::Task(an::Rows()), ws); },
-               an::errc::unknown_part, "part");
+               diffkin::errc::unknown_part, "part");
   VectorXd wrist(6);
   wrist << 0.4, -0.9, 0.6, 1.1, 0.0, -0.5;
   expect_error([&] { an::manipulability_gradient(puma, wrist, an::Measure::Condition, an::Part::Full); },
-               an::errc::not_differentiable, "singular");
-  expect_error([&] { an::singularities(puma, q, an::Part::Full, 0.0); }, an::errc::out_of_range, "tolerance");
+               diffkin::errc::not_differentiable, "singular");
+  expect_error([&] { an::singularities(puma, q, an::Part::Full, 0.0); }, diffkin::errc::out_of_range, "tolerance");
   an::CheckOptions user;
   user.jacobian = [](const VectorXd&) { return Matrix6Xd::Zero(6, 4); };
   expect_error([&] { an::check(puma, q, user); }, diffkin::errc::wrong_shape, "jacobian(q)");
   an::EquivalenceOptions none;
   none.samples = 0;
-  expect_error([&] { an::equivalent(puma, puma, none); }, an::errc::out_of_range, "samples");
+  expect_error([&] { an::equivalent(puma, puma, none); }, diffkin::errc::out_of_range, "samples");
 }
 
 TEST(Analysis, AllocationFree) {
