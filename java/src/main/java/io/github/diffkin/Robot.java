@@ -444,7 +444,9 @@ public final class Robot {
     /**
      * Walks the canonical chain: leaves {@code T_w_e} in {@code ws.T}, each joint's world
      * axis and a point on it in {@code ws.z}, {@code ws.o}, and the link frames in
-     * {@code framesOut} when it is not null.
+     * {@code framesOut} when it is not null. The sines and cosines of all joints are taken
+     * first; the pose is kept in locals, and each joint is one rigid product {@code T F_i}
+     * followed by a turn of two columns in place ({@code T <- T J_i(q_i)}).
      */
     private void walk(double[] q, Workspace ws, double[] framesOut) {
         if (ws == null) {
@@ -452,37 +454,68 @@ public final class Robot {
         }
         ws.require(n);
         Check.q(q, variables.length);
-        double[] T = ws.T;
-        System.arraycopy(F, 0, T, 0, 16);
+        double[] value = ws.value, s = ws.s, c = ws.c, z = ws.z, o = ws.o, F = this.F;
+        for (int i = 0; i < n; i++) {
+            value[i] = column == null ? q[i] : multiplier[i] * q[column[i]] + offset[i];
+        }
+        SinCos.of(value, n, s, c);
         if (framesOut != null) {
             System.arraycopy(T_w_base, 0, framesOut, 0, 16);
         }
-        for (int i = 0; i < n; i++) {
+        double t00 = F[0], t01 = F[1], t02 = F[2], t03 = F[3];
+        double t10 = F[4], t11 = F[5], t12 = F[6], t13 = F[7];
+        double t20 = F[8], t21 = F[9], t22 = F[10], t23 = F[11];
+        for (int i = 0; i <= n; i++) {
             if (i > 0) {
-                SE3.multiply(T, 0, F, 16 * i, T, 0);
+                int b = 16 * i;
+                double b00 = F[b], b01 = F[b + 1], b02 = F[b + 2], b03 = F[b + 3];
+                double b10 = F[b + 4], b11 = F[b + 5], b12 = F[b + 6], b13 = F[b + 7];
+                double b20 = F[b + 8], b21 = F[b + 9], b22 = F[b + 10], b23 = F[b + 11];
+                double a0 = t00, a1 = t01, a2 = t02;
+                t00 = a0 * b00 + a1 * b10 + a2 * b20;
+                t01 = a0 * b01 + a1 * b11 + a2 * b21;
+                t02 = a0 * b02 + a1 * b12 + a2 * b22;
+                t03 += a0 * b03 + a1 * b13 + a2 * b23;
+                a0 = t10; a1 = t11; a2 = t12;
+                t10 = a0 * b00 + a1 * b10 + a2 * b20;
+                t11 = a0 * b01 + a1 * b11 + a2 * b21;
+                t12 = a0 * b02 + a1 * b12 + a2 * b22;
+                t13 += a0 * b03 + a1 * b13 + a2 * b23;
+                a0 = t20; a1 = t21; a2 = t22;
+                t20 = a0 * b00 + a1 * b10 + a2 * b20;
+                t21 = a0 * b01 + a1 * b11 + a2 * b21;
+                t22 = a0 * b02 + a1 * b12 + a2 * b22;
+                t23 += a0 * b03 + a1 * b13 + a2 * b23;
             }
-            ws.z[3 * i] = T[2]; ws.z[3 * i + 1] = T[6]; ws.z[3 * i + 2] = T[10];
-            ws.o[3 * i] = T[3]; ws.o[3 * i + 1] = T[7]; ws.o[3 * i + 2] = T[11];
-            move(T, types[i], pitch[i], column == null ? q[i] : multiplier[i] * q[column[i]] + offset[i]);
+            if (i == n) {
+                break;
+            }
+            z[3 * i] = t02; z[3 * i + 1] = t12; z[3 * i + 2] = t22;
+            o[3 * i] = t03; o[3 * i + 1] = t13; o[3 * i + 2] = t23;
+            double d = value[i];
+            if (types[i] != JointType.PRISMATIC) {
+                double ci = c[i], si = s[i], x, y;
+                x = t00; y = t01; t00 = ci * x + si * y; t01 = ci * y - si * x;
+                x = t10; y = t11; t10 = ci * x + si * y; t11 = ci * y - si * x;
+                x = t20; y = t21; t20 = ci * x + si * y; t21 = ci * y - si * x;
+                d *= pitch[i];
+            }
+            t03 += d * t02; t13 += d * t12; t23 += d * t22;
             if (framesOut != null) {
-                storeFrame(T, i, framesOut);
+                store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
+                storeFrame(ws.T, i, framesOut);
             }
         }
-        SE3.multiply(T, 0, F, 16 * n, T, 0);
+        store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
     }
 
-    /** {@code T <- T J(q)}: {@code Rz(q) Tz(h q)} (revolute, screw) or {@code Tz(q)} (prismatic). */
-    private static void move(double[] T, JointType type, double h, double q) {
-        if (type != JointType.PRISMATIC) {
-            double c = Math.cos(q), s = Math.sin(q);
-            for (int r = 0; r < 12; r += 4) {
-                double x = T[r], y = T[r + 1];
-                T[r] = c * x + s * y;
-                T[r + 1] = c * y - s * x;
-            }
-            q *= h;
-        }
-        T[3] += q * T[2]; T[7] += q * T[6]; T[11] += q * T[10];
+    private static void store(double[] T, double t00, double t01, double t02, double t03,
+                              double t10, double t11, double t12, double t13,
+                              double t20, double t21, double t22, double t23) {
+        T[0] = t00; T[1] = t01; T[2] = t02; T[3] = t03;
+        T[4] = t10; T[5] = t11; T[6] = t12; T[7] = t13;
+        T[8] = t20; T[9] = t21; T[10] = t22; T[11] = t23;
+        T[12] = 0; T[13] = 0; T[14] = 0; T[15] = 1;
     }
 
     private void storeFrame(double[] T_w_ji, int i, double[] framesOut) {

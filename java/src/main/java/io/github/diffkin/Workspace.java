@@ -15,6 +15,10 @@ public final class Workspace {
     final double[] z;
     /** World point {@code o_i} on each joint axis, {@code 3 * capacity}. */
     final double[] o;
+    /** Joint value, sine and cosine of each chain joint, {@code capacity} each. */
+    final double[] value;
+    final double[] s;
+    final double[] c;
     private final int capacity;
 
     /**
@@ -28,6 +32,9 @@ public final class Workspace {
         this.capacity = capacity;
         this.z = new double[3 * capacity];
         this.o = new double[3 * capacity];
+        this.value = new double[capacity];
+        this.s = new double[capacity];
+        this.c = new double[capacity];
     }
 
     /** @return the largest chain size this workspace serves */
