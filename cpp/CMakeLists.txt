@@ -67,4 +67,21 @@ if(DIFFKIN_BUILD_TESTS)
   include(GoogleTest)
   gtest_discover_tests(diffkin_tests)
   gtest_discover_tests(diffkin_alloc_test)
+  # The batched kernel has a code path per SIMD width: the tests above take the baseline's
+  # (two lanes); these take AVX2's (four) and AVX-512's (eight) where this processor runs them.
+  include(CheckCXXSourceRuns)
+  foreach(isa avx2 avx512f)
+    check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"${isa}\") ? 0 : 1; }" DIFFKIN_CPU_HAS_${isa})
+    if(DIFFKIN_CPU_HAS_${isa})
+      add_executable(diffkin_batch_${isa}_tests tests/test_batch.cpp)
+      target_link_libraries(diffkin_batch_${isa}_tests PRIVATE diffkin GTest::gtest_main pthread)
+      target_compile_options(diffkin_batch_${isa}_tests PRIVATE -Wall -Wextra -Wpedantic -m${isa} -mfma
+                             $<$<STREQUAL:${isa},avx512f>:-mavx512dq -mavx512vl>
+                             -Wno-maybe-uninitialized)  # GCC 12 inside its own AVX-512 intrinsics
+      target_compile_definitions(diffkin_batch_${isa}_tests PRIVATE
+        DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
+        DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+      gtest_discover_tests(diffkin_batch_${isa}_tests TEST_PREFIX "${isa}.")
+    endif()
+  endforeach()
 endif()

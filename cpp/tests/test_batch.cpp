@@ -1,6 +1,9 @@
 // The batched kernels (SIMD across configurations, threads across cores) give the single
 // path's results to 1e-12 (relative to the size of the values, which reach 1e5 m for the
 // prismatic joints driven to 2e5 below), for every frame, order, joint type and mimic joints.
+#include <atomic>
+#include <thread>
+
 #include "support.hpp"
 
 namespace diffkin::test {
@@ -50,6 +53,89 @@ TEST(Batch, EqualsTheSinglePath) {
   }
 }
 
+/// A chain of revolute joints whose axes are given in the world at home: axis i through
+/// point[i] along direction[i].
+Robot axes_robot(const std::vector<Eigen::Vector3d>& point, const std::vector<Eigen::Vector3d>& direction) {
+  std::vector<ChainJoint> joints(point.size());
+  Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+  for (std::size_t i = 0; i < point.size(); ++i) {
+    Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+    frame.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction[i]).toRotationMatrix();
+    frame.translation() = point[i];
+    joints[i].F = previous.inverse() * frame;
+    joints[i].type = i % 3 == 2 ? JointType::Screw : JointType::Revolute;
+    joints[i].pitch = i % 3 == 2 ? 0.05 : 0.0;
+    previous = frame;
+  }
+  Eigen::Isometry3d F_end = Eigen::Isometry3d::Identity();
+  F_end.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
+  return Robot::from_chain(joints, F_end);
+}
+
+TEST(Batch, AwkwardAxes) {
+  // Axes parallel, parallel up to rounding, coincident, nearly parallel (their common
+  // normal's foot 1e5 m away), crossing at right angles and at other angles.
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ(), x = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d tilted = Eigen::Vector3d(1e-6, 0.0, 1.0).normalized();
+  const Eigen::Vector3d rounded = Eigen::AngleAxisd(1e-17, x) * z;
+  const Robot robot = axes_robot(
+      {{0, 0, 0}, {0.4, 0, 0.1}, {0.8, 0.1, 0.1}, {0.8, 0.1, 0.1}, {0.9, 0.1, 0.5}, {1.0, 0.3, 0.5}, {1.0, 0.3, 0.2}, {1.0, 0.5, 0.2}},
+      {z, z, rounded, rounded, tilted, x, Eigen::Vector3d(0, 1, 1).normalized(), z});
+  for (std::size_t N : {8, 17}) expect_batch_equals_single(robot, N, 1);
+}
+
+/// Standard DH's Rz(theta) Tz(d) Tx(a) Rx(alpha).
+Eigen::Matrix4d dh_link(double theta, double d, double a, double alpha) {
+  Eigen::Matrix4d A = Eigen::Matrix4d::Identity();
+  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
+  A << ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, d, 0, 0, 0, 1;
+  return A;
+}
+
+TEST(Batch, PlansTheModifiedDhFormWhereItHolds) {
+  // A chain whose steps are DH links (the UR5's table, then random tables) takes the cheap
+  // form at every link; a step between axes not quite parallel (tilted by 1e-6 rad across
+  // their 0.3 m offset, so that their common normal's foot is 3e5 m away) keeps a general
+  // product.
+  std::mt19937 rng(52);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), length(-0.5, 0.5);
+  std::vector<std::vector<std::array<double, 4>>> tables = {{{0, 0.089159, 0, M_PI / 2}, {0, 0, -0.425, 0},
+                                                            {0, 0, -0.39225, 0}, {0, 0.10915, 0, M_PI / 2},
+                                                            {0, 0.09465, 0, -M_PI / 2}, {0, 0.0823, 0, 0}}};
+  for (int t = 0; t < 20; ++t) {
+    tables.emplace_back();
+    for (int i = 0; i < 7; ++i) tables.back().push_back({angle(rng), length(rng), length(rng), angle(rng)});
+  }
+  for (const auto& table : tables) {
+    kernel::Chain chain;
+    chain.F.push_back(random_pose(rng));
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      const Eigen::Matrix4d A = dh_link(table[i][0], table[i][1], table[i][2], table[i][3]);
+      if (i + 1 < table.size()) chain.F.push_back(A);
+      else chain.F_end = A;
+      chain.kind.push_back(kernel::Chain::Revolute);
+    }
+    kernel::plan_batch_walk(chain);
+    for (int i = 1; i < chain.size(); ++i) EXPECT_FALSE(chain.batch_link[i].general) << "link " << i;
+  }
+  kernel::Chain chain;
+  chain.kind.assign(3, kernel::Chain::Revolute);
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  chain.F.push_back(F);
+  F.block<3, 1>(0, 3) << 0.3, 0.0, 0.1;  // parallel to the first, 0.3 m away
+  chain.F.push_back(F);
+  F.block<3, 3>(0, 0) = Eigen::AngleAxisd(1e-6, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  F.block<3, 1>(0, 3) << 0.0, 0.3, 0.1;  // 0.3 m away across the tilt
+  chain.F.push_back(F);
+  kernel::plan_batch_walk(chain);
+  EXPECT_FALSE(chain.batch_link[1].general);
+  EXPECT_DOUBLE_EQ(chain.batch_link[1].a, 0.3);
+  EXPECT_EQ(chain.batch_link[1].sin_alpha, 0.0);
+  EXPECT_EQ(chain.batch_link[1].cos_alpha, 1.0);
+  EXPECT_DOUBLE_EQ(chain.batch_link[1].d0, 0.1);
+  EXPECT_TRUE(chain.batch_link[2].general);
+}
+
 TEST(Batch, MimicJoints) {
   const Robot robot = urdf::from_urdf(R"(<robot name="m"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
     <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3" rpy="0.2 0 0"/><axis xyz="0 1 0"/>
@@ -73,6 +159,27 @@ TEST(Batch, RejectsNonFiniteValues) {
     EXPECT_EQ(e.code(), "non_finite");
     EXPECT_NE(std::string(e.what()).find("q[13][4]"), std::string::npos) << e.what();
   }
+}
+
+TEST(ThreadPool, RunsEveryTaskOnceAndRethrows) {
+  ThreadPool pool(3);
+  ASSERT_EQ(pool.threads(), 4u);
+  for (std::size_t count : {1, 2, 4, 9}) {
+    std::vector<std::atomic<int>> ran(count);
+    pool.run(count, [&](std::size_t i) { ++ran[i]; });
+    for (std::size_t i = 0; i < count; ++i) EXPECT_EQ(ran[i], 1) << "task " << i << " of " << count;
+  }
+  EXPECT_THROW(pool.run(4, [](std::size_t i) { if (i == 2) throw Error(errc::wrong_shape, "task 2"); }), Error);
+  // Runs from several threads at once: one spreads over the pool, the others run alone.
+  std::atomic<int> total{0};
+  std::vector<std::thread> callers;
+  for (int t = 0; t < 4; ++t) {
+    callers.emplace_back([&] {
+      for (int k = 0; k < 50; ++k) pool.run(4, [&](std::size_t) { ++total; });
+    });
+  }
+  for (std::thread& caller : callers) caller.join();
+  EXPECT_EQ(total, 4 * 50 * 4);
 }
 
 TEST(Sincos, MatchesTheStandardLibrary) {

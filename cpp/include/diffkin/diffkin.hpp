@@ -8,6 +8,7 @@
 #include "joint.hpp"
 #include "dh.hpp"
 #include "poe.hpp"
+#include "thread_pool.hpp"
 #include "robot.hpp"
 #include "jacobian.hpp"
 #include "analysis.hpp"

@@ -4,34 +4,47 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <experimental/simd>
 #include <vector>
+#if defined(__AVX512F__) || defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace diffkin {
 namespace kernel {
 
 namespace stdx = std::experimental;
 
+/// Inlined into the batched kernel's loop, whatever the compiler's size heuristics say.
+#if defined(__GNUC__)
+#define DIFFKIN_KERNEL_INLINE inline __attribute__((always_inline))
+#else
+#define DIFFKIN_KERNEL_INLINE inline
+#endif
+
 /// The SIMD pack of the batched kernels: as many doubles as the target's widest vectors.
 using Pack = stdx::native_simd<double>;
 inline constexpr int kLanes = static_cast<int>(Pack::size());
 
-// Elementwise helpers with one spelling for double and for Pack.
-inline double select(bool mask, double a, double b) { return mask ? a : b; }
-inline Pack select(const Pack::mask_type& mask, const Pack& a, const Pack& b) {
-  Pack out = b;
-  stdx::where(mask, out) = a;
-  return out;
+// The bits of a double or of each lane of a Pack, as unsigned integers, and back.
+using Bits = stdx::rebind_simd_t<std::uint64_t, Pack>;
+inline std::uint64_t bits_of(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return bits;
 }
-/// x rounded to the nearest integer, for |x| < 2^51: adding and removing 1.5 * 2^52 leaves
-/// no fraction bits (two additions, the same for every T).
-template <class T>
-inline T round_nearest(const T& x) {
-  constexpr double shifter = 6755399441055744.0;
-  return (x + shifter) - shifter;
+inline double from_bits(std::uint64_t bits) {
+  double x;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
 }
+inline Bits bits_of(const Pack& x) { return stdx::__proposed::simd_bit_cast<Bits>(x); }
+inline Pack from_bits(const Bits& bits) { return stdx::__proposed::simd_bit_cast<Pack>(bits); }
 
 /// |x| beyond which the three-part reduction below loses accuracy; such angles go to std::sin.
 inline constexpr double kSincosRange = 1e5;
@@ -40,12 +53,17 @@ inline constexpr double kSincosRange = 1e5;
 /// (Cody-Waite), then the minimax polynomials of fdlibm's __kernel_sin and __kernel_cos on
 /// [-pi/4, pi/4]. The same arithmetic for every T, so a batch equals the single path.
 template <class T>
-inline void sincos(const T& x, T& s, T& c) {
+DIFFKIN_KERNEL_INLINE void sincos(const T& x, T& s, T& c) {
   constexpr double two_over_pi = 6.36619772367581382433e-01;
   constexpr double pio2_1 = 1.57079632673412561417e+00;  // first 33 bits of pi/2
   constexpr double pio2_2 = 6.07710050650619224932e-11;  // next 33 bits
   constexpr double pio2_3 = 2.02226624879595063154e-21;  // the rest
-  const T k = round_nearest(x * two_over_pi);
+  // x * 2/pi + 1.5 * 2^52 rounds to the integer k nearest x * 2/pi plus 1.5 * 2^52, whose
+  // low mantissa bits are k's (for |k| < 2^51): bit 0 picks the polynomial, bit 1 of k
+  // (of k + 1) is the sign of the sine (of the cosine).
+  constexpr double shifter = 6755399441055744.0;
+  const T shifted = x * two_over_pi + shifter;
+  const T k = shifted - shifter;
   const T r = ((x - k * pio2_1) - k * pio2_2) - k * pio2_3;
   const T z = r * r;
   const T sin_r = r + r * z * (-1.66666666666666324348e-01 +
@@ -58,12 +76,11 @@ inline void sincos(const T& x, T& s, T& c) {
                                                 z * (2.48015872894767294178e-05 +
                                                      z * (-2.75573143513906633035e-07 +
                                                           z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  const T quadrant = k - 4.0 * round_nearest(k * 0.25 - 0.375);  // k mod 4: 0, 1, 2 or 3
-  const auto odd = (quadrant == 1.0) || (quadrant == 3.0);
-  const T s0 = select(odd, cos_r, sin_r);
-  const T c0 = select(odd, sin_r, cos_r);
-  s = select(quadrant >= 2.0, -s0, s0);
-  c = select((quadrant == 1.0) || (quadrant == 2.0), -c0, c0);
+  const auto quadrant = bits_of(shifted);
+  const auto odd = 0 - (quadrant & 1);  // all ones where k is odd
+  const auto sin_bits = bits_of(sin_r), cos_bits = bits_of(cos_r);
+  s = from_bits(((cos_bits & odd) | (sin_bits & ~odd)) ^ ((quadrant & 2) << 62));
+  c = from_bits(((sin_bits & odd) | (cos_bits & ~odd)) ^ (((quadrant + 1) & 2) << 62));
 }
 
 /// The length of a buffer of n angles for sincos_padded: n rounded up to whole packs.
@@ -91,6 +108,120 @@ inline void sincos_padded(const double* x, double* s, double* c, int n) {
   }
 }
 
+/// Whether all of x[0 .. count) are finite: x * 0 is 0 for a finite x and NaN otherwise, a
+/// pack at a time.
+inline bool all_finite(const double* x, std::size_t count) {
+  Pack sum = 0.0;
+  std::size_t i = 0;
+  for (; i + kLanes <= count; i += kLanes) sum += Pack(x + i, stdx::element_aligned) * 0.0;
+  double rest = 0.0;
+  for (; i < count; ++i) rest += x[i] * 0.0;
+  return rest == 0.0 && stdx::all_of(sum == 0.0);
+}
+
+/// The number of rows of a lane block of `rows` rows: rows rounded up to whole blocks of
+/// kLanes rows, the unit transpose_lanes works in.
+inline int block_rows(int rows) { return (rows + kLanes - 1) / kLanes * kLanes; }
+
+#if defined(__AVX512F__)
+/// out[l] = lane l of in[0..8): a register transpose of an 8 x 8 tile.
+inline void transpose_tile(const __m512d in[8], __m512d out[8]) {
+  __m512d t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = _mm512_unpacklo_pd(in[k], in[k + 1]);      // a0 b0 a2 b2 a4 b4 a6 b6
+    t[k + 1] = _mm512_unpackhi_pd(in[k], in[k + 1]);  // a1 b1 a3 b3 a5 b5 a7 b7
+  }
+  for (int h = 0; h < 2; ++h) {  // rows 0-3 (h = 0) and 4-7, lanes paired 0/4, 2/6, 1/5, 3/7
+    u[4 * h + 0] = _mm512_shuffle_f64x2(t[4 * h + 0], t[4 * h + 2], 0x88);
+    u[4 * h + 1] = _mm512_shuffle_f64x2(t[4 * h + 0], t[4 * h + 2], 0xdd);
+    u[4 * h + 2] = _mm512_shuffle_f64x2(t[4 * h + 1], t[4 * h + 3], 0x88);
+    u[4 * h + 3] = _mm512_shuffle_f64x2(t[4 * h + 1], t[4 * h + 3], 0xdd);
+  }
+  for (int k = 0; k < 4; ++k) {
+    const int pair = k == 1 ? 2 : k == 2 ? 1 : k;  // u[0], u[2], u[1], u[3] hold lanes 0/4, 1/5, 2/6, 3/7
+    out[k] = _mm512_shuffle_f64x2(u[pair], u[4 + pair], 0x88);
+    out[k + 4] = _mm512_shuffle_f64x2(u[pair], u[4 + pair], 0xdd);
+  }
+}
+#elif defined(__AVX2__)
+/// out[l] = lane l of in[0..4): a register transpose of a 4 x 4 tile.
+inline void transpose_tile(const __m256d in[4], __m256d out[4]) {
+  const __m256d ab_lo = _mm256_unpacklo_pd(in[0], in[1]), ab_hi = _mm256_unpackhi_pd(in[0], in[1]);
+  const __m256d cd_lo = _mm256_unpacklo_pd(in[2], in[3]), cd_hi = _mm256_unpackhi_pd(in[2], in[3]);
+  out[0] = _mm256_permute2f128_pd(ab_lo, cd_lo, 0x20);
+  out[1] = _mm256_permute2f128_pd(ab_hi, cd_hi, 0x20);
+  out[2] = _mm256_permute2f128_pd(ab_lo, cd_lo, 0x31);
+  out[3] = _mm256_permute2f128_pd(ab_hi, cd_hi, 0x31);
+}
+#endif
+
+/// Turns a block of packs into one contiguous run per lane: dst[l * rows + r] = src[r * kLanes + l]
+/// for each lane l < kLanes and row r < rows. src holds block_rows(rows) packs, 64-byte
+/// aligned (the padding rows are read, never written out); dst needs no alignment. This is
+/// how the batched kernels store kLanes configurations' results, configuration after
+/// configuration: with AVX-512 or AVX2, a register transpose of kLanes x kLanes tiles.
+inline void transpose_lanes(const double* src, int rows, double* dst) {
+#if defined(__AVX512F__)
+  if constexpr (kLanes == 8) {
+    for (int r0 = 0; r0 < rows; r0 += 8) {
+      __m512d in[8], lane[8];
+      for (int k = 0; k < 8; ++k) in[k] = _mm512_load_pd(src + 8 * (r0 + k));
+      transpose_tile(in, lane);
+      const __mmask8 keep = static_cast<__mmask8>(rows - r0 >= 8 ? 0xff : (1u << (rows - r0)) - 1);
+      for (int l = 0; l < 8; ++l) _mm512_mask_storeu_pd(dst + l * rows + r0, keep, lane[l]);
+    }
+    return;
+  }
+#elif defined(__AVX2__)
+  if constexpr (kLanes == 4) {
+    for (int r0 = 0; r0 < rows; r0 += 4) {
+      __m256d in[4], lane[4];
+      for (int k = 0; k < 4; ++k) in[k] = _mm256_load_pd(src + 4 * (r0 + k));
+      transpose_tile(in, lane);
+      const int left = rows - r0;
+      const __m256i keep = _mm256_cmpgt_epi64(_mm256_set1_epi64x(left), _mm256_setr_epi64x(0, 1, 2, 3));
+      for (int l = 0; l < 4; ++l) _mm256_maskstore_pd(dst + l * rows + r0, keep, lane[l]);
+    }
+    return;
+  }
+#endif
+  for (int l = 0; l < kLanes; ++l) {
+    for (int r = 0; r < rows; ++r) dst[l * rows + r] = src[r * kLanes + l];
+  }
+}
+
+/// The inverse of transpose_lanes: dst[c * kLanes + l] = src[l * cols + c] for each lane
+/// l < kLanes and column c < cols, so that kLanes configurations of `cols` joint values
+/// become one pack per joint. dst holds block_rows(cols) packs, 64-byte aligned.
+inline void gather_lanes(const double* src, int cols, double* dst) {
+#if defined(__AVX512F__)
+  if constexpr (kLanes == 8) {
+    for (int c0 = 0; c0 < cols; c0 += 8) {
+      const __mmask8 keep = static_cast<__mmask8>(cols - c0 >= 8 ? 0xff : (1u << (cols - c0)) - 1);
+      __m512d in[8], out[8];
+      for (int l = 0; l < 8; ++l) in[l] = _mm512_maskz_loadu_pd(keep, src + l * cols + c0);
+      transpose_tile(in, out);
+      for (int k = 0; k < 8; ++k) _mm512_store_pd(dst + 8 * (c0 + k), out[k]);
+    }
+    return;
+  }
+#elif defined(__AVX2__)
+  if constexpr (kLanes == 4) {
+    for (int c0 = 0; c0 < cols; c0 += 4) {
+      const __m256i keep = _mm256_cmpgt_epi64(_mm256_set1_epi64x(cols - c0), _mm256_setr_epi64x(0, 1, 2, 3));
+      __m256d in[4], out[4];
+      for (int l = 0; l < 4; ++l) in[l] = _mm256_maskload_pd(src + l * cols + c0, keep);
+      transpose_tile(in, out);
+      for (int k = 0; k < 4; ++k) _mm256_store_pd(dst + 4 * (c0 + k), out[k]);
+    }
+    return;
+  }
+#endif
+  for (int c = 0; c < cols; ++c) {
+    for (int l = 0; l < kLanes; ++l) dst[c * kLanes + l] = src[l * cols + c];
+  }
+}
+
 /// A pose of scalar type T: rotation columns x, y, z and origin p, each (x, y, z).
 template <class T>
 struct Pose {
@@ -98,8 +229,19 @@ struct Pose {
   T p[3];
 };
 
+/// One step of the batched walk (plan_batch_walk): the link before joint i, either
+/// Tx(a) Rx(alpha) or, where that form does not hold to rounding, a general rigid G; then
+/// joint i's motion Rz(theta0 + angle) Tz(d0 + shift).
+struct BatchLink {
+  bool general = false;
+  double a = 0.0, cos_alpha = 1.0, sin_alpha = 0.0;
+  Eigen::Matrix4d G = Eigen::Matrix4d::Identity();
+  double theta0 = 0.0, cos_theta0 = 1.0, sin_theta0 = 0.0, d0 = 0.0;
+};
+
 /// The compiled chain: T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_end, with each joint's kind
-/// and its drive from q.
+/// and its drive from q; and the same chain as the batched kernel walks it,
+/// T(q) = start J'_1 L_2 J'_2 ... L_n J'_n F_end (plan_batch_walk).
 struct Chain {
   enum Kind : unsigned char { Revolute, Prismatic, Screw };
   std::vector<Eigen::Matrix4d> F;  // one per joint
@@ -109,12 +251,78 @@ struct Chain {
   std::vector<int> variable;  // joint value = multiplier * q[variable] + offset
   std::vector<double> multiplier, offset;
   bool has_mimic = false;
+  Eigen::Matrix4d batch_start = Eigen::Matrix4d::Identity();
+  std::vector<BatchLink> batch_link;  // one per joint; batch_link[0] is joint 1's motion only
   int size() const { return static_cast<int>(kind.size()); }
 };
 
+/// Plans the batched walk. Moving joint frame i along and about its own axis changes none
+/// of the chain's motions (J_i commutes with it), so each frame but the last is moved until
+/// its x axis is the common normal to the next joint's axis, its origin that normal's foot.
+/// Then the step between frames i-1 and i is Tx(a) Rx(alpha) Rz(theta0) Tz(d0), the modified
+/// DH form, and Rz(theta0) Tz(d0) joins joint i's motion: 30 flops a joint instead of a rigid
+/// product's 36 and a turn's 12. A step that does not take that form to 1e-14 (axes parallel
+/// up to rounding, a foot far away) stays a general product.
+inline void plan_batch_walk(Chain& chain) {
+  const int n = chain.size();
+  chain.batch_link.assign(n, BatchLink{});
+  if (n == 0) return;
+  std::vector<Eigen::Matrix4d> W(n);  // home world frames of the joints: as compiled, then moved
+  for (int i = 0; i < n; ++i) W[i] = i == 0 ? chain.F[0] : Eigen::Matrix4d(W[i - 1] * chain.F[i]);
+  std::vector<Eigen::Matrix4d> moved = W;
+  for (int i = 0; i + 1 < n; ++i) {  // the last frame stays: F_end follows it
+    const Eigen::Vector3d z = W[i].block<3, 1>(0, 2), o = W[i].block<3, 1>(0, 3);
+    const Eigen::Vector3d z_next = W[i + 1].block<3, 1>(0, 2), d = W[i + 1].block<3, 1>(0, 3) - o;
+    const Eigen::Vector3d normal = z.cross(z_next);
+    Eigen::Vector3d x;
+    double t = 0.0;  // the foot o + t z
+    if (normal.norm() > 1e-9) {
+      x = normal.normalized();
+      t = d.cross(z_next).dot(normal) / normal.squaredNorm();
+    } else {
+      const Eigen::Vector3d across = d - z * z.dot(d);
+      x = across.norm() > 1e-12 * (1.0 + d.norm()) ? Eigen::Vector3d(across.normalized())
+                                                    : Eigen::Vector3d(W[i].block<3, 1>(0, 0));
+    }
+    if (std::abs(t) > 1e3 * (1.0 + d.norm())) continue;
+    moved[i].block<3, 1>(0, 0) = x;
+    moved[i].block<3, 1>(0, 1) = z.cross(x);
+    moved[i].block<3, 1>(0, 3) = o + t * z;
+  }
+  chain.batch_start = moved[0];
+  for (int i = 1; i < n; ++i) {
+    BatchLink& link = chain.batch_link[i];
+    const Eigen::Isometry3d previous(moved[i - 1]);
+    const Eigen::Matrix4d D = (previous.inverse() * Eigen::Isometry3d(moved[i])).matrix();
+    // Rounding leaves 1e-17 where the description has 0 (a joint at 0, a link of no
+    // length): such parts are set to 0, so that the walk skips them.
+    const double scale = 1.0 + D.block<3, 1>(0, 3).cwiseAbs().maxCoeff();
+    const auto exact = [](double x, double unit) { return std::abs(x) <= 1e-15 * unit ? 0.0 : x; };
+    const double alpha = exact(std::atan2(-D(1, 2), D(2, 2)), 1.0), theta0 = exact(std::atan2(-D(0, 1), D(0, 0)), 1.0);
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    const double a = exact(D(0, 3), scale), d0 = exact(ca * D(2, 3) - sa * D(1, 3), scale);
+    Eigen::Matrix4d form = Eigen::Matrix4d::Identity();  // Tx(a) Rx(alpha) Rz(theta0) Tz(d0)
+    const double ct = std::cos(theta0), st = std::sin(theta0);
+    form.block<3, 3>(0, 0) << ct, -st, 0.0, ca * st, ca * ct, -sa, sa * st, sa * ct, ca;
+    form.block<3, 1>(0, 3) << a, -sa * d0, ca * d0;
+    if ((form - D).cwiseAbs().maxCoeff() <= 1e-14 * scale) {
+      link.a = a;
+      link.cos_alpha = ca;
+      link.sin_alpha = sa;
+      link.theta0 = theta0;
+      link.cos_theta0 = ct;
+      link.sin_theta0 = st;
+      link.d0 = d0;
+    } else {
+      link.general = true;
+      link.G = D;
+    }
+  }
+}
+
 /// out = A * F for a rigid F (column-major 4x4 constants).
 template <class T>
-inline void compose(const Pose<T>& A, const Eigen::Matrix4d& F_in, Pose<T>& out) {
+DIFFKIN_KERNEL_INLINE void compose(const Pose<T>& A, const Eigen::Matrix4d& F_in, Pose<T>& out) {
   const double* F = F_in.data();
   for (int col = 0; col < 3; ++col) {
     for (int row = 0; row < 3; ++row) {
@@ -126,38 +334,56 @@ inline void compose(const Pose<T>& A, const Eigen::Matrix4d& F_in, Pose<T>& out)
   }
 }
 
-/// Walks the chain for joint values whose sines and cosines are s, c (revolute and screw
-/// joints) and whose values are value (prismatic and screw joints). Writes joint i's
-/// world axis z_i and origin o_i (3 per joint) and returns T_w_e.
+/// The batched walk (plan_batch_walk) for joint values `value`; s and c are the sines and
+/// cosines of theta0 + value of the revolute and screw joints. Writes joint i's world axis
+/// z_i and a point o_i on it (3 per joint) and returns T_w_e.
 template <class T>
-inline Pose<T> forward(const Chain& chain, const T* value, const T* s, const T* c, T* axes, T* origins) {
-  Pose<T> poses[2];
+DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const T* s, const T* c, T* axes, T* origins) {
+  Pose<T> A, E;
   for (int col = 0; col < 3; ++col) {
-    for (int row = 0; row < 3; ++row) poses[0].R[3 * col + row] = chain.F[0](row, col);
+    for (int row = 0; row < 3; ++row) A.R[3 * col + row] = chain.batch_start(row, col);
   }
-  for (int k = 0; k < 3; ++k) poses[0].p[k] = chain.F[0](k, 3);
+  for (int k = 0; k < 3; ++k) A.p[k] = chain.batch_start(k, 3);
   for (int i = 0; i < chain.size(); ++i) {
-    if (i > 0) compose(poses[(i - 1) & 1], chain.F[i], poses[i & 1]);
-    Pose<T>& A = poses[i & 1];
+    const BatchLink& link = chain.batch_link[i];
+    if (i > 0 && link.general) {
+      compose(A, link.G, E);
+      A = E;
+    } else if (i > 0) {
+      if (link.a != 0.0) {
+        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.a * A.R[k];
+      }
+      if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0) {
+        for (int k = 0; k < 3; ++k) {
+          const T y = A.R[3 + k], z = A.R[6 + k];
+          A.R[3 + k] = link.cos_alpha * y + link.sin_alpha * z;
+          A.R[6 + k] = link.cos_alpha * z - link.sin_alpha * y;
+        }
+      }
+    }
     for (int k = 0; k < 3; ++k) {
       axes[3 * i + k] = A.R[6 + k];
       origins[3 * i + k] = A.p[k];
     }
-    if (chain.kind[i] == Chain::Prismatic) {
-      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + value[i] * A.R[6 + k];
-      continue;
+    const bool prismatic = chain.kind[i] == Chain::Prismatic;
+    if (!prismatic || link.theta0 != 0.0) {
+      const T ci = prismatic ? T(link.cos_theta0) : c[i], si = prismatic ? T(link.sin_theta0) : s[i];
+      for (int k = 0; k < 3; ++k) {
+        const T x = A.R[k], y = A.R[3 + k];
+        A.R[k] = ci * x + si * y;
+        A.R[3 + k] = ci * y - si * x;
+      }
     }
-    for (int k = 0; k < 3; ++k) {
-      const T x = A.R[k], y = A.R[3 + k];
-      A.R[k] = c[i] * x + s[i] * y;
-      A.R[3 + k] = c[i] * y - s[i] * x;
-    }
-    if (chain.kind[i] == Chain::Screw) {
-      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + (chain.pitch[i] * value[i]) * A.R[6 + k];
+    if (chain.kind[i] == Chain::Revolute) {
+      if (link.d0 != 0.0) {
+        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.d0 * A.R[6 + k];
+      }
+    } else {
+      const T shift = link.d0 + (prismatic ? value[i] : chain.pitch[i] * value[i]);
+      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + shift * A.R[6 + k];
     }
   }
-  Pose<T> E;
-  compose(poses[(chain.size() - 1) & 1], chain.F_end, E);
+  compose(A, chain.F_end, E);
   return E;
 }
 
@@ -165,7 +391,7 @@ inline Pose<T> forward(const Chain& chain, const T* value, const T* s, const T* 
 /// Writes joint i's Jacobian column, angular half w and linear half v, from its axis z and
 /// origin o and the end-effector pose E (spec/CONVENTIONS.md §4).
 template <class T>
-inline void column(const Chain& chain, int i, int frame, const T* z, const T* o, const Pose<T>& E, T* w, T* v) {
+DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, int frame, const T* z, const T* o, const Pose<T>& E, T* w, T* v) {
   if (chain.kind[i] == Chain::Prismatic) {
     for (int k = 0; k < 3; ++k) {
       w[k] = 0.0;

@@ -6,11 +6,12 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <new>
 #include <optional>
 #include <algorithm>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "kernel.hpp"
 #include "poe.hpp"
 #include "se3.hpp"
+#include "thread_pool.hpp"
 
 namespace diffkin {
 
@@ -347,7 +349,8 @@ class Robot {
   }
 
   /// FK of N configurations at once: Q row-major (N, dof), T_out row-major (N, 4, 4).
-  /// SIMD across configurations, `threads` cores (0: all). Equals fk() to 1e-12.
+  /// SIMD across configurations, `threads` cores (0: all; at most the cores, ThreadPool::shared()).
+  /// Equals fk() to 1e-12.
   /// Throws Error(non_finite) naming the configuration and joint.
   void fk_batch(const double* Q, std::size_t N, double* T_out, int threads = 0) const {
     batch(Q, N, Frame::Space, Order::WV, nullptr, T_out, threads);
@@ -355,7 +358,7 @@ class Robot {
 
   /// Jacobians of N configurations at once: Q row-major (N, dof), J_out row-major
   /// (N, 6, dof), and, unless null, T_out row-major (N, 4, 4). SIMD across configurations,
-  /// `threads` cores (0: all). Equals jacobian() to 1e-12.
+  /// `threads` cores (0: all; at most the cores, ThreadPool::shared()). Equals jacobian() to 1e-12.
   /// Throws Error(non_finite) naming the configuration and joint.
   void jacobian_batch(const double* Q, std::size_t N, Frame frame, double* J_out, double* T_out = nullptr,
                       Order order = Order::WV, int threads = 0) const {
@@ -520,6 +523,7 @@ class Robot {
     }
     chain.F_end = F_end_.matrix();
     chain.has_mimic = has_mimic_;
+    kernel::plan_batch_walk(chain);
     chain_ = std::move(chain);
   }
 
@@ -527,9 +531,10 @@ class Robot {
   /// SIMD kernel, the rest through the single path, split over threads.
   void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out, int threads) const {
     const int n = dof();
-    for (std::size_t k = 0; k < N; ++k) {
-      for (int j = 0; j < n; ++j) {
-        if (!std::isfinite(Q[k * n + j])) {
+    if (!kernel::all_finite(Q, N * n)) {
+      for (std::size_t k = 0; k < N; ++k) {
+        for (int j = 0; j < n; ++j) {
+          if (std::isfinite(Q[k * n + j])) continue;
           std::ostringstream msg;
           msg << "q[" << k << "][" << j << "]: expected a finite joint value, got " << Q[k * n + j];
           throw Error(errc::non_finite, msg.str());
@@ -537,15 +542,19 @@ class Robot {
       }
     }
     const std::size_t chunks = (N + kernel::kLanes - 1) / kernel::kLanes;
-    static const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());  // reads /sys: once
-    std::size_t workers = threads > 0 ? std::size_t(threads) : hardware;
-    workers = std::max<std::size_t>(1, std::min(workers, chunks / 64));  // >= 512 configurations each
+    ThreadPool& pool = ThreadPool::shared();
+    std::size_t workers = threads > 0 ? std::size_t(threads) : pool.threads();
+    workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), chunks / 32}));  // >= 256 configurations each
     const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
-      BatchBuffers buffers(chain_size());
+      BatchBuffers buffers(chain_size(), n);
       for (std::size_t chunk = first_chunk; chunk < last_chunk; ++chunk) {
         const std::size_t k0 = chunk * kernel::kLanes;
         if (k0 + kernel::kLanes <= N) {
-          evaluate_pack(Q, k0, frame, order, J_out, T_out, buffers);
+          switch (frame) {
+            case Frame::Space: evaluate_pack<static_cast<int>(Frame::Space)>(Q, k0, order, J_out, T_out, buffers); break;
+            case Frame::Body: evaluate_pack<static_cast<int>(Frame::Body)>(Q, k0, order, J_out, T_out, buffers); break;
+            case Frame::Hybrid: evaluate_pack<static_cast<int>(Frame::Hybrid)>(Q, k0, order, J_out, T_out, buffers); break;
+          }
         } else {
           Workspace ws(*this);
           for (std::size_t k = k0; k < N; ++k) evaluate_one(Q + k * n, k, frame, order, J_out, T_out, ws);
@@ -556,14 +565,32 @@ class Robot {
       run(0, chunks);
       return;
     }
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(run, chunks * t / workers, chunks * (t + 1) / workers);
-    for (std::thread& thread : pool) thread.join();
+    pool.run(workers, [&](std::size_t t) { run(chunks * t / workers, chunks * (t + 1) / workers); });
   }
 
+  /// The batched kernel's buffers, one set per thread: the joints' packs, and each pack's
+  /// results as rows of kLanes doubles (64-byte aligned) before they go to their configurations.
   struct BatchBuffers {
-    explicit BatchBuffers(int n) : value(n), sin(n), cos(n), axes(3 * n), origins(3 * n) {}
+    explicit BatchBuffers(int chain_size, int dof)
+        : value(chain_size), sin(chain_size), cos(chain_size), axes(3 * chain_size), origins(3 * chain_size),
+          q_rows(aligned_zeros(kernel::block_rows(dof) * kernel::kLanes)),
+          jacobian_rows(aligned_zeros(kernel::block_rows(6 * dof) * kernel::kLanes)),
+          pose_rows(aligned_zeros(16 * kernel::kLanes)) {
+      std::fill(pose_rows.get() + 15 * kernel::kLanes, pose_rows.get() + 16 * kernel::kLanes, 1.0);  // T[3][3]
+    }
+    struct AlignedDelete {
+      void operator()(double* p) const { ::operator delete[](p, std::align_val_t(64)); }
+    };
+    using Rows = std::unique_ptr<double[], AlignedDelete>;
+    static Rows aligned_zeros(std::size_t n) {
+      Rows rows(static_cast<double*>(::operator new[](n * sizeof(double), std::align_val_t(64))));
+      std::fill(rows.get(), rows.get() + n, 0.0);
+      return rows;
+    }
     std::vector<kernel::Pack> value, sin, cos, axes, origins;
+    Rows q_rows;         // row j = joint value j of the pack's configurations
+    Rows jacobian_rows;  // row r = J's entry r of the row-major 6 x dof Jacobian
+    Rows pose_rows;      // row r = T's entry r of the row-major 4 x 4 pose
   };
 
   static void store_pose(const kernel::Pose<double>& E, double* T) {
@@ -587,61 +614,77 @@ class Robot {
     if (T_out) store_pose(ws.T_w_e_, T_out + 16 * k);
   }
 
-  void evaluate_pack(const double* Q, std::size_t k0, Frame frame, Order order, double* J_out, double* T_out,
+  /// kLanes configurations from k0 on, in frame kFrame (a Frame, fixed at compile time).
+  template <int kFrame>
+  void evaluate_pack(const double* Q, std::size_t k0, Order order, double* J_out, double* T_out,
                      BatchBuffers& b) const {
     using kernel::Pack;
     const int n = dof(), m = chain_size();
+    constexpr auto aligned = kernel::stdx::vector_aligned;
+    kernel::gather_lanes(Q + k0 * n, n, b.q_rows.get());
+    Pack widest = 0.0;
     for (int i = 0; i < m; ++i) {
-      const int var = chain_.variable[i];
-      const Pack q([&](auto lane) { return Q[(k0 + lane) * n + var]; });
-      b.value[i] = chain_.multiplier[i] * q + chain_.offset[i];
-      kernel::sincos(b.value[i], b.sin[i], b.cos[i]);
-      if (kernel::stdx::any_of(kernel::stdx::abs(b.value[i]) > kernel::kSincosRange)) {
+      const Pack q(b.q_rows.get() + chain_.variable[i] * kernel::kLanes, aligned);
+      b.value[i] = q;
+      if (chain_.has_mimic) b.value[i] = chain_.multiplier[i] * q + chain_.offset[i];
+      if (chain_.kind[i] == kernel::Chain::Prismatic) continue;
+      const Pack angle = b.value[i] + chain_.batch_link[i].theta0;
+      kernel::sincos(angle, b.sin[i], b.cos[i]);
+      widest = kernel::stdx::max(widest, kernel::stdx::abs(angle));
+    }
+    if (kernel::stdx::any_of(widest > kernel::kSincosRange)) {
+      for (int i = 0; i < m; ++i) {
+        if (chain_.kind[i] == kernel::Chain::Prismatic) continue;
         for (int lane = 0; lane < kernel::kLanes; ++lane) {
-          b.sin[i][lane] = std::sin(b.value[i][lane]);
-          b.cos[i][lane] = std::cos(b.value[i][lane]);
+          const double angle = b.value[i][lane] + chain_.batch_link[i].theta0;
+          if (std::abs(angle) <= kernel::kSincosRange) continue;
+          b.sin[i][lane] = std::sin(angle);
+          b.cos[i][lane] = std::cos(angle);
         }
       }
     }
     const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
-    // Each pack goes to memory whole, then its lanes to their configurations.
-    alignas(64) double lanes[6][kernel::kLanes];
+    // Each result goes to a row of its pack's block, then transpose_lanes gives each lane's
+    // block to its configuration.
     if (T_out) {
-      alignas(64) double pose[12][kernel::kLanes];
-      for (int k = 0; k < 9; ++k) E.R[k].copy_to(pose[k], kernel::stdx::vector_aligned);
-      for (int k = 0; k < 3; ++k) E.p[k].copy_to(pose[9 + k], kernel::stdx::vector_aligned);
-      for (int lane = 0; lane < kernel::kLanes; ++lane) {
-        kernel::Pose<double> E_lane;
-        for (int k = 0; k < 9; ++k) E_lane.R[k] = pose[k][lane];
-        for (int k = 0; k < 3; ++k) E_lane.p[k] = pose[9 + k][lane];
-        store_pose(E_lane, T_out + 16 * (k0 + lane));
+      double* rows = b.pose_rows.get();
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) E.R[3 * col + row].copy_to(rows + (4 * row + col) * kernel::kLanes, aligned);
+        E.p[row].copy_to(rows + (4 * row + 3) * kernel::kLanes, aligned);
       }
+      kernel::transpose_lanes(rows, 16, T_out + 16 * k0);
     }
     if (!J_out) return;
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
-    double* J0 = J_out + 6 * n * k0;
-    if (chain_.has_mimic) std::fill(J0, J0 + 6 * n * kernel::kLanes, 0.0);
-    for (int i = 0; i < m; ++i) {
-      Pack w[3], v[3];
-      kernel::column(chain_, i, static_cast<int>(frame), &b.axes[3 * i], &b.origins[3 * i], E, w, v);
-      for (int k = 0; k < 3; ++k) {
-        w[k].copy_to(lanes[row_w + k], kernel::stdx::vector_aligned);
-        v[k].copy_to(lanes[row_v + k], kernel::stdx::vector_aligned);
+    double* rows = b.jacobian_rows.get();
+    const std::ptrdiff_t row_stride = std::ptrdiff_t(n) * kernel::kLanes;  // from J(r, c) to J(r + 1, c)
+    double* const J_w = rows + row_w * row_stride;
+    double* const J_v = rows + row_v * row_stride;
+    // Two loops, not one test inside: the test costs the loop a third of its speed.
+    if (!chain_.has_mimic) {
+      for (int i = 0; i < m; ++i) {
+        Pack w[3], v[3];
+        kernel::column(chain_, i, kFrame, &b.axes[3 * i], &b.origins[3 * i], E, w, v);
+        for (int k = 0; k < 3; ++k) {
+          w[k].copy_to(J_w + i * kernel::kLanes + k * row_stride, aligned);
+          v[k].copy_to(J_v + i * kernel::kLanes + k * row_stride, aligned);
+        }
       }
-      const int col = chain_.variable[i];
-      const double mult = chain_.multiplier[i];
-      for (int lane = 0; lane < kernel::kLanes; ++lane) {
-        double* J = J0 + 6 * n * lane + col;
-        for (int row = 0; row < 6; ++row) {
-          if (chain_.has_mimic) {
-            J[row * n] += mult * lanes[row][lane];
-          } else {
-            J[row * n] = lanes[row][lane];
-          }
+    } else {
+      std::fill(rows, rows + 6 * row_stride, 0.0);
+      for (int i = 0; i < m; ++i) {
+        Pack w[3], v[3];
+        kernel::column(chain_, i, kFrame, &b.axes[3 * i], &b.origins[3 * i], E, w, v);
+        double* const at_w = J_w + chain_.variable[i] * kernel::kLanes;
+        double* const at_v = J_v + chain_.variable[i] * kernel::kLanes;
+        for (int k = 0; k < 3; ++k) {
+          (Pack(at_w + k * row_stride, aligned) + chain_.multiplier[i] * w[k]).copy_to(at_w + k * row_stride, aligned);
+          (Pack(at_v + k * row_stride, aligned) + chain_.multiplier[i] * v[k]).copy_to(at_v + k * row_stride, aligned);
         }
       }
     }
+    kernel::transpose_lanes(rows, 6 * n, J_out + 6 * n * k0);
   }
 
   std::vector<Link> links_;

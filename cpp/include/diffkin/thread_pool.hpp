@@ -1,0 +1,150 @@
+// diffkin::ThreadPool: the worker threads of the batched kernels, started once and kept. A
+// sleeping thread takes tens of microseconds to wake on a virtual machine, as long as a
+// thread takes to start, so workers and caller spin for a while (kSpin) before they sleep:
+// batches that follow each other hand over in well under a microsecond.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+#if defined(__unix__) || defined(__APPLE__)
+#include <pthread.h>
+#endif
+
+namespace diffkin {
+
+class ThreadPool {
+ public:
+  /// How long an idle worker, or a caller waiting for its workers, spins before it sleeps.
+  static constexpr std::chrono::microseconds kSpin{200};
+
+  /// The pool the batched kernels use: one worker per core beside the calling thread,
+  /// started on first use.
+  /// Never destroyed: its workers end with the process. A child made by fork() has none of
+  /// them, so there every run of a pool made before the fork runs on the calling thread.
+  static ThreadPool& shared() {
+    static ThreadPool* const pool = [] {
+      ThreadPool* made = new ThreadPool(std::max(1u, std::thread::hardware_concurrency()) - 1);
+#if defined(__unix__) || defined(__APPLE__)
+      pthread_atfork(nullptr, nullptr, [] { forked().store(true); });
+#endif
+      return made;
+    }();
+    return *pool;
+  }
+
+  explicit ThreadPool(std::size_t workers) {
+    for (std::size_t i = 0; i < workers; ++i) workers_.emplace_back([this] { work(); });
+  }
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  ~ThreadPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& worker : workers_) worker.join();
+  }
+
+  /// The number of tasks one run can spread over threads: the workers and the caller.
+  std::size_t threads() const { return workers_.size() + 1; }
+
+  /// Runs task(i) for each i < count and returns when all have returned, rethrowing the
+  /// first exception. Task 0 runs on the calling thread, the others on workers; tasks beyond
+  /// threads(), or all of them while another thread's run holds the pool, run on the
+  /// calling thread in turn.
+  void run(std::size_t count, const std::function<void(std::size_t)>& task) {
+    std::unique_lock<std::mutex> exclusive(run_mutex_, std::try_to_lock);
+    const std::size_t spread = exclusive && !forked() ? std::min(count, threads()) : 1;
+    if (spread > 1) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        task_ = &task;
+        count_ = spread;
+        next_ = 1;
+        pending_ = spread - 1;
+        error_ = nullptr;
+        generation_.fetch_add(1, std::memory_order_release);
+      }
+      wake_.notify_all();
+    }
+    std::exception_ptr error;
+    for (std::size_t i = 0; i < count; i = i == 0 ? spread : i + 1) {  // the workers take 1 .. spread - 1
+      try {
+        task(i);
+      } catch (...) {
+        if (!error) error = std::current_exception();
+      }
+    }
+    if (spread > 1) {
+      spin([this] { return pending_.load(std::memory_order_acquire) == 0; });
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_.wait(lock, [this] { return pending_ == 0; });
+      task_ = nullptr;
+      if (!error) error = error_;
+    }
+    if (error) std::rethrow_exception(error);
+  }
+
+ private:
+  /// Set in a child process made by fork().
+  static std::atomic<bool>& forked() {
+    static std::atomic<bool> flag{false};
+    return flag;
+  }
+
+  /// Spins until done() or kSpin has passed.
+  template <class Done>
+  static void spin(Done done) {
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    for (int k = 1; !done(); ++k) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if (k % 64 == 0 && std::chrono::steady_clock::now() > until) return;
+    }
+  }
+
+  void work() {
+    std::size_t seen = 0;  // the generation of the latest run this worker took part in
+    for (;;) {
+      spin([&] { return generation_.load(std::memory_order_acquire) != seen || stop_.load(); });
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || (generation_ != seen && next_ < count_); });
+      if (stop_) return;
+      seen = generation_;
+      const std::size_t i = next_++;
+      const std::function<void(std::size_t)>* task = task_;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        (*task)(i);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      if (error && !error_) error_ = error;
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex run_mutex_;  // held by the run in progress
+  std::mutex mutex_;      // guards what follows
+  std::condition_variable wake_, done_;
+  const std::function<void(std::size_t)>* task_ = nullptr;
+  std::atomic<std::size_t> generation_{0}, pending_{0};  // read while spinning, written under mutex_
+  std::size_t count_ = 0, next_ = 0;
+  std::exception_ptr error_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace diffkin
