@@ -154,13 +154,20 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
     lines += ["", "![time per joint against the number of joints](img/performance-dof.png)", "",
               "## C++, batches", "",
               "`Robot::jacobian_batch`: FK and the hybrid Jacobian of N UR5 configurations, SIMD across "
-              "configurations (`std::experimental::simd`, 8 doubles with AVX-512) and threads across the cores. "
-              "Each result equals the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; "
-              "per core, multiply the threaded figure by the cores used. Target: 30 ns per configuration per core.", "",
-              "| configurations | 1 thread | all cores |", "|---|---|---|"]
+              "configurations (`std::experimental::simd`, 8 doubles with AVX-512) and the cores of a kept thread "
+              "pool (`ThreadPool`). The batched walk takes each link in the modified DH form Tx(a) Rx(alpha), "
+              "joint frames moved along their axes to the common normals (30 flops a joint), and register "
+              "transposes turn each pack of results into whole rows of the row-major output. Each result equals "
+              "the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; a core's time is the "
+              "wall time times the cores used (one worker per 256 configurations, at most all cores). Target: "
+              "30 ns per configuration per core.", "",
+              "| configurations | 1 thread | all cores, wall | all cores, per core |", "|---|---|---|---|"]
+    cores = os.cpu_count() or 1
     for N in (8, 64, 512, 4096, 32768):
-        lines.append(f"| {N} | {ns(cpp.get(f'batch/hybrid/ur5/diffkin/threads:1/{N}'))} | "
-                     f"{ns(cpp.get(f'batch/hybrid/ur5/diffkin/threads:all/{N}'))} |")
+        wall = cpp.get(f'batch/hybrid/ur5/diffkin/threads:all/{N}')
+        used = max(1, min(cores, N // 256))
+        lines.append(f"| {N} | {ns(cpp.get(f'batch/hybrid/ur5/diffkin/threads:1/{N}'))} | {ns(wall)} | "
+                     f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) |")
     lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
               "## Python", "",
               "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "
@@ -182,7 +189,13 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
             lines.append(f"| {robot} | {N} | {ns(value)} | {ns(cpp_batch) if robot == 'ur5' else 'n/a'} | "
                          f"{ratio(value, cpp_batch) if robot == 'ur5' else 'n/a'} |")
         pk = batch.get("pytorch_kinematics/1000")
-        lines.append(f"| {robot} | pytorch_kinematics, 1000 | {ns(pk * 1e9) if pk else 'not installed'} | | |")
+        mine = batch["diffkin/1000"] * 1e9
+        lines.append(f"| {robot} | pytorch_kinematics (CPU, float64), 1000 | "
+                     f"{ns(pk * 1e9) if pk else 'not installed'} | | diffkin / pytorch_kinematics: "
+                     f"{ratio(mine, pk * 1e9) if pk else 'n/a'} |")
+    lines += ["", "pytorch_kinematics reads a URDF's `rpy` angles as float32 (its `urdf.py`) whatever the chain's "
+              "dtype, so its float64 Jacobians differ from diffkin's, Pinocchio's and roboticstoolbox's by about "
+              "2e-8; the benchmark checks it to 1e-7, the other peers to 1e-9."]
     lines += ["", "## Java", "",
               "JMH (`java/bench`, `-prof gc`) on one UR5 hybrid Jacobian (the standard-DH UR5) in the same run, "
               "against the C++ time above. Targets: at most 1.5 times the C++ time, about 0 B/op.", ""]

@@ -72,10 +72,12 @@ def mr_peer(robot: dk.Robot):
 
 
 def pytorch_kinematics_peer(path: pathlib.Path, tip: str):
-    import pytorch_kinematics as pk
     import torch
 
-    chain = pk.build_serial_chain_from_urdf(path.read_text(), tip).to(dtype=torch.float64)
+    torch.set_default_dtype(torch.float64)  # before the import: else its constants are float32
+    import pytorch_kinematics as pk
+
+    chain = pk.build_serial_chain_from_urdf(path.read_bytes(), tip).to(dtype=torch.float64)
     return lambda Q: chain.jacobian(torch.as_tensor(Q)).numpy()
 
 
@@ -115,7 +117,9 @@ def main() -> None:
         try:
             pk_jacobian = pytorch_kinematics_peer(URDF / file, tip)
             Q = rng.uniform(-np.pi, np.pi, (1000, robot.dof))
-            check(name, "pytorch_kinematics", robot.jacobian(Q, "hybrid", "vw"), pk_jacobian(Q))
+            # pytorch_kinematics reads a URDF's rpy angles as float32 (its urdf.py), whatever
+            # the chain's dtype: its Jacobians are off by about 2e-8.
+            check(name, "pytorch_kinematics", robot.jacobian(Q, "hybrid", "vw"), pk_jacobian(Q), tol=1e-7)
             batch["pytorch_kinematics/1000"] = per_call(lambda Q=Q: pk_jacobian(Q), budget=0.3, repeats=5) / 1000
         except ImportError:
             batch["pytorch_kinematics/1000"] = None

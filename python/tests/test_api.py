@@ -40,6 +40,36 @@ def test_batches_equal_single_evaluations(puma: dk.Robot) -> None:
     np.testing.assert_array_equal(puma.frames(Q)[3], puma.frames(Q[3]))
 
 
+def test_large_batches_equal_single_evaluations_to_1e_12() -> None:
+    # 1000 configurations take the SIMD kernel on every core; the models cover DH, PoE with
+    # prismatic and screw joints, and URDF.
+    rng = np.random.default_rng(1)
+    for name in ("puma560", "stanford", "panda", "ur10"):
+        robot = dk.load(name)
+        Q = rng.uniform(-3, 3, (1000, robot.dof))
+        for frame in ("space", "body", "hybrid"):
+            batch, poses = robot.jacobian(Q, frame), robot.fk(Q)
+            for k in range(0, 1000, 37):
+                np.testing.assert_allclose(batch[k], robot.jacobian(Q[k], frame), rtol=0, atol=1e-12)
+                np.testing.assert_allclose(poses[k], robot.fk(Q[k]), rtol=0, atol=1e-12)
+
+
+def test_batches_work_in_a_forked_child(puma: dk.Robot) -> None:
+    # The worker threads of the parent are not in a child made by fork(): there the batch
+    # runs on the calling thread instead of waiting for them.
+    import multiprocessing
+
+    Q = np.random.default_rng(2).uniform(-np.pi, np.pi, (4000, 6))
+    expected = puma.jacobian(Q)
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        in_child = pool.apply(_batch_in_child, (Q,))
+    np.testing.assert_array_equal(in_child, expected)
+
+
+def _batch_in_child(Q: np.ndarray) -> np.ndarray:
+    return dk.load(MODELS / "puma560.json").jacobian(Q)
+
+
 def test_order_vw_swaps_the_halves(puma: dk.Robot) -> None:
     q = np.linspace(-1, 1, 6)
     J_wv, J_vw = puma.jacobian(q, "hybrid", "wv"), puma.jacobian(q, "hybrid", "vw")
