@@ -46,7 +46,7 @@ def run_java(jar: pathlib.Path) -> dict[str, float] | None:
     if not jar.exists():
         return None
     result = ROOT / "build" / "jmh.json"
-    subprocess.run(["java", "-jar", str(jar), "-f", "1", "-wi", "3", "-i", "5", "-w", "1s", "-r", "1s",
+    subprocess.run(["java", "-jar", str(jar), "-f", "2", "-wi", "3", "-i", "5", "-w", "1s", "-r", "1s",
                     "-prof", "gc", "-rf", "json", "-rff", str(result)], capture_output=True, text=True, check=True)
     entry = json.loads(result.read_text())[0]
     return {"ns": entry["primaryMetric"]["score"], "error": entry["primaryMetric"]["scoreError"],
@@ -159,15 +159,18 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "joint frames moved along their axes to the common normals (30 flops a joint), and register "
               "transposes turn each pack of results into whole rows of the row-major output. Each result equals "
               "the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; a core's time is the "
-              "wall time times the cores used (one worker per 256 configurations, at most all cores). Target: "
+              "wall time times the cores used (one worker per 1024 configurations, at most all cores). Target: "
               "30 ns per configuration per core.", "",
-              "| configurations | 1 thread | all cores, wall | all cores, per core |", "|---|---|---|---|"]
+              "| output | configurations | 1 thread | all cores, wall | all cores, per core |", "|---|---|---|---|---|"]
     cores = os.cpu_count() or 1
-    for N in (8, 64, 512, 4096, 32768):
-        wall = cpp.get(f'batch/hybrid/ur5/diffkin/threads:all/{N}')
-        used = max(1, min(cores, N // 256))
-        lines.append(f"| {N} | {ns(cpp.get(f'batch/hybrid/ur5/diffkin/threads:1/{N}'))} | {ns(wall)} | "
-                     f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) |")
+    for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
+        for N in (8, 64, 512, 4096, 32768):
+            wall = cpp.get(f'batch/{kind}/ur5/diffkin/threads:all/{N}')
+            used = max(1, min(cores, N // 1024))
+            lines.append(f"| {label} | {N} | {ns(cpp.get(f'batch/{kind}/ur5/diffkin/threads:1/{N}'))} | {ns(wall)} | "
+                         f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) |")
+    lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
+              "the Jacobians, as Python's `robot.jacobian(Q)` does."]
     lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
               "## Python", "",
               "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "
@@ -181,8 +184,8 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
                      f"{ns(t['modern_robotics'])} | {ratio(t['diffkin'], t['pinocchio'])} |")
     lines += ["", "Batches: `robot.jacobian(Q)` for Q of shape (N, n), the GIL released, against the C++ batch "
               "(target: at most twice the C++ time per configuration).", "",
-              "| robot | N | Python, per configuration | C++ (all cores, 32768) | Python / C++ |", "|---|---|---|---|---|"]
-    cpp_batch = cpp.get("batch/hybrid/ur5/diffkin/threads:all/32768")
+              "| robot | N | Python, per configuration | C++ (J only, all cores, 32768) | Python / C++ |", "|---|---|---|---|---|"]
+    cpp_batch = cpp.get("batch/jacobian-only/ur5/diffkin/threads:all/32768")
     for robot, batch in python_results["batch"].items():
         for N in (1000, 10000, 100000):
             value = batch[f"diffkin/{N}"] * 1e9
@@ -197,10 +200,11 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "dtype, so its float64 Jacobians differ from diffkin's, Pinocchio's and roboticstoolbox's by about "
               "2e-8; the benchmark checks it to 1e-7, the other peers to 1e-9."]
     lines += ["", "## Java", "",
-              "JMH (`java/bench`, `-prof gc`) on one UR5 hybrid Jacobian (the standard-DH UR5) in the same run, "
-              "against the C++ time above. Targets: at most 1.5 times the C++ time, about 0 B/op.", ""]
+              "JMH (`java/bench`, `-prof gc`, two forks) on one hybrid Jacobian of the standard-DH UR5 "
+              "(models/ur5.json), against the C++ time of the same robot in the same run "
+              "(`single/hybrid/ur5-dh`). Targets: at most 1.5 times the C++ time, about 0 B/op.", ""]
     if java:
-        cpp_ur5 = cpp.get("single/hybrid/ur5/diffkin")
+        cpp_ur5 = cpp.get("single/hybrid/ur5-dh/diffkin")
         lines += ["| Java | allocation | C++ | Java / C++ |", "|---|---|---|---|",
                   f"| {java['ns']:.0f} ± {java['error']:.0f} ns | {java['bytes']:.3f} B/op | {ns(cpp_ur5)} | "
                   f"{ratio(java['ns'], cpp_ur5)} |"]

@@ -96,7 +96,8 @@ void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame
   }
 }
 
-void batch(benchmark::State& state, const diffkin::Robot* robot, int threads) {
+/// N configurations: the hybrid Jacobians, and the poses unless jacobian_only.
+void batch(benchmark::State& state, const diffkin::Robot* robot, int threads, bool jacobian_only) {
   const std::size_t N = state.range(0);
   const int n = robot->dof();
   std::mt19937 rng(3);
@@ -104,7 +105,8 @@ void batch(benchmark::State& state, const diffkin::Robot* robot, int threads) {
   std::vector<double> Q(N * n), J(N * 6 * n), T(N * 16);
   for (double& x : Q) x = angle(rng);
   for (auto _ : state) {
-    robot->jacobian_batch(Q.data(), N, diffkin::Frame::Hybrid, J.data(), T.data(), diffkin::Order::WV, threads);
+    robot->jacobian_batch(Q.data(), N, diffkin::Frame::Hybrid, J.data(), jacobian_only ? nullptr : T.data(),
+                          diffkin::Order::WV, threads);
     benchmark::DoNotOptimize(J.data());
     benchmark::ClobberMemory();
   }
@@ -140,11 +142,19 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("single/fk/" + model.name + "/diffkin").c_str(),
                                  [robot](benchmark::State& s) { single(s, robot, diffkin::Frame::Space, false); });
   }
-  for (int threads : {1, 0}) {
-    const diffkin::Robot* ur5 = &models()[0].robot;
-    benchmark::RegisterBenchmark(("batch/hybrid/ur5/diffkin/threads:" + std::string(threads ? "1" : "all")).c_str(),
-                                 [ur5, threads](benchmark::State& s) { batch(s, ur5, threads); })
-        ->RangeMultiplier(8)->Range(8, 32768)->UseRealTime();
+  // The standard-DH UR5 of models/ur5.json, the robot of the Java benchmark (java/bench).
+  static const diffkin::Robot ur5_dh = diffkin::load("ur5");
+  benchmark::RegisterBenchmark("single/hybrid/ur5-dh/diffkin",
+                               [](benchmark::State& s) { single(s, &ur5_dh, diffkin::Frame::Hybrid, true); });
+  for (bool jacobian_only : {false, true}) {
+    for (int threads : {1, 0}) {
+      const diffkin::Robot* ur5 = &models()[0].robot;
+      const std::string name = std::string(jacobian_only ? "batch/jacobian-only" : "batch/hybrid") +
+                               "/ur5/diffkin/threads:" + (threads ? "1" : "all");
+      benchmark::RegisterBenchmark(name.c_str(), [ur5, threads, jacobian_only](benchmark::State& s) {
+        batch(s, ur5, threads, jacobian_only);
+      })->RangeMultiplier(8)->Range(8, 32768)->UseRealTime();
+    }
   }
   std::cerr << "diffkin_bench: Pinocchio and KDL agree with diffkin to 1e-12 on every model\n";
   benchmark::Initialize(&argc, argv);

@@ -82,6 +82,15 @@ TEST(Batch, AwkwardAxes) {
       {{0, 0, 0}, {0.4, 0, 0.1}, {0.8, 0.1, 0.1}, {0.8, 0.1, 0.1}, {0.9, 0.1, 0.5}, {1.0, 0.3, 0.5}, {1.0, 0.3, 0.2}, {1.0, 0.5, 0.2}},
       {z, z, rounded, rounded, tilted, x, Eigen::Vector3d(0, 1, 1).normalized(), z});
   for (std::size_t N : {8, 17}) expect_batch_equals_single(robot, N, 1);
+  // Axes 3e-12 rad apart that meet 0.47 m away (found by jqwik in the Java walk, which takes
+  // the same plan): the offset across the first axis, 1.5e-12 m, has no digits to give the
+  // common normal a direction, and the moved frame must stay rigid all the same.
+  std::mt19937 rng(53);
+  for (int k = 0; k < 20; ++k) {
+    const Robot tilted = Robot::from_dh({{JointType::Revolute, 0, 0, 0, 0}, {JointType::Revolute, 0, -3.141487070479343e-12, -0.466965228385, 0}},
+                                        DHConvention::Modified, random_pose(rng), random_pose(rng));
+    expect_batch_equals_single(tilted, 8, 1);
+  }
 }
 
 /// Standard DH's Rz(theta) Tz(d) Tx(a) Rx(alpha).

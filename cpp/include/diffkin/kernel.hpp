@@ -262,7 +262,8 @@ struct Chain {
 /// Then the step between frames i-1 and i is Tx(a) Rx(alpha) Rz(theta0) Tz(d0), the modified
 /// DH form, and Rz(theta0) Tz(d0) joins joint i's motion: 30 flops a joint instead of a rigid
 /// product's 36 and a turn's 12. A step that does not take that form to 1e-14 (axes parallel
-/// up to rounding, a foot far away) stays a general product.
+/// up to rounding; a foot more than 10 (1 + d) m away, d the distance between the joint
+/// origins) stays a general product.
 inline void plan_batch_walk(Chain& chain) {
   const int n = chain.size();
   chain.batch_link.assign(n, BatchLink{});
@@ -284,7 +285,10 @@ inline void plan_batch_walk(Chain& chain) {
       x = across.norm() > 1e-12 * (1.0 + d.norm()) ? Eigen::Vector3d(across.normalized())
                                                     : Eigen::Vector3d(W[i].block<3, 1>(0, 0));
     }
-    if (std::abs(t) > 1e3 * (1.0 + d.norm())) continue;
+    if (std::abs(t) > 10.0 * (1.0 + d.norm())) continue;  // far away, the step would lose digits
+    // Cancellation leaves x off the perpendicular to z by up to 1e-16 / |normal| (or / |across|):
+    // taken out again, so that the moved frame is rigid whatever x's direction.
+    x = (x - z * z.dot(x)).normalized();
     moved[i].block<3, 1>(0, 0) = x;
     moved[i].block<3, 1>(0, 1) = z.cross(x);
     moved[i].block<3, 1>(0, 3) = o + t * z;
@@ -305,7 +309,8 @@ inline void plan_batch_walk(Chain& chain) {
     const double ct = std::cos(theta0), st = std::sin(theta0);
     form.block<3, 3>(0, 0) << ct, -st, 0.0, ca * st, ca * ct, -sa, sa * st, sa * ct, ca;
     form.block<3, 1>(0, 3) << a, -sa * d0, ca * d0;
-    if ((form - D).cwiseAbs().maxCoeff() <= 1e-14 * scale) {
+    const Eigen::Matrix4d error = (form - D).cwiseAbs();
+    if (error.topLeftCorner<3, 3>().maxCoeff() <= 1e-14 && error.topRightCorner<3, 1>().maxCoeff() <= 1e-14 * scale) {
       link.a = a;
       link.cos_alpha = ca;
       link.sin_alpha = sa;

@@ -80,7 +80,7 @@ class Workspace {
 
  private:
   friend class Robot;
-  std::vector<double> value_, sin_, cos_;  // per chain joint, padded to whole SIMD packs
+  std::vector<double> value_, angle_, sin_, cos_;  // per chain joint, padded to whole SIMD packs
   std::vector<double> axes_w_, origins_w_;  // z and origin of joint frame i, world coordinates, 3 per joint
   kernel::Pose<double> T_w_e_{};
 };
@@ -481,31 +481,13 @@ class Robot {
   /// of the running pose in place and multiplies it by the next fixed transform.
   void forward(const double* q, Workspace& ws) const {
     const int n = chain_size();
-    for (int i = 0; i < n; ++i) ws.value_[i] = chain_.multiplier[i] * q[chain_.variable[i]] + chain_.offset[i];
-    kernel::sincos_padded(ws.value_.data(), ws.sin_.data(), ws.cos_.data(), n);
-    Eigen::Matrix4d poses[2];
-    poses[0] = chain_.F[0];
     for (int i = 0; i < n; ++i) {
-      Eigen::Matrix4d& A = poses[i & 1];
-      Eigen::Map<Eigen::Vector3d>(&ws.axes_w_[3 * i]) = A.col(2).head<3>();
-      Eigen::Map<Eigen::Vector3d>(&ws.origins_w_[3 * i]) = A.col(3).head<3>();
-      const kernel::Chain::Kind kind = chain_.kind[i];
-      if (kind != kernel::Chain::Prismatic) {
-        const double c = ws.cos_[i], s = ws.sin_[i];
-        const Eigen::Vector4d x = A.col(0);
-        A.col(0) = c * x + s * A.col(1);
-        A.col(1) = c * A.col(1) - s * x;
-      }
-      if (kind != kernel::Chain::Revolute) {
-        A.col(3) += ((kind == kernel::Chain::Screw ? chain_.pitch[i] : 1.0) * ws.value_[i]) * A.col(2);
-      }
-      poses[(i + 1) & 1].noalias() = A * (i + 1 < n ? chain_.F[i + 1] : chain_.F_end);
+      ws.value_[i] = chain_.multiplier[i] * q[chain_.variable[i]] + chain_.offset[i];
+      ws.angle_[i] = chain_.kind[i] == kernel::Chain::Prismatic ? 0.0 : ws.value_[i] + chain_.batch_link[i].theta0;
     }
-    const Eigen::Matrix4d& E = poses[n & 1];
-    for (int col = 0; col < 3; ++col) {
-      for (int row = 0; row < 3; ++row) ws.T_w_e_.R[3 * col + row] = E(row, col);
-    }
-    for (int row = 0; row < 3; ++row) ws.T_w_e_.p[row] = E(row, 3);
+    kernel::sincos_padded(ws.angle_.data(), ws.sin_.data(), ws.cos_.data(), n);
+    ws.T_w_e_ = kernel::forward(chain_, ws.value_.data(), ws.sin_.data(), ws.cos_.data(), ws.axes_w_.data(),
+                                ws.origins_w_.data());
   }
 
   /// Rebuilds the compiled chain from links_ and joints_; every change of either ends here.
@@ -544,9 +526,13 @@ class Robot {
     const std::size_t chunks = (N + kernel::kLanes - 1) / kernel::kLanes;
     ThreadPool& pool = ThreadPool::shared();
     std::size_t workers = threads > 0 ? std::size_t(threads) : pool.threads();
-    workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), chunks / 32}));  // >= 256 configurations each
+    workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), N / 1024}));  // >= 1024 configurations each
     const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
-      BatchBuffers buffers(chain_size(), n);
+      thread_local std::unique_ptr<BatchBuffers> kept;  // per thread, made again only for a larger robot
+      if (!kept || kept->chain_capacity < chain_size() || kept->dof_capacity < n) {
+        kept = std::make_unique<BatchBuffers>(chain_size(), n);
+      }
+      BatchBuffers& buffers = *kept;
       for (std::size_t chunk = first_chunk; chunk < last_chunk; ++chunk) {
         const std::size_t k0 = chunk * kernel::kLanes;
         if (k0 + kernel::kLanes <= N) {
@@ -572,7 +558,7 @@ class Robot {
   /// results as rows of kLanes doubles (64-byte aligned) before they go to their configurations.
   struct BatchBuffers {
     explicit BatchBuffers(int chain_size, int dof)
-        : value(chain_size), sin(chain_size), cos(chain_size), axes(3 * chain_size), origins(3 * chain_size),
+        : chain_capacity(chain_size), dof_capacity(dof), value(chain_size), sin(chain_size), cos(chain_size), axes(3 * chain_size), origins(3 * chain_size),
           q_rows(aligned_zeros(kernel::block_rows(dof) * kernel::kLanes)),
           jacobian_rows(aligned_zeros(kernel::block_rows(6 * dof) * kernel::kLanes)),
           pose_rows(aligned_zeros(16 * kernel::kLanes)) {
@@ -587,6 +573,7 @@ class Robot {
       std::fill(rows.get(), rows.get() + n, 0.0);
       return rows;
     }
+    int chain_capacity, dof_capacity;  // the largest robot these buffers serve
     std::vector<kernel::Pack> value, sin, cos, axes, origins;
     Rows q_rows;         // row j = joint value j of the pack's configurations
     Rows jacobian_rows;  // row r = J's entry r of the row-major 6 x dof Jacobian
@@ -699,7 +686,7 @@ class Robot {
 };
 
 inline Workspace::Workspace(const Robot& robot)
-    : value_(kernel::padded(robot.chain_size()), 0.0), sin_(value_.size()), cos_(value_.size()),
+    : value_(kernel::padded(robot.chain_size()), 0.0), angle_(value_.size(), 0.0), sin_(value_.size()), cos_(value_.size()),
       axes_w_(3 * robot.chain_size()), origins_w_(3 * robot.chain_size()) {}
 
 }  // namespace diffkin

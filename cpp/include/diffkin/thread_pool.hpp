@@ -17,6 +17,9 @@
 #if defined(__unix__) || defined(__APPLE__)
 #include <pthread.h>
 #endif
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 namespace diffkin {
 
@@ -25,13 +28,13 @@ class ThreadPool {
   /// How long an idle worker, or a caller waiting for its workers, spins before it sleeps.
   static constexpr std::chrono::microseconds kSpin{200};
 
-  /// The pool the batched kernels use: one worker per core beside the calling thread,
-  /// started on first use.
+  /// The pool the batched kernels use: one worker per usable core beside the calling
+  /// thread, started on first use.
   /// Never destroyed: its workers end with the process. A child made by fork() has none of
   /// them, so there every run of a pool made before the fork runs on the calling thread.
   static ThreadPool& shared() {
     static ThreadPool* const pool = [] {
-      ThreadPool* made = new ThreadPool(std::max(1u, std::thread::hardware_concurrency()) - 1);
+      ThreadPool* made = new ThreadPool(usable_cores() - 1);
 #if defined(__unix__) || defined(__APPLE__)
       pthread_atfork(nullptr, nullptr, [] { forked().store(true); });
 #endif
@@ -101,15 +104,23 @@ class ThreadPool {
     return flag;
   }
 
-  /// Spins until done() or kSpin has passed.
+  /// The cores this process may run on: its CPU affinity where the system tells it (taskset,
+  /// a container's cpuset), else the processor count.
+  static std::size_t usable_cores() {
+#if defined(__linux__)
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+#endif
+    return std::max(1u, std::thread::hardware_concurrency());
+  }
+
+  /// Spins until done() or kSpin has passed, yielding the core to any other runnable thread.
   template <class Done>
   static void spin(Done done) {
     const auto until = std::chrono::steady_clock::now() + kSpin;
     for (int k = 1; !done(); ++k) {
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-      if (k % 64 == 0 && std::chrono::steady_clock::now() > until) return;
+      std::this_thread::yield();
+      if (k % 16 == 0 && std::chrono::steady_clock::now() > until) return;
     }
   }
 

@@ -46,6 +46,10 @@ public final class Robot {
     /** With followers, joint value {@code i} is {@code multiplier[i] * q[column[i]] + offset[i]}. */
     private final double[] multiplier;
     private final double[] offset;
+    /** The chain as the walk takes it. */
+    private final WalkPlan plan;
+    /** Per chain joint, link frame {@code i} in the walk's moved joint frame: {@code C_i L_i}. */
+    private final double[] frameOffsets;
 
     /** A chain with default joint names, no limits and no followers. */
     Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
@@ -67,6 +71,15 @@ public final class Robot {
         this.T_ee_tool = T_ee_tool;
         this.joints = joints;
         this.name = name;
+        this.plan = new WalkPlan(F, n);
+        this.frameOffsets = new double[16 * n];
+        for (int i = 0; i < n; i++) {
+            if (linkOffsets == null) {
+                System.arraycopy(plan.C, 16 * i, frameOffsets, 16 * i, 16);
+            } else {
+                SE3.multiply(plan.C, 16 * i, linkOffsets, 16 * i, frameOffsets, 16 * i);
+            }
+        }
         this.variables = IntStream.range(0, n).filter(i -> joints[i].mimic() == null).toArray();
         boolean followers = variables.length < n;
         this.column = followers ? new int[n] : null;
@@ -442,11 +455,11 @@ public final class Robot {
     }
 
     /**
-     * Walks the canonical chain: leaves {@code T_w_e} in {@code ws.T}, each joint's world
-     * axis and a point on it in {@code ws.z}, {@code ws.o}, and the link frames in
-     * {@code framesOut} when it is not null. The sines and cosines of all joints are taken
-     * first; the pose is kept in locals, and each joint is one rigid product {@code T F_i}
-     * followed by a turn of two columns in place ({@code T <- T J_i(q_i)}).
+     * Walks the chain in the form of {@link WalkPlan}: leaves {@code T_w_e} in {@code ws.T},
+     * each joint's world axis and a point on it in {@code ws.z}, {@code ws.o}, and the link
+     * frames in {@code framesOut} when it is not null. The sines and cosines of all joints are
+     * taken first; the pose is kept in locals, and each joint is a step {@code Tx(a) Rx(alpha)}
+     * (30 flops with the joint's motion) or, where the plan keeps one, a rigid product.
      */
     private void walk(double[] q, Workspace ws, double[] framesOut) {
         if (ws == null) {
@@ -454,23 +467,30 @@ public final class Robot {
         }
         ws.require(n);
         Check.q(q, variables.length);
-        double[] value = ws.value, s = ws.s, c = ws.c, z = ws.z, o = ws.o, F = this.F;
+        final WalkPlan p = plan;
+        double[] value = ws.value, angle = ws.angle, s = ws.s, c = ws.c, z = ws.z, o = ws.o;
         for (int i = 0; i < n; i++) {
             value[i] = column == null ? q[i] : multiplier[i] * q[column[i]] + offset[i];
+            angle[i] = types[i] == JointType.PRISMATIC ? p.theta0[i] : value[i] + p.theta0[i];
         }
-        SinCos.of(value, n, s, c);
+        SinCos.of(angle, n, s, c);
         if (framesOut != null) {
             System.arraycopy(T_w_base, 0, framesOut, 0, 16);
         }
-        double t00 = F[0], t01 = F[1], t02 = F[2], t03 = F[3];
-        double t10 = F[4], t11 = F[5], t12 = F[6], t13 = F[7];
-        double t20 = F[8], t21 = F[9], t22 = F[10], t23 = F[11];
+        double[] S = p.start;
+        double t00 = S[0], t01 = S[1], t02 = S[2], t03 = S[3];
+        double t10 = S[4], t11 = S[5], t12 = S[6], t13 = S[7];
+        double t20 = S[8], t21 = S[9], t22 = S[10], t23 = S[11];
+        double[] B = p.G;
         for (int i = 0; i <= n; i++) {
-            if (i > 0) {
-                int b = 16 * i;
-                double b00 = F[b], b01 = F[b + 1], b02 = F[b + 2], b03 = F[b + 3];
-                double b10 = F[b + 4], b11 = F[b + 5], b12 = F[b + 6], b13 = F[b + 7];
-                double b20 = F[b + 8], b21 = F[b + 9], b22 = F[b + 10], b23 = F[b + 11];
+            int b = 16 * i;
+            if (i == n) {
+                B = F;  // the last step: F_{n+1}
+            }
+            if (i == n || (i > 0 && p.general[i])) {
+                double b00 = B[b], b01 = B[b + 1], b02 = B[b + 2], b03 = B[b + 3];
+                double b10 = B[b + 4], b11 = B[b + 5], b12 = B[b + 6], b13 = B[b + 7];
+                double b20 = B[b + 8], b21 = B[b + 9], b22 = B[b + 10], b23 = B[b + 11];
                 double a0 = t00, a1 = t01, a2 = t02;
                 t00 = a0 * b00 + a1 * b10 + a2 * b20;
                 t01 = a0 * b01 + a1 * b11 + a2 * b21;
@@ -486,24 +506,37 @@ public final class Robot {
                 t21 = a0 * b01 + a1 * b11 + a2 * b21;
                 t22 = a0 * b02 + a1 * b12 + a2 * b22;
                 t23 += a0 * b03 + a1 * b13 + a2 * b23;
-            }
-            if (i == n) {
-                break;
+                if (i == n) {
+                    break;
+                }
+            } else if (i > 0) {
+                double a = p.a[i], ca = p.cosAlpha[i], sa = p.sinAlpha[i], y, w;
+                if (a != 0) {
+                    t03 += a * t00; t13 += a * t10; t23 += a * t20;
+                }
+                if (ca != 1 || sa != 0) {
+                    y = t01; w = t02; t01 = ca * y + sa * w; t02 = ca * w - sa * y;
+                    y = t11; w = t12; t11 = ca * y + sa * w; t12 = ca * w - sa * y;
+                    y = t21; w = t22; t21 = ca * y + sa * w; t22 = ca * w - sa * y;
+                }
             }
             z[3 * i] = t02; z[3 * i + 1] = t12; z[3 * i + 2] = t22;
             o[3 * i] = t03; o[3 * i + 1] = t13; o[3 * i + 2] = t23;
-            double d = value[i];
-            if (types[i] != JointType.PRISMATIC) {
-                double ci = c[i], si = s[i], x, y;
+            JointType type = types[i];
+            double ci = c[i], si = s[i], x, y;
+            if (type != JointType.PRISMATIC || p.theta0[i] != 0) {
                 x = t00; y = t01; t00 = ci * x + si * y; t01 = ci * y - si * x;
                 x = t10; y = t11; t10 = ci * x + si * y; t11 = ci * y - si * x;
                 x = t20; y = t21; t20 = ci * x + si * y; t21 = ci * y - si * x;
-                d *= pitch[i];
             }
-            t03 += d * t02; t13 += d * t12; t23 += d * t22;
+            double shift = p.d0[i] + (type == JointType.PRISMATIC ? value[i]
+                    : type == JointType.SCREW ? pitch[i] * value[i] : 0);
+            if (shift != 0) {
+                t03 += shift * t02; t13 += shift * t12; t23 += shift * t22;
+            }
             if (framesOut != null) {
                 store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
-                storeFrame(ws.T, i, framesOut);
+                SE3.multiply(ws.T, 0, frameOffsets, 16 * i, framesOut, 16 * (i + 1));
             }
         }
         store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
@@ -516,14 +549,5 @@ public final class Robot {
         T[4] = t10; T[5] = t11; T[6] = t12; T[7] = t13;
         T[8] = t20; T[9] = t21; T[10] = t22; T[11] = t23;
         T[12] = 0; T[13] = 0; T[14] = 0; T[15] = 1;
-    }
-
-    private void storeFrame(double[] T_w_ji, int i, double[] framesOut) {
-        int at = 16 * (i + 1);
-        if (linkOffsets == null) {
-            System.arraycopy(T_w_ji, 0, framesOut, at, 16);
-        } else {
-            SE3.multiply(T_w_ji, 0, linkOffsets, 16 * i, framesOut, at);
-        }
     }
 }

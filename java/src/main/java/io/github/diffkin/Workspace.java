@@ -15,8 +15,9 @@ public final class Workspace {
     final double[] z;
     /** World point {@code o_i} on each joint axis, {@code 3 * capacity}. */
     final double[] o;
-    /** Joint value, sine and cosine of each chain joint, {@code capacity} each. */
+    /** Joint value, angle of its turn, and that angle's sine and cosine, {@code capacity} each. */
     final double[] value;
+    final double[] angle;
     final double[] s;
     final double[] c;
     private final int capacity;
@@ -33,6 +34,7 @@ public final class Workspace {
         this.z = new double[3 * capacity];
         this.o = new double[3 * capacity];
         this.value = new double[capacity];
+        this.angle = new double[capacity];
         this.s = new double[capacity];
         this.c = new double[capacity];
     }
