@@ -155,8 +155,9 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "## C++, batches", "",
               "`Robot::jacobian_batch`: FK and the hybrid Jacobian of N UR5 configurations, SIMD across "
               "configurations (`std::experimental::simd`, 8 doubles with AVX-512) and the cores of a kept thread "
-              "pool (`ThreadPool`). The batched walk takes each link in the modified DH form Tx(a) Rx(alpha), "
-              "joint frames moved along their axes to the common normals (30 flops a joint), and register "
+              "pool (`ThreadPool`). The walk (this one and the single path's) takes each link in the modified DH "
+              "form Tx(a) Rx(alpha), joint frames moved along their axes to the common normals (30 multiply-adds "
+              "a joint), and register "
               "transposes turn each pack of results into whole rows of the row-major output. Each result equals "
               "the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; a core's time is the "
               "wall time times the cores used (one worker per 1024 configurations, at most all cores). Target: "

@@ -260,7 +260,7 @@ struct Chain {
 /// of the chain's motions (J_i commutes with it), so each frame but the last is moved until
 /// its x axis is the common normal to the next joint's axis, its origin that normal's foot.
 /// Then the step between frames i-1 and i is Tx(a) Rx(alpha) Rz(theta0) Tz(d0), the modified
-/// DH form, and Rz(theta0) Tz(d0) joins joint i's motion: 30 flops a joint instead of a rigid
+/// DH form, and Rz(theta0) Tz(d0) joins joint i's motion: 30 multiply-adds a joint instead of a rigid
 /// product's 36 and a turn's 12. A step that does not take that form to 1e-14 (axes parallel
 /// up to rounding; a foot more than 10 (1 + d) m away, d the distance between the joint
 /// origins) stays a general product.

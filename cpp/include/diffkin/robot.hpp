@@ -477,8 +477,8 @@ class Robot {
   }
 
   /// Walks the chain at q (dof values), filling ws: axes, origins and T_w_e. The sines and
-  /// cosines of all joints come from one vector call; each joint then turns two columns
-  /// of the running pose in place and multiplies it by the next fixed transform.
+  /// cosines of all joints come from one vector call; then kernel::forward walks the plan of
+  /// kernel::plan_batch_walk, as the batched kernel does a pack of configurations.
   void forward(const double* q, Workspace& ws) const {
     const int n = chain_size();
     for (int i = 0; i < n; ++i) {

@@ -459,7 +459,7 @@ public final class Robot {
      * each joint's world axis and a point on it in {@code ws.z}, {@code ws.o}, and the link
      * frames in {@code framesOut} when it is not null. The sines and cosines of all joints are
      * taken first; the pose is kept in locals, and each joint is a step {@code Tx(a) Rx(alpha)}
-     * (30 flops with the joint's motion) or, where the plan keeps one, a rigid product.
+     * (30 multiply-adds with the joint's motion) or, where the plan keeps one, a rigid product.
      */
     private void walk(double[] q, Workspace ws, double[] framesOut) {
         if (ws == null) {
