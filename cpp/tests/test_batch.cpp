@@ -117,26 +117,27 @@ TEST(Batch, PlansTheModifiedDhFormWhereItHolds) {
   }
   for (const auto& table : tables) {
     kernel::Chain chain;
-    chain.F.push_back(random_pose(rng));
+    std::vector<Eigen::Matrix4d> F = {random_pose(rng)};
     for (std::size_t i = 0; i < table.size(); ++i) {
       const Eigen::Matrix4d A = dh_link(table[i][0], table[i][1], table[i][2], table[i][3]);
-      if (i + 1 < table.size()) chain.F.push_back(A);
+      if (i + 1 < table.size()) F.push_back(A);
       else chain.F_end = A;
       chain.kind.push_back(kernel::Chain::Revolute);
     }
-    kernel::plan_batch_walk(chain);
+    kernel::plan_batch_walk(chain, F);
     for (int i = 1; i < chain.size(); ++i) EXPECT_FALSE(chain.batch_link[i].general) << "link " << i;
   }
   kernel::Chain chain;
   chain.kind.assign(3, kernel::Chain::Revolute);
+  std::vector<Eigen::Matrix4d> steps;
   Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
-  chain.F.push_back(F);
+  steps.push_back(F);
   F.block<3, 1>(0, 3) << 0.3, 0.0, 0.1;  // parallel to the first, 0.3 m away
-  chain.F.push_back(F);
+  steps.push_back(F);
   F.block<3, 3>(0, 0) = Eigen::AngleAxisd(1e-6, Eigen::Vector3d::UnitX()).toRotationMatrix();
   F.block<3, 1>(0, 3) << 0.0, 0.3, 0.1;  // 0.3 m away across the tilt
-  chain.F.push_back(F);
-  kernel::plan_batch_walk(chain);
+  steps.push_back(F);
+  kernel::plan_batch_walk(chain, steps);
   EXPECT_FALSE(chain.batch_link[1].general);
   EXPECT_DOUBLE_EQ(chain.batch_link[1].a, 0.3);
   EXPECT_EQ(chain.batch_link[1].sin_alpha, 0.0);

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+from ._arrays import float_array
 from ._core import Robot
 from ._errors import DiffkinError
 
@@ -52,10 +53,7 @@ Part = Union[str, Sequence[int]]
 
 def _joint_array(value: Any, n: int, name: str, batch: bool = True) -> NDArray[np.float64]:
     """``value`` as contiguous float64 of shape (n,) or, when batch, (N, n)."""
-    try:
-        array = np.ascontiguousarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise DiffkinError("q_shape", f"{name}: expected an array of joint values, got {type(value).__name__}") from None
+    array = float_array(value, name, "an array of joint values", "q_shape")
     if not (array.ndim == 1 or (batch and array.ndim == 2)) or array.shape[-1] != n:
         expected = f"({n},) or (N, {n})" if batch else f"({n},)"
         raise DiffkinError("q_shape", f"{name}: expected shape {expected}, got {array.shape}")
@@ -69,10 +67,7 @@ def _joint_array(value: Any, n: int, name: str, batch: bool = True) -> NDArray[n
 
 def _jacobians(value: Any) -> NDArray[np.float64]:
     """A user's (6, n) or (N, 6, n) Jacobian(s) in order wv."""
-    try:
-        J = np.ascontiguousarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise DiffkinError("wrong_type", f"J: expected an array of numbers, got {type(value).__name__}") from None
+    J = float_array(value, "J")
     if J.ndim not in (2, 3) or J.shape[-2] != 6 or J.shape[-1] < 1:
         raise DiffkinError("wrong_shape", f"J: expected shape (6, n) or (N, 6, n), got {J.shape}")
     if not np.all(np.isfinite(J)):
@@ -100,28 +95,18 @@ def _rows_mask(part: Part) -> int:
 
 
 def _length(length: float | None) -> float:
-    if length is None:
-        return 1.0
-    try:
-        value = float(length)
-    except (TypeError, ValueError):
-        raise DiffkinError("wrong_type", f"length: expected a number in metres, got {type(length).__name__}") from None
-    if not math.isfinite(value):
-        raise DiffkinError("non_finite", f"length: expected a finite number, got {value}")
-    if value <= 0.0:
-        raise DiffkinError("out_of_range", f"length: expected a positive length in metres, got {value}")
-    return value
+    return 1.0 if length is None else _positive(length, "length", "length", " in metres")
 
 
-def _positive(value: float, name: str) -> float:
+def _positive(value: float, name: str, noun: str = "number", unit: str = "") -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise DiffkinError("wrong_type", f"{name}: expected a number, got {type(value).__name__}") from None
+        raise DiffkinError("wrong_type", f"{name}: expected a number{unit}, got {type(value).__name__}") from None
     if not math.isfinite(x):
         raise DiffkinError("non_finite", f"{name}: expected a finite number, got {x}")
     if x <= 0.0:
-        raise DiffkinError("out_of_range", f"{name}: expected a positive number, got {x}")
+        raise DiffkinError("out_of_range", f"{name}: expected a positive {noun}{unit}, got {x}")
     return x
 
 
@@ -132,10 +117,7 @@ def _robot(robot: Any, name: str = "robot") -> Robot:
 
 
 def _rotation(R: Any) -> NDArray[np.float64]:
-    try:
-        array = np.ascontiguousarray(R, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise DiffkinError("wrong_type", f"R: expected a (3, 3) rotation, got {type(R).__name__}") from None
+    array = float_array(R, "R", "a (3, 3) rotation")
     if array.shape == (4, 4):
         array = np.ascontiguousarray(array[:3, :3])
     return array

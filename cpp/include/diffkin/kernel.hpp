@@ -239,12 +239,11 @@ struct BatchLink {
   double theta0 = 0.0, cos_theta0 = 1.0, sin_theta0 = 0.0, d0 = 0.0;
 };
 
-/// The compiled chain: T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_end, with each joint's kind
-/// and its drive from q; and the same chain as the batched kernel walks it,
-/// T(q) = start J'_1 L_2 J'_2 ... L_n J'_n F_end (plan_batch_walk).
+/// The compiled chain T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_end as the walk takes it,
+/// T(q) = start J'_1 L_2 J'_2 ... L_n J'_n F_end (plan_batch_walk), with each joint's kind
+/// and its drive from q.
 struct Chain {
   enum Kind : unsigned char { Revolute, Prismatic, Screw };
-  std::vector<Eigen::Matrix4d> F;  // one per joint
   Eigen::Matrix4d F_end = Eigen::Matrix4d::Identity();
   std::vector<Kind> kind;
   std::vector<double> pitch;
@@ -256,7 +255,8 @@ struct Chain {
   int size() const { return static_cast<int>(kind.size()); }
 };
 
-/// Plans the batched walk. Moving joint frame i along and about its own axis changes none
+/// Plans the walk of the chain whose fixed transforms are F (F_1 .. F_n; chain.F_end follows).
+/// Moving joint frame i along and about its own axis changes none
 /// of the chain's motions (J_i commutes with it), so each frame but the last is moved until
 /// its x axis is the common normal to the next joint's axis, its origin that normal's foot.
 /// Then the step between frames i-1 and i is Tx(a) Rx(alpha) Rz(theta0) Tz(d0), the modified
@@ -264,12 +264,12 @@ struct Chain {
 /// product's 36 and a turn's 12. A step that does not take that form to 1e-14 (axes parallel
 /// up to rounding; a foot more than 10 (1 + d) m away, d the distance between the joint
 /// origins) stays a general product.
-inline void plan_batch_walk(Chain& chain) {
+inline void plan_batch_walk(Chain& chain, const std::vector<Eigen::Matrix4d>& F) {
   const int n = chain.size();
   chain.batch_link.assign(n, BatchLink{});
   if (n == 0) return;
   std::vector<Eigen::Matrix4d> W(n);  // home world frames of the joints: as compiled, then moved
-  for (int i = 0; i < n; ++i) W[i] = i == 0 ? chain.F[0] : Eigen::Matrix4d(W[i - 1] * chain.F[i]);
+  for (int i = 0; i < n; ++i) W[i] = i == 0 ? F[0] : Eigen::Matrix4d(W[i - 1] * F[i]);
   std::vector<Eigen::Matrix4d> moved = W;
   for (int i = 0; i + 1 < n; ++i) {  // the last frame stays: F_end follows it
     const Eigen::Vector3d z = W[i].block<3, 1>(0, 2), o = W[i].block<3, 1>(0, 3);

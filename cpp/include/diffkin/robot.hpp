@@ -493,8 +493,9 @@ class Robot {
   /// Rebuilds the compiled chain from links_ and joints_; every change of either ends here.
   void compile() {
     kernel::Chain chain;
+    std::vector<Eigen::Matrix4d> F;
     for (const Link& link : links_) {
-      chain.F.push_back(link.F.matrix());
+      F.push_back(link.F.matrix());
       chain.kind.push_back(link.type == JointType::Prismatic ? kernel::Chain::Prismatic
                            : link.type == JointType::Screw   ? kernel::Chain::Screw
                                                              : kernel::Chain::Revolute);
@@ -505,7 +506,7 @@ class Robot {
     }
     chain.F_end = F_end_.matrix();
     chain.has_mimic = has_mimic_;
-    kernel::plan_batch_walk(chain);
+    kernel::plan_batch_walk(chain, F);
     chain_ = std::move(chain);
   }
 

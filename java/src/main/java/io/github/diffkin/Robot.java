@@ -48,8 +48,6 @@ public final class Robot {
     private final double[] offset;
     /** The chain as the walk takes it. */
     private final WalkPlan plan;
-    /** Per chain joint, link frame {@code i} in the walk's moved joint frame: {@code C_i L_i}. */
-    private final double[] frameOffsets;
 
     /** A chain with default joint names, no limits and no followers. */
     Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
@@ -71,15 +69,7 @@ public final class Robot {
         this.T_ee_tool = T_ee_tool;
         this.joints = joints;
         this.name = name;
-        this.plan = new WalkPlan(F, n);
-        this.frameOffsets = new double[16 * n];
-        for (int i = 0; i < n; i++) {
-            if (linkOffsets == null) {
-                System.arraycopy(plan.C, 16 * i, frameOffsets, 16 * i, 16);
-            } else {
-                SE3.multiply(plan.C, 16 * i, linkOffsets, 16 * i, frameOffsets, 16 * i);
-            }
-        }
+        this.plan = new WalkPlan(F, n, linkOffsets);
         this.variables = IntStream.range(0, n).filter(i -> joints[i].mimic() == null).toArray();
         boolean followers = variables.length < n;
         this.column = followers ? new int[n] : null;
@@ -536,7 +526,7 @@ public final class Robot {
             }
             if (framesOut != null) {
                 store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
-                SE3.multiply(ws.T, 0, frameOffsets, 16 * i, framesOut, 16 * (i + 1));
+                SE3.multiply(ws.T, 0, p.frameOffsets, 16 * i, framesOut, 16 * (i + 1));
             }
         }
         store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);

@@ -17,11 +17,17 @@ final class WalkPlan {
     final boolean[] general;
     final double[] G;
     final double[] a, cosAlpha, sinAlpha, theta0, cosTheta0, sinTheta0, d0;
-    /** Per joint: the joint frame of section 6.3 in the moved frame, {@code C_i = moved_i^-1 W_i}. */
-    final double[] C;
+    /**
+     * Per joint: link frame {@code i} in the moved joint frame, {@code moved_i^-1 W_i L_i}, so
+     * that {@code frames[i]} is the walk's pose after joint {@code i} times it.
+     */
+    final double[] frameOffsets;
 
-    /** @param F {@code F_1 .. F_{n+1}}, row-major, 16 entries each */
-    WalkPlan(double[] F, int n) {
+    /**
+     * @param F           {@code F_1 .. F_{n+1}}, row-major, 16 entries each
+     * @param linkOffsets {@code L_i}, 16 entries each, or null when all are I
+     */
+    WalkPlan(double[] F, int n, double[] linkOffsets) {
         general = new boolean[n];
         G = new double[16 * n];
         a = new double[n];
@@ -43,11 +49,14 @@ final class WalkPlan {
             moveToCommonNormal(W, i, moved);
         }
         start = java.util.Arrays.copyOfRange(moved, 0, 16);
-        C = new double[16 * n];
+        frameOffsets = new double[16 * n];
         double[] inverse = new double[16], D = new double[16];
         for (int i = 0; i < n; i++) {
             SE3.inverse(java.util.Arrays.copyOfRange(moved, 16 * i, 16 * i + 16), inverse);
-            SE3.multiply(inverse, 0, W, 16 * i, C, 16 * i);
+            SE3.multiply(inverse, 0, W, 16 * i, frameOffsets, 16 * i);
+            if (linkOffsets != null) {
+                SE3.multiply(frameOffsets, 16 * i, linkOffsets, 16 * i, frameOffsets, 16 * i);
+            }
             if (i > 0) {
                 SE3.inverse(java.util.Arrays.copyOfRange(moved, 16 * (i - 1), 16 * i), inverse);
                 SE3.multiply(inverse, 0, moved, 16 * i, D, 0);
