@@ -77,7 +77,7 @@ if(DIFFKIN_BUILD_TESTS)
       target_link_libraries(diffkin_batch_${isa}_tests PRIVATE diffkin GTest::gtest_main pthread)
       target_compile_options(diffkin_batch_${isa}_tests PRIVATE -Wall -Wextra -Wpedantic -m${isa} -mfma
                              $<$<STREQUAL:${isa},avx512f>:-mavx512dq -mavx512vl>
-                             -Wno-maybe-uninitialized)  # GCC 12 inside its own AVX-512 intrinsics
+                             -Wno-maybe-uninitialized)  # GCC 12 inside its AVX-512 intrinsics, as Eigen inlines them
       target_compile_definitions(diffkin_batch_${isa}_tests PRIVATE
         DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
         DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")

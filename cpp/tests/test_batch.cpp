@@ -158,6 +158,53 @@ TEST(Batch, MimicJoints) {
   expect_batch_equals_single(robot, 19, 1);
 }
 
+TEST(Batch, StreamsResultsLargerThanTheCaches) {
+  // Results beyond kernel::stream_threshold() go out with non-temporal stores, whole cache
+  // lines only: here into arrays one double off a line, with a partial last pack.
+  const Robot robot = load("ur5");
+  const int n = robot.dof();
+  const std::size_t N = kernel::stream_threshold() / (sizeof(double) * (6 * n + 16)) + 13;
+  std::mt19937 rng(54);
+  std::uniform_real_distribution<double> angle(-4.0, 4.0);
+  std::vector<double> Q(N * n), J_memory(N * 6 * n + 8), T_memory(N * 16 + 8);
+  for (double& x : Q) x = angle(rng);
+  const auto off_the_line = [](std::vector<double>& memory) {
+    double* p = memory.data();
+    while (reinterpret_cast<std::uintptr_t>(p) % 64 != 8) ++p;
+    return p;
+  };
+  double* const J = off_the_line(J_memory);
+  double* const T = off_the_line(T_memory);
+  for (int threads : {1, 2}) {
+    robot.jacobian_batch(Q.data(), N, Frame::Hybrid, J, T, Order::WV, threads);
+    for (std::size_t k = 0; k < N; ++k) {
+      const Eigen::Map<const Eigen::VectorXd> q(Q.data() + k * n, n);
+      const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_k(J + 6 * n * k, 6, n);
+      const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> T_k(T + 16 * k);
+      expect_near(J_k, jacobian(robot, q, Frame::Hybrid, Order::WV), 1e-12, "streamed jacobian " + std::to_string(k));
+      expect_near(T_k, fk(robot, q), 1e-12, "streamed pose " + std::to_string(k));
+    }
+  }
+}
+
+TEST(Batch, StreamLinesCopiesEveryDouble) {
+  // Every start within a cache line and every length up to five lines.
+  alignas(64) double src[48];
+  for (int i = 0; i < 48; ++i) src[i] = i + 1.0;
+  alignas(64) double memory[64];
+  for (int start = 0; start < 8; ++start) {
+    for (std::size_t count = 0; count <= 40; ++count) {
+      std::fill(std::begin(memory), std::end(memory), -1.0);
+      kernel::stream_lines(src, count, memory + start);
+      kernel::finish_streams();
+      for (int i = 0; i < 64; ++i) {
+        const bool inside = i >= start && i < start + int(count);
+        EXPECT_EQ(memory[i], inside ? src[i - start] : -1.0) << "start " << start << ", count " << count << ", at " << i;
+      }
+    }
+  }
+}
+
 TEST(Batch, RejectsNonFiniteValues) {
   const Robot robot = load("ur5");
   std::vector<double> Q(6 * 20, 0.1), J(6 * 6 * 20);

@@ -9,10 +9,21 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <string>
 #include <experimental/simd>
+#include <utility>
 #include <vector>
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
+#endif
+
+// GCC 12 warns of an uninitialised variable inside its own AVX-512 intrinsics (the
+// _mm512_undefined_pd they start from) wherever they are inlined, as they are here.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
 namespace diffkin {
@@ -125,7 +136,7 @@ inline int block_rows(int rows) { return (rows + kLanes - 1) / kLanes * kLanes; 
 
 #if defined(__AVX512F__)
 /// out[l] = lane l of in[0..8): a register transpose of an 8 x 8 tile.
-inline void transpose_tile(const __m512d in[8], __m512d out[8]) {
+DIFFKIN_KERNEL_INLINE void transpose_tile(const __m512d in[8], __m512d out[8]) {
   __m512d t[8], u[8];
   for (int k = 0; k < 8; k += 2) {
     t[k] = _mm512_unpacklo_pd(in[k], in[k + 1]);      // a0 b0 a2 b2 a4 b4 a6 b6
@@ -145,7 +156,7 @@ inline void transpose_tile(const __m512d in[8], __m512d out[8]) {
 }
 #elif defined(__AVX2__)
 /// out[l] = lane l of in[0..4): a register transpose of a 4 x 4 tile.
-inline void transpose_tile(const __m256d in[4], __m256d out[4]) {
+DIFFKIN_KERNEL_INLINE void transpose_tile(const __m256d in[4], __m256d out[4]) {
   const __m256d ab_lo = _mm256_unpacklo_pd(in[0], in[1]), ab_hi = _mm256_unpackhi_pd(in[0], in[1]);
   const __m256d cd_lo = _mm256_unpacklo_pd(in[2], in[3]), cd_hi = _mm256_unpackhi_pd(in[2], in[3]);
   out[0] = _mm256_permute2f128_pd(ab_lo, cd_lo, 0x20);
@@ -222,12 +233,122 @@ inline void gather_lanes(const double* src, int cols, double* dst) {
   }
 }
 
+/// Whether this build writes with non-temporal stores (AVX-512 or AVX2).
+#if defined(__AVX512F__) || defined(__AVX2__)
+inline constexpr bool kStreams = true;
+#else
+inline constexpr bool kStreams = false;
+#endif
+
+/// The size of a batch's results beyond which they are written with non-temporal stores: a
+/// quarter of the level-3 cache of CPU 0 as Linux gives it (8 MB where it does not). Below
+/// it the results stay in the caches for the caller. Beyond it the caches cannot hold them,
+/// and the transposes' stores, which jump between configurations, wait on memory line by
+/// line (on the benchmark machine, 32 MB of L3: 23 ns a UR5 configuration at 6.8 MB of
+/// results, 55 at 27 MB, 30 streamed).
+inline std::size_t stream_threshold() {
+  static const std::size_t bytes = [] {
+    std::ifstream file("/sys/devices/system/cpu/cpu0/cache/index3/size");
+    std::size_t size = 0;
+    std::string unit;
+    if (file >> size) {
+      file >> unit;  // "32768K"
+      size *= unit == "K" ? 1024 : unit == "M" ? 1024 * 1024 : 1;
+    }
+    return size > 0 ? size / 4 : std::size_t(8) << 20;
+  }();
+  return bytes;
+}
+
+/// Copies count < 8 doubles from src to dst, with masked moves where there are.
+inline void copy_few(const double* src, std::size_t count, double* dst) {
+#if defined(__AVX512F__)
+  const __mmask8 keep = static_cast<__mmask8>((1u << count) - 1);
+  _mm512_mask_storeu_pd(dst, keep, _mm512_maskz_loadu_pd(keep, src));
+#elif defined(__AVX2__)
+  for (std::size_t i = 0; i < count; i += 4) {
+    const __m256i keep = _mm256_cmpgt_epi64(_mm256_set1_epi64x(std::int64_t(count - i)), _mm256_setr_epi64x(0, 1, 2, 3));
+    _mm256_maskstore_pd(dst + i, keep, _mm256_maskload_pd(src + i, keep));
+  }
+#else
+  for (std::size_t i = 0; i < count; ++i) dst[i] = src[i];
+#endif
+}
+
+/// Copies count doubles from src, 64-byte aligned, to dst: the whole cache lines of dst
+/// with non-temporal stores, the partial lines at its two ends with ordinary ones. The
+/// caller issues an sfence (finish_streams) before the results are read.
+inline void stream_lines(const double* src, std::size_t count, double* dst) {
+  const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(dst);
+  if (address % sizeof(double) != 0) {
+    std::memcpy(dst, src, count * sizeof(double));
+    return;
+  }
+  const std::size_t head = std::min(count, (64 - address % 64) % 64 / sizeof(double));
+  copy_few(src, head, dst);
+  std::size_t i = head;
+#if defined(__AVX512F__)
+  for (; i + 8 <= count; i += 8) _mm512_stream_pd(dst + i, _mm512_loadu_pd(src + i));
+#elif defined(__AVX2__)
+  for (; i + 8 <= count; i += 8) {
+    _mm256_stream_pd(dst + i, _mm256_loadu_pd(src + i));
+    _mm256_stream_pd(dst + i + 4, _mm256_loadu_pd(src + i + 4));
+  }
+#endif
+  for (; i + 8 <= count; i += 8) std::memcpy(dst + i, src + i, 8 * sizeof(double));
+  copy_few(src + i, count - i, dst + i);
+}
+
+/// Orders the non-temporal stores of stream_lines before whatever the thread does next.
+inline void finish_streams() {
+#if defined(__AVX512F__) || defined(__AVX2__)
+  _mm_sfence();
+#endif
+}
+
 /// A pose of scalar type T: rotation columns x, y, z and origin p, each (x, y, z).
 template <class T>
 struct Pose {
   T R[9];  // column-major: R[3 * col + row]
   T p[3];
 };
+
+/// Stores a pack's poses, row-major 4 x 4, lane after lane: lane l's at T + 16 l. With
+/// AVX-512, two register transposes, the second with the constant last row.
+DIFFKIN_KERNEL_INLINE void store_poses(const Pose<Pack>& E, double* T) {
+#if defined(__AVX512F__)
+  if constexpr (kLanes == 8) {
+    const auto entry = [&E](int row, int col) { return static_cast<__m512d>(col < 3 ? E.R[3 * col + row] : E.p[row]); };
+    const __m512d top[8] = {entry(0, 0), entry(0, 1), entry(0, 2), entry(0, 3), entry(1, 0), entry(1, 1), entry(1, 2), entry(1, 3)};
+    __m512d lane[8];
+    transpose_tile(top, lane);  // rows 0 and 1
+    for (int l = 0; l < 8; ++l) _mm512_storeu_pd(T + 16 * l, lane[l]);
+    // Row 2, a 4 x 8 transpose: pairs of lanes (l, l + 2) in the two halves of a register.
+    const __m512d even_01 = _mm512_unpacklo_pd(entry(2, 0), entry(2, 1)), odd_01 = _mm512_unpackhi_pd(entry(2, 0), entry(2, 1));
+    const __m512d even_23 = _mm512_unpacklo_pd(entry(2, 2), entry(2, 3)), odd_23 = _mm512_unpackhi_pd(entry(2, 2), entry(2, 3));
+    const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const __m512d pairs[4] = {_mm512_permutex2var_pd(even_01, first, even_23), _mm512_permutex2var_pd(odd_01, first, odd_23),
+                              _mm512_permutex2var_pd(even_01, second, even_23), _mm512_permutex2var_pd(odd_01, second, odd_23)};
+    for (int k = 0; k < 4; ++k) {  // pairs[k] holds lanes l and l + 2, l = 4 (k / 2) + k % 2
+      const int l = 4 * (k / 2) + k % 2;
+      _mm512_mask_storeu_pd(T + 16 * l + 8, 0x0f, pairs[k]);
+      _mm512_mask_storeu_pd(T + 16 * (l + 2) + 4, 0xf0, pairs[k]);
+    }
+    const __m256d last_row = _mm256_setr_pd(0.0, 0.0, 0.0, 1.0);
+    for (int l = 0; l < 8; ++l) _mm256_storeu_pd(T + 16 * l + 12, last_row);
+    return;
+  }
+#endif
+  for (int l = 0; l < kLanes; ++l) {
+    double* out = T + 16 * l;
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) out[4 * row + col] = E.R[3 * col + row][l];
+      out[4 * row + 3] = E.p[row][l];
+    }
+    out[12] = out[13] = out[14] = 0.0;
+    out[15] = 1.0;
+  }
+}
 
 /// One step of the batched walk (plan_batch_walk): the link before joint i, either
 /// Tx(a) Rx(alpha) or, where that form does not hold to rounding, a general rigid G; then
@@ -254,6 +375,15 @@ struct Chain {
   std::vector<BatchLink> batch_link;  // one per joint; batch_link[0] is joint 1's motion only
   int size() const { return static_cast<int>(kind.size()); }
 };
+
+/// cos and sin of an angle, made exactly 0 and +-1 within 1e-15 of a multiple of pi/2,
+/// where the walk then swaps axes instead of rotating them.
+inline std::pair<double, double> turn(double angle) {
+  double c = std::cos(angle), s = std::sin(angle);
+  if (std::abs(c) <= 1e-15) c = 0.0, s = s > 0.0 ? 1.0 : -1.0;
+  if (std::abs(s) <= 1e-15) s = 0.0, c = c > 0.0 ? 1.0 : -1.0;
+  return {c, s};
+}
 
 /// Plans the walk of the chain whose fixed transforms are F (F_1 .. F_n; chain.F_end follows).
 /// Moving joint frame i along and about its own axis changes none
@@ -303,10 +433,10 @@ inline void plan_batch_walk(Chain& chain, const std::vector<Eigen::Matrix4d>& F)
     const double scale = 1.0 + D.block<3, 1>(0, 3).cwiseAbs().maxCoeff();
     const auto exact = [](double x, double unit) { return std::abs(x) <= 1e-15 * unit ? 0.0 : x; };
     const double alpha = exact(std::atan2(-D(1, 2), D(2, 2)), 1.0), theta0 = exact(std::atan2(-D(0, 1), D(0, 0)), 1.0);
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    const auto [ca, sa] = turn(alpha);
     const double a = exact(D(0, 3), scale), d0 = exact(ca * D(2, 3) - sa * D(1, 3), scale);
     Eigen::Matrix4d form = Eigen::Matrix4d::Identity();  // Tx(a) Rx(alpha) Rz(theta0) Tz(d0)
-    const double ct = std::cos(theta0), st = std::sin(theta0);
+    const auto [ct, st] = turn(theta0);
     form.block<3, 3>(0, 0) << ct, -st, 0.0, ca * st, ca * ct, -sa, sa * st, sa * ct, ca;
     form.block<3, 1>(0, 3) << a, -sa * d0, ca * d0;
     const Eigen::Matrix4d error = (form - D).cwiseAbs();
@@ -358,7 +488,13 @@ DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const 
       if (link.a != 0.0) {
         for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.a * A.R[k];
       }
-      if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0) {
+      if (link.cos_alpha == 0.0) {  // a quarter turn: y' = +-z, z' = -+y
+        for (int k = 0; k < 3; ++k) {
+          const T y = A.R[3 + k], z = A.R[6 + k];
+          A.R[3 + k] = link.sin_alpha > 0.0 ? z : -z;
+          A.R[6 + k] = link.sin_alpha > 0.0 ? -y : y;
+        }
+      } else if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0) {
         for (int k = 0; k < 3; ++k) {
           const T y = A.R[3 + k], z = A.R[6 + k];
           A.R[3 + k] = link.cos_alpha * y + link.sin_alpha * z;
@@ -428,3 +564,7 @@ DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, int frame, const T*
 
 }  // namespace kernel
 }  // namespace diffkin
+
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic pop
+#endif

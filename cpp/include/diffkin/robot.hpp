@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -328,6 +329,8 @@ class Robot {
       throw Error(errc::wrong_shape, msg.str());
     }
     forward(q.data(), ws);
+    // Each Jacobian entry goes to a row of the pack's block, then transpose_lanes gives each
+    // lane's block to its configuration.
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
     if (chain_.has_mimic) J.setZero();
@@ -528,23 +531,29 @@ class Robot {
     ThreadPool& pool = ThreadPool::shared();
     std::size_t workers = threads > 0 ? std::size_t(threads) : pool.threads();
     workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), N / 1024}));  // >= 1024 configurations each
+    const std::size_t result_bytes = N * sizeof(double) * ((J_out ? 6 * n : 0) + (T_out ? 16 : 0));
+    const bool stream = kernel::kStreams && result_bytes > kernel::stream_threshold();
     const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
       thread_local std::unique_ptr<BatchBuffers> kept;  // per thread, made again only for a larger robot
       if (!kept || kept->chain_capacity < chain_size() || kept->dof_capacity < n) {
         kept = std::make_unique<BatchBuffers>(chain_size(), n);
       }
-      BatchBuffers& buffers = *kept;
-      for (std::size_t chunk = first_chunk; chunk < last_chunk; ++chunk) {
-        const std::size_t k0 = chunk * kernel::kLanes;
-        if (k0 + kernel::kLanes <= N) {
-          switch (frame) {
-            case Frame::Space: evaluate_pack<static_cast<int>(Frame::Space)>(Q, k0, order, J_out, T_out, buffers); break;
-            case Frame::Body: evaluate_pack<static_cast<int>(Frame::Body)>(Q, k0, order, J_out, T_out, buffers); break;
-            case Frame::Hybrid: evaluate_pack<static_cast<int>(Frame::Hybrid)>(Q, k0, order, J_out, T_out, buffers); break;
-          }
-        } else {
-          Workspace ws(*this);
-          for (std::size_t k = k0; k < N; ++k) evaluate_one(Q + k * n, k, frame, order, J_out, T_out, ws);
+      const std::size_t packs = std::min(last_chunk, N / kernel::kLanes);  // whole packs end here
+      if (first_chunk < packs) {
+        const auto evaluate = [&](auto frame_constant) {
+          evaluate_packs<decltype(frame_constant)::value>(Q, first_chunk, packs, order, J_out, T_out, stream, *kept);
+        };
+        switch (frame) {
+          case Frame::Space: evaluate(std::integral_constant<int, static_cast<int>(Frame::Space)>{}); break;
+          case Frame::Body: evaluate(std::integral_constant<int, static_cast<int>(Frame::Body)>{}); break;
+          case Frame::Hybrid: evaluate(std::integral_constant<int, static_cast<int>(Frame::Hybrid)>{}); break;
+        }
+      }
+      if (stream) kernel::finish_streams();
+      if (last_chunk > packs) {  // the last, partial pack
+        Workspace ws(*this);
+        for (std::size_t k = std::max(first_chunk, packs) * kernel::kLanes; k < N; ++k) {
+          evaluate_one(Q + k * n, k, frame, order, J_out, T_out, ws);
         }
       }
     };
@@ -562,9 +571,7 @@ class Robot {
         : chain_capacity(chain_size), dof_capacity(dof), value(chain_size), sin(chain_size), cos(chain_size), axes(3 * chain_size), origins(3 * chain_size),
           q_rows(aligned_zeros(kernel::block_rows(dof) * kernel::kLanes)),
           jacobian_rows(aligned_zeros(kernel::block_rows(6 * dof) * kernel::kLanes)),
-          pose_rows(aligned_zeros(16 * kernel::kLanes)) {
-      std::fill(pose_rows.get() + 15 * kernel::kLanes, pose_rows.get() + 16 * kernel::kLanes, 1.0);  // T[3][3]
-    }
+          stage(aligned_zeros(std::max(6 * dof, 16) * kernel::kLanes)) {}
     struct AlignedDelete {
       void operator()(double* p) const { ::operator delete[](p, std::align_val_t(64)); }
     };
@@ -578,7 +585,7 @@ class Robot {
     std::vector<kernel::Pack> value, sin, cos, axes, origins;
     Rows q_rows;         // row j = joint value j of the pack's configurations
     Rows jacobian_rows;  // row r = J's entry r of the row-major 6 x dof Jacobian
-    Rows pose_rows;      // row r = T's entry r of the row-major 4 x 4 pose
+    Rows stage;          // the pack's results as they go to memory, where they are streamed
   };
 
   static void store_pose(const kernel::Pose<double>& E, double* T) {
@@ -602,10 +609,22 @@ class Robot {
     if (T_out) store_pose(ws.T_w_e_, T_out + 16 * k);
   }
 
-  /// kLanes configurations from k0 on, in frame kFrame (a Frame, fixed at compile time).
+  /// The packs first .. last (configurations kLanes first on), in frame kFrame (a Frame,
+  /// fixed at compile time); the loop is here, and the pack inlined, so that what the packs
+  /// share is read once.
   template <int kFrame>
-  void evaluate_pack(const double* Q, std::size_t k0, Order order, double* J_out, double* T_out,
-                     BatchBuffers& b) const {
+  void evaluate_packs(const double* Q, std::size_t first, std::size_t last, Order order, double* J_out, double* T_out,
+                      bool stream, BatchBuffers& b) const {
+    for (std::size_t pack = first; pack < last; ++pack) {
+      evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, stream, b);
+    }
+  }
+
+  /// kLanes configurations from k0 on; with stream, the results go out through b.stage and
+  /// non-temporal stores (kernel::stream_lines).
+  template <int kFrame>
+  DIFFKIN_KERNEL_INLINE void evaluate_pack(const double* Q, std::size_t k0, Order order, double* J_out, double* T_out,
+                                           bool stream, BatchBuffers& b) const {
     using kernel::Pack;
     const int n = dof(), m = chain_size();
     constexpr auto aligned = kernel::stdx::vector_aligned;
@@ -632,17 +651,14 @@ class Robot {
       }
     }
     const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
-    // Each result goes to a row of its pack's block, then transpose_lanes gives each lane's
-    // block to its configuration.
-    if (T_out) {
-      double* rows = b.pose_rows.get();
-      for (int row = 0; row < 3; ++row) {
-        for (int col = 0; col < 3; ++col) E.R[3 * col + row].copy_to(rows + (4 * row + col) * kernel::kLanes, aligned);
-        E.p[row].copy_to(rows + (4 * row + 3) * kernel::kLanes, aligned);
-      }
-      kernel::transpose_lanes(rows, 16, T_out + 16 * k0);
+    if (T_out && !stream) kernel::store_poses(E, T_out + 16 * k0);
+    if (T_out && stream) {
+      kernel::store_poses(E, b.stage.get());
+      kernel::stream_lines(b.stage.get(), 16 * kernel::kLanes, T_out + 16 * k0);
     }
     if (!J_out) return;
+    // Each Jacobian entry goes to a row of the pack's block, then transpose_lanes gives each
+    // lane's block to its configuration.
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
     double* rows = b.jacobian_rows.get();
@@ -672,7 +688,12 @@ class Robot {
         }
       }
     }
-    kernel::transpose_lanes(rows, 6 * n, J_out + 6 * n * k0);
+    if (!stream) {
+      kernel::transpose_lanes(rows, 6 * n, J_out + 6 * n * k0);
+    } else {
+      kernel::transpose_lanes(rows, 6 * n, b.stage.get());
+      kernel::stream_lines(b.stage.get(), std::size_t(6 * n) * kernel::kLanes, J_out + 6 * n * k0);
+    }
   }
 
   std::vector<Link> links_;
