@@ -187,20 +187,26 @@ TEST(Batch, StreamsResultsLargerThanTheCaches) {
   }
 }
 
-TEST(Batch, StreamLinesCopiesEveryDouble) {
-  // Every start within a cache line and every length up to five lines.
-  alignas(64) double src[48];
-  for (int i = 0; i < 48; ++i) src[i] = i + 1.0;
-  alignas(64) double memory[64];
+TEST(Batch, LineStreamWritesEveryDoubleOnce) {
+  // From every start within a cache line, runs of lengths that end inside lines, on their
+  // boundaries and past several of them, and runs of none.
+  alignas(64) double src[64];
+  for (int i = 0; i < 64; ++i) src[i] = i + 1.0;
+  alignas(64) double memory[160];
+  const std::vector<std::vector<std::size_t>> runs = {{}, {0}, {3}, {8}, {5, 3}, {5, 13, 0, 8, 36}, {1, 1, 1, 1, 1, 1, 1, 1, 1}, {64, 7, 9}};
   for (int start = 0; start < 8; ++start) {
-    for (std::size_t count = 0; count <= 40; ++count) {
+    for (const std::vector<std::size_t>& lengths : runs) {
       std::fill(std::begin(memory), std::end(memory), -1.0);
-      kernel::stream_lines(src, count, memory + start);
-      kernel::finish_streams();
-      for (int i = 0; i < 64; ++i) {
-        const bool inside = i >= start && i < start + int(count);
-        EXPECT_EQ(memory[i], inside ? src[i - start] : -1.0) << "start " << start << ", count " << count << ", at " << i;
+      std::vector<double> expected(std::begin(memory), std::end(memory));
+      kernel::LineStream stream(memory + start);
+      std::size_t at = start;
+      for (std::size_t length : lengths) {
+        stream.write(src, length);
+        std::copy(src, src + length, expected.begin() + at);
+        at += length;
       }
+      stream.finish();
+      for (int i = 0; i < 160; ++i) EXPECT_EQ(memory[i], expected[i]) << "start " << start << ", " << lengths.size() << " runs, at " << i;
     }
   }
 }

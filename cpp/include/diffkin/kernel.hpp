@@ -275,36 +275,67 @@ inline void copy_few(const double* src, std::size_t count, double* dst) {
 #endif
 }
 
-/// Copies count doubles from src, 64-byte aligned, to dst: the whole cache lines of dst
-/// with non-temporal stores, the partial lines at its two ends with ordinary ones. The
-/// caller issues an sfence (finish_streams) before the results are read.
-inline void stream_lines(const double* src, std::size_t count, double* dst) {
-  const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(dst);
-  if (address % sizeof(double) != 0) {
-    std::memcpy(dst, src, count * sizeof(double));
-    return;
+/// Writes consecutive runs of doubles from one place on, whole cache lines with
+/// non-temporal stores: the part of a line that a run leaves waits for the next run, and
+/// the partial lines at the two ends get ordinary stores. finish() writes what waits and
+/// orders the stores before whatever the thread does next.
+class LineStream {
+ public:
+  explicit LineStream(double* next) : next_(next) {
+    const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(next);
+    head_ = address % sizeof(double) != 0 ? SIZE_MAX : (64 - address % 64) % 64 / sizeof(double);
   }
-  const std::size_t head = std::min(count, (64 - address % 64) % 64 / sizeof(double));
-  copy_few(src, head, dst);
-  std::size_t i = head;
-#if defined(__AVX512F__)
-  for (; i + 8 <= count; i += 8) _mm512_stream_pd(dst + i, _mm512_loadu_pd(src + i));
-#elif defined(__AVX2__)
-  for (; i + 8 <= count; i += 8) {
-    _mm256_stream_pd(dst + i, _mm256_loadu_pd(src + i));
-    _mm256_stream_pd(dst + i + 4, _mm256_loadu_pd(src + i + 4));
-  }
-#endif
-  for (; i + 8 <= count; i += 8) std::memcpy(dst + i, src + i, 8 * sizeof(double));
-  copy_few(src + i, count - i, dst + i);
-}
+  LineStream(const LineStream&) = delete;
+  LineStream& operator=(const LineStream&) = delete;
 
-/// Orders the non-temporal stores of stream_lines before whatever the thread does next.
-inline void finish_streams() {
+  void write(const double* src, std::size_t count) {
+    if (head_ > 0) {  // up to the first line boundary (all of it where next is not a double's multiple)
+      const std::size_t take = std::min(count, head_);
+      if (take < 8) copy_few(src, take, next_);
+      else std::memcpy(next_, src, take * sizeof(double));
+      next_ += take, src += take, count -= take, head_ -= take;
+    }
+    if (count == 0) return;
+    if (waiting_ > 0) {
+      const std::size_t take = std::min(count, 8 - waiting_);
+      copy_few(src, take, line_ + waiting_);
+      next_ += take, src += take, count -= take, waiting_ += take;
+      if (waiting_ < 8) return;
+      stream(next_ - 8, line_);
+      waiting_ = 0;
+    }
+    for (; count >= 8; next_ += 8, src += 8, count -= 8) stream(next_, src);
+    copy_few(src, count, line_);
+    next_ += count;
+    waiting_ = count;
+  }
+
+  void finish() {
+    copy_few(line_, waiting_, next_ - waiting_);
+    waiting_ = 0;
 #if defined(__AVX512F__) || defined(__AVX2__)
-  _mm_sfence();
+    _mm_sfence();
 #endif
-}
+  }
+
+ private:
+  /// One line, 64 bytes from src to the line-aligned dst.
+  static void stream(double* dst, const double* src) {
+#if defined(__AVX512F__)
+    _mm512_stream_pd(dst, _mm512_loadu_pd(src));
+#elif defined(__AVX2__)
+    _mm256_stream_pd(dst, _mm256_loadu_pd(src));
+    _mm256_stream_pd(dst + 4, _mm256_loadu_pd(src + 4));
+#else
+    std::memcpy(dst, src, 8 * sizeof(double));
+#endif
+  }
+
+  double* next_;                // where the next double goes
+  std::size_t head_;            // doubles before next_ reaches a line boundary, at first
+  alignas(64) double line_[8];  // the waiting doubles, which go from next_ - waiting_ on
+  std::size_t waiting_ = 0;
+};
 
 /// A pose of scalar type T: rotation columns x, y, z and origin p, each (x, y, z).
 template <class T>

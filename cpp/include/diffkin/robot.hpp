@@ -549,7 +549,6 @@ class Robot {
           case Frame::Hybrid: evaluate(std::integral_constant<int, static_cast<int>(Frame::Hybrid)>{}); break;
         }
       }
-      if (stream) kernel::finish_streams();
       if (last_chunk > packs) {  // the last, partial pack
         Workspace ws(*this);
         for (std::size_t k = std::max(first_chunk, packs) * kernel::kLanes; k < N; ++k) {
@@ -611,20 +610,32 @@ class Robot {
 
   /// The packs first .. last (configurations kLanes first on), in frame kFrame (a Frame,
   /// fixed at compile time); the loop is here, and the pack inlined, so that what the packs
-  /// share is read once.
+  /// share is read once. With stream, the results go out through b.stage and non-temporal
+  /// stores (kernel::LineStream).
   template <int kFrame>
   void evaluate_packs(const double* Q, std::size_t first, std::size_t last, Order order, double* J_out, double* T_out,
                       bool stream, BatchBuffers& b) const {
-    for (std::size_t pack = first; pack < last; ++pack) {
-      evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, stream, b);
+    const std::size_t k0 = first * kernel::kLanes;
+    if (!stream) {
+      for (std::size_t pack = first; pack < last; ++pack) {
+        evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, nullptr, nullptr, b);
+      }
+      return;
     }
+    kernel::LineStream J_stream(J_out ? J_out + std::size_t(6 * dof()) * k0 : nullptr), T_stream(T_out ? T_out + 16 * k0 : nullptr);
+    for (std::size_t pack = first; pack < last; ++pack) {
+      evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, &J_stream, &T_stream, b);
+    }
+    J_stream.finish();
+    T_stream.finish();
   }
 
-  /// kLanes configurations from k0 on; with stream, the results go out through b.stage and
-  /// non-temporal stores (kernel::stream_lines).
+  /// kLanes configurations from k0 on, their results written in place or, where the
+  /// streams are given, to them.
   template <int kFrame>
   DIFFKIN_KERNEL_INLINE void evaluate_pack(const double* Q, std::size_t k0, Order order, double* J_out, double* T_out,
-                                           bool stream, BatchBuffers& b) const {
+                                           kernel::LineStream* J_stream, kernel::LineStream* T_stream,
+                                           BatchBuffers& b) const {
     using kernel::Pack;
     const int n = dof(), m = chain_size();
     constexpr auto aligned = kernel::stdx::vector_aligned;
@@ -651,10 +662,10 @@ class Robot {
       }
     }
     const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
-    if (T_out && !stream) kernel::store_poses(E, T_out + 16 * k0);
-    if (T_out && stream) {
+    if (T_out && !T_stream) kernel::store_poses(E, T_out + 16 * k0);
+    if (T_out && T_stream) {
       kernel::store_poses(E, b.stage.get());
-      kernel::stream_lines(b.stage.get(), 16 * kernel::kLanes, T_out + 16 * k0);
+      T_stream->write(b.stage.get(), 16 * kernel::kLanes);
     }
     if (!J_out) return;
     // Each Jacobian entry goes to a row of the pack's block, then transpose_lanes gives each
@@ -688,11 +699,11 @@ class Robot {
         }
       }
     }
-    if (!stream) {
+    if (!J_stream) {
       kernel::transpose_lanes(rows, 6 * n, J_out + 6 * n * k0);
     } else {
       kernel::transpose_lanes(rows, 6 * n, b.stage.get());
-      kernel::stream_lines(b.stage.get(), std::size_t(6 * n) * kernel::kLanes, J_out + 6 * n * k0);
+      J_stream->write(b.stage.get(), std::size_t(6 * n) * kernel::kLanes);
     }
   }
 

@@ -504,7 +504,11 @@ public final class Robot {
                 if (a != 0) {
                     t03 += a * t00; t13 += a * t10; t23 += a * t20;
                 }
-                if (ca != 1 || sa != 0) {
+                if (ca == 0) {  // a quarter turn: y' = sa z, z' = -sa y with sa = +-1
+                    y = t01; t01 = sa * t02; t02 = -sa * y;
+                    y = t11; t11 = sa * t12; t12 = -sa * y;
+                    y = t21; t21 = sa * t22; t22 = -sa * y;
+                } else if (ca != 1 || sa != 0) {
                     y = t01; w = t02; t01 = ca * y + sa * w; t02 = ca * w - sa * y;
                     y = t11; w = t12; t11 = ca * y + sa * w; t12 = ca * w - sa * y;
                     y = t21; w = t22; t21 = ca * y + sa * w; t22 = ca * w - sa * y;

@@ -106,7 +106,8 @@ final class WalkPlan {
         double scale = 1 + Math.max(Math.abs(D[3]), Math.max(Math.abs(D[7]), Math.abs(D[11])));
         // Rounding leaves 1e-17 where the description has 0: such parts are set to 0.
         double alpha = exact(Math.atan2(-D[6], D[10]), 1), theta = exact(Math.atan2(-D[1], D[0]), 1);
-        double ca = Math.cos(alpha), sa = Math.sin(alpha), ct = Math.cos(theta), st = Math.sin(theta);
+        double[] turnAlpha = turn(alpha), turnTheta = turn(theta);
+        double ca = turnAlpha[0], sa = turnAlpha[1], ct = turnTheta[0], st = turnTheta[1];
         double length = exact(D[3], scale), offset = exact(ca * D[11] - sa * D[7], scale);
         double[] form = {
             ct, -st, 0, length,
@@ -132,6 +133,23 @@ final class WalkPlan {
             general[i] = true;
             System.arraycopy(D, 0, G, 16 * i, 16);
         }
+    }
+
+    /**
+     * cos and sin of an angle, made exactly 0 and +-1 within 1e-15 of a multiple of pi/2, where
+     * the walk then swaps axes instead of rotating them.
+     */
+    private static double[] turn(double angle) {
+        double c = Math.cos(angle), s = Math.sin(angle);
+        if (Math.abs(c) <= 1e-15) {
+            c = 0;
+            s = Math.signum(s);
+        }
+        if (Math.abs(s) <= 1e-15) {
+            s = 0;
+            c = Math.signum(c);
+        }
+        return new double[] {c, s};
     }
 
     private static double exact(double x, double unit) {
