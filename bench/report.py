@@ -24,13 +24,17 @@ DOCS = ROOT / "docs"
 IMAGES = DOCS / "img"
 
 
+BATCH_SIZES = (8, 64, 512, 4096, 32768, 262144)
+
+
 def run_cpp(binary: str) -> dict[str, float]:
     """Median real time per iteration (ns) of every C++ benchmark, and items per second."""
     out = subprocess.run([binary, "--benchmark_format=json", "--benchmark_repetitions=5",
                           "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2s"],
                          capture_output=True, text=True, check=True)
-    times = {}
-    for entry in json.loads(out.stdout)["benchmarks"]:
+    report = json.loads(out.stdout)
+    times = {"stream_threshold_bytes": float(report["context"]["stream_threshold_bytes"])}
+    for entry in report["benchmarks"]:
         if entry.get("aggregate_name") != "median":
             continue
         name = entry["run_name"].removesuffix("/real_time")
@@ -107,7 +111,7 @@ def plots(cpp: dict[str, float], python_results: dict) -> None:
     figure.tight_layout()
     figure.savefig(IMAGES / "performance-dof.png", dpi=120)
     figure, axes = plt.subplots(figsize=(6, 4))
-    sizes = [8, 64, 512, 4096, 32768]
+    sizes = list(BATCH_SIZES)
     for threads in ("1", "all"):
         axes.plot(sizes, [cpp.get(f"batch/hybrid/ur5/diffkin/threads:{threads}/{N}") for N in sizes], "o-",
                   label=f"C++, threads: {threads}")
@@ -165,13 +169,22 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "| output | configurations | 1 thread | all cores, wall | all cores, per core |", "|---|---|---|---|---|"]
     cores = os.cpu_count() or 1
     for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
-        for N in (8, 64, 512, 4096, 32768):
+        for N in BATCH_SIZES:
             wall = cpp.get(f'batch/{kind}/ur5/diffkin/threads:all/{N}')
             used = max(1, min(cores, N // 1024))
             lines.append(f"| {label} | {N} | {ns(cpp.get(f'batch/{kind}/ur5/diffkin/threads:1/{N}'))} | {ns(wall)} | "
                          f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) |")
     lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
-              "the Jacobians, as Python's `robot.jacobian(Q)` does."]
+              "the Jacobians, as Python's `robot.jacobian(Q)` does. Results of more than a quarter of the L3 cache "
+              f"({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; UR5: 416 bytes a configuration with T, 288 "
+              "without) are written with non-temporal stores, whole cache lines at a time; there memory "
+              "bandwidth, shared by the cores, bounds the time.", "",
+              "The four cases of the targets, J and T, one thread:", "",
+              "| robot | Jacobian | 512 | 4096 | 32768 |", "|---|---|---|---|---|"]
+    for robot in ("ur5", "panda"):
+        for frame in ("hybrid", "space"):
+            cells = [ns(cpp.get(f"batch/{frame}/{robot}/diffkin/threads:1/{N}")) for N in (512, 4096, 32768)]
+            lines.append(f"| {robot} | {frame} | " + " | ".join(cells) + " |")
     lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
               "## Python", "",
               "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "

@@ -96,8 +96,8 @@ void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame
   }
 }
 
-/// N configurations: the hybrid Jacobians, and the poses unless jacobian_only.
-void batch(benchmark::State& state, const diffkin::Robot* robot, int threads, bool jacobian_only) {
+/// N configurations: the Jacobians in frame, and the poses unless jacobian_only.
+void batch(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, int threads, bool jacobian_only) {
   const std::size_t N = state.range(0);
   const int n = robot->dof();
   std::mt19937 rng(3);
@@ -105,7 +105,7 @@ void batch(benchmark::State& state, const diffkin::Robot* robot, int threads, bo
   std::vector<double> Q(N * n), J(N * 6 * n), T(N * 16);
   for (double& x : Q) x = angle(rng);
   for (auto _ : state) {
-    robot->jacobian_batch(Q.data(), N, diffkin::Frame::Hybrid, J.data(), jacobian_only ? nullptr : T.data(),
+    robot->jacobian_batch(Q.data(), N, frame, J.data(), jacobian_only ? nullptr : T.data(),
                           diffkin::Order::WV, threads);
     benchmark::DoNotOptimize(J.data());
     benchmark::ClobberMemory();
@@ -152,11 +152,23 @@ int main(int argc, char** argv) {
       const std::string name = std::string(jacobian_only ? "batch/jacobian-only" : "batch/hybrid") +
                                "/ur5/diffkin/threads:" + (threads ? "1" : "all");
       benchmark::RegisterBenchmark(name.c_str(), [ur5, threads, jacobian_only](benchmark::State& s) {
-        batch(s, ur5, threads, jacobian_only);
-      })->RangeMultiplier(8)->Range(8, 32768)->UseRealTime();
+        batch(s, ur5, diffkin::Frame::Hybrid, threads, jacobian_only);
+      })->RangeMultiplier(8)->Range(8, 262144)->UseRealTime();
     }
   }
+  // The other three cases of the targets (UR5 space; Panda hybrid and space), one thread.
+  for (const auto& [robot_index, frame] : {std::pair{0, diffkin::Frame::Space}, std::pair{1, diffkin::Frame::Hybrid},
+                                           std::pair{1, diffkin::Frame::Space}}) {
+    const Model& model = models()[robot_index];
+    const diffkin::Robot* robot = &model.robot;
+    const std::string name = std::string("batch/") + (frame == diffkin::Frame::Space ? "space" : "hybrid") + "/" +
+                             model.name + "/diffkin/threads:1";
+    benchmark::RegisterBenchmark(name.c_str(), [robot, frame](benchmark::State& s) {
+      batch(s, robot, frame, 1, false);
+    })->Arg(512)->Arg(4096)->Arg(32768)->UseRealTime();
+  }
   std::cerr << "diffkin_bench: Pinocchio and KDL agree with diffkin to 1e-12 on every model\n";
+  benchmark::AddCustomContext("stream_threshold_bytes", std::to_string(diffkin::kernel::stream_threshold()));
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

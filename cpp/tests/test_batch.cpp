@@ -2,6 +2,7 @@
 // path's results to 1e-12 (relative to the size of the values, which reach 1e5 m for the
 // prismatic joints driven to 2e5 below), for every frame, order, joint type and mimic joints.
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "support.hpp"
@@ -243,6 +244,18 @@ TEST(ThreadPool, RunsEveryTaskOnceAndRethrows) {
   }
   for (std::thread& caller : callers) caller.join();
   EXPECT_EQ(total, 4 * 50 * 4);
+}
+
+TEST(ThreadPool, LeavesSleepingWorkersAsleepWithoutWake) {
+  // Long after its last run the worker sleeps; a run that does not wake it takes its task.
+  ThreadPool pool(1);
+  pool.run(2, [](std::size_t) {});
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(pool.warm());
+  std::vector<std::thread::id> ran(2);
+  pool.run(2, [&](std::size_t i) { ran[i] = std::this_thread::get_id(); }, false);
+  EXPECT_EQ(ran[0], std::this_thread::get_id());
+  EXPECT_EQ(ran[1], std::this_thread::get_id());
 }
 
 TEST(Sincos, MatchesTheStandardLibrary) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -530,7 +531,7 @@ class Robot {
     const std::size_t chunks = (N + kernel::kLanes - 1) / kernel::kLanes;
     ThreadPool& pool = ThreadPool::shared();
     std::size_t workers = threads > 0 ? std::size_t(threads) : pool.threads();
-    workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), N / 1024}));  // >= 1024 configurations each
+    workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), N / 256}));  // >= 256 configurations each
     const std::size_t result_bytes = N * sizeof(double) * ((J_out ? 6 * n : 0) + (T_out ? 16 : 0));
     const bool stream = kernel::kStreams && result_bytes > kernel::stream_threshold();
     const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
@@ -560,7 +561,19 @@ class Robot {
       run(0, chunks);
       return;
     }
-    pool.run(workers, [&](std::size_t t) { run(chunks * t / workers, chunks * (t + 1) / workers); });
+    // The threads take blocks of packs in turn until none is left, so that a worker that
+    // wakes late takes less, or none. A sleeping worker takes tens of microseconds to wake
+    // (ThreadPool): worth it for a long batch, or where batches follow each other and the
+    // workers then spin between them.
+    const bool wake = N >= 2048 || pool.warm();
+    constexpr std::size_t kBlock = 16;
+    const std::size_t blocks = (chunks + kBlock - 1) / kBlock;
+    std::atomic<std::size_t> next_block{0};
+    pool.run(workers, [&](std::size_t) {
+      for (std::size_t block; (block = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+        run(block * kBlock, std::min(chunks, (block + 1) * kBlock));
+      }
+    }, wake);
   }
 
   /// The batched kernel's buffers, one set per thread: the joints' packs, and each pack's

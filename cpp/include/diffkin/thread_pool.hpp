@@ -60,11 +60,20 @@ class ThreadPool {
   /// The number of tasks one run can spread over threads: the workers and the caller.
   std::size_t threads() const { return workers_.size() + 1; }
 
+  /// Whether a run ended less than kSpin ago, so that the workers are likely spinning still:
+  /// runs follow each other.
+  bool warm() const {
+    return std::chrono::steady_clock::now().time_since_epoch().count() - last_end_.load(std::memory_order_relaxed) <
+           std::chrono::duration_cast<std::chrono::steady_clock::duration>(kSpin).count();
+  }
+
   /// Runs task(i) for each i < count and returns when all have returned, rethrowing the
-  /// first exception. Task 0 runs on the calling thread, the others on workers; tasks beyond
-  /// threads(), or all of them while another thread's run holds the pool, run on the
-  /// calling thread in turn.
-  void run(std::size_t count, const std::function<void(std::size_t)>& task) {
+  /// first exception. Task 0 runs on the calling thread; tasks 1 .. threads() - 1 go to the
+  /// workers (without wake, only to those spinning: the sleeping ones are left asleep), and
+  /// those that no worker has taken when the caller is done it runs itself, so that a run
+  /// never waits for a worker to wake. Tasks beyond threads(), or all of them while another
+  /// thread's run holds the pool, run on the calling thread in turn.
+  void run(std::size_t count, const std::function<void(std::size_t)>& task, bool wake = true) {
     std::unique_lock<std::mutex> exclusive(run_mutex_, std::try_to_lock);
     const std::size_t spread = exclusive && !forked() ? std::min(count, threads()) : 1;
     if (spread > 1) {
@@ -73,27 +82,39 @@ class ThreadPool {
         task_ = &task;
         count_ = spread;
         next_ = 1;
-        pending_ = spread - 1;
+        pending_ = 0;
         error_ = nullptr;
         generation_.fetch_add(1, std::memory_order_release);
       }
-      wake_.notify_all();
+      if (wake) wake_.notify_all();
     }
     std::exception_ptr error;
-    for (std::size_t i = 0; i < count; i = i == 0 ? spread : i + 1) {  // the workers take 1 .. spread - 1
+    const auto run_here = [&](std::size_t i) {
       try {
         task(i);
       } catch (...) {
         if (!error) error = std::current_exception();
       }
+    };
+    run_here(0);
+    while (spread > 1) {  // the tasks no worker has taken
+      std::size_t i;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (next_ >= count_) break;
+        i = next_++;
+      }
+      run_here(i);
     }
-    if (spread > 1) {
+    for (std::size_t i = spread; i < count; ++i) run_here(i);
+    if (spread > 1) {  // every task is taken: wait for those the workers run
       spin([this] { return pending_.load(std::memory_order_acquire) == 0; });
       std::unique_lock<std::mutex> lock(mutex_);
       done_.wait(lock, [this] { return pending_ == 0; });
       task_ = nullptr;
       if (!error) error = error_;
     }
+    last_end_.store(std::chrono::steady_clock::now().time_since_epoch().count(), std::memory_order_relaxed);
     if (error) std::rethrow_exception(error);
   }
 
@@ -125,14 +146,16 @@ class ThreadPool {
   }
 
   void work() {
-    std::size_t seen = 0;  // the generation of the latest run this worker took part in
+    std::size_t seen = 0;  // the generation of the latest run this worker has seen
     for (;;) {
       spin([&] { return generation_.load(std::memory_order_acquire) != seen || stop_.load(); });
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || (generation_ != seen && next_ < count_); });
+      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
+      if (next_ >= count_) continue;  // the caller ran them all: spin for the next run
       const std::size_t i = next_++;
+      ++pending_;
       const std::function<void(std::size_t)>* task = task_;
       lock.unlock();
       std::exception_ptr error;
@@ -152,10 +175,11 @@ class ThreadPool {
   std::mutex mutex_;      // guards what follows
   std::condition_variable wake_, done_;
   const std::function<void(std::size_t)>* task_ = nullptr;
-  std::atomic<std::size_t> generation_{0}, pending_{0};  // read while spinning, written under mutex_
+  std::atomic<std::size_t> generation_{0}, pending_{0};  // pending_: tasks workers run now; read while spinning, written under mutex_
   std::size_t count_ = 0, next_ = 0;
   std::exception_ptr error_;
   std::atomic<bool> stop_{false};
+  std::atomic<std::chrono::steady_clock::rep> last_end_{0};  // when the latest run ended
 };
 
 }  // namespace diffkin
