@@ -161,17 +161,18 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "configurations (`std::experimental::simd`, 8 doubles with AVX-512) and the cores of a kept thread "
               "pool (`ThreadPool`). The walk (this one and the single path's) takes each link in the modified DH "
               "form Tx(a) Rx(alpha), joint frames moved along their axes to the common normals (30 multiply-adds "
-              "a joint), and register "
+              "a joint, fewer where alpha is a quarter turn), and register "
               "transposes turn each pack of results into whole rows of the row-major output. Each result equals "
               "the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; a core's time is the "
-              "wall time times the cores used (one worker per 1024 configurations, at most all cores). Target: "
+              "wall time times the cores used (one worker per 256 configurations, at most all cores; the threads take "
+              "blocks of 128 configurations in turn). Target: "
               "30 ns per configuration per core.", "",
               "| output | configurations | 1 thread | all cores, wall | all cores, per core |", "|---|---|---|---|---|"]
     cores = os.cpu_count() or 1
     for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
         for N in BATCH_SIZES:
             wall = cpp.get(f'batch/{kind}/ur5/diffkin/threads:all/{N}')
-            used = max(1, min(cores, N // 1024))
+            used = max(1, min(cores, N // 256))
             lines.append(f"| {label} | {N} | {ns(cpp.get(f'batch/{kind}/ur5/diffkin/threads:1/{N}'))} | {ns(wall)} | "
                          f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) |")
     lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
