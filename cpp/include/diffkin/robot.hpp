@@ -330,8 +330,6 @@ class Robot {
       throw Error(errc::wrong_shape, msg.str());
     }
     forward(q.data(), ws);
-    // Each Jacobian entry goes to a row of the pack's block, then transpose_lanes gives each
-    // lane's block to its configuration.
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
     if (chain_.has_mimic) J.setZero();
