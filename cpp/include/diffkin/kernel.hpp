@@ -166,6 +166,16 @@ DIFFKIN_KERNEL_INLINE void transpose_tile(const __m256d in[4], __m256d out[4]) {
 }
 #endif
 
+#if defined(__AVX512F__)
+/// The mask of the first count lanes of a register (all of them from 8 on).
+inline __mmask8 first_lanes(std::ptrdiff_t count) { return static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1); }
+#elif defined(__AVX2__)
+/// The mask of the first count lanes of a register (all of them from 4 on).
+inline __m256i first_lanes(std::ptrdiff_t count) {
+  return _mm256_cmpgt_epi64(_mm256_set1_epi64x(count), _mm256_setr_epi64x(0, 1, 2, 3));
+}
+#endif
+
 /// Turns a block of packs into one contiguous run per lane: dst[l * rows + r] = src[r * kLanes + l]
 /// for each lane l < kLanes and row r < rows. src holds block_rows(rows) packs, 64-byte
 /// aligned (the padding rows are read, never written out); dst needs no alignment. This is
@@ -178,7 +188,7 @@ inline void transpose_lanes(const double* src, int rows, double* dst) {
       __m512d in[8], lane[8];
       for (int k = 0; k < 8; ++k) in[k] = _mm512_load_pd(src + 8 * (r0 + k));
       transpose_tile(in, lane);
-      const __mmask8 keep = static_cast<__mmask8>(rows - r0 >= 8 ? 0xff : (1u << (rows - r0)) - 1);
+      const __mmask8 keep = first_lanes(rows - r0);
       for (int l = 0; l < 8; ++l) _mm512_mask_storeu_pd(dst + l * rows + r0, keep, lane[l]);
     }
     return;
@@ -189,8 +199,7 @@ inline void transpose_lanes(const double* src, int rows, double* dst) {
       __m256d in[4], lane[4];
       for (int k = 0; k < 4; ++k) in[k] = _mm256_load_pd(src + 4 * (r0 + k));
       transpose_tile(in, lane);
-      const int left = rows - r0;
-      const __m256i keep = _mm256_cmpgt_epi64(_mm256_set1_epi64x(left), _mm256_setr_epi64x(0, 1, 2, 3));
+      const __m256i keep = first_lanes(rows - r0);
       for (int l = 0; l < 4; ++l) _mm256_maskstore_pd(dst + l * rows + r0, keep, lane[l]);
     }
     return;
@@ -208,7 +217,7 @@ inline void gather_lanes(const double* src, int cols, double* dst) {
 #if defined(__AVX512F__)
   if constexpr (kLanes == 8) {
     for (int c0 = 0; c0 < cols; c0 += 8) {
-      const __mmask8 keep = static_cast<__mmask8>(cols - c0 >= 8 ? 0xff : (1u << (cols - c0)) - 1);
+      const __mmask8 keep = first_lanes(cols - c0);
       __m512d in[8], out[8];
       for (int l = 0; l < 8; ++l) in[l] = _mm512_maskz_loadu_pd(keep, src + l * cols + c0);
       transpose_tile(in, out);
@@ -219,7 +228,7 @@ inline void gather_lanes(const double* src, int cols, double* dst) {
 #elif defined(__AVX2__)
   if constexpr (kLanes == 4) {
     for (int c0 = 0; c0 < cols; c0 += 4) {
-      const __m256i keep = _mm256_cmpgt_epi64(_mm256_set1_epi64x(cols - c0), _mm256_setr_epi64x(0, 1, 2, 3));
+      const __m256i keep = first_lanes(cols - c0);
       __m256d in[4], out[4];
       for (int l = 0; l < 4; ++l) in[l] = _mm256_maskload_pd(src + l * cols + c0, keep);
       transpose_tile(in, out);
@@ -263,11 +272,11 @@ inline std::size_t stream_threshold() {
 /// Copies count < 8 doubles from src to dst, with masked moves where there are.
 inline void copy_few(const double* src, std::size_t count, double* dst) {
 #if defined(__AVX512F__)
-  const __mmask8 keep = static_cast<__mmask8>((1u << count) - 1);
+  const __mmask8 keep = first_lanes(std::ptrdiff_t(count));
   _mm512_mask_storeu_pd(dst, keep, _mm512_maskz_loadu_pd(keep, src));
 #elif defined(__AVX2__)
   for (std::size_t i = 0; i < count; i += 4) {
-    const __m256i keep = _mm256_cmpgt_epi64(_mm256_set1_epi64x(std::int64_t(count - i)), _mm256_setr_epi64x(0, 1, 2, 3));
+    const __m256i keep = first_lanes(std::ptrdiff_t(count - i));
     _mm256_maskstore_pd(dst + i, keep, _mm256_maskload_pd(src + i, keep));
   }
 #else
@@ -344,6 +353,16 @@ struct Pose {
   T p[3];
 };
 
+/// Stores a pose as a row-major 4 x 4 matrix.
+inline void store_pose(const Pose<double>& E, double* T) {
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) T[4 * row + col] = E.R[3 * col + row];
+    T[4 * row + 3] = E.p[row];
+  }
+  T[12] = T[13] = T[14] = 0.0;
+  T[15] = 1.0;
+}
+
 /// Stores a pack's poses, row-major 4 x 4, lane after lane: lane l's at T + 16 l. With
 /// AVX-512, two register transposes, the second with the constant last row.
 DIFFKIN_KERNEL_INLINE void store_poses(const Pose<Pack>& E, double* T) {
@@ -371,13 +390,10 @@ DIFFKIN_KERNEL_INLINE void store_poses(const Pose<Pack>& E, double* T) {
   }
 #endif
   for (int l = 0; l < kLanes; ++l) {
-    double* out = T + 16 * l;
-    for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 3; ++col) out[4 * row + col] = E.R[3 * col + row][l];
-      out[4 * row + 3] = E.p[row][l];
-    }
-    out[12] = out[13] = out[14] = 0.0;
-    out[15] = 1.0;
+    Pose<double> lane;
+    for (int k = 0; k < 9; ++k) lane.R[k] = E.R[k][l];
+    for (int k = 0; k < 3; ++k) lane.p[k] = E.p[k][l];
+    store_pose(lane, T + 16 * l);
   }
 }
 

@@ -598,15 +598,6 @@ class Robot {
     Rows stage;          // the pack's results as they go to memory, where they are streamed
   };
 
-  static void store_pose(const kernel::Pose<double>& E, double* T) {
-    for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 3; ++col) T[4 * row + col] = E.R[3 * col + row];
-      T[4 * row + 3] = E.p[row];
-    }
-    T[12] = T[13] = T[14] = 0.0;
-    T[15] = 1.0;
-  }
-
   void evaluate_one(const double* q, std::size_t k, Frame frame, Order order, double* J_out, double* T_out,
                     Workspace& ws) const {
     const int n = dof();
@@ -616,7 +607,7 @@ class Robot {
     } else {
       forward(q, ws);
     }
-    if (T_out) store_pose(ws.T_w_e_, T_out + 16 * k);
+    if (T_out) kernel::store_pose(ws.T_w_e_, T_out + 16 * k);
   }
 
   /// The packs first .. last (configurations kLanes first on), in frame kFrame (a Frame,
@@ -627,18 +618,15 @@ class Robot {
   void evaluate_packs(const double* Q, std::size_t first, std::size_t last, Order order, double* J_out, double* T_out,
                       bool stream, BatchBuffers& b) const {
     const std::size_t k0 = first * kernel::kLanes;
-    if (!stream) {
-      for (std::size_t pack = first; pack < last; ++pack) {
-        evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, nullptr, nullptr, b);
-      }
-      return;
-    }
-    kernel::LineStream J_stream(J_out ? J_out + std::size_t(6 * dof()) * k0 : nullptr), T_stream(T_out ? T_out + 16 * k0 : nullptr);
+    std::optional<kernel::LineStream> J_stream, T_stream;
+    if (stream && J_out) J_stream.emplace(J_out + std::size_t(6 * dof()) * k0);
+    if (stream && T_out) T_stream.emplace(T_out + 16 * k0);
     for (std::size_t pack = first; pack < last; ++pack) {
-      evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, &J_stream, &T_stream, b);
+      evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, J_stream ? &*J_stream : nullptr,
+                            T_stream ? &*T_stream : nullptr, b);
     }
-    J_stream.finish();
-    T_stream.finish();
+    if (J_stream) J_stream->finish();
+    if (T_stream) T_stream->finish();
   }
 
   /// kLanes configurations from k0 on, their results written in place or, where the
@@ -673,10 +661,9 @@ class Robot {
       }
     }
     const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
-    if (T_out && !T_stream) kernel::store_poses(E, T_out + 16 * k0);
-    if (T_out && T_stream) {
-      kernel::store_poses(E, b.stage.get());
-      T_stream->write(b.stage.get(), 16 * kernel::kLanes);
+    if (T_out) {
+      kernel::store_poses(E, T_stream ? b.stage.get() : T_out + 16 * k0);
+      if (T_stream) T_stream->write(b.stage.get(), 16 * kernel::kLanes);
     }
     if (!J_out) return;
     // Each Jacobian entry goes to a row of the pack's block, then transpose_lanes gives each
@@ -710,12 +697,8 @@ class Robot {
         }
       }
     }
-    if (!J_stream) {
-      kernel::transpose_lanes(rows, 6 * n, J_out + 6 * n * k0);
-    } else {
-      kernel::transpose_lanes(rows, 6 * n, b.stage.get());
-      J_stream->write(b.stage.get(), std::size_t(6 * n) * kernel::kLanes);
-    }
+    kernel::transpose_lanes(rows, 6 * n, J_stream ? b.stage.get() : J_out + 6 * n * k0);
+    if (J_stream) J_stream->write(b.stage.get(), std::size_t(6 * n) * kernel::kLanes);
   }
 
   std::vector<Link> links_;
