@@ -461,7 +461,7 @@ public final class Robot {
         double[] value = ws.value, angle = ws.angle, s = ws.s, c = ws.c, z = ws.z, o = ws.o;
         for (int i = 0; i < n; i++) {
             value[i] = column == null ? q[i] : multiplier[i] * q[column[i]] + offset[i];
-            angle[i] = types[i] == JointType.PRISMATIC ? p.theta0[i] : value[i] + p.theta0[i];
+            angle[i] = types[i] == JointType.PRISMATIC ? 0 : value[i] + p.theta0[i];
         }
         SinCos.of(angle, n, s, c);
         if (framesOut != null) {
@@ -517,13 +517,14 @@ public final class Robot {
             z[3 * i] = t02; z[3 * i + 1] = t12; z[3 * i + 2] = t22;
             o[3 * i] = t03; o[3 * i + 1] = t13; o[3 * i + 2] = t23;
             JointType type = types[i];
-            double ci = c[i], si = s[i], x, y;
-            if (type != JointType.PRISMATIC || p.theta0[i] != 0) {
+            boolean prismatic = type == JointType.PRISMATIC;
+            double ci = prismatic ? p.cosTheta0[i] : c[i], si = prismatic ? p.sinTheta0[i] : s[i], x, y;
+            if (!prismatic || p.theta0[i] != 0) {
                 x = t00; y = t01; t00 = ci * x + si * y; t01 = ci * y - si * x;
                 x = t10; y = t11; t10 = ci * x + si * y; t11 = ci * y - si * x;
                 x = t20; y = t21; t20 = ci * x + si * y; t21 = ci * y - si * x;
             }
-            double shift = p.d0[i] + (type == JointType.PRISMATIC ? value[i]
+            double shift = p.d0[i] + (prismatic ? value[i]
                     : type == JointType.SCREW ? pitch[i] * value[i] : 0);
             if (shift != 0) {
                 t03 += shift * t02; t13 += shift * t12; t23 += shift * t22;
