@@ -25,6 +25,10 @@ IMAGES = DOCS / "img"
 
 
 BATCH_SIZES = (8, 64, 512, 4096, 32768, 262144)
+# The batched target, 30 ns per UR5 configuration on a machine where Pinocchio takes 282 ns
+# for one (FK + hybrid Jacobian), as a ratio to Pinocchio's time in the same run.
+PINOCCHIO_REFERENCE_NS = 282
+BATCH_TARGET = 30 / PINOCCHIO_REFERENCE_NS
 
 
 def run_cpp(binary: str) -> dict[str, float]:
@@ -81,8 +85,8 @@ def versions(python_results: dict) -> str:
     return ", ".join(parts)
 
 
-def ratio(a: float | None, b: float | None) -> str:
-    return f"{a / b:.2f}" if a and b else "n/a"
+def ratio(a: float | None, b: float | None, digits: int = 2) -> str:
+    return f"{a / b:.{digits}f}" if a and b else "n/a"
 
 
 def ns(value: float | None) -> str:
@@ -115,6 +119,9 @@ def plots(cpp: dict[str, float], python_results: dict) -> None:
     for threads in ("1", "all"):
         axes.plot(sizes, [cpp.get(f"batch/hybrid/ur5/diffkin/threads:{threads}/{N}") for N in sizes], "o-",
                   label=f"C++, threads: {threads}")
+    floor_sizes = [N for N in sizes if cpp.get(f"memory/hybrid/ur5/threads:all/{N}")]
+    axes.plot(floor_sizes, [cpp[f"memory/hybrid/ur5/threads:all/{N}"] for N in floor_sizes], "x",
+              label="writing the results alone, all cores")
     python_batch = python_results["batch"]["ur5"]
     axes.plot([1000, 10000, 100000], [python_batch[f"diffkin/{N}"] * 1e9 for N in (1000, 10000, 100000)], "s--",
               label="Python")
@@ -165,26 +172,40 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "transposes turn each pack of results into whole rows of the row-major output. Each result equals "
               "the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; a core's time is the "
               "wall time times the cores used (one worker per 256 configurations, at most all cores; the threads take "
-              "blocks of 128 configurations in turn). Target: "
-              "30 ns per configuration per core.", "",
-              "| output | configurations | 1 thread | all cores, wall | all cores, per core |", "|---|---|---|---|---|"]
+              "blocks of 128 configurations in turn). Target: 30 ns per configuration per core for the UR5 "
+              f"on a 2-core Xeon where Pinocchio takes {PINOCCHIO_REFERENCE_NS} ns for one configuration: as a "
+              f"ratio taken in the same run, at most {BATCH_TARGET:.3f} of Pinocchio's time for one configuration.",
+              "",
+              "| output | configurations | 1 thread | / Pinocchio | all cores, wall | all cores, per core | "
+              "writing the results alone, all cores |", "|---|---|---|---|---|---|---|"]
     cores = os.cpu_count() or 1
+    pinocchio_ur5 = cpp.get("single/hybrid/ur5/pinocchio")
     for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
         for N in BATCH_SIZES:
+            one = cpp.get(f'batch/{kind}/ur5/diffkin/threads:1/{N}')
             wall = cpp.get(f'batch/{kind}/ur5/diffkin/threads:all/{N}')
             used = max(1, min(cores, N // 256))
-            lines.append(f"| {label} | {N} | {ns(cpp.get(f'batch/{kind}/ur5/diffkin/threads:1/{N}'))} | {ns(wall)} | "
-                         f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) |")
+            floor = cpp.get(f'memory/{kind}/ur5/threads:all/{N}')
+            lines.append(f"| {label} | {N} | {ns(one)} | {ratio(one, pinocchio_ur5, 3)} | {ns(wall)} | "
+                         f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) | {ns(floor) if floor else ''} |")
     lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
-              "the Jacobians, as Python's `robot.jacobian(Q)` does. Results of more than a quarter of the L3 cache "
-              f"({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; UR5: 416 bytes a configuration with T, 288 "
-              "without) are written with non-temporal stores, whole cache lines at a time; there memory "
-              "bandwidth, shared by the cores, bounds the time.", "",
-              "The four cases of the targets, J and T, one thread:", "",
+              "the Jacobians, as Python's `robot.jacobian(Q)` does. \"/ Pinocchio\" is the one-thread time over "
+              "Pinocchio's for one UR5 configuration (hybrid) in this run. Results of more than a quarter of the L3 "
+              f"cache ({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; UR5: 416 bytes a configuration with T, "
+              "288 without) are written with non-temporal stores, whole cache lines at a time. There memory "
+              "bandwidth, shared by the cores, bounds the time: the last column is the time the same number of "
+              "bytes takes to write with non-temporal stores and nothing else (`memory/...` in the benchmark), on "
+              "all cores.", "",
+              "The four cases of the targets, J and T, one thread, and the ratio to Pinocchio's time for one "
+              f"configuration of the same robot and Jacobian in this run (target: at most {BATCH_TARGET:.3f}):", "",
               "| robot | Jacobian | 512 | 4096 | 32768 |", "|---|---|---|---|---|"]
     for robot in ("ur5", "panda"):
         for frame in ("hybrid", "space"):
-            cells = [ns(cpp.get(f"batch/{frame}/{robot}/diffkin/threads:1/{N}")) for N in (512, 4096, 32768)]
+            pinocchio = cpp.get(f"single/{frame}/{robot}/pinocchio")
+            cells = []
+            for N in (512, 4096, 32768):
+                time = cpp.get(f"batch/{frame}/{robot}/diffkin/threads:1/{N}")
+                cells.append(f"{ns(time)} ({ratio(time, pinocchio, 3)})")
             lines.append(f"| {robot} | {frame} | " + " | ".join(cells) + " |")
     lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
               "## Python", "",
@@ -197,21 +218,27 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
         t = {peer: value * 1e9 for peer, value in times.items()}
         lines.append(f"| {robot} | {ns(t['diffkin'])} | {ns(t['pinocchio'])} | {ns(t['roboticstoolbox'])} | "
                      f"{ns(t['modern_robotics'])} | {ratio(t['diffkin'], t['pinocchio'])} |")
-    lines += ["", "Batches: `robot.jacobian(Q)` for Q of shape (N, n), the GIL released, against the C++ batch "
-              "(target: at most twice the C++ time per configuration).", "",
-              "| robot | N | Python, per configuration | C++ (J only, all cores, 32768) | Python / C++ |", "|---|---|---|---|---|"]
-    cpp_batch = cpp.get("batch/jacobian-only/ur5/diffkin/threads:all/32768")
+    lines += ["", "Batches: `robot.jacobian(Q)` for Q of shape (N, n), the GIL released, a new result array each "
+              "call, and `robot.jacobian(Q, out=J)` into one kept array, against the C++ batch (target: at most "
+              "twice the C++ time per configuration).", "",
+              "| robot | N | Python, per configuration | with `out=` | C++ (J only, all cores, 32768) | Python / C++ "
+              "| with `out=` / C++ |", "|---|---|---|---|---|---|---|"]
     for robot, batch in python_results["batch"].items():
+        cpp_batch = cpp.get(f"batch/jacobian-only/{robot}/diffkin/threads:all/32768")
         for N in (1000, 10000, 100000):
-            value = batch[f"diffkin/{N}"] * 1e9
-            lines.append(f"| {robot} | {N} | {ns(value)} | {ns(cpp_batch) if robot == 'ur5' else 'n/a'} | "
-                         f"{ratio(value, cpp_batch) if robot == 'ur5' else 'n/a'} |")
+            value, kept = batch[f"diffkin/{N}"] * 1e9, batch[f"diffkin-out/{N}"] * 1e9
+            lines.append(f"| {robot} | {N} | {ns(value)} | {ns(kept)} | {ns(cpp_batch)} | {ratio(value, cpp_batch)} | "
+                         f"{ratio(kept, cpp_batch)} |")
         pk = batch.get("pytorch_kinematics/1000")
         mine = batch["diffkin/1000"] * 1e9
         lines.append(f"| {robot} | pytorch_kinematics (CPU, float64), 1000 | "
-                     f"{ns(pk * 1e9) if pk else 'not installed'} | | diffkin / pytorch_kinematics: "
-                     f"{ratio(mine, pk * 1e9) if pk else 'n/a'} |")
-    lines += ["", "pytorch_kinematics reads a URDF's `rpy` angles as float32 (its `urdf.py`) whatever the chain's "
+                     f"{ns(pk * 1e9) if pk else 'not installed'} | | | diffkin / pytorch_kinematics: "
+                     f"{ratio(mine, pk * 1e9, 3) if pk else 'n/a'} | |")
+    lines += ["", "A new result array of more than 32 MiB (glibc's largest threshold for taking memory straight "
+              "from the system) comes as fresh pages, which the system clears at first touch, at each call: that "
+              "is the cost of the new array where the two Python columns part (the Panda's 100000 Jacobians are "
+              "33.6 MB). `out=` keeps one array.", "",
+              "pytorch_kinematics reads a URDF's `rpy` angles as float32 (its `urdf.py`) whatever the chain's "
               "dtype, so its float64 Jacobians differ from diffkin's, Pinocchio's and roboticstoolbox's by about "
               "2e-8; the benchmark checks it to 1e-7, the other peers to 1e-9."]
     lines += ["", "## Java", "",

@@ -13,6 +13,7 @@ J_hybrid = robot.jacobian(q, frame="hybrid", order="vw")  # = Pinocchio LOCAL_WO
 
 Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (1000, 6))
 J_batch = robot.jacobian(Q, frame="body")              # (1000, 6, 6)
+robot.jacobian(Q, frame="body", out=J_batch)           # the same, into an array you keep
 
 poe = robot.to_poe(form="space")                       # the same robot as PoE screws
 assert np.allclose(poe.jacobian(q, frame="space"), J_space)

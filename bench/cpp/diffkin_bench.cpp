@@ -4,8 +4,13 @@
 #include <benchmark/benchmark.h>
 
 #include <diffkin/io.hpp>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <random>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "peers.hpp"
 
@@ -113,6 +118,34 @@ void batch(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame 
   state.SetItemsProcessed(state.iterations() * N);
 }
 
+/// What memory allows a batch that is written past the caches: N results of `bytes` each,
+/// whole cache lines with non-temporal stores and nothing else, shared out over `threads`
+/// threads of the thread pool as the batch's are (0: all of them).
+void memory_floor(benchmark::State& state, std::size_t bytes, int threads) {
+  const std::size_t N = state.range(0);
+  diffkin::ThreadPool& pool = diffkin::ThreadPool::shared();
+  const std::size_t shares = threads > 0 ? std::size_t(threads) : pool.threads();
+  const std::size_t lines = N * bytes / 64, per_share = (lines + shares - 1) / shares;
+  const auto free = [](double* p) { std::free(p); };
+  std::unique_ptr<double, decltype(free)> results(static_cast<double*>(std::aligned_alloc(64, lines * 64)), free);
+  std::fill(results.get(), results.get() + 8 * lines, 0.0);  // the pages in place before the clock starts
+  const auto write = [&](std::size_t share) {
+    double* line = results.get() + 8 * share * per_share;
+    double* const end = results.get() + 8 * std::min(lines, (share + 1) * per_share);
+#if defined(__AVX512F__)
+    for (const __m512d value = _mm512_set1_pd(1.0); line < end; line += 8) _mm512_stream_pd(line, value);
+    _mm_sfence();
+#else
+    std::fill(line, end, 1.0);
+#endif
+  };
+  for (auto _ : state) {
+    pool.run(shares, write);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * N);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -156,6 +189,11 @@ int main(int argc, char** argv) {
       })->RangeMultiplier(8)->Range(8, 262144)->UseRealTime();
     }
   }
+  // The Panda's reference for the Python batches: Jacobians only, all cores.
+  const diffkin::Robot* panda = &models()[1].robot;
+  benchmark::RegisterBenchmark("batch/jacobian-only/panda/diffkin/threads:all", [panda](benchmark::State& s) {
+    batch(s, panda, diffkin::Frame::Hybrid, 0, true);
+  })->Arg(32768)->UseRealTime();
   // The other three cases of the targets (UR5 space; Panda hybrid and space), one thread.
   for (const auto& [robot_index, frame] : {std::pair{0, diffkin::Frame::Space}, std::pair{1, diffkin::Frame::Hybrid},
                                            std::pair{1, diffkin::Frame::Space}}) {
@@ -166,6 +204,16 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(name.c_str(), [robot, frame](benchmark::State& s) {
       batch(s, robot, frame, 1, false);
     })->Arg(512)->Arg(4096)->Arg(32768)->UseRealTime();
+  }
+  // The floor under the UR5 batches past the caches: 416 bytes a configuration (J and T),
+  // 288 (J only).
+  for (const auto& [label, bytes] : {std::pair{"hybrid", 416}, std::pair{"jacobian-only", 288}}) {
+    for (int threads : {1, 0}) {
+      const std::string name = std::string("memory/") + label + "/ur5/threads:" + (threads ? "1" : "all");
+      benchmark::RegisterBenchmark(name.c_str(), [bytes = bytes, threads](benchmark::State& s) {
+        memory_floor(s, bytes, threads);
+      })->Arg(32768)->Arg(262144)->UseRealTime();
+    }
   }
   std::cerr << "diffkin_bench: Pinocchio and KDL agree with diffkin to 1e-12 on every model\n";
   benchmark::AddCustomContext("stream_threshold_bytes", std::to_string(diffkin::kernel::stream_threshold()));

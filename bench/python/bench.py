@@ -114,6 +114,9 @@ def main() -> None:
         for N in (1000, 10000, 100000):
             Q = rng.uniform(-np.pi, np.pi, (N, robot.dof))
             batch[f"diffkin/{N}"] = per_call(lambda Q=Q: robot.jacobian(Q, "hybrid"), budget=0.3, repeats=5) / N
+            out = np.empty((N, 6, robot.dof))
+            batch[f"diffkin-out/{N}"] = per_call(lambda Q=Q, out=out: robot.jacobian(Q, "hybrid", out=out), budget=0.3,
+                                                 repeats=5) / N
         try:
             pk_jacobian = pytorch_kinematics_peer(URDF / file, tip)
             Q = rng.uniform(-np.pi, np.pi, (1000, robot.dof))

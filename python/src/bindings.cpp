@@ -17,6 +17,12 @@ namespace {
 
 nb::object error_type;  // diffkin.DiffkinError, registered by the package at import
 
+std::string shape_of(PyArrayObject* a) {
+  std::string shape = "(";
+  for (int i = 0; i < PyArray_NDIM(a); ++i) shape += (i ? ", " : "") + std::to_string(PyArray_DIM(a, i));
+  return shape + (PyArray_NDIM(a) == 1 ? ",)" : ")");
+}
+
 /// q as a C-contiguous float64 numpy array of shape (dof,) or (N, dof); such arrays pass
 /// through, anything else is converted by numpy. Throws Error(q_shape).
 nb::object q_array(nb::handle q, int dof) {
@@ -37,11 +43,8 @@ nb::object q_array(nb::handle q, int dof) {
   PyArrayObject* a = reinterpret_cast<PyArrayObject*>(array.ptr());
   const int ndim = PyArray_NDIM(a);
   if ((ndim != 1 && ndim != 2) || PyArray_DIM(a, ndim - 1) != dof) {
-    std::string shape = "(";
-    for (int i = 0; i < ndim; ++i) shape += (i ? ", " : "") + std::to_string(PyArray_DIM(a, i));
-    shape += ndim == 1 ? ",)" : ")";
     raise(diffkin::errc::q_shape, "q: expected shape (" + std::to_string(dof) + ",) or (N, " + std::to_string(dof) +
-                                      "), got " + shape);
+                                      "), got " + shape_of(a));
   }
   return array;
 }
@@ -53,20 +56,53 @@ nb::object empty(std::initializer_list<npy_intp> shape) {
   return nb::steal(array);
 }
 
+/// The array a result goes to: a new one, or `out` where it is given, after checking that it
+/// is a writeable C-contiguous float64 array of that shape that shares no memory with q.
+/// Throws Error(wrong_type) or Error(wrong_shape).
+nb::object result_array(nb::handle out, std::initializer_list<npy_intp> shape, const nb::object& q) {
+  if (out.is_none()) return empty(shape);
+  PyObject* obj = out.ptr();
+  PyArrayObject* a = reinterpret_cast<PyArrayObject*>(obj);
+  if (!PyArray_Check(obj) || PyArray_TYPE(a) != NPY_DOUBLE || !PyArray_IS_C_CONTIGUOUS(a) || !PyArray_ISWRITEABLE(a) ||
+      !PyArray_ISALIGNED(a)) {
+    const std::string got = PyArray_Check(obj) ? std::string("a ") + (PyArray_ISWRITEABLE(a) ? "" : "read-only ") +
+                                                     (PyArray_IS_C_CONTIGUOUS(a) ? "" : "non-contiguous ") +
+                                                     nb::str(nb::handle(reinterpret_cast<PyObject*>(PyArray_DESCR(a)))).c_str() + " array"
+                                               : std::string(nb::str(nb::type_name(out.type())).c_str());
+    raise(diffkin::errc::wrong_type, "out: expected a writeable C-contiguous float64 numpy array, got " + got);
+  }
+  std::string expected = "(";
+  bool same = PyArray_NDIM(a) == static_cast<int>(shape.size());
+  int axis = 0;
+  for (npy_intp extent : shape) {
+    expected += (axis ? ", " : "") + std::to_string(extent);
+    same = same && PyArray_DIM(a, axis) == extent;
+    ++axis;
+  }
+  expected += shape.size() == 1 ? ",)" : ")";
+  if (!same) raise(diffkin::errc::wrong_shape, "out: expected shape " + expected + ", got " + shape_of(a));
+  PyArrayObject* qa = reinterpret_cast<PyArrayObject*>(q.ptr());
+  const char *q_begin = PyArray_BYTES(qa), *out_begin = PyArray_BYTES(a);
+  if (q_begin < out_begin + PyArray_NBYTES(a) && out_begin < q_begin + PyArray_NBYTES(qa)) {
+    raise(diffkin::errc::wrong_type, "out: expected an array apart from q, got one that shares memory with it");
+  }
+  return nb::borrow(out);
+}
+
 double* data_of(const nb::object& array) { return static_cast<double*>(PyArray_DATA(reinterpret_cast<PyArrayObject*>(array.ptr()))); }
 npy_intp rows_of(const nb::object& array) { return PyArray_DIM(reinterpret_cast<PyArrayObject*>(array.ptr()), 0); }
 bool is_batch(const nb::object& array) { return PyArray_NDIM(reinterpret_cast<PyArrayObject*>(array.ptr())) == 2; }
 
-nb::object fk(PyRobot& self, nb::handle q_in) {
+nb::object fk(PyRobot& self, nb::handle q_in, nb::handle out_in) {
   const int n = self.robot.dof();
   const nb::object q = q_array(q_in, n);
   if (!is_batch(q)) {
-    nb::object out = empty({4, 4});
+    nb::object out = result_array(out_in, {4, 4}, q);
     RowMajor4(data_of(out)) = self.robot.fk(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), self.ws);
     return out;
   }
   const npy_intp N = rows_of(q);
-  nb::object out = empty({N, 4, 4});
+  nb::object out = result_array(out_in, {N, 4, 4}, q);
   double* T = data_of(out);
   const double* Q = data_of(q);
   nb::gil_scoped_release release;
@@ -74,19 +110,19 @@ nb::object fk(PyRobot& self, nb::handle q_in) {
   return out;
 }
 
-nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name) {
+nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle out_in) {
   const diffkin::Frame frame = frame_of(frame_name);
   const diffkin::Order order = order_of(order_name);
   const int n = self.robot.dof();
   const nb::object q = q_array(q_in, n);
   if (!is_batch(q)) {
-    nb::object out = empty({6, n});
+    nb::object out = result_array(out_in, {6, n}, q);
     RowMajor6X J(data_of(out), 6, n);
     self.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), frame, self.ws, J, order);
     return out;
   }
   const npy_intp N = rows_of(q);
-  nb::object out = empty({N, 6, n});
+  nb::object out = result_array(out_in, {N, 6, n}, q);
   double* J = data_of(out);
   const double* Q = data_of(q);
   nb::gil_scoped_release release;
@@ -196,11 +232,14 @@ NB_MODULE(_core, m) {
             }
             return out;
           }, "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
-      .def("fk", &fk, "q"_a, nb::sig("def fk(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]"), doc::fk)
-      .def("frames", &frames, "q"_a, doc::frames)
-      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv",
-           nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: str = 'space', order: str = 'wv') "
+      .def("fk", &fk, "q"_a, nb::kw_only(), "out"_a = nb::none(),
+           nb::sig("def fk(self, q: numpy.typing.ArrayLike, *, out: numpy.typing.NDArray[numpy.float64] | None = None) "
                    "-> numpy.typing.NDArray[numpy.float64]"),
+           doc::fk)
+      .def("frames", &frames, "q"_a, doc::frames)
+      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "out"_a = nb::none(),
+           nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: str = 'space', order: str = 'wv', *, "
+                   "out: numpy.typing.NDArray[numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]"),
            doc::jacobian)
       .def("screws", [](const PyRobot& self, const std::string& form) {
             return matrix_out(self.robot.screws(form_of(form)));

@@ -43,12 +43,17 @@ inline constexpr const char* fk = R"(The end-effector pose T_w_e(q).
 
 Args:
     q: (n,) joint values in radians (metres for prismatic joints), or (N, n) for a batch.
+    out: optional array for the result, of the shape and type it returns; it is written
+        and returned. Repeated large batches then reuse one array instead of a new one
+        that the system must clear page by page at each call.
 
 Returns:
     (4, 4) float64, or (N, 4, 4) for a batch.
 
 Raises:
-    DiffkinError: q_shape for a wrong shape, non_finite for NaN or inf in q.)";
+    DiffkinError: q_shape for a wrong shape, non_finite for NaN or inf in q; for out,
+        wrong_type (not a writeable C-contiguous float64 array, or one that shares
+        memory with q) and wrong_shape.)";
 
 inline constexpr const char* frames = R"(The base and the n link frames in world coordinates.
 
@@ -71,13 +76,18 @@ Args:
         the definitions and a table of the equivalent peer calls.
     order: ``"wv"`` for rows (omega, v) or ``"vw"`` for rows (v, omega), the order of
         Pinocchio, roboticstoolbox and KDL.
+    out: optional array for the result, of the shape and type it returns; it is written
+        and returned. Repeated large batches then reuse one array instead of a new one
+        that the system must clear page by page at each call.
 
 Returns:
     (6, n) float64, or (N, 6, n) for a batch; columns per radian (per metre for
     prismatic joints).
 
 Raises:
-    DiffkinError: q_shape, non_finite, unknown_frame, unknown_order.)";
+    DiffkinError: q_shape, non_finite, unknown_frame, unknown_order; for out,
+        wrong_type (not a writeable C-contiguous float64 array, or one that shares
+        memory with q) and wrong_shape.)";
 
 inline constexpr const char* screws = R"(The screws at home, (n, 6) rows (omega, v).
 

@@ -54,6 +54,47 @@ def test_large_batches_equal_single_evaluations_to_1e_12() -> None:
                 np.testing.assert_allclose(poses[k], robot.fk(Q[k]), rtol=0, atol=1e-12)
 
 
+def test_out_receives_the_result_and_is_returned(puma: dk.Robot) -> None:
+    rng = np.random.default_rng(3)
+    Q = rng.uniform(-np.pi, np.pi, (37, 6))
+    J_out, T_out = np.full((37, 6, 6), np.nan), np.full((37, 4, 4), np.nan)
+    assert puma.jacobian(Q, "hybrid", out=J_out) is J_out
+    assert puma.fk(Q, out=T_out) is T_out
+    np.testing.assert_array_equal(J_out, puma.jacobian(Q, "hybrid"))
+    np.testing.assert_array_equal(T_out, puma.fk(Q))
+    one_J, one_T = np.full((6, 6), np.nan), np.full((4, 4), np.nan)
+    assert puma.jacobian(Q[5], "body", "vw", out=one_J) is one_J and puma.fk(Q[5], out=one_T) is one_T
+    np.testing.assert_array_equal(one_J, puma.jacobian(Q[5], "body", "vw"))
+    np.testing.assert_array_equal(one_T, puma.fk(Q[5]))
+
+
+@pytest.mark.parametrize("out, code, message", [
+    (np.zeros((5, 6, 5)), "wrong_shape", r"out: expected shape \(5, 6, 6\), got \(5, 6, 5\)"),
+    (np.zeros((6, 6)), "wrong_shape", r"expected shape \(5, 6, 6\), got \(6, 6\)"),
+    (np.zeros((5, 6, 6), dtype=np.float32), "wrong_type", "float32"),
+    (np.zeros((6, 6, 5)).transpose(0, 2, 1), "wrong_type", "non-contiguous"),
+    ([[0.0] * 6] * 6, "wrong_type", "got list"),
+])
+def test_bad_out(puma: dk.Robot, out, code: str, message: str) -> None:
+    with pytest.raises(dk.DiffkinError, match=message) as error:
+        puma.jacobian(np.zeros((5, 6)), out=out)
+    assert error.value.code == code
+
+
+def test_out_that_is_read_only_or_shares_q_is_refused(puma: dk.Robot) -> None:
+    read_only = np.zeros((4, 4))
+    read_only.flags.writeable = False
+    with pytest.raises(dk.DiffkinError, match="read-only") as error:
+        puma.fk(np.zeros(6), out=read_only)
+    assert error.value.code == "wrong_type"
+    # q as a view of the result's own memory: the batch would read joint values it has overwritten.
+    memory = np.zeros(8 * 16)
+    with pytest.raises(dk.DiffkinError, match="shares memory with it") as error:
+        puma.fk(memory[:48].reshape(8, 6), out=memory.reshape(8, 4, 4))
+    assert error.value.code == "wrong_type"
+    np.testing.assert_array_equal(memory, 0.0)
+
+
 def test_batches_work_in_a_forked_child(puma: dk.Robot) -> None:
     # The worker threads of the parent are not in a child made by fork(): there the batch
     # runs on the calling thread instead of waiting for them.
