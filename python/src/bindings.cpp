@@ -3,6 +3,7 @@
 #include "common.hpp"
 #include "docstrings.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 // fk and jacobian, the hot calls, read q and create their results through numpy's C API:
@@ -17,11 +18,7 @@ namespace {
 
 nb::object error_type;  // diffkin.DiffkinError, registered by the package at import
 
-std::string shape_of(PyArrayObject* a) {
-  std::string shape = "(";
-  for (int i = 0; i < PyArray_NDIM(a); ++i) shape += (i ? ", " : "") + std::to_string(PyArray_DIM(a, i));
-  return shape + (PyArray_NDIM(a) == 1 ? ",)" : ")");
-}
+std::string shape_of(PyArrayObject* a) { return shape_string(PyArray_DIMS(a), size_t(PyArray_NDIM(a))); }
 
 /// q as a C-contiguous float64 numpy array of shape (dof,) or (N, dof); such arrays pass
 /// through, anything else is converted by numpy. Throws Error(q_shape).
@@ -71,16 +68,10 @@ nb::object result_array(nb::handle out, std::initializer_list<npy_intp> shape, c
                                                : std::string(nb::str(nb::type_name(out.type())).c_str());
     raise(diffkin::errc::wrong_type, "out: expected a writeable C-contiguous float64 numpy array, got " + got);
   }
-  std::string expected = "(";
-  bool same = PyArray_NDIM(a) == static_cast<int>(shape.size());
-  int axis = 0;
-  for (npy_intp extent : shape) {
-    expected += (axis ? ", " : "") + std::to_string(extent);
-    same = same && PyArray_DIM(a, axis) == extent;
-    ++axis;
+  const int ndim = static_cast<int>(shape.size());
+  if (PyArray_NDIM(a) != ndim || !std::equal(shape.begin(), shape.end(), PyArray_DIMS(a))) {
+    raise(diffkin::errc::wrong_shape, "out: expected shape " + shape_string(shape.begin(), shape.size()) + ", got " + shape_of(a));
   }
-  expected += shape.size() == 1 ? ",)" : ")";
-  if (!same) raise(diffkin::errc::wrong_shape, "out: expected shape " + expected + ", got " + shape_of(a));
   PyArrayObject* qa = reinterpret_cast<PyArrayObject*>(q.ptr());
   const char *q_begin = PyArray_BYTES(qa), *out_begin = PyArray_BYTES(a);
   if (q_begin < out_begin + PyArray_NBYTES(a) && out_begin < q_begin + PyArray_NBYTES(qa)) {

@@ -36,11 +36,14 @@ inline Array new_array(std::initializer_list<size_t> shape_list) {
   return Array(data, shape.size(), shape.data(), owner);
 }
 
-inline std::string shape_string(const InArray& a) {
+/// A shape as Python writes it: "(4, 4)", "(6,)".
+template <class Extent>
+std::string shape_string(const Extent* extents, size_t ndim) {
   std::string s = "(";
-  for (size_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-  return s + (a.ndim() == 1 ? ",)" : ")");
+  for (size_t i = 0; i < ndim; ++i) s += (i ? ", " : "") + std::to_string(extents[i]);
+  return s + (ndim == 1 ? ",)" : ")");
 }
+inline std::string shape_string(const InArray& a) { return shape_string(a.shape_ptr(), a.ndim()); }
 
 inline diffkin::Frame frame_of(std::string_view name) {
   if (name == "space") return diffkin::Frame::Space;
