@@ -479,8 +479,9 @@ inline void plan_batch_walk(Chain& chain, const std::vector<Eigen::Matrix4d>& F)
     // length): such parts are set to 0, so that the walk skips them.
     const double scale = 1.0 + D.block<3, 1>(0, 3).cwiseAbs().maxCoeff();
     const auto exact = [](double x, double unit) { return std::abs(x) <= 1e-15 * unit ? 0.0 : x; };
-    const double alpha = exact(std::atan2(-D(1, 2), D(2, 2)), 1.0), theta0 = exact(std::atan2(-D(0, 1), D(0, 0)), 1.0);
-    const auto [ca, sa] = turn(alpha);
+    // turn() makes alpha's cos and sin exact near 0 as well; theta0 itself is kept.
+    const double theta0 = exact(std::atan2(-D(0, 1), D(0, 0)), 1.0);
+    const auto [ca, sa] = turn(std::atan2(-D(1, 2), D(2, 2)));
     const double a = exact(D(0, 3), scale), d0 = exact(ca * D(2, 3) - sa * D(1, 3), scale);
     Eigen::Matrix4d form = Eigen::Matrix4d::Identity();  // Tx(a) Rx(alpha) Rz(theta0) Tz(d0)
     const auto [ct, st] = turn(theta0);

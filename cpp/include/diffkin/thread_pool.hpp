@@ -63,7 +63,7 @@ class ThreadPool {
   /// Whether a run ended less than kSpin ago, so that the workers are likely spinning still:
   /// runs follow each other.
   bool warm() const {
-    return std::chrono::steady_clock::now().time_since_epoch().count() - last_end_.load(std::memory_order_relaxed) <
+    return ticks_now() - last_end_.load(std::memory_order_relaxed) <
            std::chrono::duration_cast<std::chrono::steady_clock::duration>(kSpin).count();
   }
 
@@ -114,7 +114,7 @@ class ThreadPool {
       task_ = nullptr;
       if (!error) error = error_;
     }
-    last_end_.store(std::chrono::steady_clock::now().time_since_epoch().count(), std::memory_order_relaxed);
+    last_end_.store(ticks_now(), std::memory_order_relaxed);
     if (error) std::rethrow_exception(error);
   }
 
@@ -134,6 +134,9 @@ class ThreadPool {
 #endif
     return std::max(1u, std::thread::hardware_concurrency());
   }
+
+  /// The steady clock's time, in its ticks: what last_end_ holds.
+  static std::chrono::steady_clock::rep ticks_now() { return std::chrono::steady_clock::now().time_since_epoch().count(); }
 
   /// Spins until done() or kSpin has passed, yielding the core to any other runnable thread.
   template <class Done>

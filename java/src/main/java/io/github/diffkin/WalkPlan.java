@@ -105,8 +105,9 @@ final class WalkPlan {
     private void decompose(double[] D, int i) {
         double scale = 1 + Math.max(Math.abs(D[3]), Math.max(Math.abs(D[7]), Math.abs(D[11])));
         // Rounding leaves 1e-17 where the description has 0: such parts are set to 0.
-        double alpha = exact(Math.atan2(-D[6], D[10]), 1), theta = exact(Math.atan2(-D[1], D[0]), 1);
-        double[] turnAlpha = turn(alpha), turnTheta = turn(theta);
+        // turn() makes alpha's cos and sin exact near 0 as well; theta itself is kept.
+        double theta = exact(Math.atan2(-D[1], D[0]), 1);
+        double[] turnAlpha = turn(Math.atan2(-D[6], D[10])), turnTheta = turn(theta);
         double ca = turnAlpha[0], sa = turnAlpha[1], ct = turnTheta[0], st = turnTheta[1];
         double length = exact(D[3], scale), offset = exact(ca * D[11] - sa * D[7], scale);
         double[] form = {
