@@ -31,14 +31,21 @@ target_include_directories(kdl_peer SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kdl_peer PUBLIC benchmark::benchmark PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
 target_compile_options(kdl_peer PRIVATE -O3)
 
-# diffkin, for this machine. It reads URDF with the wheel's tinyxml2, the one urdfdom uses,
-# so that one tinyxml2 is loaded.
-add_executable(diffkin_bench cpp/diffkin_bench.cpp)
-target_include_directories(diffkin_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cpp/include)
-target_include_directories(diffkin_bench SYSTEM PRIVATE ${PEERS_PREFIX}/include)
-target_compile_definitions(diffkin_bench PRIVATE DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
-  DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
-target_compile_options(diffkin_bench PRIVATE -O3 -march=native)
-target_link_libraries(diffkin_bench PRIVATE pinocchio_peer kdl_peer benchmark::benchmark Eigen3::Eigen
-  nlohmann_json::nlohmann_json ${PEERS_PREFIX}/lib/libtinyxml2.so pthread)
-set_target_properties(diffkin_bench PROPERTIES BUILD_RPATH ${PEERS_PREFIX}/lib)
+# diffkin as users build it: for any x86-64 processor, every SIMD level inside and the best
+# chosen at run time (diffkin_bench); and for this machine alone, -march=native with only the
+# level it targets (diffkin_bench_native, the direct path), to measure what dispatch costs.
+# diffkin reads URDF with the wheel's tinyxml2, the one urdfdom uses, so that one tinyxml2 is
+# loaded.
+foreach(variant diffkin_bench diffkin_bench_native)
+  add_executable(${variant} cpp/diffkin_bench.cpp)
+  target_include_directories(${variant} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cpp/include)
+  target_include_directories(${variant} SYSTEM PRIVATE ${PEERS_PREFIX}/include)
+  target_compile_definitions(${variant} PRIVATE DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
+    DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+  target_link_libraries(${variant} PRIVATE pinocchio_peer kdl_peer benchmark::benchmark Eigen3::Eigen
+    nlohmann_json::nlohmann_json ${PEERS_PREFIX}/lib/libtinyxml2.so pthread)
+  set_target_properties(${variant} PROPERTIES BUILD_RPATH ${PEERS_PREFIX}/lib)
+endforeach()
+target_compile_options(diffkin_bench PRIVATE -O3)
+target_compile_options(diffkin_bench_native PRIVATE -O3 -march=native)
+target_compile_definitions(diffkin_bench_native PRIVATE DIFFKIN_SIMD_DISPATCH=0)

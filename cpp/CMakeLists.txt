@@ -47,6 +47,7 @@ if(DIFFKIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_executable(diffkin_tests
+    tests/main.cpp
     tests/test_so3_se3.cpp
     tests/test_vectors.cpp
     tests/test_properties.cpp
@@ -54,34 +55,26 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_lesson.cpp
     tests/test_io.cpp
     tests/test_batch.cpp
+    tests/test_simd.cpp
     tests/test_analysis.cpp)
-  target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest_main pthread)
+  target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest pthread)
   target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
   target_compile_definitions(diffkin_tests PRIVATE
     DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
     DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
-  add_executable(diffkin_alloc_test tests/test_no_allocation.cpp)
-  target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest_main)
+  add_executable(diffkin_alloc_test tests/main.cpp tests/test_no_allocation.cpp)
+  target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest)
   target_compile_definitions(diffkin_alloc_test PRIVATE
     DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
   include(GoogleTest)
-  gtest_discover_tests(diffkin_tests)
-  gtest_discover_tests(diffkin_alloc_test)
-  # The batched kernel has a code path per SIMD width: the tests above take the baseline's
-  # (two lanes); these take AVX2's (four) and AVX-512's (eight) where this processor runs them.
-  include(CheckCXXSourceRuns)
-  foreach(isa avx2 avx512f)
-    check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"${isa}\") ? 0 : 1; }" DIFFKIN_CPU_HAS_${isa})
-    if(DIFFKIN_CPU_HAS_${isa})
-      add_executable(diffkin_batch_${isa}_tests tests/test_batch.cpp)
-      target_link_libraries(diffkin_batch_${isa}_tests PRIVATE diffkin GTest::gtest_main pthread)
-      target_compile_options(diffkin_batch_${isa}_tests PRIVATE -Wall -Wextra -Wpedantic -m${isa} -mfma
-                             $<$<STREQUAL:${isa},avx512f>:-mavx512dq -mavx512vl>
-                             -Wno-maybe-uninitialized)  # GCC 12 inside its AVX-512 intrinsics, as Eigen inlines them
-      target_compile_definitions(diffkin_batch_${isa}_tests PRIVATE
-        DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
-        DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
-      gtest_discover_tests(diffkin_batch_${isa}_tests TEST_PREFIX "${isa}.")
-    endif()
+  # Every test once per SIMD level (DIFFKIN_SIMD), one build for all of them; a level the
+  # processor does not run is skipped (exit status 77). The Simd tests also run without
+  # DIFFKIN_SIMD, where the best level must be chosen.
+  foreach(level scalar sse2 avx2 avx512)
+    foreach(program diffkin_tests diffkin_alloc_test)
+      gtest_discover_tests(${program} TEST_PREFIX "${level}." DISCOVERY_TIMEOUT 60
+                           PROPERTIES ENVIRONMENT "DIFFKIN_SIMD=${level}" SKIP_RETURN_CODE 77)
+    endforeach()
   endforeach()
+  add_test(NAME default.Simd COMMAND diffkin_tests --gtest_filter=Simd.*)
 endif()

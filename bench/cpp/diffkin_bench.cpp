@@ -1,6 +1,6 @@
 // diffkin against Pinocchio and KDL in one run: FK plus the hybrid or space Jacobian of the
-// UR5 and Panda URDFs, chains of 6 to 100 joints, and batches. Every peer's answer is
-// checked against diffkin's before anything is timed.
+// UR5 and Panda URDFs, chains of 6 to 100 joints, and batches at every SIMD level this
+// processor runs. Every peer's answer is checked against diffkin's before anything is timed.
 #include <benchmark/benchmark.h>
 
 #include <diffkin/io.hpp>
@@ -8,7 +8,7 @@
 #include <iostream>
 #include <memory>
 #include <random>
-#if defined(__AVX512F__)
+#if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
@@ -83,7 +83,17 @@ void check_peer(const Model& model, const char* peer, bench::Result (*evaluate)(
   }
 }
 
-void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, bool jacobian) {
+/// The SIMD level a benchmark runs at: the default (the best) unless one is named.
+struct Level {
+  std::string id;  // "" for the default
+  void use() const {
+    const std::vector<diffkin::SimdLevel> levels = diffkin::simd_levels();
+    diffkin::set_simd_level(id.empty() ? levels.back() : diffkin::simd_level_of(id));
+  }
+};
+
+void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, bool jacobian, const Level& level = {}) {
+  level.use();
   diffkin::Workspace ws(*robot);
   const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(robot->dof(), 0.2, -0.6);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, robot->dof());
@@ -102,7 +112,9 @@ void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame
 }
 
 /// N configurations: the Jacobians in frame, and the poses unless jacobian_only.
-void batch(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, int threads, bool jacobian_only) {
+void batch(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, int threads, bool jacobian_only,
+           const Level& level) {
+  level.use();
   const std::size_t N = state.range(0);
   const int n = robot->dof();
   std::mt19937 rng(3);
@@ -116,6 +128,28 @@ void batch(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame 
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * N);
+}
+
+#if defined(__x86_64__)
+/// Fills whole cache lines [line, end) with non-temporal stores, 32 bytes a store (AVX; the
+/// write bandwidth is the same with 64-byte stores).
+__attribute__((target("avx"))) void stream_lines_avx(double* line, double* end) {
+  for (const __m256d value = _mm256_set1_pd(1.0); line < end; line += 8) {
+    _mm256_stream_pd(line, value);
+    _mm256_stream_pd(line + 4, value);
+  }
+  _mm_sfence();
+}
+#endif
+
+void stream_lines(double* line, double* end) {
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx")) return stream_lines_avx(line, end);
+  for (const __m128d value = _mm_set1_pd(1.0); line < end; line += 2) _mm_stream_pd(line, value);
+  _mm_sfence();
+#else
+  std::fill(line, end, 1.0);
+#endif
 }
 
 /// What memory allows a batch that is written past the caches: N results of `bytes` each,
@@ -132,12 +166,7 @@ void memory_floor(benchmark::State& state, std::size_t bytes, int threads) {
   const auto write = [&](std::size_t share) {
     double* line = results.get() + 8 * share * per_share;
     double* const end = results.get() + 8 * std::min(lines, (share + 1) * per_share);
-#if defined(__AVX512F__)
-    for (const __m512d value = _mm512_set1_pd(1.0); line < end; line += 8) _mm512_stream_pd(line, value);
-    _mm_sfence();
-#else
-    std::fill(line, end, 1.0);
-#endif
+    stream_lines(line, end);
   };
   for (auto _ : state) {
     pool.run(shares, write);
@@ -179,31 +208,44 @@ int main(int argc, char** argv) {
   static const diffkin::Robot ur5_dh = diffkin::load("ur5");
   benchmark::RegisterBenchmark("single/hybrid/ur5-dh/diffkin",
                                [](benchmark::State& s) { single(s, &ur5_dh, diffkin::Frame::Hybrid, true); });
-  for (bool jacobian_only : {false, true}) {
-    for (int threads : {1, 0}) {
-      const diffkin::Robot* ur5 = &models()[0].robot;
-      const std::string name = std::string(jacobian_only ? "batch/jacobian-only" : "batch/hybrid") +
-                               "/ur5/diffkin/threads:" + (threads ? "1" : "all");
-      benchmark::RegisterBenchmark(name.c_str(), [ur5, threads, jacobian_only](benchmark::State& s) {
-        batch(s, ur5, diffkin::Frame::Hybrid, threads, jacobian_only);
-      })->RangeMultiplier(8)->Range(8, 262144)->UseRealTime();
-    }
-  }
-  // The Panda's reference for the Python batches: Jacobians only, all cores.
+  // Batches at every level this processor runs (the default one is the last).
+  std::vector<Level> levels;
+  for (diffkin::SimdLevel level : diffkin::simd_levels()) levels.push_back({diffkin::simd_level_id(level)});
+  const diffkin::Robot* ur5 = &models()[0].robot;
   const diffkin::Robot* panda = &models()[1].robot;
-  benchmark::RegisterBenchmark("batch/jacobian-only/panda/diffkin/threads:all", [panda](benchmark::State& s) {
-    batch(s, panda, diffkin::Frame::Hybrid, 0, true);
-  })->Arg(32768)->UseRealTime();
-  // The other three cases of the targets (UR5 space; Panda hybrid and space), one thread.
-  for (const auto& [robot_index, frame] : {std::pair{0, diffkin::Frame::Space}, std::pair{1, diffkin::Frame::Hybrid},
-                                           std::pair{1, diffkin::Frame::Space}}) {
-    const Model& model = models()[robot_index];
-    const diffkin::Robot* robot = &model.robot;
-    const std::string name = std::string("batch/") + (frame == diffkin::Frame::Space ? "space" : "hybrid") + "/" +
-                             model.name + "/diffkin/threads:1";
-    benchmark::RegisterBenchmark(name.c_str(), [robot, frame](benchmark::State& s) {
-      batch(s, robot, frame, 1, false);
-    })->Arg(512)->Arg(4096)->Arg(32768)->UseRealTime();
+  for (const Level& level : levels) {
+    // The single call at this level, for the batches of 1 to 3 below.
+    benchmark::RegisterBenchmark(("single/hybrid/ur5/diffkin/" + level.id).c_str(),
+                                 [ur5, level](benchmark::State& s) { single(s, ur5, diffkin::Frame::Hybrid, true, level); });
+    for (bool jacobian_only : {false, true}) {
+      for (int threads : {1, 0}) {
+        const std::string name = std::string(jacobian_only ? "batch/jacobian-only" : "batch/hybrid") + "/ur5/diffkin/" +
+                                 level.id + "/threads:" + (threads ? "1" : "all");
+        auto* b = benchmark::RegisterBenchmark(name.c_str(), [ur5, threads, jacobian_only, level](benchmark::State& s) {
+          batch(s, ur5, diffkin::Frame::Hybrid, threads, jacobian_only, level);
+        });
+        if (threads == 1 && jacobian_only) b->Arg(1)->Arg(2)->Arg(3);
+        b->RangeMultiplier(8)->Range(8, 262144)->UseRealTime();
+      }
+    }
+    // The Panda, and the other cases of the targets (UR5 space; Panda hybrid and space), one thread.
+    for (bool jacobian_only : {false, true}) {
+      for (const auto& [robot_index, frame] : {std::pair{0, diffkin::Frame::Space}, std::pair{1, diffkin::Frame::Hybrid},
+                                               std::pair{1, diffkin::Frame::Space}}) {
+        if (jacobian_only && frame == diffkin::Frame::Space) continue;
+        const Model& model = models()[robot_index];
+        const diffkin::Robot* robot = &model.robot;
+        const std::string name = std::string("batch/") + (jacobian_only ? "jacobian-only" : frame == diffkin::Frame::Space ? "space" : "hybrid") +
+                                 "/" + model.name + "/diffkin/" + level.id + "/threads:1";
+        benchmark::RegisterBenchmark(name.c_str(), [robot, frame, jacobian_only, level](benchmark::State& s) {
+          batch(s, robot, frame, 1, jacobian_only, level);
+        })->Arg(512)->Arg(4096)->Arg(32768)->UseRealTime();
+      }
+    }
+    // The Panda's reference for the Python batches: Jacobians only, all cores.
+    benchmark::RegisterBenchmark(("batch/jacobian-only/panda/diffkin/" + level.id + "/threads:all").c_str(),
+                                 [panda, level](benchmark::State& s) { batch(s, panda, diffkin::Frame::Hybrid, 0, true, level); })
+        ->Arg(32768)->UseRealTime();
   }
   // The floor under the UR5 batches past the caches: 416 bytes a configuration (J and T),
   // 288 (J only).
@@ -217,6 +259,9 @@ int main(int argc, char** argv) {
   }
   std::cerr << "diffkin_bench: Pinocchio and KDL agree with diffkin to 1e-12 on every model\n";
   benchmark::AddCustomContext("stream_threshold_bytes", std::to_string(diffkin::kernel::stream_threshold()));
+  benchmark::AddCustomContext("simd_levels", diffkin::kernel::level_list(diffkin::simd_levels()));
+  benchmark::AddCustomContext("simd_dispatch", DIFFKIN_SIMD_DISPATCH ? "on" : "off");
+  benchmark::AddCustomContext("threads", std::to_string(diffkin::threads()));
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

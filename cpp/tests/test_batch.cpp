@@ -49,7 +49,7 @@ TEST(Batch, EqualsTheSinglePath) {
                                      random_dh_robot(rng, 7, DHConvention::Modified),
                                      random_poe_robot(rng, 9, PoeForm::Space), load("stanford")};
   for (const Robot& robot : robots) {
-    for (std::size_t N : {1, 7, 8, 9, 33}) expect_batch_equals_single(robot, N, 1);
+    for (std::size_t N : {1, 3, 7, 8, 9, 19, 33}) expect_batch_equals_single(robot, N, 1);  // 19, 33: two packs and more, and a rest, at every level
     expect_batch_equals_single(robot, 1500, 2);
   }
 }
@@ -82,7 +82,7 @@ TEST(Batch, AwkwardAxes) {
   const Robot robot = axes_robot(
       {{0, 0, 0}, {0.4, 0, 0.1}, {0.8, 0.1, 0.1}, {0.8, 0.1, 0.1}, {0.9, 0.1, 0.5}, {1.0, 0.3, 0.5}, {1.0, 0.3, 0.2}, {1.0, 0.5, 0.2}},
       {z, z, rounded, rounded, tilted, x, Eigen::Vector3d(0, 1, 1).normalized(), z});
-  for (std::size_t N : {8, 17}) expect_batch_equals_single(robot, N, 1);
+  for (std::size_t N : {8, 19}) expect_batch_equals_single(robot, N, 1);
   // Axes 3e-12 rad apart that meet 0.47 m away (found by jqwik in the Java walk, which takes
   // the same plan): the offset across the first axis, 1.5e-12 m, has no digits to give the
   // common normal a direction, and the moved frame must stay rigid all the same.
@@ -188,9 +188,10 @@ TEST(Batch, StreamsResultsLargerThanTheCaches) {
   }
 }
 
-TEST(Batch, LineStreamWritesEveryDoubleOnce) {
-  // From every start within a cache line, runs of lengths that end inside lines, on their
-  // boundaries and past several of them, and runs of none.
+/// From every start within a cache line, runs of lengths that end inside lines, on their
+/// boundaries and past several of them, and runs of none, through one level's LineStream.
+template <class LineStream>
+void expect_line_stream_writes_every_double_once() {
   alignas(64) double src[64];
   for (int i = 0; i < 64; ++i) src[i] = i + 1.0;
   alignas(64) double memory[160];
@@ -199,7 +200,7 @@ TEST(Batch, LineStreamWritesEveryDoubleOnce) {
     for (const std::vector<std::size_t>& lengths : runs) {
       std::fill(std::begin(memory), std::end(memory), -1.0);
       std::vector<double> expected(std::begin(memory), std::end(memory));
-      kernel::LineStream stream(memory + start);
+      LineStream stream(memory + start);
       std::size_t at = start;
       for (std::size_t length : lengths) {
         stream.write(src, length);
@@ -209,6 +210,23 @@ TEST(Batch, LineStreamWritesEveryDoubleOnce) {
       stream.finish();
       for (int i = 0; i < 160; ++i) EXPECT_EQ(memory[i], expected[i]) << "start " << start << ", " << lengths.size() << " runs, at " << i;
     }
+  }
+}
+
+TEST(Batch, LineStreamWritesEveryDoubleOnce) {
+  // The LineStream of the level in use (each level's test run sets DIFFKIN_SIMD).
+  switch (simd_level()) {
+    case SimdLevel::Scalar: expect_line_stream_writes_every_double_once<kernel::scalar::LineStream>(); break;
+#if defined(DIFFKIN_KERNEL_HAS_SSE2)
+    case SimdLevel::SSE2: expect_line_stream_writes_every_double_once<kernel::sse2::LineStream>(); break;
+#endif
+#if defined(DIFFKIN_KERNEL_HAS_AVX2)
+    case SimdLevel::AVX2: expect_line_stream_writes_every_double_once<kernel::avx2::LineStream>(); break;
+#endif
+#if defined(DIFFKIN_KERNEL_HAS_AVX512)
+    case SimdLevel::AVX512: expect_line_stream_writes_every_double_once<kernel::avx512::LineStream>(); break;
+#endif
+    default: FAIL() << "no LineStream for the level in use";
   }
 }
 
@@ -259,20 +277,28 @@ TEST(ThreadPool, LeavesSleepingWorkersAsleepWithoutWake) {
 }
 
 TEST(Sincos, MatchesTheStandardLibrary) {
+  // The sincos of the level in use, a whole pack of angles at a time.
+  const kernel::Level& level = kernel::active();
   std::mt19937 rng(51);
   std::uniform_real_distribution<double> wide(-1e5, 1e5), narrow(-7.0, 7.0);
-  for (int k = 0; k < 100000; ++k) {
-    const double x = k % 2 ? wide(rng) : narrow(rng);
-    double s, c;
-    kernel::sincos(x, s, c);
-    ASSERT_NEAR(s, std::sin(x), 4e-16) << x;
-    ASSERT_NEAR(c, std::cos(x), 4e-16) << x;
+  double x[kernel::kMaxLanes], s[kernel::kMaxLanes], c[kernel::kMaxLanes];
+  for (int k = 0; k < 100000; k += kernel::kMaxLanes) {
+    for (int i = 0; i < kernel::kMaxLanes; ++i) x[i] = (k + i) % 2 ? wide(rng) : narrow(rng);
+    level.sincos(x, s, c, kernel::kMaxLanes);
+    for (int i = 0; i < kernel::kMaxLanes; ++i) {
+      ASSERT_NEAR(s[i], std::sin(x[i]), 4e-16) << x[i];
+      ASSERT_NEAR(c[i], std::cos(x[i]), 4e-16) << x[i];
+    }
   }
-  for (double x : {0.0, -0.0, M_PI, -M_PI, M_PI / 2, 1e-300, 5e-324}) {
-    double s, c;
-    kernel::sincos(x, s, c);
-    EXPECT_NEAR(s, std::sin(x), 4e-16);
-    EXPECT_NEAR(c, std::cos(x), 4e-16);
+  // Special values, and angles beyond the reduction's range that take std::sin, each among
+  // ordinary ones in the same pack.
+  for (double special : {0.0, -0.0, M_PI, -M_PI, M_PI / 2, 1e-300, 5e-324, 2e5, -3e9, 1e300}) {
+    for (int i = 0; i < kernel::kMaxLanes; ++i) x[i] = i == 3 ? special : narrow(rng);
+    level.sincos(x, s, c, kernel::kMaxLanes);
+    for (int i = 0; i < kernel::kMaxLanes; ++i) {
+      EXPECT_NEAR(s[i], std::sin(x[i]), 4e-16) << x[i];
+      EXPECT_NEAR(c[i], std::cos(x[i]), 4e-16) << x[i];
+    }
   }
 }
 

@@ -16,6 +16,7 @@ _core._register_error_type(DiffkinError)
 
 from ._core import Robot  # noqa: E402
 from ._io import load, load_json, load_model, load_urdf, models, save, to_model, to_urdf, validate_model  # noqa: E402
+from ._runtime import set_simd, set_threads, simd, simd_levels, threads  # noqa: E402
 from . import se3, so3  # noqa: E402
 from . import analysis  # noqa: E402
 from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityReport,  # noqa: E402
@@ -28,8 +29,8 @@ LINEAR = 3
 """Row offset of the linear half (v) of a twist in order "wv"."""
 
 __version__ = "0.1.0"
-__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
-           "to_model", "to_urdf", "validate_model"]
+__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "set_simd",
+           "set_threads", "simd", "simd_levels", "so3", "threads", "to_model", "to_urdf", "validate_model"]
 __all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
             "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
             "singularities"]

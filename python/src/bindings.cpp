@@ -282,5 +282,15 @@ NB_MODULE(_core, m) {
     return matrix_out(diffkin::se3::inverse(T));
   });
 
+  m.def("_simd", [] { return std::string(diffkin::simd_level_id(diffkin::simd_level())); });
+  m.def("_simd_levels", [] {
+    std::vector<std::string> ids;
+    for (diffkin::SimdLevel level : diffkin::simd_levels()) ids.push_back(diffkin::simd_level_id(level));
+    return ids;
+  });
+  m.def("_set_simd", [](const std::string& id) { diffkin::set_simd_level(diffkin::simd_level_of(id, "set_simd")); });
+  m.def("_threads", [] { return diffkin::threads(); });
+  m.def("_set_threads", [](int n) { diffkin::set_threads(n); });
+
   bind_analysis(m);
 }

@@ -20,18 +20,15 @@
 
 #include "dh.hpp"
 #include "joint.hpp"
-#include "kernel.hpp"
+#include "kernel/buffers.hpp"
+#include "kernel/chain.hpp"
 #include "poe.hpp"
 #include "se3.hpp"
+#include "simd.hpp"
 #include "thread_pool.hpp"
+#include "types.hpp"
 
 namespace diffkin {
-
-/// The frame of a Jacobian (spec/CONVENTIONS.md §4).
-enum class Frame { Space, Body, Hybrid };
-
-/// The order of a twist's halves: WV = (omega, v), VW = (v, omega).
-enum class Order { WV, VW };
 
 /// A joint that follows another: q_follower = multiplier * q_leader + offset (URDF <mimic>).
 struct Mimic {
@@ -68,23 +65,21 @@ class Workspace {
   explicit Workspace(const Robot& robot);
 
   /// The number of chain joints this workspace was made for.
-  int chain_size() const { return static_cast<int>(axes_w_.size() / 3); }
+  int chain_size() const { return buffers_.chain_size(); }
 
   /// The end-effector pose T_w_e of the latest fk or jacobian call on this workspace.
   Eigen::Matrix4d end_effector() const {
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     for (int col = 0; col < 3; ++col) {
-      for (int row = 0; row < 3; ++row) T(row, col) = T_w_e_.R[3 * col + row];
+      for (int row = 0; row < 3; ++row) T(row, col) = buffers_.T_w_e.R[3 * col + row];
     }
-    for (int row = 0; row < 3; ++row) T(row, 3) = T_w_e_.p[row];
+    for (int row = 0; row < 3; ++row) T(row, 3) = buffers_.T_w_e.p[row];
     return T;
   }
 
  private:
   friend class Robot;
-  std::vector<double> value_, angle_, sin_, cos_;  // per chain joint, padded to whole SIMD packs
-  std::vector<double> axes_w_, origins_w_;  // z and origin of joint frame i, world coordinates, 3 per joint
-  kernel::Pose<double> T_w_e_{};
+  kernel::SingleBuffers buffers_;  // the joints' values, sines and cosines, world axes and origins, columns, T_w_e
 };
 
 /// An immutable serial manipulator, compiled from any description into the canonical chain
@@ -294,7 +289,7 @@ class Robot {
   /// Allocation-free. Throws Error(q_shape, non_finite, wrong_shape).
   Eigen::Matrix4d fk(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
-    forward(q.data(), ws);
+    kernel::active().evaluate_one(chain_, q.data(), nullptr, ws.buffers_);
     return ws.end_effector();
   }
 
@@ -329,13 +324,13 @@ class Robot {
       msg << "jacobian output: expected a 6 x " << dof() << " matrix, got " << J.rows() << " x " << J.cols();
       throw Error(errc::wrong_shape, msg.str());
     }
-    forward(q.data(), ws);
+    kernel::active().evaluate_one(chain_, q.data(), &frame, ws.buffers_);
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
     if (chain_.has_mimic) J.setZero();
     for (int i = 0; i < chain_size(); ++i) {
-      double w[3], v[3];
-      kernel::column(chain_, i, static_cast<int>(frame), &ws.axes_w_[3 * i], &ws.origins_w_[3 * i], ws.T_w_e_, w, v);
+      const double* w = &ws.buffers_.columns[6 * i];
+      const double* v = w + 3;
       const int col = chain_.variable[i];
       const double m = chain_.multiplier[i];
       for (int k = 0; k < 3; ++k) {
@@ -351,16 +346,17 @@ class Robot {
   }
 
   /// FK of N configurations at once: Q row-major (N, dof), T_out row-major (N, 4, 4).
-  /// SIMD across configurations, `threads` cores (0: all; at most the cores, ThreadPool::shared()).
-  /// Equals fk() to 1e-12.
+  /// SIMD across configurations (simd_level()), `threads` threads (0: all of
+  /// ThreadPool::shared(), set_threads). Equals fk() to 1e-12.
   /// Throws Error(non_finite) naming the configuration and joint.
   void fk_batch(const double* Q, std::size_t N, double* T_out, int threads = 0) const {
     batch(Q, N, Frame::Space, Order::WV, nullptr, T_out, threads);
   }
 
   /// Jacobians of N configurations at once: Q row-major (N, dof), J_out row-major
-  /// (N, 6, dof), and, unless null, T_out row-major (N, 4, 4). SIMD across configurations,
-  /// `threads` cores (0: all; at most the cores, ThreadPool::shared()). Equals jacobian() to 1e-12.
+  /// (N, 6, dof), and, unless null, T_out row-major (N, 4, 4). SIMD across configurations
+  /// (simd_level()), `threads` threads (0: all of ThreadPool::shared(), set_threads). Equals
+  /// jacobian() to 1e-12.
   /// Throws Error(non_finite) naming the configuration and joint.
   void jacobian_batch(const double* Q, std::size_t N, Frame frame, double* J_out, double* T_out = nullptr,
                       Order order = Order::WV, int threads = 0) const {
@@ -478,20 +474,6 @@ class Robot {
     }
   }
 
-  /// Walks the chain at q (dof values), filling ws: axes, origins and T_w_e. The sines and
-  /// cosines of all joints come from one vector call; then kernel::forward walks the plan of
-  /// kernel::plan_batch_walk, as the batched kernel does a pack of configurations.
-  void forward(const double* q, Workspace& ws) const {
-    const int n = chain_size();
-    for (int i = 0; i < n; ++i) {
-      ws.value_[i] = chain_.multiplier[i] * q[chain_.variable[i]] + chain_.offset[i];
-      ws.angle_[i] = chain_.kind[i] == kernel::Chain::Prismatic ? 0.0 : ws.value_[i] + chain_.batch_link[i].theta0;
-    }
-    kernel::sincos_padded(ws.angle_.data(), ws.sin_.data(), ws.cos_.data(), n);
-    ws.T_w_e_ = kernel::forward(chain_, ws.value_.data(), ws.sin_.data(), ws.cos_.data(), ws.axes_w_.data(),
-                                ws.origins_w_.data());
-  }
-
   /// Rebuilds the compiled chain from links_ and joints_; every change of either ends here.
   void compile() {
     kernel::Chain chain;
@@ -506,17 +488,18 @@ class Robot {
       chain.multiplier.push_back(link.multiplier);
       chain.offset.push_back(link.offset);
     }
+    chain.dof = dof();
     chain.F_end = F_end_.matrix();
     chain.has_mimic = has_mimic_;
     kernel::plan_batch_walk(chain, F);
     chain_ = std::move(chain);
   }
 
-  /// The batched FK and Jacobians: chunks of kernel::kLanes configurations through the
-  /// SIMD kernel, the rest through the single path, split over threads.
+  /// The batched FK and Jacobians: packs of the active level's lanes through its kernel, the
+  /// rest through its single path, split over threads.
   void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out, int threads) const {
     const int n = dof();
-    if (!kernel::all_finite(Q, N * n)) {
+    if (!all_finite(Q, N * n)) {
       for (std::size_t k = 0; k < N; ++k) {
         for (int j = 0; j < n; ++j) {
           if (std::isfinite(Q[k * n + j])) continue;
@@ -526,37 +509,32 @@ class Robot {
         }
       }
     }
-    const std::size_t chunks = (N + kernel::kLanes - 1) / kernel::kLanes;
+    const kernel::Level& level = kernel::active();
+    const std::size_t lanes = std::size_t(level.lanes);
+    const std::size_t packs = N / lanes;  // whole packs; the rest of N goes through the single path
+    kernel::BatchJob job;
+    job.Q = Q, job.N = N, job.order = order, job.J = J_out, job.T = T_out;
+    job.stream = N * sizeof(double) * ((J_out ? 6 * n : 0) + (T_out ? 16 : 0)) > kernel::stream_threshold();
+    if (packs == 0) {  // a few configurations: the single path on this thread's kept buffers
+      for (std::size_t k = 0; k < N; ++k) evaluate_one(level, Q + k * n, k, frame, order, J_out, T_out, kept_single());
+      return;
+    }
     ThreadPool& pool = ThreadPool::shared();
     std::size_t workers = threads > 0 ? std::size_t(threads) : pool.threads();
     workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), N / 256}));  // >= 256 configurations each
-    const std::size_t result_bytes = N * sizeof(double) * ((J_out ? 6 * n : 0) + (T_out ? 16 : 0));
-    const bool stream = kernel::kStreams && result_bytes > kernel::stream_threshold();
-    const auto run = [&](std::size_t first_chunk, std::size_t last_chunk) {
-      thread_local std::unique_ptr<BatchBuffers> kept;  // per thread, made again only for a larger robot
+    const auto run = [&](std::size_t first_pack, std::size_t last_pack) {
+      thread_local std::unique_ptr<kernel::BatchBuffers> kept;  // per thread, made again only for a larger robot
       if (!kept || kept->chain_capacity < chain_size() || kept->dof_capacity < n) {
-        kept = std::make_unique<BatchBuffers>(chain_size(), n);
+        kept = std::make_unique<kernel::BatchBuffers>(chain_size(), n);
       }
-      const std::size_t packs = std::min(last_chunk, N / kernel::kLanes);  // whole packs end here
-      if (first_chunk < packs) {
-        const auto evaluate = [&](auto frame_constant) {
-          evaluate_packs<decltype(frame_constant)::value>(Q, first_chunk, packs, order, J_out, T_out, stream, *kept);
-        };
-        switch (frame) {
-          case Frame::Space: evaluate(std::integral_constant<int, static_cast<int>(Frame::Space)>{}); break;
-          case Frame::Body: evaluate(std::integral_constant<int, static_cast<int>(Frame::Body)>{}); break;
-          case Frame::Hybrid: evaluate(std::integral_constant<int, static_cast<int>(Frame::Hybrid)>{}); break;
-        }
-      }
-      if (last_chunk > packs) {  // the last, partial pack
-        Workspace ws(*this);
-        for (std::size_t k = std::max(first_chunk, packs) * kernel::kLanes; k < N; ++k) {
-          evaluate_one(Q + k * n, k, frame, order, J_out, T_out, ws);
-        }
-      }
+      level.evaluate_batch(chain_, frame, job, first_pack, last_pack, *kept);
+    };
+    const auto rest = [&] {
+      for (std::size_t k = packs * lanes; k < N; ++k) evaluate_one(level, Q + k * n, k, frame, order, J_out, T_out, kept_single());
     };
     if (workers == 1) {
-      run(0, chunks);
+      run(0, packs);
+      rest();
       return;
     }
     // The threads take blocks of packs in turn until none is left, so that a worker that
@@ -564,141 +542,57 @@ class Robot {
     // (ThreadPool): worth it for a long batch, or where batches follow each other and the
     // workers then spin between them.
     const bool wake = N >= 2048 || pool.warm();
-    constexpr std::size_t kBlock = 16;
-    const std::size_t blocks = (chunks + kBlock - 1) / kBlock;
+    const std::size_t block = 128 / lanes;  // 128 configurations
+    const std::size_t blocks = (packs + block - 1) / block;
     std::atomic<std::size_t> next_block{0};
-    pool.run(workers, [&](std::size_t) {
-      for (std::size_t block; (block = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        run(block * kBlock, std::min(chunks, (block + 1) * kBlock));
+    pool.run(workers, [&](std::size_t task) {
+      for (std::size_t b; (b = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+        run(b * block, std::min(packs, (b + 1) * block));
       }
+      if (task == 0) rest();
     }, wake);
   }
 
-  /// The batched kernel's buffers, one set per thread: the joints' packs, and each pack's
-  /// results as rows of kLanes doubles (64-byte aligned) before they go to their configurations.
-  struct BatchBuffers {
-    explicit BatchBuffers(int chain_size, int dof)
-        : chain_capacity(chain_size), dof_capacity(dof), value(chain_size), sin(chain_size), cos(chain_size), axes(3 * chain_size), origins(3 * chain_size),
-          q_rows(aligned_zeros(kernel::block_rows(dof) * kernel::kLanes)),
-          jacobian_rows(aligned_zeros(kernel::block_rows(6 * dof) * kernel::kLanes)),
-          stage(aligned_zeros(std::max(6 * dof, 16) * kernel::kLanes)) {}
-    struct AlignedDelete {
-      void operator()(double* p) const { ::operator delete[](p, std::align_val_t(64)); }
-    };
-    using Rows = std::unique_ptr<double[], AlignedDelete>;
-    static Rows aligned_zeros(std::size_t n) {
-      Rows rows(static_cast<double*>(::operator new[](n * sizeof(double), std::align_val_t(64))));
-      std::fill(rows.get(), rows.get() + n, 0.0);
-      return rows;
-    }
-    int chain_capacity, dof_capacity;  // the largest robot these buffers serve
-    std::vector<kernel::Pack> value, sin, cos, axes, origins;
-    Rows q_rows;         // row j = joint value j of the pack's configurations
-    Rows jacobian_rows;  // row r = J's entry r of the row-major 6 x dof Jacobian
-    Rows stage;          // the pack's results as they go to memory, where they are streamed
-  };
+  /// Whether all of x[0 .. count) are finite: x * 0 is 0 for a finite x and NaN otherwise.
+  static bool all_finite(const double* x, std::size_t count) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < count; ++i) sum += x[i] * 0.0;
+    return sum == 0.0;
+  }
 
-  void evaluate_one(const double* q, std::size_t k, Frame frame, Order order, double* J_out, double* T_out,
-                    Workspace& ws) const {
+  /// This thread's buffers for the single path of batches (made again for another chain length).
+  kernel::SingleBuffers& kept_single() const {
+    thread_local std::unique_ptr<kernel::SingleBuffers> kept;
+    if (!kept || kept->chain_size() != chain_size()) kept = std::make_unique<kernel::SingleBuffers>(chain_size());
+    return *kept;
+  }
+
+  /// Configuration k of a batch through the single path of `level`.
+  void evaluate_one(const kernel::Level& level, const double* q, std::size_t k, Frame frame, Order order, double* J_out,
+                    double* T_out, kernel::SingleBuffers& b) const {
     const int n = dof();
-    if (J_out) {
-      Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J(J_out + 6 * n * k, 6, n);
-      jacobian(Eigen::Map<const Eigen::VectorXd>(q, n), frame, ws, J, order);
-    } else {
-      forward(q, ws);
-    }
-    if (T_out) kernel::store_pose(ws.T_w_e_, T_out + 16 * k);
+    level.evaluate_one(chain_, q, J_out ? &frame : nullptr, b);
+    if (J_out) write_columns(b, order, J_out + 6 * n * k);
+    if (T_out) kernel::store_pose(b.T_w_e, T_out + 16 * k);
   }
 
-  /// The packs first .. last (configurations kLanes first on), in frame kFrame (a Frame,
-  /// fixed at compile time); the loop is here, and the pack inlined, so that what the packs
-  /// share is read once. With stream, the results go out through b.stage and non-temporal
-  /// stores (kernel::LineStream).
-  template <int kFrame>
-  void evaluate_packs(const double* Q, std::size_t first, std::size_t last, Order order, double* J_out, double* T_out,
-                      bool stream, BatchBuffers& b) const {
-    const std::size_t k0 = first * kernel::kLanes;
-    std::optional<kernel::LineStream> J_stream, T_stream;
-    if (stream && J_out) J_stream.emplace(J_out + std::size_t(6 * dof()) * k0);
-    if (stream && T_out) T_stream.emplace(T_out + 16 * k0);
-    for (std::size_t pack = first; pack < last; ++pack) {
-      evaluate_pack<kFrame>(Q, pack * kernel::kLanes, order, J_out, T_out, J_stream ? &*J_stream : nullptr,
-                            T_stream ? &*T_stream : nullptr, b);
-    }
-    if (J_stream) J_stream->finish();
-    if (T_stream) T_stream->finish();
-  }
-
-  /// kLanes configurations from k0 on, their results written in place or, where the
-  /// streams are given, to them.
-  template <int kFrame>
-  DIFFKIN_KERNEL_INLINE void evaluate_pack(const double* Q, std::size_t k0, Order order, double* J_out, double* T_out,
-                                           kernel::LineStream* J_stream, kernel::LineStream* T_stream,
-                                           BatchBuffers& b) const {
-    using kernel::Pack;
-    const int n = dof(), m = chain_size();
-    constexpr auto aligned = kernel::stdx::vector_aligned;
-    kernel::gather_lanes(Q + k0 * n, n, b.q_rows.get());
-    Pack widest = 0.0;
-    for (int i = 0; i < m; ++i) {
-      const Pack q(b.q_rows.get() + chain_.variable[i] * kernel::kLanes, aligned);
-      b.value[i] = q;
-      if (chain_.has_mimic) b.value[i] = chain_.multiplier[i] * q + chain_.offset[i];
-      if (chain_.kind[i] == kernel::Chain::Prismatic) continue;
-      const Pack angle = b.value[i] + chain_.batch_link[i].theta0;
-      kernel::sincos(angle, b.sin[i], b.cos[i]);
-      widest = kernel::stdx::max(widest, kernel::stdx::abs(angle));
-    }
-    if (kernel::stdx::any_of(widest > kernel::kSincosRange)) {
-      for (int i = 0; i < m; ++i) {
-        if (chain_.kind[i] == kernel::Chain::Prismatic) continue;
-        for (int lane = 0; lane < kernel::kLanes; ++lane) {
-          const double angle = b.value[i][lane] + chain_.batch_link[i].theta0;
-          if (std::abs(angle) <= kernel::kSincosRange) continue;
-          b.sin[i][lane] = std::sin(angle);
-          b.cos[i][lane] = std::cos(angle);
-        }
-      }
-    }
-    const kernel::Pose<Pack> E = kernel::forward(chain_, b.value.data(), b.sin.data(), b.cos.data(), b.axes.data(), b.origins.data());
-    if (T_out) {
-      kernel::store_poses(E, T_stream ? b.stage.get() : T_out + 16 * k0);
-      if (T_stream) T_stream->write(b.stage.get(), 16 * kernel::kLanes);
-    }
-    if (!J_out) return;
-    // Each Jacobian entry goes to a row of the pack's block, then transpose_lanes gives each
-    // lane's block to its configuration.
+  /// The Jacobian of b.columns, row-major 6 x dof at J, rows in `order`.
+  void write_columns(const kernel::SingleBuffers& b, Order order, double* J) const {
+    const int n = dof();
     const int row_w = order == Order::WV ? ANGULAR : LINEAR;
     const int row_v = order == Order::WV ? LINEAR : ANGULAR;
-    double* rows = b.jacobian_rows.get();
-    const std::ptrdiff_t row_stride = std::ptrdiff_t(n) * kernel::kLanes;  // from J(r, c) to J(r + 1, c)
-    double* const J_w = rows + row_w * row_stride;
-    double* const J_v = rows + row_v * row_stride;
-    // Two loops, not one test inside: the test costs the loop a third of its speed.
-    if (!chain_.has_mimic) {
-      for (int i = 0; i < m; ++i) {
-        Pack w[3], v[3];
-        kernel::column(chain_, i, kFrame, &b.axes[3 * i], &b.origins[3 * i], E, w, v);
-        for (int k = 0; k < 3; ++k) {
-          w[k].copy_to(J_w + i * kernel::kLanes + k * row_stride, aligned);
-          v[k].copy_to(J_v + i * kernel::kLanes + k * row_stride, aligned);
-        }
-      }
-    } else {
-      std::fill(rows, rows + 6 * row_stride, 0.0);
-      for (int i = 0; i < m; ++i) {
-        Pack w[3], v[3];
-        kernel::column(chain_, i, kFrame, &b.axes[3 * i], &b.origins[3 * i], E, w, v);
-        double* const at_w = J_w + chain_.variable[i] * kernel::kLanes;
-        double* const at_v = J_v + chain_.variable[i] * kernel::kLanes;
-        for (int k = 0; k < 3; ++k) {
-          (Pack(at_w + k * row_stride, aligned) + chain_.multiplier[i] * w[k]).copy_to(at_w + k * row_stride, aligned);
-          (Pack(at_v + k * row_stride, aligned) + chain_.multiplier[i] * v[k]).copy_to(at_v + k * row_stride, aligned);
-        }
+    if (chain_.has_mimic) std::fill(J, J + 6 * n, 0.0);
+    for (int i = 0; i < chain_size(); ++i) {
+      const double* w = &b.columns[6 * i];
+      const int col = chain_.variable[i];
+      const double m = chain_.has_mimic ? chain_.multiplier[i] : 1.0;
+      for (int k = 0; k < 3; ++k) {
+        double& J_w = J[(row_w + k) * n + col];
+        double& J_v = J[(row_v + k) * n + col];
+        J_w = chain_.has_mimic ? J_w + m * w[k] : w[k];
+        J_v = chain_.has_mimic ? J_v + m * w[3 + k] : w[3 + k];
       }
     }
-    kernel::transpose_lanes(rows, 6 * n, J_stream ? b.stage.get() : J_out + 6 * n * k0);
-    if (J_stream) J_stream->write(b.stage.get(), std::size_t(6 * n) * kernel::kLanes);
   }
 
   std::vector<Link> links_;
@@ -712,8 +606,6 @@ class Robot {
   std::string name_;
 };
 
-inline Workspace::Workspace(const Robot& robot)
-    : value_(kernel::padded(robot.chain_size()), 0.0), angle_(value_.size(), 0.0), sin_(value_.size()), cos_(value_.size()),
-      axes_w_(3 * robot.chain_size()), origins_w_(3 * robot.chain_size()) {}
+inline Workspace::Workspace(const Robot& robot) : buffers_(robot.chain_size()) {}
 
 }  // namespace diffkin

@@ -8,12 +8,9 @@
 #include <string>
 
 #include "so3.hpp"
+#include "types.hpp"
 
 namespace diffkin {
-
-/// Offsets of the halves of a twist in order (omega, v).
-inline constexpr int ANGULAR = 0;
-inline constexpr int LINEAR = 3;
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;

@@ -1,7 +1,8 @@
 // diffkin::ThreadPool: the worker threads of the batched kernels, started once and kept. A
 // sleeping thread takes tens of microseconds to wake on a virtual machine, as long as a
 // thread takes to start, so workers and caller spin for a while (kSpin) before they sleep:
-// batches that follow each other hand over in well under a microsecond.
+// batches that follow each other hand over in well under a microsecond, and after the last
+// one the workers stop spinning within kSpin.
 #pragma once
 
 #include <algorithm>
@@ -9,11 +10,15 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
+
+#include "error.hpp"
 #if defined(__unix__) || defined(__APPLE__)
 #include <pthread.h>
 #endif
@@ -28,13 +33,18 @@ class ThreadPool {
   /// How long an idle worker, or a caller waiting for its workers, spins before it sleeps.
   static constexpr std::chrono::microseconds kSpin{200};
 
-  /// The pool the batched kernels use: one worker per usable core beside the calling
-  /// thread, started on first use.
+  /// The most threads a pool may have.
+  static constexpr std::size_t kMaxThreads = 1024;
+
+  /// The pool the batched kernels use, started on first use: DIFFKIN_THREADS threads where
+  /// that is set, else one per usable core, the calling thread among them (set_threads
+  /// changes it). Throws Error(out_of_range) while DIFFKIN_THREADS is not a whole number from
+  /// 1 to kMaxThreads.
   /// Never destroyed: its workers end with the process. A child made by fork() has none of
   /// them, so there every run of a pool made before the fork runs on the calling thread.
   static ThreadPool& shared() {
     static ThreadPool* const pool = [] {
-      ThreadPool* made = new ThreadPool(usable_cores() - 1);
+      ThreadPool* made = new ThreadPool(default_threads() - 1);
 #if defined(__unix__) || defined(__APPLE__)
       pthread_atfork(nullptr, nullptr, [] { forked().store(true); });
 #endif
@@ -43,22 +53,29 @@ class ThreadPool {
     return *pool;
   }
 
-  explicit ThreadPool(std::size_t workers) {
-    for (std::size_t i = 0; i < workers; ++i) workers_.emplace_back([this] { work(); });
-  }
+  explicit ThreadPool(std::size_t workers) { start(workers); }
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
-  ~ThreadPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (std::thread& worker : workers_) worker.join();
-  }
+  ~ThreadPool() { stop(); }
 
   /// The number of tasks one run can spread over threads: the workers and the caller.
-  std::size_t threads() const { return workers_.size() + 1; }
+  std::size_t threads() const { return threads_.load(std::memory_order_relaxed); }
+
+  /// Makes the pool `threads` threads, the caller's among them: stops the workers (after the
+  /// run in progress) and starts threads - 1 new ones. Runs on other threads meanwhile run on
+  /// their own calling thread. Throws Error(out_of_range) unless 1 <= threads <= kMaxThreads.
+  void resize(std::size_t threads) {
+    if (threads < 1 || threads > kMaxThreads) {
+      throw Error(errc::out_of_range, "threads: expected 1 to " + std::to_string(kMaxThreads) + ", got " + std::to_string(threads));
+    }
+    std::lock_guard<std::mutex> exclusive(run_mutex_);
+    stop();
+    start(threads - 1);
+  }
+
+  /// Whether every worker is asleep (not spinning, not running a task): the state the pool
+  /// returns to within kSpin after its last run.
+  bool idle() const { return asleep_.load(std::memory_order_acquire) == threads() - 1; }
 
   /// Whether a run ended less than kSpin ago, so that the workers are likely spinning still:
   /// runs follow each other.
@@ -119,6 +136,37 @@ class ThreadPool {
   }
 
  private:
+  void start(std::size_t workers) {
+    stop_ = false;
+    asleep_ = 0;
+    for (std::size_t i = 0; i < workers; ++i) workers_.emplace_back([this] { work(); });
+    threads_.store(workers + 1, std::memory_order_relaxed);
+  }
+
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& worker : workers_) worker.join();
+    workers_.clear();
+    threads_.store(1, std::memory_order_relaxed);
+  }
+
+  /// DIFFKIN_THREADS where set, else the usable cores. Throws Error(out_of_range).
+  static std::size_t default_threads() {
+    const char* text = std::getenv("DIFFKIN_THREADS");
+    if (!text || !*text) return usable_cores();
+    char* end = nullptr;
+    const long value = std::strtol(text, &end, 10);
+    if (*end != '\0' || value < 1 || value > long(kMaxThreads)) {
+      throw Error(errc::out_of_range, std::string("DIFFKIN_THREADS: expected a whole number of threads from 1 to ") +
+                                          std::to_string(kMaxThreads) + ", got \"" + text + "\"");
+    }
+    return std::size_t(value);
+  }
+
   /// Set in a child process made by fork().
   static std::atomic<bool>& forked() {
     static std::atomic<bool> flag{false};
@@ -153,7 +201,9 @@ class ThreadPool {
     for (;;) {
       spin([&] { return generation_.load(std::memory_order_acquire) != seen || stop_.load(); });
       std::unique_lock<std::mutex> lock(mutex_);
+      ++asleep_;
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      --asleep_;
       if (stop_) return;
       seen = generation_;
       if (next_ >= count_) continue;  // the caller ran them all: spin for the next run
@@ -182,7 +232,20 @@ class ThreadPool {
   std::size_t count_ = 0, next_ = 0;
   std::exception_ptr error_;
   std::atomic<bool> stop_{false};
+  std::atomic<std::size_t> threads_{1};  // workers_.size() + 1, read without the lock
+  std::atomic<std::size_t> asleep_{0};   // workers waiting on wake_; written under mutex_
   std::atomic<std::chrono::steady_clock::rep> last_end_{0};  // when the latest run ended
 };
+
+/// The number of threads that batches spread over when their call asks for all (threads = 0):
+/// DIFFKIN_THREADS where set, else one per usable core, or what set_threads set.
+inline int threads() { return static_cast<int>(ThreadPool::shared().threads()); }
+
+/// Makes batches spread over n threads, the calling thread among them (the shared pool keeps
+/// n - 1 workers). Throws Error(out_of_range) unless 1 <= n <= ThreadPool::kMaxThreads.
+inline void set_threads(int n) {
+  if (n < 1) throw Error(errc::out_of_range, "threads: expected 1 to " + std::to_string(ThreadPool::kMaxThreads) + ", got " + std::to_string(n));
+  ThreadPool::shared().resize(std::size_t(n));
+}
 
 }  // namespace diffkin
