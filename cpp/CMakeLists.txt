@@ -59,9 +59,11 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_analysis.cpp)
   target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest pthread)
   target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
-  target_compile_definitions(diffkin_tests PRIVATE
+  # The kernel's levels compiled once, in test_batch.cpp (kernel/levels.hpp), not in every file.
+  target_compile_definitions(diffkin_tests PRIVATE DIFFKIN_SEPARATE_KERNEL
     DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
     DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+  set_source_files_properties(tests/test_batch.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
   add_executable(diffkin_alloc_test tests/main.cpp tests/test_no_allocation.cpp)
   target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest)
   target_compile_definitions(diffkin_alloc_test PRIVATE

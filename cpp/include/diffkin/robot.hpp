@@ -499,7 +499,8 @@ class Robot {
   /// rest through its single path, split over threads.
   void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out, int threads) const {
     const int n = dof();
-    if (!all_finite(Q, N * n)) {
+    const kernel::Level& level = kernel::active();
+    if (!level.all_finite(Q, N * n)) {
       for (std::size_t k = 0; k < N; ++k) {
         for (int j = 0; j < n; ++j) {
           if (std::isfinite(Q[k * n + j])) continue;
@@ -509,7 +510,6 @@ class Robot {
         }
       }
     }
-    const kernel::Level& level = kernel::active();
     const std::size_t lanes = std::size_t(level.lanes);
     const std::size_t packs = N / lanes;  // whole packs; the rest of N goes through the single path
     kernel::BatchJob job;
@@ -551,13 +551,6 @@ class Robot {
       }
       if (task == 0) rest();
     }, wake);
-  }
-
-  /// Whether all of x[0 .. count) are finite: x * 0 is 0 for a finite x and NaN otherwise.
-  static bool all_finite(const double* x, std::size_t count) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i < count; ++i) sum += x[i] * 0.0;
-    return sum == 0.0;
   }
 
   /// This thread's buffers for the single path of batches (made again for another chain length).

@@ -33,6 +33,22 @@ inline void store_pose(const Pose<double>& E, double* T) {
 /// Tx(a) Rx(alpha) or, where that form does not hold to rounding, a general rigid G; then
 /// joint i's motion Rz(theta0 + angle) Tz(d0 + shift).
 struct BatchLink {
+  /// What the walk does at this link, in this order (bits of `steps`, made by plan_batch_walk
+  /// from the fields below and the joint's kind): one test of a bit each, where comparing the
+  /// fields themselves would take several instructions a link in the batched kernel's loop.
+  enum Step : unsigned {
+    kGeneral = 1u << 0,       // A <- A G
+    kSlideX = 1u << 1,        // p += a x
+    kQuarterPlus = 1u << 2,   // alpha = +pi/2: y' = z, z' = -y
+    kQuarterMinus = 1u << 3,  // alpha = -pi/2: y' = -z, z' = y
+    kTurnX = 1u << 4,         // any other alpha but 0
+    kTurnJoint = 1u << 5,     // Rz(theta0 + q): revolute and screw joints
+    kTurnFixed = 1u << 6,     // Rz(theta0): a prismatic joint's offset
+    kSlideFixed = 1u << 7,    // p += d0 z: a revolute joint's offset
+    kSlideJoint = 1u << 8,    // p += (d0 + q) z: prismatic
+    kSlideScrew = 1u << 9,    // p += (d0 + pitch q) z: screw
+  };
+  unsigned steps = 0;
   bool general = false;
   double a = 0.0, cos_alpha = 1.0, sin_alpha = 0.0;
   Eigen::Matrix4d G = Eigen::Matrix4d::Identity();
@@ -133,6 +149,23 @@ inline void plan_batch_walk(Chain& chain, const std::vector<Eigen::Matrix4d>& F)
       link.general = true;
       link.G = D;
     }
+  }
+  for (int i = 0; i < n; ++i) {
+    BatchLink& link = chain.batch_link[i];
+    const Chain::Kind kind = chain.kind[i];
+    unsigned steps = 0;
+    if (i > 0 && link.general) steps |= BatchLink::kGeneral;
+    if (i > 0 && !link.general) {
+      if (link.a != 0.0) steps |= BatchLink::kSlideX;
+      if (link.cos_alpha == 0.0) steps |= link.sin_alpha > 0.0 ? BatchLink::kQuarterPlus : BatchLink::kQuarterMinus;
+      else if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0) steps |= BatchLink::kTurnX;
+    }
+    if (kind != Chain::Prismatic) steps |= BatchLink::kTurnJoint;
+    else if (link.theta0 != 0.0) steps |= BatchLink::kTurnFixed;
+    if (kind == Chain::Revolute && link.d0 != 0.0) steps |= BatchLink::kSlideFixed;
+    if (kind == Chain::Prismatic) steps |= BatchLink::kSlideJoint;
+    if (kind == Chain::Screw) steps |= BatchLink::kSlideScrew;
+    link.steps = steps;
   }
 }
 

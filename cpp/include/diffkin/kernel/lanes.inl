@@ -7,7 +7,7 @@
 /// kLanes rows, the unit transpose_lanes works in.
 inline int block_rows(int rows) { return (rows + kLanes - 1) / kLanes * kLanes; }
 
-#if DIFFKIN_KERNEL_LANES == 8
+#if DIFFKIN_KERNEL_ISA == 3
 /// out[l] = lane l of in[0..8): a register transpose of an 8 x 8 tile.
 DIFFKIN_KERNEL_INLINE void transpose_tile(const __m512d in[8], __m512d out[8]) {
   __m512d t[8], u[8];
@@ -30,7 +30,7 @@ DIFFKIN_KERNEL_INLINE void transpose_tile(const __m512d in[8], __m512d out[8]) {
 
 /// The mask of the first count lanes of a register (all of them from 8 on).
 inline __mmask8 first_lanes(std::ptrdiff_t count) { return static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1); }
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
 /// out[l] = lane l of in[0..4): a register transpose of a 4 x 4 tile.
 DIFFKIN_KERNEL_INLINE void transpose_tile(const __m256d in[4], __m256d out[4]) {
   const __m256d ab_lo = _mm256_unpacklo_pd(in[0], in[1]), ab_hi = _mm256_unpackhi_pd(in[0], in[1]);
@@ -57,7 +57,7 @@ DIFFKIN_KERNEL_INLINE void store_first(double* p, __m256d x, std::ptrdiff_t coun
     _mm_store_sd(p, low);
   }
 }
-#elif DIFFKIN_KERNEL_LANES == 2
+#elif DIFFKIN_KERNEL_ISA == 1
 /// out[l] = lane l of in[0..2): a register transpose of a 2 x 2 tile.
 DIFFKIN_KERNEL_INLINE void transpose_tile(const __m128d in[2], __m128d out[2]) {
   out[0] = _mm_unpacklo_pd(in[0], in[1]);
@@ -71,7 +71,7 @@ DIFFKIN_KERNEL_INLINE void transpose_tile(const __m128d in[2], __m128d out[2]) {
 /// how the batched kernels store kLanes configurations' results, configuration after
 /// configuration: a register transpose of kLanes x kLanes tiles.
 DIFFKIN_KERNEL_INLINE void transpose_lanes(const double* src, int rows, double* dst) {
-#if DIFFKIN_KERNEL_LANES == 8
+#if DIFFKIN_KERNEL_ISA == 3
   for (int r0 = 0; r0 < rows; r0 += 8) {
     __m512d in[8], lane[8];
     for (int k = 0; k < 8; ++k) in[k] = _mm512_load_pd(src + 8 * (r0 + k));
@@ -79,7 +79,7 @@ DIFFKIN_KERNEL_INLINE void transpose_lanes(const double* src, int rows, double* 
     const __mmask8 keep = first_lanes(rows - r0);
     for (int l = 0; l < 8; ++l) _mm512_mask_storeu_pd(dst + l * rows + r0, keep, lane[l]);
   }
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
   const int whole = rows / 4 * 4;
   for (int r0 = 0; r0 < whole; r0 += 4) {
     __m256d in[4], lane[4];
@@ -93,7 +93,7 @@ DIFFKIN_KERNEL_INLINE void transpose_lanes(const double* src, int rows, double* 
     transpose_tile(in, lane);
     for (int l = 0; l < 4; ++l) store_first(dst + l * rows + whole, lane[l], rows - whole);
   }
-#elif DIFFKIN_KERNEL_LANES == 2
+#elif DIFFKIN_KERNEL_ISA == 1
   const int whole = rows / 2 * 2;
   for (int r0 = 0; r0 < whole; r0 += 2) {
     const __m128d in[2] = {_mm_load_pd(src + 2 * r0), _mm_load_pd(src + 2 * r0 + 2)};
@@ -115,7 +115,7 @@ DIFFKIN_KERNEL_INLINE void transpose_lanes(const double* src, int rows, double* 
 /// l < kLanes and column c < cols, so that kLanes configurations of `cols` joint values
 /// become one pack per joint. dst holds block_rows(cols) packs, 64-byte aligned.
 DIFFKIN_KERNEL_INLINE void gather_lanes(const double* src, int cols, double* dst) {
-#if DIFFKIN_KERNEL_LANES == 8
+#if DIFFKIN_KERNEL_ISA == 3
   for (int c0 = 0; c0 < cols; c0 += 8) {
     const __mmask8 keep = first_lanes(cols - c0);
     __m512d in[8], out[8];
@@ -123,7 +123,7 @@ DIFFKIN_KERNEL_INLINE void gather_lanes(const double* src, int cols, double* dst
     transpose_tile(in, out);
     for (int k = 0; k < 8; ++k) _mm512_store_pd(dst + 8 * (c0 + k), out[k]);
   }
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
   for (int c0 = 0; c0 < cols; c0 += 4) {
     __m256d in[4], out[4];
     if (cols - c0 >= 4) {

@@ -6,6 +6,11 @@
 // Which levels a build carries: on x86-64 with GCC or Clang all four (DIFFKIN_SIMD_DISPATCH,
 // on by default); with DIFFKIN_SIMD_DISPATCH=0 the scalar level and the one the compiler's
 // flags target (-march=native: the direct path, no other code); elsewhere the scalar level.
+//
+// Header-only, every translation unit that evaluates a Robot compiles every level (about 20 s
+// of compiler time each with GCC). A project of several translation units may compile them
+// once instead: define DIFFKIN_SEPARATE_KERNEL in all of them, and DIFFKIN_KERNEL_IMPLEMENTATION
+// as well in exactly one, which then defines kernel::compiled_level for the others.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,6 +52,20 @@
 #define DIFFKIN_KERNEL_INLINE inline
 #endif
 
+/// Unrolls a loop over the joints whose count is known when compiled (evaluate_packs' kJoints).
+#if defined(__clang__)
+#define DIFFKIN_KERNEL_UNROLL _Pragma("clang loop unroll(full)")
+#elif defined(__GNUC__)
+#define DIFFKIN_KERNEL_UNROLL _Pragma("GCC unroll 8")
+#else
+#define DIFFKIN_KERNEL_UNROLL
+#endif
+
+#if !defined(DIFFKIN_SEPARATE_KERNEL) || defined(DIFFKIN_KERNEL_IMPLEMENTATION)
+#define DIFFKIN_KERNEL_DEFINED 1
+#endif
+
+#if defined(DIFFKIN_KERNEL_DEFINED)
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
 // Packs go by value between the kernel's functions, all of one target, all inlined: the
@@ -63,9 +82,11 @@
 namespace diffkin {
 namespace kernel {
 namespace scalar {
+#define DIFFKIN_KERNEL_ISA 0
 #define DIFFKIN_KERNEL_LANES 1
 #include "level.inl"
 #undef DIFFKIN_KERNEL_LANES
+#undef DIFFKIN_KERNEL_ISA
 }  // namespace scalar
 }  // namespace kernel
 }  // namespace diffkin
@@ -74,9 +95,11 @@ namespace scalar {
 namespace diffkin {
 namespace kernel {
 namespace sse2 {
+#define DIFFKIN_KERNEL_ISA 1
 #define DIFFKIN_KERNEL_LANES 2
 #include "level.inl"
 #undef DIFFKIN_KERNEL_LANES
+#undef DIFFKIN_KERNEL_ISA
 }  // namespace sse2
 }  // namespace kernel
 }  // namespace diffkin
@@ -92,9 +115,11 @@ namespace sse2 {
 namespace diffkin {
 namespace kernel {
 namespace avx2 {
+#define DIFFKIN_KERNEL_ISA 2
 #define DIFFKIN_KERNEL_LANES 4
 #include "level.inl"
 #undef DIFFKIN_KERNEL_LANES
+#undef DIFFKIN_KERNEL_ISA
 }  // namespace avx2
 }  // namespace kernel
 }  // namespace diffkin
@@ -115,9 +140,11 @@ namespace avx2 {
 namespace diffkin {
 namespace kernel {
 namespace avx512 {
+#define DIFFKIN_KERNEL_ISA 3
 #define DIFFKIN_KERNEL_LANES 8
 #include "level.inl"
 #undef DIFFKIN_KERNEL_LANES
+#undef DIFFKIN_KERNEL_ISA
 }  // namespace avx512
 }  // namespace kernel
 }  // namespace diffkin
@@ -131,6 +158,7 @@ namespace avx512 {
 #if defined(__GNUC__)
 #pragma GCC diagnostic pop
 #endif
+#endif  // DIFFKIN_KERNEL_DEFINED
 
 namespace diffkin {
 namespace kernel {
@@ -143,19 +171,27 @@ struct Level {
   void (*evaluate_batch)(const Chain&, Frame, const BatchJob&, std::size_t first_pack, std::size_t last_pack,
                          BatchBuffers&);
   void (*sincos)(const double* x, double* s, double* c, int n);
+  bool (*all_finite)(const double* x, std::size_t count);
 };
 
 /// The level's table, or null where this build does not carry it.
+#if !defined(DIFFKIN_KERNEL_DEFINED)
+const Level* compiled_level(SimdLevel id);  // in the translation unit that defines DIFFKIN_KERNEL_IMPLEMENTATION
+#else
+#if defined(DIFFKIN_SEPARATE_KERNEL)
+const Level* compiled_level(SimdLevel id) {
+#else
 inline const Level* compiled_level(SimdLevel id) {
-  static const Level scalar_level{SimdLevel::Scalar, 1, scalar::evaluate_one, scalar::evaluate_batch, scalar::sincos_padded};
+#endif
+  static const Level scalar_level{SimdLevel::Scalar, 1, scalar::evaluate_one, scalar::evaluate_batch, scalar::sincos_padded, scalar::all_finite};
 #if defined(DIFFKIN_KERNEL_HAS_SSE2)
-  static const Level sse2_level{SimdLevel::SSE2, 2, sse2::evaluate_one, sse2::evaluate_batch, sse2::sincos_padded};
+  static const Level sse2_level{SimdLevel::SSE2, 2, sse2::evaluate_one, sse2::evaluate_batch, sse2::sincos_padded, sse2::all_finite};
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX2)
-  static const Level avx2_level{SimdLevel::AVX2, 4, avx2::evaluate_one, avx2::evaluate_batch, avx2::sincos_padded};
+  static const Level avx2_level{SimdLevel::AVX2, 4, avx2::evaluate_one, avx2::evaluate_batch, avx2::sincos_padded, avx2::all_finite};
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX512)
-  static const Level avx512_level{SimdLevel::AVX512, 8, avx512::evaluate_one, avx512::evaluate_batch, avx512::sincos_padded};
+  static const Level avx512_level{SimdLevel::AVX512, 8, avx512::evaluate_one, avx512::evaluate_batch, avx512::sincos_padded, avx512::all_finite};
 #endif
   switch (id) {
     case SimdLevel::Scalar: return &scalar_level;
@@ -171,6 +207,7 @@ inline const Level* compiled_level(SimdLevel id) {
     default: return nullptr;
   }
 }
+#endif
 
 }  // namespace kernel
 }  // namespace diffkin

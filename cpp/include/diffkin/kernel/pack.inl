@@ -6,7 +6,7 @@
 /// The number of configurations a pack holds.
 inline constexpr int kLanes = DIFFKIN_KERNEL_LANES;
 
-#if DIFFKIN_KERNEL_LANES == 1
+#if DIFFKIN_KERNEL_ISA == 0
 
 using Pack = double;
 
@@ -33,11 +33,11 @@ inline double from_bits(std::uint64_t bits) {
 
 #else
 
-#if DIFFKIN_KERNEL_LANES == 2
+#if DIFFKIN_KERNEL_ISA == 1
 using Native = __m128d;
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
 using Native = __m256d;
-#elif DIFFKIN_KERNEL_LANES == 8
+#elif DIFFKIN_KERNEL_ISA == 3
 using Native = __m512d;
 #endif
 
@@ -50,11 +50,11 @@ typedef std::uint64_t Bits __attribute__((vector_size(8 * DIFFKIN_KERNEL_LANES),
 struct __attribute__((__may_alias__)) Pack {
   Native v;
   Pack() = default;
-#if DIFFKIN_KERNEL_LANES == 2
+#if DIFFKIN_KERNEL_ISA == 1
   Pack(double x) : v(_mm_set1_pd(x)) {}
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
   Pack(double x) : v(_mm256_set1_pd(x)) {}
-#elif DIFFKIN_KERNEL_LANES == 8
+#elif DIFFKIN_KERNEL_ISA == 3
   Pack(double x) : v(_mm512_set1_pd(x)) {}
 #endif
   explicit Pack(Native x) : v(x) {}
@@ -84,11 +84,11 @@ DIFFKIN_KERNEL_INLINE Bits bits_of(const Pack& x) { return reinterpret_cast<cons
 DIFFKIN_KERNEL_INLINE Pack from_bits(const Bits& bits) { return Pack(reinterpret_cast<const Native&>(bits)); }
 DIFFKIN_KERNEL_INLINE Pack abs_of(const Pack& x) { return from_bits(bits_of(x) & ~(std::uint64_t(1) << 63)); }
 
-#if DIFFKIN_KERNEL_LANES == 2
+#if DIFFKIN_KERNEL_ISA == 1
 DIFFKIN_KERNEL_INLINE Pack max_of(const Pack& a, const Pack& b) { return Pack(_mm_max_pd(a.v, b.v)); }
 inline bool any_above(const Pack& x, double bound) { return _mm_movemask_pd(_mm_cmpgt_pd(x.v, _mm_set1_pd(bound))) != 0; }
 inline bool all_at_most(const Pack& x, double bound) { return _mm_movemask_pd(_mm_cmple_pd(x.v, _mm_set1_pd(bound))) == 3; }
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
 DIFFKIN_KERNEL_INLINE Pack max_of(const Pack& a, const Pack& b) { return Pack(_mm256_max_pd(a.v, b.v)); }
 inline bool any_above(const Pack& x, double bound) {
   return _mm256_movemask_pd(_mm256_cmp_pd(x.v, _mm256_set1_pd(bound), _CMP_GT_OQ)) != 0;
@@ -96,7 +96,7 @@ inline bool any_above(const Pack& x, double bound) {
 inline bool all_at_most(const Pack& x, double bound) {
   return _mm256_movemask_pd(_mm256_cmp_pd(x.v, _mm256_set1_pd(bound), _CMP_LE_OQ)) == 15;
 }
-#elif DIFFKIN_KERNEL_LANES == 8
+#elif DIFFKIN_KERNEL_ISA == 3
 DIFFKIN_KERNEL_INLINE Pack max_of(const Pack& a, const Pack& b) { return Pack(_mm512_max_pd(a.v, b.v)); }
 inline bool any_above(const Pack& x, double bound) { return _mm512_cmp_pd_mask(x.v, _mm512_set1_pd(bound), _CMP_GT_OQ) != 0; }
 inline bool all_at_most(const Pack& x, double bound) {

@@ -3,15 +3,15 @@
 // with non-temporal stores. No include guard: it is meant to be included once per level.
 
 /// Whether this level writes large results with non-temporal stores (every SIMD level).
-inline constexpr bool kStreams = DIFFKIN_KERNEL_LANES > 1;
+inline constexpr bool kStreams = DIFFKIN_KERNEL_ISA > 0;
 
 /// Copies count < 8 doubles from src to dst: masked moves with AVX-512, plain moves of 4, 2
 /// and 1 doubles otherwise (AVX2's masked stores take about six cycles each).
 DIFFKIN_KERNEL_INLINE void copy_few(const double* src, std::size_t count, double* dst) {
-#if DIFFKIN_KERNEL_LANES == 8
+#if DIFFKIN_KERNEL_ISA == 3
   const __mmask8 keep = first_lanes(std::ptrdiff_t(count));
   _mm512_mask_storeu_pd(dst, keep, _mm512_maskz_loadu_pd(keep, src));
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
   if (count >= 4) {
     _mm256_storeu_pd(dst, _mm256_loadu_pd(src));
     src += 4, dst += 4, count -= 4;
@@ -64,7 +64,7 @@ class LineStream {
   void finish() {
     copy_few(line_, waiting_, next_ - waiting_);
     waiting_ = 0;
-#if DIFFKIN_KERNEL_LANES > 1
+#if DIFFKIN_KERNEL_ISA > 0
     _mm_sfence();
 #endif
   }
@@ -72,12 +72,12 @@ class LineStream {
  private:
   /// One line, 64 bytes from src to the line-aligned dst.
   static DIFFKIN_KERNEL_INLINE void stream(double* dst, const double* src) {
-#if DIFFKIN_KERNEL_LANES == 8
+#if DIFFKIN_KERNEL_ISA == 3
     _mm512_stream_pd(dst, _mm512_loadu_pd(src));
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
     _mm256_stream_pd(dst, _mm256_loadu_pd(src));
     _mm256_stream_pd(dst + 4, _mm256_loadu_pd(src + 4));
-#elif DIFFKIN_KERNEL_LANES == 2
+#elif DIFFKIN_KERNEL_ISA == 1
     for (int k = 0; k < 8; k += 2) _mm_stream_pd(dst + k, _mm_loadu_pd(src + k));
 #else
     std::memcpy(dst, src, 8 * sizeof(double));

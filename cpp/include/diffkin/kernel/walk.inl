@@ -17,62 +17,82 @@ DIFFKIN_KERNEL_INLINE void compose(const Pose<T>& A, const Eigen::Matrix4d& F_in
   }
 }
 
+/// The parts of the end-effector pose a caller reads: the rotation (the body Jacobian, the
+/// pose), the position (the hybrid and body Jacobians, the pose); the space Jacobian needs
+/// neither.
+struct Needs {
+  bool R = true, p = true;
+};
+
 /// The batched walk (plan_batch_walk) for joint values `value`; s and c are the sines and
 /// cosines of theta0 + value of the revolute and screw joints. Writes joint i's world axis
-/// z_i and a point o_i on it (3 per joint) and returns T_w_e.
-template <class T>
-DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const T* s, const T* c, T* axes, T* origins) {
+/// z_i and a point o_i on it (3 per joint) and returns T_w_e, the parts of it that `needs`
+/// names. kJoints: the chain's length where it is known when compiled, else 0.
+template <int kJoints, class T>
+DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const T* s, const T* c, T* axes, T* origins,
+                                      Needs needs = {}) {
   Pose<T> A, E;
   for (int col = 0; col < 3; ++col) {
     for (int row = 0; row < 3; ++row) A.R[3 * col + row] = chain.batch_start(row, col);
   }
   for (int k = 0; k < 3; ++k) A.p[k] = chain.batch_start(k, 3);
-  for (int i = 0; i < chain.size(); ++i) {
-    const BatchLink& link = chain.batch_link[i];
-    if (i > 0 && link.general) {
+  const BatchLink* links = chain.batch_link.data();
+  const int n = kJoints ? kJoints : chain.size();
+  DIFFKIN_KERNEL_UNROLL
+  for (int i = 0; i < n; ++i) {
+    const BatchLink& link = links[i];
+    const unsigned steps = link.steps;
+    if (steps & BatchLink::kGeneral) {
       compose(A, link.G, E);
       A = E;
-    } else if (i > 0) {
-      if (link.a != 0.0) {
-        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.a * A.R[k];
+    }
+    if (steps & BatchLink::kSlideX) {
+      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.a * A.R[k];
+    }
+    if (steps & (BatchLink::kQuarterPlus | BatchLink::kQuarterMinus)) {  // y' = +-z, z' = -+y
+      for (int k = 0; k < 3; ++k) {
+        const T y = A.R[3 + k], z = A.R[6 + k];
+        A.R[3 + k] = steps & BatchLink::kQuarterPlus ? z : -z;
+        A.R[6 + k] = steps & BatchLink::kQuarterPlus ? -y : y;
       }
-      if (link.cos_alpha == 0.0) {  // a quarter turn: y' = +-z, z' = -+y
-        for (int k = 0; k < 3; ++k) {
-          const T y = A.R[3 + k], z = A.R[6 + k];
-          A.R[3 + k] = link.sin_alpha > 0.0 ? z : -z;
-          A.R[6 + k] = link.sin_alpha > 0.0 ? -y : y;
-        }
-      } else if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0) {
-        for (int k = 0; k < 3; ++k) {
-          const T y = A.R[3 + k], z = A.R[6 + k];
-          A.R[3 + k] = link.cos_alpha * y + link.sin_alpha * z;
-          A.R[6 + k] = link.cos_alpha * z - link.sin_alpha * y;
-        }
+    } else if (steps & BatchLink::kTurnX) {
+      for (int k = 0; k < 3; ++k) {
+        const T y = A.R[3 + k], z = A.R[6 + k];
+        A.R[3 + k] = link.cos_alpha * y + link.sin_alpha * z;
+        A.R[6 + k] = link.cos_alpha * z - link.sin_alpha * y;
       }
     }
     for (int k = 0; k < 3; ++k) {
       axes[3 * i + k] = A.R[6 + k];
       origins[3 * i + k] = A.p[k];
     }
-    const bool prismatic = chain.kind[i] == Chain::Prismatic;
-    if (!prismatic || link.theta0 != 0.0) {
-      const T ci = prismatic ? T(link.cos_theta0) : c[i], si = prismatic ? T(link.sin_theta0) : s[i];
+    if (steps & (BatchLink::kTurnJoint | BatchLink::kTurnFixed)) {
+      const T ci = steps & BatchLink::kTurnJoint ? c[i] : T(link.cos_theta0);
+      const T si = steps & BatchLink::kTurnJoint ? s[i] : T(link.sin_theta0);
       for (int k = 0; k < 3; ++k) {
         const T x = A.R[k], y = A.R[3 + k];
         A.R[k] = ci * x + si * y;
         A.R[3 + k] = ci * y - si * x;
       }
     }
-    if (chain.kind[i] == Chain::Revolute) {
-      if (link.d0 != 0.0) {
-        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.d0 * A.R[6 + k];
-      }
-    } else {
-      const T shift = link.d0 + (prismatic ? value[i] : chain.pitch[i] * value[i]);
+    if (steps & BatchLink::kSlideFixed) {
+      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.d0 * A.R[6 + k];
+    } else if (steps & (BatchLink::kSlideJoint | BatchLink::kSlideScrew)) {
+      const T shift = link.d0 + (steps & BatchLink::kSlideJoint ? value[i] : chain.pitch[i] * value[i]);
       for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + shift * A.R[6 + k];
     }
   }
-  compose(A, chain.F_end, E);
+  const double* F = chain.F_end.data();
+  if (needs.R) {
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) {
+        E.R[3 * col + row] = A.R[row] * F[4 * col] + A.R[3 + row] * F[4 * col + 1] + A.R[6 + row] * F[4 * col + 2];
+      }
+    }
+  }
+  if (needs.p) {
+    for (int row = 0; row < 3; ++row) E.p[row] = A.p[row] + A.R[row] * F[12] + A.R[3 + row] * F[13] + A.R[6 + row] * F[14];
+  }
   return E;
 }
 
@@ -109,7 +129,7 @@ DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, Frame frame, const 
   }
 }
 
-#if DIFFKIN_KERNEL_LANES > 1
+#if DIFFKIN_KERNEL_ISA == 3
 /// Entry (row, col) of the top three rows of a pack's poses.
 DIFFKIN_KERNEL_INLINE Native pose_entry(const Pose<Pack>& E, int row, int col) { return col < 3 ? E.R[3 * col + row].v : E.p[row].v; }
 #endif
@@ -117,7 +137,7 @@ DIFFKIN_KERNEL_INLINE Native pose_entry(const Pose<Pack>& E, int row, int col) {
 /// Stores a pack's poses, row-major 4 x 4, lane after lane: lane l's at T + 16 l. With
 /// AVX-512 two register transposes, with AVX2 three, and the constant last row.
 DIFFKIN_KERNEL_INLINE void store_poses(const Pose<Pack>& E, double* T) {
-#if DIFFKIN_KERNEL_LANES == 8
+#if DIFFKIN_KERNEL_ISA == 3
   {
     const __m512d top[8] = {pose_entry(E, 0, 0), pose_entry(E, 0, 1), pose_entry(E, 0, 2), pose_entry(E, 0, 3), pose_entry(E, 1, 0), pose_entry(E, 1, 1), pose_entry(E, 1, 2), pose_entry(E, 1, 3)};
     __m512d lane[8];
@@ -137,7 +157,7 @@ DIFFKIN_KERNEL_INLINE void store_poses(const Pose<Pack>& E, double* T) {
     const __m256d last_row = _mm256_setr_pd(0.0, 0.0, 0.0, 1.0);
     for (int l = 0; l < 8; ++l) _mm256_storeu_pd(T + 16 * l + 12, last_row);
   }
-#elif DIFFKIN_KERNEL_LANES == 4
+#elif DIFFKIN_KERNEL_ISA == 2
   const __m256d last_row = _mm256_setr_pd(0.0, 0.0, 0.0, 1.0);
   for (int row = 0; row < 3; ++row) {  // row `row` of each lane: a 4 x 4 transpose
     const __m256d in[4] = {E.R[row].v, E.R[3 + row].v, E.R[6 + row].v, E.p[row].v};
