@@ -10,8 +10,13 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../cpp ${CMAKE_CURRENT_BINARY_DIR}/
 nanobind_add_module(_core NB_STATIC src/bindings.cpp src/analysis.cpp)
 target_link_libraries(_core PRIVATE diffkin::diffkin)
 target_include_directories(_core PRIVATE ${NUMPY_INCLUDE_DIR})
-option(DIFFKIN_NATIVE "Optimise for this machine's processor (-march=native); off for portable wheels" ON)
+# One build for every x86-64 processor: the kernel carries every SIMD level and chooses at run
+# time (spec/CONVENTIONS.md §12). DIFFKIN_NATIVE builds for this machine's processor alone.
+option(DIFFKIN_NATIVE "Build for this machine's processor alone (-march=native, no run-time dispatch)" OFF)
 target_compile_options(_core PRIVATE -O3 $<$<BOOL:${DIFFKIN_NATIVE}>:-march=native>)
+target_compile_definitions(_core PRIVATE DIFFKIN_SEPARATE_KERNEL $<$<BOOL:${DIFFKIN_NATIVE}>:DIFFKIN_SIMD_DISPATCH=0>)
+# The kernel's levels compiled once, with the bindings (kernel/levels.hpp).
+set_source_files_properties(src/bindings.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
 install(TARGETS _core LIBRARY DESTINATION diffkin)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../models/ DESTINATION diffkin/models FILES_MATCHING PATTERN "*.json")
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../spec/model.schema.json DESTINATION diffkin)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pathlib
 
 import numpy as np
+import pytest
 
 import diffkin as dk
 
@@ -29,3 +30,12 @@ def finite_difference(robot: dk.Robot, q: np.ndarray, frame: str, h: float = 1e-
         p_dot = (T_plus[:3, 3] - T_minus[:3, 3]) / (2 * h)
         columns.append({"space": V_space, "body": V_body, "hybrid": np.concatenate([V_space[:3], p_dot])}[frame])
     return np.array(columns).T
+
+
+@pytest.fixture(params=dk.simd_levels())
+def each_simd_level(request: pytest.FixtureRequest):
+    """Runs a test once at every SIMD level this processor has (spec/CONVENTIONS.md §12)."""
+    before = dk.simd()
+    dk.set_simd(request.param)
+    yield request.param
+    dk.set_simd(before)

@@ -25,21 +25,26 @@ def test_sequences_and_arrays_give_the_same_result(puma: dk.Robot) -> None:
     assert puma.jacobian(q).dtype == np.float64
 
 
+@pytest.mark.usefixtures("each_simd_level")
 def test_batches_equal_single_evaluations(puma: dk.Robot) -> None:
+    # 19 configurations: two packs and more, and a rest, at every level. The batch and the
+    # single path may round differently (a fused multiply-add in one and not the other).
     rng = np.random.default_rng(0)
-    Q = rng.uniform(-np.pi, np.pi, (7, 6))
+    Q = rng.uniform(-np.pi, np.pi, (19, 6))
     Q_strided = np.asfortranarray(Q)
     for frame in ("space", "body", "hybrid"):
         for order in ("wv", "vw"):
             batch = puma.jacobian(Q_strided, frame, order)
-            assert batch.shape == (7, 6, 6)
-            for k in range(7):
-                np.testing.assert_array_equal(batch[k], puma.jacobian(Q[k], frame, order))
-    assert puma.fk(Q).shape == (7, 4, 4) and puma.frames(Q).shape == (7, 7, 4, 4)
-    np.testing.assert_array_equal(puma.fk(Q)[3], puma.fk(Q[3]))
+            assert batch.shape == (19, 6, 6)
+            for k in range(19):
+                np.testing.assert_allclose(batch[k], puma.jacobian(Q[k], frame, order), rtol=0, atol=1e-12)
+    assert puma.fk(Q).shape == (19, 4, 4) and puma.frames(Q).shape == (19, 7, 4, 4)
+    for k in range(19):
+        np.testing.assert_allclose(puma.fk(Q)[k], puma.fk(Q[k]), rtol=0, atol=1e-12)
     np.testing.assert_array_equal(puma.frames(Q)[3], puma.frames(Q[3]))
 
 
+@pytest.mark.usefixtures("each_simd_level")
 def test_large_batches_equal_single_evaluations_to_1e_12() -> None:
     # 1000 configurations take the SIMD kernel on every core; the models cover DH, PoE with
     # prismatic and screw joints, and URDF.

@@ -31,6 +31,7 @@ def test_vector_files_are_present() -> None:
         assert flags <= set(data["notes"]), f"{path.name}: flags without a note: {flags - set(data['notes'])}"
 
 
+@pytest.mark.usefixtures("each_simd_level")
 @pytest.mark.parametrize("model, case, tol", list(cases()))
 def test_case(model: dict, case: dict, tol: float) -> None:
     robot = dk.load_model(model, source=case["id"], base_dir=SPEC / "vectors")
