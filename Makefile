@@ -7,7 +7,7 @@
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors bench
+.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples docs setup vectors bench
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -15,7 +15,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-consumer docs
+test: test-cpp test-python test-examples test-conformance test-java test-java-consumer test-consumer docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -40,6 +40,10 @@ test-conformance: setup
 
 test-java:
 	if [ -f java/pom.xml ]; then cd java && mvn -q -B test; fi
+
+# The jar as a downstream Maven project gets it, from a temporary local repository.
+test-java-consumer:
+	examples/java-consumer/check
 
 test-consumer:
 	scripts/setup system

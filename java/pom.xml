@@ -11,7 +11,29 @@
 
   <name>diffkin</name>
   <description>Differential kinematics of serial manipulators: forward kinematics and the space,
-    body and hybrid geometric Jacobians (see ../spec/CONVENTIONS.md).</description>
+    body and hybrid geometric Jacobians from DH parameters, PoE screws or URDF, with the
+    built-in robot models.</description>
+  <url>https://github.com/diffkin/diffkin</url>
+
+  <!-- What Maven Central requires of a release besides the artifacts: license, developers, scm. -->
+  <licenses>
+    <license>
+      <name>BSD-3-Clause</name>
+      <url>https://opensource.org/license/bsd-3-clause</url>
+      <distribution>repo</distribution>
+    </license>
+  </licenses>
+  <developers>
+    <developer>
+      <name>the diffkin developers</name>
+      <url>https://github.com/diffkin/diffkin/graphs/contributors</url>
+    </developer>
+  </developers>
+  <scm>
+    <url>https://github.com/diffkin/diffkin</url>
+    <connection>scm:git:https://github.com/diffkin/diffkin.git</connection>
+    <developerConnection>scm:git:ssh://git@github.com/diffkin/diffkin.git</developerConnection>
+  </scm>
 
   <properties>
     <maven.compiler.release>17</maven.compiler.release>
@@ -53,7 +75,56 @@
   </dependencies>
 
   <build>
+    <!-- The jar carries the built-in models (ModelLoader.load("ur5") from the class path) and
+         the license; there are no other main resources. -->
+    <resources>
+      <resource>
+        <directory>${project.basedir}/../models</directory>
+        <targetPath>io/github/diffkin/models</targetPath>
+        <includes>
+          <include>*.json</include>
+        </includes>
+      </resource>
+      <resource>
+        <directory>${project.basedir}/..</directory>
+        <targetPath>META-INF</targetPath>
+        <includes>
+          <include>LICENSE</include>
+        </includes>
+      </resource>
+    </resources>
     <plugins>
+      <plugin>
+        <!-- The list of the built-in models, io/github/diffkin/models/index: a jar's folders
+             cannot be listed through the class loader. -->
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-antrun-plugin</artifactId>
+        <version>3.1.0</version>
+        <executions>
+          <execution>
+            <id>model-index</id>
+            <phase>generate-resources</phase>
+            <goals>
+              <goal>run</goal>
+            </goals>
+            <configuration>
+              <target>
+                <pathconvert property="diffkin.model.names" pathsep="${line.separator}">
+                  <sort>
+                    <fileset dir="${project.basedir}/../models" includes="*.json"/>
+                  </sort>
+                  <chainedmapper>
+                    <flattenmapper/>
+                    <globmapper from="*.json" to="*"/>
+                  </chainedmapper>
+                </pathconvert>
+                <echo file="${project.build.outputDirectory}/io/github/diffkin/models/index"
+                      message="${diffkin.model.names}${line.separator}"/>
+              </target>
+            </configuration>
+          </execution>
+        </executions>
+      </plugin>
       <plugin>
         <groupId>org.apache.maven.plugins</groupId>
         <artifactId>maven-compiler-plugin</artifactId>
@@ -88,6 +159,36 @@
         <version>3.4.1</version>
       </plugin>
       <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-source-plugin</artifactId>
+        <version>3.3.1</version>
+        <executions>
+          <execution>
+            <id>sources-jar</id>
+            <goals>
+              <goal>jar-no-fork</goal>
+            </goals>
+          </execution>
+        </executions>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-javadoc-plugin</artifactId>
+        <version>3.11.2</version>
+        <configuration>
+          <quiet>true</quiet>
+          <doclint>all,-missing</doclint>
+        </configuration>
+        <executions>
+          <execution>
+            <id>javadoc-jar</id>
+            <goals>
+              <goal>jar</goal>
+            </goals>
+          </execution>
+        </executions>
+      </plugin>
+      <plugin>
         <!-- Puts the runtime dependencies beside the jar, for the conformance script. -->
         <groupId>org.apache.maven.plugins</groupId>
         <artifactId>maven-dependency-plugin</artifactId>
@@ -108,4 +209,30 @@
       </plugin>
     </plugins>
   </build>
+
+  <profiles>
+    <profile>
+      <!-- mvn -P release verify: the jar, the sources, the javadoc and the pom, each signed
+           with the default GnuPG key (.asc beside it), as Maven Central requires. -->
+      <id>release</id>
+      <build>
+        <plugins>
+          <plugin>
+            <groupId>org.apache.maven.plugins</groupId>
+            <artifactId>maven-gpg-plugin</artifactId>
+            <version>3.2.7</version>
+            <executions>
+              <execution>
+                <id>sign</id>
+                <phase>verify</phase>
+                <goals>
+                  <goal>sign</goal>
+                </goals>
+              </execution>
+            </executions>
+          </plugin>
+        </plugins>
+      </build>
+    </profile>
+  </profiles>
 </project>

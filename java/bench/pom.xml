@@ -47,8 +47,10 @@
               <goal>add-source</goal>
             </goals>
             <configuration>
+              <!-- The library's packages without its module-info.java: they join the
+                   benchmarks on the class path. -->
               <sources>
-                <source>${project.basedir}/../src/main/java</source>
+                <source>${project.basedir}/../src/main/java/io</source>
               </sources>
             </configuration>
           </execution>

@@ -11,18 +11,18 @@ import com.fasterxml.jackson.databind.json.JsonMapper;
 import com.fasterxml.jackson.databind.node.ArrayNode;
 import com.fasterxml.jackson.databind.node.ObjectNode;
 import java.io.IOException;
+import java.io.InputStream;
 import java.io.UncheckedIOException;
-import java.net.URISyntaxException;
+import java.net.URL;
 import java.nio.charset.StandardCharsets;
-import java.nio.file.FileSystemNotFoundException;
 import java.nio.file.Files;
 import java.nio.file.InvalidPathException;
 import java.nio.file.Path;
-import java.security.CodeSource;
 import java.util.ArrayList;
 import java.util.Arrays;
 import java.util.Iterator;
 import java.util.List;
+import java.util.Optional;
 import java.util.Set;
 import java.util.stream.Stream;
 
@@ -59,6 +59,8 @@ public final class ModelLoader {
     public static final String MODELS_DIR_PROPERTY = "diffkin.models.dir";
     /** The environment variable that names it when the property is not set. */
     public static final String MODELS_DIR_ENV = "DIFFKIN_MODELS_DIR";
+    /** Where the built-in models lie inside the jar, with their list {@code index}. */
+    private static final String MODELS_RESOURCE = "/io/github/diffkin/models/";
 
     private ModelLoader() {
     }
@@ -110,8 +112,8 @@ public final class ModelLoader {
 
     /**
      * A robot from a file, as {@link #load(Path, String, String)}, or from a built-in model:
-     * a name with no folder and no extension that is not an existing file loads
-     * {@code <modelsDir()>/<name>.json}.
+     * a name with no folder and no extension that is not an existing file loads that model
+     * of {@link #models()}, from the jar (or from {@link #modelsDir()} when one is set).
      *
      * @param pathOrName a file, or a name of {@link #models()}
      * @param base       a URDF's base link, or null
@@ -124,14 +126,24 @@ public final class ModelLoader {
     public static Robot load(String pathOrName, String base, String tip) {
         Path path = path(pathOrName, null);
         String file = path.getFileName() == null ? "" : path.getFileName().toString();
-        if (path.getParent() == null && file.lastIndexOf('.') <= 0 && !Files.exists(path)) {
-            path = modelsDir().resolve(pathOrName + ".json");
-            if (!Files.exists(path)) {
-                throw new DiffkinException("io_error", pathOrName
-                        + ": no such file or built-in model; built-in models: " + String.join(", ", models()));
-            }
+        if (path.getParent() != null || file.lastIndexOf('.') > 0 || Files.exists(path)) {
+            return load(path, base, tip);
         }
-        return load(path, base, tip);
+        Optional<Path> dir = modelsDir();
+        if (dir.isPresent()) {
+            path = dir.get().resolve(pathOrName + ".json");
+            if (Files.exists(path)) {
+                return load(path, base, tip);
+            }
+        } else if (models().contains(pathOrName)) {
+            if (given(base) || given(tip)) {
+                throw new DiffkinException("wrong_type", pathOrName + ": base and tip links apply to URDF files only");
+            }
+            URL resource = ModelLoader.class.getResource(MODELS_RESOURCE + pathOrName + ".json");
+            return loadJson(resourceText(resource), resource.toString(), null);
+        }
+        throw new DiffkinException("io_error", pathOrName
+                + ": no such file or built-in model; built-in models: " + String.join(", ", models()));
     }
 
     /**
@@ -184,40 +196,43 @@ public final class ModelLoader {
     }
 
     /**
-     * The folder of the built-in models: the system property {@value #MODELS_DIR_PROPERTY},
-     * else the environment variable {@value #MODELS_DIR_ENV}, else, when diffkin runs from
-     * the repository's {@code java/target}, the repository's {@code models/}.
+     * The folder that replaces the built-in models of the jar: the system property
+     * {@value #MODELS_DIR_PROPERTY}, else the environment variable {@value #MODELS_DIR_ENV}.
      *
-     * @return the folder
-     * @throws DiffkinException {@code io_error} when none of them gives one
+     * @return the folder, or empty when neither names one and the models come from the jar
      */
-    public static Path modelsDir() {
+    public static Optional<Path> modelsDir() {
         String dir = System.getProperty(MODELS_DIR_PROPERTY);
         if (!given(dir)) {
             dir = System.getenv(MODELS_DIR_ENV);
         }
-        if (given(dir)) {
-            return path(dir, null);
-        }
-        Path models = repositoryModels();
-        if (models == null) {
-            throw new DiffkinException("io_error", "the built-in models are not installed; set the system property "
-                    + MODELS_DIR_PROPERTY + " or the environment variable " + MODELS_DIR_ENV);
-        }
-        return models;
+        return given(dir) ? Optional.of(path(dir, null)) : Optional.empty();
     }
 
     /**
-     * @return the names of the built-in models, sorted: each loads with {@link #load(String)}
-     * @throws DiffkinException {@code io_error} when the folder cannot be listed
+     * The names of the built-in models, sorted: the models inside the jar (the repository's
+     * {@code models/}, listed in the resource {@code io/github/diffkin/models/index} when the
+     * jar is built), or the {@code .json} files of {@link #modelsDir()} when one is set.
+     *
+     * @return the names, each of which loads with {@link #load(String)}
+     * @throws DiffkinException {@code io_error} when the folder cannot be listed, or the jar
+     *                          has no index
      */
     public static List<String> models() {
-        Path dir = modelsDir();
-        try (Stream<Path> files = Files.list(dir)) {
+        Optional<Path> dir = modelsDir();
+        if (dir.isEmpty()) {
+            URL index = ModelLoader.class.getResource(MODELS_RESOURCE + "index");
+            if (index == null) {
+                throw new DiffkinException("io_error", "the class path has no " + MODELS_RESOURCE.substring(1)
+                        + "index: diffkin's jar is incomplete; set " + MODELS_DIR_PROPERTY + " or " + MODELS_DIR_ENV);
+            }
+            return resourceText(index).lines().map(String::strip).filter(name -> !name.isEmpty()).sorted().toList();
+        }
+        try (Stream<Path> files = Files.list(dir.get())) {
             return files.map(file -> file.getFileName().toString()).filter(file -> file.endsWith(".json"))
                     .map(file -> file.substring(0, file.length() - ".json".length())).sorted().toList();
         } catch (IOException | UncheckedIOException e) {
-            throw new DiffkinException("io_error", dir + ": cannot list the built-in models: " + e);
+            throw new DiffkinException("io_error", dir.get() + ": cannot list the built-in models: " + e);
         }
     }
 
@@ -445,23 +460,13 @@ public final class ModelLoader {
         return s != null && !s.isEmpty();
     }
 
-    /** {@code models/} beside the {@code java/} folder whose {@code target/} holds these classes, or null. */
-    private static Path repositoryModels() {
-        CodeSource code = ModelLoader.class.getProtectionDomain().getCodeSource();
-        if (code == null) {
-            return null;
+    /** The whole text of a UTF-8 resource of the jar. */
+    private static String resourceText(URL resource) {
+        try (InputStream in = resource.openStream()) {
+            return new String(in.readAllBytes(), StandardCharsets.UTF_8);
+        } catch (IOException e) {
+            throw new DiffkinException("io_error", resource + ": cannot read the resource: " + e);
         }
-        try {
-            for (Path p = Path.of(code.getLocation().toURI()); p != null && p.getParent() != null; p = p.getParent()) {
-                if (p.getFileName().toString().equals("target")) {
-                    Path models = p.getParent().resolveSibling("models");
-                    return Files.isDirectory(models) ? models : null;
-                }
-            }
-        } catch (URISyntaxException | IllegalArgumentException | FileSystemNotFoundException e) {
-            return null;
-        }
-        return null;
     }
 
     private static void putMatrix(ArrayNode rows, double[] T) {

@@ -17,8 +17,9 @@ import org.junit.jupiter.api.TestFactory;
 import org.junit.jupiter.api.io.TempDir;
 
 /**
- * Every built-in model of models/ loads, by path and by name, and its PoE descriptions agree
- * with it; the folder of the built-in models can be chosen.
+ * Every built-in model of models/ loads, by path and by name (from the class path, where the
+ * build puts models/), and its PoE descriptions agree with it; another folder of built-in
+ * models can be chosen.
  */
 class ModelFilesTest {
     private static final Path MODELS = Fixtures.repo().resolve("models");
@@ -51,8 +52,8 @@ class ModelFilesTest {
                     .map(f -> f.substring(0, f.length() - 5)).sorted().toList();
         }
         assumeTrue(System.getenv(ModelLoader.MODELS_DIR_ENV) == null, "DIFFKIN_MODELS_DIR chooses another folder");
-        assertEquals(MODELS, ModelLoader.modelsDir().toAbsolutePath().normalize(), "the repository's models/");
-        assertEquals(names, ModelLoader.models());
+        assertTrue(ModelLoader.modelsDir().isEmpty(), "the models come from the class path");
+        assertEquals(names, ModelLoader.models(), "the class path's index lists the repository's models/");
         for (String name : names) {
             Robot byName = ModelLoader.load(name);
             KinematicsProperties.assertSameKinematics(ModelLoader.load(MODELS.resolve(name + ".json")), byName,
