@@ -1,10 +1,12 @@
 // Python bindings of the diffkin C++ core (module diffkin._core). The public Python API,
 // with its documentation, is the package diffkin; conventions: spec/CONVENTIONS.md.
 #include "common.hpp"
+#include "description.hpp"
 #include "docstrings.hpp"
 
 #include <algorithm>
 #include <cstring>
+#include <nanobind/stl/tuple.h>
 
 // fk and jacobian, the hot calls, read q and create their results through numpy's C API:
 // a few tens of nanoseconds, where the generic ndarray path costs hundreds.
@@ -84,6 +86,12 @@ double* data_of(const nb::object& array) { return static_cast<double*>(PyArray_D
 npy_intp rows_of(const nb::object& array) { return PyArray_DIM(reinterpret_cast<PyArrayObject*>(array.ptr()), 0); }
 bool is_batch(const nb::object& array) { return PyArray_NDIM(reinterpret_cast<PyArrayObject*>(array.ptr())) == 2; }
 
+/// A robot read from a model object, with its description (description.hpp).
+PyRobot robot_of_model(const nlohmann::json& model, const std::string& source, const std::string& base_dir) {
+  diffkin::Robot robot = diffkin::from_json(model, source, base_dir);
+  return PyRobot(std::move(robot), model_description(model, source, base_dir));
+}
+
 nb::object fk(PyRobot& self, nb::handle q_in, nb::handle out_in) {
   const int n = self.robot.dof();
   const nb::object q = q_array(q_in, n);
@@ -158,24 +166,49 @@ NB_MODULE(_core, m) {
   nb::class_<PyRobot>(m, "Robot", doc::robot)
       .def_static("from_dh", [](nb::handle joints, const std::string& convention, nb::handle base, nb::handle tool,
                                 const std::string& angle_unit, const std::string& name) {
-            return PyRobot(diffkin::from_json(dh_model(joints, convention, base, tool, angle_unit, name), "Robot.from_dh"));
+            return robot_of_model(dh_model(joints, convention, base, tool, angle_unit, name), "Robot.from_dh", "");
           }, "joints"_a, "convention"_a = "standard", "base"_a = nb::none(), "tool"_a = nb::none(),
-          "angle_unit"_a = "rad", "name"_a = "", doc::from_dh)
+          "angle_unit"_a = "rad", "name"_a = "",
+          nb::sig("def from_dh(joints: typing.Any, convention: typing.Literal['standard', 'modified'] = 'standard', "
+                  "base: numpy.typing.ArrayLike | None = None, tool: numpy.typing.ArrayLike | None = None, "
+                  "angle_unit: typing.Literal['rad', 'deg'] = 'rad', name: str = '') -> Robot"),
+          doc::from_dh)
       .def_static("from_poe", [](nb::handle screws, nb::handle M, const std::string& form, nb::handle base,
                                  nb::handle tool, const std::string& name) {
-            return PyRobot(diffkin::from_json(poe_model(screws, M, form, base, tool, name), "Robot.from_poe"));
+            return robot_of_model(poe_model(screws, M, form, base, tool, name), "Robot.from_poe", "");
           }, "screws"_a, "M"_a, "form"_a = "space", "base"_a = nb::none(), "tool"_a = nb::none(), "name"_a = "",
+          nb::sig("def from_poe(screws: numpy.typing.ArrayLike, M: numpy.typing.ArrayLike, "
+                  "form: typing.Literal['space', 'body'] = 'space', base: numpy.typing.ArrayLike | None = None, "
+                  "tool: numpy.typing.ArrayLike | None = None, name: str = '') -> Robot"),
           doc::from_poe)
       .def_static("_from_model", [](nb::handle model, const std::string& source, const std::string& base_dir) {
-            return PyRobot(diffkin::from_json(to_json(model, ""), source, base_dir));
+            return robot_of_model(to_json(model, ""), source, base_dir);
           }, "model"_a, "source"_a, "base_dir"_a)
-      .def_static("_load", [](const std::string& path, const std::string& base, const std::string& tip) {
-            return PyRobot(diffkin::load(path, base, tip));
-          }, "path"_a, "base"_a, "tip"_a)
       .def_static("_from_urdf", [](const std::string& text, const std::string& base, const std::string& tip,
                                    const std::string& source) {
-            return PyRobot(diffkin::urdf::from_urdf(text, base, tip, source));
+            return PyRobot(diffkin::urdf::from_urdf(text, base, tip, source), urdf_description(text, base, tip, source));
           }, "text"_a, "base"_a, "tip"_a, "source"_a)
+      .def("__getstate__", [](const PyRobot& self) {
+            return nb::make_tuple(kDescriptionFormat, self.description.dump());
+          }, nb::sig("def __getstate__(self) -> tuple[str, str]"), doc::getstate)
+      .def("__setstate__", [](PyRobot& self, const std::tuple<std::string, std::string>& state) {
+            if (std::get<0>(state) != kDescriptionFormat) {
+              raise(diffkin::errc::wrong_type, "Robot.__setstate__: expected the state of a \"" +
+                                                   std::string(kDescriptionFormat) + "\" robot, got \"" +
+                                                   std::get<0>(state) + "\"");
+            }
+            nlohmann::json description = diffkin::io_detail::parse(std::get<1>(state), "Robot.__setstate__");
+            diffkin::Robot robot = robot_from_description(description);
+            new (&self) PyRobot(std::move(robot), std::move(description));
+          }, nb::sig("def __setstate__(self, state: tuple[str, str]) -> None"))
+      .def("__copy__", [](const PyRobot& self) { return self.copy(); }, nb::sig("def __copy__(self) -> Robot"))
+      .def("__deepcopy__", [](const PyRobot& self, nb::handle) { return self.copy(); }, "memo"_a,
+           nb::sig("def __deepcopy__(self, memo: dict[int, typing.Any]) -> Robot"))
+      .def("__eq__", [](const PyRobot& self, nb::handle other) -> nb::object {
+            if (!nb::isinstance<PyRobot>(other)) return nb::borrow(Py_NotImplemented);
+            return nb::bool_(robot_equal(self.robot, nb::cast<const PyRobot&>(other).robot));
+          }, "other"_a, nb::sig("def __eq__(self, other: object) -> bool"), doc::eq)
+      .def("__hash__", [](const PyRobot& self) { return robot_hash(self.robot); })
       .def("_to_model_json", [](const PyRobot& self) { return diffkin::to_json(self.robot).dump(); })
       .def("_to_urdf", [](const PyRobot& self) { return diffkin::to_urdf(self.robot); })
       .def_prop_ro("dof", [](const PyRobot& self) { return self.robot.dof(); }, "The number of joints n.")
@@ -222,23 +255,30 @@ NB_MODULE(_core, m) {
               out.append(entry);
             }
             return out;
-          }, "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
+          }, nb::for_getter(nb::sig("def mimics(self) -> list[dict[str, typing.Any]]")),
+          "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
       .def("fk", &fk, "q"_a, nb::kw_only(), "out"_a = nb::none(),
            nb::sig("def fk(self, q: numpy.typing.ArrayLike, *, out: numpy.typing.NDArray[numpy.float64] | None = None) "
                    "-> numpy.typing.NDArray[numpy.float64]"),
            doc::fk)
-      .def("frames", &frames, "q"_a, doc::frames)
+      .def("frames", &frames, "q"_a,
+           nb::sig("def frames(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]"), doc::frames)
       .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "out"_a = nb::none(),
-           nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: str = 'space', order: str = 'wv', *, "
+           nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
+                   "order: typing.Literal['wv', 'vw'] = 'wv', *, "
                    "out: numpy.typing.NDArray[numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]"),
            doc::jacobian)
       .def("screws", [](const PyRobot& self, const std::string& form) {
             return matrix_out(self.robot.screws(form_of(form)));
-          }, "form"_a = "space", doc::screws)
-      .def("home", [](const PyRobot& self) { return matrix_out(self.robot.home()); }, doc::home)
+          }, "form"_a = "space",
+          nb::sig("def screws(self, form: typing.Literal['space', 'body'] = 'space') -> numpy.typing.NDArray[numpy.float64]"),
+          doc::screws)
+      .def("home", [](const PyRobot& self) { return matrix_out(self.robot.home()); },
+           nb::sig("def home(self) -> numpy.typing.NDArray[numpy.float64]"), doc::home)
       .def("to_poe", [](const PyRobot& self, const std::string& form) {
-            return PyRobot(self.robot.to_poe(form_of(form)));
-          }, "form"_a = "space", doc::to_poe)
+            return PyRobot(self.robot.to_poe(form_of(form)), {{"to_poe", form}, {"of", self.description}});
+          }, "form"_a = "space", nb::sig("def to_poe(self, form: typing.Literal['space', 'body'] = 'space') -> Robot"),
+          doc::to_poe)
       .def("__repr__", [](const PyRobot& self) {
             std::string types;
             for (int i = 0; i < self.robot.dof(); ++i) types += diffkin::to_string(self.robot.joint_type(i))[0];

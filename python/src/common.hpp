@@ -124,12 +124,16 @@ inline Eigen::Matrix4d matrix4_of(const InArray& a, const char* what) {
   return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(a.data());
 }
 
-/// The Python-side robot: the immutable model and a workspace for single evaluations
-/// (used under the GIL); batches make their own.
+/// The Python-side robot: the immutable model, a workspace for single evaluations (used
+/// under the GIL; batches make their own), and the description it was built from, which
+/// pickle keeps (description.hpp).
 struct PyRobot {
   diffkin::Robot robot;
   diffkin::Workspace ws;
-  explicit PyRobot(diffkin::Robot r) : robot(std::move(r)), ws(robot) {}
+  nlohmann::json description;
+  PyRobot(diffkin::Robot r, nlohmann::json d) : robot(std::move(r)), ws(robot), description(std::move(d)) {}
+  /// The same robot with a workspace of its own.
+  PyRobot copy() const { return PyRobot(robot, description); }
 };
 
 inline Array matrix_out(const Eigen::MatrixXd& M) {

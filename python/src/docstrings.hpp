@@ -7,7 +7,21 @@ inline constexpr const char* robot = R"(An immutable serial manipulator.
 
 Build one with :func:`diffkin.load`, :meth:`Robot.from_dh` or :meth:`Robot.from_poe`.
 Every description is compiled to the same canonical chain (spec/CONVENTIONS.md §6.3),
-so every method works the same for DH and PoE robots.)";
+so every method works the same for DH and PoE robots.
+
+A robot pickles (``pickle``, multiprocessing with any start method, joblib, Dask, Ray) as
+the description it was built from: its model object, or its URDF text with the base and
+tip links, and the steps after (base and tool, :meth:`to_poe`). Unpickling builds it again
+by the same steps, so the copy is equal to the original and computes the same numbers;
+``copy.copy`` and ``copy.deepcopy`` give such a copy too.
+
+Two robots are equal (``==``) when they are the same model: the same name, the same joints
+(types, pitches, names, limits and mimics), the same base and tool, and the same chain,
+every joint frame, link frame and the end effector at home compared exactly. A robot equals
+its copies, its unpickled copies and any robot built from the same description; a robot
+described otherwise, such as a DH robot and its :meth:`to_poe`, is not equal even where it
+moves the same: :func:`diffkin.equivalent` compares the motion of two robots to a
+tolerance. Equal robots have equal hashes.)";
 
 inline constexpr const char* from_dh = R"(A robot from Denavit-Hartenberg parameters.
 
@@ -99,5 +113,11 @@ inline constexpr const char* home = "The home pose M of the PoE form, (4, 4): T(
 
 inline constexpr const char* to_poe = R"(The same robot described by PoE screws in ``form`` ("space" or "body"),
 with the same base and tool.)";
+
+inline constexpr const char* getstate = R"(The pickled state: ``("diffkin-robot/1", description)``, the description a JSON text
+of what the robot was built from (a model object, or a URDF's text and links, and the
+steps after).)";
+
+inline constexpr const char* eq = R"(Whether ``other`` is the same model (see :class:`Robot`).)";
 
 }  // namespace doc
