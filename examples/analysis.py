@@ -3,11 +3,12 @@
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 import diffkin as dk
 
 # --- Check the Jacobians against finite differences of FK ------------------------------
-puma = dk.load("models/puma560.json")
+puma = dk.load("puma560")
 q = np.array([0.1, -0.5, 0.8, 0.3, 0.6, -0.2])
 
 report = dk.check(puma, q)                          # J, J-dot and the Hessian, three frames
@@ -15,11 +16,11 @@ assert report.passed
 print(report)                                       # a table: error / tolerance per column
 
 # --- Check your own Jacobian, and find out which frame it is in ------------------------
-arm = dk.load("models/planar2r.json")               # the lesson's planar 2R, l1 = 1, l2 = 0.8
+arm = dk.load("planar2r")                           # the lesson's planar 2R, l1 = 1, l2 = 0.8
 q_arm = np.array([0.5, -0.3])
 
 
-def my_dh_jacobian(q):
+def my_dh_jacobian(q: NDArray[np.float64]) -> NDArray[np.float64]:
     """The DH column formula (z_{j-1}, z_{j-1} x (o_n - o_{j-1})), written by hand."""
     frames = arm.frames(q)
     p = frames[-1][:3, 3]
@@ -38,7 +39,7 @@ base[:3, 3] = [0.5, 0.0, 0.2]                        # the same arm on another b
 moved = dk.Robot.from_poe(puma.screws("space"), puma.home(), base=base)
 assert not dk.equivalent(puma, moved).equivalent
 fitted = dk.equivalent(puma, moved, base_offset=True)
-assert fitted.equivalent and np.allclose(fitted.base_offset, base)
+assert fitted.equivalent and fitted.base_offset is not None and np.allclose(fitted.base_offset, base)
 
 # --- Manipulability: translational by default; the metre/radian trap -------------------
 XY = [dk.LINEAR, dk.LINEAR + 1]                      # the planar arm's rows v_x, v_y

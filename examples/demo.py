@@ -2,28 +2,22 @@
 
     python examples/demo.py [MODEL] [q_1 ... q_n]
 
-MODEL is a name in models/ (default puma560) or a model file; q in radians (default: a
-fixed configuration). Prints T, J_space, J_body and J_hybrid, rows (omega, v), and checks
+MODEL is a built-in model's name (default puma560; ``diffkin.models()`` lists them), a
+model file or a URDF; q in radians (default: a fixed configuration). Prints T, J_space, J_body and J_hybrid, rows (omega, v), and checks
 their exact relations (spec/CONVENTIONS.md §4).
 """
 
 from __future__ import annotations
 
-import pathlib
 import sys
 
 import numpy as np
 
 import diffkin as dk
 
-MODELS = pathlib.Path(__file__).resolve().parents[1] / "models"
-
-
 def main(argv: list[str]) -> int:
-    name = argv[0] if argv else "puma560"
-    path = MODELS / f"{name}.json" if (MODELS / f"{name}.json").exists() else pathlib.Path(name)
     try:
-        robot = dk.load(path)
+        robot = dk.load(argv[0] if argv else "puma560")
         q = np.array([float(x) for x in argv[1:]]) if len(argv) > 1 else np.linspace(0.2, -0.6, robot.dof)
         T = robot.fk(q)
         jacobians = {frame: robot.jacobian(q, frame) for frame in ("space", "body", "hybrid")}
@@ -39,8 +33,8 @@ def main(argv: list[str]) -> int:
     shift[3:, :3] = -dk.so3.hat(T[:3, 3])
     checks = {"J_body = Ad(T^-1) J_space": np.abs(jacobians["body"] - dk.se3.adjoint(dk.se3.inverse(T)) @ jacobians["space"]).max(),
               "J_hybrid = [[I, 0], [-[p], I]] J_space": np.abs(jacobians["hybrid"] - shift @ jacobians["space"]).max()}
-    for relation, error in checks.items():
-        print(f"{relation}: max error {error:.1e}")
+    for relation, difference in checks.items():
+        print(f"{relation}: max error {difference:.1e}")
     return 0
 
 

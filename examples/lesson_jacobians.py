@@ -3,23 +3,25 @@ DH Jacobian of the same robot, and the exact relation between them (docs/lesson.
 
 Each diffkin Jacobian is checked against the lesson's formula and against central finite
 differences of the DH forward kinematics, written out here in numpy from the DH table of
-models/puma560.json. Run: python examples/lesson_jacobians.py
+the built-in model puma560 (models/puma560.json, installed with the package).
+Run: python examples/lesson_jacobians.py
 """
 
 import json
-import pathlib
+from importlib import resources
 
 import numpy as np
+from numpy.typing import NDArray
 
 import diffkin as dk
 
 # --8<-- [start:dh]
-MODEL_FILE = pathlib.Path(__file__).resolve().parents[1] / "models" / "puma560.json"
+MODEL_FILE = resources.files("diffkin") / "models" / "puma560.json"
 TABLE = json.loads(MODEL_FILE.read_text())["dh"]["joints"]  # standard DH, angles in degrees
 ROWS = [(j["a"], np.deg2rad(j["alpha"]), j["d"], np.deg2rad(j["theta"])) for j in TABLE]
 
 
-def dh_frames(q):
+def dh_frames(q: NDArray[np.float64]) -> NDArray[np.float64]:
     """0T_0 = I, 0T_1, ..., 0T_n with A_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)."""
     frames = [np.eye(4)]
     for (a, alpha, d, theta), q_i in zip(ROWS, q):
@@ -31,12 +33,12 @@ def dh_frames(q):
     return np.array(frames)
 
 
-def vee(X):
+def vee(X: NDArray[np.float64]) -> NDArray[np.float64]:
     """(omega, v) of a 4x4 matrix [[ [omega], v ], [0, 0]]."""
     return np.array([X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3]])
 
 
-def finite_differences(q, h=1e-6):
+def finite_differences(q: NDArray[np.float64], h: float = 1e-6) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Per joint, by central differences of dh_frames: V_s from Tdot T^-1, V_b from T^-1 Tdot, and pdot."""
     T = dh_frames(q)[-1]
     T_dots = [(dh_frames(q + h * e)[-1] - dh_frames(q - h * e)[-1]) / (2 * h) for e in np.eye(len(q))]
@@ -46,7 +48,7 @@ def finite_differences(q, h=1e-6):
     return V_s, V_b, p_dot
 
 
-puma = dk.load(MODEL_FILE)
+puma = dk.load("puma560")
 q = np.array([0.3, -0.5, 0.8, 0.2, 0.6, -0.4])
 T = dh_frames(q)[-1]
 assert np.allclose(puma.fk(q), T, atol=1e-12)

@@ -6,6 +6,7 @@ l1 = 1, l2 = 0.8, q = (0.5, -0.3). Run: python examples/lesson_planar2r.py
 """
 
 import numpy as np
+from numpy.typing import NDArray
 
 import diffkin as dk
 
@@ -14,12 +15,12 @@ l1, l2 = 1.0, 0.8
 q = np.array([0.5, -0.3])
 
 
-def p_planar(q1, q2):
+def p_planar(q1: float, q2: float) -> NDArray[np.float64]:
     """Section 7: the end-effector position."""
     return np.array([l1 * np.cos(q1) + l2 * np.cos(q1 + q2), l1 * np.sin(q1) + l2 * np.sin(q1 + q2), 0.0])
 
 
-def J_planar(q1, q2):
+def J_planar(q1: float, q2: float) -> NDArray[np.float64]:
     """Section 7: rows (omega_z, v_x, v_y), by differentiating p_planar by hand."""
     return np.array([[1.0, 1.0],
                      [-l1 * np.sin(q1) - l2 * np.sin(q1 + q2), -l2 * np.sin(q1 + q2)],
@@ -35,16 +36,16 @@ assert np.allclose(J_hybrid[planar], J_planar(*q), atol=1e-15)
 
 # --8<-- [start:section8]
 # Section 8's program, as the lesson prints it: its spatial_jacobian is the PoE formula.
-def skew3(w):
+def skew3(w: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
-def adjoint(T):
+def adjoint(T: NDArray[np.float64]) -> NDArray[np.float64]:
     R, p = T[:3, :3], T[:3, 3]
     return np.block([[R, np.zeros((3, 3))], [skew3(p) @ R, R]])
 
 
-def exp_twist(xi, theta):  # right for a unit omega only (docs/errata.md, item 4)
+def exp_twist(xi: NDArray[np.float64], theta: float) -> NDArray[np.float64]:  # right for a unit omega only (docs/errata.md, item 4)
     w, v = xi[:3], xi[3:]
     w_hat = skew3(w)
     R = np.eye(3) + np.sin(theta) * w_hat + (1 - np.cos(theta)) * w_hat @ w_hat
@@ -52,7 +53,7 @@ def exp_twist(xi, theta):  # right for a unit omega only (docs/errata.md, item 4
     return np.block([[R, (V @ v)[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
 
 
-def spatial_jacobian(xi_list, q):
+def spatial_jacobian(xi_list: list[NDArray[np.float64]], q: NDArray[np.float64]) -> NDArray[np.float64]:
     Js, T_prev = np.zeros((6, len(xi_list))), np.eye(4)
     for j, xi in enumerate(xi_list):
         Js[:, j] = adjoint(T_prev) @ xi

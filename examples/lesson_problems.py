@@ -8,6 +8,7 @@ Run: python examples/lesson_problems.py
 """
 
 import numpy as np
+from numpy.typing import NDArray
 
 import diffkin as dk
 
@@ -19,23 +20,23 @@ S = np.array([[0, 0, 1, 0, 0, 0],            # revolute about z through the orig
               [0, 1, 0, -0.4, 0, 0],         # revolute about y through (0, 0, 0.4): v = -omega x r
               [0, 0, 0, 1, 0, 0],            # prismatic along x
               [1, 0, 0, 0.05, 0.4, 0]])      # screw about x through (0.5, 0, 0.4), pitch 0.05 m/rad
-M = np.array([[0, 0, 1, 0.7], [0, 1, 0, 0], [-1, 0, 0, 0.4], [0, 0, 0, 1.0]])
+M = np.array([[0, 0, 1, 0.7], [0, 1, 0, 0], [-1, 0, 0, 0.4], [0, 0, 0, 1.0]], dtype=np.float64)
 chain = dk.Robot.from_poe(S, M, form="space")
 q = np.array([0.4, -0.7, 0.25, 1.1])
 q_dot = np.array([0.3, -1.2, 0.5, 0.8])
 
 
-def hat(xi):
+def hat(xi: NDArray[np.float64]) -> NDArray[np.float64]:
     """[xi] = [[ [omega], v ], [0, 0]]."""
     w, v = xi[:3], xi[3:]
     return np.array([[0, -w[2], w[1], v[0]], [w[2], 0, -w[0], v[1]], [-w[1], w[0], 0, v[2]], [0, 0, 0, 0]])
 
 
-def vee(X):
+def vee(X: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array([X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3]])
 
 
-def exp_unit(xi, theta):
+def exp_unit(xi: NDArray[np.float64], theta: float) -> NDArray[np.float64]:
     """e^{[xi] theta} for a unit screw: |omega| = 1, or omega = 0 and |v| = 1 (Rodrigues)."""
     W = hat(xi)[:3, :3]
     T = np.eye(4)
@@ -44,7 +45,7 @@ def exp_unit(xi, theta):
     return T
 
 
-def poe(q):
+def poe(q: NDArray[np.float64]) -> NDArray[np.float64]:
     """T(q) = e^{[xi_1] q_1} ... e^{[xi_n] q_n} M."""
     T = np.eye(4)
     for xi, q_i in zip(S, q):
@@ -82,8 +83,8 @@ assert np.allclose(J_body @ q_dot, vee(np.linalg.inv(T) @ T_dot), atol=1e-8)
 # joint 2 onto its axis at q, (z, -z x o_1(q)); shifted to p, that is the DH column z x (p - o_1).
 l1, l2 = 1.0, 0.8
 q_2r = np.array([0.5, -0.3])
-arm = dk.Robot.from_poe([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -l1, 0]],
-                        [[1, 0, 0, l1 + l2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+arm = dk.Robot.from_poe(np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -l1, 0]]),
+                        np.array([[1, 0, 0, l1 + l2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]))
 xi2_home = np.array([0, 0, 1, 0, -l1, 0])
 z = np.array([0, 0, 1.0])
 o_1 = np.array([l1 * np.cos(q_2r[0]), l1 * np.sin(q_2r[0]), 0])
@@ -101,7 +102,7 @@ assert np.abs(dk.se3.adjoint(T_1) @ xi2_at_q - column).max() > 0.1
 
 # --8<-- [start:problem3]
 # Problem 3: v = J_planar qdot is the derivative of p(q1, q2).
-def p_planar(q1, q2):
+def p_planar(q1: float, q2: float) -> NDArray[np.float64]:
     return np.array([l1 * np.cos(q1) + l2 * np.cos(q1 + q2), l1 * np.sin(q1) + l2 * np.sin(q1 + q2)])
 
 

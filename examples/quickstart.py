@@ -4,7 +4,7 @@ import numpy as np
 
 import diffkin as dk
 
-robot = dk.load("models/puma560.json")                 # standard DH, from a model file
+robot = dk.load("puma560")                             # a built-in model (standard DH), by name
 q = np.array([0.0, -0.5, 0.8, 0.0, 0.6, 0.0])         # radians
 
 T_w_e = robot.fk(q)                                    # (4, 4) end-effector pose

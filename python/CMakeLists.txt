@@ -15,3 +15,9 @@ target_compile_options(_core PRIVATE -O3 $<$<BOOL:${DIFFKIN_NATIVE}>:-march=nati
 install(TARGETS _core LIBRARY DESTINATION diffkin)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../models/ DESTINATION diffkin/models FILES_MATCHING PATTERN "*.json")
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../spec/model.schema.json DESTINATION diffkin)
+
+# The type stub of the compiled module, made by nanobind's stubgen from the module just built
+# and installed beside it; private names too, which the package's own modules call.
+nanobind_add_stub(_core_stub MODULE _core OUTPUT _core.pyi PYTHON_PATH $<TARGET_FILE_DIR:_core> DEPENDS _core
+                  INCLUDE_PRIVATE)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi DESTINATION diffkin)

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence, Union
+from typing import Any, Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -28,6 +28,7 @@ from . import _core
 from ._arrays import float_array
 from ._core import Robot
 from ._errors import DiffkinError
+from ._types import EllipsoidKind, Frame, Measure, Order, Part, Representation
 
 __all__ = [
     "CheckEntry", "CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analytic_jacobian", "check",
@@ -44,7 +45,6 @@ SINGULAR_TOLERANCE = 1e-9
 REPRESENTATION_TOLERANCE = 1e-9
 """Distance to a representation singularity (|cos pitch|, pi - |phi|) that raises."""
 
-Part = Union[str, Sequence[int]]
 
 
 # ----------------------------------------------------------------------------------------
@@ -154,7 +154,7 @@ def _random_q(robot: Robot, seed: int) -> NDArray[np.float64]:
 # J-dot, Hessian, finite differences
 
 
-def jacobian_dot(robot: Robot, q: ArrayLike, qdot: ArrayLike, frame: str = "space", order: str = "wv") -> NDArray[np.float64]:
+def jacobian_dot(robot: Robot, q: ArrayLike, qdot: ArrayLike, frame: Frame = "space", order: Order = "wv") -> NDArray[np.float64]:
     """dJ/dt at (q, qdot) in ``frame``, (6, n), in closed form; batches (N, n) give (N, 6, n).
 
     space: dJs_i/dt = ad(sum_{k<i} Js_k qdot_k) Js_i; body: dJb_i/dt = ad(Jb_i) sum_{k>i} Jb_k qdot_k;
@@ -173,7 +173,7 @@ def jacobian_dot(robot: Robot, q: ArrayLike, qdot: ArrayLike, frame: str = "spac
     return _core.analysis_jacobian_dot(robot, q, qdot, frame, order)
 
 
-def hessian(robot: Robot, q: ArrayLike, frame: str = "space", order: str = "wv") -> NDArray[np.float64]:
+def hessian(robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "wv") -> NDArray[np.float64]:
     """The kinematic Hessian, (n, 6, n) with ``H[k] = dJ/dq_k`` (column i of H[k] is dJ_i/dq_k),
     so that ``dJ/dt = sum_k H[k] qdot_k``; batches (N, n) give (N, n, 6, n).
 
@@ -189,7 +189,7 @@ def hessian(robot: Robot, q: ArrayLike, frame: str = "space", order: str = "wv")
     return _core.analysis_hessian(robot, _joint_array(q, robot.dof, "q"), frame, order)
 
 
-def finite_difference(robot: Robot, q: ArrayLike, frame: str = "space", order: str = "wv",
+def finite_difference(robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "wv",
                       steps: ArrayLike | None = None) -> NDArray[np.float64]:
     """Central differences of FK on SE(3), (6, n): the reference of :func:`check`.
 
@@ -208,7 +208,7 @@ def finite_difference(robot: Robot, q: ArrayLike, frame: str = "space", order: s
 # Manipulability, ellipsoids, singularities
 
 
-def _task_jacobians(robot_or_J: Any, q: Any, frame: str) -> tuple[NDArray[np.float64], Robot | None]:
+def _task_jacobians(robot_or_J: Any, q: Any, frame: Frame) -> tuple[NDArray[np.float64], Robot | None]:
     if isinstance(robot_or_J, Robot):
         if q is None:
             raise DiffkinError("q_shape", f"q: expected shape ({robot_or_J.dof},) or (N, {robot_or_J.dof}), got None")
@@ -218,8 +218,8 @@ def _task_jacobians(robot_or_J: Any, q: Any, frame: str) -> tuple[NDArray[np.flo
     return _jacobians(robot_or_J), None
 
 
-def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure: str = "yoshikawa",
-                   part: Part = "translational", length: float | None = None, frame: str = "hybrid") -> Any:
+def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure: Measure = "yoshikawa",
+                   part: Part = "translational", length: float | None = None, frame: Frame = "hybrid") -> Any:
     """A manipulability measure of the task rows of the Jacobian at q: a float, or (N,) for a batch.
 
     ``robot`` may also be a (6, n) or (N, 6, n) Jacobian (order wv), without q.
@@ -251,8 +251,8 @@ def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure
     return _core.analysis_measure_of_jacobians(J, measure, mask, scale)
 
 
-def manipulability_gradient(robot: Robot, q: ArrayLike, measure: str = "yoshikawa", part: Part = "translational",
-                            length: float | None = None, frame: str = "hybrid") -> NDArray[np.float64]:
+def manipulability_gradient(robot: Robot, q: ArrayLike, measure: Measure = "yoshikawa", part: Part = "translational",
+                            length: float | None = None, frame: Frame = "hybrid") -> NDArray[np.float64]:
     """d(measure)/dq, (n,) (or (N, n) for a batch), of :func:`manipulability`, from the Hessian:
     d(s_i)/dq_j = u_i^T (dA/dq_j) v_i (docs/analysis.md). roboticstoolbox's jacobm is the
     Yoshikawa case.
@@ -283,8 +283,8 @@ class Ellipsoid:
     singular_values: NDArray[np.float64]
 
 
-def ellipsoid(robot: Robot | ArrayLike, q: ArrayLike | None = None, kind: str = "velocity",
-              part: Part = "translational", length: float | None = None, frame: str = "hybrid") -> Ellipsoid:
+def ellipsoid(robot: Robot | ArrayLike, q: ArrayLike | None = None, kind: EllipsoidKind = "velocity",
+              part: Part = "translational", length: float | None = None, frame: Frame = "hybrid") -> Ellipsoid:
     """The velocity (``kind="velocity"``) or force (``"force"``) ellipsoid of the task rows of
     the Jacobian at q: axes and half-lengths (Yoshikawa 1985). ``robot`` may be a (6, n)
     Jacobian instead; ``part``, ``length`` and ``frame`` as in :func:`manipulability`.
@@ -327,7 +327,7 @@ class SingularityReport:
 
 
 def singularities(robot: Robot | ArrayLike, q: ArrayLike | None = None, tolerance: float = SINGULAR_TOLERANCE,
-                  part: Part = "full", frame: str = "hybrid") -> SingularityReport:
+                  part: Part = "full", frame: Frame = "hybrid") -> SingularityReport:
     """Singularity analysis at q: rank, singular values, lost task directions, null joint
     directions and the joints involved. ``part`` picks the task rows (all six by default; the
     rows ``[dk.LINEAR, dk.LINEAR + 1]`` for the position of a planar arm); ``robot`` may be a
@@ -348,7 +348,7 @@ def singularities(robot: Robot | ArrayLike, q: ArrayLike | None = None, toleranc
 # Analytic Jacobians
 
 
-def orientation(R: ArrayLike, representation: str = "rpy") -> NDArray[np.float64]:
+def orientation(R: ArrayLike, representation: Representation = "rpy") -> NDArray[np.float64]:
     """The orientation coordinates of a rotation R (3, 3) (or of the rotation of a pose (4, 4)).
 
     ``"rpy"``: (roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll) (URDF rpy, roboticstoolbox
@@ -361,14 +361,14 @@ def orientation(R: ArrayLike, representation: str = "rpy") -> NDArray[np.float64
     return _core.analysis_orientation(_rotation(R), representation)
 
 
-def representation_margin(R: ArrayLike, representation: str = "rpy") -> float:
+def representation_margin(R: ArrayLike, representation: Representation = "rpy") -> float:
     """The distance of R from the representation's own singularity: |cos(pitch)| for "rpy"
     and "zyx" (gimbal lock at pitch = +-pi/2), pi - |log R| for "exp" (log is not unique at
     |phi| = pi), inf for "quat" (no singularity)."""
     return float(_core.analysis_representation_margin(_rotation(R), representation))
 
 
-def analytic_jacobian(robot: Robot, q: ArrayLike, representation: str = "rpy", order: str = "wv",
+def analytic_jacobian(robot: Robot, q: ArrayLike, representation: Representation = "rpy", order: Order = "wv",
                       tolerance: float = REPRESENTATION_TOLERANCE) -> NDArray[np.float64]:
     """The analytic Jacobian d(phi, p)/dq at q: (6, n), or (7, n) for ``"quat"``; batches (N, n)
     give (N, ., n). Rows in ``order``: "wv" is (phi, p), "vw" is (p, phi) (roboticstoolbox's
@@ -422,7 +422,7 @@ class CheckReport:
     notes: list[str]
     text: str = field(repr=False)
 
-    def errors(self, quantity: str = "jacobian", frame: str = "space", order: str = "wv") -> NDArray[np.float64]:
+    def errors(self, quantity: str = "jacobian", frame: Frame = "space", order: Order = "wv") -> NDArray[np.float64]:
         """The per-column errors of one entry, e.g. ``report.errors("hessian", "body")``."""
         for entry in self.entries:
             if (entry.quantity, entry.frame, entry.order) == (quantity, frame, order):
@@ -436,8 +436,8 @@ class CheckReport:
 def check(robot: Robot, q: ArrayLike | None = None, *, tolerance: float | None = None, seed: int = 0,
           qdot: ArrayLike | None = None, jacobian: Callable[[NDArray[np.float64]], ArrayLike] | None = None,
           jacobian_dot: Callable[[NDArray[np.float64], NDArray[np.float64]], ArrayLike] | None = None,
-          hessian: Callable[[NDArray[np.float64]], ArrayLike] | None = None, frame: str | None = None,
-          order: str = "wv") -> CheckReport:
+          hessian: Callable[[NDArray[np.float64]], ArrayLike] | None = None, frame: Frame | None = None,
+          order: Order = "wv") -> CheckReport:
     """Verifies Jacobians against central differences of FK on SE(3), column by column.
 
     Without functions it checks diffkin's own Jacobians in the three frames against
