@@ -5,9 +5,17 @@ by DH parameters (standard or modified) or product-of-exponentials screws, on a 
 C++ core. Conventions (twist order, frames, DH): spec/CONVENTIONS.md.
 
     >>> import diffkin as dk
-    >>> robot = dk.load("models/puma560.json")
+    >>> robot = dk.load("puma560")                        # a built-in model, by name
     >>> J_hybrid = robot.jacobian(q, frame="hybrid")      # (6, n), rows (omega, v)
+
+``import diffkin`` needs numpy and jsonschema alone; ``dk.plots`` (matplotlib) comes with
+the extra ``diffkin[plot]`` and the ``diffkin`` command (Click, rich) with ``diffkin[cli]``.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
 
 from ._errors import DiffkinError
 from . import _core
@@ -18,6 +26,7 @@ from ._core import Robot  # noqa: E402
 from ._io import load, load_json, load_model, load_urdf, models, save, to_model, to_urdf, validate_model  # noqa: E402
 from . import se3, so3  # noqa: E402
 from . import analysis  # noqa: E402
+from ._types import Frame, Order  # noqa: E402
 from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityReport,  # noqa: E402
                        analytic_jacobian, check, ellipsoid, equivalent, hessian, jacobian_dot,
                        manipulability, manipulability_gradient, singularities)
@@ -28,8 +37,19 @@ LINEAR = 3
 """Row offset of the linear half (v) of a twist in order "wv"."""
 
 __version__ = "0.1.0"
-__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
+__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Frame", "Order", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
            "to_model", "to_urdf", "validate_model"]
 __all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
             "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
             "singularities"]
+
+if TYPE_CHECKING:
+    from . import plots
+else:
+    def __getattr__(name: str) -> object:
+        """``dk.plots``, imported on first use: it needs matplotlib (``diffkin[plot]``).
+        (Hidden from type checkers, which see the import above instead, so that they still
+        refuse a misspelt name.)"""
+        if name == "plots":
+            return importlib.import_module(".plots", __name__)
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -2,6 +2,6 @@
 
 import sys
 
-from diffkin.cli import main
+from diffkin._command import main
 
 sys.exit(main())

@@ -18,19 +18,25 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import pathlib
 import sys
 from typing import Any, Callable, Sequence
 
-import click
 import numpy as np
 from numpy.typing import NDArray
-from rich import box
-from rich.console import Console
-from rich.progress import Progress
-from rich.table import Table
 
 import diffkin as dk
+from diffkin._extras import EXTRAS, missing_extra
+
+try:
+    import click
+    from rich import box
+    from rich.console import Console
+    from rich.progress import Progress
+    from rich.table import Table
+except ModuleNotFoundError as error:
+    raise missing_extra(error, "cli", "the diffkin command") from error
 
 FAILED = 3
 """Exit status of a check that failed or of robots that are not equivalent."""
@@ -80,11 +86,25 @@ def _cell(value: Any, precision: int) -> str:
     return str(value)
 
 
+def finite_or_null(value: Any) -> Any:
+    """``value`` with every number that is not finite replaced by None: JSON has no infinity
+    and no NaN (RFC 8259), and where diffkin gives one (the condition number at a
+    singularity, docs/cli.md) the command writes null."""
+    if isinstance(value, dict):
+        return {key: finite_or_null(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [finite_or_null(item) for item in value]
+    if isinstance(value, (float, np.floating)) and not math.isfinite(value):
+        return None
+    return value
+
+
 def emit(fmt: str, header: Sequence[str], rows: Sequence[Sequence[Any]], record: dict[str, Any],
          title: str, precision: int) -> None:
-    """Prints one result as an aligned table, a JSON object (``record``) or CSV (``header`` and ``rows``)."""
+    """Prints one result as an aligned table, a strict JSON object (``record``, numbers that
+    are not finite as null) or CSV (``header`` and ``rows``)."""
     if fmt == "json":
-        click.echo(json.dumps(record))
+        click.echo(json.dumps(finite_or_null(record), allow_nan=False))
     elif fmt == "csv":
         writer = csv.writer(sys.stdout, lineterminator="\n")
         writer.writerow(header)
@@ -392,5 +412,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except (dk.DiffkinError, OSError) as error:
         click.echo(_error_line(error), err=True)
+        return 1
+    except ImportError as error:  # an extra that is not installed, e.g. matplotlib for plot
+        if error.name not in EXTRAS["plot"]:
+            raise
+        click.echo(f"diffkin: error: {error}", err=True)
         return 1
     return status if isinstance(status, int) else 0

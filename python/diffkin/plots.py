@@ -1,26 +1,36 @@
 """Pictures of a robot with matplotlib: the arm, its manipulability ellipsoid, the columns
 of its space Jacobian as screw axes, and heat maps of manipulability.
 
-Every ``plot_*`` function draws on ``ax``, or on a new figure when ``ax`` is None, and
-returns the axes; ``ax.figure.savefig("arm.png")`` writes PNG or SVG. Planar arms (see
-:func:`is_planar`) are drawn in 2D in the world xy plane, every other robot in 3D.
-Lengths are in metres, in world coordinates (spec/CONVENTIONS.md §3).
+Every ``plot_*`` function draws on ``ax``, or, when ``ax`` is None, on a new figure of
+pyplot (``plt.figure``), and returns the axes: ``plt.show()`` shows the figure, Jupyter
+shows it under its cell, and ``ax.figure.savefig("arm.png")`` writes PNG or SVG
+(``plt.close(ax.figure)`` lets it go). Planar arms (see :func:`is_planar`) are drawn in 2D
+in the world xy plane, every other robot in 3D. Lengths are in metres, in world
+coordinates (spec/CONVENTIONS.md §3).
 
     >>> ax = plots.plot_arm(robot, q)
     >>> plots.plot_ellipsoid(robot, q, ax=ax)
-    >>> ax.figure.savefig("arm.svg")
+    >>> plt.show()
+
+matplotlib comes with the extra ``diffkin[plot]``; ``dk.plots`` imports this module.
 """
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Literal, Sequence
 
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
 import diffkin as dk
+from diffkin._extras import missing_extra
+from diffkin._types import EllipsoidKind
+
+try:
+    import matplotlib.pyplot as plt
+    from matplotlib.axes import Axes
+except ModuleNotFoundError as error:
+    raise missing_extra(error, "plot", "diffkin.plots") from error
 
 LINK_COLOR = "#303030"
 """Colour of the links."""
@@ -46,8 +56,8 @@ def is_planar(robot: dk.Robot) -> bool:
 
 
 def new_axes(robot: dk.Robot) -> Axes:
-    """Empty axes on a new figure: 2D for a planar arm, 3D otherwise, with equal scales."""
-    figure = Figure(figsize=(6.0, 6.0), layout="constrained")
+    """Empty axes on a new pyplot figure: 2D for a planar arm, 3D otherwise, with equal scales."""
+    figure = plt.figure(figsize=(6.0, 6.0), layout="constrained")
     if is_planar(robot):
         ax = figure.add_subplot()
         ax.set_aspect("equal", adjustable="datalim")
@@ -182,8 +192,8 @@ def plot_arm(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, all_frame
     return ax
 
 
-def plot_ellipsoid(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, kind: str = "velocity",
-                   part: str = "translational", scale: float = 1.0) -> Axes:
+def plot_ellipsoid(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, kind: EllipsoidKind = "velocity",
+                   part: Literal["translational", "rotational"] = "translational", scale: float = 1.0) -> Axes:
     """Draws the manipulability ellipsoid at the end-effector origin; an ellipse for planar arms.
 
     The ellipsoid is ``{J qdot : |qdot| <= 1}`` for ``kind="velocity"``, with J the
@@ -284,7 +294,7 @@ def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *,
     Q, values = np.asarray(Q, dtype=float), np.asarray(values, dtype=float)
     workspace = space == "workspace" or (space == "auto" and is_planar(robot))
     if ax is None:
-        ax = Figure(figsize=(6.5, 5.5), layout="constrained").add_subplot()
+        ax = plt.figure(figsize=(6.5, 5.5), layout="constrained").add_subplot()
     finite = np.isfinite(values)  # a condition number is infinite at a singularity: left blank
     if workspace:
         positions = robot.fk(Q[finite])[:, :3, 3]

@@ -12,6 +12,7 @@ import json
 import pathlib
 import subprocess
 import sys
+from typing import Any
 
 import numpy as np
 import pytest
@@ -35,6 +36,15 @@ def succeeds(*args: str) -> str:
     run = diffkin(*args)
     assert run.returncode == 0, run.stderr
     return run.stdout
+
+
+def strict_json(text: str) -> Any:
+    """``text`` parsed as strict JSON (RFC 8259), as JSON.parse and jq read it: NaN,
+    Infinity and -Infinity, which Python's json module reads by default, are refused."""
+    def refuse(token: str) -> None:
+        raise AssertionError(f"not JSON: the token {token} in {text[:200]!r}")
+
+    return json.loads(text, parse_constant=refuse)
 
 
 def fails(status: int, *args: str) -> str:
@@ -71,7 +81,7 @@ def test_help_lists_every_subcommand() -> None:
 
 
 def test_fk_of_a_builtin_robot_is_the_closed_form() -> None:
-    record = json.loads(succeeds("fk", "planar2r", "--q", "0.5,-0.3", "--format", "json"))
+    record = strict_json(succeeds("fk", "planar2r", "--q", "0.5,-0.3", "--format", "json"))
     T = np.array(record["T"])
     np.testing.assert_allclose(T[:3, 3], p_closed_form(*Q), atol=1e-15)
     np.testing.assert_allclose(T[:2, :2], [[np.cos(0.2), -np.sin(0.2)], [np.sin(0.2), np.cos(0.2)]], atol=1e-15)
@@ -79,7 +89,7 @@ def test_fk_of_a_builtin_robot_is_the_closed_form() -> None:
 
 
 def test_q_in_degrees_is_converted_to_radians() -> None:
-    record = json.loads(succeeds("jacobian", "planar2r", "--q", "30 -20", "--deg", "--frame", "hybrid",
+    record = strict_json(succeeds("jacobian", "planar2r", "--q", "30 -20", "--deg", "--frame", "hybrid",
                                  "--format", "json"))
     q = np.deg2rad([30.0, -20.0])
     np.testing.assert_allclose(record["q"], q, atol=1e-15)
@@ -91,7 +101,7 @@ def test_q_in_degrees_is_converted_to_radians() -> None:
 def test_degrees_leave_prismatic_joints_in_metres() -> None:
     stanford = dk.load(MODELS / "stanford.json")
     q_deg = np.array([10.0, 20.0, 0.3, 40.0, 50.0, 60.0])
-    record = json.loads(succeeds("fk", "stanford", "--q", ",".join(map(str, q_deg)), "--deg", "--format", "json"))
+    record = strict_json(succeeds("fk", "stanford", "--q", ",".join(map(str, q_deg)), "--deg", "--format", "json"))
     expected = np.where(np.array(stanford.joint_types) == "prismatic", q_deg, np.deg2rad(q_deg))
     np.testing.assert_allclose(record["q"], expected, atol=1e-15)
 
@@ -99,7 +109,7 @@ def test_degrees_leave_prismatic_joints_in_metres() -> None:
 @pytest.mark.parametrize("frame", ["space", "body", "hybrid"])
 @pytest.mark.parametrize("order", ["wv", "vw"])
 def test_jacobian_json_is_the_library_call(frame: str, order: str) -> None:
-    record = json.loads(succeeds("jacobian", "puma560", "--q", PUMA_Q, "--frame", frame, "--order", order,
+    record = strict_json(succeeds("jacobian", "puma560", "--q", PUMA_Q, "--frame", frame, "--order", order,
                                  "--format", "json"))
     puma = dk.load(MODELS / "puma560.json")
     q = np.array([float(x) for x in PUMA_Q.split(",")])
@@ -126,12 +136,12 @@ def test_jacobian_csv_has_a_header_and_full_precision() -> None:
 
 
 def test_q_defaults_to_home() -> None:
-    record = json.loads(succeeds("fk", "planar2r", "--format", "json"))
+    record = strict_json(succeeds("fk", "planar2r", "--format", "json"))
     np.testing.assert_allclose(np.array(record["T"])[:3, 3], [L1 + L2, 0, 0], atol=1e-15)
 
 
 def test_models_lists_the_builtin_robots() -> None:
-    record = json.loads(succeeds("models", "--format", "json"))
+    record = strict_json(succeeds("models", "--format", "json"))
     names = {model["name"]: model for model in record["models"]}
     assert {"planar2r", "puma560", "panda", "stanford"} <= set(names)
     assert names["stanford"]["joints"][2] == "prismatic"
@@ -139,7 +149,7 @@ def test_models_lists_the_builtin_robots() -> None:
 
 
 def test_a_model_file_is_a_robot() -> None:
-    record = json.loads(succeeds("fk", str(MODELS / "planar2r.json"), "--q", "0.5,-0.3", "--format", "json"))
+    record = strict_json(succeeds("fk", str(MODELS / "planar2r.json"), "--q", "0.5,-0.3", "--format", "json"))
     np.testing.assert_allclose(np.array(record["T"])[:3, 3], p_closed_form(*Q), atol=1e-15)
 
 
@@ -167,7 +177,7 @@ def test_urdf_with_base_and_tip(tmp_path: pathlib.Path) -> None:
   <joint name="e" type="fixed"><parent link="link2"/><child link="tool"/><origin xyz="0.8 0 0"/></joint>
 </robot>
 """)
-    record = json.loads(succeeds("fk", str(urdf), "--base", "base", "--tip", "tool", "--q", "0.5,-0.3",
+    record = strict_json(succeeds("fk", str(urdf), "--base", "base", "--tip", "tool", "--q", "0.5,-0.3",
                                  "--format", "json"))
     np.testing.assert_allclose(np.array(record["T"])[:3, 3], p_closed_form(*Q), atol=1e-12)
 
@@ -214,7 +224,7 @@ def test_plot_with_the_ellipse(tmp_path: pathlib.Path) -> None:
 
 
 def test_manipulability_of_the_planar_arm_is_l1_l2_sin_q2() -> None:
-    record = json.loads(succeeds("manipulability", "planar2r", "--q", "0.5,-0.3", "--format", "json"))
+    record = strict_json(succeeds("manipulability", "planar2r", "--q", "0.5,-0.3", "--format", "json"))
     assert record["value"] == pytest.approx(L1 * L2 * abs(np.sin(-0.3)), abs=1e-12)  # |det J_v| of J_planar
     assert "--measure" in fails(2, "manipulability", "planar2r", "--measure", "dexterity")
 
@@ -244,7 +254,7 @@ def test_sweep_to_standard_output_over_chosen_joints_in_degrees() -> None:
 def test_check_passes_for_builtin_robots() -> None:
     for robot in ("planar2r", "stanford"):
         assert "PASSED" in succeeds("check", robot)
-    record = json.loads(succeeds("check", "puma560", "--q", PUMA_Q, "--format", "json"))
+    record = strict_json(succeeds("check", "puma560", "--q", PUMA_Q, "--format", "json"))
     assert record["passed"] and record["q"] == [float(x) for x in PUMA_Q.split(",")]
     assert {(e["quantity"], e["frame"]) for e in record["entries"]} >= {("jacobian", f) for f in ("space", "body", "hybrid")}
 
@@ -258,6 +268,20 @@ def test_equivalent_dh_and_its_poe_conversion(tmp_path: pathlib.Path) -> None:
     converted = tmp_path / "puma_poe.json"
     succeeds("convert", "puma560", str(converted))
     assert "EQUIVALENT" in succeeds("equivalent", "puma560", str(converted))
-    record = json.loads(succeeds("equivalent", "puma560", str(converted), "--format", "json"))
+    record = strict_json(succeeds("equivalent", "puma560", str(converted), "--format", "json"))
     assert record["equivalent"] and max(record["errors"].values()) < 1e-9
     fails(3, "equivalent", "puma560", "stanford")
+
+
+def test_json_is_strict_where_a_number_is_not_finite() -> None:
+    """At q = 0 the planar arm is stretched out along x: its translational Jacobian is
+    [[0, 0], [l1 + l2, l2]], of rank 1, so the condition number is infinite and JSON gets null."""
+    singular = strict_json(succeeds("manipulability", "planar2r", "--q", "0,0", "--measure", "condition",
+                                    "--format", "json"))
+    assert singular["value"] is None and singular["measure"] == "condition"
+    regular = strict_json(succeeds("manipulability", "planar2r", "--q", "0.5,-0.3", "--measure", "condition",
+                                   "--format", "json"))
+    J_v = planar_closed_form(0.5, -0.3)[1:]
+    assert regular["value"] == pytest.approx(np.linalg.cond(J_v), rel=1e-12)
+    different = strict_json(diffkin("equivalent", "puma560", "planar2r", "--format", "json").stdout)
+    assert different["equivalent"] is False

@@ -1,12 +1,22 @@
-"""diffkin.plots: the pictures are written, and show what they claim, down to the pixel.
+"""diffkin.plots: the pictures are written, show what they claim, down to the pixel, and
+appear where matplotlib users look for them (plt.show(), Jupyter's inline backend).
 
 Expected geometry comes from the lesson's closed forms for the planar 2R arm.
 """
 
 from __future__ import annotations
 
+import base64
+import io
+import json
+import os
 import pathlib
+import subprocess
+import sys
+import textwrap
+from typing import Iterator
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.image import imread
@@ -16,6 +26,13 @@ from diffkin import plots
 from conftest import MODELS
 
 L1, L2 = 1.0, 0.8
+
+
+@pytest.fixture(autouse=True)
+def close_figures() -> Iterator[None]:
+    """Each test's pyplot figures go when it ends."""
+    yield
+    plt.close("all")
 
 
 @pytest.fixture
@@ -110,3 +127,62 @@ def test_the_ellipse_of_the_planar_arm_has_the_singular_values(arm: dk.Robot, tm
     np.testing.assert_allclose(np.linalg.norm(curve, axis=1).max(), sigma[0], atol=1e-12)
     ax.figure.savefig(tmp_path / "ellipse.svg")
     assert (tmp_path / "ellipse.svg").stat().st_size > 5000
+
+
+def test_new_figures_belong_to_pyplot(arm: dk.Robot) -> None:
+    """plt.show() shows the figures that pyplot manages: every plot made without ax."""
+    q = np.array([0.5, -0.3])
+    Q = plots.joint_grid(q, (0, 1), 2 * [np.linspace(-1.0, 1.0, 5)])
+    drawn = [plots.plot_arm(arm, q), plots.plot_ellipsoid(arm, q), plots.plot_screws(arm, q),
+             plots.plot_manipulability_map(arm, Q, np.ones(len(Q)))]
+    assert sorted(plt.get_fignums()) == sorted(ax.figure.number for ax in drawn)
+    assert len(set(plt.get_fignums())) == 4
+    assert plots.plot_screws(arm, q, ax=drawn[0]) is drawn[0] and len(plt.get_fignums()) == 4  # ax given: no new figure
+
+
+def test_the_arm_appears_inline_in_jupyter(tmp_path: pathlib.Path) -> None:
+    """A notebook cell that draws the arm shows it as a PNG under the cell (IPython with
+    matplotlib's inline backend, matplotlib_inline, as Jupyter runs it)."""
+    script = textwrap.dedent("""
+        import json
+        from IPython.core.interactiveshell import InteractiveShell
+        from IPython.core.pylabtools import activate_matplotlib
+        from IPython.utils.capture import capture_output
+        from matplotlib_inline.backend_inline import configure_inline_support
+
+        # What %matplotlib inline does in a Jupyter kernel, less the GUI event loop that this
+        # plain shell lacks: interactive pyplot on the inline backend, and the hook that
+        # shows the cell's figures when the cell ends.
+        shell = InteractiveShell.instance()
+        backend = "module://matplotlib_inline.backend_inline"
+        activate_matplotlib(backend)
+        configure_inline_support(shell, backend)
+        with capture_output() as captured:
+            result = shell.run_cell("import diffkin as dk\\n"
+                                    "ax = dk.plots.plot_arm(dk.load('planar2r'), [0.0, 0.0])")
+        result.raise_error()
+        images = [output.data["image/png"] for output in captured.outputs if "image/png" in output.data]
+        with open("shown.json", "w") as out:
+            json.dump(images, out)
+        """)
+    environment = {key: value for key, value in os.environ.items() if key != "MPLBACKEND"}
+    environment["IPYTHONDIR"] = str(tmp_path / "ipython")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=tmp_path,
+                         env=environment)
+    assert run.returncode == 0, run.stderr
+    shown = json.loads((tmp_path / "shown.json").read_text())
+    assert len(shown) == 1, run.stdout  # the cell's one figure, shown once
+    image = imread(io.BytesIO(base64.b64decode(shown[0])), format="png")[:, :, :3]
+    assert min(image.shape[:2]) > 200
+    links = np.all(np.abs(image - 0x30 / 255) < 0.05, axis=2)  # plots.LINK_COLOR, the links' grey
+    assert links.sum() > 300  # two links 1.8 m long and 3 points wide across some 300 pixels
+    assert np.all(image > 0.9, axis=2).mean() > 0.5  # mostly background
+
+
+def test_dk_plots_needs_no_import_of_its_own(tmp_path: pathlib.Path) -> None:
+    run = subprocess.run([sys.executable, "-c", "import sys, diffkin as dk\n"
+                                                "assert 'diffkin.plots' not in sys.modules and 'matplotlib' not in sys.modules\n"
+                                                "print(dk.plots.plot_arm.__name__, 'diffkin.plots' in sys.modules)"],
+                         capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["plot_arm", "True"]
