@@ -3,11 +3,12 @@
 #   make test   every test of every language (installs what it needs)
 #   make docs   the documentation site, into build/site (mkdocs build --strict)
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
+#   make extras the Python package with and without its extras, in fresh environments, and their sizes
 
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples docs setup vectors bench
+.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples docs setup vectors bench extras
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -27,11 +28,14 @@ test-cpp:
 test-python: setup
 	$(PYTHON) -m pytest -q python/tests
 
+# From a temporary folder: the examples load the built-in models by name, as from anywhere.
 test-examples: setup
-	for example in examples/*.py; do echo "$$example"; $(PYTHON) "$$example" >/dev/null || exit 1; done
+	dir="$$(mktemp -d)" && for example in examples/*.py; do echo "$$example"; \
+	  (cd "$$dir" && $(CURDIR)/$(PYTHON) "$(CURDIR)/$$example" >/dev/null) || exit 1; done; rm -rf "$$dir"
 
+# Not --quiet: it hides the warnings from --strict, which then passes a broken page.
 docs: setup
-	NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict
 
 test-conformance: setup
 	python3 spec/conformance/check.py python
@@ -53,6 +57,11 @@ test-consumer:
 	cmake -S examples/cpp-consumer -B build/consumer/app -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/build/prefix >/dev/null
 	cmake --build build/consumer/app
 	build/consumer/app/consumer models/puma560.json
+
+# The Python package with each extra, each in a fresh environment from PyPI, and the size
+# each adds (not part of test: it downloads numpy, matplotlib, ... when pip has no cache).
+extras:
+	scripts/extras
 
 # Benchmarks (not part of test): diffkin against Pinocchio, KDL, roboticstoolbox and
 # modern_robotics in one run; writes docs/performance.md and its plots.

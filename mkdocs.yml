@@ -39,6 +39,7 @@ plugins:
             allow_inspection: true
             extensions:
               - docs/hooks/nanobind_signatures.py
+              - docs/hooks/cross_references.py
             docstring_style: google
             show_root_heading: true
             show_source: false

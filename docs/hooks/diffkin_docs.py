@@ -10,13 +10,15 @@ Directives, each alone on a line of a page:
     <!-- run diffkin ARGS... -->
         the command and what it prints, as a console block.
 
-A directive that finds nothing, or a command that fails, stops the build. A link from a
+A directive that finds nothing, or a command that fails, stops the build, and so does an
+API reference (api.md) that leaves out a public name of the package. A link from a
 page to a repository file outside docs/, such as ``../examples/errata.py``, leads to a
 copy of that file in the site, under source/.
 """
 
 from __future__ import annotations
 
+import inspect
 import io
 import pathlib
 import posixpath
@@ -26,6 +28,7 @@ import subprocess
 import sys
 import textwrap
 
+import matplotlib.pyplot as plt
 import numpy as np
 from mkdocs.config.defaults import MkDocsConfig
 from mkdocs.exceptions import PluginError
@@ -104,18 +107,51 @@ def on_page_markdown(markdown: str, page: Page, config: MkDocsConfig, files: Fil
     return LINK.sub(lambda m: _source_link(m, page), markdown)
 
 
+API_MODULES = (dk.analysis, dk.se3, dk.so3, plots)
+"""The modules whose public functions api.md documents besides the package's own names."""
+ANCHOR = re.compile(r'\bid="(?P<id>diffkin[\w.]*)"')
+
+
+def _public_api() -> dict[str, set[str]]:
+    """Every public name of the API, each with the anchors under which api.md may document it:
+    the package's names (a re-exported function under its own module too), the public
+    methods and properties of Robot, and the public functions of the API_MODULES."""
+    names: dict[str, set[str]] = {}
+    for name in dk.__all__:
+        module = getattr(getattr(dk, name), "__module__", None)
+        names[f"diffkin.{name}"] = {f"diffkin.{name}"} | ({f"{module}.{name}"} if module else set())
+    for name in dir(dk.Robot):
+        if not name.startswith("_"):
+            names[f"diffkin.Robot.{name}"] = {f"diffkin.Robot.{name}"}
+    for module in API_MODULES:
+        for name, value in vars(module).items():
+            if not name.startswith("_") and inspect.isfunction(value) and value.__module__ == module.__name__:
+                names[f"{module.__name__}.{name}"] = {f"{module.__name__}.{name}"}
+    return names
+
+
+def on_post_page(output: str, page: Page, config: MkDocsConfig) -> str:
+    """Fails the build when the API reference leaves out a public function, class or constant."""
+    if page.file.src_uri == "api.md":
+        anchors = {match["id"] for match in ANCHOR.finditer(output)}
+        missing = sorted(name for name, ids in _public_api().items() if not ids & anchors)
+        if missing:
+            raise PluginError(f"api.md: the API reference does not document {', '.join(missing)}")
+    return output
+
+
 def _planar2r_arm() -> object:
-    arm, q = dk.load(REPO / "models" / "planar2r.json"), np.array([0.5, -0.3])
+    arm, q = dk.load("planar2r"), np.array([0.5, -0.3])
     return plots.plot_ellipsoid(arm, q, plots.plot_screws(arm, q, plots.plot_arm(arm, q)))
 
 
 def _puma_arm() -> object:
-    puma, q = dk.load(REPO / "models" / "puma560.json"), np.array([0.0, -0.5, 0.8, 0.0, 0.6, 0.0])
+    puma, q = dk.load("puma560"), np.array([0.0, -0.5, 0.8, 0.0, 0.6, 0.0])
     return plots.plot_screws(puma, q, plots.plot_arm(puma, q))
 
 
 def _planar2r_heat_map() -> object:
-    arm = dk.load(REPO / "models" / "planar2r.json")
+    arm = dk.load("planar2r")
     Q = plots.joint_grid([0.0, 0.0], (0, 1), 2 * [np.linspace(-np.pi, np.pi, 121)])
     return plots.plot_manipulability_map(arm, Q, dk.manipulability(arm, Q), label="yoshikawa")
 
@@ -129,7 +165,9 @@ def on_files(files: Files, config: MkDocsConfig) -> Files:
     """Adds the PICTURES, and the repository files that the pages link to, to the site."""
     for path, draw in PICTURES.items():
         buffer = io.BytesIO()
-        draw().figure.savefig(buffer, format=pathlib.Path(path).suffix[1:])
+        figure = draw().figure
+        figure.savefig(buffer, format=pathlib.Path(path).suffix[1:])
+        plt.close(figure)
         files.append(File.generated(config, path, content=buffer.getvalue()))
     linked = {_repository_file(page.src_uri, match["target"])
               for page in files.documentation_pages() for match in LINK.finditer(page.content_string)}
