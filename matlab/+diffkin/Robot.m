@@ -1,0 +1,654 @@
+classdef Robot
+% ROBOT  A serial manipulator: forward kinematics and the space, body and hybrid Jacobians.
+%
+%   A robot is T(q) = Base * T_chain(q) * Tool, compiled from DH rows, PoE screws, a model
+%   file or a URDF into the canonical chain of spec/CONVENTIONS.md section 6.3. It never
+%   changes: withBaseTool, withJointInfo, withName and withBackend return new robots.
+%
+%   Making one:
+%     robot = diffkin.Robot.load('ur5')                          a built-in model (models/)
+%     robot = diffkin.Robot.load('arm.json')                     a model file (section 8)
+%     robot = diffkin.Robot.load('ur5.urdf', 'base_link', 'tool0')   a URDF chain
+%     robot = diffkin.Robot.fromDh(rows, 'Convention', 'modified')   rows [a alpha d theta]
+%     robot = diffkin.Robot.fromPoe(screws, M, 'Form', 'body')   screws n-by-6 (omega, v)
+%
+%   Using it (q in rad, m for prismatic joints; a vector of Dof values, or an N-by-Dof
+%   matrix of N configurations):
+%     T_w_e = robot.fk(q)                        4-by-4, or 4-by-4-by-N
+%     J = robot.jacobian(q, frame, order)        6-by-Dof, or 6-by-Dof-by-N
+%     poses = robot.frames(q)                    4-by-4-by-(ChainSize + 1)
+%
+%   frame is 'space' (default), 'body' or 'hybrid' (MATLAB's geometricJacobian); order is
+%   'wv' (default, rows [omega; v]) or 'vw'. Errors are MATLAB errors whose identifier is
+%   'diffkin:<code>' with the codes of spec/CONVENTIONS.md section 9.
+%
+%   Backend: 'compiled' evaluates fk and jacobian in the C++ library through diffkin_mex
+%   (built by scripts/setup octave); 'm' in this package's M code. Both give the same
+%   values to 1e-12; a robot takes 'compiled' when the file is on the path.
+
+    properties (SetAccess = private)
+        Name = ''        % the robot's name ('' when none was given)
+        Dof = 0          % independent joints: the length of q, the columns of a Jacobian
+        ChainSize = 0    % chain joints, followers (mimic joints) included
+        JointNames = {}  % 1-by-Dof names of the entries of q
+        Limits = []      % Dof-by-2 [lower, upper] of each entry of q (rad or m), +-Inf when none
+        Base = eye(4)    % T_w_base
+        Tool = eye(4)    % the end effector in the last frame of the description
+        JointTypes = {}  % 1-by-ChainSize: 'revolute', 'prismatic' or 'screw'
+        Pitches = []     % 1-by-ChainSize pitch (m/rad), 0 unless 'screw'
+        Backend = 'm'    % 'compiled' or 'm'
+    end
+
+    properties (Access = private)
+        Spec             % the description (diffkin.internal.newSpec)
+        Chain            % diffkin.internal.chainOf(Spec)
+        Id = 0           % the robot's number in diffkin_mex, 0 on the M path
+        Keeper = []      % the diffkin.internal.CompiledRobot that keeps Id registered
+    end
+
+    methods (Access = private)
+        function obj = Robot(spec, backend)
+            obj.Spec = spec;
+            obj.Chain = diffkin.internal.chainOf(spec);
+            independent = [spec.joints.leader] == 0;
+            obj.Name = spec.name;
+            obj.Dof = obj.Chain.dof;
+            obj.ChainSize = numel(spec.types);
+            obj.JointNames = {spec.joints(independent).name};
+            obj.Limits = [[spec.joints(independent).lower]', [spec.joints(independent).upper]'];
+            obj.Base = spec.base;
+            obj.Tool = spec.tool;
+            obj.JointTypes = spec.types;
+            obj.Pitches = spec.pitch;
+            obj = obj.withBackend(backend);
+        end
+    end
+
+    methods
+        function T_w_e = fk(obj, q)
+            % FK  End-effector pose T_w_e(q): 4-by-4, or 4-by-4-by-N for an N-by-Dof q.
+            %
+            %   Errors: diffkin:wrong_type, diffkin:q_shape, diffkin:non_finite.
+            if obj.Id ~= 0
+                try
+                    T_w_e = diffkin_mex('fk', obj.Id, q);
+                catch err
+                    obj.reregister(err);
+                    T_w_e = diffkin_mex('fk', obj.Id, q);
+                end
+                return
+            end
+            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            if isBatch
+                T_w_e = diffkin.chain.fkBatch(obj.Chain, q);
+            else
+                T_w_e = diffkin.chain.fk(obj.Chain, q);
+            end
+        end
+
+        function [J, T_w_e] = jacobian(obj, q, frame, order)
+            % JACOBIAN  Geometric Jacobian in a frame, rows in an order; and the pose.
+            %
+            %   [J, T_w_e] = robot.jacobian(q, frame, order): J is 6-by-Dof (6-by-Dof-by-N
+            %   for an N-by-Dof q), V = J qdot, columns per rad (per m for prismatic
+            %   joints); T_w_e as robot.fk(q). frame: 'space' (default; Js, the twist
+            %   [V_s] = Tdot T^-1), 'body' (Jb = Ad(T^-1) Js) or 'hybrid' (omega and the
+            %   velocity of the end-effector origin, in world axes: geometricJacobian,
+            %   roboticstoolbox jacob0, KDL). order: 'wv' (default, [omega; v]) or 'vw'
+            %   ([v; omega], Pinocchio's). spec/CONVENTIONS.md section 4.
+            %
+            %   Errors: diffkin:unknown_frame, diffkin:unknown_order, diffkin:wrong_type,
+            %   diffkin:q_shape, diffkin:non_finite.
+            if nargin < 3
+                frame = 'space';
+            elseif ~ischar(frame)
+                frame = diffkin.internal.textArg(frame, 'frame');
+            end
+            if nargin < 4
+                order = 'wv';
+            elseif ~ischar(order)
+                order = diffkin.internal.textArg(order, 'order');
+            end
+            if obj.Id ~= 0
+                try
+                    [J, T_w_e] = diffkin_mex('jacobian', obj.Id, q, frame, order);
+                catch err
+                    obj.reregister(err);
+                    [J, T_w_e] = diffkin_mex('jacobian', obj.Id, q, frame, order);
+                end
+                return
+            end
+            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            if isBatch
+                [J, T_w_e] = diffkin.chain.jacobianBatch(obj.Chain, q, frame, order);
+            else
+                [J, T_w_e] = diffkin.chain.jacobian(obj.Chain, q, frame, order);
+            end
+        end
+
+        function poses = frames(obj, q)
+            % FRAMES  The base and each link frame in the world: 4-by-4-by-(ChainSize + 1).
+            %
+            %   poses(:, :, 1) is the base and poses(:, :, i + 1) link i's frame
+            %   (spec/CONVENTIONS.md section 6.6): the DH frames of a DH robot, the URDF
+            %   link frames of a URDF robot, the joint frames of a PoE robot (z along the
+            %   axis, origin at home at the axis point nearest the base origin). Followers
+            %   included. One configuration: q is a vector of Dof values.
+            %
+            %   Errors: diffkin:wrong_type, diffkin:q_shape, diffkin:non_finite.
+            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            if isBatch && size(q, 1) ~= 1
+                diffkin.internal.raise('q_shape', sprintf(['frames: expected one configuration ', ...
+                                      '(%d joint values), got %d'], obj.Dof, size(q, 1)));
+            end
+            poses = diffkin.chain.frames(obj.Chain, q);
+        end
+
+        function S = screws(obj, form)
+            % SCREWS  The chain joints' screws at home, ChainSize-by-6 rows (omega, v).
+            %
+            %   form 'space' (default): S_i in the base frame; 'body': B_i = Ad(M^-1) S_i in
+            %   the home end-effector frame before the tool (spec/CONVENTIONS.md 6.1). All
+            %   chain values zero, mimic offsets not applied.
+            %
+            %   Errors: diffkin:unknown_form.
+            if nargin < 2
+                form = 'space';
+            end
+            form = diffkin.Robot.choice(form, {'space', 'body'}, 'unknown_form', 'form');
+            W = obj.homeFrames();
+            base_inv = diffkin.internal.rigidInverse(obj.Base);
+            S = zeros(obj.ChainSize, 6);
+            for i = 1:obj.ChainSize
+                local = [0; 0; 1; 0; 0; obj.Pitches(i)];
+                if strcmp(obj.JointTypes{i}, 'prismatic')
+                    local = [0; 0; 0; 0; 0; 1];
+                end
+                S(i, :) = (diffkin.internal.adjoint(base_inv * W(:, :, i)) * local)';
+            end
+            if strcmp(form, 'body')
+                S = (diffkin.internal.adjoint(diffkin.internal.rigidInverse(obj.home())) * S')';
+            end
+        end
+
+        function M = home(obj)
+            % HOME  The home pose M of the PoE form: T(0) = Base * M * Tool (mimic offsets
+            %   not applied), 4-by-4.
+            W = obj.homeFrames();
+            M = diffkin.internal.rigidInverse(obj.Base) * W(:, :, end) * ...
+                diffkin.internal.rigidInverse(obj.Tool);
+        end
+
+        function robot = toPoe(obj, form)
+            % TOPOE  The same robot as PoE screws in form 'space' (default) or 'body', with
+            %   the same base, tool, names, limits, mimics and name: equal fk and Jacobians;
+            %   its frames are joint frames.
+            if nargin < 2
+                form = 'space';
+            end
+            form = diffkin.Robot.choice(form, {'space', 'body'}, 'unknown_form', 'form');
+            labels = arrayfun(@(k) sprintf('toPoe: screws(%d, :)', k), 1:obj.ChainSize, ...
+                              'UniformOutput', false);
+            spec = diffkin.internal.compilePoe(obj.screws(form), obj.home(), form, obj.Base, ...
+                                               obj.Tool, labels);
+            spec.joints = obj.Spec.joints;
+            spec.name = obj.Name;
+            robot = diffkin.Robot(spec, obj.Backend);
+        end
+
+        function robot = withBaseTool(obj, base, tool)
+            % WITHBASETOOL  This robot between a further base and tool: base * T(q) * tool;
+            %   Base becomes base * Base and Tool becomes Tool * tool; the frames move with
+            %   the base. [] stands for the identity.
+            %
+            %   Errors: diffkin:wrong_type, diffkin:wrong_shape, diffkin:non_finite,
+            %   diffkin:not_rigid.
+            if nargin < 3 || isempty(tool)
+                tool = eye(4);
+            end
+            if isempty(base)
+                base = eye(4);
+            end
+            base = diffkin.internal.checkRigid(base, 'withBaseTool: base');
+            tool = diffkin.internal.checkRigid(tool, 'withBaseTool: tool');
+            robot = diffkin.Robot(diffkin.internal.specWithBaseTool(obj.Spec, base, tool), obj.Backend);
+        end
+
+        function robot = withJointInfo(obj, info)
+            % WITHJOINTINFO  The same robot with names, limits and mimics of its chain joints.
+            %
+            %   info: a struct array of ChainSize entries with any of the fields name
+            %   (default joint<i>), limits ([lower, upper], rad or m) and mimic (a struct with
+            %   joint, the leader's name or chain index, and optional multiplier (1) and
+            %   offset (0)): a follower's value is multiplier * q_leader + offset and it
+            %   leaves q (spec/CONVENTIONS.md section 6.5).
+            %
+            %   Errors: diffkin:wrong_shape, diffkin:wrong_type, diffkin:duplicate_name,
+            %   diffkin:bad_limits, diffkin:bad_mimic, diffkin:non_finite.
+            spec = obj.Spec;
+            defaults = diffkin.internal.newSpec(spec.F, spec.L, spec.types, spec.pitch, ...
+                                                spec.base, spec.tool);
+            spec.joints = defaults.joints;
+            [entries, labels] = diffkin.Robot.jointEntries(info, obj.ChainSize, 'withJointInfo');
+            robot = diffkin.Robot(diffkin.internal.applyJointInfo(spec, entries, labels, 'withJointInfo: '), ...
+                                  obj.Backend);
+        end
+
+        function robot = withName(obj, name)
+            % WITHNAME  The same robot with another name (text).
+            spec = obj.Spec;
+            spec.name = diffkin.internal.textArg(name, 'name');
+            robot = diffkin.Robot(spec, obj.Backend);
+        end
+
+        function robot = withBackend(obj, backend)
+            % WITHBACKEND  The same robot evaluated by 'compiled' (the C++ library through
+            %   diffkin_mex), 'm' (this package's M code) or 'auto' ('compiled' where the
+            %   compiled file is on the path).
+            %
+            %   Errors: diffkin:wrong_type (another name), diffkin:io_error ('compiled'
+            %   without the compiled file).
+            backend = diffkin.Robot.choice(backend, {'auto', 'compiled', 'm'}, 'wrong_type', 'backend');
+            available = diffkin.internal.compiled();
+            if strcmp(backend, 'auto')
+                backend = 'm';
+                if available
+                    backend = 'compiled';
+                end
+            elseif strcmp(backend, 'compiled') && ~available
+                diffkin.internal.raise('io_error', ['backend: the compiled file diffkin_mex is not ', ...
+                                      'on the path; build it with "scripts/setup octave"']);
+            end
+            robot = obj;
+            robot.Backend = backend;
+            robot.Id = 0;
+            robot.Keeper = [];
+            if strcmp(backend, 'compiled')
+                robot.Keeper = diffkin.internal.CompiledRobot(robot.mexChain());
+                robot.Id = robot.Keeper.Id;
+            end
+        end
+
+        function info = jointInfo(obj)
+            % JOINTINFO  Every chain joint, followers included: a 1-by-ChainSize struct array
+            %   with name, type, pitch, limits ([lower, upper]), leader (the leader's name,
+            %   '' for an independent joint), multiplier and offset.
+            joints = obj.Spec.joints;
+            info = struct('name', {joints.name}, 'type', obj.JointTypes, ...
+                          'pitch', num2cell(obj.Pitches), ...
+                          'limits', num2cell([[joints.lower]', [joints.upper]'], 2)', ...
+                          'leader', '', 'multiplier', {joints.multiplier}, 'offset', {joints.offset});
+            for i = find([joints.leader] > 0)
+                info(i).leader = joints(joints(i).leader).name;
+            end
+        end
+
+        function chain = chain(obj)
+            % CHAIN  The robot as a struct of numeric arrays, for diffkin.chain.fk,
+            %   diffkin.chain.jacobian and diffkin.chain.frames: a parameter of a MATLAB
+            %   Function block (docs/getting-started/matlab.md). Fields: see
+            %   diffkin.internal.chainOf.
+            chain = obj.Chain;
+        end
+
+        function disp(obj)
+            % DISP  The robot's name, joints and backend.
+            name = obj.Name;
+            if isempty(name)
+                name = '(unnamed)';
+            end
+            fprintf('  diffkin.Robot %s: %d joints (%d in the chain), backend ''%s''\n', name, ...
+                    obj.Dof, obj.ChainSize, obj.Backend);
+            for k = 1:obj.Dof
+                fprintf('    q(%d)  %-24s [%g, %g]\n', k, obj.JointNames{k}, obj.Limits(k, 1), ...
+                        obj.Limits(k, 2));
+            end
+        end
+    end
+
+    methods (Access = private)
+        function W = homeFrames(obj)
+            % The world poses of the joint frames with all chain values zero, then T(0).
+            F = obj.Spec.F;
+            W = F;
+            for i = 2:size(F, 3)
+                W(:, :, i) = W(:, :, i - 1) * F(:, :, i);
+            end
+        end
+
+        function chain = mexChain(obj)
+            % The chain as diffkin_mex's register takes it.
+            spec = obj.Spec;
+            kind = zeros(1, numel(spec.types));
+            kind(strcmp(spec.types, 'prismatic')) = 1;
+            kind(strcmp(spec.types, 'screw')) = 2;
+            chain = struct('F', spec.F, 'L', spec.L, 'kind', kind, 'pitch', spec.pitch, ...
+                           'leader', [spec.joints.leader], ...
+                           'multiplier', [spec.joints.multiplier], 'offset', [spec.joints.offset]);
+        end
+
+        function reregister(obj, err)
+            % After "clear mex" or loading a saved robot, diffkin_mex has forgotten Id.
+            if ~strcmp(err.identifier, 'diffkin:unregistered')
+                rethrow(err);
+            end
+            diffkin_mex('register', obj.mexChain(), obj.Id);
+        end
+    end
+
+    methods (Static)
+        function robot = fromDh(rows, varargin)
+            % FROMDH  A robot from Denavit-Hartenberg rows (spec/CONVENTIONS.md 6.2).
+            %
+            %   robot = diffkin.Robot.fromDh(rows, Name, Value, ...)
+            %
+            %   rows: an n-by-4 matrix [a alpha d theta] (m, rad; theta and d are offsets
+            %   to which q adds), or a struct array with the fields of a model file's DH
+            %   joints (type, a, alpha, d, theta, and optionally name, limits, mimic).
+            %   Options: 'Convention' 'standard' (default; A_i = Rz Tz Tx Rx) or 'modified'
+            %   (Craig; A_i = Rx Tx Rz Tz), 'Types' (a cell array of 'revolute' or
+            %   'prismatic', one per row of a matrix; default all revolute), 'Base', 'Tool'
+            %   (4-by-4), 'Name', 'Backend'. frames(q) are the DH frames.
+            %
+            %   Errors: diffkin:empty_chain, diffkin:wrong_shape, diffkin:wrong_type,
+            %   diffkin:non_finite, diffkin:unknown_convention, diffkin:unknown_joint_type,
+            %   diffkin:not_rigid, and those of withJointInfo.
+            options = diffkin.Robot.options(varargin, struct('Convention', 'standard', ...
+                'Types', [], 'Base', eye(4), 'Tool', eye(4), 'Name', '', 'Backend', 'auto'), 'fromDh');
+            convention = diffkin.Robot.choice(options.Convention, {'standard', 'modified'}, ...
+                                              'unknown_convention', 'fromDh: Convention');
+            if isstruct(rows)
+                [table, types, info] = diffkin.Robot.dhJoints(rows);
+            else
+                table = diffkin.internal.checkMatrix(rows, [NaN, 4], 'fromDh: rows');
+                types = options.Types;
+                if isempty(types)
+                    types = repmat({'revolute'}, 1, size(table, 1));
+                elseif ischar(types) || isa(types, 'string')
+                    types = repmat({diffkin.internal.textArg(types, 'fromDh: Types')}, 1, size(table, 1));
+                end
+                if ~iscell(types) || numel(types) ~= size(table, 1)
+                    diffkin.internal.raise('wrong_shape', sprintf(['fromDh: Types: expected a cell ', ...
+                                          'array of %d joint types, one per row, got %s'], ...
+                                          size(table, 1), diffkin.internal.describe(types)));
+                end
+                info = [];
+            end
+            n = size(table, 1);
+            if n == 0
+                diffkin.internal.raise('empty_chain', 'fromDh: rows: expected at least one joint, got none');
+            end
+            prismatic = false(1, n);
+            for i = 1:n
+                type = diffkin.Robot.choice(types{i}, {'revolute', 'prismatic'}, 'unknown_joint_type', ...
+                                            sprintf('fromDh: joint %d: type', i));
+                prismatic(i) = strcmp(type, 'prismatic');
+            end
+            base = diffkin.internal.checkRigid(options.Base, 'fromDh: Base');
+            tool = diffkin.internal.checkRigid(options.Tool, 'fromDh: Tool');
+            spec = diffkin.internal.compileDh(table(:, 1)', table(:, 2)', table(:, 3)', ...
+                                              table(:, 4)', prismatic, convention, base, tool);
+            if ~isempty(info)
+                [entries, labels] = diffkin.Robot.jointEntries(info, n, 'fromDh');
+                spec = diffkin.internal.applyJointInfo(spec, entries, labels, 'fromDh: ');
+            end
+            spec.name = diffkin.internal.textArg(options.Name, 'fromDh: Name');
+            robot = diffkin.Robot(spec, options.Backend);
+        end
+
+        function robot = fromPoe(screws, M, varargin)
+            % FROMPOE  A robot from a product of exponentials (spec/CONVENTIONS.md 6.1).
+            %
+            %   robot = diffkin.Robot.fromPoe(screws, M, Name, Value, ...)
+            %
+            %   screws: n-by-6 rows (omega, v), never normalised: |omega| = 1 (revolute with
+            %   omega . v = 0, else screw) or omega = 0 with |v| = 1 (prismatic); M: the
+            %   4-by-4 home pose of the end effector in the base frame (before the tool).
+            %   Options: 'Form' 'space' (default; screws in the base frame at home,
+            %   T = e^[S1]q1 ... e^[Sn]qn M) or 'body' (in the end-effector frame at home,
+            %   T = M e^[B1]q1 ... e^[Bn]qn), 'Base', 'Tool', 'Name', 'Backend'.
+            %
+            %   Errors: diffkin:empty_chain, diffkin:wrong_shape, diffkin:non_finite,
+            %   diffkin:unknown_form, diffkin:bad_screw_axis, diffkin:bad_prismatic_axis,
+            %   diffkin:not_rigid.
+            options = diffkin.Robot.options(varargin, struct('Form', 'space', 'Base', eye(4), ...
+                'Tool', eye(4), 'Name', '', 'Backend', 'auto'), 'fromPoe');
+            form = diffkin.Robot.choice(options.Form, {'space', 'body'}, 'unknown_form', 'fromPoe: Form');
+            screws = diffkin.internal.checkMatrix(screws, [NaN, 6], 'fromPoe: screws');
+            if isempty(screws)
+                diffkin.internal.raise('empty_chain', 'fromPoe: screws: expected at least one screw, got none');
+            end
+            M = diffkin.internal.checkRigid(M, 'fromPoe: M');
+            base = diffkin.internal.checkRigid(options.Base, 'fromPoe: Base');
+            tool = diffkin.internal.checkRigid(options.Tool, 'fromPoe: Tool');
+            labels = arrayfun(@(k) sprintf('fromPoe: screws(%d, :)', k), 1:size(screws, 1), ...
+                              'UniformOutput', false);
+            spec = diffkin.internal.compilePoe(screws, M, form, base, tool, labels);
+            spec.name = diffkin.internal.textArg(options.Name, 'fromPoe: Name');
+            robot = diffkin.Robot(spec, options.Backend);
+        end
+
+        function robot = load(pathOrName, base, tip)
+            % LOAD  A robot from a model file (.json), a URDF (.urdf, .xml) or a built-in name.
+            %
+            %   robot = diffkin.Robot.load(pathOrName) reads a model file
+            %   (spec/CONVENTIONS.md section 8; a relative urdf.path resolves against its
+            %   folder), or, for a name with no folder and no extension that is no file, the
+            %   built-in model models/<name>.json (diffkin.Robot.models()).
+            %   robot = diffkin.Robot.load(urdfFile, base, tip) takes the chain of a URDF
+            %   from link base to link tip ('' or absent: the root and the only leaf);
+            %   reading URDF needs the compiled file.
+            %
+            %   Errors: diffkin:io_error (a file that cannot be read, an unknown name,
+            %   listing the built-in ones), diffkin:wrong_type (links for a model file), and
+            %   the codes of section 9 for the content, the message starting with the path.
+            if nargin < 2
+                base = '';
+            end
+            if nargin < 3
+                tip = '';
+            end
+            path = diffkin.internal.textArg(pathOrName, 'load: path');
+            base = diffkin.internal.textArg(base, 'load: base');
+            tip = diffkin.internal.textArg(tip, 'load: tip');
+            [folder, ~, extension] = fileparts(path);
+            if isempty(folder) && isempty(extension) && ~isfile(path)
+                names = diffkin.Robot.models();
+                if ~any(strcmp(names, path))
+                    diffkin.internal.raise('io_error', sprintf(['%s: no such file or built-in model; ', ...
+                                          'built-in models: %s'], path, strjoin(names, ', ')));
+                end
+                path = fullfile(diffkin.Robot.modelsFolder(), [path, '.json']);
+                [folder, ~, extension] = fileparts(path);
+            end
+            text = diffkin.internal.readText(path, path);
+            if any(strcmpi(extension, {'.urdf', '.xml'}))
+                robot = diffkin.Robot(diffkin.internal.readUrdf(text, base, tip, path), 'auto');
+                return
+            end
+            if ~isempty(base) || ~isempty(tip)
+                diffkin.internal.raise('wrong_type', sprintf('%s: base and tip links apply to URDF files only', path));
+            end
+            robot = diffkin.Robot.fromJson(text, path, folder);
+        end
+
+        function robot = fromJson(text, source, baseDir)
+            % FROMJSON  A robot from the JSON text of a model (spec/CONVENTIONS.md section 8).
+            %
+            %   robot = diffkin.Robot.fromJson(text, source, baseDir); source names the text
+            %   in messages (default '<string>'); a relative urdf.path resolves against
+            %   baseDir (default: the working folder). The JSON is read strictly: no NaN or
+            %   Infinity, no duplicate keys, nothing after the value; unknown fields are
+            %   errors.
+            %
+            %   Errors: diffkin:json_syntax (with line and column) and every model code of
+            %   section 9, naming the field path.
+            if nargin < 2
+                source = '<string>';
+            end
+            if nargin < 3
+                baseDir = '';
+            end
+            source = diffkin.internal.textArg(source, 'fromJson: source');
+            model = diffkin.internal.parseJson(diffkin.internal.textArg(text, 'fromJson: text'), source);
+            robot = diffkin.Robot.fromModel(model, source, diffkin.internal.textArg(baseDir, 'fromJson: baseDir'));
+        end
+
+        function robot = fromUrdf(text, base, tip, source)
+            % FROMURDF  A robot from URDF text: the chain from link base to link tip
+            %   (spec/CONVENTIONS.md section 6.4). base, tip: '' or absent for the root and
+            %   the only leaf; source names the text in messages (default '<urdf>'). Fixed
+            %   joints fold into their neighbours; revolute, continuous and prismatic joints
+            %   keep their names, limits and mimics; frames(q) are the URDF link frames.
+            %   Needs the compiled file.
+            %
+            %   Errors: diffkin:io_error (no compiled file), diffkin:xml_syntax,
+            %   diffkin:urdf_cycle, diffkin:urdf_two_parents, diffkin:urdf_missing_link,
+            %   diffkin:duplicate_name, diffkin:not_in_chain (listing the candidates),
+            %   diffkin:unsupported_joint, diffkin:zero_axis, diffkin:bad_mimic,
+            %   diffkin:bad_limits, diffkin:wrong_type.
+            if nargin < 2
+                base = '';
+            end
+            if nargin < 3
+                tip = '';
+            end
+            if nargin < 4
+                source = '<urdf>';
+            end
+            spec = diffkin.internal.readUrdf(diffkin.internal.textArg(text, 'fromUrdf: text'), ...
+                                             diffkin.internal.textArg(base, 'fromUrdf: base'), ...
+                                             diffkin.internal.textArg(tip, 'fromUrdf: tip'), ...
+                                             diffkin.internal.textArg(source, 'fromUrdf: source'));
+            robot = diffkin.Robot(spec, 'auto');
+        end
+
+        function robot = fromModel(model, source, baseDir)
+            % FROMMODEL  A robot from a model already parsed by diffkin.internal.parseJson.
+            if nargin < 2
+                source = '<model>';
+            end
+            if nargin < 3
+                baseDir = '';
+            end
+            robot = diffkin.Robot(diffkin.internal.readModel(model, source, baseDir), 'auto');
+        end
+
+        function names = models()
+            % MODELS  The names of the built-in models, sorted: each loads with
+            %   diffkin.Robot.load(name). They are the files of the repository's models/
+            %   folder, or of the folder named by the environment variable DIFFKIN_MODELS_DIR.
+            files = dir(fullfile(diffkin.Robot.modelsFolder(), '*.json'));
+            names = sort(cellfun(@(f) f(1:end - 5), {files.name}, 'UniformOutput', false));
+        end
+    end
+
+    methods (Static, Access = private)
+        function folder = modelsFolder()
+            folder = getenv('DIFFKIN_MODELS_DIR');
+            if isempty(folder)
+                here = fileparts(mfilename('fullpath'));  % matlab/+diffkin
+                folder = fullfile(fileparts(fileparts(here)), 'models');
+            end
+        end
+
+        function id = choice(id, ids, code, where)
+            id = diffkin.internal.textArg(id, where);
+            if ~any(strcmp(id, ids))
+                diffkin.internal.raise(code, sprintf('%s: expected %s, got ''%s''', where, ...
+                                                    strjoin(strcat('''', ids, ''''), ' or '), id));
+            end
+        end
+
+        function options = options(args, defaults, where)
+            % Name-value pairs over defaults; names are case-insensitive.
+            if mod(numel(args), 2) ~= 0
+                diffkin.internal.raise('wrong_type', sprintf('%s: expected name-value pairs', where));
+            end
+            options = defaults;
+            names = fieldnames(defaults);
+            for k = 1:2:numel(args)
+                name = diffkin.internal.textArg(args{k}, sprintf('%s: option name', where));
+                match = find(strcmpi(names, name), 1);
+                if isempty(match)
+                    diffkin.internal.raise('unknown_field', sprintf('%s: unknown option ''%s''; expected %s', ...
+                                                                   where, name, strjoin(names', ', ')));
+                end
+                options.(names{match}) = args{k + 1};
+            end
+        end
+
+        function [table, types, info] = dhJoints(rows)
+            % A struct array of DH joints (the fields of a model file's) as a table.
+            n = numel(rows);
+            for required = {'type', 'a', 'alpha', 'd', 'theta'}
+                if ~isfield(rows, required{1})
+                    diffkin.internal.raise('missing_field', sprintf('fromDh: rows: expected a field "%s", got none', ...
+                                                                   required{1}));
+                end
+            end
+            unknown = setdiff(fieldnames(rows), {'type', 'a', 'alpha', 'd', 'theta', 'name', 'limits', 'mimic'});
+            if ~isempty(unknown)
+                diffkin.internal.raise('unknown_field', sprintf('fromDh: rows: unknown field "%s"', unknown{1}));
+            end
+            table = zeros(n, 4);
+            fields = {'a', 'alpha', 'd', 'theta'};
+            for i = 1:n
+                for k = 1:4
+                    table(i, k) = diffkin.internal.checkMatrix(rows(i).(fields{k}), [1, 1], ...
+                                                               sprintf('fromDh: rows(%d).%s', i, fields{k}));
+                end
+            end
+            types = {rows.type};
+            info = rows;
+        end
+
+        function [entries, labels] = jointEntries(info, n, where)
+            % Joint information given as a struct array, as diffkin.internal.applyJointInfo takes it.
+            if ~isstruct(info) || numel(info) ~= n
+                diffkin.internal.raise('wrong_shape', sprintf('%s: expected a struct array of %d joints, got %s', ...
+                                                             where, n, diffkin.internal.describe(info)));
+            end
+            labels = arrayfun(@(k) sprintf('joint %d', k), 1:n, 'UniformOutput', false);
+            entries = struct('name', cell(1, n), 'limits', [], 'mimic', []);
+            names = cell(1, n);
+            for i = 1:n
+                if isfield(info, 'name') && ~isempty(info(i).name)
+                    names{i} = diffkin.internal.textArg(info(i).name, sprintf('%s: joint %d: name', where, i));
+                end
+                entries(i).name = names{i};
+                if isfield(info, 'limits') && ~isempty(info(i).limits)
+                    entries(i).limits = diffkin.internal.checkMatrix(reshape(info(i).limits, 1, []), ...
+                        [1, 2], sprintf('%s: joint %d: limits', where, i));
+                end
+            end
+            if ~isfield(info, 'mimic')
+                return
+            end
+            for i = 1:n
+                mimic = info(i).mimic;
+                if isempty(mimic)
+                    continue
+                end
+                at = sprintf('%s: joint %d: mimic', where, i);
+                if ~isstruct(mimic) || ~isfield(mimic, 'joint')
+                    diffkin.internal.raise('missing_field', sprintf('%s: expected a struct with a field "joint"', at));
+                end
+                leader = mimic.joint;
+                if ischar(leader) || isa(leader, 'string')
+                    leader = find(strcmp(names, char(leader)), 1);
+                    if isempty(leader)
+                        diffkin.internal.raise('bad_mimic', sprintf('%s: no joint is named "%s"', at, char(mimic.joint)));
+                    end
+                end
+                entry = struct('joint', leader, 'multiplier', 1, 'offset', 0);
+                for key = {'multiplier', 'offset'}
+                    if isfield(mimic, key{1})
+                        entry.(key{1}) = diffkin.internal.checkMatrix(mimic.(key{1}), [1, 1], [at, '.', key{1}]);
+                    end
+                end
+                entries(i).mimic = entry;
+            end
+        end
+    end
+end
