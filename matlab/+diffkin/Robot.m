@@ -1,30 +1,30 @@
 classdef Robot
-% ROBOT  A serial manipulator: forward kinematics and the space, body and hybrid Jacobians.
-%
-%   A robot is T(q) = Base * T_chain(q) * Tool, compiled from DH rows, PoE screws, a model
-%   file or a URDF into the canonical chain of spec/CONVENTIONS.md section 6.3. It never
-%   changes: withBaseTool, withJointInfo, withName and withBackend return new robots.
-%
-%   Making one:
-%     robot = diffkin.Robot.load('ur5')                          a built-in model (models/)
-%     robot = diffkin.Robot.load('arm.json')                     a model file (section 8)
-%     robot = diffkin.Robot.load('ur5.urdf', 'base_link', 'tool0')   a URDF chain
-%     robot = diffkin.Robot.fromDh(rows, 'Convention', 'modified')   rows [a alpha d theta]
-%     robot = diffkin.Robot.fromPoe(screws, M, 'Form', 'body')   screws n-by-6 (omega, v)
-%
-%   Using it (q in rad, m for prismatic joints; a vector of Dof values, or an N-by-Dof
-%   matrix of N configurations):
-%     T_w_e = robot.fk(q)                        4-by-4, or 4-by-4-by-N
-%     J = robot.jacobian(q, frame, order)        6-by-Dof, or 6-by-Dof-by-N
-%     poses = robot.frames(q)                    4-by-4-by-(ChainSize + 1)
-%
-%   frame is 'space' (default), 'body' or 'hybrid' (MATLAB's geometricJacobian); order is
-%   'wv' (default, rows [omega; v]) or 'vw'. Errors are MATLAB errors whose identifier is
-%   'diffkin:<code>' with the codes of spec/CONVENTIONS.md section 9.
-%
-%   Backend: 'compiled' evaluates fk and jacobian in the C++ library through diffkin_mex
-%   (built by scripts/setup octave); 'm' in this package's M code. Both give the same
-%   values to 1e-12; a robot takes 'compiled' when the file is on the path.
+    % ROBOT  A serial manipulator: forward kinematics and the space, body and hybrid Jacobians.
+    %
+    %   A robot is T(q) = Base * T_chain(q) * Tool, compiled from DH rows, PoE screws, a model
+    %   file or a URDF into the canonical chain of spec/CONVENTIONS.md section 6.3. It never
+    %   changes: withBaseTool, withJointInfo, withName and withBackend return new robots.
+    %
+    %   Making one:
+    %     robot = diffkin.Robot.load('ur5')                          a built-in model (models/)
+    %     robot = diffkin.Robot.load('arm.json')                     a model file (section 8)
+    %     robot = diffkin.Robot.load('ur5.urdf', 'base_link', 'tool0')   a URDF chain
+    %     robot = diffkin.Robot.fromDh(rows, 'Convention', 'modified')   rows [a alpha d theta]
+    %     robot = diffkin.Robot.fromPoe(screws, M, 'Form', 'body')   screws n-by-6 (omega, v)
+    %
+    %   Using it (q in rad, m for prismatic joints; a vector of Dof values, or an N-by-Dof
+    %   matrix of N configurations):
+    %     T_w_e = robot.fk(q)                        4-by-4, or 4-by-4-by-N
+    %     J = robot.jacobian(q, frame, order)        6-by-Dof, or 6-by-Dof-by-N
+    %     poses = robot.frames(q)                    4-by-4-by-(ChainSize + 1)
+    %
+    %   frame is 'space' (default), 'body' or 'hybrid' (MATLAB's geometricJacobian); order is
+    %   'wv' (default, rows [omega; v]) or 'vw'. Errors are MATLAB errors whose identifier is
+    %   'diffkin:<code>' with the codes of spec/CONVENTIONS.md section 9.
+    %
+    %   Backend: 'compiled' evaluates fk and jacobian in the C++ library through diffkin_mex
+    %   (built by scripts/setup octave); 'm' in this package's M code. Both give the same
+    %   values to 1e-12; a robot takes 'compiled' when the file is on the path.
 
     properties (SetAccess = private)
         Name = ''        % the robot's name ('' when none was given)
@@ -47,6 +47,7 @@ classdef Robot
     end
 
     methods (Access = private)
+
         function obj = Robot(spec, backend)
             obj.Spec = spec;
             obj.Chain = diffkin.internal.chainOf(spec);
@@ -62,14 +63,19 @@ classdef Robot
             obj.Pitches = spec.pitch;
             obj = obj.withBackend(backend);
         end
+
     end
 
     methods
+
         function T_w_e = fk(obj, q)
             % FK  End-effector pose T_w_e(q): 4-by-4, or 4-by-4-by-N for an N-by-Dof q.
             %
             %   Errors: diffkin:wrong_type, diffkin:q_shape, diffkin:non_finite.
             if obj.Id ~= 0
+                if ~isa(q, 'double') || issparse(q)  % diffkin_mex takes full double arrays
+                    q = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+                end
                 try
                     T_w_e = diffkin_mex('fk', obj.Id, q);
                 catch err
@@ -110,6 +116,9 @@ classdef Robot
                 order = diffkin.internal.textArg(order, 'order');
             end
             if obj.Id ~= 0
+                if ~isa(q, 'double') || issparse(q)  % diffkin_mex takes full double arrays
+                    q = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+                end
                 try
                     [J, T_w_e] = diffkin_mex('jacobian', obj.Id, q, frame, order);
                 catch err
@@ -139,7 +148,7 @@ classdef Robot
             [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
             if isBatch && size(q, 1) ~= 1
                 diffkin.internal.raise('q_shape', sprintf(['frames: expected one configuration ', ...
-                                      '(%d joint values), got %d'], obj.Dof, size(q, 1)));
+                                                           '(%d joint values), got %d'], obj.Dof, size(q, 1)));
             end
             poses = diffkin.chain.frames(obj.Chain, q);
         end
@@ -257,7 +266,7 @@ classdef Robot
                 end
             elseif strcmp(backend, 'compiled') && ~available
                 diffkin.internal.raise('io_error', ['backend: the compiled file diffkin_mex is not ', ...
-                                      'on the path; build it with "scripts/setup octave"']);
+                                                    'on the path; build it with "scripts/setup octave"']);
             end
             robot = obj;
             robot.Backend = backend;
@@ -304,9 +313,11 @@ classdef Robot
                         obj.Limits(k, 2));
             end
         end
+
     end
 
     methods (Access = private)
+
         function W = homeFrames(obj)
             % The world poses of the joint frames with all chain values zero, then T(0).
             F = obj.Spec.F;
@@ -328,15 +339,18 @@ classdef Robot
         end
 
         function reregister(obj, err)
-            % After "clear mex" or loading a saved robot, diffkin_mex has forgotten Id.
+            % After "clear mex" or loading a saved robot, diffkin_mex has forgotten Id;
+            % any other error is the caller's.
             if ~strcmp(err.identifier, 'diffkin:unregistered')
-                rethrow(err);
+                diffkin.internal.rethrowMex(err);
             end
-            diffkin_mex('register', obj.mexChain(), obj.Id);
+            diffkin.internal.callMex('register', obj.mexChain(), obj.Id);
         end
+
     end
 
     methods (Static)
+
         function robot = fromDh(rows, varargin)
             % FROMDH  A robot from Denavit-Hartenberg rows (spec/CONVENTIONS.md 6.2).
             %
@@ -353,8 +367,9 @@ classdef Robot
             %   Errors: diffkin:empty_chain, diffkin:wrong_shape, diffkin:wrong_type,
             %   diffkin:non_finite, diffkin:unknown_convention, diffkin:unknown_joint_type,
             %   diffkin:not_rigid, and those of withJointInfo.
-            options = diffkin.Robot.options(varargin, struct('Convention', 'standard', ...
-                'Types', [], 'Base', eye(4), 'Tool', eye(4), 'Name', '', 'Backend', 'auto'), 'fromDh');
+            defaults = struct('Convention', 'standard', 'Types', [], 'Base', eye(4), 'Tool', eye(4), ...
+                              'Name', '', 'Backend', 'auto');
+            options = diffkin.Robot.options(varargin, defaults, 'fromDh');
             convention = diffkin.Robot.choice(options.Convention, {'standard', 'modified'}, ...
                                               'unknown_convention', 'fromDh: Convention');
             if isstruct(rows)
@@ -369,8 +384,8 @@ classdef Robot
                 end
                 if ~iscell(types) || numel(types) ~= size(table, 1)
                     diffkin.internal.raise('wrong_shape', sprintf(['fromDh: Types: expected a cell ', ...
-                                          'array of %d joint types, one per row, got %s'], ...
-                                          size(table, 1), diffkin.internal.describe(types)));
+                                                                   'array of %d joint types, one per row, got %s'], ...
+                                                                  size(table, 1), diffkin.internal.describe(types)));
                 end
                 info = [];
             end
@@ -378,12 +393,14 @@ classdef Robot
             if n == 0
                 diffkin.internal.raise('empty_chain', 'fromDh: rows: expected at least one joint, got none');
             end
-            prismatic = false(1, n);
-            for i = 1:n
-                type = diffkin.Robot.choice(types{i}, {'revolute', 'prismatic'}, 'unknown_joint_type', ...
-                                            sprintf('fromDh: joint %d: type', i));
-                prismatic(i) = strcmp(type, 'prismatic');
+            known = cellfun('isclass', types, 'char');
+            known(known) = ismember(types(known), {'revolute', 'prismatic'});
+            if ~all(known)
+                i = find(~known, 1);
+                diffkin.Robot.choice(types{i}, {'revolute', 'prismatic'}, 'unknown_joint_type', ...
+                                     sprintf('fromDh: joint %d: type', i));
             end
+            prismatic = strcmp(types, 'prismatic');
             base = diffkin.internal.checkRigid(options.Base, 'fromDh: Base');
             tool = diffkin.internal.checkRigid(options.Tool, 'fromDh: Tool');
             spec = diffkin.internal.compileDh(table(:, 1)', table(:, 2)', table(:, 3)', ...
@@ -412,7 +429,7 @@ classdef Robot
             %   diffkin:unknown_form, diffkin:bad_screw_axis, diffkin:bad_prismatic_axis,
             %   diffkin:not_rigid.
             options = diffkin.Robot.options(varargin, struct('Form', 'space', 'Base', eye(4), ...
-                'Tool', eye(4), 'Name', '', 'Backend', 'auto'), 'fromPoe');
+                                                             'Tool', eye(4), 'Name', '', 'Backend', 'auto'), 'fromPoe');
             form = diffkin.Robot.choice(options.Form, {'space', 'body'}, 'unknown_form', 'fromPoe: Form');
             screws = diffkin.internal.checkMatrix(screws, [NaN, 6], 'fromPoe: screws');
             if isempty(screws)
@@ -456,7 +473,7 @@ classdef Robot
                 names = diffkin.Robot.models();
                 if ~any(strcmp(names, path))
                     diffkin.internal.raise('io_error', sprintf(['%s: no such file or built-in model; ', ...
-                                          'built-in models: %s'], path, strjoin(names, ', ')));
+                                                                'built-in models: %s'], path, strjoin(names, ', ')));
                 end
                 path = fullfile(diffkin.Robot.modelsFolder(), [path, '.json']);
                 [folder, ~, extension] = fileparts(path);
@@ -541,9 +558,11 @@ classdef Robot
             files = dir(fullfile(diffkin.Robot.modelsFolder(), '*.json'));
             names = sort(cellfun(@(f) f(1:end - 5), {files.name}, 'UniformOutput', false));
         end
+
     end
 
     methods (Static, Access = private)
+
         function folder = modelsFolder()
             folder = getenv('DIFFKIN_MODELS_DIR');
             if isempty(folder)
@@ -556,7 +575,7 @@ classdef Robot
             id = diffkin.internal.textArg(id, where);
             if ~any(strcmp(id, ids))
                 diffkin.internal.raise(code, sprintf('%s: expected %s, got ''%s''', where, ...
-                                                    strjoin(strcat('''', ids, ''''), ' or '), id));
+                                                     strjoin(strcat('''', ids, ''''), ' or '), id));
             end
         end
 
@@ -572,7 +591,7 @@ classdef Robot
                 match = find(strcmpi(names, name), 1);
                 if isempty(match)
                     diffkin.internal.raise('unknown_field', sprintf('%s: unknown option ''%s''; expected %s', ...
-                                                                   where, name, strjoin(names', ', ')));
+                                                                    where, name, strjoin(names', ', ')));
                 end
                 options.(names{match}) = args{k + 1};
             end
@@ -584,7 +603,7 @@ classdef Robot
             for required = {'type', 'a', 'alpha', 'd', 'theta'}
                 if ~isfield(rows, required{1})
                     diffkin.internal.raise('missing_field', sprintf('fromDh: rows: expected a field "%s", got none', ...
-                                                                   required{1}));
+                                                                    required{1}));
                 end
             end
             unknown = setdiff(fieldnames(rows), {'type', 'a', 'alpha', 'd', 'theta', 'name', 'limits', 'mimic'});
@@ -607,7 +626,7 @@ classdef Robot
             % Joint information given as a struct array, as diffkin.internal.applyJointInfo takes it.
             if ~isstruct(info) || numel(info) ~= n
                 diffkin.internal.raise('wrong_shape', sprintf('%s: expected a struct array of %d joints, got %s', ...
-                                                             where, n, diffkin.internal.describe(info)));
+                                                              where, n, diffkin.internal.describe(info)));
             end
             labels = arrayfun(@(k) sprintf('joint %d', k), 1:n, 'UniformOutput', false);
             entries = struct('name', cell(1, n), 'limits', [], 'mimic', []);
@@ -619,7 +638,7 @@ classdef Robot
                 entries(i).name = names{i};
                 if isfield(info, 'limits') && ~isempty(info(i).limits)
                     entries(i).limits = diffkin.internal.checkMatrix(reshape(info(i).limits, 1, []), ...
-                        [1, 2], sprintf('%s: joint %d: limits', where, i));
+                                                                     [1, 2], sprintf('%s: joint %d: limits', where, i));
                 end
             end
             if ~isfield(info, 'mimic')
@@ -638,7 +657,8 @@ classdef Robot
                 if ischar(leader) || isa(leader, 'string')
                     leader = find(strcmp(names, char(leader)), 1);
                     if isempty(leader)
-                        diffkin.internal.raise('bad_mimic', sprintf('%s: no joint is named "%s"', at, char(mimic.joint)));
+                        message = sprintf('%s: no joint is named "%s"', at, char(mimic.joint));
+                        diffkin.internal.raise('bad_mimic', message);
                     end
                 end
                 entry = struct('joint', leader, 'multiplier', 1, 'offset', 0);
@@ -650,5 +670,6 @@ classdef Robot
                 entries(i).mimic = entry;
             end
         end
+
     end
 end

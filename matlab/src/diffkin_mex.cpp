@@ -54,6 +54,12 @@ struct Failure {
 
 /// "a 3-by-5 double", as diffkin.internal.describe writes it.
 std::string describe(const mxArray* a) {
+  if (mxIsChar(a) && mxGetM(a) == 1) {
+    char* chars = mxArrayToString(a);
+    std::string s = std::string("the text '") + (chars ? chars : "") + "'";
+    mxFree(chars);
+    return s;
+  }
   std::ostringstream out;
   out << "a ";
   const mwSize* dims = mxGetDimensions(a);
@@ -157,16 +163,18 @@ diffkin::Order order_of(const mxArray* a) {
   fail("unknown_order", "order: expected 'wv' or 'vw', got the text '" + id + "'");
 }
 
-/// The configurations of q, as diffkin.internal.checkQ reads them: a vector of dof values
-/// (N = 0 here: one configuration) or an N-by-dof matrix; finite, checked with the same
-/// messages.
+/// How many configurations q holds, as diffkin.internal.checkQ reads it: kOne for a vector
+/// of dof values, else N for an N-by-dof matrix (N may be 0); its values finite, checked
+/// with the same messages.
+constexpr std::size_t kOne = static_cast<std::size_t>(-1);
+
 std::size_t configurations(const mxArray* q, const Entry& e) {
   const int dof = e.robot->dof();
   if (!mxIsDouble(q) || mxIsComplex(q) || mxIsSparse(q)) fail("wrong_type", "q: expected real joint values, got " + describe(q));
   const std::size_t rows = mxGetM(q), cols = mxGetN(q);
-  std::size_t N = 0;
+  std::size_t N = kOne;
   if (mxGetNumberOfDimensions(q) == 2 && (rows == 1 || cols == 1) && rows * cols == static_cast<std::size_t>(dof)) {
-    N = 0;
+    N = kOne;
   } else if (mxGetNumberOfDimensions(q) == 2 && cols == static_cast<std::size_t>(dof)) {
     N = rows;
   } else {
@@ -178,8 +186,8 @@ std::size_t configurations(const mxArray* q, const Entry& e) {
   for (std::size_t k = 0; k < count; ++k) {
     if (std::isfinite(values[k])) continue;
     std::ostringstream msg;
-    const std::size_t row = k % rows, joint = N == 0 ? k : k / rows;
-    if (N == 0) {
+    const std::size_t row = k % rows, joint = N == kOne ? k : k / rows;
+    if (N == kOne) {
       msg << "q(" << joint + 1 << ") (joint " << joint + 1 << ", \"" << e.names[joint] << "\")";
     } else {
       msg << "q(" << row + 1 << ", " << joint + 1 << ") (configuration " << row + 1 << ", joint " << joint + 1
@@ -225,7 +233,7 @@ void fk(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   Entry& e = entry(prhs[1]);
   const std::size_t N = configurations(prhs[2], e);
   const int dof = e.robot->dof();
-  if (N == 0) {
+  if (N == kOne) {
     plhs[0] = pose_out(e.robot->fk(Eigen::Map<const Eigen::VectorXd>(mxGetPr(prhs[2]), dof), *e.ws));
     return;
   }
@@ -243,7 +251,7 @@ void jacobian(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   const diffkin::Order order = order_of(prhs[4]);
   const std::size_t N = configurations(prhs[2], e);
   const int dof = e.robot->dof();
-  if (N == 0) {
+  if (N == kOne) {
     plhs[0] = mxCreateDoubleMatrix(6, dof, mxREAL);
     Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>> J(mxGetPr(plhs[0]), 6, dof);
     e.robot->jacobian(Eigen::Map<const Eigen::VectorXd>(mxGetPr(prhs[2]), dof), frame, *e.ws, J, order);

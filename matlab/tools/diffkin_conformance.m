@@ -1,17 +1,17 @@
 function diffkin_conformance(mode)
-% DIFFKIN_CONFORMANCE  The conformance runner of spec/CONVENTIONS.md section 11, in Octave.
-%
-%   diffkin_conformance('')        reads one request {"model": ..., "q": [[...], ...]} on
-%                                  standard input, writes the results (T, J_space, J_body,
-%                                  J_hybrid per configuration, order wv) or
-%                                  {"error": {"code", "message"}} on standard output, and
-%                                  exits with status 0 or 1;
-%   diffkin_conformance('--lines') answers every input line, a JSON string whose value is a
-%                                  request's text, with one line {"status", "response"}.
-%
-%   spec/conformance/run octave calls it. The robots are evaluated by the package's M code
-%   (backend 'm'), one configuration at a time; URDF files are read by the compiled file.
-%   Numbers are written with %.17g (diffkin.internal.toJson).
+    % DIFFKIN_CONFORMANCE  The conformance runner of spec/CONVENTIONS.md section 11, in Octave.
+    %
+    %   diffkin_conformance('')        reads one request {"model": ..., "q": [[...], ...]} on
+    %                                  standard input, writes the results (T, J_space, J_body,
+    %                                  J_hybrid per configuration, order wv) or
+    %                                  {"error": {"code", "message"}} on standard output, and
+    %                                  exits with status 0 or 1;
+    %   diffkin_conformance('--lines') answers every input line, a JSON string whose value is a
+    %                                  request's text, with one line {"status", "response"}.
+    %
+    %   spec/conformance/run octave calls it. The robots are evaluated by the package's M code
+    %   (backend 'm'), one configuration at a time; URDF files are read by the compiled file.
+    %   Numbers are written with %.17g (diffkin.internal.toJson).
 
     if strcmp(mode, '--lines')
         while true
@@ -40,7 +40,7 @@ function text = lineRequest(line)
 end
 
 function [response, status] = respond(request)
-% The response to the request text that request() gives, and the exit status.
+    % The response to the request text that request() gives, and the exit status.
     try
         response = struct('results', {results(request())});
         status = 0;
@@ -88,7 +88,7 @@ function q = jointValues(node, dof, k)
     end
     if numel(node) ~= dof
         diffkin.internal.raise('q_shape', sprintf('%s: expected %d joint values, got %d', where, dof, ...
-                                                 numel(node)));
+                                                  numel(node)));
     end
     if ~all(cellfun(@(x) isnumeric(x) && isscalar(x), node))
         diffkin.internal.raise('wrong_type', sprintf('%s: expected numbers', where));
@@ -97,6 +97,6 @@ function q = jointValues(node, dof, k)
     bad = find(~isfinite(q), 1);
     if ~isempty(bad)
         diffkin.internal.raise('non_finite', sprintf(['%s[%d]: expected a finite joint value, got a ', ...
-                              'number that overflows a double'], where, bad - 1));
+                                                      'number that overflows a double'], where, bad - 1));
     end
 end

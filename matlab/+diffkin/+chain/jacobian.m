@@ -1,17 +1,17 @@
 function [J, T_w_e] = jacobian(chain, q, frame, order)
-% JACOBIAN  The 6-by-dof geometric Jacobian of one configuration, and the pose T_w_e.
-%
-%   [J, T_w_e] = diffkin.chain.jacobian(chain, q, frame, order)
-%
-%   chain: robot.chain(); q: chain.dof finite joint values (rad, m for prismatic joints),
-%   not checked; frame: 'space' (Js), 'body' (Jb) or 'hybrid' (world-aligned at the end
-%   effector); order: 'wv' (rows omega, v) or 'vw' (spec/CONVENTIONS.md sections 2 and 4).
-%   Column i of Js is (z, o x z + h z) for a revolute or screw joint with axis z through o
-%   and pitch h, (0, z) for a prismatic one; Jh = [I 0; -[p] I] Js and Jb = [R' 0; 0 R'] Jh.
-%   A follower's column, times its multiplier, adds to its leader's (section 6.5). For
-%   MATLAB Function blocks (fixed size); diffkin.Robot's jacobian checks q and takes batches.
-%
-%   Errors: diffkin:unknown_frame, diffkin:unknown_order.
+    % JACOBIAN  The 6-by-dof geometric Jacobian of one configuration, and the pose T_w_e.
+    %
+    %   [J, T_w_e] = diffkin.chain.jacobian(chain, q, frame, order)
+    %
+    %   chain: robot.chain(); q: chain.dof finite joint values (rad, m for prismatic joints),
+    %   not checked; frame: 'space' (Js), 'body' (Jb) or 'hybrid' (world-aligned at the end
+    %   effector); order: 'wv' (rows omega, v) or 'vw' (spec/CONVENTIONS.md sections 2 and 4).
+    %   Column i of Js is (z, o x z + h z) for a revolute or screw joint with axis z through o
+    %   and pitch h, (0, z) for a prismatic one; Jh = [I 0; -[p] I] Js and Jb = [R' 0; 0 R'] Jh.
+    %   A follower's column, times its multiplier, adds to its leader's (section 6.5). For
+    %   MATLAB Function blocks (fixed size); diffkin.Robot's jacobian checks q and takes batches.
+    %
+    %   Errors: diffkin:unknown_frame, diffkin:unknown_order.
 
     [W, T_w_e] = diffkin.chain.walk(chain, q);
     n = size(W, 3);
@@ -25,8 +25,9 @@ function [J, T_w_e] = jacobian(chain, q, frame, order)
             a = z;
             b = T_w_e(1:3, 4) - o;
         otherwise
-            diffkin.internal.raise('unknown_frame', sprintf(['frame: expected ''space'', ', ...
-                                  '''body'' or ''hybrid'', got %s'], diffkin.internal.describe(frame)));
+            message = sprintf('frame: expected ''space'', ''body'' or ''hybrid'', got %s', ...
+                              diffkin.internal.describe(frame));
+            diffkin.internal.raise('unknown_frame', message);
     end
     moment = [a(2, :) .* b(3, :) - a(3, :) .* b(2, :)
               a(3, :) .* b(1, :) - a(1, :) .* b(3, :)
@@ -49,6 +50,6 @@ function [J, T_w_e] = jacobian(chain, q, frame, order)
             J = [J_v; J_w];
         otherwise
             diffkin.internal.raise('unknown_order', sprintf('order: expected ''wv'' or ''vw'', got %s', ...
-                                                           diffkin.internal.describe(order)));
+                                                            diffkin.internal.describe(order)));
     end
 end

@@ -1,21 +1,21 @@
 function [J, T_w_e] = jacobianBatch(chain, Q, frame, order)
-% JACOBIANBATCH  Jacobians of N configurations, 6-by-dof-by-N, vectorised over them.
-%
-%   [J, T_w_e] = diffkin.chain.jacobianBatch(chain, Q, frame, order); Q: N-by-dof finite
-%   joint values, not checked; frame and order as in diffkin.chain.jacobian, whose columns
-%   this computes for all configurations with element-wise operations on 3-by-N-by-n
-%   arrays. T_w_e: the poses, 4-by-4-by-N.
-%
-%   Errors: diffkin:unknown_frame, diffkin:unknown_order.
+    % JACOBIANBATCH  Jacobians of N configurations, 6-by-dof-by-N, vectorised over them.
+    %
+    %   [J, T_w_e] = diffkin.chain.jacobianBatch(chain, Q, frame, order); Q: N-by-dof finite
+    %   joint values, not checked; frame and order as in diffkin.chain.jacobian, whose columns
+    %   this computes for all configurations with element-wise operations on 3-by-N-by-n
+    %   arrays. T_w_e: the poses, 4-by-4-by-N.
+    %
+    %   Errors: diffkin:unknown_frame, diffkin:unknown_order.
 
     isBody = strcmp(frame, 'body');
     if ~isBody && ~strcmp(frame, 'space') && ~strcmp(frame, 'hybrid')
         diffkin.internal.raise('unknown_frame', sprintf(['frame: expected ''space'', ''body'' ', ...
-                              'or ''hybrid'', got %s'], diffkin.internal.describe(frame)));
+                                                         'or ''hybrid'', got %s'], diffkin.internal.describe(frame)));
     end
     if ~strcmp(order, 'wv') && ~strcmp(order, 'vw')
         diffkin.internal.raise('unknown_order', sprintf('order: expected ''wv'' or ''vw'', got %s', ...
-                                                       diffkin.internal.describe(order)));
+                                                        diffkin.internal.describe(order)));
     end
     [Z, O, T3] = diffkin.chain.walkBatch(chain, Q);
     N = size(Q, 1);

@@ -1,5 +1,5 @@
 function T = unstack(T3)
-% UNSTACK  The 4-by-4-by-N poses of the 3N-by-4 stacked rows of diffkin.chain.walkBatch.
+    % UNSTACK  The 4-by-4-by-N poses of the 3N-by-4 stacked rows of diffkin.chain.walkBatch.
 
     N = size(T3, 1) / 3;
     T = zeros(4, 4, N);

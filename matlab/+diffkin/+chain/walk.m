@@ -1,14 +1,14 @@
 function [W, T_w_e] = walk(chain, q)
-% WALK  The joint frames and the end-effector pose of one configuration.
-%
-%   [W, T_w_e] = diffkin.chain.walk(chain, q)
-%
-%   chain: robot.chain(); q: chain.dof finite joint values (rad, m for prismatic joints).
-%   W(:, :, i) is the world pose T_w_ji of joint frame i (z along joint i's axis, origin on
-%   it) and T_w_e the end-effector pose: T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_(n+1)
-%   (spec/CONVENTIONS.md section 6.3), each F_i J_i(q_i) formed first for all joints at
-%   once, then multiplied in turn. Fixed-size and allocation-bounded, for MATLAB Function
-%   blocks; does not check q (diffkin.Robot's methods do).
+    % WALK  The joint frames and the end-effector pose of one configuration.
+    %
+    %   [W, T_w_e] = diffkin.chain.walk(chain, q)
+    %
+    %   chain: robot.chain(); q: chain.dof finite joint values (rad, m for prismatic joints).
+    %   W(:, :, i) is the world pose T_w_ji of joint frame i (z along joint i's axis, origin on
+    %   it) and T_w_e the end-effector pose: T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_(n+1)
+    %   (spec/CONVENTIONS.md section 6.3), each F_i J_i(q_i) formed first for all joints at
+    %   once, then multiplied in turn. Fixed-size and allocation-bounded, for MATLAB Function
+    %   blocks; does not check q (diffkin.Robot's methods do).
 
     value = chain.multiplier .* reshape(q(chain.column), 1, []) + chain.offset;
     n = numel(value);

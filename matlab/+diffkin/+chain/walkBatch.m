@@ -1,11 +1,11 @@
 function [Z, O, T3] = walkBatch(chain, Q)
-% WALKBATCH  Joint axes, joint origins and end-effector poses of N configurations at once.
-%
-%   [Z, O, T3] = diffkin.chain.walkBatch(chain, Q), Q: N-by-dof finite joint values.
-%   The N poses are walked together, stacked: T3 is 3N-by-4, rows 3k-2 .. 3k the top three
-%   rows [R p] of configuration k, so that a fixed transform F_i is one product T3 * F_i for
-%   all of them and a joint's turn and slide are element-wise. Z(:, i) and O(:, i) (3N-by-1,
-%   stacked alike) are joint i's world axis and origin; T3 ends as the end-effector poses.
+    % WALKBATCH  Joint axes, joint origins and end-effector poses of N configurations at once.
+    %
+    %   [Z, O, T3] = diffkin.chain.walkBatch(chain, Q), Q: N-by-dof finite joint values.
+    %   The N poses are walked together, stacked: T3 is 3N-by-4, rows 3k-2 .. 3k the top three
+    %   rows [R p] of configuration k, so that a fixed transform F_i is one product T3 * F_i for
+    %   all of them and a joint's turn and slide are element-wise. Z(:, i) and O(:, i) (3N-by-1,
+    %   stacked alike) are joint i's world axis and origin; T3 ends as the end-effector poses.
 
     N = size(Q, 1);
     n = numel(chain.column);

@@ -1,16 +1,17 @@
 classdef CompiledRobot < handle
-% COMPILEDROBOT  Keeps a robot registered in the compiled file for as long as it is used.
-%
-%   A diffkin.Robot on the compiled path holds one of these (shared by its copies); when
-%   the last copy is gone the robot is released from diffkin_mex.
+    % COMPILEDROBOT  Keeps a robot registered in the compiled file for as long as it is used.
+    %
+    %   A diffkin.Robot on the compiled path holds one of these (shared by its copies); when
+    %   the last copy is gone the robot is released from diffkin_mex.
 
     properties (SetAccess = private)
         Id = 0  % the robot's number in diffkin_mex
     end
 
     methods
+
         function obj = CompiledRobot(chain)
-            obj.Id = diffkin_mex('register', chain);
+            obj.Id = diffkin.internal.callMex('register', chain);
         end
 
         function delete(obj)
@@ -18,5 +19,6 @@ classdef CompiledRobot < handle
                 diffkin_mex('release', obj.Id);
             end
         end
+
     end
 end

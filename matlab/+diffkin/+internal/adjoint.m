@@ -1,5 +1,5 @@
 function Ad = adjoint(T)
-% ADJOINT  Ad_T = [R 0; [p]R R] of a rigid transform T (not checked; spec/CONVENTIONS.md 2).
+    % ADJOINT  Ad_T = [R 0; [p]R R] of a rigid transform T (not checked; spec/CONVENTIONS.md 2).
 
     R = T(1:3, 1:3);
     p = T(1:3, 4);

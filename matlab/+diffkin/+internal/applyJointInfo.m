@@ -1,16 +1,16 @@
 function spec = applyJointInfo(spec, info, labels, prefix)
-% APPLYJOINTINFO  A robot description with names, limits and mimics (spec/CONVENTIONS.md 6.5).
-%
-%   spec = diffkin.internal.applyJointInfo(spec, info, labels, prefix)
-%
-%   info: one struct per chain joint with fields name ('' for joint<i>), limits ([] for
-%   none, else [lower, upper] in rad or m) and mimic ([] or a struct with joint, the
-%   1-based chain index of the leader, multiplier and offset); labels: what messages call
-%   each joint ('dh.joints[2]', 'joint 3'). The checks are those of the other languages.
-%
-%   Errors: diffkin:duplicate_name, diffkin:bad_limits, diffkin:bad_mimic (a leader that is
-%   out of range, the joint itself or a follower), diffkin:non_finite (multiplier, offset),
-%   each naming the joint.
+    % APPLYJOINTINFO  A robot description with names, limits and mimics (spec/CONVENTIONS.md 6.5).
+    %
+    %   spec = diffkin.internal.applyJointInfo(spec, info, labels, prefix)
+    %
+    %   info: one struct per chain joint with fields name ('' for joint<i>), limits ([] for
+    %   none, else [lower, upper] in rad or m) and mimic ([] or a struct with joint, the
+    %   1-based chain index of the leader, multiplier and offset); labels: what messages call
+    %   each joint ('dh.joints[2]', 'joint 3'). The checks are those of the other languages.
+    %
+    %   Errors: diffkin:duplicate_name, diffkin:bad_limits, diffkin:bad_mimic (a leader that is
+    %   out of range, the joint itself or a follower), diffkin:non_finite (multiplier, offset),
+    %   each naming the joint.
 
     n = numel(spec.types);
     names = cell(1, n);
@@ -23,7 +23,7 @@ function spec = applyJointInfo(spec, info, labels, prefix)
         before = find(strcmp(names(1:i - 1), id), 1);
         if ~isempty(before)
             diffkin.internal.raise('duplicate_name', sprintf('%s: the name is already used by %s', ...
-                                                            where, labels{before}));
+                                                             where, labels{before}));
         end
         names{i} = id;
         lower = -Inf;
@@ -34,7 +34,7 @@ function spec = applyJointInfo(spec, info, labels, prefix)
         end
         if isnan(lower) || isnan(upper) || lower > upper
             diffkin.internal.raise('bad_limits', sprintf('%s: limits: expected lower <= upper, got [%.15g, %.15g]', ...
-                                                        where, lower, upper));
+                                                         where, lower, upper));
         end
         leader = 0;
         multiplier = 1;
@@ -44,17 +44,17 @@ function spec = applyJointInfo(spec, info, labels, prefix)
             leader = mimic.joint;
             if leader < 1 || leader > n || leader == i || leader ~= round(leader)
                 diffkin.internal.raise('bad_mimic', sprintf(['%s: mimics joint index %g, which is ', ...
-                                      'not another joint of the chain'], where, leader));
+                                                             'not another joint of the chain'], where, leader));
             end
             if ~isempty(info(leader).mimic)
                 diffkin.internal.raise('bad_mimic', sprintf('%s: mimics %s, which is itself a follower', ...
-                                                           where, labels{leader}));
+                                                            where, labels{leader}));
             end
             multiplier = mimic.multiplier;
             offset = mimic.offset;
             if ~isfinite(multiplier) || ~isfinite(offset)
                 diffkin.internal.raise('non_finite', sprintf(['%s: mimic multiplier and offset must ', ...
-                                      'be finite, got %g and %g'], where, multiplier, offset));
+                                                              'be finite, got %g and %g'], where, multiplier, offset));
             end
         end
         spec.joints(i) = struct('name', id, 'lower', lower, 'upper', upper, 'leader', leader, ...

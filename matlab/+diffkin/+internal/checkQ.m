@@ -1,16 +1,16 @@
 function [q, isBatch] = checkQ(q, dof, names)
-% CHECKQ  Joint values for one configuration (a vector of dof) or N (an N-by-dof matrix).
-%
-%   [q, isBatch] = diffkin.internal.checkQ(q, dof, names) returns q as a double row (one
-%   configuration) or an N-by-dof double matrix (isBatch); names: the joint names, for
-%   messages. A robot with one joint takes an N-by-1 column as N configurations.
-%
-%   Errors: diffkin:wrong_type (not real numbers), diffkin:q_shape, diffkin:non_finite
-%   (naming the configuration and the joint).
+    % CHECKQ  Joint values for one configuration (a vector of dof) or N (an N-by-dof matrix).
+    %
+    %   [q, isBatch] = diffkin.internal.checkQ(q, dof, names) returns q as a double row (one
+    %   configuration) or an N-by-dof double matrix (isBatch); names: the joint names, for
+    %   messages. A robot with one joint takes an N-by-1 column as N configurations.
+    %
+    %   Errors: diffkin:wrong_type (not real numbers), diffkin:q_shape, diffkin:non_finite
+    %   (naming the configuration and the joint).
 
     if ~isnumeric(q) || ~isreal(q)
         diffkin.internal.raise('wrong_type', sprintf('q: expected real joint values, got %s', ...
-                                                    diffkin.internal.describe(q)));
+                                                     diffkin.internal.describe(q)));
     end
     if isvector(q) && numel(q) == dof
         isBatch = false;
@@ -20,8 +20,8 @@ function [q, isBatch] = checkQ(q, dof, names)
         q = full(double(q));
     else
         diffkin.internal.raise('q_shape', sprintf(['q: expected %d joint values (a vector), or ', ...
-                              'an N-by-%d matrix of N configurations, got %s'], dof, dof, ...
-                              diffkin.internal.describe(q)));
+                                                   'an N-by-%d matrix of N configurations, got %s'], dof, dof, ...
+                                                  diffkin.internal.describe(q)));
     end
     if ~all(isfinite(q(:)))
         [k, j] = find(~isfinite(q), 1);
@@ -31,6 +31,6 @@ function [q, isBatch] = checkQ(q, dof, names)
             where = sprintf('q(%d) (joint %d, "%s")', j, j, names{j});
         end
         diffkin.internal.raise('non_finite', sprintf('%s: expected a finite joint value, got %g', ...
-                                                    where, q(k, j)));
+                                                     where, q(k, j)));
     end
 end

@@ -1,15 +1,15 @@
 function spec = compileDh(a, alpha, d, theta, prismatic, convention, base, tool)
-% COMPILEDH  The canonical chain of a DH table (spec/CONVENTIONS.md sections 6.2 and 6.3).
-%
-%   spec = diffkin.internal.compileDh(a, alpha, d, theta, prismatic, convention, base, tool)
-%
-%   a, alpha, d, theta: 1-by-n finite parameters (m, rad), prismatic: 1-by-n logical,
-%   convention: 'standard' or 'modified', base and tool: checked rigid 4-by-4 transforms.
-%   With C_i the link transform of row i (Rz(theta) Tz(d) Tx(a) Rx(alpha), standard, or
-%   Rx(alpha) Tx(a) Rz(theta) Tz(d), modified):
-%       standard: F_1 = base, F_i = C_(i-1), F_(n+1) = C_n tool, L_i = C_i;
-%       modified: F_1 = base C_1, F_i = C_i, F_(n+1) = tool, L_i = I,
-%   so that frames(q) are the DH frames. The caller checks the parameters.
+    % COMPILEDH  The canonical chain of a DH table (spec/CONVENTIONS.md sections 6.2 and 6.3).
+    %
+    %   spec = diffkin.internal.compileDh(a, alpha, d, theta, prismatic, convention, base, tool)
+    %
+    %   a, alpha, d, theta: 1-by-n finite parameters (m, rad), prismatic: 1-by-n logical,
+    %   convention: 'standard' or 'modified', base and tool: checked rigid 4-by-4 transforms.
+    %   With C_i the link transform of row i (Rz(theta) Tz(d) Tx(a) Rx(alpha), standard, or
+    %   Rx(alpha) Tx(a) Rz(theta) Tz(d), modified):
+    %       standard: F_1 = base, F_i = C_(i-1), F_(n+1) = C_n tool, L_i = C_i;
+    %       modified: F_1 = base C_1, F_i = C_i, F_(n+1) = tool, L_i = I,
+    %   so that frames(q) are the DH frames. The caller checks the parameters.
 
     n = numel(a);
     C = zeros(4, 4, n);

@@ -1,10 +1,10 @@
 function available = compiled()
-% COMPILED  Whether the compiled file diffkin_mex (URDF reader and fast path) can be called.
-%
-%   available = diffkin.internal.compiled() looks for diffkin_mex on the path and, where it
-%   is not, in build/octave of the repository that holds this package (where
-%   scripts/setup octave builds it), which it then adds to the path. The answer is kept
-%   until the next "clear functions".
+    % COMPILED  Whether the compiled file diffkin_mex (URDF reader and fast path) can be called.
+    %
+    %   available = diffkin.internal.compiled() looks for diffkin_mex on the path and, where it
+    %   is not, in build/octave of the repository that holds this package (where
+    %   scripts/setup octave builds it), which it then adds to the path. The answer is kept
+    %   until the next "clear functions".
 
     persistent known
     if isempty(known)

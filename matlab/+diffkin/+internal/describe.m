@@ -1,5 +1,5 @@
 function text = describe(x)
-% DESCRIBE  What a value is, for error messages: "a 3-by-1 double", "the char 'craig'".
+    % DESCRIBE  What a value is, for error messages: "a 3-by-1 double", "the char 'craig'".
 
     if ischar(x) && (isrow(x) || isempty(x))
         text = sprintf('the text ''%s''', x);

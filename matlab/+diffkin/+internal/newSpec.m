@@ -1,15 +1,15 @@
 function spec = newSpec(F, L, types, pitch, base, tool)
-% NEWSPEC  The description of a robot that diffkin.Robot is made from.
-%
-%   spec = diffkin.internal.newSpec(F, L, types, pitch, base, tool): the canonical chain
-%   T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_(n+1) of spec/CONVENTIONS.md section 6.3 (F:
-%   4-by-4-by-(n+1)), the link frames' offsets L_i (4-by-4-by-n, section 6.6), each joint's
-%   type ('revolute', 'prismatic' or 'screw') and pitch (m/rad), and the base and tool
-%   transforms, with default joint information: names joint1, joint2, ..., no limits, no
-%   followers (section 6.5).
+    % NEWSPEC  The description of a robot that diffkin.Robot is made from.
+    %
+    %   spec = diffkin.internal.newSpec(F, L, types, pitch, base, tool): the canonical chain
+    %   T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_(n+1) of spec/CONVENTIONS.md section 6.3 (F:
+    %   4-by-4-by-(n+1)), the link frames' offsets L_i (4-by-4-by-n, section 6.6), each joint's
+    %   type ('revolute', 'prismatic' or 'screw') and pitch (m/rad), and the base and tool
+    %   transforms, with default joint information: names joint1, joint2, ..., no limits, no
+    %   followers (section 6.5).
 
     n = numel(types);
-    names = arrayfun(@(k) sprintf('joint%d', k), 1:n, 'UniformOutput', false);
+    names = mat2cell(sprintf('joint%d', 1:n), 1, 6 + floor(log10((1:n) + 0.5)));  % 'joint', digits
     spec.F = F;
     spec.L = L;
     spec.types = types;

@@ -1,22 +1,22 @@
 function value = parseJson(text, source)
-% PARSEJSON  Strict JSON (RFC 8259) into values that keep every JSON type apart.
-%
-%   value = diffkin.internal.parseJson(text, source)
-%
-%   An object becomes a scalar struct with fields 'keys' (1-by-K cell of char) and
-%   'values' (1-by-K cell), in the order of the text; an array a 1-by-K cell (cell(1, 0)
-%   when empty); a string a char row; a number a double (an overflowing one, such as 1e999,
-%   is +-Inf, for the model reader to report as non_finite with its field); true and false
-%   logical scalars; null an empty double. The built-in jsondecode is not used: it accepts
-%   NaN and Infinity tokens and duplicate keys, renames keys, and cannot tell [1] from 1.
-%
-%   Errors: diffkin:json_syntax for text that is not one well-formed JSON value (empty,
-%   truncated, trailing text, NaN or Infinity, a duplicate key), naming source, line and
-%   column.
+    % PARSEJSON  Strict JSON (RFC 8259) into values that keep every JSON type apart.
+    %
+    %   value = diffkin.internal.parseJson(text, source)
+    %
+    %   An object becomes a scalar struct with fields 'keys' (1-by-K cell of char) and
+    %   'values' (1-by-K cell), in the order of the text; an array a 1-by-K cell (cell(1, 0)
+    %   when empty); a string a char row; a number a double (an overflowing one, such as 1e999,
+    %   is +-Inf, for the model reader to report as non_finite with its field); true and false
+    %   logical scalars; null an empty double. The built-in jsondecode is not used: it accepts
+    %   NaN and Infinity tokens and duplicate keys, renames keys, and cannot tell [1] from 1.
+    %
+    %   Errors: diffkin:json_syntax for text that is not one well-formed JSON value (empty,
+    %   truncated, trailing text, NaN or Infinity, a duplicate key), naming source, line and
+    %   column.
 
     if ~ischar(text)
         diffkin.internal.raise('wrong_type', sprintf('%s: expected JSON text, got a %s', ...
-                                                    source, class(text)));
+                                                     source, class(text)));
     end
     text = reshape(text, 1, []);
     control = find(text < 32 & text ~= 9 & text ~= 10 & text ~= 13, 1);
@@ -55,8 +55,8 @@ function [value, k] = parseValue(state, k, depth)
         syntaxError(state.text, state.source, numel(state.text) + 1, ...
                     'the text ends where a value was expected');
     end
-    if depth > 200
-        syntaxError(state.text, state.source, state.starts(k), 'nested more than 200 levels deep');
+    if depth > 64  % two calls a level: Octave's max_recursion_depth is 256
+        syntaxError(state.text, state.source, state.starts(k), 'nested more than 64 levels deep');
     end
     token = state.tokens{k};
     switch state.first(k)
@@ -197,8 +197,8 @@ function s = unquote(token)
 end
 
 function c = codePoint(code)
-% The character of a Unicode code point: UTF-8 bytes in Octave, whose char holds bytes;
-% UTF-16 code units in MATLAB.
+    % The character of a Unicode code point: UTF-8 bytes in Octave, whose char holds bytes;
+    % UTF-16 code units in MATLAB.
     if ~exist('OCTAVE_VERSION', 'builtin')
         if code < 65536
             c = char(code);
@@ -246,5 +246,5 @@ function syntaxError(text, source, at, reason)
         column = at - breaks(end);
     end
     diffkin.internal.raise('json_syntax', sprintf('%s: not well-formed JSON at line %d, column %d: %s', ...
-                                                 source, line, column, reason));
+                                                  source, line, column, reason));
 end

@@ -1,18 +1,18 @@
 function spec = readModel(model, source, baseDir)
-% READMODEL  The robot description of a parsed model object (spec/CONVENTIONS.md section 8).
-%
-%   spec = diffkin.internal.readModel(model, source, baseDir)
-%
-%   model: a value of diffkin.internal.parseJson; source: what messages call it (a file
-%   name, '<stdin> model'), '' for none; baseDir: the folder a relative urdf.path resolves
-%   against ('' for the working folder). The checks and their order are those of the C++
-%   and Java readers: unknown fields, types, shapes and finiteness field by field, then the
-%   description (screws, rigid transforms), then names, limits and mimics. With
-%   "angle_unit": "deg" the DH angles and the limits and mimic offsets of revolute joints
-%   are converted to radians.
-%
-%   Errors: every model code of section 9, the message naming the source and the field path
-%   (for example 'arm.json: dh.joints[2].alpha: expected a number, got a string "1.0"').
+    % READMODEL  The robot description of a parsed model object (spec/CONVENTIONS.md section 8).
+    %
+    %   spec = diffkin.internal.readModel(model, source, baseDir)
+    %
+    %   model: a value of diffkin.internal.parseJson; source: what messages call it (a file
+    %   name, '<stdin> model'), '' for none; baseDir: the folder a relative urdf.path resolves
+    %   against ('' for the working folder). The checks and their order are those of the C++
+    %   and Java readers: unknown fields, types, shapes and finiteness field by field, then the
+    %   description (screws, rigid transforms), then names, limits and mimics. With
+    %   "angle_unit": "deg" the DH angles and the limits and mimic offsets of revolute joints
+    %   are converted to radians.
+    %
+    %   Errors: every model code of section 9, the message naming the source and the field path
+    %   (for example 'arm.json: dh.joints[2].alpha: expected a number, got a string "1.0"').
 
     root = struct('source', source, 'path', '');
     requireObject(model, root, {'name', 'source', 'angle_unit', 'dh', 'poe', 'urdf', 'base', 'tool'});
@@ -104,7 +104,7 @@ function spec = readPoe(poe, where, angleScale, base, tool)
     joints = requireArray(joints, jointsAt);
     if numel(joints) ~= numel(rows)
         failAt(jointsAt, 'wrong_shape', sprintf('expected %d entries, one per screw, got %d', ...
-                                              numel(rows), numel(joints)));
+                                                numel(rows), numel(joints)));
     end
     for i = 1:numel(joints)
         requireObject(joints{i}, item(jointsAt, i), {'name', 'limits', 'mimic'});
@@ -143,7 +143,7 @@ function yes = isAbsolute(path)
 end
 
 function spec = jointFields(spec, rows, where, angleScale)
-% Names, limits and mimics from one object per chain joint (DH rows or poe.joints).
+    % Names, limits and mimics from one object per chain joint (DH rows or poe.joints).
     n = numel(rows);
     info = struct('name', cell(1, n), 'limits', [], 'mimic', []);
     givenNames = cell(1, n);
@@ -266,7 +266,7 @@ end
 function id = choice(id, ids, code, where)
     if ~any(strcmp(id, ids))
         failAt(where, code, sprintf('expected %s, got "%s"', ...
-                                  strjoin(strcat('"', ids, '"'), ' or '), id));
+                                    strjoin(strcat('"', ids, '"'), ' or '), id));
     end
 end
 
@@ -293,7 +293,7 @@ function requireObject(node, where, allowed)
     unknown = find(~ismember(node.keys, allowed), 1);
     if ~isempty(unknown)
         failAt(where, 'unknown_field', sprintf('unknown field "%s"; expected only %s', ...
-                                             node.keys{unknown}, strjoin(sort(allowed), ', ')));
+                                               node.keys{unknown}, strjoin(sort(allowed), ', ')));
     end
 end
 
@@ -305,7 +305,7 @@ function items = requireArray(node, where)
 end
 
 function s = kind(node)
-% The JSON type of a value, for messages.
+    % The JSON type of a value, for messages.
     if isstruct(node)
         s = 'an object';
     elseif iscell(node)
@@ -341,7 +341,7 @@ function root = rootOf(where)
 end
 
 function s = label(where)
-% "source: path", or "source: (top level)"; without a source, the path alone.
+    % "source: path", or "source: (top level)"; without a source, the path alone.
     s = where.path;
     if isempty(s)
         s = '(top level)';

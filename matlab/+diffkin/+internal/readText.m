@@ -1,9 +1,9 @@
 function text = readText(path, where)
-% READTEXT  The whole content of a text file (UTF-8), as a char row.
-%
-%   text = diffkin.internal.readText(path, where); where names the file in messages.
-%
-%   Errors: diffkin:io_error when it cannot be read.
+    % READTEXT  The whole content of a text file (UTF-8), as a char row.
+    %
+    %   text = diffkin.internal.readText(path, where); where names the file in messages.
+    %
+    %   Errors: diffkin:io_error when it cannot be read.
 
     if isfolder(path)
         diffkin.internal.raise('io_error', sprintf('%s: cannot read %s: it is a folder', where, path));

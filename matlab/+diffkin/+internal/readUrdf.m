@@ -1,22 +1,22 @@
 function spec = readUrdf(text, base, tip, source)
-% READURDF  The chain of a URDF between two links (spec/CONVENTIONS.md section 6.4).
-%
-%   spec = diffkin.internal.readUrdf(text, base, tip, source); base and tip: link names,
-%   '' for the root and the only leaf; source names the text in messages. Octave has no XML
-%   reader, so the URDF is parsed by the C++ library (cpp/include/diffkin/urdf.hpp) in the
-%   compiled file diffkin_mex, which returns the chain's fixed transforms, link offsets,
-%   joint types, names, limits and mimics.
-%
-%   Errors: diffkin:io_error without the compiled file, and the URDF codes of section 9
-%   (xml_syntax, urdf_cycle, not_in_chain, ...) from the C++ reader.
+    % READURDF  The chain of a URDF between two links (spec/CONVENTIONS.md section 6.4).
+    %
+    %   spec = diffkin.internal.readUrdf(text, base, tip, source); base and tip: link names,
+    %   '' for the root and the only leaf; source names the text in messages. Octave has no XML
+    %   reader, so the URDF is parsed by the C++ library (cpp/include/diffkin/urdf.hpp) in the
+    %   compiled file diffkin_mex, which returns the chain's fixed transforms, link offsets,
+    %   joint types, names, limits and mimics.
+    %
+    %   Errors: diffkin:io_error without the compiled file, and the URDF codes of section 9
+    %   (xml_syntax, urdf_cycle, not_in_chain, ...) from the C++ reader.
 
     if ~diffkin.internal.compiled()
-        diffkin.internal.raise('io_error', sprintf(['%s: reading URDF needs the compiled file ', ...
-                              'diffkin_mex, which is not on the path: build it with ', ...
-                              '"scripts/setup octave" (build/octave) or see docs/getting-started/matlab.md'], ...
-                              source));
+        message = ['%s: reading URDF needs the compiled file diffkin_mex, which is not on the ', ...
+                   'path: build it with "scripts/setup octave" (into build/octave), or see ', ...
+                   'docs/getting-started/matlab.md'];
+        diffkin.internal.raise('io_error', sprintf(message, source));
     end
-    chain = diffkin_mex('urdf', text, base, tip, source);
+    chain = diffkin.internal.callMex('urdf', text, base, tip, source);
     n = numel(chain.types);
     spec = diffkin.internal.newSpec(chain.F, chain.L, chain.types, chain.pitch, eye(4), eye(4));
     spec.name = chain.name;

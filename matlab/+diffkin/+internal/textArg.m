@@ -1,7 +1,7 @@
 function s = textArg(x, where)
-% TEXTARG  A char row from a char row or a MATLAB string scalar; where names it in errors.
-%
-%   Errors: diffkin:wrong_type for anything else.
+    % TEXTARG  A char row from a char row or a MATLAB string scalar; where names it in errors.
+    %
+    %   Errors: diffkin:wrong_type for anything else.
 
     if isa(x, 'string') && isscalar(x)
         s = char(x);
@@ -9,6 +9,6 @@ function s = textArg(x, where)
         s = reshape(x, 1, []);
     else
         diffkin.internal.raise('wrong_type', sprintf('%s: expected text, got %s', where, ...
-                                                    diffkin.internal.describe(x)));
+                                                     diffkin.internal.describe(x)));
     end
 end

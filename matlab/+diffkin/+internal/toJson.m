@@ -1,14 +1,14 @@
 function text = toJson(value)
-% TOJSON  JSON text of a value, numbers with full precision.
-%
-%   text = diffkin.internal.toJson(value)
-%
-%   A scalar struct becomes an object (its fields in order), a cell array an array, a char
-%   row a string, a logical scalar true or false, a numeric scalar a number, and a numeric
-%   matrix a list of its rows (row-major, as spec/CONVENTIONS.md section 1 stores
-%   matrices). Numbers are written with %.17g, which round-trips every double; jsonencode
-%   is not used because it rounds values below 1e-15 to 0. Non-finite numbers are refused:
-%   JSON has no token for them.
+    % TOJSON  JSON text of a value, numbers with full precision.
+    %
+    %   text = diffkin.internal.toJson(value)
+    %
+    %   A scalar struct becomes an object (its fields in order), a cell array an array, a char
+    %   row a string, a logical scalar true or false, a numeric scalar a number, and a numeric
+    %   matrix a list of its rows (row-major, as spec/CONVENTIONS.md section 1 stores
+    %   matrices). Numbers are written with %.17g, which round-trips every double; jsonencode
+    %   is not used because it rounds values below 1e-15 to 0. Non-finite numbers are refused:
+    %   JSON has no token for them.
 
     if isstruct(value)
         names = fieldnames(value);
@@ -35,7 +35,7 @@ function text = toJson(value)
         text = ['[', strjoin(rows, ', '), ']'];
     else
         diffkin.internal.raise('wrong_type', sprintf('toJson: cannot write a %s of size %s', ...
-                                                    class(value), mat2str(size(value))));
+                                                     class(value), mat2str(size(value))));
     end
 end
 
