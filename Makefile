@@ -7,7 +7,7 @@
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors bench
+.PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples test-octave docs setup vectors bench bench-octave
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -15,7 +15,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-consumer docs
+test: test-cpp test-python test-examples test-conformance test-java test-consumer test-octave docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -40,6 +40,20 @@ test-conformance: setup
 
 test-java:
 	if [ -f java/pom.xml ]; then cd java && mvn -q -B test; fi
+
+# The MATLAB/Octave package (matlab/): its tests with the compiled file and in pure M, the
+# conformance check, and the linters (MISS_HIT as MATLAB and as Octave, its style, and the
+# functions one of the two lacks).
+OCTAVE := octave-cli --no-history --quiet -p matlab -p matlab/tests
+test-octave:
+	scripts/setup octave
+	$(OCTAVE) --eval "exit(run_tests() > 0)"
+	DIFFKIN_NO_COMPILED=1 $(OCTAVE) --eval "exit(run_tests() > 0)"
+	python3 spec/conformance/check.py octave
+	.venv/bin/mh_lint --matlab 2020b matlab
+	.venv/bin/mh_lint --octave 7.2 matlab
+	.venv/bin/mh_style --matlab 2020b matlab
+	python3 matlab/tools/check_functions.py matlab
 
 test-consumer:
 	scripts/setup system

@@ -41,19 +41,21 @@ classdef Robot
 
     properties (Access = private)
         Spec             % the description (diffkin.internal.newSpec)
-        Chain            % diffkin.internal.chainOf(Spec)
-        Id = 0           % the robot's number in diffkin_mex, 0 on the M path
-        Keeper = []      % the diffkin.internal.CompiledRobot that keeps Id registered
+        % What fk and jacobian read, in one property (each property read costs a method
+        % call's time in Octave): id, the robot's number in diffkin_mex (0 on the M path),
+        % chain (diffkin.internal.chainOf(Spec)) and names (JointNames, for messages).
+        Hot = struct('id', 0, 'chain', [], 'names', {{}})
+        Keeper = []      % the diffkin.internal.CompiledRobot that keeps Hot.id registered
     end
 
     methods (Access = private)
 
         function obj = Robot(spec, backend)
             obj.Spec = spec;
-            obj.Chain = diffkin.internal.chainOf(spec);
+            chain = diffkin.internal.chainOf(spec);
             independent = [spec.joints.leader] == 0;
             obj.Name = spec.name;
-            obj.Dof = obj.Chain.dof;
+            obj.Dof = chain.dof;
             obj.ChainSize = numel(spec.types);
             obj.JointNames = {spec.joints(independent).name};
             obj.Limits = [[spec.joints(independent).lower]', [spec.joints(independent).upper]'];
@@ -61,6 +63,7 @@ classdef Robot
             obj.Tool = spec.tool;
             obj.JointTypes = spec.types;
             obj.Pitches = spec.pitch;
+            obj.Hot = struct('id', 0, 'chain', chain, 'names', {obj.JointNames});
             obj = obj.withBackend(backend);
         end
 
@@ -72,23 +75,20 @@ classdef Robot
             % FK  End-effector pose T_w_e(q): 4-by-4, or 4-by-4-by-N for an N-by-Dof q.
             %
             %   Errors: diffkin:wrong_type, diffkin:q_shape, diffkin:non_finite.
-            if obj.Id ~= 0
-                if ~isa(q, 'double') || issparse(q)  % diffkin_mex takes full double arrays
-                    q = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
-                end
+            hot = obj.Hot;
+            if hot.id ~= 0
                 try
-                    T_w_e = diffkin_mex('fk', obj.Id, q);
+                    T_w_e = diffkin_mex('fk', hot.id, q);
                 catch err
-                    obj.reregister(err);
-                    T_w_e = diffkin_mex('fk', obj.Id, q);
+                    T_w_e = obj.retry(err, 'fk', q);
                 end
                 return
             end
-            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            [q, isBatch] = diffkin.internal.checkQ(q, hot.chain.dof, hot.names);
             if isBatch
-                T_w_e = diffkin.chain.fkBatch(obj.Chain, q);
+                T_w_e = diffkin.chain.fkBatch(hot.chain, q);
             else
-                T_w_e = diffkin.chain.fk(obj.Chain, q);
+                T_w_e = diffkin.chain.fk(hot.chain, q);
             end
         end
 
@@ -107,31 +107,34 @@ classdef Robot
             %   diffkin:q_shape, diffkin:non_finite.
             if nargin < 3
                 frame = 'space';
-            elseif ~ischar(frame)
-                frame = diffkin.internal.textArg(frame, 'frame');
             end
             if nargin < 4
                 order = 'wv';
-            elseif ~ischar(order)
-                order = diffkin.internal.textArg(order, 'order');
             end
-            if obj.Id ~= 0
-                if ~isa(q, 'double') || issparse(q)  % diffkin_mex takes full double arrays
-                    q = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
-                end
+            hot = obj.Hot;
+            if hot.id ~= 0
                 try
-                    [J, T_w_e] = diffkin_mex('jacobian', obj.Id, q, frame, order);
+                    if nargout > 1
+                        [J, T_w_e] = diffkin_mex('jacobian', hot.id, q, frame, order);
+                    else
+                        J = diffkin_mex('jacobian', hot.id, q, frame, order);
+                    end
                 catch err
-                    obj.reregister(err);
-                    [J, T_w_e] = diffkin_mex('jacobian', obj.Id, q, frame, order);
+                    [J, T_w_e] = obj.retry(err, 'jacobian', q, frame, order);
                 end
                 return
             end
-            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            if ~ischar(frame)
+                frame = diffkin.internal.textArg(frame, 'frame');
+            end
+            if ~ischar(order)
+                order = diffkin.internal.textArg(order, 'order');
+            end
+            [q, isBatch] = diffkin.internal.checkQ(q, hot.chain.dof, hot.names);
             if isBatch
-                [J, T_w_e] = diffkin.chain.jacobianBatch(obj.Chain, q, frame, order);
+                [J, T_w_e] = diffkin.chain.jacobianBatch(hot.chain, q, frame, order);
             else
-                [J, T_w_e] = diffkin.chain.jacobian(obj.Chain, q, frame, order);
+                [J, T_w_e] = diffkin.chain.jacobian(hot.chain, q, frame, order);
             end
         end
 
@@ -150,7 +153,7 @@ classdef Robot
                 diffkin.internal.raise('q_shape', sprintf(['frames: expected one configuration ', ...
                                                            '(%d joint values), got %d'], obj.Dof, size(q, 1)));
             end
-            poses = diffkin.chain.frames(obj.Chain, q);
+            poses = diffkin.chain.frames(obj.Hot.chain, q);
         end
 
         function S = screws(obj, form)
@@ -270,12 +273,51 @@ classdef Robot
             end
             robot = obj;
             robot.Backend = backend;
-            robot.Id = 0;
+            robot.Hot.id = 0;
             robot.Keeper = [];
             if strcmp(backend, 'compiled')
                 robot.Keeper = diffkin.internal.CompiledRobot(robot.mexChain());
-                robot.Id = robot.Keeper.Id;
+                robot.Hot.id = robot.Keeper.Id;
             end
+        end
+
+        function f = jacobianFunction(obj, frame, order)
+            % JACOBIANFUNCTION  A function handle f with f(q) = robot.jacobian(q, frame, order).
+            %
+            %   On the compiled path it calls diffkin_mex directly, without the method call
+            %   and property reads of robot.jacobian (in Octave, each costs about what the
+            %   compiled Jacobian itself takes): for loops over many single configurations.
+            %   It keeps the robot registered while it exists; errors keep their
+            %   identifiers, their messages start with "diffkin_mex: " in Octave. After
+            %   "clear mex" make a new one. On the M path it calls robot.jacobian.
+            %
+            %   Errors: diffkin:unknown_frame, diffkin:unknown_order (when it is made).
+            if nargin < 2
+                frame = 'space';
+            end
+            if nargin < 3
+                order = 'wv';
+            end
+            frame = diffkin.Robot.choice(frame, {'space', 'body', 'hybrid'}, 'unknown_frame', 'frame');
+            order = diffkin.Robot.choice(order, {'wv', 'vw'}, 'unknown_order', 'order');
+            if obj.Hot.id == 0
+                f = @(q) obj.jacobian(q, frame, order);
+                return
+            end
+            id = obj.Hot.id;
+            keeper = obj.Keeper;  % passed along, unused, so that the registration lives as long as f
+            f = @(q) diffkin_mex('jacobian', id, q, frame, order, keeper);
+        end
+
+        function f = fkFunction(obj)
+            % FKFUNCTION  A function handle f with f(q) = robot.fk(q), as jacobianFunction.
+            if obj.Hot.id == 0
+                f = @(q) obj.fk(q);
+                return
+            end
+            id = obj.Hot.id;
+            keeper = obj.Keeper;
+            f = @(q) diffkin_mex('fk', id, q, keeper);
         end
 
         function info = jointInfo(obj)
@@ -297,7 +339,7 @@ classdef Robot
             %   diffkin.chain.jacobian and diffkin.chain.frames: a parameter of a MATLAB
             %   Function block (docs/getting-started/matlab.md). Fields: see
             %   diffkin.internal.chainOf.
-            chain = obj.Chain;
+            chain = obj.Hot.chain;
         end
 
         function disp(obj)
@@ -338,13 +380,26 @@ classdef Robot
                            'multiplier', [spec.joints.multiplier], 'offset', [spec.joints.offset]);
         end
 
-        function reregister(obj, err)
-            % After "clear mex" or loading a saved robot, diffkin_mex has forgotten Id;
-            % any other error is the caller's.
-            if ~strcmp(err.identifier, 'diffkin:unregistered')
+        function varargout = retry(obj, err, operation, q, varargin)
+            % A compiled call that failed once, made again where the failure was not the
+            % caller's: diffkin_mex has forgotten the robot (after "clear mex", or a robot
+            % loaded from a file), or the arguments need converting (a q that is not a full
+            % double array, a frame given as a MATLAB string). Other errors are raised.
+            varargout = cell(1, max(nargout, 1));
+            args = varargin;
+            for k = 1:numel(args)
+                if isa(args{k}, 'string')
+                    args{k} = char(args{k});
+                end
+            end
+            if strcmp(err.identifier, 'diffkin:unregistered')
+                diffkin.internal.callMex('register', obj.mexChain(), obj.Hot.id);
+            elseif isnumeric(q) && (~isa(q, 'double') || issparse(q)) && isreal(q)
+                q = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            elseif isequal(args, varargin)
                 diffkin.internal.rethrowMex(err);
             end
-            diffkin.internal.callMex('register', obj.mexChain(), obj.Id);
+            [varargout{:}] = diffkin.internal.callMex(operation, obj.Hot.id, q, args{:});
         end
 
     end

@@ -6,9 +6,12 @@
 //
 //   id = diffkin_mex('register', chain [, id])     keep a robot (diffkin.Robot's mexChain)
 //   diffkin_mex('release', id)
-//   T = diffkin_mex('fk', id, q)                   4x4, or 4x4xN for an N-by-dof q
-//   [J, T] = diffkin_mex('jacobian', id, q, frame, order)
+//   T = diffkin_mex('fk', id, q [, keeper])        4x4, or 4x4xN for an N-by-dof q
+//   [J, T] = diffkin_mex('jacobian', id, q, frame, order [, keeper])
+//                                                  (keeper, ignored: what keeps id registered
+//                                                  in the handles of robot.jacobianFunction)
 //   chain = diffkin_mex('urdf', text, base, tip, source)
+//   n = diffkin_mex('count')                       how many robots it holds (for the tests)
 //
 // Errors are MATLAB errors 'diffkin:<code>' with the codes of section 9; an id that this
 // load of the file does not know (after `clear mex`, or from a saved robot) gives
@@ -229,7 +232,7 @@ mxArray* pose_out(const Eigen::Matrix4d& T) {
 }
 
 void fk(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
-  if (nrhs != 3) fail("wrong_shape", "fk: expected (id, q)");
+  if (nrhs != 3 && nrhs != 4) fail("wrong_shape", "fk: expected (id, q)");  // a 4th: jacobianFunction's keeper
   Entry& e = entry(prhs[1]);
   const std::size_t N = configurations(prhs[2], e);
   const int dof = e.robot->dof();
@@ -245,7 +248,7 @@ void fk(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
 }
 
 void jacobian(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
-  if (nrhs != 5) fail("wrong_shape", "jacobian: expected (id, q, frame, order)");
+  if (nrhs != 5 && nrhs != 6) fail("wrong_shape", "jacobian: expected (id, q, frame, order)");  // a 6th: the keeper
   Entry& e = entry(prhs[1]);
   const diffkin::Frame frame = frame_of(prhs[3]);
   const diffkin::Order order = order_of(prhs[4]);
@@ -361,6 +364,10 @@ void dispatch(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
     return;
   }
   if (op == "urdf") return urdf(nlhs, plhs, nrhs, prhs);
+  if (op == "count") {
+    plhs[0] = mxCreateDoubleScalar(static_cast<double>(registry().size()));
+    return;
+  }
   fail("wrong_type", "diffkin_mex: unknown operation '" + op + "'");
 }
 

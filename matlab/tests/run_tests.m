@@ -16,6 +16,7 @@ function failed = run_tests(varargin)
     end
     passed = 0;
     failed = 0;
+    skipped = 0;
     started = tic;
     for f = files
         tests = feval(f{1});
@@ -25,6 +26,10 @@ function failed = run_tests(varargin)
                 tests{k}();
                 passed = passed + 1;
             catch err
+                if strcmp(err.identifier, 'test:skip')
+                    skipped = skipped + 1;
+                    continue
+                end
                 failed = failed + 1;
                 fprintf('FAIL %s: %s [%s]\n', name, err.message, err.identifier);
                 if ~isempty(err.stack)
@@ -33,5 +38,10 @@ function failed = run_tests(varargin)
             end
         end
     end
-    fprintf('octave: %d passed, %d failed (%.1f s)\n', passed, failed, toc(started));
+    backend = 'with the compiled file';
+    if ~diffkin.internal.compiled()
+        backend = 'in M alone';
+    end
+    fprintf('octave tests %s, %.0f s\n', backend, toc(started));
+    fprintf('octave: %d passed, %d failed, %d skipped\n', passed, failed, skipped);
 end

@@ -30,7 +30,7 @@ function invalidModels()
                     q = jsonGet(c, 'q');
                 end
                 q = jsonMatrix(q);
-                for backend = {'m', 'compiled'}
+                for backend = testBackends()
                     r = robot.withBackend(backend{1});
                     expectError(@() r.jacobian(q, 'hybrid'), ['diffkin:', code], '^q');
                     expectError(@() r.fk(q), ['diffkin:', code], '^q');
@@ -46,6 +46,7 @@ end
 
 function invalidUrdf()
     % The URDF texts of invalid/urdf.json, read between their base and tip links.
+    requireCompiled();
     cases = jsonGet(testData('spec/vectors/invalid/urdf.json'), 'cases');
     count = 0;
     for k = 1:numel(cases)
@@ -79,6 +80,9 @@ function longChain()
     expectTrue(robot.Dof == n, 'all joints are variables');
     [J, T] = robot.jacobian(zeros(1, n), 'hybrid');
     expectTrue(all(isfinite(J(:))) && all(isfinite(T(:))), 'finite M results');
+    if ~diffkin.internal.compiled()
+        return
+    end
     compiled = robot.withBackend('compiled');
     [J_c, T_c] = compiled.jacobian(zeros(1, n), 'hybrid');
     expectTrue(all(isfinite(J_c(:))) && all(isfinite(T_c(:))), 'finite compiled results');
@@ -88,7 +92,7 @@ end
 
 function jointValues()
     robot = diffkin.Robot.load('puma560');
-    for backend = {'m', 'compiled'}
+    for backend = testBackends()
         r = robot.withBackend(backend{1});
         expectError(@() r.fk(zeros(1, 5)), 'diffkin:q_shape', 'expected 6 joint values.*got a 1-by-5 double');
         expectError(@() r.fk(zeros(3, 5)), 'diffkin:q_shape', 'N-by-6');
@@ -110,7 +114,7 @@ end
 
 function frameAndOrder()
     robot = diffkin.Robot.load('planar2r');
-    for backend = {'m', 'compiled'}
+    for backend = testBackends()
         r = robot.withBackend(backend{1});
         for q = {[0.1, 0.2], [0.1, 0.2; 0.3, 0.4]}
             expectError(@() r.jacobian(q{1}, 'world'), 'diffkin:unknown_frame', ...
@@ -178,8 +182,14 @@ function files()
     expectError(@() diffkin.Robot.load(testPath('models')), 'diffkin:io_error', 'folder');
     expectError(@() diffkin.Robot.load(testPath('models/ur5.json'), 'base_link', 'tool0'), ...
                 'diffkin:wrong_type', 'URDF files only');
-    expectError(@() diffkin.Robot.load(testPath('spec/vectors/urdf/ur5.urdf'), 'base_link', 'nowhere'), ...
-                'diffkin:not_in_chain', 'ur5.urdf');
+    if diffkin.internal.compiled()
+        expectError(@() diffkin.Robot.load(testPath('spec/vectors/urdf/ur5.urdf'), 'base_link', 'nowhere'), ...
+                    'diffkin:not_in_chain', 'ur5.urdf');
+    else
+        expectError(@() diffkin.Robot.load(testPath('spec/vectors/urdf/ur5.urdf')), 'diffkin:io_error', ...
+                    'reading URDF needs the compiled file');
+        expectError(@() diffkin.Robot.load('ur5').withBackend('compiled'), 'diffkin:io_error', 'diffkin_mex');
+    end
     folder = tempname();
     mkdir(folder);
     cleanup = onCleanup(@() rmdir(folder, 's'));

@@ -35,6 +35,7 @@ end
 function urdfFrames()
     % frames(q) of a URDF robot are its link frames: a moving link's origin is on its joint's
     % axis, so the space Jacobian's column is (w, o x w), and the axis is fixed in the link.
+    requireCompiled();
     for file = {{'ur5.urdf', 'base_link', 'tool0'}, {'panda.urdf', 'panda_link0', 'panda_link8'}}
         robot = diffkin.Robot.load(testPath(['spec/vectors/urdf/', file{1}{1}]), file{1}{2}, file{1}{3});
         rng(3);
@@ -88,7 +89,7 @@ function mimicInAModel()
     expectTrue(strcmp(info(3).leader, 'b') && info(3).multiplier == 0.5, 'jointInfo shows the follower');
     q = [0.3, -0.7];
     full = [q, 0.5 * q(2) + 0.2];
-    for backend = {'m', 'compiled'}
+    for backend = testBackends()
         r = robot.withBackend(backend{1});
         expectClose(r.fk(q), plain.fk(full), 1e-12, [backend{1}, ' fk']);
         for frame = {'space', 'body', 'hybrid'}
@@ -106,6 +107,7 @@ end
 function mimicInUrdf()
     % j2 follows j1 (value 2 q1 + 0.1); along the chain the follower's column, times 2, adds to
     % its leader's, which the finite-difference check confirms on both paths.
+    requireCompiled();
     urdf = ['<robot name="pair"><link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>', ...
             '<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>', ...
             '<origin xyz="0 0 0.1" rpy="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/></joint>', ...
@@ -153,6 +155,7 @@ end
 function names()
     robot = diffkin.Robot.load('ur5').withName('my arm');
     expectTrue(strcmp(robot.Name, 'my arm'), 'withName');
+    requireCompiled();
     urdf = diffkin.Robot.load(testPath('spec/vectors/urdf/ur5.urdf'), 'base_link', 'tool0');
     expectTrue(strcmp(urdf.Name, 'ur5'), 'a URDF keeps its robot name');
     expectTrue(strcmp(urdf.JointNames{3}, 'elbow_joint'), 'and its joint names');

@@ -107,7 +107,7 @@ end
 
 function batchesEqualSingleCalls()
     for kind = {'standard', 'modified', 'space', 'body'}
-        for backend = {'m', 'compiled'}
+        for backend = testBackends()
             robot = randomRobot(kind{1}, 6, 13).withBackend(backend{1});
             Q = 4 * rand(9, 6) - 2;
             [J, T] = robot.jacobian(Q, 'body', 'vw');
@@ -121,6 +121,7 @@ function batchesEqualSingleCalls()
 end
 
 function compiledEqualsM()
+    requireCompiled();
     urdf = diffkin.Robot.load(testPath('spec/vectors/urdf/panda.urdf'), 'panda_link0', 'panda_link8');
     robots = {randomRobot('standard', 8, 2), randomRobot('space', 8, 2), randomRobot('body', 7, 2), ...
               urdf, diffkin.Robot.load('stanford')};

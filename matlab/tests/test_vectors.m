@@ -14,6 +14,7 @@ function mPathBatch()
 end
 
 function compiledPath()
+    requireCompiled();
     eachGroup(@(robot, Q, expected, tol, what, ~) single(robot.withBackend('compiled'), Q, expected, tol, what));
     eachGroup(@(robot, Q, expected, tol, what, ~) batch(robot.withBackend('compiled'), Q, expected, tol, what));
 end
@@ -29,7 +30,7 @@ function dhFramesEndAtTheTool()
 end
 
 function swapped(robot, Q, expected, tol, what)
-    for backend = {'m', 'compiled'}
+    for backend = testBackends()
         for frame = {'space', 'body', 'hybrid'}
             key = ['J_', frame{1}];
             J_vw = robot.withBackend(backend{1}).jacobian(Q, frame{1}, 'vw');
@@ -92,6 +93,9 @@ function groups = readGroups()
         data = testData(['spec/vectors/', f{1}]);
         fileGroups = jsonGet(data, 'groups');
         for g = 1:numel(fileGroups)
+            if jsonHas(jsonGet(fileGroups{g}, 'model'), 'urdf') && ~diffkin.internal.compiled()
+                continue  % URDF needs the compiled reader
+            end
             cases = jsonGet(fileGroups{g}, 'cases');
             N = numel(cases);
             Q = cell2mat(cellfun(@(c) jsonMatrix(jsonGet(c, 'q')), cases', 'UniformOutput', false));
@@ -110,5 +114,9 @@ function groups = readGroups()
             count = count + N;
         end
     end
-    expectTrue(count == 88, sprintf('expected the 88 cases of spec/vectors, got %d', count));
+    expected = 88;
+    if ~diffkin.internal.compiled()
+        expected = 88 - 24;  % without the URDF groups
+    end
+    expectTrue(count == expected, sprintf('expected %d cases of spec/vectors, got %d', expected, count));
 end

@@ -29,9 +29,7 @@ function [J, T_w_e] = jacobian(chain, q, frame, order)
                               diffkin.internal.describe(frame));
             diffkin.internal.raise('unknown_frame', message);
     end
-    moment = [a(2, :) .* b(3, :) - a(3, :) .* b(2, :)
-              a(3, :) .* b(1, :) - a(1, :) .* b(3, :)
-              a(1, :) .* b(2, :) - a(2, :) .* b(1, :)];
+    moment = a([2, 3, 1], :) .* b([3, 1, 2], :) - a([3, 1, 2], :) .* b([2, 3, 1], :);  % a x b
     J_w = z .* chain.turns;
     J_v = moment .* chain.turns + z .* chain.slide;
     if strcmp(frame, 'body')

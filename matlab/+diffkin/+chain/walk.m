@@ -10,7 +10,11 @@ function [W, T_w_e] = walk(chain, q)
     %   once, then multiplied in turn. Fixed-size and allocation-bounded, for MATLAB Function
     %   blocks; does not check q (diffkin.Robot's methods do).
 
-    value = chain.multiplier .* reshape(q(chain.column), 1, []) + chain.offset;
+    if chain.mimic
+        value = chain.multiplier .* reshape(q(chain.column), 1, []) + chain.offset;
+    else
+        value = reshape(q, 1, []);
+    end
     n = numel(value);
     c = reshape(cos(value .* chain.turns), 1, 1, n);
     s = reshape(sin(value .* chain.turns), 1, 1, n);

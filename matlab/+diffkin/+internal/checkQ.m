@@ -14,7 +14,7 @@ function [q, isBatch] = checkQ(q, dof, names)
     end
     if isvector(q) && numel(q) == dof
         isBatch = false;
-        q = reshape(double(q), 1, dof);
+        q = reshape(full(double(q)), 1, dof);
     elseif ismatrix(q) && size(q, 2) == dof
         isBatch = true;
         q = full(double(q));
