@@ -68,10 +68,17 @@ test-consumer:
 # modern_robotics in one run; writes docs/performance.md and its plots.
 bench:
 	scripts/setup bench
+	scripts/setup octave
 	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
 	cmake --build build/bench
 	cd java && mvn -q -B -f bench/pom.xml package
 	.venv-peers/bin/python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
+
+# The MATLAB/Octave section of docs/performance.md alone, beside this checkout's Python call.
+bench-octave:
+	scripts/setup python
+	scripts/setup octave
+	$(PYTHON) bench/report.py --octave-only
 
 vectors:
 	scripts/setup peers

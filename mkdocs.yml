@@ -62,6 +62,7 @@ nav:
       - Python: getting-started/python.md
       - C++: getting-started/cpp.md
       - Java: getting-started/java.md
+      - MATLAB and Octave: getting-started/matlab.md
       - The diffkin command: cli.md
       - Pictures: pictures.md
   - Conventions: conventions.md

@@ -1,6 +1,7 @@
 """Runs the benchmarks side by side and writes docs/performance.md with its plots.
 
     python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
+    python bench/report.py --octave-only        (make bench-octave: that section alone)
 
 `make bench` builds what this needs and calls it. The C++ binary times diffkin, Pinocchio
 and KDL in one process (Google Benchmark, medians of repetitions); bench/python/bench.py
@@ -16,6 +17,7 @@ import json
 import os
 import pathlib
 import platform
+import shutil
 import subprocess
 import sys
 
@@ -59,6 +61,85 @@ def run_java(jar: pathlib.Path) -> dict[str, float] | None:
     entry = json.loads(result.read_text())[0]
     return {"ns": entry["primaryMetric"]["score"], "error": entry["primaryMetric"]["scoreError"],
             "bytes": entry["secondaryMetrics"]["gc.alloc.rate.norm"]["score"]}
+
+
+OCTAVE_SECTION = "## MATLAB and GNU Octave"
+
+
+def run_octave() -> dict | None:
+    """bench/octave/bench.m's times (s) in GNU Octave, or None without octave-cli."""
+    if not shutil.which("octave-cli"):
+        return None
+    done = subprocess.run(["octave-cli", "--no-history", "--quiet", "-p", str(ROOT / "matlab"), "-p",
+                           str(ROOT / "build" / "octave"), str(ROOT / "bench" / "octave" / "bench.m")],
+                          capture_output=True, text=True, check=True, cwd=ROOT)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def python_ur5() -> dict[str, float]:
+    """diffkin's Python call on the robot of bench/octave/bench.m, timed as bench/python/bench.py
+    times it: the hybrid Jacobian of q = linspace(0.2, -0.6, 6), and a batch of 1000 (s)."""
+    sys.path.insert(0, str(ROOT / "bench" / "python"))
+    import bench as python_bench  # noqa: E402 (bench/python/bench.py, for its timing)
+    import numpy as np
+    import diffkin as dk
+
+    robot = dk.load(python_bench.URDF / "ur5.urdf", base="base_link", tip="tool0")
+    q = np.linspace(0.2, -0.6, robot.dof)
+    Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (1000, robot.dof))
+    return {"single": python_bench.per_call(lambda: robot.jacobian(q, "hybrid")),
+            "batch": python_bench.per_call(lambda: robot.jacobian(Q, "hybrid"), budget=0.3, repeats=5) / 1000}
+
+
+def octave_section(octave: dict | None, python: dict[str, float]) -> list[str]:
+    """The MATLAB/Octave section: the package's UR5 calls beside diffkin's Python call."""
+    lines = [OCTAVE_SECTION, "",
+             "`bench/octave/bench.m` in GNU Octave (`octave-cli`) on the UR5 URDF (`base_link` to `tool0`): the "
+             "hybrid Jacobian of one configuration per call, and per configuration for a batch of 1000, beside "
+             "diffkin's Python call of the same robot (`robot.jacobian(q, \"hybrid\")`) in the same run. The "
+             "M path is the package's own code (`robot.withBackend('m')`, and `diffkin.chain.jacobian(chain, q, "
+             "...)`, the fixed-size function of MATLAB Function blocks, without the method call); the compiled "
+             "path calls the C++ library through `diffkin_mex` (`robot.jacobian` on a compiled robot, and the "
+             "handle of `robot.jacobianFunction('hybrid')`, which skips Octave's method call and property "
+             "reads). Targets: a compiled call under 10 us, a pure-M batch under 10 us a configuration.", ""]
+    if not octave:
+        return lines + ["Not measured: `octave-cli` is missing (`scripts/setup octave`)."]
+    lines += [f"Octave {octave['octave']}.", "",
+              "| call | path | Octave | Python | Octave / Python |", "|---|---|---|---|---|"]
+    rows = [("`robot.jacobian(q, 'hybrid')`", "M", "single_m", "single"),
+            ("`diffkin.chain.jacobian(chain, q, 'hybrid', 'wv')`", "M", "single_chain", "single"),
+            ("`robot.jacobian(q, 'hybrid')`", "compiled", "single_compiled", "single"),
+            ("`J = robot.jacobianFunction('hybrid'); J(q)`", "compiled", "single_function", "single"),
+            ("`robot.jacobian(Q, 'hybrid')`, 1000 configurations, per configuration", "M", "batch1000_m", "batch"),
+            ("`robot.jacobian(Q, 'hybrid')`, 1000 configurations, per configuration", "compiled",
+             "batch1000_compiled", "batch")]
+    for call, path, key, reference in rows:
+        mine, theirs = octave[key] * 1e9, python[reference] * 1e9
+        lines.append(f"| {call} | {path} | {ns(mine)} | {ns(theirs)} | {ratio(mine, theirs, 1)} |")
+    lines += ["", f"Octave's interpreter sets the single calls' times: in this run a method call that returns a property "
+              f"(`robot.chain()`) took {ns(octave['method_call'] * 1e9)} and a property read (`robot.Dof`) "
+              f"{ns(octave['property_read'] * 1e9)}, which `robot.jacobian` pays before the compiled file starts, "
+              "and the M walk is about 25 statements of small-array arithmetic. The M batch walks the chain once "
+              "for all configurations, element-wise on 3N-by-4 stacked poses; the compiled batch is the C++ "
+              "`jacobian_batch` (SIMD across configurations, threads across cores)."]
+    return lines
+
+
+def octave_only() -> int:
+    """Measures the Octave section alone, with this Python's diffkin, and puts it into docs/performance.md."""
+    octave = run_octave()
+    section = octave_section(octave, python_ur5())
+    section.insert(2, f"Measured on {machine()}, {datetime.date.today().isoformat()} (`make bench-octave`).")
+    section.insert(3, "")
+    path = DOCS / "performance.md"
+    text = path.read_text()
+    start = text.find(OCTAVE_SECTION)
+    end = text.find("\n## ", start + 1) if start >= 0 else -1
+    body = "\n".join(section) + "\n"
+    text = text.rstrip("\n") + "\n\n" + body if start < 0 else text[:start] + body + (text[end + 1:] if end >= 0 else "")
+    path.write_text(text)
+    print(body)
+    return 0
 
 
 def machine() -> str:
@@ -136,7 +217,8 @@ def plots(cpp: dict[str, float], python_results: dict) -> None:
     figure.savefig(IMAGES / "performance-batch.png", dpi=120)
 
 
-def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | None, command: str) -> str:
+def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | None, command: str,
+         octave: dict | None = None) -> str:
     lines = ["# Performance", "",
              "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
              "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
@@ -252,6 +334,8 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
                   f"{ratio(java['ns'], cpp_ur5)} |"]
     else:
         lines.append("Not measured: the JMH jar is missing (`cd java && mvn -q -f bench/pom.xml package`).")
+    python_single = python_results["single"]["ur5"]["diffkin"]
+    lines += [""] + octave_section(octave, {"single": python_single, "batch": python_results["batch"]["ur5"]["diffkin/1000"]})
     return "\n".join(lines) + "\n"
 
 
@@ -259,14 +343,19 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cpp", required=True, help="the diffkin_bench binary")
     parser.add_argument("--python", default=sys.executable, help="a Python with diffkin and the peers")
+    parser.add_argument("--octave-only", action="store_true",
+                        help="measure the MATLAB/Octave section alone (with this Python's diffkin) and put it in the page")
+    if "--octave-only" in sys.argv:
+        return octave_only()
     args = parser.parse_args()
     command = f"python bench/report.py --cpp {args.cpp} --python {args.python}"
     cpp = run_cpp(args.cpp)
     python_results = json.loads(subprocess.run([args.python, str(ROOT / "bench" / "python" / "bench.py")],
                                                capture_output=True, text=True, check=True).stdout)
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
+    octave = run_octave()
     plots(cpp, python_results)
-    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command))
+    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command, octave))
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
     print((DOCS / "performance.md").read_text())

@@ -37,9 +37,16 @@ function [J, T_w_e] = jacobian(chain, q, frame, order)
         J_w = R' * J_w;
         J_v = R' * J_v;
     end
-    if chain.mimic
-        J_w = J_w * chain.A;
-        J_v = J_v * chain.A;
+    if chain.mimic  % a follower's column, times its multiplier, adds to its leader's
+        w = zeros(3, chain.dof);
+        v = zeros(3, chain.dof);
+        for i = 1:n
+            k = chain.column(i);
+            w(:, k) = w(:, k) + chain.multiplier(i) * J_w(:, i);
+            v(:, k) = v(:, k) + chain.multiplier(i) * J_v(:, i);
+        end
+        J_w = w;
+        J_v = v;
     end
     switch order
         case 'wv'

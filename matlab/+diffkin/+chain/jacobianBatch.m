@@ -45,8 +45,13 @@ function [J, T_w_e] = jacobianBatch(chain, Q, frame, order)
     else
         J = [J_v; J_w];
     end
-    if chain.mimic
-        J = reshape(reshape(J, 6 * N, n) * chain.A, 6, N, chain.dof);
+    if chain.mimic  % a follower's column, times its multiplier, adds to its leader's
+        chainColumns = J;
+        J = zeros(6, N, chain.dof);
+        for i = 1:n
+            k = chain.column(i);
+            J(:, :, k) = J(:, :, k) + chain.multiplier(i) * chainColumns(:, :, i);
+        end
     end
     J = permute(J, [1, 3, 2]);
     if nargout > 1

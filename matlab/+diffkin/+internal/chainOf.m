@@ -10,8 +10,6 @@ function chain = chainOf(spec)
     %     column      1-by-n entry of q that drives each joint (its leader's, for a follower)
     %     multiplier, offset   1-by-n: joint value = multiplier q(column) + offset
     %     dof, mimic  the independent joints; whether any joint follows another
-    %     A           n-by-dof: J = J_chain A adds a follower's column, times its multiplier,
-    %                 to its leader's (empty when no joint follows another)
     %     base        the base transform, the first pose of frames(q)
     %   Numbers only, fixed sizes: a MATLAB Function block takes it as a parameter.
 
@@ -31,10 +29,5 @@ function chain = chainOf(spec)
     chain.offset = [spec.joints.offset];
     chain.dof = numel(independent);
     chain.mimic = any(leader > 0);
-    chain.A = [];
-    if chain.mimic
-        chain.A = zeros(n, chain.dof);
-        chain.A(sub2ind([n, chain.dof], 1:n, column)) = chain.multiplier;
-    end
     chain.base = spec.base;
 end
