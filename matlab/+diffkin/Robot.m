@@ -41,9 +41,10 @@ classdef Robot
 
     properties (Access = private)
         Spec             % the description (diffkin.internal.newSpec)
-        % What fk and jacobian read, in one property (each property read costs a method
-        % call's time in Octave): id, the robot's number in diffkin_mex (0 on the M path),
-        % chain (diffkin.internal.chainOf(Spec)) and names (JointNames, for messages).
+        % What fk and jacobian read, in one property, since each property read costs
+        % microseconds in Octave (docs/performance.md): id, the robot's number in
+        % diffkin_mex (0 on the M path), chain (diffkin.internal.chainOf(Spec)) and names
+        % (JointNames, for messages).
         Hot = struct('id', 0, 'chain', [], 'names', {{}})
         Keeper = []      % the diffkin.internal.CompiledRobot that keeps Hot.id registered
     end
@@ -89,6 +90,9 @@ classdef Robot
                 T_w_e = diffkin.chain.fkBatch(hot.chain, q);
             else
                 T_w_e = diffkin.chain.fk(hot.chain, q);
+            end
+            if ~all(isfinite(T_w_e(:)))  % finite input overflows only near 1e308
+                diffkin.internal.raise('non_finite', 'fk: the result overflows a double');
             end
         end
 
@@ -136,6 +140,9 @@ classdef Robot
             else
                 [J, T_w_e] = diffkin.chain.jacobian(hot.chain, q, frame, order);
             end
+            if ~all(isfinite(J(:)))  % finite input overflows only near 1e308
+                diffkin.internal.raise('non_finite', 'jacobian: the result overflows a double');
+            end
         end
 
         function poses = frames(obj, q)
@@ -154,6 +161,9 @@ classdef Robot
                                                            '(%d joint values), got %d'], obj.Dof, size(q, 1)));
             end
             poses = diffkin.chain.frames(obj.Hot.chain, q);
+            if ~all(isfinite(poses(:)))
+                diffkin.internal.raise('non_finite', 'frames: the result overflows a double');
+            end
         end
 
         function S = screws(obj, form)

@@ -225,6 +225,16 @@ mxArray* poses_out(const std::vector<double>& T, std::size_t N) {
   return out;
 }
 
+/// Raises non_finite unless every result is finite: finite inputs give non-finite results
+/// only when they overflow a double (parameters or q near 1e308).
+void check_finite(const mxArray* out, const char* what) {
+  const double* v = mxGetPr(out);
+  const std::size_t n = mxGetNumberOfElements(out);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(v[k])) fail("non_finite", std::string(what) + ": the result overflows a double");
+  }
+}
+
 mxArray* pose_out(const Eigen::Matrix4d& T) {
   mxArray* out = mxCreateDoubleMatrix(4, 4, mxREAL);
   Eigen::Map<Eigen::Matrix4d>(mxGetPr(out)) = T;
@@ -238,12 +248,13 @@ void fk(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   const int dof = e.robot->dof();
   if (N == kOne) {
     plhs[0] = pose_out(e.robot->fk(Eigen::Map<const Eigen::VectorXd>(mxGetPr(prhs[2]), dof), *e.ws));
-    return;
+  } else {
+    const std::vector<double> Q = row_major(prhs[2], N, dof);
+    std::vector<double> T(16 * N);
+    e.robot->fk_batch(Q.data(), N, T.data());
+    plhs[0] = poses_out(T, N);
   }
-  const std::vector<double> Q = row_major(prhs[2], N, dof);
-  std::vector<double> T(16 * N);
-  e.robot->fk_batch(Q.data(), N, T.data());
-  plhs[0] = poses_out(T, N);
+  check_finite(plhs[0], "fk");
   (void)nlhs;
 }
 
@@ -258,6 +269,7 @@ void jacobian(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
     plhs[0] = mxCreateDoubleMatrix(6, dof, mxREAL);
     Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>> J(mxGetPr(plhs[0]), 6, dof);
     e.robot->jacobian(Eigen::Map<const Eigen::VectorXd>(mxGetPr(prhs[2]), dof), frame, *e.ws, J, order);
+    check_finite(plhs[0], "jacobian");
     if (nlhs > 1) plhs[1] = pose_out(e.ws->end_effector());
     return;
   }
@@ -274,6 +286,7 @@ void jacobian(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
       for (int c = 0; c < dof; ++c) ok[r + 6 * c] = Jk[r * dof + c];
     }
   }
+  check_finite(plhs[0], "jacobian");
   if (nlhs > 1) plhs[1] = poses_out(T, N);
 }
 

@@ -107,6 +107,12 @@ function jointValues()
         expectTrue(isequal(size(r.jacobian(zeros(0, 6))), [6, 6, 0]), 'an empty batch');
     end
     expectError(@() robot.frames(zeros(2, 6)), 'diffkin:q_shape', 'one configuration');
+    huge = diffkin.Robot.fromDh([1e308, 0, 0, 0; 1e308, 0, 0, 0]);
+    for backend = testBackends()
+        r = huge.withBackend(backend{1});
+        expectError(@() r.fk([0, 0]), 'diffkin:non_finite', 'overflows');
+        expectError(@() r.jacobian([0, 0; 0, 0], 'hybrid'), 'diffkin:non_finite', 'overflows');
+    end
     arm = diffkin.Robot.fromDh([1 0 0 0], 'Backend', 'm');
     expectTrue(isequal(size(arm.jacobian([0.1; 0.2; 0.3])), [6, 1, 3]), 'an N-by-1 q of a 1-joint robot is a batch');
     expectError(@() arm.fk([0.1, 0.2]), 'diffkin:q_shape');
