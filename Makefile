@@ -50,8 +50,8 @@ test-octave:
 	$(OCTAVE) --eval "exit(run_tests() > 0)"
 	DIFFKIN_NO_COMPILED=1 $(OCTAVE) --eval "exit(run_tests() > 0)"
 	python3 spec/conformance/check.py octave
-	.venv/bin/mh_lint --matlab 2020b matlab
-	.venv/bin/mh_lint --octave 7.2 matlab
+	.venv/bin/mh_lint --matlab 2020b matlab bench/octave
+	.venv/bin/mh_lint --octave 7.2 matlab bench/octave
 	.venv/bin/mh_style --matlab 2020b matlab
 	python3 matlab/tools/check_functions.py matlab
 
