@@ -101,7 +101,8 @@ def octave_section(octave: dict | None, python: dict[str, float]) -> list[str]:
              "...)`, the fixed-size function of MATLAB Function blocks, without the method call); the compiled "
              "path calls the C++ library through `diffkin_mex` (`robot.jacobian` on a compiled robot, and the "
              "handle of `robot.jacobianFunction('hybrid')`, which skips Octave's method call and property "
-             "reads). Targets: a compiled call under 10 us, a pure-M batch under 10 us a configuration.", ""]
+             "reads, and the compiled file's own call, which also skips the handle's). Targets: a compiled call "
+             "under 10 us, a pure-M batch under 10 us a configuration.", ""]
     if not octave:
         return lines + ["Not measured: `octave-cli` is missing (`scripts/setup octave`)."]
     lines += [f"Octave {octave['octave']}.", "",
@@ -110,6 +111,7 @@ def octave_section(octave: dict | None, python: dict[str, float]) -> list[str]:
             ("`diffkin.chain.jacobian(chain, q, 'hybrid', 'wv')`", "M", "single_chain", "single"),
             ("`robot.jacobian(q, 'hybrid')`", "compiled", "single_compiled", "single"),
             ("`J = robot.jacobianFunction('hybrid'); J(q)`", "compiled", "single_function", "single"),
+            ("`diffkin_mex('jacobian', robot.compiledId(), q, 'hybrid', 'wv')`", "compiled", "single_raw", "single"),
             ("`robot.jacobian(Q, 'hybrid')`, 1000 configurations, per configuration", "M", "batch1000_m", "batch"),
             ("`robot.jacobian(Q, 'hybrid')`, 1000 configurations, per configuration", "compiled",
              "batch1000_compiled", "batch")]

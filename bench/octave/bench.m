@@ -1,7 +1,8 @@
 % BENCH  The MATLAB/Octave package's speed on the UR5 (spec/vectors/urdf/ur5.urdf, base_link to
 % tool0): the hybrid Jacobian of one configuration per call on the M path (robot.jacobian and
-% the fixed-size diffkin.chain.jacobian), on the compiled path (robot.jacobian and the handle
-% of robot.jacobianFunction); and per configuration for a batch of 1000 on both paths. Prints
+% the fixed-size diffkin.chain.jacobian), on the compiled path (robot.jacobian, the handle of
+% robot.jacobianFunction and diffkin_mex itself); and per configuration for a batch of 1000 on
+% both paths. Prints
 % JSON: seconds, the median of 7 repeats of about 0.2 s each; and what the interpreter takes
 % for a method call that returns a property (robot.chain()) and for a property read.
 %
@@ -22,12 +23,14 @@ rand('twister', 0); %#ok<RAND> the same batch in MATLAB and Octave
 Q = (2 * rand(1000, robot.Dof) - 1) * pi;
 
 f = compiled.jacobianFunction('hybrid');
+id = compiled.compiledId();
 % Each case is timed in a loop of its own expression (eval parses it once), so that no
 % wrapper adds its call to the time.
 cases = {'single_m', 'm.jacobian(q, ''hybrid'')', 1
          'single_chain', 'diffkin.chain.jacobian(chain, q, ''hybrid'', ''wv'')', 1
          'single_compiled', 'compiled.jacobian(q, ''hybrid'')', 1
          'single_function', 'f(q)', 1
+         'single_raw', 'diffkin_mex(''jacobian'', id, q, ''hybrid'', ''wv'')', 1
          'batch1000_m', 'm.jacobian(Q, ''hybrid'')', 1000
          'batch1000_compiled', 'compiled.jacobian(Q, ''hybrid'')', 1000
          'method_call', 'm.chain()', 1

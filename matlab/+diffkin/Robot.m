@@ -319,6 +319,15 @@ classdef Robot
             f = @(q) diffkin_mex('jacobian', id, q, frame, order, keeper);
         end
 
+        function id = compiledId(obj)
+            % COMPILEDID  The robot's number in diffkin_mex, 0 on the M path: the call with
+            %   the least overhead is diffkin_mex('jacobian', id, q, frame, order) (or
+            %   diffkin_mex('fk', id, q)), with frame and order as char, q a full double
+            %   array, while the robot (or a copy) exists. Its errors have diffkin's
+            %   identifiers; after "clear mex" take the number again from a new robot.
+            id = obj.Hot.id;
+        end
+
         function f = fkFunction(obj)
             % FKFUNCTION  A function handle f with f(q) = robot.fk(q), as jacobianFunction.
             if obj.Hot.id == 0

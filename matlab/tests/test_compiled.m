@@ -19,6 +19,10 @@ function functionHandles()
         expectError(@() J(q(1:5)), 'diffkin:q_shape');
     end
     expectError(@() robot.jacobianFunction('world'), 'diffkin:unknown_frame');
+    compiled = robot.withBackend('compiled');
+    J_raw = diffkin_mex('jacobian', compiled.compiledId(), q, 'hybrid', 'wv');
+    expectClose(J_raw, compiled.jacobian(q, 'hybrid'), 0, 'diffkin_mex on the robot''s number');
+    expectTrue(robot.withBackend('m').compiledId() == 0, 'no number on the M path');
     clear robot;  % the handles keep the robot registered
     J = diffkin.Robot.load('ur5').withBackend('compiled').jacobianFunction('hybrid');
     expectTrue(isequal(size(J(q)), [6, 6]), 'a handle outlives its robot');
