@@ -8,7 +8,7 @@
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples docs setup vectors bench extras
+.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples test-octave docs setup vectors bench bench-octave extras
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -16,7 +16,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-java-consumer test-consumer docs
+test: test-cpp test-python test-examples test-conformance test-java test-java-consumer test-consumer test-octave docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -49,6 +49,20 @@ test-java:
 test-java-consumer:
 	examples/java-consumer/check
 
+# The MATLAB/Octave package (matlab/): its tests with the compiled file and in pure M, the
+# conformance check, and the linters (MISS_HIT as MATLAB and as Octave, its style, and the
+# functions one of the two lacks).
+OCTAVE := octave-cli --no-history --quiet -p matlab -p matlab/tests
+test-octave:
+	scripts/setup octave
+	$(OCTAVE) --eval "exit(run_tests() > 0)"
+	DIFFKIN_NO_COMPILED=1 $(OCTAVE) --eval "exit(run_tests() > 0)"
+	python3 spec/conformance/check.py octave
+	.venv/bin/mh_lint --matlab 2020b matlab bench/octave
+	.venv/bin/mh_lint --octave 7.2 matlab bench/octave
+	.venv/bin/mh_style --matlab 2020b matlab
+	python3 matlab/tools/check_functions.py matlab
+
 test-consumer:
 	scripts/setup system
 	rm -rf build/consumer build/prefix
@@ -67,10 +81,17 @@ extras:
 # modern_robotics in one run; writes docs/performance.md and its plots.
 bench:
 	scripts/setup bench
+	scripts/setup octave
 	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
 	cmake --build build/bench
 	cd java && mvn -q -B -f bench/pom.xml package
 	.venv-peers/bin/python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
+
+# The MATLAB/Octave section of docs/performance.md alone, beside this checkout's Python call.
+bench-octave:
+	scripts/setup python
+	scripts/setup octave
+	$(PYTHON) bench/report.py --octave-only
 
 vectors:
 	scripts/setup peers
