@@ -3,11 +3,13 @@
 #   make test   every test of every language (installs what it needs)
 #   make docs   the documentation site, into build/site (mkdocs build --strict)
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
+#   make bench-ik  inverse kinematics against KDL, roboticstoolbox and TRAC-IK; its section of docs/performance.md
 
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors bench
+.PHONY: test-ik-cpp bench-ik
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -15,7 +17,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-consumer docs
+test: test-cpp test-ik-cpp test-python test-examples test-conformance test-java test-consumer docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -23,6 +25,13 @@ test-cpp:
 	cmake -S cpp -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 	cmake --build $(CPP_BUILD)
 	cd $(CPP_BUILD) && ctest --output-on-failure
+
+# diffkin::ik's GoogleTest suite, a CMake project of its own over the library (cpp/tests/ik).
+test-ik-cpp:
+	scripts/setup system
+	cmake -S cpp/tests/ik -B build/ik-tests -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build build/ik-tests
+	cd build/ik-tests && ctest --output-on-failure
 
 test-python: setup
 	$(PYTHON) -m pytest -q python/tests
@@ -57,7 +66,18 @@ bench:
 	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
 	cmake --build build/bench
 	cd java && mvn -q -B -f bench/pom.xml package
-	.venv-peers/bin/python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python
+	scripts/setup bench-ik
+	cmake -S bench/ik -B build/bench-ik -G Ninja >/dev/null
+	cmake --build build/bench-ik
+	.venv-peers/bin/python bench/report.py --cpp build/bench/diffkin_bench --python .venv-peers/bin/python --ik build/bench-ik/ik_bench
+
+# Inverse kinematics on 10,000 targets a robot against KDL, roboticstoolbox and TRAC-IK;
+# rewrites the inverse-kinematics section of docs/performance.md (make bench runs it too).
+bench-ik:
+	scripts/setup bench-ik
+	cmake -S bench/ik -B build/bench-ik -G Ninja >/dev/null
+	cmake --build build/bench-ik
+	.venv-peers/bin/python bench/report.py --ik build/bench-ik/ik_bench --ik-only
 
 vectors:
 	scripts/setup peers

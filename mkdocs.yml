@@ -69,5 +69,6 @@ nav:
   - The lesson, worked and checked: lesson.md
   - The lesson's errata: errata.md
   - Analysis: analysis.md
+  - Resolved rates and inverse kinematics: ik.md
   - Performance: performance.md
   - API reference: api.md

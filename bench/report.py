@@ -255,18 +255,104 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
     return "\n".join(lines) + "\n"
 
 
+# ----------------------------------------------------------------------------------------
+# Inverse kinematics (make bench-ik): bench/ik/ik_bench.cpp (diffkin and KDL in C++) and
+# bench/ik/peers.py (diffkin from Python, roboticstoolbox, TRAC-IK) on the same targets.
+
+IK_TITLE = "## Inverse kinematics"
+IK_PEERS = ("KDL LMA", "KDL NR_JL", "roboticstoolbox ikine_LM", "roboticstoolbox ik_LM", "TRAC-IK (Speed, 5 ms)")
+
+
+def run_ik(binary: str) -> dict:
+    """Writes the targets, runs both sides on them and merges their results."""
+    build = ROOT / "build"
+    build.mkdir(exist_ok=True)
+    peers = ROOT / "bench" / "ik" / "peers.py"
+    targets, cpp, python = build / "ik-targets.json", build / "ik-cpp.json", build / "ik-python.json"
+    subprocess.run([sys.executable, str(peers), "targets", str(targets)], check=True)
+    subprocess.run([binary, str(targets), str(cpp)], check=True)
+    subprocess.run([sys.executable, str(peers), "run", str(targets), str(python)], check=True)
+    python_results = json.loads(python.read_text())
+    merged = {(r["robot"], r["start"]): r["solvers"] for r in json.loads(cpp.read_text())}
+    for r in python_results["results"]:
+        merged[(r["robot"], r["start"])] += r["solvers"]
+    count = len(json.loads(targets.read_text())["robots"][0]["targets"])
+    return {"versions": python_results["versions"], "count": count,
+            "results": [{"robot": robot, "start": start, "solvers": solvers} for (robot, start), solvers in merged.items()]}
+
+
+def us(seconds: float) -> str:
+    return f"{seconds * 1e6:.1f} us" if seconds < 1e-3 else f"{seconds * 1e3:.2f} ms"
+
+
+def ik_section(ik: dict) -> str:
+    versions = ", ".join(f"{name} {version}" for name, version in ik["versions"].items() if version)
+    lines = [IK_TITLE, "",
+             f"{ik['count']:,} reachable targets a robot, the same for every solver: FK of configurations drawn "
+             "uniformly within the joint limits (the UR5's and the Panda's URDFs, the iiwa 14 with KUKA's axis "
+             "limits), solved from one fixed random start and from the nominal start (the middle of the limits). "
+             "Every answer is judged by diffkin's FK: a success is the pose within 1e-5 m and 1e-5 rad with q within "
+             "the limits; \"pose reached\" counts the pose alone (KDL's LMA knows no limits). Each solver is asked "
+             "for about 1e-6: diffkin's tolerances 1e-6 m and 1e-6 rad with up to 100 restarts; LMA with unit "
+             "weights and E < 1e-12; NR_JL eps 1e-6, 100 iterations; roboticstoolbox tol 1e-12 on E = e^T e / 2 "
+             "(its defaults: 30 iterations, 100 searches); TRAC-IK eps 1e-6 and its default 5 ms. Each solve is "
+             "timed alone on one thread (the batch: all cores, its wall time per target); the C++ solvers from "
+             "C++, the Python ones through their Python calls. The last column is the mean time over the fastest "
+             "peer's mean for the same robot and start (target: at most 0.5; success target: 99.5%).", "",
+             f"- Versions: {versions}, KDL {subprocess.run(['dpkg-query', '-W', '-f=${Version}', 'liborocos-kdl-dev'], capture_output=True, text=True).stdout or '?'}",
+             f"- Command: `make bench-ik`, {datetime.date.today().isoformat()}, load average "
+             f"{os.getloadavg()[0]:.2f} at the end", "",
+             "| robot | start | solver | success | pose reached | mean | p99 | mean / fastest peer |",
+             "|---|---|---|---|---|---|---|---|"]
+    for entry in ik["results"]:
+        solvers = entry["solvers"]
+        fastest = min(s["mean_s"] for s in solvers if s["solver"] in IK_PEERS)
+        for s in solvers:
+            lines.append(f"| {entry['robot']} | {entry['start']} | {s['solver']} | "
+                         f"{100 * s['success'] / s['targets']:.2f}% | {100 * s['reached'] / s['targets']:.2f}% | "
+                         f"{us(s['mean_s'])} | {us(s['p99_s'])} | {s['mean_s'] / fastest:.3f} |")
+    lines += ["", "diffkin restarts an attempt that stalls (its error not down by a tenth in 10 steps) from a "
+              "configuration drawn within the limits; \"diffkin, no restarts\" is its one attempt from the start, "
+              "as KDL's solvers make. TRAC-IK runs KDL's NR_JL and an SQP solver in two threads until one succeeds "
+              "or 5 ms pass."]
+    return "\n".join(lines) + "\n"
+
+
+def with_ik_section(page_text: str, section: str) -> str:
+    """The page with its inverse-kinematics section (up to the next ## heading) replaced or added."""
+    start = page_text.find(IK_TITLE + "\n")
+    if start < 0:
+        return page_text.rstrip("\n") + "\n\n" + section
+    end = page_text.find("\n## ", start + len(IK_TITLE))
+    return page_text[:start] + section + (page_text[end + 1:] if end >= 0 else "")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cpp", required=True, help="the diffkin_bench binary")
+    parser.add_argument("--cpp", help="the diffkin_bench binary")
     parser.add_argument("--python", default=sys.executable, help="a Python with diffkin and the peers")
+    parser.add_argument("--ik", help="the ik_bench binary: add the inverse-kinematics section")
+    parser.add_argument("--ik-only", action="store_true", help="rewrite only the inverse-kinematics section")
     args = parser.parse_args()
+    if args.ik_only:
+        if not args.ik:
+            parser.error("--ik-only needs --ik")
+        section = ik_section(run_ik(args.ik))
+        (DOCS / "performance.md").write_text(with_ik_section((DOCS / "performance.md").read_text(), section))
+        print(section)
+        return 0
+    if not args.cpp:
+        parser.error("--cpp is required")
     command = f"python bench/report.py --cpp {args.cpp} --python {args.python}"
     cpp = run_cpp(args.cpp)
     python_results = json.loads(subprocess.run([args.python, str(ROOT / "bench" / "python" / "bench.py")],
                                                capture_output=True, text=True, check=True).stdout)
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     plots(cpp, python_results)
-    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command))
+    text = page(cpp, python_results, java, command)
+    if args.ik:
+        text = with_ik_section(text, ik_section(run_ik(args.ik)))
+    (DOCS / "performance.md").write_text(text)
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
     print((DOCS / "performance.md").read_text())

@@ -7,7 +7,7 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy; print(numpy.get_i
                 OUTPUT_VARIABLE NUMPY_INCLUDE_DIR OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../cpp ${CMAKE_CURRENT_BINARY_DIR}/diffkin_cpp EXCLUDE_FROM_ALL)
 
-nanobind_add_module(_core NB_STATIC src/bindings.cpp src/analysis.cpp)
+nanobind_add_module(_core NB_STATIC src/bindings.cpp src/analysis.cpp src/ik.cpp)
 target_link_libraries(_core PRIVATE diffkin::diffkin)
 target_include_directories(_core PRIVATE ${NUMPY_INCLUDE_DIR})
 option(DIFFKIN_NATIVE "Optimise for this machine's processor (-march=native); off for portable wheels" ON)

@@ -108,6 +108,21 @@ TEST(Ik, ReachesTargetsMadeByFkInEveryFrame) {
   }
 }
 
+TEST(Ik, ThePoseErrorIsTheLogOfTheFrame) {
+  std::mt19937 rng(10);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Matrix4d T = random_pose(rng), T_target = random_pose(rng);
+    const Vector6d body = se3::log(se3::inverse(T) * T_target), space = se3::log(T_target * se3::inverse(T));
+    const auto error = [&](Frame frame) {
+      return ik::detail::pose_error(ik::detail::geometric_error(T, T_target, frame), T, T_target, frame);
+    };
+    EXPECT_LT((error(Frame::Body) - body).norm(), 1e-12);
+    EXPECT_LT((error(Frame::Space) - space).norm(), 1e-12);
+    EXPECT_LT((error(Frame::Hybrid).segment<3>(LINEAR) - (T_target - T).topRightCorner<3, 1>()).norm(), 1e-15);
+    EXPECT_LT((error(Frame::Hybrid).segment<3>(ANGULAR) - space.segment<3>(ANGULAR)).norm(), 1e-15);
+  }
+}
+
 TEST(Ik, TighterTolerancesAreMet) {
   const Robot robot = panda();
   std::mt19937 rng(12);

@@ -21,6 +21,7 @@ from . import analysis  # noqa: E402
 from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityReport,  # noqa: E402
                        analytic_jacobian, check, ellipsoid, equivalent, hessian, jacobian_dot,
                        manipulability, manipulability_gradient, singularities)
+from . import ik  # noqa: E402
 
 ANGULAR = 0
 """Row offset of the angular half (omega) of a twist in order "wv"."""
@@ -33,3 +34,4 @@ __all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "l
 __all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
             "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
             "singularities"]
+__all__ += ["ik"]

@@ -11,7 +11,7 @@ and CSV carry full precision and q in radians. Conventions: spec/CONVENTIONS.md.
 
 Exit status: 0 on success; 1 for a diffkin error, printed as the one line
 ``diffkin: error [code]: message`` on standard error; 2 for a usage error; 3 when
-``check`` fails or ``equivalent`` finds the robots different.
+``check`` fails, ``equivalent`` finds the robots different or ``ik`` does not converge.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from rich.table import Table
 import diffkin as dk
 
 FAILED = 3
-"""Exit status of a check that failed or of robots that are not equivalent."""
+"""Exit status of a check that failed, of robots that are not equivalent, of an IK that did not converge."""
 
 TWIST_ROWS = {"wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
               "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z")}
@@ -370,6 +370,80 @@ def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] 
         ax = plots.plot_manipulability_map(arm, Q, values, joints=swept, space=space, label=measure,
                                            log=measure == "condition")
         ax.figure.savefig(picture)
+
+
+def pose_matrix(values: NDArray[np.float64], deg: bool) -> NDArray[np.float64]:
+    """A target pose from --pose: 3 numbers (a position), 6 (x, y, z, roll, pitch, yaw with
+    R = Rz(yaw) Ry(pitch) Rx(roll), the URDF rpy), 7 (x, y, z and a unit quaternion w, x, y,
+    z), 12 (the top three rows of T) or 16 (T, row by row)."""
+    n = len(values)
+    T = np.eye(4)
+    if n in (12, 16):
+        T[: n // 4] = values.reshape(n // 4, 4)
+        return T
+    if n not in (3, 6, 7):
+        raise dk.DiffkinError("wrong_shape", f"--pose: expected 3, 6, 7, 12 or 16 numbers (x,y,z; x,y,z,roll,pitch,yaw; "
+                                             f"x,y,z,qw,qx,qy,qz; or T's rows), got {n}")
+    T[:3, 3] = values[:3]
+    if n == 6:
+        roll, pitch, yaw = np.deg2rad(values[3:]) if deg else values[3:]
+        T[:3, :3] = dk.so3.exp(np.array([0.0, 0.0, yaw])) @ dk.so3.exp(np.array([0.0, pitch, 0.0])) @ \
+            dk.so3.exp(np.array([roll, 0.0, 0.0]))
+    elif n == 7:
+        w, x, y, z = values[3:]
+        norm = float(np.sqrt(w * w + x * x + y * y + z * z))
+        if abs(norm - 1.0) > 1e-9:
+            raise dk.DiffkinError("not_rigid", f"--pose: the quaternion (w, x, y, z) must be unit, got |q| = {norm:.17g}")
+        T[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+    return T
+
+
+@app.command(name="ik")
+@robot_options
+@click.option("--pose", "pose", type=JointValues(), required=True,
+              help="The target: x,y,z (a position); x,y,z,roll,pitch,yaw; x,y,z,qw,qx,qy,qz; or the 12 or 16 "
+                   "entries of T_w_e row by row. Metres and radians (degrees with --deg).")
+@click.option("--q0", type=JointValues(), help="The start (default: the middle of the joint limits).")
+@click.option("--deg", is_flag=True, help="Angles of --pose and --q0, and the q printed, in degrees.")
+@click.option("--rows", type=click.Choice(["full", "translational", "rotational"]),
+              help="The rows of the pose error to reach (default: translational for a position, else full).")
+@click.option("--frame", type=click.Choice(["body", "space", "hybrid"]),
+              help="The frame of the pose error (default: body; hybrid for a position; spec/CONVENTIONS.md §12).")
+@click.option("--tolerance", type=float, default=1e-6, show_default=True, help="Position tolerance (m).")
+@click.option("--rotation-tolerance", type=float, default=1e-6, show_default=True, help="Rotation tolerance (rad).")
+@click.option("--max-iterations", type=click.IntRange(1), default=100, show_default=True,
+              help="Steps of each attempt.")
+@click.option("--restarts", type=click.IntRange(0), default=100, show_default=True,
+              help="Random restarts within the joint limits.")
+@click.option("--seed", type=click.IntRange(0), default=0, show_default=True, help="Seed of the restarts.")
+@output_options
+def ik_command(robot: str, base: str | None, tip: str | None, pose: NDArray[np.float64], q0: NDArray[np.float64] | None,
+               deg: bool, rows: str | None, frame: str | None, tolerance: float, rotation_tolerance: float,
+               max_iterations: int, restarts: int, seed: int, fmt: str, precision: int) -> None:
+    """Inverse kinematics: joint values that reach the pose --pose (see diffkin.ik.solve).
+
+    Levenberg-Marquardt on the pose error within the joint limits, with random restarts.
+    Exit status 3 when it does not converge; the closest pose found is printed then.
+    """
+    arm = dk.load(robot, base=base, tip=tip)
+    T_target = pose_matrix(pose, deg)
+    if rows is None:
+        rows = "translational" if len(pose) == 3 else "full"
+    start = None if q0 is None else joint_values(arm, q0, deg)
+    result = dk.ik.solve(arm, T_target, start, rows=rows, frame=frame, position_tolerance=tolerance,
+                         rotation_tolerance=rotation_tolerance, max_iterations=max_iterations, max_restarts=restarts,
+                         seed=seed)
+    angular = np.array([kind != "prismatic" for kind in arm.joint_types])
+    shown = np.where(angular, np.rad2deg(result.q), result.q) if deg else result.q
+    record = {"robot": arm.name, "target": T_target.tolist(), "rows": rows, "converged": result.converged,
+              "q": result.q.tolist(), "T": result.T.tolist(), "position_error": result.position_error,
+              "rotation_error": result.rotation_error, "iterations": result.iterations, "restart": result.restart}
+    emit(fmt, ["joint", "q"], [[name, float(x)] for name, x in zip(arm.joint_names, shown)], record,
+         f"IK of {arm.name}: {result}", precision)
+    if not result.converged:
+        click.get_current_context().exit(FAILED)
 
 
 def _error_line(error: Exception) -> str:

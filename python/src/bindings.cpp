@@ -139,6 +139,7 @@ nb::object frames(PyRobot& self, nb::handle q_in) {
 }  // namespace
 
 void bind_analysis(nb::module_& m);  // python/src/analysis.cpp
+void bind_ik(nb::module_& m);        // python/src/ik.cpp
 
 NB_MODULE(_core, m) {
   m.doc() = "Compiled core of diffkin. Use the package diffkin, not this module.";
@@ -283,4 +284,5 @@ NB_MODULE(_core, m) {
   });
 
   bind_analysis(m);
+  bind_ik(m);
 }

@@ -46,6 +46,8 @@ inline constexpr const char* out_of_range = "out_of_range";
 inline constexpr const char* representation_singular = "representation_singular";
 inline constexpr const char* not_differentiable = "not_differentiable";
 inline constexpr const char* mimic_unsupported = "mimic_unsupported";
+// diffkin::ik
+inline constexpr const char* unknown_secondary = "unknown_secondary";
 }  // namespace errc
 
 /// Thrown for every invalid input. what() says where (file, field path, joint), what was

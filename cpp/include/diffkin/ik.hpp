@@ -259,19 +259,6 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
 /// A uniform number in [0, 1) from the top 53 bits.
 inline double unit_uniform(std::uint64_t& state) { return double(splitmix64(state) >> 11) * 0x1.0p-53; }
 
-/// The pose error of IkOptions::frame, in order wv: the twist that takes T to T_target.
-inline Vector6d pose_error(const Eigen::Matrix4d& T, const Eigen::Matrix4d& T_target, Frame frame) {
-  switch (frame) {
-    case Frame::Body: return se3::log(se3::inverse(T) * T_target);
-    case Frame::Space: return se3::log(T_target * se3::inverse(T));
-    case Frame::Hybrid: break;
-  }
-  Vector6d e;
-  e.segment<3>(ANGULAR) = so3::log(T_target.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose());
-  e.segment<3>(LINEAR) = T_target.topRightCorner<3, 1>() - T.topRightCorner<3, 1>();
-  return e;
-}
-
 /// The rotation vector and the position difference from T to T_target, in end-effector axes
 /// (Body) or world axes (Space, Hybrid): what the tolerances measure.
 inline Vector6d geometric_error(const Eigen::Matrix4d& T, const Eigen::Matrix4d& T_target, Frame frame) {
@@ -288,15 +275,43 @@ inline Vector6d geometric_error(const Eigen::Matrix4d& T, const Eigen::Matrix4d&
   return e;
 }
 
+/// The pose error of IkOptions::frame (order wv), the twist that takes T to T_target, from
+/// the geometric error g of the same frame without a second rotation log: the SE(3) log of
+/// X = (R_X, p_X) is (omega, V^-1(omega) p_X) with omega = log R_X (se3::log), and
+///   Body   X = T^-1 T_target:  R_X = R^T R_target, p_X = R^T (p_target - p), the linear part of g
+///   Space  X = T_target T^-1:  R_X = R_target R^T, p_X = p_target - R_X p
+///   Hybrid e = g.
+inline Vector6d pose_error(const Vector6d& g, const Eigen::Matrix4d& T, const Eigen::Matrix4d& T_target, Frame frame) {
+  if (frame == Frame::Hybrid) return g;
+  const Eigen::Vector3d w = g.segment<3>(ANGULAR);
+  const Eigen::Vector3d p_X =
+      frame == Frame::Body
+          ? Eigen::Vector3d(g.segment<3>(LINEAR))
+          : Eigen::Vector3d(T_target.topRightCorner<3, 1>() -
+                            T_target.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>());
+  const double t2 = w.squaredNorm(), t = std::sqrt(t2);
+  // V^-1 = I - [w]/2 + k [w]^2, k = (1 - (t/2) cot(t/2)) / t^2, as se3::log.
+  const double k = t < 1e-2 ? 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0
+                            : (1.0 - 0.5 * t / std::tan(0.5 * t)) / t2;
+  Vector6d e;
+  e.segment<3>(ANGULAR) = w;
+  e.segment<3>(LINEAR) = p_X - 0.5 * w.cross(p_X) + k * w.cross(w.cross(p_X));
+  return e;
+}
+
+/// |x| without overflow or underflow of the squares, for errors of any size.
+inline double safe_norm(double a, double b, double c) { return std::hypot(std::hypot(a, b), c); }
+
 /// max(|selected linear rows| / position tolerance, |selected angular rows| / rotation
 /// tolerance): at most 1 when converged.
 inline double error_score(const Vector6d& e, const IkOptions& options) {
-  double linear = 0.0, angular = 0.0;
+  double linear[3], angular[3];
   for (int r = 0; r < 3; ++r) {
-    if (options.rows.test(ANGULAR + r)) angular += e[ANGULAR + r] * e[ANGULAR + r];
-    if (options.rows.test(LINEAR + r)) linear += e[LINEAR + r] * e[LINEAR + r];
+    angular[r] = options.rows.test(ANGULAR + r) ? e[ANGULAR + r] : 0.0;
+    linear[r] = options.rows.test(LINEAR + r) ? e[LINEAR + r] : 0.0;
   }
-  return std::max(std::sqrt(linear) / options.position_tolerance, std::sqrt(angular) / options.rotation_tolerance);
+  return std::max(safe_norm(linear[0], linear[1], linear[2]) / options.position_tolerance,
+                  safe_norm(angular[0], angular[1], angular[2]) / options.rotation_tolerance);
 }
 
 inline void check_ik_options(const Robot& robot, const IkOptions& options) {
@@ -350,7 +365,8 @@ inline void solve_checked(const Robot& robot, const Eigen::Matrix4d& T_target, c
     for (int iteration = 0;; ++iteration) {
       robot.jacobian(ws.q, options.frame, kinematics, ws.J);
       const Eigen::Matrix4d T = kinematics.end_effector();
-      const double score = error_score(geometric_error(T, T_target, options.frame), options);
+      const Vector6d g = geometric_error(T, T_target, options.frame);
+      const double score = error_score(g, options);
       if (score < best_score) {
         best_score = score;
         ws.best_q = ws.q;
@@ -366,7 +382,7 @@ inline void solve_checked(const Robot& robot, const Eigen::Matrix4d& T_target, c
         if (score > 0.9 * window_start) break;
         window_start = score;
       }
-      const Vector6d e = pose_error(T, T_target, options.frame);
+      const Vector6d e = pose_error(g, T, T_target, options.frame);
       double E = 0.0;
       for (int t = 0; t < k; ++t) {
         e_task[t] = root_weight[t] * e[rows_of[t]];
@@ -388,7 +404,7 @@ inline void solve_checked(const Robot& robot, const Eigen::Matrix4d& T_target, c
   result.q = ws.best_q;
   result.T = robot.fk(result.q, kinematics);
   const Eigen::Vector3d dp = T_target.topRightCorner<3, 1>() - result.T.topRightCorner<3, 1>();
-  result.position_error = dp.norm();
+  result.position_error = safe_norm(dp.x(), dp.y(), dp.z());
   result.rotation_error = so3::log(result.T.topLeftCorner<3, 3>().transpose() * T_target.topLeftCorner<3, 3>()).norm();
 }
 

@@ -18,3 +18,8 @@ foreach(name test_ik test_ik_no_allocation)
   target_compile_definitions(${name} PRIVATE DIFFKIN_SPEC_DIR="${tests_dir}/../../spec")
   gtest_discover_tests(${name})
 endforeach()
+
+# The C++ example of docs/ik.md, run as a test.
+add_executable(ik_example ${CMAKE_CURRENT_SOURCE_DIR}/../../../examples/cpp-ik/main.cpp)
+target_link_libraries(ik_example PRIVATE diffkin::diffkin pthread)
+add_test(NAME ik_example COMMAND ik_example ${tests_dir}/../../spec/vectors/urdf/panda.urdf)

@@ -1,0 +1,17 @@
+# The inverse-kinematics benchmark against KDL (Debian's liborocos-kdl-dev): `make bench-ik`.
+cmake_minimum_required(VERSION 3.16)
+project(diffkin_ik_bench LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_package(orocos_kdl REQUIRED)
+set(DIFFKIN_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+set(DIFFKIN_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
+set(DIFFKIN_INSTALL OFF CACHE BOOL "" FORCE)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../cpp diffkin)
+
+add_executable(ik_bench ik_bench.cpp)
+target_include_directories(ik_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(ik_bench PRIVATE diffkin::diffkin ${orocos_kdl_LIBRARIES} pthread)
+target_compile_options(ik_bench PRIVATE -O3 -march=native)
