@@ -260,7 +260,7 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
 # bench/ik/peers.py (diffkin from Python, roboticstoolbox, TRAC-IK) on the same targets.
 
 IK_TITLE = "## Inverse kinematics"
-IK_PEERS = ("KDL LMA", "KDL NR_JL", "roboticstoolbox ikine_LM", "roboticstoolbox ik_LM", "TRAC-IK (Speed, 5 ms)")
+IK_PEERS = ("KDL LMA", "KDL NR_JL", "roboticstoolbox ikine_LM", "roboticstoolbox ik_LM", "TRAC-IK (Speed, 50 ms)")
 
 
 def run_ik(binary: str) -> dict:
@@ -287,34 +287,40 @@ def us(seconds: float) -> str:
 
 def ik_section(ik: dict) -> str:
     versions = ", ".join(f"{name} {version}" for name, version in ik["versions"].items() if version)
+    kdl = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "liborocos-kdl-dev"], capture_output=True, text=True).stdout
     lines = [IK_TITLE, "",
              f"{ik['count']:,} reachable targets a robot, the same for every solver: FK of configurations drawn "
              "uniformly within the joint limits (the UR5's and the Panda's URDFs, the iiwa 14 with KUKA's axis "
-             "limits), solved from one fixed random start and from the nominal start (the middle of the limits). "
-             "Every answer is judged by diffkin's FK: a success is the pose within 1e-5 m and 1e-5 rad with q within "
-             "the limits; \"pose reached\" counts the pose alone (KDL's LMA knows no limits). Each solver is asked "
-             "for about 1e-6: diffkin's tolerances 1e-6 m and 1e-6 rad with up to 100 restarts; LMA with unit "
-             "weights and E < 1e-12; NR_JL eps 1e-6, 100 iterations; roboticstoolbox tol 1e-12 on E = e^T e / 2 "
-             "(its defaults: 30 iterations, 100 searches); TRAC-IK eps 1e-6 and its default 5 ms. Each solve is "
-             "timed alone on one thread (the batch: all cores, its wall time per target); the C++ solvers from "
-             "C++, the Python ones through their Python calls. The last column is the mean time over the fastest "
-             "peer's mean for the same robot and start (target: at most 0.5; success target: 99.5%).", "",
-             f"- Versions: {versions}, KDL {subprocess.run(['dpkg-query', '-W', '-f=${Version}', 'liborocos-kdl-dev'], capture_output=True, text=True).stdout or '?'}",
-             f"- Command: `make bench-ik`, {datetime.date.today().isoformat()}, load average "
-             f"{os.getloadavg()[0]:.2f} at the end", "",
-             "| robot | start | solver | success | pose reached | mean | p99 | mean / fastest peer |",
-             "|---|---|---|---|---|---|---|---|"]
+             "limits), solved from one fixed random start and from the nominal start (the middle of the limits; "
+             "for the UR5 its stretched, singular zero). Every answer is judged by diffkin's FK: a success is the "
+             "pose within 1e-5 m and 1e-5 rad with q within the limits; \"pose reached\" counts the pose alone "
+             "(KDL's LMA knows no limits). Each solver is asked for about 1e-6: diffkin's tolerances 1e-6 m and "
+             "1e-6 rad with up to 100 restarts; LMA with unit weights and E < 1e-12; NR_JL eps 1e-6 and 100 "
+             "iterations; roboticstoolbox tol 1e-12 on its E = e^T e / 2 (its defaults: 30 iterations, 100 "
+             "searches); TRAC-IK eps 1e-6 and 50 ms (its default is 5 ms of wall time, a fraction of that in CPU "
+             "time on a loaded machine). Each solve is timed alone, in CPU time of the process (every thread: "
+             "TRAC-IK runs two), because these machines are shared and their wall time measures the other work "
+             "too; the wall-time mean is the last but one column. The C++ solvers are called from C++, the "
+             "Python ones through their Python calls; the batch is `solve_batch` on all cores, its time shared "
+             "out over the targets. The last column is the mean CPU time over the fastest peer's mean for the "
+             "same robot and start (target: at most 0.5; success target: 99.5%).", "",
+             f"- Versions: {versions}, KDL {kdl or '?'}",
+             f"- Machine: {machine()}", f"- Command: `make bench-ik`, {datetime.date.today().isoformat()}; load "
+             f"average {os.getloadavg()[0]:.2f} at the end", "",
+             "| robot | start | solver | success | pose reached | mean (CPU) | p99 (CPU) | mean (wall) | "
+             "mean / fastest peer |", "|---|---|---|---|---|---|---|---|---|"]
     for entry in ik["results"]:
         solvers = entry["solvers"]
         fastest = min(s["mean_s"] for s in solvers if s["solver"] in IK_PEERS)
         for s in solvers:
             lines.append(f"| {entry['robot']} | {entry['start']} | {s['solver']} | "
                          f"{100 * s['success'] / s['targets']:.2f}% | {100 * s['reached'] / s['targets']:.2f}% | "
-                         f"{us(s['mean_s'])} | {us(s['p99_s'])} | {s['mean_s'] / fastest:.3f} |")
+                         f"{us(s['mean_s'])} | {us(s['p99_s'])} | {us(s['wall_mean_s'])} | "
+                         f"{s['mean_s'] / fastest:.3f} |")
     lines += ["", "diffkin restarts an attempt that stalls (its error not down by a tenth in 10 steps) from a "
               "configuration drawn within the limits; \"diffkin, no restarts\" is its one attempt from the start, "
               "as KDL's solvers make. TRAC-IK runs KDL's NR_JL and an SQP solver in two threads until one succeeds "
-              "or 5 ms pass."]
+              "or its time is up. roboticstoolbox's `ik_LM` is its C++ solver, `ikine_LM` the Python one."]
     return "\n".join(lines) + "\n"
 
 

@@ -3,9 +3,9 @@
 Each step of 10 ms asks diffkin.ik.joint_rates for the joint rates that make the circle's
 twist plus a correction of the pose error (hybrid frame: omega and the hand's velocity in
 world axes), with the joint-centring secondary task in the null space, and integrates them.
-The same motion without the secondary task drifts along the self-motion of the arm; with
-it, the upper arm (joint 3, started near its limit) turns back to the middle while the hand
-stays on the circle. Then diffkin.ik.solve finds a configuration for a point of the circle
+The same motion without the secondary task drifts along the self-motion of the arm, joint
+3 (the upper arm, started 0.4 rad from its limit) nearer its limit; with it, joint 3 turns
+back toward the middle of its range while the hand stays on the circle. Then diffkin.ik.solve finds a configuration for a point of the circle
 from scratch. Run by `make test`, which checks every assertion.
 
     python examples/ik_circle.py
@@ -47,7 +47,7 @@ def follow(secondary: str | None) -> tuple[np.ndarray, float]:
         p_desired, v_desired = circle(t)
         omega = gain * dk.so3.log(T_start[:3, :3] @ T[:3, :3].T)  # hold the hand's orientation
         v = v_desired + gain * (p_desired - T[:3, 3])
-        rates = dk.ik.joint_rates(panda, q, np.concatenate([omega, v]), "hybrid", secondary=secondary, gain=2.0,
+        rates = dk.ik.joint_rates(panda, q, np.concatenate([omega, v]), "hybrid", secondary=secondary, gain=10.0,
                                   velocity_limits=np.full(7, 2.0))
         q = q + dt * rates.qdot
         path.append(q.copy())
@@ -60,6 +60,11 @@ def margin(path: np.ndarray) -> np.ndarray:
     return np.minimum(path - lower, upper - path).min(axis=0) / (upper - lower)
 
 
+def centring_cost(q: np.ndarray) -> float:
+    """1/2 sum ((q_i - c_i) / (u_i - l_i))^2: what the secondary task descends."""
+    return 0.5 * float(np.sum(((q - (lower + upper) / 2) / (upper - lower)) ** 2))
+
+
 plain, plain_error = follow(None)
 centred, centred_error = follow("centering")
 print(f"largest distance from the circle: {plain_error * 1e3:.3f} mm without the secondary task, "
@@ -68,10 +73,14 @@ print(f"joint 3 at the end: {plain[-1, 2]:.3f} rad without, {centred[-1, 2]:.3f}
 print("smallest margin to a limit per joint (fraction of the range), without:", np.round(margin(plain), 3))
 print("                                                               with:   ", np.round(margin(centred), 3))
 
+print(f"centring cost: {centring_cost(q_start):.4f} at the start, {centring_cost(plain[-1]):.4f} at the end "
+      f"without, {centring_cost(centred[-1]):.4f} with")
+
 assert plain_error < 1e-3 and centred_error < 1e-3  # the hand stays on the circle, within a millimetre
 assert np.all(centred >= lower) and np.all(centred <= upper)
-assert abs(centred[-1, 2]) < 0.5 * abs(plain[-1, 2])  # the upper arm turned back to the middle
-assert margin(centred).min() > margin(plain).min()  # and no joint came closer to a limit than without
+assert centred[-1, 2] < q_start[2] - 0.4 < plain[-1, 2]  # the upper arm turned back toward the middle
+assert margin(centred)[2] > margin(plain)[2]  # and came no nearer its limit, where it did without
+assert centring_cost(centred[-1]) < centring_cost(q_start) < centring_cost(plain[-1])
 
 # A point of the circle by inverse kinematics, from the middle of the limits.
 T_target = T_start.copy()

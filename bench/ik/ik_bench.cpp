@@ -1,6 +1,8 @@
 // Inverse kinematics against KDL on the same targets: diffkin's ik::solve (with and without
 // restarts, and ik::solve_batch over all cores) and KDL's ChainIkSolverPos_LMA and
-// ChainIkSolverPos_NR_JL, each target timed alone. Every solver's answer is judged by
+// ChainIkSolverPos_NR_JL, each target timed alone, in CPU time (the machines these run on
+// are shared: wall time there measures the other work as much as the solver) and in wall
+// time. Every solver's answer is judged by
 // diffkin's FK the same way (bench/python/ik_bench.py does the Python peers).
 //
 //   ik_bench TARGETS.json RESULTS.json
@@ -22,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <time.h>
 #include <vector>
 
 namespace {
@@ -36,8 +39,16 @@ constexpr double kLimitSlack = 1e-9;
 struct Outcome {
   std::size_t reached = 0;        // the pose within the tolerances
   std::size_t within_limits = 0;  // the pose reached and q within the limits: a success
-  std::vector<double> seconds;    // per solve
+  std::vector<double> seconds;    // CPU time per solve, every thread of the process
+  double wall = 0.0;              // wall time of all solves
 };
+
+/// The CPU time of the process (all its threads), in seconds.
+double cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 struct Judge {
   const diffkin::Robot& robot;
@@ -75,7 +86,8 @@ nlohmann::json summary(const std::string& solver, const Outcome& outcome) {
           {"mean_s", sum / N},
           {"median_s", t[N / 2]},
           {"p99_s", t[std::min(N - 1, std::size_t(0.99 * N))]},
-          {"max_s", t.back()}};
+          {"max_s", t.back()},
+          {"wall_mean_s", outcome.wall / N}};
 }
 
 KDL::Frame kdl_frame(const Eigen::Matrix4d& F) {
@@ -106,9 +118,11 @@ Outcome run(const std::vector<Eigen::Matrix4d>& targets, Judge& judge, Solve sol
   outcome.seconds.reserve(targets.size());
   Eigen::VectorXd q(judge.robot.dof());
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    const auto start = Clock::now();
+    const auto wall = Clock::now();
+    const double start = cpu_seconds();
     solve(i, targets[i], q);
-    outcome.seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    outcome.seconds.push_back(cpu_seconds() - start);
+    outcome.wall += std::chrono::duration<double>(Clock::now() - wall).count();
     judge.score(q, targets[i], outcome);
   }
   return outcome;
@@ -196,12 +210,14 @@ int main(int argc, char** argv) {
         diffkin::ik::solve(robot, T, q0, once, ws, result);
         q = result.q;
       })));
-      {  // the batch over all cores: its wall time shared out over the targets
+      {  // the batch over all cores: its CPU time and wall time shared out over the targets
         std::vector<diffkin::ik::IkResult> batch(targets.size());
-        const auto start = Clock::now();
+        const auto wall = Clock::now();
+        const double start = cpu_seconds();
         diffkin::ik::solve_batch(robot, flat.data(), targets.size(), q0.data(), 1, options, batch.data(), 0);
-        const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        const double seconds = cpu_seconds() - start;
         Outcome outcome;
+        outcome.wall = std::chrono::duration<double>(Clock::now() - wall).count();
         for (std::size_t i = 0; i < targets.size(); ++i) judge.score(batch[i].q, targets[i], outcome);
         outcome.seconds.assign(targets.size(), seconds / targets.size());
         nlohmann::json batch_row = summary("diffkin, batch (all cores)", outcome);

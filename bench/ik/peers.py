@@ -7,7 +7,8 @@ from Python, roboticstoolbox's ``ikine_LM`` and ``ik_LM``, and TRAC-IK (PyPI's p
 ``targets`` writes, for the UR5 and the Panda (their URDFs, with limits) and the iiwa 14
 (the built-in model with KUKA's axis limits), N reachable targets: FK of configurations drawn
 uniformly within the limits by a fixed seed; a fixed random start and the nominal start (the
-middle of the limits). ``run`` times each solver on each target alone and judges every
+middle of the limits). ``run`` times each solver on each target alone, in CPU time of the process (all its threads:
+TRAC-IK runs two) and in wall time, and judges every
 answer with diffkin's FK, as bench/ik/ik_bench.cpp does KDL's: success is the pose within
 1e-5 m and 1e-5 rad and q within the limits. Every peer's chain is checked against diffkin's
 FK before anything is timed.
@@ -33,6 +34,9 @@ SEED = 20
 POSITION_TOLERANCE = 1e-5  # m
 ROTATION_TOLERANCE = 1e-5  # rad
 LIMIT_SLACK = 1e-9
+TRACIK_TIMEOUT = 0.05
+"""s: TRAC-IK's time limit, wall time. Its default is 5 ms; on a shared machine 5 ms of wall
+time can be a tenth of that in CPU time, so it has ten times as long here."""
 KUKA_LIMITS_DEG = [170, 120, 170, 120, 170, 120, 175]
 """KUKA LBR iiwa 14 R820 specification: the axis limits A1..A7, degrees (symmetric)."""
 
@@ -81,24 +85,26 @@ class Judge:
         return bool(reached), bool(reached and inside)
 
 
-def summary(solver: str, seconds: list[float], reached: int, success: int, **extra: Any) -> dict[str, Any]:
+def summary(solver: str, seconds: list[float], wall: float, reached: int, success: int, **extra: Any) -> dict[str, Any]:
     t = np.sort(np.array(seconds))
     N = len(t)
     return {"solver": solver, "targets": N, "reached": reached, "success": success, "mean_s": float(t.mean()),
-            "median_s": float(t[N // 2]), "p99_s": float(t[min(N - 1, int(0.99 * N))]), "max_s": float(t[-1]), **extra}
+            "median_s": float(t[N // 2]), "p99_s": float(t[min(N - 1, int(0.99 * N))]), "max_s": float(t[-1]),
+            "wall_mean_s": wall / N, **extra}
 
 
 def timed(name: str, targets: np.ndarray, judge: Judge, solve: Callable[[int, np.ndarray], np.ndarray | None],
           **extra: Any) -> dict[str, Any]:
-    seconds, reached, success = [], 0, 0
+    seconds, wall, reached, success = [], 0.0, 0, 0
     for i, T in enumerate(targets):
-        start = time.perf_counter()
+        start_wall, start = time.perf_counter(), time.process_time()
         q = solve(i, T)
-        seconds.append(time.perf_counter() - start)
+        seconds.append(time.process_time() - start)
+        wall += time.perf_counter() - start_wall
         r, s = judge.success(q, T)
         reached += r
         success += s
-    return summary(name, seconds, reached, success, **extra)
+    return summary(name, seconds, wall, reached, success, **extra)
 
 
 def chain_transforms(robot: dk.Robot) -> list[np.ndarray]:
@@ -146,7 +152,8 @@ def quaternion_xyzw(R: np.ndarray) -> tuple[float, float, float, float]:
     return xyz[0], xyz[1], xyz[2], (R[k, j] - R[j, k]) / s
 
 
-def run(targets_path: str, results_path: str) -> None:
+def run(targets_path: str, results_path: str, only: list[str] | None = None) -> None:
+    """Times every solver on the targets of each robot (of ``only``, when given)."""
     data = json.loads(pathlib.Path(targets_path).read_text())
     try:
         import pytracik
@@ -155,6 +162,8 @@ def run(targets_path: str, results_path: str) -> None:
     results = []
     for entry in data["robots"]:
         name = entry["name"]
+        if only and name not in only:
+            continue
         robot = dk.load_model(entry["model"])
         targets = np.array(entry["targets"]).reshape(-1, 4, 4)
         judge = Judge(robot)
@@ -166,7 +175,8 @@ def run(targets_path: str, results_path: str) -> None:
             with tempfile.TemporaryDirectory() as folder:
                 urdf = pathlib.Path(folder) / f"{name}.urdf"
                 dk.save(robot, str(urdf))
-                tracik = pytracik.TRAC_IK("base_link", "tool0", urdf.read_text(), 0.005, 1e-6, pytracik.SolveType.Speed)
+                tracik = pytracik.TRAC_IK("base_link", "tool0", urdf.read_text(), TRACIK_TIMEOUT, 1e-6,
+                                          pytracik.SolveType.Speed)
             assert np.max(np.abs(pytracik.fk(tracik, probe) - robot.fk(probe))) < 1e-9, f"TRAC-IK's chain of {name} differs"
         for start_name in ("random", "nominal"):
             q0 = np.array(entry["starts"][start_name])
@@ -186,7 +196,7 @@ def run(targets_path: str, results_path: str) -> None:
                     answer = pytracik.ik(tracik, q0, T[0, 3], T[1, 3], T[2, 3], x, y, z, w)
                     return np.asarray(answer[1:]) if answer[0] >= 0 else None
 
-                solvers.append(timed("TRAC-IK (Speed, 5 ms)", targets, judge, trac))
+                solvers.append(timed(f"TRAC-IK (Speed, {TRACIK_TIMEOUT * 1e3:.0f} ms)", targets, judge, trac))
             results.append({"robot": name, "start": start_name, "solvers": solvers})
             print(f"peers.py: {name} from the {start_name} start done", file=sys.stderr)
     versions = {"diffkin": dk.__version__}
@@ -211,11 +221,12 @@ def main() -> int:
     timing = sub.add_parser("run")
     timing.add_argument("targets")
     timing.add_argument("results")
+    timing.add_argument("--robots", nargs="+", help="only these robots (for runs side by side)")
     args = parser.parse_args()
     if args.command == "targets":
         write_targets(args.path, args.count)
     else:
-        run(args.targets, args.results)
+        run(args.targets, args.results, args.robots)
     return 0
 
 

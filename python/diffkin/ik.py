@@ -168,6 +168,7 @@ def solve(robot: Robot, T_target: ArrayLike, q0: ArrayLike | None = None, *, row
     within the limits, up to ``max_restarts`` times.
 
     Args:
+        robot: the robot.
         T_target: the target pose T_w_e, (4, 4), or (N, 4, 4) for a batch; rigid.
         q0: the start, (n,), or (N, n) for one per target; default :func:`nominal_configuration`.
             Clamped into the limits.
@@ -177,11 +178,12 @@ def solve(robot: Robot, T_target: ArrayLike, q0: ArrayLike | None = None, *, row
             Jb, the SE(3) log in end-effector coordinates; "space", ``log(T_target T^-1)``
             with Js; "hybrid", ``(log(R_target R^T), p_target - p)`` with Jh. Default
             "body", and "hybrid" (the position difference) when ``rows`` has no angular row.
-        position_tolerance, rotation_tolerance: converged when the selected rows of the
-            position difference (m) and of the rotation vector (rad), in end-effector axes
-            (body) or world axes (space, hybrid), have norms within these.
-        max_iterations, max_restarts, stall_iterations: the limits of each attempt and
-            their number.
+        position_tolerance: converged when the selected rows of the position difference, in
+            end-effector axes (body) or world axes (space, hybrid), have a norm within this (m)
+        rotation_tolerance: and those of the rotation vector within this (rad).
+        max_iterations: the steps of one attempt.
+        max_restarts: the random restarts after the attempt from ``q0``.
+        stall_iterations: the steps over which an attempt must cut its error by a tenth.
         seed: the restarts' random stream (in a batch, target i takes a stream of its own,
             so its result does not depend on the threads).
         limits: (n, 2) joint limits to respect; default ``robot.limits`` (inf: no limit).
@@ -262,14 +264,26 @@ def joint_rates(robot: Robot, q: ArrayLike, twist: ArrayLike, frame: str = "hybr
     velocity limit, every rate is scaled by one factor (the motion keeps its direction).
 
     Args:
+        robot: the robot.
+        q: the configuration, (n,).
         twist: V, 6 values in ``frame`` (spec/CONVENTIONS.md §4), halves in ``order``.
+        frame: "space", "body" or "hybrid".
+        order: "wv" or "vw".
         rows: the rows of the twist to track (order wv), as in :func:`solve`; the rest are free.
+        max_damping: the damping at a singularity.
+        singular_threshold: the smallest singular value below which the damping rises.
         joint_weights: (n,) positive; the rates minimise ``qdot^T W_q qdot`` among those that
-            track the twist. task_weights: 6 positive weights of the twist's rows (order wv).
+            track the twist.
+        task_weights: 6 positive weights of the twist's rows (order wv).
         secondary: None; "centering" (descend ``1/2 sum ((q_i - c_i) / (u_i - l_i))^2`` over
-            the joints with finite ``limits``, default ``robot.limits``; Liegeois 1977);
-            "manipulability" (ascend ``measure`` of ``measure_part`` and ``length``, descend it
-            for "condition"); or a function ``q -> grad h`` (n,) of your cost h to descend.
+            the joints with finite ``limits``; Liegeois 1977); "manipulability" (ascend
+            ``measure``, descend it for "condition"); or a function ``q -> grad h`` (n,) of
+            your cost h to descend.
+        gain: k >= 0 of the secondary motion.
+        limits: (n, 2) limits of "centering"; default ``robot.limits``.
+        measure: the manipulability measure of "manipulability" (see :func:`diffkin.manipulability`).
+        measure_part: its rows.
+        length: its characteristic length (m), for a part that mixes metres and radians.
         velocity_limits: (n,) positive limits of ``|qdot_i|``.
 
     Raises:

@@ -23,6 +23,13 @@
 #include "thread_pool.hpp"
 
 namespace diffkin {
+
+namespace errc {
+/// A secondary task of resolved-rate motion other than centering, manipulability or a
+/// gradient (spec/CONVENTIONS.md §9; the Python names).
+inline constexpr const char* unknown_secondary = "unknown_secondary";
+}  // namespace errc
+
 namespace ik {
 
 using analysis::Rows;
@@ -314,7 +321,7 @@ inline double error_score(const Vector6d& e, const IkOptions& options) {
                   safe_norm(angular[0], angular[1], angular[2]) / options.rotation_tolerance);
 }
 
-inline void check_ik_options(const Robot& robot, const IkOptions& options) {
+inline void check_ik_options(const IkOptions& options) {
   if (options.rows.none()) throw Error(errc::unknown_part, "rows: expected at least one row of the pose error, got none");
   check_number(options.position_tolerance, "position_tolerance", true);
   check_number(options.rotation_tolerance, "rotation_tolerance", true);
@@ -326,7 +333,6 @@ inline void check_ik_options(const Robot& robot, const IkOptions& options) {
         << options.max_iterations << ", " << options.max_restarts << " and " << options.stall_iterations;
     throw Error(errc::out_of_range, msg.str());
   }
-  (void)robot;
 }
 
 /// T_target as a rigid transform, or Error(non_finite, not_rigid) naming `what`.
@@ -579,7 +585,7 @@ inline void solve(const Robot& robot, const Eigen::Matrix4d& T_w_target, const E
   detail::check_workspace(robot, ws);
   detail::check_joint_vector(q0, robot.dof(), "q0");
   detail::check_target(T_w_target, "target");
-  detail::check_ik_options(robot, options);
+  detail::check_ik_options(options);
   detail::load_limits(robot, options.limits, ws);
   detail::solve_checked(robot, T_w_target, q0, options, options.seed, ws, result);
 }
@@ -601,7 +607,7 @@ inline IkResult solve(const Robot& robot, const Eigen::Matrix4d& T_w_target, con
 inline void solve_batch(const Robot& robot, const double* T_targets, std::size_t N, const double* q0, std::size_t seeds,
                         const IkOptions& options, IkResult* results, int threads = 0) {
   const int n = robot.dof();
-  detail::check_ik_options(robot, options);
+  detail::check_ik_options(options);
   if (seeds != 1 && seeds != N) {
     std::ostringstream msg;
     msg << "q0: expected 1 or " << N << " starting configurations, got " << seeds;
