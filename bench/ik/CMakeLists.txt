@@ -11,7 +11,13 @@ set(DIFFKIN_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
 set(DIFFKIN_INSTALL OFF CACHE BOOL "" FORCE)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../cpp diffkin)
 
+# KDL compiled as Debian built it (no -march=native: its solvers hold Eigen members, whose
+# alignment must match the library's), diffkin for this machine.
+add_library(kdl_solvers STATIC kdl_solvers.cpp)
+target_include_directories(kdl_solvers SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(kdl_solvers PRIVATE ${orocos_kdl_LIBRARIES})
+target_compile_options(kdl_solvers PRIVATE -O3)
+
 add_executable(ik_bench ik_bench.cpp)
-target_include_directories(ik_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(ik_bench PRIVATE diffkin::diffkin ${orocos_kdl_LIBRARIES} pthread)
+target_link_libraries(ik_bench PRIVATE diffkin::diffkin kdl_solvers pthread)
 target_compile_options(ik_bench PRIVATE -O3 -march=native)

@@ -16,16 +16,13 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
-#include <kdl/chain.hpp>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainiksolverpos_lma.hpp>
-#include <kdl/chainiksolverpos_nr_jl.hpp>
-#include <kdl/chainiksolvervel_pinv.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <time.h>
 #include <vector>
+
+#include "kdl_solvers.hpp"
 
 namespace {
 
@@ -90,19 +87,20 @@ nlohmann::json summary(const std::string& solver, const Outcome& outcome) {
           {"wall_mean_s", outcome.wall / N}};
 }
 
-KDL::Frame kdl_frame(const Eigen::Matrix4d& F) {
-  return KDL::Frame(KDL::Rotation(F(0, 0), F(0, 1), F(0, 2), F(1, 0), F(1, 1), F(1, 2), F(2, 0), F(2, 1), F(2, 2)),
-                    KDL::Vector(F(0, 3), F(1, 3), F(2, 3)));
-}
-
-/// The robot's canonical chain as a KDL chain: the fixed transforms and RotZ joints.
-KDL::Chain kdl_chain(const diffkin::Robot& robot) {
+/// The robot's canonical chain as plain numbers (every joint revolute, as in the three robots
+/// benchmarked), with its limits.
+bench::RevoluteChain plain_chain(const diffkin::Robot& robot, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   const std::vector<Eigen::Matrix4d> G = robot.chain_frames_home();
-  KDL::Chain chain;
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), kdl_frame(G[0])));
-  for (int i = 0; i < robot.chain_size(); ++i) {
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), kdl_frame(diffkin::se3::inverse(G[i]) * G[i + 1])));
-  }
+  bench::RevoluteChain chain;
+  const auto rows = [](const Eigen::Matrix4d& F) {
+    std::array<double, 12> out;
+    for (int k = 0; k < 12; ++k) out[k] = F(k / 4, k % 4);
+    return out;
+  };
+  chain.F.push_back(rows(G[0]));
+  for (int i = 0; i < robot.chain_size(); ++i) chain.F.push_back(rows(diffkin::se3::inverse(G[i]) * G[i + 1]));
+  chain.lower.assign(lower.data(), lower.data() + lower.size());
+  chain.upper.assign(upper.data(), upper.data() + upper.size());
   return chain;
 }
 
@@ -152,40 +150,20 @@ int main(int argc, char** argv) {
     }
     Judge judge(robot);
     // KDL, built from the same chain and checked against diffkin's FK first.
-    const KDL::Chain chain = kdl_chain(robot);
-    KDL::ChainFkSolverPos_recursive kdl_fk(chain);
+    bench::KdlSolvers kdl(plain_chain(robot, judge.lower, judge.upper));
     {
       const Eigen::VectorXd q = vector_of(entry["starts"]["random"]);
-      KDL::JntArray jq(n);
-      for (int k = 0; k < n; ++k) jq(k) = q[k];
-      KDL::Frame F;
-      kdl_fk.JntToCart(jq, F);
+      Eigen::Matrix<double, 4, 4, Eigen::RowMajor> T_kdl;
+      kdl.fk(q.data(), T_kdl.data());
       diffkin::Workspace ws(robot);
-      const Eigen::Matrix4d T = robot.fk(q, ws);
-      double error = 0.0;
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) error = std::max(error, std::abs(F.M(r, c) - T(r, c)));
-        error = std::max(error, std::abs(F.p(r) - T(r, 3)));
-      }
+      const double error = (Eigen::Matrix4d(T_kdl) - robot.fk(q, ws)).cwiseAbs().maxCoeff();
       if (!(error < 1e-12)) {
         std::cerr << "ik_bench: KDL's chain of " << name << " differs from diffkin's by " << error << "\n";
         return 1;
       }
     }
-    KDL::JntArray q_min(n), q_max(n);
-    for (int k = 0; k < n; ++k) {
-      q_min(k) = judge.lower[k];
-      q_max(k) = judge.upper[k];
-    }
-    // LMA with unit weights and E = |dx|^2 < 1e-12: the 1e-6 of diffkin's tolerances.
-    Eigen::Matrix<double, 6, 1> L = Eigen::Matrix<double, 6, 1>::Ones();
-    KDL::ChainIkSolverPos_LMA lma(chain, L, 1e-12, 500);
-    KDL::ChainIkSolverVel_pinv pinv(chain);
-    KDL::ChainIkSolverPos_NR_JL nr_jl(chain, q_min, q_max, kdl_fk, pinv, 100, 1e-6);
     for (const char* start_name : {"random", "nominal"}) {
       const Eigen::VectorXd q0 = vector_of(entry["starts"][start_name]);
-      KDL::JntArray kdl_q0(n), kdl_out(n);
-      for (int k = 0; k < n; ++k) kdl_q0(k) = q0[k];
       nlohmann::json solvers = nlohmann::json::array();
       diffkin::ik::IkWorkspace ws(robot);
       diffkin::ik::IkResult result;
@@ -224,13 +202,16 @@ int main(int argc, char** argv) {
         batch_row["cores"] = diffkin::ThreadPool::shared().threads();
         solvers.push_back(batch_row);
       }
+      const auto row_major = [](const Eigen::Matrix4d& T) {
+        std::array<double, 16> out;
+        for (int k = 0; k < 16; ++k) out[k] = T(k / 4, k % 4);
+        return out;
+      };
       solvers.push_back(summary("KDL LMA", run(targets, judge, [&](std::size_t, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
-        lma.CartToJnt(kdl_q0, kdl_frame(T), kdl_out);
-        for (int k = 0; k < n; ++k) q[k] = kdl_out(k);
+        kdl.lma(q0.data(), row_major(T).data(), q.data());
       })));
       solvers.push_back(summary("KDL NR_JL", run(targets, judge, [&](std::size_t, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
-        nr_jl.CartToJnt(kdl_q0, kdl_frame(T), kdl_out);
-        for (int k = 0; k < n; ++k) q[k] = kdl_out(k);
+        kdl.nr_jl(q0.data(), row_major(T).data(), q.data());
       })));
       results.push_back({{"robot", name}, {"start", start_name}, {"solvers", solvers}});
       std::cerr << "ik_bench: " << name << " from the " << start_name << " start done\n";
