@@ -300,9 +300,11 @@ def ik_section(ik: dict) -> str:
              "searches); TRAC-IK eps 1e-6 and 50 ms (its default is 5 ms of wall time, a fraction of that in CPU "
              "time on a loaded machine). Each solve is timed alone, in CPU time of the process (every thread: "
              "TRAC-IK runs two), because these machines are shared and their wall time measures the other work "
-             "too; the wall-time mean is the last but one column. The C++ solvers are called from C++, the "
-             "Python ones through their Python calls; the batch is `solve_batch` on all cores, its time shared "
-             "out over the targets. The last column is the mean CPU time over the fastest peer's mean for the "
+             "too; the wall-time mean is the last but one column. The C++ solvers are called from C++ (diffkin "
+             "compiled there for the x86-64 baseline, as Debian's KDL is, whose library would otherwise run "
+             "diffkin's -march=native instances of Eigen's templates), the Python ones through their Python calls "
+             "(diffkin's package built with -march=native); the batch is `solve_batch` on all cores, its time "
+             "shared out over the targets. The last column is the mean CPU time over the fastest peer's mean for the "
              "same robot and start (target: at most 0.5; success target: 99.5%).", "",
              f"- Versions: {versions}, KDL {kdl or '?'}",
              f"- Machine: {machine()}", f"- Command: `make bench-ik`, {datetime.date.today().isoformat()}; load "

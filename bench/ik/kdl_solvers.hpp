@@ -1,6 +1,5 @@
-// KDL's position IK solvers behind an interface without Eigen types, so that kdl_solvers.cpp
-// is compiled as Debian's liborocos-kdl was (no -march=native: the solvers hold Eigen
-// members, whose alignment must match the library's) and ik_bench.cpp for this machine.
+// KDL's position IK solvers behind an interface without Eigen types: the benchmark's side of
+// diffkin sees none of KDL's headers (bench/ik/CMakeLists.txt says how both are compiled).
 #pragma once
 
 #include <array>
