@@ -322,7 +322,10 @@ def ik_section(ik: dict) -> str:
     lines += ["", "diffkin restarts an attempt that stalls (its error not down by a tenth in 10 steps) from a "
               "configuration drawn within the limits; \"diffkin, no restarts\" is its one attempt from the start, "
               "as KDL's solvers make. TRAC-IK runs KDL's NR_JL and an SQP solver in two threads until one succeeds "
-              "or its time is up. roboticstoolbox's `ik_LM` is its C++ solver, `ikine_LM` the Python one."]
+              "or its time is up; it reads the URDF's limits as float32 (-2.8973000049591064 for the Panda's -2.8973), so "
+              "an answer it puts at a bound can lie 5e-9 rad outside the limits, past the judge's 1e-9: most of the "
+              "gap between its success and its poses reached. roboticstoolbox's `ik_LM` is its C++ solver, "
+              "`ikine_LM` the Python one."]
     return "\n".join(lines) + "\n"
 
 
