@@ -46,9 +46,6 @@ inline constexpr const char* out_of_range = "out_of_range";
 inline constexpr const char* representation_singular = "representation_singular";
 inline constexpr const char* not_differentiable = "not_differentiable";
 inline constexpr const char* mimic_unsupported = "mimic_unsupported";
-// diffkin::simd_level, the thread pool
-inline constexpr const char* unknown_simd_level = "unknown_simd_level";
-inline constexpr const char* unsupported_simd_level = "unsupported_simd_level";
 }  // namespace errc
 
 /// Thrown for every invalid input. what() says where (file, field path, joint), what was
