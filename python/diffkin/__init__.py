@@ -31,6 +31,7 @@ from ._types import Frame, Order  # noqa: E402
 from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityReport,  # noqa: E402
                        analytic_jacobian, check, ellipsoid, equivalent, hessian, jacobian_dot,
                        manipulability, manipulability_gradient, singularities)
+from . import ik  # noqa: E402
 
 ANGULAR = 0
 """Row offset of the angular half (omega) of a twist in order "wv"."""
@@ -44,6 +45,7 @@ __all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Frame", "Order", "Robot", "load
 __all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
             "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
             "singularities"]
+__all__ += ["ik"]
 
 if TYPE_CHECKING:
     from . import plots
