@@ -372,6 +372,29 @@ def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] 
         ax.figure.savefig(picture)
 
 
+@app.command()
+@robot_options
+@q_options
+@click.option("--port", type=click.IntRange(0, 65535), default=0, show_default=True,
+              help="The port on 127.0.0.1; 0 for a free one.")
+@click.option("--no-browser", is_flag=True, help="Do not open the page; only print its address.")
+def view(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, port: int,
+         no_browser: bool) -> None:
+    """Serves the interactive viewer on 127.0.0.1 and opens it in the browser; Ctrl-C stops.
+
+    The page shows the arm in 3-D with a slider per joint, the space, body and hybrid
+    Jacobians, the screw axes, the manipulability ellipsoids and a warning near
+    singularities, every number from diffkin through a JSON API (docs/viewer.md).
+    """
+    from . import viewer
+
+    arm = dk.load(robot, base=base, tip=tip)
+    key = robot if robot in dk.models() else pathlib.Path(robot).stem
+    viewer.view(arm, None if q is None else joint_values(arm, q, deg), port=port, open_browser=not no_browser,
+                block=True, key=key)
+    click.echo("diffkin view: stopped", err=True)
+
+
 def _error_line(error: Exception) -> str:
     """The one line printed for a diffkin or operating-system error."""
     if isinstance(error, dk.DiffkinError):
