@@ -3,11 +3,13 @@
 #   make test   every test of every language (installs what it needs)
 #   make docs   the documentation site, into build/site (mkdocs build --strict)
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
+#   make viewer-pictures  the viewer's reference picture and the README's screenshot, anew
 
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors bench
+.PHONY: test-viewer viewer-pictures
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -15,7 +17,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-consumer docs
+test: test-cpp test-python test-viewer test-examples test-conformance test-java test-consumer docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -26,6 +28,16 @@ test-cpp:
 
 test-python: setup
 	$(PYTHON) -m pytest -q python/tests
+
+# The viewer in Debian's Chromium, headless: the page, its numbers, a picture, the latency
+# of a slider move (written to build/viewer/latency.json).
+test-viewer: setup
+	scripts/setup browser
+	$(PYTHON) -m pytest -q python/browser_tests
+
+viewer-pictures: setup
+	scripts/setup browser
+	$(PYTHON) python/browser_tests/pictures.py
 
 test-examples: setup
 	for example in examples/*.py; do echo "$$example"; $(PYTHON) "$$example" >/dev/null || exit 1; done

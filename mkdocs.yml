@@ -64,6 +64,7 @@ nav:
       - Java: getting-started/java.md
       - The diffkin command: cli.md
       - Pictures: pictures.md
+      - The viewer: viewer.md
   - Conventions: conventions.md
   - Which Jacobian do I have?: which-jacobian.md
   - The lesson, worked and checked: lesson.md

@@ -146,7 +146,7 @@ export class Scene {
     this.ellipsoids = {};
     for (const kind of ["velocity", "force"]) {
       const material = new THREE.MeshPhongMaterial({ color: COLORS[kind], transparent: true, opacity: 0.32,
-                                                     depthWrite: false, side: THREE.DoubleSide });
+                                                     depthWrite: false });
       const mesh = new THREE.Mesh(new THREE.SphereGeometry(1, 48, 24), material);
       mesh.matrixAutoUpdate = false;
       mesh.renderOrder = 1;
@@ -157,7 +157,7 @@ export class Scene {
     this.baseScales = null; // set from the first state of this robot
 
     const target = info.planar ? new THREE.Vector3(0, 0, 0) : new THREE.Vector3(0, 0, 0.35 * size);
-    const offset = info.planar ? new THREE.Vector3(0.25, -1.1, 2.6) : new THREE.Vector3(2.0, -2.5, 1.2);
+    const offset = info.planar ? new THREE.Vector3(0.25, -1.1, 2.6) : new THREE.Vector3(1.55, -1.95, 0.95);
     this.controls.target.copy(target);
     this.camera.position.copy(target).addScaledVector(offset, size);
     this.camera.near = 0.01 * size;
