@@ -56,6 +56,12 @@ def wait_for_draw(page: Page, draws: int) -> None:
     page.wait_for_function(f"window.diffkinViewer.draws > {draws}")
 
 
+def wait_for_address(page: Page) -> str:
+    """The page's address, once it holds the last state drawn (it follows within 250 ms)."""
+    page.wait_for_function("!window.diffkinViewer.addressTimer")
+    return page.url
+
+
 def table(page: Page, table_id: str) -> np.ndarray:
     """The full values (data-value) of a table's cells, row by row."""
     rows = page.evaluate(f"""() => [...document.querySelectorAll('#{table_id} tbody tr')]

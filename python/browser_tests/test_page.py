@@ -9,12 +9,14 @@ import json
 import os
 import platform
 import statistics
+import urllib.parse
 
 import numpy as np
 import pytest
 
 import diffkin as dk
-from browser import PANDA_READY, REPO, open_viewer, picture_difference, row_labels, scene_picture, table, wait_for_draw
+from browser import (PANDA_READY, REPO, open_viewer, picture_difference, row_labels, scene_picture, table,
+                     wait_for_address, wait_for_draw)
 from diffkin.viewer import api
 
 PANDA = dk.load("panda")
@@ -126,7 +128,7 @@ def test_row_order_switch(page, viewer):
     wait_for_draw(page, draws)
     assert row_labels(page, "J_body") == ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
     assert_tables_are_diffkins(page, PANDA, "vw")
-    assert "order=vw" in page.url
+    assert "order=vw" in wait_for_address(page)
 
 
 def test_configuration_is_shared_by_its_address(page, viewer, context):
@@ -136,8 +138,10 @@ def test_configuration_is_shared_by_its_address(page, viewer, context):
         page.locator(f"input[type=range][data-joint='{joint}']").focus()
         page.keyboard.press("PageDown")
         wait_for_draw(page, draws)
-    q, address = page_q(page), page.url
+    q, address = page_q(page), wait_for_address(page)
     assert page.locator("#share-url").input_value() == address
+    shared_q = urllib.parse.parse_qs(urllib.parse.urlsplit(address).query)["q"][0]
+    np.testing.assert_array_equal([float(x) for x in shared_q.split(",")], q)
     other = context.new_page()
     try:
         open_viewer(other, address)
@@ -180,7 +184,7 @@ def test_switching_robots(page, viewer):
     page.locator("#robot-select").select_option("ur5")
     wait_for_draw(page, draws)
     assert page.locator("#joints input[type=range]").count() == 6
-    assert "robot=ur5" in page.url
+    assert "robot=ur5" in wait_for_address(page)
     assert_tables_are_diffkins(page, dk.load("ur5"))
 
 
@@ -212,14 +216,18 @@ def test_scene_matches_the_reference_picture(page, viewer):
 
 def test_slider_to_redrawn_numbers_latency(page, viewer):
     """LATENCY_MOVES key presses on the Panda's sliders, one at a time: each from its input
-    event to the frame presented after its numbers are drawn."""
+    event to the frame presented after its numbers are drawn. The test waits on the page's
+    own promise (measured), so that no polling of its takes the page's time."""
     open_viewer(page, viewer.url)
+    presses_per_joint = LATENCY_MOVES // PANDA.dof + 1
+    count = page.evaluate("window.diffkinViewer.latencies.length")
     for move in range(LATENCY_MOVES):
-        joint = move % PANDA.dof
-        count = page.evaluate("window.diffkinViewer.latencies.length")
-        page.locator(f"input[type=range][data-joint='{joint}']").focus()
+        if move % presses_per_joint == 0:
+            page.locator(f"input[type=range][data-joint='{move // presses_per_joint}']").focus()
         page.keyboard.press("ArrowRight" if move % 2 else "ArrowLeft")
-        page.wait_for_function(f"window.diffkinViewer.latencies.length > {count}")
+        count += 1
+        page.evaluate(f"""Promise.race([window.diffkinViewer.measured({count}), new Promise((_, fail) =>
+            setTimeout(() => fail(new Error("move {move}: no redraw in 10 s")), 10000))])""")
     records = page.evaluate("window.diffkinViewer.latencies")[-LATENCY_MOVES:]
     assert_tables_are_diffkins(page, PANDA)
     parts = ("total", "queued", "fetch", "server", "draw", "paint")

@@ -381,3 +381,29 @@ def test_command_busy_port(served):
                              "--no-browser"], capture_output=True, text=True, timeout=60)
     assert result.returncode == 1
     assert f"diffkin: error [io_error]: 127.0.0.1:{served.port}: cannot serve there" in result.stderr
+
+
+def test_import_diffkin_leaves_the_viewer_out():
+    """dk.view is imported on first use: import diffkin stays without http.server and matplotlib."""
+    code = ("import sys, diffkin as dk; assert 'diffkin.viewer' not in sys.modules, 'imported'; "
+            "assert 'matplotlib' not in sys.modules; from diffkin.viewer import view; assert dk.view is view")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_missing_page_is_a_clear_error(monkeypatch, tmp_path):
+    from diffkin.viewer import server
+
+    monkeypatch.setitem(server.FILES, "/static/viewer.js", (tmp_path / "viewer.js", "text/javascript"))
+    with pytest.raises(dk.DiffkinError) as error:
+        viewer.Viewer(dk.load("planar2r"))
+    assert error.value.code == "io_error" and "scripts/setup python" in str(error.value)
+    assert str(tmp_path / "viewer.js") in str(error.value)
+
+
+def test_stop_ends_kept_alive_connections():
+    running = viewer.Viewer(dk.load("planar2r")).start()
+    client = Client(running.port)
+    assert client.get("/api/robots")[0] == 200
+    running.stop()
+    with pytest.raises((http.client.HTTPException, OSError)):
+        client.get("/api/robots")

@@ -2,7 +2,8 @@
 // draws what comes back. The address (?robot=...&q=...&order=...) always holds the
 // configuration shown, so that it can be shared. `window.diffkinViewer` is this page's
 // state for scripts and tests: `ready` (a promise of the first drawing), `state` (the
-// last answer of /api/state), `latencies` (per slider move, docs/viewer.md) and `scene`.
+// last answer of /api/state), `draws`, `latencies` (per slider move, docs/viewer.md),
+// `measured(count)` and `scene`.
 import { REVISION } from "three";
 import { ApiError, get, qText } from "./api.js";
 import { fixed } from "./format.js";
@@ -24,11 +25,14 @@ function afterNextPaint() {
 class Viewer {
   constructor() {
     this.latencies = []; // one record per slider move, in ms: total and its parts (docs/viewer.md)
+    this.waiters = []; // promises of measured(count)
     this.draws = 0;
     this.waiting = []; // timeStamps of input events not yet drawn
     this.inFlight = false;
     this.pending = false;
     this.order = "wv";
+    this.generation = 0; // counts the robots loaded: an answer for an earlier one is dropped
+    this.addressTimer = null;
     this.ready = new Promise((resolve, reject) => { this.resolveReady = resolve; this.rejectReady = reject; });
   }
 
@@ -61,6 +65,8 @@ class Viewer {
 
   /** Shows robot `key`, at the q written in `qParam` (a string as in the address) or its default q. */
   async load(key, qParam = null) {
+    this.generation += 1;
+    this.waiting = [];
     const { body: info } = await get("/api/robot", { robot: key });
     this.info = info;
     $("robot-select").value = info.robot;
@@ -85,6 +91,8 @@ class Viewer {
     }
     this.q = Float64Array.from(state.q);
     this.draw(state);
+    clearTimeout(this.addressTimer);
+    this.updateAddress(); // at once for a robot's first state
     this.updateLegend();
   }
 
@@ -130,9 +138,11 @@ class Viewer {
     }
     this.inFlight = true;
     const moves = this.waiting.splice(0);
+    const generation = this.generation;
     const sent = performance.now();
     try {
       const state = await this.fetchState(qText(this.q));
+      if (generation !== this.generation) return;
       const received = performance.now();
       this.draw(state);
       const drawn = performance.now();
@@ -141,9 +151,10 @@ class Viewer {
         this.latencies.push({ total: presented - timeStamp, queued: sent - timeStamp, fetch: received - sent,
                               server: state.serverMs, draw: drawn - received, paint: presented - drawn, q: state.q });
       }
+      this.waiters = this.waiters.filter(({ count, resolve }) => this.latencies.length < count || resolve());
       this.clearError();
     } catch (error) {
-      this.showError(error);
+      if (generation === this.generation) this.showError(error);
     } finally {
       this.inFlight = false;
       if (this.pending) {
@@ -151,6 +162,13 @@ class Viewer {
         this.request();
       }
     }
+  }
+
+  /** A promise that `latencies` holds `count` records: scripts that time the page wait on
+   * it instead of polling, which would take the page's time. */
+  measured(count) {
+    if (this.latencies.length >= count) return Promise.resolve();
+    return new Promise((resolve) => this.waiters.push({ count, resolve }));
   }
 
   draw(state) {
@@ -164,12 +182,20 @@ class Viewer {
       this.scene.show(state);
       this.scene.render();
     }
+    this.draws += 1;
+    // The address follows at most four times a second: browsers throttle faster history updates.
+    if (!this.addressTimer) this.addressTimer = setTimeout(() => this.updateAddress(), 250);
+  }
+
+  /** Writes the last state's robot, q and order into the address and the share field. */
+  updateAddress() {
+    this.addressTimer = null;
+    const { robot, q, order } = this.state;
     const address = new URL(location.href);
-    address.search = `?robot=${encodeURIComponent(state.robot)}&q=${qText(state.q)}&order=${state.order}`;
+    address.search = `?robot=${encodeURIComponent(robot)}&q=${qText(q)}&order=${order}`;
     history.replaceState(null, "", address);
     $("share-url").value = address.href;
     $("api-link").href = `/api/state${address.search}`;
-    this.draws += 1;
   }
 
   updateLegend() {

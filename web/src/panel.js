@@ -31,7 +31,7 @@ function element(tag, attributes = {}, text = "") {
 
 /** Writes `value` into a table cell: rounded for the eye, whole in data-value. */
 function setCell(cell, value, text) {
-  cell.textContent = text;
+  if (cell.textContent !== text) cell.textContent = text;
   cell.dataset.value = value === null ? "inf" : String(value);
   cell.classList.toggle("zero", value !== null && Math.abs(value) < 5e-5);
 }
@@ -61,9 +61,11 @@ export class Joints {
     });
   }
 
-  /** Shows q (without firing input events). */
+  /** Shows q (without firing input events); joints whose value is shown already stay as they are. */
   show(q) {
     this.rows.forEach((row, i) => {
+      if (row.shown === q[i]) return;
+      row.shown = q[i];
       row.slider.value = String(q[i]);
       row.number.value = String(q[i]);
       row.reading.textContent = row.prismatic ? `${fixed(q[i] * 1000, 1)} mm` : degrees(q[i]);
@@ -73,10 +75,12 @@ export class Joints {
 
 /** A table of `rows` x `columns` cells, with row and column headers; returns the cells. */
 function matrixTable(container, id, caption, columnNames, columnTitles, rowCount) {
+  if (caption) {
+    const captionNode = element("div", { class: "caption" });
+    captionNode.innerHTML = caption;
+    container.append(captionNode);
+  }
   const table = element("table", { id });
-  const captionNode = element("caption");
-  captionNode.innerHTML = caption;
-  table.append(captionNode);
   const head = element("tr");
   head.append(element("th"));
   columnNames.forEach((name, j) => head.append(element("th", { scope: "col", title: columnTitles[j] ?? "" }, name)));
@@ -128,10 +132,10 @@ export class Jacobians {
 export class Measures {
   constructor(container, info) {
     const rows = info.measure_rows.map((r) => ROW_NAMES[r]).join(", ");
-    const table = element("table", { id: "manipulability" });
-    const caption = element("caption");
+    const caption = element("div", { class: "caption" });
     caption.innerHTML = `rows (${rows}) of J_hybrid <span class="definition">(m/s per rad/s)</span>`;
-    table.append(caption);
+    container.append(caption);
+    const table = element("table", { id: "manipulability" });
     const tbody = element("tbody");
     this.cells = {};
     for (const [measure, label] of [...MEASURES, ["singular_values", "singular values"]]) {
@@ -182,10 +186,11 @@ export function showSingularity(box, state) {
   const joints = s.joints_involved.map((j, k) => `${j + 1} (${s.joint_names_involved[k]})`).join(", ");
   const where = s.rank < s.full_rank ? `At a singularity: rank ${s.rank} of ${s.full_rank}` : "Near a singularity";
   const lost = s.lost_directions.map((d) => `(${d.map((x) => fixed(x, 2)).join(", ")})`).join(", ");
+  const labels = state.rows.map((label) => rowLabel(label) + (label.startsWith("v") ? "/L" : ""));
   box.innerHTML = "";
   box.append(element("b", {}, `${where}: `),
     document.createTextNode(`s_min / s_max = ${significant(s.ratio, 3)} < ${s.threshold} in the rows (${rows}) of `
-      + `J_hybrid. Joints involved: ${joints || "none"}. Lost direction${s.lost_directions.length > 1 ? "s" : ""} `
-      + `(rows ${state.rows.map(rowLabel).join(", ")}): ${lost}.`));
+      + `J_hybrid, linear rows divided by L = ${fixed(s.length, 2)} m. Joints involved: ${joints || "none"}. `
+      + `Lost direction${s.lost_directions.length > 1 ? "s" : ""} (${labels.join(", ")}): ${lost}.`));
   box.dataset.joints = s.joints_involved.join(",");
 }

@@ -111,13 +111,13 @@ export class Scene {
     group.add(grid);
     group.add(new THREE.AxesHelper(0.12 * size));
 
-    const cylinder = new THREE.CylinderGeometry(1, 1, 1, 24);
+    const cylinder = new THREE.CylinderGeometry(1, 1, 1, 16);
     const box = new THREE.CylinderGeometry(1, 1, 1, 4);
     const cone = new THREE.ConeGeometry(1, 1, 16);
     const linkMaterial = new THREE.MeshPhongMaterial({ color: COLORS.link, shininess: 40 });
     const jointMaterial = new THREE.MeshPhongMaterial({ color: COLORS.joint, shininess: 60 });
     const links = info.chain_size + 1; // segments base -> frame 1 -> ... -> frame n -> end effector
-    const sphere = new THREE.SphereGeometry(1, 16, 12);
+    const sphere = new THREE.SphereGeometry(1, 12, 8);
     this.links = Array.from({ length: links }, () => adding(group, new THREE.Mesh(cylinder, linkMaterial)));
     this.knuckles = Array.from({ length: links + 1 }, () => adding(group, new THREE.Mesh(sphere, linkMaterial)));
     this.housings = info.joints.map((joint) =>
@@ -147,7 +147,7 @@ export class Scene {
     for (const kind of ["velocity", "force"]) {
       const material = new THREE.MeshPhongMaterial({ color: COLORS[kind], transparent: true, opacity: 0.32,
                                                      depthWrite: false });
-      const mesh = new THREE.Mesh(new THREE.SphereGeometry(1, 48, 24), material);
+      const mesh = new THREE.Mesh(new THREE.SphereGeometry(1, 32, 16), material);
       mesh.matrixAutoUpdate = false;
       mesh.renderOrder = 1;
       group.add(mesh);
@@ -157,7 +157,7 @@ export class Scene {
     this.baseScales = null; // set from the first state of this robot
 
     const target = info.planar ? new THREE.Vector3(0, 0, 0) : new THREE.Vector3(0, 0, 0.35 * size);
-    const offset = info.planar ? new THREE.Vector3(0.25, -1.1, 2.6) : new THREE.Vector3(1.55, -1.95, 0.95);
+    const offset = info.planar ? new THREE.Vector3(0.15, -1.6, 3.4) : new THREE.Vector3(1.55, -1.95, 0.95);
     this.controls.target.copy(target);
     this.camera.position.copy(target).addScaledVector(offset, size);
     this.camera.near = 0.01 * size;
@@ -199,16 +199,14 @@ export class Scene {
     this.placeEllipsoids();
   }
 
-  /** Drawing scales (metres per m/s, per N) that draw the first state's ellipsoids with a
-   * geometric mean half-length of a quarter of the arm's size. */
+  /** Drawing scales (metres per m/s, per N), fixed at the robot's first state: its
+   * velocity ellipsoid's longest half-axis is drawn 0.35 of the arm's size, its force
+   * ellipsoid's shortest (always bounded) 0.1 of it. */
   ellipsoidScales(state) {
-    const scales = {};
-    for (const [kind, { lengths }] of Object.entries(state.ellipsoids)) {
-      const usable = lengths.filter((x) => x !== null && x > 1e-9);
-      const mean = usable.length ? Math.exp(usable.reduce((sum, x) => sum + Math.log(x), 0) / usable.length) : 1;
-      scales[kind] = (0.25 * this.size) / mean;
-    }
-    return scales;
+    const velocity = Math.max(...state.ellipsoids.velocity.lengths.filter((x) => x !== null));
+    const force = Math.min(...state.ellipsoids.force.lengths.filter((x) => x !== null && x > 0));
+    return { velocity: (0.35 * this.size) / (velocity > 1e-9 ? velocity : 1),
+             force: (0.1 * this.size) / (Number.isFinite(force) ? force : 1) };
   }
 
   /** The drawing scale of an ellipsoid, metres per unit of its task (the slider included). */

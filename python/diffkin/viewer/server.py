@@ -13,7 +13,9 @@ from __future__ import annotations
 import http.server
 import json
 import pathlib
+import socket
 import sys
+import threading
 import time
 import urllib.parse
 from typing import Any, Callable
@@ -58,11 +60,41 @@ class ViewerServer(http.server.ThreadingHTTPServer):
     def __init__(self, robots: api.Robots, port: int = 0, log: Callable[[str], None] | None = None) -> None:
         self.robots = robots
         self.log = log
+        self._connections: set[socket.socket] = set()
+        self._lock = threading.Lock()
         super().__init__(("127.0.0.1", port), Handler)
 
     @property
     def port(self) -> int:
         return int(self.server_address[1])
+
+    def process_request(self, request: Any, client_address: Any) -> None:
+        with self._lock:
+            self._connections.add(request)
+        super().process_request(request, client_address)
+
+    def shutdown_request(self, request: Any) -> None:
+        with self._lock:
+            self._connections.discard(request)
+        super().shutdown_request(request)
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        """A connection that failed: quiet when the client went away (a closed tab, stop()),
+        one line on standard error otherwise, never a traceback."""
+        error = sys.exc_info()[1]
+        if not isinstance(error, (ConnectionError, TimeoutError)):
+            print(f"diffkin view: {client_address[0]}: {type(error).__name__}: {error}", file=sys.stderr)
+
+    def server_close(self) -> None:
+        """Closes the port and every kept-alive connection, so that nothing is served after."""
+        super().server_close()
+        with self._lock:
+            connections, self._connections = list(self._connections), set()
+        for connection in connections:
+            try:
+                connection.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass  # the client has closed it already
 
 
 class Handler(http.server.BaseHTTPRequestHandler):
