@@ -33,7 +33,7 @@ test-python: setup
 # of a slider move (written to build/viewer/latency.json).
 test-viewer: setup
 	scripts/setup browser
-	$(PYTHON) -m pytest -q python/browser_tests
+	$(PYTHON) -m pytest -q -s -rs python/browser_tests
 
 viewer-pictures: setup
 	scripts/setup browser
