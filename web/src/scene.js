@@ -157,7 +157,7 @@ export class Scene {
     this.baseScales = null; // set from the first state of this robot
 
     const target = info.planar ? new THREE.Vector3(0, 0, 0) : new THREE.Vector3(0, 0, 0.35 * size);
-    const offset = info.planar ? new THREE.Vector3(0.15, -1.6, 3.4) : new THREE.Vector3(1.55, -1.95, 0.95);
+    const offset = info.planar ? new THREE.Vector3(0.15, -1.6, 3.4) : new THREE.Vector3(1.3, -1.65, 0.8);
     this.controls.target.copy(target);
     this.camera.position.copy(target).addScaledVector(offset, size);
     this.camera.near = 0.01 * size;

@@ -52,11 +52,25 @@ def page_url(port: int, robot: str | None = None, q: ArrayLike | None = None, or
 
 
 class Viewer:
-    """A running viewer: a server on 127.0.0.1 answering for one robot (and the built-in
-    models), started by :func:`view`.
+    """The viewer's server on 127.0.0.1, for one robot (and the built-in models): listening
+    once made; :meth:`start` or :meth:`serve` answers, :meth:`stop` ends. :func:`view`
+    makes one and opens it.
 
-    ``url`` is the page at the configuration it was started with; ``stop()`` ends the
-    server; in a Jupyter notebook the viewer shows itself as the page in a frame.
+    Args:
+        robot: the robot, served under ``key`` (default: its name in lower case, other
+            characters than letters and digits as "-").
+        q: (n,) the configuration of ``url`` (radians, metres for prismatic joints);
+            default: the page opens at zero, moved into the joint limits.
+        port: the port, 0 for a free one.
+        log: called with a line per request answered (the client and the request line);
+            default: no log.
+
+    ``url`` is the page's address; in a Jupyter notebook the viewer shows itself as the
+    page in a frame.
+
+    Raises:
+        DiffkinError: wrong_type for a robot that is not a Robot; q_shape, non_finite for
+            q; io_error when the port cannot be served or the page is not built.
     """
 
     def __init__(self, robot: dk.Robot, q: ArrayLike | None = None, *, key: str | None = None, port: int = 0,

@@ -23,8 +23,9 @@ import diffkin as dk
 from diffkin import plots
 
 NEAR_SINGULAR = 0.02
-"""s_min / s_max of the watched rows below which the page warns: about 6 degrees from a
-wrist singularity of the PUMA 560 or the UR5, 3 degrees from the planar 2R's stretched arm."""
+"""s_min / s_max of the watched rows below which the page warns: from about 7 degrees
+before the wrist singularity of the PUMA 560 (8 for the UR5), and 5.5 degrees before the
+planar 2R's stretched arm."""
 INVOLVED = 0.1
 """Entry of a unit joint motion from which its joint counts as involved in a singularity."""
 RANK_TOLERANCE = dk.analysis.SINGULAR_TOLERANCE
@@ -141,8 +142,7 @@ def robot_info(key: str, robot: dk.Robot) -> dict[str, Any]:
 
     ``joints[i].limits`` are ``robot.limits`` (null where unlimited); ``joints[i].range``
     is the slider's range, ``dk.analysis.sampling_limits`` (the limits, or [-pi, pi] rad
-    and [-1, 1] m where there are none). ``size`` is the largest distance from the base
-    to a link frame or the end effector at ``q`` (:func:`diffkin.plots.arm_size`), in metres.
+    and [-1, 1] m where there are none). ``size`` is :func:`reach`, in metres.
     """
     q = default_q(robot)
     ranges = dk.analysis.sampling_limits(robot)
@@ -151,7 +151,7 @@ def robot_info(key: str, robot: dk.Robot) -> dict[str, Any]:
                                                          robot.limits, ranges)]
     return {"robot": key, "name": robot.name, "dof": robot.dof, "chain_size": robot.chain_size,
             "planar": plots.is_planar(robot), "joints": joints, "q": _floats(q),
-            "size": plots.arm_size(robot, q), "measure_rows": measure_rows(robot),
+            "size": reach(robot), "measure_rows": measure_rows(robot),
             "singularity_rows": singularity_rows(robot), "near_singular": NEAR_SINGULAR,
             "version": dk.__version__}
 
@@ -187,16 +187,26 @@ def _screw_axes(robot: dk.Robot, q: NDArray[np.float64], J_space: NDArray[np.flo
     return axes
 
 
-def characteristic_length(robot: dk.Robot) -> float:
-    """The length (m) that divides the linear rows of the singularity watch: the arm's size
-    at its default q (:func:`diffkin.plots.arm_size`), so that the ratio of singular
-    values does not change with the unit of length (docs/analysis.md, "full" part)."""
-    return plots.arm_size(robot, default_q(robot))
+def reach(robot: dk.Robot) -> float:
+    """The arm's reach (m): the length of the polyline from the base through the link
+    frames' origins to the end effector, at the default q with every prismatic joint at the
+    end of its slider range farther from zero; about as far as the sliders take the end
+    effector from the base. The page frames its camera and scales its drawings by it, and
+    it divides the linear rows of the singularity watch, so that the ratio of singular
+    values does not change with the unit of length (docs/analysis.md)."""
+    q = default_q(robot)
+    ranges = dk.analysis.sampling_limits(robot)
+    for i, kind in enumerate(robot.joint_types):
+        if kind == "prismatic":
+            q[i] = max(ranges[i], key=abs)
+    points = np.vstack([robot.frames(q)[:, :3, 3], robot.fk(q)[:3, 3]])
+    length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+    return length if length > 1e-9 else 1.0
 
 
 def _singularity(robot: dk.Robot, q: NDArray[np.float64], J_hybrid: NDArray[np.float64], order: str) -> dict[str, Any]:
     """The warning: dk.singularities of :func:`singularity_rows` of J_hybrid (linear rows
-    divided by :func:`characteristic_length`) at the tolerance NEAR_SINGULAR.
+    divided by :func:`reach`) at the tolerance NEAR_SINGULAR.
 
     ``joints_involved`` are the joints that the joint motions of the lost singular values
     (the first columns of ``null_directions``, before the self-motions of a redundant arm)
@@ -204,13 +214,13 @@ def _singularity(robot: dk.Robot, q: NDArray[np.float64], J_hybrid: NDArray[np.f
     """
     rows = singularity_rows(robot)
     J_scaled = J_hybrid.copy()
-    J_scaled[dk.LINEAR:dk.LINEAR + 3] /= characteristic_length(robot)
+    J_scaled[dk.LINEAR:dk.LINEAR + 3] /= reach(robot)
     report = dk.singularities(J_scaled, tolerance=NEAR_SINGULAR, part=rows)
     s = np.asarray(report.singular_values)
     full_rank = min(len(rows), robot.dof)
     motions = np.asarray(report.null_directions)[:, :full_rank - report.rank]
     involved = [int(j) for j in np.flatnonzero(np.abs(motions).max(axis=1, initial=0.0) >= INVOLVED)]
-    return {"rows": rows, "length": characteristic_length(robot), "near": bool(report.singular),
+    return {"rows": rows, "length": reach(robot), "near": bool(report.singular),
             "ratio": float(s[-1] / s[0]) if s[0] > 0 else 0.0, "threshold": NEAR_SINGULAR,
             "rank": int(np.count_nonzero(s > RANK_TOLERANCE * s[0])), "full_rank": full_rank,
             "singular_values": _floats(s),
