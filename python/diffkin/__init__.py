@@ -9,8 +9,6 @@ C++ core. Conventions (twist order, frames, DH): spec/CONVENTIONS.md.
     >>> J_hybrid = robot.jacobian(q, frame="hybrid")      # (6, n), rows (omega, v)
 """
 
-import importlib
-
 from ._errors import DiffkinError
 from . import _core
 
@@ -30,20 +28,22 @@ LINEAR = 3
 """Row offset of the linear half (v) of a twist in order "wv"."""
 
 __version__ = "0.1.0"
+__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
+           "to_model", "to_urdf", "validate_model"]
+__all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
+            "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
+            "singularities"]
 
 
 def __getattr__(name: str):
     """``dk.view`` and ``dk.viewer``, imported on first use: the viewer's server and its
     pictures' helpers (matplotlib) stay out of ``import diffkin``."""
     if name in ("view", "viewer"):
+        import importlib
+
         viewer = importlib.import_module(".viewer", __name__)  # not "from . import": that asks this hook again
         return viewer.view if name == "view" else viewer
     raise AttributeError(f"module 'diffkin' has no attribute {name!r}")
 
 
-__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Robot", "load", "load_json", "load_model", "load_urdf", "models", "save", "se3", "so3",
-           "to_model", "to_urdf", "validate_model"]
-__all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
-            "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
-            "singularities"]
 __all__ += ["view"]
