@@ -182,14 +182,34 @@ def test_bad_address_shows_the_apis_error(page, viewer):
     assert "[io_error]" in error.text_content() and page.evaluate("window.diffkinViewer.info.robot") == "panda"
 
 
+def test_orbit_controls_turn_the_view(page, viewer):
+    open_viewer(page, viewer.url)
+    camera = "window.diffkinViewer.scene.camera.position.toArray()"
+    before = np.array(page.evaluate(camera))
+    box = page.locator("#scene canvas").bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(x + 120, y + 30, steps=6)
+    page.mouse.up()
+    after = np.array(page.evaluate(camera))
+    target = np.array(page.evaluate("window.diffkinViewer.scene.controls.target.toArray()"))
+    assert np.linalg.norm(after - before) > 0.1
+    assert np.linalg.norm(after - target) == pytest.approx(np.linalg.norm(before - target), rel=1e-6)  # an orbit
+
+
 def test_switching_robots(page, viewer):
+    """To the UR5, whose sliders run within its joint limits."""
     open_viewer(page, viewer.url)
     draws = page.evaluate("window.diffkinViewer.draws")
     page.locator("#robot-select").select_option("ur5")
     wait_for_draw(page, draws)
-    assert page.locator("#joints input[type=range]").count() == 6
+    ur5 = dk.load("ur5")
+    ranges = page.evaluate("() => [...document.querySelectorAll('#joints input[type=range]')]"
+                           ".map((s) => [Number(s.min), Number(s.max)])")
+    np.testing.assert_array_equal(ranges, ur5.limits)
     assert "robot=ur5" in wait_for_address(page)
-    assert_tables_are_diffkins(page, dk.load("ur5"))
+    assert_tables_are_diffkins(page, ur5)
 
 
 def test_inline_in_a_notebook(page, viewer):
