@@ -171,8 +171,13 @@ def view(robot: dk.Robot, q: ArrayLike | None = None, *, port: int = 0, open_bro
         print(f"diffkin view: {robot.name} at {viewer.url}" + (" (Ctrl-C stops)" if block else ""), flush=True)
     if not block:
         viewer.start()
-    if open_browser:
-        viewer.open()  # the port already listens: the browser's request waits for serve()
-    if block:
+        if open_browser:
+            viewer.open()
+        return viewer
+    try:
+        if open_browser:  # in a thread: a browser command may not return until its window closes
+            threading.Thread(target=viewer.open, name="diffkin-view-browser", daemon=True).start()
         viewer.serve()
+    except KeyboardInterrupt:  # Ctrl-C before serve() took over
+        viewer.stop()
     return viewer
