@@ -5,12 +5,14 @@
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
 #   make extras the Python package with and without its extras, in fresh environments, and their sizes
 #   make bench-ik  inverse kinematics against KDL, roboticstoolbox and TRAC-IK; its section of docs/performance.md
+#   make viewer-pictures  the viewer's reference picture and the README's screenshot, anew
 
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples test-octave docs setup vectors bench bench-octave extras
 .PHONY: test-ik-cpp bench-ik
+.PHONY: test-viewer viewer-pictures
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -18,7 +20,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-ik-cpp test-python test-examples test-conformance test-java test-java-consumer test-consumer test-octave docs
+test: test-cpp test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-octave docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -36,6 +38,16 @@ test-ik-cpp:
 
 test-python: setup
 	$(PYTHON) -m pytest -q python/tests
+
+# The viewer in Debian's Chromium, headless: the page, its numbers, a picture, the latency
+# of a slider move (written to build/viewer/latency.json).
+test-viewer: setup
+	scripts/setup browser
+	$(PYTHON) -m pytest -q -s -rs python/browser_tests
+
+viewer-pictures: setup
+	scripts/setup browser
+	$(PYTHON) python/browser_tests/pictures.py
 
 # From a temporary folder: the examples load the built-in models by name, as from anywhere.
 test-examples: setup

@@ -66,6 +66,7 @@ nav:
       - MATLAB and Octave: getting-started/matlab.md
       - The diffkin command: cli.md
       - Pictures: pictures.md
+      - The viewer: viewer.md
   - Conventions: conventions.md
   - Which Jacobian do I have?: which-jacobian.md
   - The lesson, worked and checked: lesson.md

@@ -11,7 +11,7 @@ nanobind_add_module(_core NB_STATIC src/bindings.cpp src/analysis.cpp src/ik.cpp
 target_link_libraries(_core PRIVATE diffkin::diffkin)
 target_include_directories(_core PRIVATE ${NUMPY_INCLUDE_DIR})
 # One build for every x86-64 processor: the kernel carries every SIMD level and chooses at run
-# time (spec/CONVENTIONS.md §12). DIFFKIN_NATIVE builds for this machine's processor alone.
+# time (spec/CONVENTIONS.md §14). DIFFKIN_NATIVE builds for this machine's processor alone.
 option(DIFFKIN_NATIVE "Build for this machine's processor alone (-march=native, no run-time dispatch)" OFF)
 target_compile_options(_core PRIVATE -O3 $<$<BOOL:${DIFFKIN_NATIVE}>:-march=native>)
 target_compile_definitions(_core PRIVATE DIFFKIN_SEPARATE_KERNEL $<$<BOOL:${DIFFKIN_NATIVE}>:DIFFKIN_SIMD_DISPATCH=0>)

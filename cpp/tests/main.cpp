@@ -1,5 +1,5 @@
 // The test programs' main: the tests run at the SIMD level that DIFFKIN_SIMD names (ctest
-// runs every test once per level, spec/CONVENTIONS.md §12), and a level this processor does
+// runs every test once per level, spec/CONVENTIONS.md §14), and a level this processor does
 // not run skips them all (exit status 77, ctest's SKIP_RETURN_CODE).
 #include <diffkin/simd.hpp>
 #include <gtest/gtest.h>

@@ -45,15 +45,19 @@ __all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Frame", "Order", "Robot", "load
 __all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
             "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
             "singularities"]
-__all__ += ["ik"]
+__all__ += ["ik", "view"]
 
 if TYPE_CHECKING:
     from . import plots
 else:
     def __getattr__(name: str) -> object:
-        """``dk.plots``, imported on first use: it needs matplotlib (``diffkin[plot]``).
+        """``dk.plots``, ``dk.view`` and ``dk.viewer``, imported on first use: the pictures need
+        matplotlib (``diffkin[plot]``), and the viewer's server stays out of ``import diffkin``.
         (Hidden from type checkers, which see the import above instead, so that they still
         refuse a misspelt name.)"""
         if name == "plots":
             return importlib.import_module(".plots", __name__)
+        if name in ("view", "viewer"):
+            viewer = importlib.import_module(".viewer", __name__)  # not "from . import": that asks this hook again
+            return viewer.view if name == "view" else viewer
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,4 +1,4 @@
-"""Which SIMD level and how many threads the compiled core uses (spec/CONVENTIONS.md §12)."""
+"""Which SIMD level and how many threads the compiled core uses (spec/CONVENTIONS.md §14)."""
 
 from __future__ import annotations
 

@@ -34,7 +34,7 @@ def finite_difference(robot: dk.Robot, q: np.ndarray, frame: str, h: float = 1e-
 
 @pytest.fixture(params=dk.simd_levels())
 def each_simd_level(request: pytest.FixtureRequest):
-    """Runs a test once at every SIMD level this processor has (spec/CONVENTIONS.md §12)."""
+    """Runs a test once at every SIMD level this processor has (spec/CONVENTIONS.md §14)."""
     before = dk.simd()
     dk.set_simd(request.param)
     yield request.param

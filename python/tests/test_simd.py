@@ -1,4 +1,4 @@
-"""The SIMD levels and the threads of the compiled core (spec/CONVENTIONS.md §12): which
+"""The SIMD levels and the threads of the compiled core (spec/CONVENTIONS.md §14): which
 levels there are, how one is chosen (DIFFKIN_SIMD, set_simd), the thread count
 (DIFFKIN_THREADS, set_threads), and the same results at every level."""
 

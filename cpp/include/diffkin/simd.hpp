@@ -1,4 +1,4 @@
-// diffkin: which SIMD level of the kernel runs (spec/CONVENTIONS.md §12). One build carries
+// diffkin: which SIMD level of the kernel runs (spec/CONVENTIONS.md §14). One build carries
 // several (kernel/levels.hpp); the best that the processor runs is chosen at first use, the
 // environment variable DIFFKIN_SIMD may name a lower one, and set_simd_level changes it.
 #pragma once

@@ -14,7 +14,7 @@ enum class Frame { Space, Body, Hybrid };
 /// The order of a twist's halves: WV = (omega, v), VW = (v, omega).
 enum class Order { WV, VW };
 
-/// A SIMD level of the kernel, lowest first (spec/CONVENTIONS.md §12): one double at a time,
+/// A SIMD level of the kernel, lowest first (spec/CONVENTIONS.md §14): one double at a time,
 /// x86-64's baseline SSE2 (2 doubles a register), AVX2 with FMA (4), AVX-512 F, DQ and VL (8).
 enum class SimdLevel { Scalar, SSE2, AVX2, AVX512 };
 
