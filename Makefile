@@ -11,7 +11,7 @@ PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples test-octave docs setup vectors bench bench-octave extras
-.PHONY: test-ik-cpp bench-ik
+.PHONY: test-ik-cpp bench-ik test-cpp-clang
 .PHONY: test-viewer viewer-pictures
 
 demo: setup
@@ -20,7 +20,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-octave docs
+test: test-cpp test-cpp-clang test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-octave docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -83,6 +83,15 @@ test-octave:
 	.venv/bin/mh_lint --octave 7.2 matlab bench/octave
 	.venv/bin/mh_style --matlab 2020b matlab
 	python3 matlab/tools/check_functions.py matlab
+
+# The C++ suite again with Clang and LLVM's libc++ (GoogleTest built from Debian's sources
+# for them), every SIMD level as with GCC.
+test-cpp-clang:
+	scripts/setup clang
+	cmake -S cpp -B build/cpp-clang -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_FLAGS=-stdlib=libc++ -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
+	cmake --build build/cpp-clang
+	cd build/cpp-clang && ctest --output-on-failure
 
 test-consumer:
 	scripts/setup system

@@ -43,9 +43,18 @@ if(DIFFKIN_BUILD_TOOLS)
   target_link_libraries(diffkin_conformance PRIVATE diffkin)
 endif()
 
+set(DIFFKIN_GTEST_SOURCE_DIR "" CACHE PATH
+  "A GoogleTest source tree to build the tests with, for a compiler and C++ library that the installed GoogleTest was not built for (Clang with libc++: Debian's googletest, /usr/src/googletest)")
 if(DIFFKIN_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
+  if(DIFFKIN_GTEST_SOURCE_DIR)
+    set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+    set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+    add_subdirectory(${DIFFKIN_GTEST_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+    add_library(GTest::gtest ALIAS gtest)
+  else()
+    find_package(GTest REQUIRED)
+  endif()
   add_executable(diffkin_tests
     tests/main.cpp
     tests/test_so3_se3.cpp

@@ -1,6 +1,8 @@
 // The batched kernels (SIMD across configurations, threads across cores) give the single
 // path's results to 1e-12 (relative to the size of the values, which reach 1e5 m for the
 // prismatic joints driven to 2e5 below), for every frame, order, joint type and mimic joints.
+#include <time.h>
+
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -274,6 +276,66 @@ TEST(ThreadPool, LeavesSleepingWorkersAsleepWithoutWake) {
   pool.run(2, [&](std::size_t i) { ran[i] = std::this_thread::get_id(); }, false);
   EXPECT_EQ(ran[0], std::this_thread::get_id());
   EXPECT_EQ(ran[1], std::this_thread::get_id());
+}
+
+TEST(ThreadPool, WorkersStopSpinningWithinTheBound) {
+  // After a run the workers spin for ThreadPool::kSpin (200 us), then sleep: soon after, all
+  // are asleep, and the process spends no processor time while the caller sleeps.
+  ThreadPool pool(3);
+  std::atomic<int> ran{0};
+  pool.run(4, [&](std::size_t) { ++ran; });
+  EXPECT_EQ(ran, 4);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  while (!pool.idle() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_TRUE(pool.idle());
+  const auto cpu_ns = [] {
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec * 1e9 + t.tv_nsec;
+  };
+  const double before = cpu_ns();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_LT(cpu_ns() - before, 5e6) << "ns of processor time while the pool was idle";
+}
+
+TEST(ThreadPool, ResizesAndRefusesCountsOutOfRange) {
+  ThreadPool pool(1);
+  for (std::size_t threads : {1, 3, 2}) {
+    pool.resize(threads);
+    ASSERT_EQ(pool.threads(), threads);
+    std::vector<std::atomic<int>> ran(5);
+    pool.run(5, [&](std::size_t i) { ++ran[i]; });
+    for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(ran[i], 1) << threads << " threads, task " << i;
+  }
+  for (std::size_t bad : {std::size_t(0), ThreadPool::kMaxThreads + 1}) {
+    try {
+      pool.resize(bad);
+      FAIL() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), errc::out_of_range);
+    }
+  }
+  EXPECT_THROW(set_threads(0), Error);
+  EXPECT_THROW(set_threads(-2), Error);
+}
+
+TEST(Batch, EqualsTheSinglePathWhateverTheThreads) {
+  // The same results on one thread and on several, the pool resized between runs.
+  const Robot robot = load("panda");
+  const int before = threads();
+  std::mt19937 rng(55);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  const std::size_t N = 3001;
+  std::vector<double> Q(N * 7), J_one(N * 42), J(N * 42);
+  for (double& x : Q) x = angle(rng);
+  robot.jacobian_batch(Q.data(), N, Frame::Hybrid, J_one.data(), nullptr, Order::WV, 1);
+  for (int n : {2, 3}) {
+    set_threads(n);
+    EXPECT_EQ(threads(), n);
+    robot.jacobian_batch(Q.data(), N, Frame::Hybrid, J.data());
+    EXPECT_EQ(J, J_one) << n << " threads";  // each configuration takes the same arithmetic on any thread
+  }
+  set_threads(before);
 }
 
 TEST(Sincos, MatchesTheStandardLibrary) {

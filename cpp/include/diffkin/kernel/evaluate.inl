@@ -52,9 +52,11 @@ DIFFKIN_KERNEL_INLINE void evaluate_pack(const Chain& chain, const BatchJob& job
   Pack widest = 0.0;
   DIFFKIN_KERNEL_UNROLL
   for (int i = 0; i < m; ++i) {
-    const Pack q = load_pack(b.q_rows.get() + chain.variable[i] * kLanes);
-    value[i] = chain.has_mimic ? chain.multiplier[i] * q + chain.offset[i] : q;
-    sines[i] = chain.kind[i] == Chain::Prismatic ? Pack(0.0) : value[i] + chain.batch_link[i].theta0;
+    // Without mimic joints (kJoints) the chain's joints are q's entries in order.
+    const Pack q = load_pack(b.q_rows.get() + (kJoints ? i : chain.variable[i]) * kLanes);
+    value[i] = !kJoints && chain.has_mimic ? chain.multiplier[i] * q + chain.offset[i] : q;
+    const BatchLink& link = chain.batch_link[i];
+    sines[i] = link.steps & BatchLink::kTurnJoint ? value[i] + link.theta0 : Pack(0.0);
     widest = max_of(widest, abs_of(sines[i]));
   }
   int i = 0;
@@ -69,7 +71,7 @@ DIFFKIN_KERNEL_INLINE void evaluate_pack(const Chain& chain, const BatchJob& job
   }
   if (any_above(widest, kSincosRange)) {
     for (int i = 0; i < m; ++i) {
-      if (chain.kind[i] == Chain::Prismatic) continue;
+      if (!(chain.batch_link[i].steps & BatchLink::kTurnJoint)) continue;
       for (int l = 0; l < kLanes; ++l) {
         const double angle = lane(value[i], l) + chain.batch_link[i].theta0;
         if (std::abs(angle) <= kSincosRange) continue;

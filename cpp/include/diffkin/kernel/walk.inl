@@ -100,7 +100,8 @@ DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const 
 /// origin o and the end-effector pose E (spec/CONVENTIONS.md §4).
 template <class T>
 DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, Frame frame, const T* z, const T* o, const Pose<T>& E, T* w, T* v) {
-  if (chain.kind[i] == Chain::Prismatic) {
+  const unsigned steps = chain.batch_link[i].steps;  // the joint's kind, with the walk's other bits
+  if (steps & BatchLink::kSlideJoint) {  // prismatic
     for (int k = 0; k < 3; ++k) {
       w[k] = 0.0;
       v[k] = z[k];
@@ -112,7 +113,7 @@ DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, Frame frame, const 
     v[1] = z[2] * r[0] - z[0] * r[2];
     v[2] = z[0] * r[1] - z[1] * r[0];
     for (int k = 0; k < 3; ++k) w[k] = z[k];
-    if (chain.kind[i] == Chain::Screw) {
+    if (steps & BatchLink::kSlideScrew) {
       for (int k = 0; k < 3; ++k) v[k] = v[k] + chain.pitch[i] * z[k];
     }
   }
