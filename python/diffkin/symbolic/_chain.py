@@ -1,0 +1,330 @@
+"""A model read as an exact symbolic chain, and its pose and Jacobians.
+
+Every description becomes one product of factors, base and tool included
+(spec/CONVENTIONS.md §6): constant rigid transforms and joint motions, each motion a turn
+about (or a slide along) an axis through a point of the frame before it. Joint i's
+column of the space Jacobian is then read off that frame as §4 gives it, (z, o x z + h z)
+or (0, z), and the body and hybrid Jacobians follow by the exact relations of §4.
+"""
+
+from __future__ import annotations
+
+import pathlib
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import symengine as se
+
+from .._errors import DiffkinError
+from ._exact import ZERO, Numbers, unit
+
+
+@dataclass(frozen=True)
+class Motion:
+    """Joint ``joint`` of the chain: exp([S] (value + offset)) in the frame before it, S the
+    screw of the unit ``axis`` through ``point`` with ``pitch`` (or a slide along ``axis``)."""
+
+    joint: int
+    prismatic: bool
+    axis: tuple[se.Basic, se.Basic, se.Basic]
+    point: tuple[se.Basic, se.Basic, se.Basic] = (se.Integer(0),) * 3
+    pitch: se.Basic = se.Integer(0)
+    offset: se.Basic = se.Integer(0)
+
+    def matrix(self, value: se.Basic) -> se.DenseMatrix:
+        """The motion's 4x4 transform for the joint value: Rodrigues' rotation R about the
+        axis and (I - R) point + pitch x axis, or the slide x axis."""
+        x = value + self.offset
+        a = se.DenseMatrix(3, 1, list(self.axis))
+        out = se.eye(4)
+        if self.prismatic:
+            for k in range(3):
+                out[k, 3] = x * a[k]
+            return out
+        K = se.DenseMatrix([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        R = se.eye(3) + se.sin(x) * K + (1 - se.cos(x)) * (K * K)
+        c = se.DenseMatrix(3, 1, list(self.point))
+        p = c - R * c + self.pitch * x * a
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = R[i, j].expand()  # about a coordinate axis: cos x, not 1 - (1 - cos x)
+            out[i, 3] = p[i].expand()
+        return out
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A chain joint: its name and type, and for a follower (mimic) the name of its leader,
+    so that its value is multiplier * leader + offset (spec/CONVENTIONS.md §6.5)."""
+
+    name: str
+    type: str
+    leader: str | None = None
+    multiplier: se.Basic = se.Integer(1)
+    offset: se.Basic = se.Integer(0)
+
+
+@dataclass
+class Chain:
+    """T(q) = the product of ``factors`` (constant 4x4 transforms and Motions)."""
+
+    name: str
+    factors: list[Any]
+    joints: list[Joint]
+    parameters: dict[str, se.Symbol]
+
+
+def rot_x(angle: se.Basic) -> se.DenseMatrix:
+    c, s = se.cos(angle), se.sin(angle)
+    return se.DenseMatrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
+
+
+def rot_y(angle: se.Basic) -> se.DenseMatrix:
+    c, s = se.cos(angle), se.sin(angle)
+    return se.DenseMatrix([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1]])
+
+
+def rot_z(angle: se.Basic) -> se.DenseMatrix:
+    c, s = se.cos(angle), se.sin(angle)
+    return se.DenseMatrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
+def translation(x: se.Basic, y: se.Basic, z: se.Basic) -> se.DenseMatrix:
+    return se.DenseMatrix([[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, z], [0, 0, 0, 1]])
+
+
+Z_AXIS = (se.Integer(0), se.Integer(0), se.Integer(1))
+
+
+def _merge(factors: list[Any]) -> list[Any]:
+    """The factors with each run of constant transforms multiplied into one."""
+    out: list[Any] = []
+    for factor in factors:
+        if isinstance(factor, se.DenseMatrix) and out and isinstance(out[-1], se.DenseMatrix):
+            out[-1] = (out[-1] * factor).expand()
+        else:
+            out.append(factor)
+    return out
+
+
+def _joint_info(rows: Sequence[Mapping[str, Any]], types: list[str], path: str, numbers: Numbers,
+                degrees: bool) -> list[Joint]:
+    """Names and mimics of the chain joints from their model objects (DH rows, poe.joints)."""
+    names = [str(row.get("name", f"joint{i + 1}")) for i, row in enumerate(rows)]
+    joints = []
+    for i, (row, kind) in enumerate(zip(rows, types)):
+        mimic = row.get("mimic")
+        if mimic is None:
+            joints.append(Joint(names[i], kind))
+            continue
+        at = f"{path}[{i}].mimic"
+        offset = mimic.get("offset", 0)
+        scaled = numbers.number(offset, f"{at}.offset")
+        if degrees and kind != "prismatic":
+            scaled = scaled * se.pi / 180
+        joints.append(Joint(names[i], kind, str(mimic["joint"]), numbers.number(mimic.get("multiplier", 1), f"{at}.multiplier"),
+                            scaled))
+    return joints
+
+
+def _dh(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint]]:
+    """DH rows as factors (spec/CONVENTIONS.md §6.2): the joint variable adds to theta
+    (revolute) or d (prismatic) of its row."""
+    modified = model["dh"]["convention"] == "modified"
+    rows = model["dh"]["joints"]
+    factors: list[Any] = []
+    types = []
+    for i, row in enumerate(rows):
+        at = f"dh.joints[{i}]"
+        a, d = numbers.number(row["a"], f"{at}.a"), numbers.number(row["d"], f"{at}.d")
+        alpha = numbers.angle(row["alpha"], f"{at}.alpha", degrees)
+        theta = numbers.angle(row["theta"], f"{at}.theta", degrees)
+        prismatic = row.get("type", "revolute") == "prismatic"
+        types.append("prismatic" if prismatic else "revolute")
+        motion = Motion(i, prismatic, Z_AXIS, offset=d if prismatic else theta)
+        link = [translation(a, 0, 0), rot_x(alpha)]
+        turn = [rot_z(theta)] if prismatic else []
+        shift = [] if prismatic else [translation(0, 0, d)]
+        if modified:  # Rx(alpha) Tx(a) Rz(theta) Tz(d)
+            factors += link[::-1] + turn + [motion] + shift
+        else:  # Rz(theta) Tz(d) Tx(a) Rx(alpha)
+            factors += turn + [motion] + shift + link
+    return factors, _joint_info(rows, types, "dh.joints", numbers, degrees)
+
+
+def _poe(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint]]:
+    """PoE screws as factors (spec/CONVENTIONS.md §5, §6.1): a screw (omega, v) with
+    omega = 0 slides along v; otherwise it turns about omega through omega x v with pitch
+    omega . v, the axis as diffkin's core classifies it."""
+    poe = model["poe"]
+    motions, types = [], []
+    for i, screw in enumerate(poe["screws"]):
+        S = [numbers.number(x, f"poe.screws[{i}][{k}]") for k, x in enumerate(screw)]
+        w, v = S[:3], S[3:]
+        if all(not e.free_symbols and abs(float(e)) <= ZERO for e in w):
+            motions.append(Motion(i, True, tuple(unit(v))))
+            types.append("prismatic")
+            continue
+        point = tuple(se.DenseMatrix(3, 1, w).cross(se.DenseMatrix(3, 1, v)))
+        pitch = sum((x * y for x, y in zip(w, v)), se.Integer(0))
+        if not pitch.free_symbols and abs(float(pitch)) <= ZERO:
+            pitch = se.Integer(0)
+        motions.append(Motion(i, False, tuple(unit(w)), point, pitch))
+        types.append("revolute" if pitch == 0 else "screw")
+    M = numbers.transform(poe["M"], "poe.M")
+    factors = motions + [M] if poe["form"] == "space" else [M] + motions
+    joints = poe.get("joints") or [{} for _ in motions]
+    return factors, _joint_info(joints, types, "poe.joints", numbers, degrees)
+
+
+def _urdf_vector(element: ET.Element | None, attribute: str, default: str, path: str, numbers: Numbers,
+                 angles: bool = False) -> list[se.Basic]:
+    text = element.get(attribute, default) if element is not None else default
+    tokens = text.split()
+    return [numbers.angle(t, f"{path}[{k}]", False) if angles else numbers.number(t, f"{path}[{k}]")
+            for k, t in enumerate(tokens)]
+
+
+def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[list[Any], list[Joint]]:
+    """The URDF chain from link ``base`` to link ``tip`` (spec/CONVENTIONS.md §6.4): each
+    joint's origin Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then its motion about or along
+    its normalised axis. The file was read by diffkin's loader first, so it is valid."""
+    path = pathlib.Path(base_dir) / spec["path"]
+    root = ET.fromstring(path.read_text(encoding="utf-8"))
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    parent_joint = {j.find("child").get("link"): j for j in joints.values()}
+    links = [link.get("name") for link in root.findall("link")]
+    base = spec.get("base") or next(name for name in links if name not in parent_joint)
+    tip = spec.get("tip")
+    if not tip:
+        parents = {j.find("parent").get("link") for j in joints.values()}
+        below = [name for name in links if name not in parents and _reaches(name, base, parent_joint)]
+        tip = below[0]
+    chain: list[ET.Element] = []
+    link = tip
+    while link != base:
+        joint = parent_joint[link]
+        chain.append(joint)
+        link = joint.find("parent").get("link")
+    factors: list[Any] = []
+    infos: list[Joint] = []
+    for joint in reversed(chain):
+        name, kind = joint.get("name"), joint.get("type")
+        at = f"urdf.joints[{name}]"
+        origin = joint.find("origin")
+        x, y, z = _urdf_vector(origin, "xyz", "0 0 0", f"{at}.origin.xyz", numbers)
+        roll, pitch, yaw = _urdf_vector(origin, "rpy", "0 0 0", f"{at}.origin.rpy", numbers, angles=True)
+        factors += [translation(x, y, z), rot_z(yaw), rot_y(pitch), rot_x(roll)]
+        if kind == "fixed":
+            continue
+        axis = tuple(unit(_urdf_vector(joint.find("axis"), "xyz", "1 0 0", f"{at}.axis.xyz", numbers)))
+        prismatic = kind == "prismatic"
+        factors.append(Motion(len(infos), prismatic, axis))
+        mimic = joint.find("mimic")
+        joint_type = "prismatic" if prismatic else "revolute"
+        if mimic is None:
+            infos.append(Joint(name, joint_type))
+        else:
+            infos.append(Joint(name, joint_type, mimic.get("joint"),
+                               numbers.number(mimic.get("multiplier", "1"), f"{at}.mimic.multiplier"),
+                               numbers.number(mimic.get("offset", "0"), f"{at}.mimic.offset")))
+    return factors, infos
+
+
+def _reaches(link: str, base: str, parent_joint: Mapping[str, ET.Element]) -> bool:
+    """Whether ``base`` is ``link`` or one of its ancestors."""
+    while link != base:
+        if link not in parent_joint:
+            return False
+        link = parent_joint[link].find("parent").get("link")
+    return True
+
+
+def read_chain(model: Mapping[str, Any], source: str, base_dir: str, keep: Mapping[str, str] | None) -> Chain:
+    """The exact chain of a model object that diffkin's loader has accepted."""
+    numbers = Numbers(keep, source)
+    degrees = model.get("angle_unit", "rad") == "deg"
+    if "dh" in model:
+        factors, joints = _dh(model, numbers, degrees)
+    elif "poe" in model:
+        factors, joints = _poe(model, numbers, degrees)
+    else:
+        factors, joints = _urdf(model["urdf"], base_dir, numbers)
+    if "base" in model:
+        factors.insert(0, numbers.transform(model["base"], "base"))
+    if "tool" in model:
+        factors.append(numbers.transform(model["tool"], "tool"))
+    numbers.check_all_used()
+    return Chain(str(model.get("name", "")), _merge(factors), joints, dict(numbers.symbols))
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A chain joint's world axis at q: direction z, a point o on it (None for a slide),
+    pitch h; its column of J and the multiplier it enters that column with."""
+
+    column: int
+    scale: se.Basic
+    z: se.DenseMatrix
+    o: se.DenseMatrix | None
+    pitch: se.Basic
+
+
+@dataclass
+class Derivation:
+    """The pose T(q) of a chain and its joints' world axes, in the joint variables q."""
+
+    q: tuple[se.Symbol, ...]
+    T: se.DenseMatrix
+    axes: list[Axis]
+
+    def jacobian(self, frame: str) -> se.DenseMatrix:
+        """J_space, J_hybrid or J_body in order wv (spec/CONVENTIONS.md §4): the columns
+        (z, o x z + h z) and (z, z x (p - o) + h z), (0, z) for a slide, each follower's
+        scaled by its multiplier and added to its leader's (§6.5); J_body is J_hybrid with
+        both halves turned by R^T."""
+        p = self.T[:3, 3]
+        J = se.zeros(6, len(self.q))
+        for axis in self.axes:
+            if axis.o is None:
+                twist = [se.Integer(0)] * 3 + list(axis.z)
+            else:
+                arm = axis.o.cross(axis.z) if frame == "space" else axis.z.cross(p - axis.o)
+                twist = list(axis.z) + [arm[k] + axis.pitch * axis.z[k] for k in range(3)]
+            for k in range(6):
+                J[k, axis.column] = J[k, axis.column] + axis.scale * twist[k]
+        if frame == "body":
+            R_t = self.T[:3, :3].T
+            w, v = R_t * J[:3, :], R_t * J[3:, :]
+            J = se.DenseMatrix(6, len(self.q), [*(w[i, j] for i in range(3) for j in range(w.cols)),
+                                                 *(v[i, j] for i in range(3) for j in range(v.cols))])
+        return J
+
+
+def derive(chain: Chain) -> Derivation:
+    """T(q), the product of the chain's factors, and each joint's world axis, read off the
+    frame before its motion. Joint variables q1 .. qn are the independent joints in chain
+    order; a follower's value is multiplier * leader + offset."""
+    independent = [j for j in chain.joints if j.leader is None]
+    q = tuple(se.Symbol(f"q{k + 1}") for k in range(len(independent)))
+    variable = {j.name: q[k] for k, j in enumerate(independent)}
+    column_of = {j.name: k for k, j in enumerate(independent)}
+    axes = []
+    T = se.eye(4)
+    for factor in chain.factors:
+        if isinstance(factor, se.DenseMatrix):
+            T = T * factor
+            continue
+        joint = chain.joints[factor.joint]
+        if joint.leader is None:
+            value, column, scale = variable[joint.name], column_of[joint.name], se.Integer(1)
+        else:
+            value = joint.multiplier * variable[joint.leader] + joint.offset
+            column, scale = column_of[joint.leader], joint.multiplier
+        R, origin = T[:3, :3], T[:3, 3]
+        z = R * se.DenseMatrix(3, 1, list(factor.axis))
+        o = None if factor.prismatic else R * se.DenseMatrix(3, 1, list(factor.point)) + origin
+        axes.append(Axis(column, scale, z, o, factor.pitch))
+        T = T * factor.matrix(value)
+    return Derivation(q, T, axes)
