@@ -76,6 +76,8 @@ FLAG_NOTES = {
     "prismatic": "the robot has a prismatic joint",
     "base_tool": "non-identity base and tool transforms",
     "urdf": "a URDF model, imported between two links; its path is relative to the vector file",
+    "mimic": "the robot has mimic joints: followers whose value is multiplier * leader + offset, "
+             "not entries of q (spec/CONVENTIONS.md section 6.5)",
 }
 
 BOOK_SCREWS = [
@@ -179,10 +181,10 @@ def dh_joints(model):
 
 
 def joint_types(model):
-    """The joint types, in order; PoE screws here are revolute or screw joints."""
+    """The joint types, in order; a PoE screw with omega = 0 is prismatic."""
     if "dh" in model:
         return [joint["type"] for joint in model["dh"]["joints"]]
-    return ["revolute"] * len(model["poe"]["screws"])
+    return ["prismatic" if not any(screw[:3]) else "revolute" for screw in model["poe"]["screws"]]
 
 
 # ----------------------------------------------------------------------------------------
@@ -217,7 +219,7 @@ def pin_model_dh(model):
         placement = link if convention == "standard" else pin.SE3.Identity()
     end = placement * pin.SE3(transform(model, "tool"))
     robot.addFrame(pin.Frame("ee", parent, end, pin.FrameType.OP_FRAME))
-    return robot
+    return mimic_pin_model(robot, model)
 
 
 def space_screws_vw(model):
@@ -231,30 +233,89 @@ def space_screws_vw(model):
 
 
 def pin_model_poe(model):
-    """A Pinocchio chain for a PoE model of revolute and screw joints.
+    """A Pinocchio chain for a PoE model of revolute, screw and prismatic joints.
 
-    Joint i is placed, with world-parallel axes, at the point r_i = w_i x v_i of its axis
-    nearest the origin, and moves about w_i with pitch h_i = w_i . v_i
-    (JointModelRevoluteUnaligned, or JointModelHelicalUnaligned when h_i != 0).
+    Joint i is placed, with axes parallel to the base frame, at the point r_i = w_i x v_i of
+    its axis nearest the base origin, and moves about w_i with pitch h_i = w_i . v_i
+    (JointModelRevoluteUnaligned, or JointModelHelicalUnaligned when h_i != 0); a prismatic
+    joint (w_i = 0) slides along v_i (JointModelPrismaticUnaligned). The base transform
+    places the first joint, the tool follows M.
     """
-    if "base" in model or "tool" in model:
-        raise VectorError(f"{model['name']}: PoE models with base or tool are not supported")
     robot = pin.Model()
     parent = 0
     previous = np.zeros(3)
     for i, screw in enumerate(space_screws_vw(model), start=1):
         v, w = screw[:3], screw[3:]
-        point, pitch = np.cross(w, v), float(w @ v)
-        if pitch == 0.0:
-            joint_model = pin.JointModelRevoluteUnaligned(w)
+        if not np.any(w):
+            joint_model, point = pin.JointModelPrismaticUnaligned(v), previous
         else:
-            joint_model = pin.JointModelHelicalUnaligned(w, pitch)
+            point, pitch = np.cross(w, v), float(w @ v)
+            if pitch == 0.0:
+                joint_model = pin.JointModelRevoluteUnaligned(w)
+            else:
+                joint_model = pin.JointModelHelicalUnaligned(w, pitch)
         placement = pin.SE3(np.eye(3), point - previous)
+        if i == 1 and "base" in model:
+            placement = pin.SE3(transform(model, "base")) * placement
         parent = robot.addJoint(parent, joint_model, placement, f"joint{i}")
         previous = point
     end = pin.SE3(np.eye(3), -previous) * pin.SE3(np.array(model["poe"]["M"], dtype=float))
+    if "tool" in model:
+        end = end * pin.SE3(transform(model, "tool"))
     robot.addFrame(pin.Frame("ee", parent, end, pin.FrameType.OP_FRAME))
+    return mimic_pin_model(robot, model)
+
+
+def mimic_pin_model(robot, model):
+    """The Pinocchio model with each follower of the model's joints made a JointModelMimic of
+    its leader (pin.transformJointIntoMimic), its offset in radians."""
+    rows = model["dh"]["joints"] if "dh" in model else model["poe"].get("joints", [])
+    names = [row.get("name", f"joint{i + 1}") for i, row in enumerate(rows)]
+    types = joint_types(model)
+    for i, row in enumerate(rows):
+        if "mimic" in row:
+            mimic = row["mimic"]
+            offset = mimic.get("offset", 0.0) * (angle_scale(model) if types[i] != "prismatic" else 1.0)
+            robot = pin.transformJointIntoMimic(robot, names.index(mimic["joint"]) + 1, i + 1,
+                                                mimic.get("multiplier", 1.0), offset)
     return robot
+
+
+def angle_scale(model):
+    """Radians per unit of the model's angles."""
+    return math.pi / 180.0 if model.get("angle_unit", "rad") == "deg" else 1.0
+
+
+def mimic_map(model):
+    """(E, c) with q_chain = E q + c for the model's mimic joints (spec/CONVENTIONS.md §6.5):
+    E has a row per chain joint and a column per independent joint."""
+    rows = model["dh"]["joints"] if "dh" in model else model["poe"].get("joints", [])
+    types = joint_types(model)
+    names = [row.get("name", f"joint{i + 1}") for i, row in enumerate(rows)] or [
+        f"joint{i + 1}" for i in range(len(types))]
+    independent = [name for name, row in zip(names, rows or [{}] * len(names)) if "mimic" not in row]
+    E, c = np.zeros((len(names), len(independent))), np.zeros(len(names))
+    for i, row in enumerate(rows or [{}] * len(names)):
+        if "mimic" not in row:
+            E[i, independent.index(names[i])] = 1.0
+            continue
+        mimic = row["mimic"]
+        E[i, independent.index(mimic["joint"])] = mimic.get("multiplier", 1.0)
+        c[i] = mimic.get("offset", 0.0) * (angle_scale(model) if types[i] != "prismatic" else 1.0)
+    return E, c
+
+
+def chain_rule_peer(full, E, c):
+    """A peer of a robot with mimic joints from a peer of its chain with every joint
+    independent: q_chain = E q + c, T the same, J = J_chain E (spec/CONVENTIONS.md §6.5)."""
+
+    def evaluate(q):
+        values = full(E @ np.asarray(q, dtype=float) + c)
+        if values is None:
+            return None
+        return {key: value if key == "T" else value @ E for key, value in values.items()}
+
+    return evaluate
 
 
 def pin_peer(model):
@@ -324,13 +385,15 @@ def rtb_peer(model):
 
 
 def mr_peer(model):
-    """modern_robotics' T and Jacobians (order wv) as a function of q.
+    """modern_robotics' T and Jacobians (order wv) as a function of q, with the model's base
+    B and tool: T = B T_chain tool, J_space = Ad_B J_space,chain, J_body = Ad_tool^-1 J_body,chain.
 
     It declines (returns None) for q with a joint value 0 < |q_i| < 1e-6, which its
     MatrixExp6 rounds to no rotation at all.
     """
     M = np.array(model["poe"]["M"], dtype=float)
     screws = np.array(model["poe"]["screws"], dtype=float).T
+    base, tool = transform(model, "base"), transform(model, "tool")
     if model["poe"]["form"] == "space":
         space, body = screws, mr.Adjoint(mr.TransInv(M)) @ screws
     else:
@@ -341,14 +404,14 @@ def mr_peer(model):
         if np.any((q != 0.0) & (np.abs(q) < MR_NEAR_ZERO)):
             return None
         if model["poe"]["form"] == "space":
-            T = mr.FKinSpace(M, space, q)
+            T = base @ mr.FKinSpace(M, space, q) @ tool
         else:
-            T = mr.FKinBody(M, body, q)
-        J_space = mr.JacobianSpace(space, q)
+            T = base @ mr.FKinBody(M, body, q) @ tool
+        J_space = mr.Adjoint(base) @ mr.JacobianSpace(space, q)
         return {
             "T": T,
             "J_space": J_space,
-            "J_body": mr.JacobianBody(body, q),
+            "J_body": mr.Adjoint(mr.TransInv(tool)) @ mr.JacobianBody(body, q),
             "J_hybrid": shift_reference_point(J_space, T[:3, 3]),
         }
 
@@ -685,10 +748,11 @@ def kinematic_copy(source, destination):
     tree.write(destination, encoding="unicode", xml_declaration=True)
 
 
-def pin_urdf_peer(path, base, tip, joint_names):
+def pin_urdf_peer(path, base, tip, joint_names, mimic=False):
     """Pinocchio's T_base_tip and Jacobians (order wv, relative to the base link) for the
-    chain joints joint_names, the other joints of the URDF held at 0."""
-    robot = pin.buildModelFromUrdf(str(path))
+    chain joints joint_names, the other joints of the URDF held at 0; with ``mimic``, the
+    URDF's mimic joints are Pinocchio's (buildModelFromUrdf(..., mimic=True))."""
+    robot = pin.buildModelFromUrdf(str(path), mimic=mimic)
     data = robot.createData()
     base_id, tip_id = robot.getFrameId(base), robot.getFrameId(tip)
     columns = [robot.joints[robot.getJointId(name)].idx_v for name in joint_names]
@@ -764,6 +828,130 @@ def urdf_file():
     )
 
 
+# ----------------------------------------------------------------------------------------
+# Joints beyond the revolute: PoE prismatic and screw joints, and mimic joints
+
+POE_SPACE_JOINTS = {
+    "name": "PoE space form: revolute, prismatic and screw joints",
+    "source": "Chosen for these vectors: a revolute joint about z through the origin, a slide along "
+              "(0.6, 0, 0.8), a screw joint about y through (0.2, 0, 0.5) with pitch 0.05 m/rad, a "
+              "revolute joint about x through (0, 0.1, 0.7) and a slide along y; M, base and tool "
+              "are the rigid transforms of the other vector files.",
+    "poe": {"form": "space",
+            "screws": [[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.6, 0.0, 0.8],
+                       [0.0, 1.0, 0.0, -0.5, 0.05, 0.2], [1.0, 0.0, 0.0, 0.0, 0.7, -0.1],
+                       [0.0, 0.0, 0.0, 0.0, 1.0, 0.0]],
+            "M": BOOK_M},
+    "base": TILTED_BASE,
+    "tool": ANGLED_TOOL,
+}
+POE_BODY_JOINTS = {
+    "name": "PoE body form: revolute, prismatic and screw joints",
+    "source": "Chosen for these vectors: body-form screws of a revolute joint, a slide along "
+              "(0, 0.8, 0.6), a screw joint about (0.6, 0.8, 0) with pitch 0.06 m/rad and a "
+              "revolute joint, in the end-effector frame at home.",
+    "poe": {"form": "body",
+            "screws": [[0.0, 0.0, 1.0, 0.2, -0.3, 0.0], [0.0, 0.0, 0.0, 0.0, 0.8, 0.6],
+                       [0.6, 0.8, 0.0, 0.1, 0.0, 0.3], [0.0, 1.0, 0.0, 0.0, 0.0, 0.4]],
+            "M": [[0.6, 0.0, 0.8, 0.3], [0.0, 1.0, 0.0, 0.0], [-0.8, 0.0, 0.6, 1.1], [0.0, 0.0, 0.0, 1.0]]},
+}
+DH_MIMIC = {
+    "name": "DH standard with mimic joints",
+    "source": "Chosen for these vectors: six standard DH rows, angles in degrees; the elbow follows the "
+              "shoulder (multiplier -1.5, offset 20 deg) and the second slide the first (multiplier "
+              "0.5, offset 0.05 m), so q has four entries.",
+    "angle_unit": "deg",
+    "dh": {"convention": "standard", "joints": [
+        {"type": "revolute", "a": 0.0, "alpha": 90.0, "d": 0.4, "theta": 0.0, "name": "turn"},
+        {"type": "revolute", "a": 0.5, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "shoulder"},
+        {"type": "revolute", "a": 0.4, "alpha": 0.0, "d": 0.0, "theta": 10.0, "name": "elbow",
+         "mimic": {"joint": "shoulder", "multiplier": -1.5, "offset": 20.0}},
+        {"type": "prismatic", "a": 0.0, "alpha": -90.0, "d": 0.1, "theta": 0.0, "name": "slide"},
+        {"type": "revolute", "a": 0.05, "alpha": 90.0, "d": 0.2, "theta": 0.0, "name": "wrist"},
+        {"type": "prismatic", "a": 0.0, "alpha": 0.0, "d": 0.0, "theta": 30.0, "name": "finger",
+         "mimic": {"joint": "slide", "multiplier": 0.5, "offset": 0.05}}]},
+    "tool": ANGLED_TOOL,
+}
+MIMIC_URDF = """<?xml version="1.0"?>
+<robot name="mimic_arm">
+  <link name="base_link"/>
+  <link name="link1"/>
+  <link name="link2"/>
+  <link name="link3"/>
+  <link name="link4"/>
+  <link name="tool0"/>
+  <joint name="j1" type="revolute">
+    <parent link="base_link"/><child link="link1"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="link1"/><child link="link2"/>
+    <origin xyz="0 0.1 0.2" rpy="0.3 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <joint name="j3" type="revolute">
+    <parent link="link2"/><child link="link3"/>
+    <origin xyz="0.4 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="j2" multiplier="-1.5" offset="0.2"/>
+  </joint>
+  <joint name="j4" type="prismatic">
+    <parent link="link3"/><child link="link4"/>
+    <origin xyz="0.3 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="0" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="tool_joint" type="fixed">
+    <parent link="link4"/><child link="tool0"/>
+    <origin xyz="0 0 0.1" rpy="0 1.5707963267948966 0"/>
+  </joint>
+</robot>
+"""
+"""A small arm whose elbow j3 follows its shoulder j2 (q has three entries: j1, j2, j4)."""
+
+
+def joint_cases(seed, types, small_angle=True):
+    """Random q, q = 0 and (unless modern_robotics is the second peer, which declines it)
+    every joint at 1e-7, for robots that are not singular there."""
+    return random_cases(seed, types, 6) + [
+        case(np.zeros(len(types)), "home configuration q = 0", ["zero"]),
+    ] + ([case(np.full(len(types), 1e-7), "every joint at 1e-7", ["small_angle"])] if small_angle else [])
+
+
+def joints_file():
+    """PoE robots with prismatic and screw joints, and robots with mimic joints."""
+    dh_E, dh_c = mimic_map(DH_MIMIC)
+    dh_types = [t for t, row in zip(joint_types(DH_MIMIC), DH_MIMIC["dh"]["joints"]) if "mimic" not in row]
+    urdf_path = VECTORS / "urdf" / "mimic_arm.urdf"
+    urdf_path.parent.mkdir(parents=True, exist_ok=True)
+    urdf_path.write_text(MIMIC_URDF, encoding="utf-8")
+    urdf_E = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.5, 0.0], [0.0, 0.0, 1.0]])
+    urdf_c = np.array([0.0, 0.0, 0.2, 0.0])
+    urdf_model = {"name": "mimic arm (URDF)", "source": "Written by spec/generate_vectors.py (MIMIC_URDF).",
+                  "urdf": {"path": "urdf/mimic_arm.urdf", "base": "base_link", "tip": "tool0"}}
+    urdf_peers = {"pin": pin_urdf_peer(urdf_path, "base_link", "tool0", ["j1", "j2", "j4"], mimic=True),
+                  "rtb": chain_rule_peer(rtb_urdf_peer(urdf_path, "base_link", "tool0"), urdf_E, urdf_c)}
+    urdf_types = ["revolute", "revolute", "prismatic"]
+    return (
+        "Joints beyond the revolute: PoE robots with prismatic and screw joints, in space form "
+        "with a base and a tool and in body form (evaluated by Pinocchio and modern_robotics), and "
+        "robots with mimic joints, DH and URDF (Pinocchio's own mimic joints, and roboticstoolbox "
+        "on the chain with every joint independent, by the chain rule J = J_chain E of "
+        "spec/CONVENTIONS.md section 6.5).",
+        [
+            poe_group(POE_SPACE_JOINTS, "Space-form PoE with a base and a tool.",
+                      joint_cases(31, joint_types(POE_SPACE_JOINTS), small_angle=False), flags=["pitch", "prismatic", "base_tool"]),
+            poe_group(POE_BODY_JOINTS, "Body-form PoE.", joint_cases(32, joint_types(POE_BODY_JOINTS), small_angle=False),
+                      flags=["pitch", "prismatic"]),
+            group(DH_MIMIC, "Standard DH with two followers; q = (turn, shoulder, slide, wrist).",
+                  {"pin": pin_peer(DH_MIMIC), "rtb": chain_rule_peer(rtb_peer(DH_MIMIC), dh_E, dh_c)},
+                  joint_cases(33, dh_types), flags=["mimic", "prismatic", "base_tool"]),
+            group(urdf_model, "A URDF whose joint j3 follows j2; q = (j1, j2, j4).", urdf_peers,
+                  joint_cases(34, urdf_types), flags=["mimic", "prismatic", "urdf"]),
+        ],
+    )
+
+
 VECTOR_FILES = {
     "planar2r": planar2r_file,
     "modern_robotics": modern_robotics_file,
@@ -771,6 +959,7 @@ VECTOR_FILES = {
     "panda": panda_file,
     "stanford": stanford_file,
     "urdf": urdf_file,
+    "joints": joints_file,
 }
 
 

@@ -372,6 +372,101 @@ def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] 
         ax.figure.savefig(picture)
 
 
+def _symbolic() -> Any:
+    """diffkin.symbolic, or a usage error naming the extra that brings it."""
+    try:
+        import diffkin.symbolic
+        import diffkin.symbolic.codegen  # noqa: F401
+    except ImportError as error:
+        raise click.ClickException(f"this command needs the extra diffkin[symbolic] "
+                                   f"(pip install 'diffkin[symbolic]'): {error}") from None
+    return diffkin.symbolic
+
+
+def parameters_kept(ctx: click.Context, param: click.Parameter, value: Sequence[str]) -> dict[str, str]:
+    """--keep NAME=PATH, repeated, as a dict from names to field paths."""
+    kept: dict[str, str] = {}
+    for item in value:
+        name, sep, path = item.partition("=")
+        if not sep or not name or not path:
+            raise click.BadParameter(f"{item!r}: expected NAME=PATH, e.g. l1=dh.joints[0].a", ctx, param)
+        kept[name] = path
+    return kept
+
+
+def keep_option(command: Callable[..., Any]) -> Callable[..., Any]:
+    """--keep NAME=PATH."""
+    return click.option("--keep", multiple=True, metavar="NAME=PATH", callback=parameters_kept,
+                        help="Keep the model's number at PATH as the symbol NAME, e.g. l1=dh.joints[0].a or "
+                             "d1=urdf.joints[shoulder_pan_joint].origin.xyz[2] (repeatable).")(command)
+
+
+FRAME_HELP = "space: [V_s] = Tdot T^-1; body: Ad(T^-1) Js; hybrid: the DH z x (o_n - o_j) form."
+
+
+@app.command()
+@robot_options
+@click.option("--lang", type=click.Choice(["c", "cpp", "java", "octave", "wolfram"]), required=True,
+              help="C99, C++17 with Eigen, Java, MATLAB/Octave or the Wolfram Language.")
+@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,
+              help=FRAME_HELP)
+@click.option("--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True,
+              help="Rows (omega, v) or (v, omega).")
+@click.option("--name", help="The functions' (Java: the class's) name; default: FILE's stem, else the robot's.")
+@keep_option
+@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True, allow_dash=True), default="-",
+              help="The file to write (default: standard output).")
+def codegen(robot: str, base: str | None, tip: str | None, lang: str, frame: str, order: str, name: str | None,
+            keep: dict[str, str], output: str) -> None:
+    """Generated code for the pose T(q) and one Jacobian, with shared subexpressions.
+
+    C writes ROBOT_fk and ROBOT_jacobian_FRAME; C++ a header with fk and jacobian_FRAME in
+    a namespace (fixed-size Eigen, allocation-free); Java a class with fk and
+    jacobianFrame; Octave one function [J, T] = NAME(q) for MATLAB and Simulink; the
+    Wolfram Language NameFK[q] and NameJacobianFrame[q]. See docs/symbolic.md.
+    """
+    symbolic = _symbolic()
+    arm = symbolic.load(robot, base=base, tip=tip, keep=keep)
+    if name is None:
+        stem = pathlib.Path(output).stem if output != "-" else pathlib.Path(robot).stem
+        name = "".join(p[:1].upper() + p[1:] for p in stem.replace("-", "_").split("_")) if lang == "java" else stem
+    text = symbolic.codegen.generate(arm, lang, frame, order, name)
+    with click.open_file(output, "w") as out:
+        out.write(text)
+
+
+@app.command()
+@robot_options
+@click.option("--frame", type=click.Choice(["space", "body", "hybrid", "all"]), default="all", show_default=True,
+              help="The Jacobian shown with T; all: the three of them.")
+@click.option("--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True,
+              help="Rows (omega, v) or (v, omega).")
+@click.option("--latex", is_flag=True, help="LaTeX equations (bmatrix) instead of plain expressions.")
+@click.option("--simplify", is_flag=True, help="Gather sines and cosines of sums (SymPy's trigsimp; slow for 6 joints).")
+@keep_option
+@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True, allow_dash=True), default="-",
+              help="The file to write (default: standard output).")
+def derive(robot: str, base: str | None, tip: str | None, frame: str, order: str, latex: bool, simplify: bool,
+           keep: dict[str, str], output: str) -> None:
+    """The exact pose T(q) and Jacobians, as expressions or LaTeX (docs/symbolic.md)."""
+    symbolic = _symbolic()
+    arm = symbolic.load(robot, base=base, tip=tip, keep=keep)
+    frames: list[str | None] = [None] + (["space", "body", "hybrid"] if frame == "all" else [frame])
+    parts = []
+    for which in frames:
+        if latex:
+            parts.append(arm.latex(which, order, simplify))
+            continue
+        matrix = arm.fk(simplify) if which is None else arm.jacobian(which, order, simplify)
+        label = "T" if which is None else f"J_{which}"
+        rows = TWIST_ROWS[order] if which is not None else ("x", "y", "z", "")
+        lines = [f"{label}[{r + 1},{c + 1}] = {matrix[r, c]}" for r in range(matrix.rows) for c in range(matrix.cols)]
+        parts.append(f"# {label}(q) of {arm.name}, q = ({', '.join(map(str, arm.q))})"
+                     + (f", rows {', '.join(rows)}" if which is not None else "") + "\n" + "\n".join(lines))
+    with click.open_file(output, "w") as out:
+        out.write("\n\n".join(parts) + "\n")
+
+
 def _error_line(error: Exception) -> str:
     """The one line printed for a diffkin or operating-system error."""
     if isinstance(error, dk.DiffkinError):

@@ -19,7 +19,7 @@ import sys
 SPEC = pathlib.Path(__file__).resolve().parents[1]
 RUN = SPEC / "conformance" / "run"
 QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
-LINE_MODE: set[str] = set()
+LINE_MODE: set[str] = {"wolfram"}
 """The languages whose runners take every request in one process (`run LANG --lines`)."""
 
 

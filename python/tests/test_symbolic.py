@@ -1,0 +1,253 @@
+"""diffkin.symbolic: exact pose and Jacobians, LaTeX, generated code, and the commands.
+
+Expected values come from the peers' vectors (spec/vectors), from the lesson's closed
+forms for the planar 2R arm, and from the lesson's own route to the space Jacobian,
+[V_s] = T' T^-1 with T' from SymPy's derivative of T, which the derivation under test
+does not take (it reads each column off the joint's axis).
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import re
+import subprocess
+import sys
+import tomllib
+
+import numpy as np
+import pytest
+import symengine as se
+import sympy as sp
+
+import diffkin as dk
+import diffkin.symbolic as ds
+from diffkin.symbolic import _exact
+from diffkin.symbolic.codegen import LANGUAGES, fold_constants, generate, wolfram_number
+from conftest import MODELS, REPO, SPEC
+
+VECTORS = sorted((SPEC / "vectors").glob("*.json"))
+DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
+
+
+def groups() -> list:
+    return [pytest.param(path, group, id=f"{path.stem}-{k}")
+            for path in VECTORS for k, group in enumerate(json.loads(path.read_text())["groups"])]
+
+
+def evaluate(arm: ds.SymbolicRobot, frame: str | None, q, order: str = "wv") -> np.ndarray:
+    """The expressions at q, by SymEngine's numeric evaluation."""
+    matrix = arm.expressions(frame, order)
+    values = se.Lambdify(list(arm._derivation.q), list(matrix))(np.asarray(q, dtype=float))
+    return np.asarray(values, dtype=float).reshape(matrix.rows, matrix.cols)
+
+
+@pytest.mark.parametrize("path, group", groups())
+def test_symbolic_kinematics_equal_the_peers_vectors(path: pathlib.Path, group: dict) -> None:
+    arm = ds.load(group["model"], base_dir=path.parent)
+    for case in group["cases"]:
+        assert np.abs(evaluate(arm, None, case["q"]) - case["T"]).max() <= 1e-12, case["id"]
+        for frame in ds.FRAMES:
+            expected = np.array(case[f"J_{frame}"])
+            assert np.abs(evaluate(arm, frame, case["q"]) - expected).max() <= 1e-12, (case["id"], frame)
+        swapped = np.vstack([expected[3:], expected[:3]])
+        assert np.abs(evaluate(arm, "hybrid", case["q"], "vw") - swapped).max() <= 1e-12
+
+
+def space_jacobian_by_derivatives(arm: ds.SymbolicRobot) -> sp.Matrix:
+    """The lesson's route: column k = vee(dT/dq_k T^-1), from SymPy's derivative of T."""
+    T = arm.fk()
+    R, p = T[:3, :3], T[:3, 3]
+    T_inv = sp.Matrix(sp.BlockMatrix([[R.T, -R.T * p], [sp.zeros(1, 3), sp.ones(1, 1)]]))
+    columns = []
+    for q in arm.q:
+        X = T.diff(q) * T_inv
+        columns.append([X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3]])
+    return sp.Matrix(columns).T
+
+
+@pytest.mark.parametrize("name", ["planar2r", "stanford", "mimic"])
+def test_space_jacobian_is_the_derivative_route(name: str) -> None:
+    if name == "mimic":
+        model = json.loads((SPEC / "vectors" / "joints.json").read_text())["groups"][2]["model"]
+        arm = ds.load(model)
+    else:
+        arm = ds.load(name)
+    by_derivatives = space_jacobian_by_derivatives(arm)
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        q = rng.uniform(-2, 2, arm.dof)
+        values = dict(zip(arm.q, q))
+        expected = np.array(by_derivatives.evalf(subs=values), dtype=float)
+        assert np.abs(evaluate(arm, "space", q) - expected).max() <= 1e-12
+
+
+def exact_home(arm: ds.SymbolicRobot) -> sp.Matrix:
+    return arm.fk().subs({q: 0 for q in arm.q})
+
+
+def rational_matrix(rows) -> sp.Matrix:
+    """The peers' values as the short decimals they round to (12 digits), exactly."""
+    return sp.Matrix([[sp.Rational(repr(round(x, 12))) for x in row] for row in rows])
+
+
+def test_quarter_turns_in_radians_are_exact() -> None:
+    """The Panda's alpha = +-1.5707963267948966 are pi/2 exactly, as kernel::turn takes them:
+    T(0) is the peers' home pose as exact decimals, and no float is left anywhere."""
+    panda = ds.load("panda")
+    home = json.loads((SPEC / "vectors" / "panda.json").read_text())["groups"][0]["cases"]
+    case = next(c for c in home if "zero" in c["flags"])
+    assert exact_home(panda) == rational_matrix(case["T"])
+    assert not panda.fk().atoms(sp.Float) and not panda.jacobian("body").atoms(sp.Float)
+
+
+def test_degrees_are_exact_multiples_of_pi() -> None:
+    puma = ds.load("puma560")
+    T = puma.fk()
+    assert not T.atoms(sp.Float)
+    assert all(entry.is_Rational for entry in exact_home(puma))
+    model = json.loads((SPEC / "vectors" / "joints.json").read_text())["groups"][2]["model"]
+    arm = ds.load(model)  # theta 10 deg, a mimic offset of 20 deg, theta 30 deg, alpha +-90 deg
+    assert not arm.fk().atoms(sp.Float) and not arm.jacobian("hybrid").atoms(sp.Float)
+    home = json.loads((SPEC / "vectors" / "joints.json").read_text())["groups"][2]["cases"][6]
+    assert "zero" in home["flags"]
+    expected = sp.nsimplify(home["T"][0][0], tolerance=1e-12)  # 0.3000000000000001: 3/10
+    assert sp.simplify(exact_home(arm)[0, 0] - expected) == 0
+
+
+def test_angles_off_a_quarter_turn_stay_as_written() -> None:
+    """The UR5 URDF's 1.57079632679 is 5e-12 from pi/2: the core does not snap it, nor does
+    the derivation, so cos(157079632679/100000000000) stays."""
+    arm = ds.load(SPEC / "vectors" / "urdf" / "ur5.urdf", base="base_link", tip="tool0")
+    assert arm.fk().has(sp.cos(sp.Rational("1.57079632679")))
+    assert _exact.snapped(1.5707963267948966) == se.pi / 2
+    assert _exact.snapped(-3.141592653589793) == -se.pi
+    assert _exact.snapped(np.pi / 2 + 1e-14) is None
+    assert _exact.rational(0.425) == se.Integer(17) / 40
+
+
+def test_unit_axes_stay_exact() -> None:
+    root_half = float(np.sqrt(0.5))
+    assert _exact.unit([se.Integer(0), se.Rational(3, 5), se.Rational(4, 5)]) == [0, se.Rational(3, 5), se.Rational(4, 5)]
+    assert _exact.unit([_exact.rational(root_half)] * 2 + [se.Integer(0)]) == [se.sqrt(2) / 2, se.sqrt(2) / 2, 0]
+    assert _exact.unit([se.Integer(1), se.Integer(1), se.Integer(0)]) == [1 / se.sqrt(2), 1 / se.sqrt(2), 0]
+
+
+def lesson_arm() -> ds.SymbolicRobot:
+    return ds.load("planar2r", keep={"l1": "dh.joints[0].a", "l2": "dh.joints[1].a"})
+
+
+def test_kept_parameters_give_the_lessons_planar_jacobian() -> None:
+    """Section 7 of the lesson: rows (omega_z, v_x, v_y) of the hybrid Jacobian."""
+    arm = lesson_arm()
+    l1, l2 = arm.parameters["l1"], arm.parameters["l2"]
+    q1, q2 = arm.q
+    expected = sp.Matrix([[1, 1], [-l1 * sp.sin(q1) - l2 * sp.sin(q1 + q2), -l2 * sp.sin(q1 + q2)],
+                          [l1 * sp.cos(q1) + l2 * sp.cos(q1 + q2), l2 * sp.cos(q1 + q2)]])
+    J = arm.jacobian("hybrid", simplify=True)
+    assert J[[2, 3, 4], :] == expected
+    assert (J[[0, 1, 5], :]).is_zero_matrix
+    latex = arm.latex("hybrid", simplify=True)
+    assert latex.startswith(r"J_{\mathrm{hybrid}}(q) = \begin{bmatrix}")
+    assert r"- l_{1} \sin{\left(q_{1} \right)} - l_{2} \sin{\left(q_{1} + q_{2} \right)}" in latex
+
+
+def test_kept_parameters_of_poe_and_urdf_models() -> None:
+    poe = ds.load({"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1.0, 0]],
+                           "M": [[1, 0, 0, 1.8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}},
+                  keep={"L": "poe.M[0][3]"})
+    assert poe.fk()[0, 3].has(poe.parameters["L"])
+    ur5 = ds.load(SPEC / "vectors" / "urdf" / "ur5.urdf", base="base_link", tip="tool0",
+                  keep={"d1": "urdf.joints[shoulder_pan_joint].origin.xyz[2]"})
+    assert ur5.fk()[2, 3].has(ur5.parameters["d1"])
+
+
+def test_bad_input_gets_the_loaders_codes() -> None:
+    with pytest.raises(dk.DiffkinError) as e:
+        ds.load("planar2r", keep={"l9": "dh.joints[5].a"})
+    assert e.value.code == "unknown_field" and "dh.joints[5].a" in str(e.value)
+    with pytest.raises(dk.DiffkinError) as e:
+        ds.load("planar2r", keep={"q1": "dh.joints[0].a"})
+    assert e.value.code == "wrong_type"
+    with pytest.raises(dk.DiffkinError) as e:
+        ds.load({"poe": {"form": "space", "screws": [[0, 0, 2, 0, 0, 0]], "M": np.eye(4).tolist()}})
+    assert e.value.code == "bad_screw_axis"
+    with pytest.raises(dk.DiffkinError) as e:
+        ds.load("no_such_robot")
+    assert e.value.code == "io_error"
+    arm = ds.load("planar2r")
+    with pytest.raises(dk.DiffkinError) as e:
+        arm.jacobian("world")
+    assert e.value.code == "unknown_frame"
+    with pytest.raises(dk.DiffkinError) as e:
+        generate(arm, "java", name="not a class")
+    assert e.value.code == "wrong_type"
+
+
+def test_a_robot_made_in_code_derives_from_its_export() -> None:
+    robot = dk.Robot.from_dh([(1.0, 0.0, 0.0, 0.0), (0.8, 0.0, 0.0, 0.0)])
+    arm = ds.load(robot)
+    q = [0.5, -0.3]
+    assert np.abs(evaluate(arm, "hybrid", q) - robot.jacobian(np.array(q), "hybrid")).max() <= 1e-12
+
+
+def test_constants_fold_into_correctly_rounded_doubles() -> None:
+    x = se.Symbol("x")
+    folded = fold_constants(se.cos(se.Rational(3, 10)) * x + se.sqrt(2) + x ** 2 + se.Rational(17, 40))
+    numbers = [float(a) for a in sp.sympify(folded).atoms(sp.Float)]
+    assert np.cos(0.3) in numbers and np.sqrt(2) + 0.425 in numbers
+    assert sp.sympify(folded).has(sp.Symbol("x") ** 2)
+
+
+def test_generated_numbers_are_never_integer_division_or_e_notation_in_wolfram() -> None:
+    """Java's 1/20000 is 0 and the Wolfram Language reads 6.1e-17 as 6.1 E - 17."""
+    arm = ds.load({"dh": {"convention": "standard", "joints": [
+        {"type": "revolute", "a": 0.00005, "alpha": 0.3, "d": 0.0, "theta": 0.0},
+        {"type": "revolute", "a": 1e-17, "alpha": 0.0, "d": 0.0, "theta": 0.0}]}})
+    for lang in ("c", "cpp", "java", "octave"):
+        text = generate(arm, lang, name="Arm")
+        body = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith(("//", "%", "*", "/*")))
+        assert not re.search(r"(?<![\w.])\d+/\d+", body), lang
+        assert "5e-05" in body, lang
+    wolfram = generate(arm, "wolfram", name="arm")
+    code = "\n".join(line for line in wolfram.splitlines() if not line.startswith("(*"))
+    assert not re.search(r"\de[-+]?\d", code)
+    assert "1/20000" in code  # exact rationals stay exact there
+    assert wolfram_number(6.1e-17) == "6.1`*^-17" and wolfram_number(0.5) == "0.5`"
+
+
+@pytest.mark.parametrize("lang", LANGUAGES)
+def test_generated_code_names_its_parameters(lang: str) -> None:
+    text = generate(lesson_arm(), lang, "hybrid", name="Planar")
+    assert {"c": "double l1, double l2", "cpp": "double l1, double l2", "java": "double l1, double l2",
+            "octave": "(q, l1, l2)", "wolfram": "l1_?NumericQ, l2_?NumericQ"}[lang] in text
+
+
+def test_the_extra_is_in_the_development_requirements() -> None:
+    extra = tomllib.loads((REPO / "python" / "pyproject.toml").read_text())["project"]["optional-dependencies"]["symbolic"]
+    requirements = (REPO / "python" / "requirements-dev.txt").read_text().split()
+    assert set(extra) <= set(requirements)
+
+
+def run_diffkin(*args: str, cwd: pathlib.Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(DIFFKIN), *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+def test_the_codegen_and_derive_commands(tmp_path: pathlib.Path) -> None:
+    run = run_diffkin("codegen", "planar2r", "--lang", "java", "-o", "Planar.java", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert "public final class Planar {" in (tmp_path / "Planar.java").read_text()
+    run = run_diffkin("codegen", str(MODELS / "ur5.json"), "--lang", "octave", "--frame", "body", "-o", "ur5_body.m",
+                      cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "ur5_body.m").read_text().startswith("function [J_body, T] = ur5_body(q)")
+    run = run_diffkin("derive", "planar2r", "--latex", "--simplify", "--frame", "hybrid",
+                      "--keep", "l1=dh.joints[0].a", "--keep", "l2=dh.joints[1].a", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert r"l_{1} \cos{\left(q_{1} \right)} + l_{2} \cos{\left(q_{1} + q_{2} \right)}" in run.stdout
+    for args, code in ((["derive", "planar2r", "--keep", "l9=dh.joints[4].a"], "[unknown_field]"),
+                       (["codegen", "missing.json", "--lang", "c"], "[io_error]")):
+        run = run_diffkin(*args, cwd=tmp_path)
+        assert run.returncode == 1 and code in run.stderr and "Traceback" not in run.stderr
+    run = run_diffkin("derive", "planar2r", "--keep", "l1", cwd=tmp_path)
+    assert run.returncode == 2 and "NAME=PATH" in run.stderr

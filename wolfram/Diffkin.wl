@@ -1,0 +1,201 @@
+(* ::Package:: *)
+
+(* Diffkin: forward kinematics and the space, body and hybrid Jacobians of serial
+   manipulators, in the Wolfram Language; runs in Mathematica and in Mathics3.
+
+   It follows the lesson's Mathematica route: the pose T(q) is a product of homogeneous
+   transforms F_1 ... F_m, the joints' written as functions of their values (DH rows, or
+   exponentials of PoE screws); D gives their derivatives; the space Jacobian is
+   [V_s] = T' T^-1 (section 3 of the lesson), the body Jacobian Ad(T^-1) J_space, and the
+   hybrid one turns both halves of the body one into world axes. Conventions (twist order
+   (omega, v), frames, DH, mimic joints) are diffkin's, spec/CONVENTIONS.md.
+
+   Get["wolfram/Diffkin.wl"];
+   robot = DiffkinRobot[<|"dh" -> <|"convention" -> "standard", "joints" -> {
+       <|"type" -> "revolute", "a" -> 1, "alpha" -> 0, "d" -> 0, "theta" -> 0|>,
+       <|"type" -> "revolute", "a" -> 4/5, "alpha" -> 0, "d" -> 0, "theta" -> 0|>}|>|>];
+   DiffkinJacobian[robot, {0.5, -0.3}, "hybrid"]
+*)
+
+BeginPackage["Diffkin`"];
+
+DiffkinRobot::usage = "DiffkinRobot[model] is the robot of a model association with the fields of \
+a diffkin model file (spec/CONVENTIONS.md section 8): \"dh\" (\"convention\", \"joints\") or \"poe\" \
+(\"form\", \"screws\", \"M\", \"joints\"), and optionally \"angle_unit\", \"base\", \"tool\" and each \
+joint's \"name\" and \"mimic\". It is a Failure for a model of another shape.";
+DiffkinFK::usage = "DiffkinFK[robot, q] is the end-effector pose T_w_e(q) = base T_chain(q) tool, 4 x 4.";
+DiffkinJacobian::usage = "DiffkinJacobian[robot, q, frame] is the 6 x n Jacobian in frame \"space\", \
+\"body\" or \"hybrid\", rows (omega, v).";
+DiffkinKinematics::usage = "DiffkinKinematics[robot, q] is <|\"T\" -> T, \"J_space\" -> Js, \"J_body\" -> Jb, \
+\"J_hybrid\" -> Jh|>, or a Failure with code \"q_shape\" or \"non_finite\" for q that is not n finite numbers.";
+DiffkinSpaceJacobianByProducts::usage = "DiffkinSpaceJacobianByProducts[robot, q] is J_space from \
+[V_s] = T' T^-1 with every dT/dq_k multiplied out by the product rule: the lesson's route taken \
+literally, slower than DiffkinJacobian, which factors it.";
+DiffkinDof::usage = "DiffkinDof[robot] is the number n of joint values q (followers of mimic joints excluded).";
+DiffkinHat::usage = "DiffkinHat[w] is the skew matrix [w] of a 3-vector; DiffkinHat[V] the 4 x 4 [V] of a twist (omega, v).";
+DiffkinVee::usage = "DiffkinVee[X] is the twist (omega, v) of a 4 x 4 matrix [V]; the inverse of DiffkinHat.";
+DiffkinTwistExp::usage = "DiffkinTwistExp[S, x] is e^([S] x) for a screw S = (omega, v) with a unit omega, \
+or omega = 0 and a unit v (a slide).";
+DiffkinRigidInverse::usage = "DiffkinRigidInverse[T] is T^-1 of a rigid transform, (R^T, -R^T p).";
+
+Begin["`Private`"];
+
+(* A robot is DiffkinRobot[<|"dof", "factors", "joints"|>]: the factors are constant
+   4 x 4 matrices or {"joint", i} for chain joint i, whose motion is motion[[i]] in the
+   variable x (and its derivative dmotion[[i]] = D[motion[[i]], x]); joints[[i]] is
+   {k, m, c}: the joint's value is m q[[k]] + c (a follower of a mimic joint has m and c
+   of its mimic, k its leader's). *)
+
+fail[code_String, message_String] := Failure[code, <|"MessageTemplate" -> message|>];
+
+(* Key tests and look-ups with a default, written out: Mathics3 has no KeyExistsQ, and its
+   Lookup does not evaluate. *)
+has[a_Association, key_String] := MemberQ[Keys[a], key];
+get[a_Association, key_String, default_] := If[has[a, key], a[key], default];
+
+DiffkinHat[w_ /; Length[w] == 3] := {{0, -w[[3]], w[[2]]}, {w[[3]], 0, -w[[1]]}, {-w[[2]], w[[1]], 0}};
+DiffkinHat[V_ /; Length[V] == 6] := Join[MapThread[Append, {DiffkinHat[V[[1 ;; 3]]], V[[4 ;; 6]]}], {{0, 0, 0, 0}}];
+
+DiffkinVee[X_ /; Dimensions[X] == {4, 4}] := {X[[3, 2]], X[[1, 3]], X[[2, 1]], X[[1, 4]], X[[2, 4]], X[[3, 4]]};
+
+rigid[R_, p_] := Join[MapThread[Append, {R, p}], {{0, 0, 0, 1}}];
+
+DiffkinRigidInverse[T_] := With[{Rt = Transpose[T[[1 ;; 3, 1 ;; 3]]]}, rigid[Rt, -Rt . T[[1 ;; 3, 4]]]];
+
+(* The exponential of a screw (Rodrigues' formula and its translation, Modern Robotics
+   eq. 3.88): right for a unit omega only, which is why screws are normalised first. *)
+DiffkinTwistExp[S_, x_] := Module[{w = S[[1 ;; 3]], v = S[[4 ;; 6]], W},
+  If[w == {0, 0, 0},
+    rigid[IdentityMatrix[3], v x],
+    W = DiffkinHat[w];
+    rigid[IdentityMatrix[3] + Sin[x] W + (1 - Cos[x]) W . W,
+      (IdentityMatrix[3] x + (1 - Cos[x]) W + (x - Sin[x]) W . W) . v]]];
+
+rotX[t_] := {{1, 0, 0, 0}, {0, Cos[t], -Sin[t], 0}, {0, Sin[t], Cos[t], 0}, {0, 0, 0, 1}};
+rotZ[t_] := {{Cos[t], -Sin[t], 0, 0}, {Sin[t], Cos[t], 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+trans[x_, y_, z_] := {{1, 0, 0, x}, {0, 1, 0, y}, {0, 0, 1, z}, {0, 0, 0, 1}};
+
+(* A DH row as a function of the joint value x (spec/CONVENTIONS.md section 6.2): standard
+   A = Rz(theta) Tz(d) Tx(a) Rx(alpha), modified A = Rx(alpha) Tx(a) Rz(theta) Tz(d), x
+   added to theta (revolute) or d (prismatic). *)
+dhRow[row_, convention_, scale_, x_] := Module[{a = row["a"], alpha = scale row["alpha"], d = row["d"],
+    theta = scale row["theta"]},
+  If[get[row, "type", "revolute"] == "prismatic", d = d + x, theta = theta + x];
+  If[convention == "modified",
+    rotX[alpha] . trans[a, 0, 0] . rotZ[theta] . trans[0, 0, d],
+    rotZ[theta] . trans[0, 0, d] . trans[a, 0, 0] . rotX[alpha]]];
+
+(* A screw made unit as diffkin reads it (spec/CONVENTIONS.md section 5): the direction
+   of omega, through the point omega x v, with pitch omega . v. *)
+unitScrew[S_] := Module[{w = S[[1 ;; 3]], v = S[[4 ;; 6]], u},
+  If[Norm[w] == 0, Join[w, v / Norm[v]],
+    u = w / Norm[w]; Join[u, -Cross[u, Cross[w, v]] + (w . v) u]]];
+
+jointRows[model_] := If[has[model, "dh"], model["dh"]["joints"],
+  get[model["poe"], "joints", ConstantArray[<||>, Length[model["poe"]["screws"]]]]];
+
+prismaticQ[model_, i_] := If[has[model, "dh"],
+  get[model["dh"]["joints"][[i]], "type", "revolute"] == "prismatic",
+  model["poe"]["screws"][[i, 1 ;; 3]] == {0, 0, 0}];
+
+(* {k, m, c} of every chain joint: q[[k]] drives it as m q[[k]] + c (section 6.5). *)
+jointMap[model_, scale_] := Module[{rows = jointRows[model], names, leaders},
+  names = Table[get[rows[[i]], "name", "joint" <> ToString[i]], {i, Length[rows]}];
+  leaders = Pick[names, has[#, "mimic"] & /@ rows, False];
+  Table[If[has[rows[[i]], "mimic"],
+      {Position[leaders, rows[[i]]["mimic"]["joint"]][[1, 1]], get[rows[[i]]["mimic"], "multiplier", 1],
+        get[rows[[i]]["mimic"], "offset", 0] If[prismaticQ[model, i], 1, scale]},
+      {Position[leaders, names[[i]]][[1, 1]], 1, 0}], {i, Length[rows]}]];
+
+(* A model becomes DiffkinRobot[<|"factors" -> ...|>], which stays as it is. *)
+DiffkinRobot[model_Association /; !has[model, "factors"]] := If[Length[Intersection[Keys[model], {"dh", "poe"}]] != 1,
+  fail["model_form", "a model has exactly one of \"dh\" and \"poe\""],
+  Module[{scale, factors, motions, x, n, base, tool},
+    scale = If[get[model, "angle_unit", "rad"] == "deg", Degree, 1];
+    base = get[model, "base", IdentityMatrix[4]];
+    tool = get[model, "tool", IdentityMatrix[4]];
+    If[has[model, "dh"],
+      motions = dhRow[#, model["dh"]["convention"], scale, x] & /@ model["dh"]["joints"];
+      factors = Join[{base}, Table[{"joint", i}, {i, Length[motions]}], {tool}],
+      motions = DiffkinTwistExp[unitScrew[#], x] & /@ model["poe"]["screws"];
+      n = Length[motions];
+      factors = Join[{base}, If[model["poe"]["form"] == "space",
+        Append[Table[{"joint", i}, {i, n}], model["poe"]["M"]],
+        Prepend[Table[{"joint", i}, {i, n}], model["poe"]["M"]]], {tool}]];
+    (* Functions of the joint value: unlike expressions in x they are not evaluated again
+       each time the robot is read, which costs Mathics3 more than the kinematics. The
+       twist of each motion, A' A^-1 = e^([S] x) [S] e^(-[S] x) C^-1 ... for a motion
+       C e^([S] x) C', is the same at every x; it is taken at x = 0. *)
+    DiffkinRobot[<|"joints" -> jointMap[model, scale],
+      "factors" -> Select[factors, # =!= IdentityMatrix[4] &],
+      "motions" -> (Function[Evaluate[x], Evaluate[#]] & /@ motions),
+      "dmotions" -> (Function[Evaluate[x], Evaluate[#]] & /@ D[motions, x]),
+      "twists" -> (DiffkinVee[(D[#, x] . DiffkinRigidInverse[#]) /. x -> 0] & /@ motions)|>]]];
+
+DiffkinDof[DiffkinRobot[r_Association]] := Max[r["joints"][[All, 1]]];
+
+(* Each chain joint's value at q: m q[[k]] + c. *)
+jointValues[joints_, q_] := (#[[2]] q[[#[[1]]]] + #[[3]]) & /@ joints;
+
+(* The product of the factors at q, and the product of those before each chain joint's. *)
+walk[factors_, motions_, values_] := Module[{P = IdentityMatrix[4], before = {}},
+  Do[If[MatchQ[f, {"joint", _}],
+      AppendTo[before, P]; P = P . motions[[f[[2]]]][values[[f[[2]]]]],
+      P = P . f], {f, factors}];
+  {P, before}];
+
+(* [V_s] = T' T^-1 = sum over the chain joints of (F_1 ... F_{s-1}) (F_s' F_s^-1)
+   (F_1 ... F_{s-1})^-1 qdot: with P the product before joint i's factor, its column is
+   Ad_P xi_i (the lesson's section 3), xi_i = vee(F_s' F_s^-1). A follower's column, times
+   its multiplier, adds to its leader's (spec/CONVENTIONS.md section 6.5). The hybrid
+   column is (omega, v + omega x p) and the body one (R^T omega, R^T (v + omega x p)):
+   Jh = [[I, 0], [-[p], I]] Js and Jb = [[R^T, 0], [0, R^T]] Jh (section 4). *)
+kinematics[r_, q_] := Module[{joints = r["joints"], twists = r["twists"], T, before, R, Rt, p, w, v, k, columns},
+  {T, before} = walk[r["factors"], r["motions"], jointValues[joints, q]];
+  R = T[[1 ;; 3, 1 ;; 3]]; Rt = Transpose[R]; p = T[[1 ;; 3, 4]];
+  columns = Table[ConstantArray[0, 6], {Max[joints[[All, 1]]]}];
+  Do[
+    w = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 1 ;; 3]];
+    v = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 4 ;; 6]] + Cross[before[[i, 1 ;; 3, 4]], w];
+    k = joints[[i, 1]];
+    columns[[k]] += joints[[i, 2]] Join[w, v],
+    {i, Length[joints]}];
+  <|"T" -> T, "J_space" -> Transpose[columns],
+    "J_hybrid" -> Transpose[Join[#[[1 ;; 3]], #[[4 ;; 6]] + Cross[#[[1 ;; 3]], p]] & /@ columns],
+    "J_body" -> Transpose[Join[Rt . #[[1 ;; 3]], Rt . (#[[4 ;; 6]] + Cross[#[[1 ;; 3]], p])] & /@ columns]|>];
+
+(* The same J_space with T' multiplied out: dT/dq_k = F_1 ... F_s' ... F_m for each chain
+   joint driven by q_k (the product rule), then vee(dT/dq_k T^-1). *)
+DiffkinSpaceJacobianByProducts[DiffkinRobot[r_Association], q_] := Module[{joints = r["joints"], factors, values,
+    mats, T, slots, dT},
+  factors = r["factors"];
+  values = jointValues[joints, q];
+  mats = Replace[factors, {"joint", i_} :> r["motions"][[i]][values[[i]]], {1}];
+  T = Dot @@ mats;
+  slots = Flatten[Position[factors, {"joint", _}, {1}]];
+  dT = Table[Total[Table[If[joints[[i, 1]] == k,
+      joints[[i, 2]] Dot @@ ReplacePart[mats, slots[[i]] -> r["dmotions"][[i]][values[[i]]]],
+      ConstantArray[0, {4, 4}]], {i, Length[joints]}]], {k, Max[joints[[All, 1]]]}];
+  Transpose[DiffkinVee[# . DiffkinRigidInverse[T]] & /@ dT]];
+
+checkedQ[robot_, q_] := Which[
+  !VectorQ[q] || Length[q] != DiffkinDof[robot],
+    fail["q_shape", "q: expected " <> ToString[DiffkinDof[robot]] <> " joint values, got " <> ToString[q, InputForm]],
+  !VectorQ[q, NumberQ],
+    fail["non_finite", "q: expected finite numbers, got " <> ToString[q, InputForm]],
+  True, True];
+
+DiffkinKinematics[robot : DiffkinRobot[r_Association], q_] := With[{ok = checkedQ[robot, q]},
+  If[ok === True, kinematics[r, q], ok]];
+
+DiffkinKinematics[other_, q_] := fail["wrong_type", "expected a DiffkinRobot, got " <> ToString[Short[other], InputForm]];
+
+DiffkinFK[robot_, q_] := With[{k = DiffkinKinematics[robot, q]}, If[AssociationQ[k], k["T"], k]];
+
+DiffkinJacobian[robot_, q_, frame_String] := With[{k = DiffkinKinematics[robot, q]},
+  Which[!AssociationQ[k], k,
+    MemberQ[{"space", "body", "hybrid"}, frame], k["J_" <> frame],
+    True, fail["unknown_frame", "frame: expected space, body or hybrid, got " <> frame]]];
+
+End[];
+EndPackage[];

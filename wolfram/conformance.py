@@ -1,0 +1,152 @@
+"""The Wolfram Language conformance runner (spec/CONVENTIONS.md §11): the kinematics come
+from wolfram/Diffkin.wl, evaluated by one Mathics3 process for all requests.
+
+    spec/conformance/run wolfram < request.json
+    spec/conformance/run wolfram --lines < requests.lines
+
+Models are read by diffkin's loader, which answers a bad model with its error and code,
+as every runner does; a URDF robot goes to the package as the loader's PoE export. The
+package gets the model object itself (DH rows or PoE screws, angle unit, base, tool,
+mimics) and q as they came, and checks q itself (q_shape, non_finite). Mathics3 runs the
+program as `mathics -q -f FILE` and exits 0 even after a syntax error, so every line it
+prints must be an answer: anything else fails the requests it could belong to.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+from typing import Any
+
+import diffkin as dk
+from diffkin._io import parse_strict
+
+PACKAGE = pathlib.Path(__file__).resolve().with_name("Diffkin.wl")
+MATHICS = pathlib.Path(sys.executable).with_name("mathics")
+QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
+
+
+def wolfram(value: Any) -> str:
+    """A JSON value as Wolfram Language input: objects as associations, numbers as machine
+    numbers (6.1`*^-17: a plain 6.1e-17 would read as 6.1 E - 17), infinities as Infinity."""
+    if isinstance(value, dict):
+        return "<|" + ", ".join(f"{wolfram(str(k))} -> {wolfram(v)}" for k, v in value.items()) + "|>"
+    if isinstance(value, list):
+        return "{" + ", ".join(wolfram(v) for v in value) + "}"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, bool):
+        return "True" if value else "False"
+    if value is None:
+        return "Null"
+    if isinstance(value, int):
+        return str(value)
+    if math.isnan(value):
+        return "Indeterminate"
+    if math.isinf(value):
+        return "Infinity" if value > 0 else "-Infinity"
+    mantissa, _, exponent = repr(float(value)).partition("e")
+    return mantissa + "`" + (f"*^{int(exponent)}" if exponent else "")
+
+
+_NUMBER = re.compile(r"(-?\d+(?:\.\d*)?)(?:\*\^(-?\d+))?")
+
+
+def from_wolfram(text: str) -> Any:
+    """Nested lists of numbers in InputForm ({0., 1.5*^-17}) as Python lists of floats."""
+    def number(match: re.Match[str]) -> str:
+        mantissa, exponent = match.groups()
+        return repr(float(mantissa + (f"e{exponent}" if exponent else "")))
+    return json.loads(_NUMBER.sub(number, text.replace("{", "[").replace("}", "]")))
+
+
+def prepared(request_text: str) -> tuple[str | None, tuple[dict, int] | None]:
+    """The request as Wolfram Language arguments (model, qs), or its answer where diffkin's
+    loader already rejects it."""
+    try:
+        request = parse_strict(request_text, "<stdin>")
+        if not isinstance(request, dict):
+            raise dk.DiffkinError("wrong_type", "<stdin>: expected a request object")
+        for key in ("model", "q"):
+            if key not in request:
+                raise dk.DiffkinError("missing_field", f"<stdin>: {key}: required field is missing")
+        model = request["model"]
+        robot = dk.load_model(model, source="<stdin> model")
+        if "urdf" in model:
+            model = dk.to_model(robot)
+        if not isinstance(request["q"], list):
+            raise dk.DiffkinError("q_shape", "<stdin>: q: expected a list of joint-value lists")
+    except dk.DiffkinError as e:
+        return None, ({"error": {"code": e.code, "message": str(e)}}, 1)
+    return f"{wolfram(model)}, {wolfram(request['q'])}", None
+
+
+PROGRAM = """Get["{package}"];
+answer[model_, qs_] := Module[{{robot = DiffkinRobot[model], results, failed}},
+  results = If[Head[robot] === Failure, {{robot}}, DiffkinKinematics[robot, #] & /@ qs];
+  failed = Select[results, Head[#] === Failure &];
+  If[failed =!= {{}},
+    "ERROR " <> failed[[1, 1]] <> " " <> failed[[1, 2]]["MessageTemplate"],
+    "RESULT " <> ToString[N[{{#["T"], #["J_space"], #["J_body"], #["J_hybrid"]}} & /@ results], InputForm]]];
+"""
+# Mathics3's Check takes Print's output for a message, so the answer is printed outside it.
+
+
+def respond_all(request_texts: list[str]) -> list[tuple[dict, int]]:
+    """The answers to all requests, from one Mathics3 process."""
+    answers: list[tuple[dict, int] | None] = []
+    calls = []
+    for k, text in enumerate(request_texts):
+        arguments, answer = prepared(text)
+        answers.append(answer)
+        if arguments is not None:
+            calls.append(f"Print[\"#{k} \", Check[answer[{arguments}], \"MESSAGE\"]];")
+    if calls:
+        with tempfile.TemporaryDirectory() as folder:
+            program = pathlib.Path(folder) / "requests.wl"
+            program.write_text(PROGRAM.format(package=PACKAGE) + "\n".join(calls) + "\n", encoding="utf-8")
+            done = subprocess.run([str(MATHICS), "-q", "-f", str(program)], capture_output=True, text=True)
+        stray = []
+        for line in done.stdout.splitlines():
+            index, _, rest = line.partition(" ")
+            kind, _, payload = rest.partition(" ")
+            index = index[1:] if index.startswith("#") else ""
+            if kind in ("RESULT", "ERROR", "MESSAGE") and index.isdigit() and int(index) < len(answers):
+                k = int(index)
+                if kind == "RESULT":
+                    results = [dict(zip(QUANTITIES, values)) for values in from_wolfram(payload)]
+                    answers[k] = ({"results": results}, 0)
+                elif kind == "ERROR":
+                    code, _, message = payload.partition(" ")
+                    answers[k] = ({"error": {"code": code, "message": message}}, 1)
+                else:  # a message while answering: whatever was printed is not to be trusted
+                    answers[k] = ({"error": {"code": "wolfram_message", "message": "; ".join(stray)[-2000:]}}, 1)
+            else:
+                stray.append(line)
+        for k, answer in enumerate(answers):
+            if answer is None:
+                answers[k] = ({"error": {"code": "wolfram_failed", "message": "Mathics3 printed no answer: "
+                                         + "; ".join(stray + [done.stderr])[-2000:]}}, 1)
+        if stray:
+            print("\n".join(stray), file=sys.stderr)
+    return [a for a in answers if a is not None]
+
+
+def main() -> int:
+    if sys.argv[1:] == ["--lines"]:
+        texts = [json.loads(line) for line in sys.stdin if line.strip()]
+        for response, status in respond_all(texts):
+            print(json.dumps({"status": status, "response": response}))
+        return 0
+    (response, status), = respond_all([sys.stdin.read()])
+    print(json.dumps(response))
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
