@@ -8,6 +8,7 @@ PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-conformance test-consumer test-examples docs setup vectors bench
+.PHONY: test-codegen test-symbolic bench-symbolic
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -15,7 +16,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-python test-examples test-conformance test-java test-consumer docs
+test: test-cpp test-python test-examples test-conformance test-java test-consumer docs test-codegen
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -49,6 +50,26 @@ test-consumer:
 	cmake -S examples/cpp-consumer -B build/consumer/app -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/build/prefix >/dev/null
 	cmake --build build/consumer/app
 	build/consumer/app/consumer models/puma560.json
+
+# Generated code (docs/symbolic.md) for one robot of each form in C, C++, Java, Octave and
+# the Wolfram Language, each run in its own toolchain against spec/vectors, and the Wolfram
+# Language package's conformance in Mathics3. test-symbolic runs every vector robot.
+test-codegen:
+	scripts/setup symbolic
+	$(PYTHON) spec/codegen/check.py
+	python3 spec/conformance/check.py wolfram
+
+test-symbolic:
+	scripts/setup symbolic
+	$(PYTHON) spec/codegen/check.py --all
+	python3 spec/conformance/check.py wolfram
+	$(PYTHON) -m pytest -q python/tests/test_symbolic.py
+
+# Derivation and generation times, and generated C++ against the generic path (not part of
+# test); writes its section of docs/performance.md.
+bench-symbolic:
+	scripts/setup symbolic-bench
+	$(PYTHON) bench/symbolic.py --page
 
 # Benchmarks (not part of test): diffkin against Pinocchio, KDL, roboticstoolbox and
 # modern_robotics in one run; writes docs/performance.md and its plots.

@@ -69,5 +69,6 @@ nav:
   - The lesson, worked and checked: lesson.md
   - The lesson's errata: errata.md
   - Analysis: analysis.md
+  - Symbolic Jacobians and code generation: symbolic.md
   - Performance: performance.md
   - API reference: api.md

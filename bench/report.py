@@ -255,6 +255,15 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
     return "\n".join(lines) + "\n"
 
 
+def symbolic_section() -> str:
+    """The page's section of make bench-symbolic (bench/symbolic.py), kept as it last wrote it."""
+    old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
+    begin, end = "<!-- symbolic: bench/symbolic.py -->", "<!-- end symbolic -->"
+    if begin not in old or end not in old:
+        return ""
+    return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cpp", required=True, help="the diffkin_bench binary")
@@ -266,7 +275,7 @@ def main() -> int:
                                                capture_output=True, text=True, check=True).stdout)
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     plots(cpp, python_results)
-    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command))
+    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command) + symbolic_section())
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
     print((DOCS / "performance.md").read_text())

@@ -152,6 +152,15 @@ def test_kept_parameters_give_the_lessons_planar_jacobian() -> None:
     assert r"- l_{1} \sin{\left(q_{1} \right)} - l_{2} \sin{\left(q_{1} + q_{2} \right)}" in latex
 
 
+def test_the_docs_show_what_derive_prints() -> None:
+    """docs/symbolic.md's LaTeX of the planar 2R is the current output, not a copy gone stale."""
+    page = (REPO / "docs" / "symbolic.md").read_text()
+    blocks = re.findall(r"```latex\n(.*?)\n```", page, re.S)
+    arm = lesson_arm()
+    assert blocks == [arm.latex(None, simplify=True), arm.latex("hybrid", simplify=True),
+                      arm.latex("space", simplify=True)]
+
+
 def test_kept_parameters_of_poe_and_urdf_models() -> None:
     poe = ds.load({"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1.0, 0]],
                            "M": [[1, 0, 0, 1.8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}},
