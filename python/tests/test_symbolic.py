@@ -54,19 +54,22 @@ def test_symbolic_kinematics_equal_the_peers_vectors(path: pathlib.Path, group: 
         assert np.abs(evaluate(arm, "hybrid", case["q"], "vw") - swapped).max() <= 1e-12
 
 
-def space_jacobian_by_derivatives(arm: ds.SymbolicRobot) -> sp.Matrix:
-    """The lesson's route: column k = vee(dT/dq_k T^-1), from SymPy's derivative of T."""
-    T = arm.fk()
+def space_jacobian_by_derivatives(arm: ds.SymbolicRobot) -> se.Lambdify:
+    """The lesson's route as a function of q: column k = vee(dT/dq_k T^-1), from the
+    derivative of T (SymEngine's, for speed)."""
+    T = arm.expressions(None)
     R, p = T[:3, :3], T[:3, 3]
-    T_inv = sp.Matrix(sp.BlockMatrix([[R.T, -R.T * p], [sp.zeros(1, 3), sp.ones(1, 1)]]))
-    columns = []
-    for q in arm.q:
+    R_t = R.T
+    T_inv = se.DenseMatrix(4, 4, [*(list(R_t[0, :]) + [-(R_t[0, :] * p)[0]]), *(list(R_t[1, :]) + [-(R_t[1, :] * p)[0]]),
+                                  *(list(R_t[2, :]) + [-(R_t[2, :] * p)[0]]), 0, 0, 0, 1])
+    entries = []
+    for q in arm._derivation.q:
         X = T.diff(q) * T_inv
-        columns.append([X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3]])
-    return sp.Matrix(columns).T
+        entries.append([X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3]])
+    return se.Lambdify(list(arm._derivation.q), [entries[k][r] for r in range(6) for k in range(arm.dof)])
 
 
-@pytest.mark.parametrize("name", ["planar2r", "stanford", "mimic"])
+@pytest.mark.parametrize("name", ["planar2r", "stanford", "ur5", "mimic"])
 def test_space_jacobian_is_the_derivative_route(name: str) -> None:
     if name == "mimic":
         model = json.loads((SPEC / "vectors" / "joints.json").read_text())["groups"][2]["model"]
@@ -77,8 +80,7 @@ def test_space_jacobian_is_the_derivative_route(name: str) -> None:
     rng = np.random.default_rng(7)
     for _ in range(3):
         q = rng.uniform(-2, 2, arm.dof)
-        values = dict(zip(arm.q, q))
-        expected = np.array(by_derivatives.evalf(subs=values), dtype=float)
+        expected = np.asarray(by_derivatives(q), dtype=float).reshape(6, arm.dof)
         assert np.abs(evaluate(arm, "space", q) - expected).max() <= 1e-12
 
 
