@@ -262,3 +262,30 @@ def test_the_codegen_and_derive_commands(tmp_path: pathlib.Path) -> None:
         assert run.returncode == 1 and code in run.stderr and "Traceback" not in run.stderr
     run = run_diffkin("derive", "planar2r", "--keep", "l1", cwd=tmp_path)
     assert run.returncode == 2 and "NAME=PATH" in run.stderr
+
+
+def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
+    """wolfram/Diffkin.wl: J_space factored (Ad of each joint's twist) equals J_space with
+    every dT/dq_k T^-1 multiplied out, for a DH arm with a prismatic joint and a PoE arm
+    with mimic-free screw joints; and the errata's planar 2R values (docs/errata.md)."""
+    sys.path.insert(0, str(REPO / "wolfram"))
+    import conformance as wl  # the runner's JSON-to-Wolfram conversion
+
+    stanford = json.loads((MODELS / "stanford.json").read_text())
+    book = json.loads((SPEC / "vectors" / "modern_robotics.json").read_text())["groups"][0]["model"]
+    program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']
+    for k, (model, q) in enumerate(((stanford, [0.3, -0.5, 0.7, 0.2, 0.9, -0.4]), (book, [0.2, 1.1, 0.1, 1.2]))):
+        program += [f"robot{k} = DiffkinRobot[{wl.wolfram(model)}];",
+                    f'Print["{k} ", ToString[N[Max[Abs[DiffkinSpaceJacobianByProducts[robot{k}, {wl.wolfram(q)}] - '
+                    f'DiffkinJacobian[robot{k}, {wl.wolfram(q)}, "space"]]]], InputForm]];']
+    planar = json.loads((MODELS / "planar2r.json").read_text())
+    program += [f"planar = DiffkinRobot[{wl.wolfram(planar)}];",
+                'Print["hybrid ", ToString[N[DiffkinJacobian[planar, {0.5`, -0.3`}, "hybrid"][[4 ;; 5]]], InputForm]];']
+    (tmp_path / "routes.wl").write_text("\n".join(program) + "\n")
+    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "routes.wl"],
+                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    lines = run.stdout.splitlines()
+    assert len(lines) == 3, run.stdout + run.stderr  # anything else is a message
+    assert all(wl.from_wolfram(line.split(" ", 1)[1]) <= 1e-12 for line in lines[:2]), lines
+    hybrid = np.array(wl.from_wolfram(lines[2].split(" ", 1)[1]))
+    assert np.abs(hybrid - [[-0.6384, -0.1589], [1.6616, 0.7841]]).max() <= 1e-4
