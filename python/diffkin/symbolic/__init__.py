@@ -1,11 +1,11 @@
 """Exact symbolic kinematics and generated code: the optional extra ``diffkin[symbolic]``.
 
-    >>> import diffkin.symbolic as ds
-    >>> arm = ds.load("planar2r", keep={"l1": "dh.joints[0].a", "l2": "dh.joints[1].a"})
-    >>> arm.jacobian("hybrid", simplify=True)       # sympy Matrix (6, 2), rows (omega, v)
-    >>> print(arm.latex("hybrid", simplify=True))
-    >>> print(ds.generate(ds.load("ur5"), "c", frame="hybrid"))
+    import diffkin.symbolic as ds
+    arm = ds.load("planar2r", keep={"l1": "dh.joints[0].a", "l2": "dh.joints[1].a"})
+    arm.jacobian("hybrid", simplify=True)           # sympy Matrix (6, 2), rows (omega, v)
+    print(arm.latex("hybrid", simplify=True))
 
+(examples/symbolic_planar2r.py runs this.)
 The pose T(q) and the space, body and hybrid Jacobians (spec/CONVENTIONS.md §4) of any
 robot diffkin loads, exact where the model is exact (docs/symbolic.md), derived on SymPy
 and SymEngine; code generation for C, C++, Java, MATLAB/Octave and the Wolfram Language

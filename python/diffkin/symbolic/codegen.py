@@ -1,9 +1,9 @@
 """Straight-line code for one robot's pose and Jacobian, in C, C++, Java, MATLAB/Octave
 and the Wolfram Language (docs/symbolic.md).
 
-    >>> import diffkin.symbolic as ds
-    >>> from diffkin.symbolic.codegen import generate
-    >>> text = generate(ds.load("ur5"), "cpp", frame="hybrid", name="ur5")
+    import diffkin.symbolic as ds
+    from diffkin.symbolic.codegen import generate
+    text = generate(ds.load("ur5"), "cpp", frame="hybrid", name="ur5")
 
 Every language gets the same two results, computed from the same expressions: the pose
 T(q) (4 x 4) and the Jacobian of one frame and row order (6 x n), each matrix row-major
