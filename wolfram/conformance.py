@@ -24,7 +24,7 @@ import tempfile
 from typing import Any
 
 import diffkin as dk
-from diffkin._io import parse_strict
+from diffkin.conformance import read_request
 
 PACKAGE = pathlib.Path(__file__).resolve().with_name("Diffkin.wl")
 MATHICS = pathlib.Path(sys.executable).with_name("mathics")
@@ -69,21 +69,12 @@ def prepared(request_text: str) -> tuple[str | None, tuple[dict, int] | None]:
     """The request as Wolfram Language arguments (model, qs), or its answer where diffkin's
     loader already rejects it."""
     try:
-        request = parse_strict(request_text, "<stdin>")
-        if not isinstance(request, dict):
-            raise dk.DiffkinError("wrong_type", "<stdin>: expected a request object")
-        for key in ("model", "q"):
-            if key not in request:
-                raise dk.DiffkinError("missing_field", f"<stdin>: {key}: required field is missing")
-        model = request["model"]
-        robot = dk.load_model(model, source="<stdin> model")
+        model, robot, qs = read_request(request_text)
         if "urdf" in model:
             model = dk.to_model(robot)
-        if not isinstance(request["q"], list):
-            raise dk.DiffkinError("q_shape", "<stdin>: q: expected a list of joint-value lists")
     except dk.DiffkinError as e:
         return None, ({"error": {"code": e.code, "message": str(e)}}, 1)
-    return f"{wolfram(model)}, {wolfram(request['q'])}", None
+    return f"{wolfram(model)}, {wolfram(qs)}", None
 
 
 PROGRAM = """Get["{package}"];

@@ -14,19 +14,28 @@ import diffkin as dk
 from diffkin._io import parse_strict
 
 
+def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
+    """The request's model object, its robot and its list of q (each as it came).
+
+    Raises:
+        DiffkinError: json_syntax, wrong_type, missing_field, the loader's codes, q_shape.
+    """
+    request = parse_strict(request_text, "<stdin>")
+    if not isinstance(request, dict):
+        raise dk.DiffkinError("wrong_type", "<stdin>: expected a request object")
+    for key in ("model", "q"):
+        if key not in request:
+            raise dk.DiffkinError("missing_field", f"<stdin>: {key}: required field is missing")
+    robot = dk.load_model(request["model"], source="<stdin> model")
+    if not isinstance(request["q"], list):
+        raise dk.DiffkinError("q_shape", "<stdin>: q: expected a list of joint-value lists")
+    return request["model"], robot, request["q"]
+
+
 def respond(request_text: str) -> tuple[dict, int]:
     """The response object and exit status for one request."""
     try:
-        request = parse_strict(request_text, "<stdin>")
-        if not isinstance(request, dict):
-            raise dk.DiffkinError("wrong_type", "<stdin>: expected a request object")
-        for key in ("model", "q"):
-            if key not in request:
-                raise dk.DiffkinError("missing_field", f"<stdin>: {key}: required field is missing")
-        robot = dk.load_model(request["model"], source="<stdin> model")
-        qs = request["q"]
-        if not isinstance(qs, list):
-            raise dk.DiffkinError("q_shape", "<stdin>: q: expected a list of joint-value lists")
+        _, robot, qs = read_request(request_text)
         results = [{"T": robot.fk(q).tolist(),
                     "J_space": robot.jacobian(q, "space").tolist(),
                     "J_body": robot.jacobian(q, "body").tolist(),
