@@ -2,7 +2,7 @@
 
 A number in a model file is the decimal the author wrote, so it becomes that decimal as
 an exact rational (0.425 -> 17/40). Angles within 1e-15 of a multiple of pi/2 become that
-multiple exactly, as kernel::turn (cpp/include/diffkin/kernel.hpp) takes them; angles in
+multiple exactly, as kernel::turn (cpp/include/diffkin/kernel/chain.hpp) takes them; angles in
 degrees become d pi / 180. Numbers the user names as parameters become symbols.
 """
 

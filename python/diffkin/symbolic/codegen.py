@@ -156,7 +156,7 @@ class _Cpp(_Names, _Numbers, CXX17CodePrinter):
 
 # The sines and cosines of the joint variables, all at once: the reduction by pi/2 in three
 # parts (Cody-Waite) and the minimax polynomials of fdlibm's __kernel_sin and __kernel_cos,
-# as diffkin's kernel::sincos (cpp/include/diffkin/kernel.hpp) computes them, within 2 ulp.
+# as diffkin's kernel::sincos (cpp/include/diffkin/kernel/sincos.inl) computes them, within 2 ulp.
 # Branch-free, so the compiler vectorises the loop; std::sin and std::cos beyond 1e5 rad.
 _CPP_SINCOS = """/// s[i] = sin x[i], c[i] = cos x[i] for the N joint variables (within 2 ulp).
 template <int N>
