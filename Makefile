@@ -13,6 +13,7 @@ CPP_BUILD := build/cpp
 .PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples test-octave docs setup vectors bench bench-octave extras
 .PHONY: test-ik-cpp bench-ik test-cpp-clang
 .PHONY: test-viewer viewer-pictures
+.PHONY: test-codegen test-symbolic bench-symbolic
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -20,7 +21,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-cpp-clang test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-octave docs
+test: test-cpp test-cpp-clang test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-octave test-codegen docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -106,6 +107,26 @@ test-consumer:
 # each adds (not part of test: it downloads numpy, matplotlib, ... when pip has no cache).
 extras:
 	scripts/extras
+
+# Generated code (docs/symbolic.md) for one robot of each form in C, C++, Java, Octave and
+# the Wolfram Language, each run in its own toolchain against spec/vectors, and the Wolfram
+# Language package's conformance in Mathics3. test-symbolic runs every vector robot.
+test-codegen:
+	scripts/setup symbolic
+	$(PYTHON) spec/codegen/check.py
+	python3 spec/conformance/check.py wolfram
+
+test-symbolic:
+	scripts/setup symbolic
+	$(PYTHON) spec/codegen/check.py --all
+	python3 spec/conformance/check.py wolfram
+	$(PYTHON) -m pytest -q python/tests/test_symbolic.py
+
+# Derivation and generation times, and generated C++ against the generic path (not part of
+# test); writes its section of docs/performance.md.
+bench-symbolic:
+	scripts/setup symbolic-bench
+	$(PYTHON) bench/symbolic.py --page
 
 # Benchmarks (not part of test): diffkin against Pinocchio, KDL, roboticstoolbox and
 # modern_robotics in one run; writes docs/performance.md and its plots.

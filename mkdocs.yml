@@ -73,5 +73,6 @@ nav:
   - The lesson's errata: errata.md
   - Analysis: analysis.md
   - Resolved rates and inverse kinematics: ik.md
+  - Symbolic Jacobians and code generation: symbolic.md
   - Performance: performance.md
   - API reference: api.md

@@ -424,6 +424,15 @@ def with_ik_section(page_text: str, section: str) -> str:
     return page_text[:start] + section + (page_text[end + 1:] if end >= 0 else "")
 
 
+def symbolic_section() -> str:
+    """The page's section of make bench-symbolic (bench/symbolic.py), kept as it last wrote it."""
+    old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
+    begin, end = "<!-- symbolic: bench/symbolic.py -->", "<!-- end symbolic -->"
+    if begin not in old or end not in old:
+        return ""
+    return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cpp", help="the diffkin_bench binary")
@@ -455,6 +464,9 @@ def main() -> int:
     if args.ik:
         text = with_ik_section(text, ik_section(run_ik(args.ik)))
     (DOCS / "performance.md").write_text(text)
+
+
+    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command) + symbolic_section())
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
     print((DOCS / "performance.md").read_text())
