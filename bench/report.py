@@ -460,13 +460,10 @@ def main() -> int:
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     octave = run_octave()
     plots(cpp, python_results)
-    text = page(cpp, python_results, java, command, octave)
+    text = page(cpp, python_results, java, command, octave) + symbolic_section()
     if args.ik:
         text = with_ik_section(text, ik_section(run_ik(args.ik)))
     (DOCS / "performance.md").write_text(text)
-
-
-    (DOCS / "performance.md").write_text(page(cpp, python_results, java, command) + symbolic_section())
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))
     print((DOCS / "performance.md").read_text())
