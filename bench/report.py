@@ -27,28 +27,55 @@ IMAGES = DOCS / "img"
 
 
 BATCH_SIZES = (8, 64, 512, 4096, 32768, 262144)
-# The batched target, 30 ns per UR5 configuration on a machine where Pinocchio takes 282 ns
-# for one (FK + hybrid Jacobian), as a ratio to Pinocchio's time in the same run.
-PINOCCHIO_REFERENCE_NS = 282
-BATCH_TARGET = 30 / PINOCCHIO_REFERENCE_NS
+# The targets of the batched kernel at every SIMD level, as ratios to Pinocchio's time for one
+# configuration (FK + hybrid Jacobian) of the same robot in the same run: UR5, one thread, 512
+# and 4096 configurations.
+TARGET_J_ONLY = 0.06
+TARGET_J_AND_T = 0.08
+TARGET_PANDA_SLACK = 1.10   # the Panda's ratios within 10% of the UR5's
+TARGET_FLOOR = 1.5          # 262144 configurations on all cores, over the memory floor
+TARGET_SMALL = 1.1          # batches of 1 to 3 over the single call
+TARGET_NATIVE = 1.05        # the dispatched build over a -march=native one
+NATIVE_FILTER = r"^(single/hybrid/ur5/diffkin/{level}|batch/(jacobian-only|hybrid)/ur5/diffkin/{level}/threads:1/(512|4096)/real_time)$"
 
 
-def run_cpp(binary: str) -> dict[str, float]:
-    """Median real time per iteration (ns) of every C++ benchmark, and items per second."""
-    out = subprocess.run([binary, "--benchmark_format=json", "--benchmark_repetitions=5",
-                          "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2s"],
-                         capture_output=True, text=True, check=True)
+def run_cpp(binary: str, benchmark_filter: str | None = None, repetitions: int = 5) -> dict:
+    """Medians of every C++ benchmark: per configuration for batches (ns), per call otherwise,
+    in wall time (`name`) and in the processor time of the calling thread (`cpu:name`), which
+    other work on a shared machine inflates far less. Also the binary's context."""
+    command = [binary, "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
+               "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2s"]
+    if benchmark_filter:
+        command.append(f"--benchmark_filter={benchmark_filter}")
+    out = subprocess.run(command, capture_output=True, text=True, check=True)
     report = json.loads(out.stdout)
-    times = {"stream_threshold_bytes": float(report["context"]["stream_threshold_bytes"])}
+    context = report["context"]
+    times: dict = {"stream_threshold_bytes": float(context.get("stream_threshold_bytes", 0)),
+                   "simd_levels": context.get("simd_levels", "").split(", "), "threads": int(context.get("threads", 1))}
     for entry in report["benchmarks"]:
         if entry.get("aggregate_name") != "median":
             continue
         name = entry["run_name"].removesuffix("/real_time")
-        if "items_per_second" in entry:
-            times[name] = 1e9 / entry["items_per_second"]  # ns per configuration
-        else:
-            times[name] = entry["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[entry["time_unit"]]
+        unit = {"ns": 1, "us": 1e3, "ms": 1e6}[entry["time_unit"]]
+        per = float(name.rsplit("/", 1)[1]) if name.startswith(("batch/", "memory/")) else 1.0
+        times[name] = entry["real_time"] * unit / per
+        times["cpu:" + name] = entry["cpu_time"] * unit / per
     return times
+
+
+def run_native(dispatched: str, native: str, level: str, rounds: int = 3) -> dict[str, tuple[float, float]]:
+    """The UR5's single call and one-thread batches at `level` from the dispatched binary and
+    the -march=native one, run alternately `rounds` times: each name's median processor time
+    in each, (dispatched, native)."""
+    pattern = NATIVE_FILTER.format(level=level)
+    runs: dict[str, list[list[float]]] = {}
+    for _ in range(rounds):
+        for k, binary in enumerate((dispatched, native)):
+            for name, value in run_cpp(binary, pattern, repetitions=3).items():
+                if name.startswith("cpu:"):
+                    runs.setdefault(name[4:], [[], []])[k].append(value)
+    median = lambda values: sorted(values)[len(values) // 2] if values else None  # noqa: E731
+    return {name: (median(a), median(b)) for name, (a, b) in runs.items()}
 
 
 def run_java(jar: pathlib.Path) -> dict[str, float] | None:
@@ -199,9 +226,10 @@ def plots(cpp: dict[str, float], python_results: dict) -> None:
     figure.savefig(IMAGES / "performance-dof.png", dpi=120)
     figure, axes = plt.subplots(figsize=(6, 4))
     sizes = list(BATCH_SIZES)
+    best = cpp["simd_levels"][-1]
     for threads in ("1", "all"):
-        axes.plot(sizes, [cpp.get(f"batch/hybrid/ur5/diffkin/threads:{threads}/{N}") for N in sizes], "o-",
-                  label=f"C++, threads: {threads}")
+        axes.plot(sizes, [cpp.get(f"batch/hybrid/ur5/diffkin/{best}/threads:{threads}/{N}") for N in sizes], "o-",
+                  label=f"C++ ({best}), threads: {threads}")
     floor_sizes = [N for N in sizes if cpp.get(f"memory/hybrid/ur5/threads:all/{N}")]
     axes.plot(floor_sizes, [cpp[f"memory/hybrid/ur5/threads:all/{N}"] for N in floor_sizes], "x",
               label="writing the results alone, all cores")
@@ -219,8 +247,111 @@ def plots(cpp: dict[str, float], python_results: dict) -> None:
     figure.savefig(IMAGES / "performance-batch.png", dpi=120)
 
 
-def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | None, command: str,
-         octave: dict | None = None) -> str:
+def batch_section(cpp: dict, native: dict[str, tuple[float, float]] | None) -> list[str]:
+    """The batched kernel at every SIMD level this processor runs, against the targets."""
+    levels = cpp["simd_levels"]
+    best = levels[-1]
+    cores = os.cpu_count() or 1
+    pinocchio = {robot: cpp.get(f"cpu:single/hybrid/{robot}/pinocchio") for robot in ("ur5", "panda")}
+
+    def cell(time: float | None, reference: float | None, target: float | None = None) -> str:
+        if not time:
+            return "n/a"
+        if not reference:
+            return ns(time)
+        mark = "" if target is None else (" ✓" if time / reference <= target else " ✗")
+        return f"{ns(time)} ({time / reference:.3f}{mark})"
+
+    lines = ["## C++, batches", "",
+             "`Robot::jacobian_batch`: FK and the Jacobians of N configurations, SIMD across configurations and "
+             "threads across the cores of a kept pool (`ThreadPool`). One build carries every SIMD level of the "
+             "kernel and runs the best one the processor has (spec/CONVENTIONS.md §14); each level is measured "
+             f"here: {', '.join(levels)} on this processor ({processor()}), `{best}` the default. The walk (this one "
+             "and the single path's) takes each link in the modified DH form Tx(a) Rx(alpha), joint frames moved "
+             "along their axes to the common normals, tests one word of step bits a link, is compiled with its "
+             "loops unrolled for chains of 6 and 7 joints, and register transposes turn each pack of results into "
+             "whole rows of the row-major output. Each result equals the single path's to 1e-12 at every level "
+             "(tests/test_batch.cpp, tests/test_simd.cpp).", "",
+             "One-thread times are the calling thread's processor time per configuration (Google Benchmark's CPU "
+             "time), which the other work of these shared machines inflates far less than the wall time; the ratio "
+             "in brackets is over Pinocchio's processor time for one configuration of the same robot (FK + hybrid "
+             "Jacobian, `computeFrameJacobian`) in this run. Targets, at every level: the UR5's Jacobians alone "
+             f"at most {TARGET_J_ONLY} of Pinocchio's one configuration, with the poses at most {TARGET_J_AND_T}, "
+             f"the Panda's within {round((TARGET_PANDA_SLACK - 1) * 100)}% of the UR5's ratios (✓ met, ✗ not).", "",
+             "| level | robot | J only, 512 | J only, 4096 | J and T, 512 | J and T, 4096 |", "|---|---|---|---|---|---|"]
+    for level in levels:
+        for robot in ("ur5", "panda"):
+            cells = []
+            for kind, target in (("jacobian-only", TARGET_J_ONLY), ("hybrid", TARGET_J_AND_T)):
+                for N in (512, 4096):
+                    time = cpp.get(f"cpu:batch/{kind}/{robot}/diffkin/{level}/threads:1/{N}")
+                    if robot == "panda":
+                        ur5 = cpp.get(f"cpu:batch/{kind}/ur5/diffkin/{level}/threads:1/{N}")
+                        target = ur5 / pinocchio["ur5"] * TARGET_PANDA_SLACK if ur5 and pinocchio["ur5"] else None
+                    cells.append(cell(time, pinocchio[robot], target))
+            lines.append(f"| {level} | {robot} | " + " | ".join(cells) + " |")
+    lines += ["", f"The UR5 at the default level (`{best}`) from 8 to 262144 configurations: one thread (processor "
+              "time), all threads (wall time; a thread takes part for every 256 configurations), and the time that "
+              "writing the same bytes with non-temporal stores and nothing else takes on all threads (`memory/...`, "
+              f"the floor of results past the caches; target at 262144: at most {TARGET_FLOOR} times the floor).", "",
+              "| output | configurations | 1 thread | all threads, wall | memory floor, all threads | over the floor |",
+              "|---|---|---|---|---|---|"]
+    for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
+        for N in BATCH_SIZES:
+            one = cpp.get(f"cpu:batch/{kind}/ur5/diffkin/{best}/threads:1/{N}")
+            wall = cpp.get(f"batch/{kind}/ur5/diffkin/{best}/threads:all/{N}")
+            floor = cpp.get(f"memory/{kind}/ur5/threads:all/{N}")
+            over = ""
+            if floor and wall:
+                over = f"{wall / floor:.2f}" + ((" ✓" if wall / floor <= TARGET_FLOOR else " ✗") if N == 262144 else "")
+            lines.append(f"| {label} | {N} | {ns(one)} | {ns(wall)} | {ns(floor) if floor else ''} | {over} |")
+    lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
+              "the Jacobians, as Python's `robot.jacobian(Q)` does. Results of more than a quarter of the L3 cache "
+              f"({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; UR5: 416 bytes a configuration with T, 288 "
+              "without) are written with non-temporal stores, whole cache lines at a time.", "",
+              f"Two threads against one (`{best}`, wall time): the efficiency is the one-thread time over twice the "
+              "two-thread time (1 is perfect)."]
+    if cores >= 2:
+        lines += ["", "| output | configurations | 1 thread, wall | 2 threads, wall | efficiency |", "|---|---|---|---|---|"]
+        for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
+            for N in (512, 4096):
+                one = cpp.get(f"batch/{kind}/ur5/diffkin/{best}/threads:1/{N}")
+                two = cpp.get(f"batch/{kind}/ur5/diffkin/{best}/threads:all/{N}")
+                lines.append(f"| {label} | {N} | {ns(one)} | {ns(two)} | {ratio(one, 2 * two) if one and two else 'n/a'} |")
+    lines += ["", f"Batches of 1 to 3 configurations (J only, one thread) over the single call at the same level "
+              f"(target: at most {TARGET_SMALL}):", "",
+              "| level | single call | 1 | 2 | 3 |", "|---|---|---|---|---|"]
+    for level in levels:
+        single = cpp.get(f"cpu:single/hybrid/ur5/diffkin/{level}")
+        cells = [cell(cpp.get(f"cpu:batch/jacobian-only/ur5/diffkin/{level}/threads:1/{N}"), single, TARGET_SMALL)
+                 for N in (1, 2, 3)]
+        lines.append(f"| {level} | {ns(single)} | " + " | ".join(cells) + " |")
+    lines += ["", "The other cases, J and T, one thread, the ratio over Pinocchio's one configuration of the same robot "
+              f"and Jacobian (`{best}`):", "", "| robot | Jacobian | 512 | 4096 | 32768 |", "|---|---|---|---|---|"]
+    for robot, frame in (("ur5", "space"), ("panda", "hybrid"), ("panda", "space")):
+        reference = cpp.get(f"cpu:single/{frame}/{robot}/pinocchio")
+        cells = [cell(cpp.get(f"cpu:batch/{frame}/{robot}/diffkin/{best}/threads:1/{N}"), reference) for N in (512, 4096, 32768)]
+        lines.append(f"| {robot} | {frame} | " + " | ".join(cells) + " |")
+    if native:
+        lines += ["", f"The dispatched build (every level, the best chosen at run time) against one compiled with "
+                  f"`-march=native` and `DIFFKIN_SIMD_DISPATCH=0` (this processor's level alone, the direct path), at "
+                  f"`{best}`, the two binaries run in turn three times, medians of processor time (target: at most "
+                  f"{TARGET_NATIVE}):", "", "| benchmark | dispatched | -march=native | dispatched / native |", "|---|---|---|---|"]
+        for name, (dispatched, direct) in sorted(native.items()):
+            mark = " ✓" if dispatched and direct and dispatched / direct <= TARGET_NATIVE else " ✗"
+            lines.append(f"| `{name}` | {ns(dispatched)} | {ns(direct)} | {ratio(dispatched, direct, 3)}{mark} |")
+    return lines
+
+
+def processor() -> str:
+    for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines() if pathlib.Path("/proc/cpuinfo").exists() else []:
+        if line.startswith("model name"):
+            return line.split(":", 1)[1].strip()
+    return platform.processor() or "unknown processor"
+
+
+def page(cpp: dict, python_results: dict, java: dict[str, float] | None, command: str,
+         octave: dict | None = None, native: dict[str, tuple[float, float]] | None = None) -> str:
     lines = ["# Performance", "",
              "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
              "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
@@ -231,66 +362,24 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
              "The UR5 and Franka Panda from example-robot-data's URDFs (the Panda's finger joints locked in "
              "Pinocchio's model). diffkin's `jacobian()` computes the end-effector pose with the Jacobian; "
              "Pinocchio's `computeFrameJacobian` and KDL's `ChainFkSolverPos_recursive` + `ChainJntToJacSolver` "
-             "likewise. Target: at most 0.5 of Pinocchio's time.", "",
+             "likewise; times are the calling thread's processor time per call, diffkin at its default SIMD level "
+             f"(`{cpp['simd_levels'][-1]}`). Target: at most 0.5 of Pinocchio's time.", "",
              "| robot | Jacobian | diffkin | Pinocchio | KDL | diffkin / Pinocchio |", "|---|---|---|---|---|---|"]
     for robot in ("ur5", "panda"):
         for frame in ("hybrid", "space"):
-            d, p, k = (cpp.get(f"single/{frame}/{robot}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
+            d, p, k = (cpp.get(f"cpu:single/{frame}/{robot}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
             lines.append(f"| {robot} | {frame} | {ns(d)} | {ns(p)} | {ns(k) if frame == 'hybrid' else 'n/a'} | {ratio(d, p)} |")
-        d, p = cpp.get(f"single/fk/{robot}/diffkin"), cpp.get(f"single/fk/{robot}/pinocchio")
+        d, p = cpp.get(f"cpu:single/fk/{robot}/diffkin"), cpp.get(f"cpu:single/fk/{robot}/pinocchio")
         lines.append(f"| {robot} | FK only | {ns(d)} | {ns(p)} | | {ratio(d, p)} |")
     lines += ["", "## C++, chains of 6 to 100 joints", "",
               "Seeded random chains of revolute joints (the same chain for every library). The time per joint "
               "stays about constant: the cost is linear in the number of joints.", "",
               "| joints | diffkin | per joint | Pinocchio | KDL | diffkin / Pinocchio |", "|---|---|---|---|---|---|"]
     for n in (6, 12, 25, 50, 100):
-        d, p, k = (cpp.get(f"single/hybrid/chain{n}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
+        d, p, k = (cpp.get(f"cpu:single/hybrid/chain{n}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
         lines.append(f"| {n} | {ns(d)} | {d / n:.1f} ns | {ns(p)} | {ns(k)} | {ratio(d, p)} |")
     lines += ["", "![time per joint against the number of joints](img/performance-dof.png)", "",
-              "## C++, batches", "",
-              "`Robot::jacobian_batch`: FK and the hybrid Jacobian of N UR5 configurations, SIMD across "
-              "configurations (`std::experimental::simd`, 8 doubles with AVX-512) and the cores of a kept thread "
-              "pool (`ThreadPool`). The walk (this one and the single path's) takes each link in the modified DH "
-              "form Tx(a) Rx(alpha), joint frames moved along their axes to the common normals (30 multiply-adds "
-              "a joint, fewer where alpha is a quarter turn), and register "
-              "transposes turn each pack of results into whole rows of the row-major output. Each result equals "
-              "the single path's to 1e-12 (tests/test_batch.cpp). Time per configuration; a core's time is the "
-              "wall time times the cores used (one worker per 256 configurations, at most all cores; the threads take "
-              "blocks of 128 configurations in turn). Target: 30 ns per configuration per core for the UR5 "
-              f"on a 2-core Xeon where Pinocchio takes {PINOCCHIO_REFERENCE_NS} ns for one configuration: as a "
-              f"ratio taken in the same run, at most {BATCH_TARGET:.3f} of Pinocchio's time for one configuration.",
-              "",
-              "| output | configurations | 1 thread | / Pinocchio | all cores, wall | all cores, per core | "
-              "writing the results alone, all cores |", "|---|---|---|---|---|---|---|"]
-    cores = os.cpu_count() or 1
-    pinocchio_ur5 = cpp.get("single/hybrid/ur5/pinocchio")
-    for kind, label in (("hybrid", "J and T"), ("jacobian-only", "J only")):
-        for N in BATCH_SIZES:
-            one = cpp.get(f'batch/{kind}/ur5/diffkin/threads:1/{N}')
-            wall = cpp.get(f'batch/{kind}/ur5/diffkin/threads:all/{N}')
-            used = max(1, min(cores, N // 256))
-            floor = cpp.get(f'memory/{kind}/ur5/threads:all/{N}')
-            lines.append(f"| {label} | {N} | {ns(one)} | {ratio(one, pinocchio_ur5, 3)} | {ns(wall)} | "
-                         f"{ns(wall * used) if wall else 'n/a'} ({used} of {cores}) | {ns(floor) if floor else ''} |")
-    lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
-              "the Jacobians, as Python's `robot.jacobian(Q)` does. \"/ Pinocchio\" is the one-thread time over "
-              "Pinocchio's for one UR5 configuration (hybrid) in this run. Results of more than a quarter of the L3 "
-              f"cache ({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; UR5: 416 bytes a configuration with T, "
-              "288 without) are written with non-temporal stores, whole cache lines at a time. There memory "
-              "bandwidth, shared by the cores, bounds the time: the last column is the time the same number of "
-              "bytes takes to write with non-temporal stores and nothing else (`memory/...` in the benchmark), on "
-              "all cores.", "",
-              "The four cases of the targets, J and T, one thread, and the ratio to Pinocchio's time for one "
-              f"configuration of the same robot and Jacobian in this run (target: at most {BATCH_TARGET:.3f}):", "",
-              "| robot | Jacobian | 512 | 4096 | 32768 |", "|---|---|---|---|---|"]
-    for robot in ("ur5", "panda"):
-        for frame in ("hybrid", "space"):
-            pinocchio = cpp.get(f"single/{frame}/{robot}/pinocchio")
-            cells = []
-            for N in (512, 4096, 32768):
-                time = cpp.get(f"batch/{frame}/{robot}/diffkin/threads:1/{N}")
-                cells.append(f"{ns(time)} ({ratio(time, pinocchio, 3)})")
-            lines.append(f"| {robot} | {frame} | " + " | ".join(cells) + " |")
+              ] + batch_section(cpp, native)
     lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
               "## Python", "",
               "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "
@@ -308,7 +397,7 @@ def page(cpp: dict[str, float], python_results: dict, java: dict[str, float] | N
               "| robot | N | Python, per configuration | with `out=` | C++ (J only, all cores, 32768) | Python / C++ "
               "| with `out=` / C++ |", "|---|---|---|---|---|---|---|"]
     for robot, batch in python_results["batch"].items():
-        cpp_batch = cpp.get(f"batch/jacobian-only/{robot}/diffkin/threads:all/32768")
+        cpp_batch = cpp.get(f"batch/jacobian-only/{robot}/diffkin/{cpp['simd_levels'][-1]}/threads:all/32768")
         for N in (1000, 10000, 100000):
             value, kept = batch[f"diffkin/{N}"] * 1e9, batch[f"diffkin-out/{N}"] * 1e9
             lines.append(f"| {robot} | {N} | {ns(value)} | {ns(kept)} | {ns(cpp_batch)} | {ratio(value, cpp_batch)} | "
@@ -455,12 +544,14 @@ def main() -> int:
         parser.error("--cpp is required")
     command = f"python bench/report.py --cpp {args.cpp} --python {args.python}"
     cpp = run_cpp(args.cpp)
+    native_binary = pathlib.Path(args.cpp).with_name("diffkin_bench_native")
+    native = run_native(args.cpp, str(native_binary), cpp["simd_levels"][-1]) if native_binary.exists() else None
     python_results = json.loads(subprocess.run([args.python, str(ROOT / "bench" / "python" / "bench.py")],
                                                capture_output=True, text=True, check=True).stdout)
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     octave = run_octave()
     plots(cpp, python_results)
-    text = page(cpp, python_results, java, command, octave) + symbolic_section()
+    text = page(cpp, python_results, java, command, octave, native) + symbolic_section()
     if args.ik:
         text = with_ik_section(text, ik_section(run_ik(args.ik)))
     (DOCS / "performance.md").write_text(text)
