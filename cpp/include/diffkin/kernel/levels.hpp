@@ -54,7 +54,7 @@
 
 /// Unrolls a loop over the joints whose count is known when compiled (evaluate_packs' kJoints).
 #if defined(__clang__)
-#define DIFFKIN_KERNEL_UNROLL _Pragma("clang loop unroll(full)")
+#define DIFFKIN_KERNEL_UNROLL _Pragma("clang loop unroll_count(8)")
 #elif defined(__GNUC__)
 #define DIFFKIN_KERNEL_UNROLL _Pragma("GCC unroll 8")
 #else
