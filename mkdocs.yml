@@ -74,5 +74,6 @@ nav:
   - Analysis: analysis.md
   - Resolved rates and inverse kinematics: ik.md
   - Symbolic Jacobians and code generation: symbolic.md
+  - SIMD levels and threads: simd.md
   - Performance: performance.md
   - API reference: api.md
