@@ -89,7 +89,7 @@ test-octave:
 # for them), every SIMD level as with GCC.
 test-cpp-clang:
 	scripts/setup clang
-	cmake -S cpp -B build/cpp-clang -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+	cmake -S cpp -B build/cpp-clang -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
 	  -DCMAKE_CXX_FLAGS=-stdlib=libc++ -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
 	cmake --build build/cpp-clang
 	cd build/cpp-clang && ctest --output-on-failure

@@ -513,6 +513,16 @@ def with_ik_section(page_text: str, section: str) -> str:
     return page_text[:start] + section + (page_text[end + 1:] if end >= 0 else "")
 
 
+def kept_ik_section() -> str:
+    """The page's inverse-kinematics section as make bench-ik last wrote it, for a run without --ik."""
+    old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
+    start = old.find(IK_TITLE + "\n")
+    if start < 0:
+        return ""
+    ends = [i for i in (old.find("\n## ", start + len(IK_TITLE)), old.find("\n<!-- ", start)) if i >= 0]
+    return old[start:min(ends) + 1] if ends else old[start:]
+
+
 def symbolic_section() -> str:
     """The page's section of make bench-symbolic (bench/symbolic.py), kept as it last wrote it."""
     old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
@@ -551,9 +561,10 @@ def main() -> int:
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     octave = run_octave()
     plots(cpp, python_results)
+    ik = ik_section(run_ik(args.ik)) if args.ik else kept_ik_section()
     text = page(cpp, python_results, java, command, octave, native) + symbolic_section()
-    if args.ik:
-        text = with_ik_section(text, ik_section(run_ik(args.ik)))
+    if ik:
+        text = with_ik_section(text, ik)
     (DOCS / "performance.md").write_text(text)
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "bench-results.json").write_text(json.dumps({"cpp": cpp, "python": python_results}, indent=1))

@@ -89,16 +89,13 @@ if(DIFFKIN_BUILD_TESTS)
   endforeach()
   add_test(NAME default.Simd COMMAND diffkin_tests --gtest_filter=Simd.*)
   # The direct path of a program built for one processor (-march, DIFFKIN_SIMD_DISPATCH=0),
-  # compiled for AVX-512 and for AVX2: it takes the levels' code without their target
-  # attributes. Compiled only (this processor may lack AVX-512); the dispatched tests above
-  # run the same code.
+  # compiled for AVX-512 and for AVX2 (tests/direct_path.cpp says why compiled only).
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     foreach(arch skylake-avx512 haswell)
-      add_library(diffkin_direct_${arch} OBJECT tests/test_simd.cpp)
-      target_link_libraries(diffkin_direct_${arch} PRIVATE diffkin GTest::gtest)
+      add_library(diffkin_direct_${arch} OBJECT tests/direct_path.cpp)
+      target_link_libraries(diffkin_direct_${arch} PRIVATE diffkin)
       target_compile_options(diffkin_direct_${arch} PRIVATE -march=${arch})
-      target_compile_definitions(diffkin_direct_${arch} PRIVATE DIFFKIN_SIMD_DISPATCH=0
-        DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec" DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+      target_compile_definitions(diffkin_direct_${arch} PRIVATE DIFFKIN_SIMD_DISPATCH=0)
     endforeach()
   endif()
 endif()
