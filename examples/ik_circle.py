@@ -57,7 +57,7 @@ def follow(secondary: str | None) -> tuple[np.ndarray, float]:
 
 def margin(path: np.ndarray) -> np.ndarray:
     """Each joint's smallest distance to a limit along the path, as a fraction of its range."""
-    return np.minimum(path - lower, upper - path).min(axis=0) / (upper - lower)
+    return np.asarray(np.minimum(path - lower, upper - path).min(axis=0) / (upper - lower))
 
 
 def centring_cost(q: np.ndarray) -> float:

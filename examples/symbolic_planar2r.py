@@ -4,7 +4,7 @@ symbols, checked against the closed form, its LaTeX, and generated C for it.
     .venv/bin/python examples/symbolic_planar2r.py
 """
 
-import sympy as sp
+import sympy as sp  # type: ignore[import-untyped]
 
 import diffkin.symbolic as ds
 from diffkin.symbolic.codegen import generate

@@ -521,6 +521,8 @@ def view(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] |
     click.echo("diffkin view: stopped", err=True)
 
 
+@app.command()
+@robot_options
 @click.option("--lang", type=click.Choice(["c", "cpp", "java", "octave", "wolfram"]), required=True,
               help="C99, C++17 with Eigen, Java, MATLAB/Octave or the Wolfram Language.")
 @click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,

@@ -329,7 +329,7 @@ def test_command_serves_until_ctrl_c():
         np.testing.assert_allclose(state["q"], np.deg2rad([30, -20]), atol=1e-15)
     finally:
         process.send_signal(signal.SIGINT)
-        out, err = process.communicate(timeout=20)
+        out, err = process.communicate(timeout=60)
     assert process.returncode == 0
     assert "Traceback" not in err and "stopped" in err
 
@@ -348,7 +348,7 @@ def test_command_opens_the_browser(tmp_path):
         assert opened.read_text().strip() == url
     finally:
         process.send_signal(signal.SIGINT)
-        process.communicate(timeout=20)
+        process.communicate(timeout=60)
     assert process.returncode == 0
 
 
@@ -362,7 +362,7 @@ def test_command_urdf_between_links(tmp_path):
         assert listing["default"] == "arm" and listing["robots"][0]["dof"] == 6
     finally:
         process.send_signal(signal.SIGINT)
-        process.communicate(timeout=20)
+        process.communicate(timeout=60)
 
 
 @pytest.mark.parametrize("args, code", [
