@@ -1,41 +1,74 @@
 cmake_minimum_required(VERSION 3.16)
 project(diffkin VERSION 0.1.0 LANGUAGES CXX)
 
-option(DIFFKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(DIFFKIN_INSTALL "Install the headers and the CMake package" ON)
-option(DIFFKIN_BUILD_TOOLS "Build the conformance runner" ON)
+# diffkin's own build, or a part of another project's (add_subdirectory, FetchContent): its
+# tests, tools and install rules are on by default only in the first.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(DIFFKIN_TOP_LEVEL ON)
+else()
+  set(DIFFKIN_TOP_LEVEL OFF)
+endif()
+option(DIFFKIN_INSTALL "Install the headers, the models, the CMake package and the pkg-config files" ${DIFFKIN_TOP_LEVEL})
+option(DIFFKIN_BUILD_TOOLS "Build the conformance runner" ${DIFFKIN_TOP_LEVEL})
+option(DIFFKIN_IO "diffkin::io and diffkin::diffkin: model files (nlohmann-json) and URDF (tinyxml2)" ON)
+# The tests follow CMake's BUILD_TESTING (include(CTest), on by default) in diffkin's own
+# build and are off in another project's; DIFFKIN_BUILD_TESTS, when given, decides instead.
+if(DIFFKIN_TOP_LEVEL)
+  include(CTest)
+endif()
+if(NOT DEFINED DIFFKIN_BUILD_TESTS)
+  if(DIFFKIN_TOP_LEVEL AND BUILD_TESTING)
+    set(DIFFKIN_BUILD_TESTS ON)
+  else()
+    set(DIFFKIN_BUILD_TESTS OFF)
+  endif()
+endif()
+if((DIFFKIN_BUILD_TESTS OR DIFFKIN_BUILD_TOOLS) AND NOT DIFFKIN_IO)
+  message(FATAL_ERROR "diffkin: the tests and the conformance runner read model files: they need DIFFKIN_IO=ON")
+endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(tinyxml2 REQUIRED)
 include(GNUInstallDirs)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-add_library(diffkin INTERFACE)
-add_library(diffkin::diffkin ALIAS diffkin)
-target_compile_features(diffkin INTERFACE cxx_std_17)
-target_include_directories(diffkin INTERFACE
+# diffkin::core: kinematics, Jacobians, analysis, inverse kinematics and the SIMD levels
+# (<diffkin/core.hpp>), on Eigen alone.
+add_library(diffkin_core INTERFACE)
+add_library(diffkin::core ALIAS diffkin_core)
+set_target_properties(diffkin_core PROPERTIES EXPORT_NAME core)
+target_compile_features(diffkin_core INTERFACE cxx_std_17)
+target_include_directories(diffkin_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(diffkin INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
-# Where diffkin::load("ur5") finds the built-in models: the source tree, or the installed copy.
-target_compile_definitions(diffkin INTERFACE
-  "$<BUILD_INTERFACE:DIFFKIN_MODELS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/../models\">"
-  "$<INSTALL_INTERFACE:DIFFKIN_MODELS_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/diffkin/models\">")
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(diffkin_core INTERFACE Eigen3::Eigen Threads::Threads)
+
+# diffkin::io: the core, model files (nlohmann-json), URDF (tinyxml2) and the built-in models
+# by name; diffkin::diffkin is the whole library (<diffkin/diffkin.hpp>). A project that has
+# made these targets itself (python/CMakeLists.txt, from PyPI's packages) keeps its own.
+if(DIFFKIN_IO)
+  if(NOT TARGET nlohmann_json::nlohmann_json)
+    find_package(nlohmann_json 3.10 REQUIRED)
+  endif()
+  if(NOT TARGET tinyxml2::tinyxml2)
+    find_package(tinyxml2 REQUIRED)
+  endif()
+  add_library(diffkin_io INTERFACE)
+  add_library(diffkin::io ALIAS diffkin_io)
+  set_target_properties(diffkin_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(diffkin_io INTERFACE diffkin_core nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
+  # Where diffkin::load("ur5") finds the built-in models: the source tree, or the installed
+  # copy relative to wherever the package now is (the exported $<INSTALL_PREFIX> is the
+  # prefix that find_package found, so that the prefix may move).
+  target_compile_definitions(diffkin_io INTERFACE
+    "$<BUILD_INTERFACE:DIFFKIN_MODELS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/../models\">"
+    "$<INSTALL_INTERFACE:DIFFKIN_MODELS_DIR=\"$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/diffkin/models\">")
+  add_library(diffkin INTERFACE)
+  add_library(diffkin::diffkin ALIAS diffkin)
+  target_link_libraries(diffkin INTERFACE diffkin_io)
+endif()
 
 if(DIFFKIN_INSTALL)
-include(CMakePackageConfigHelpers)
-install(TARGETS diffkin EXPORT diffkinTargets)
-install(DIRECTORY include/diffkin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY ../models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/diffkin/models FILES_MATCHING PATTERN "*.json")
-install(EXPORT diffkinTargets NAMESPACE diffkin:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
-configure_package_config_file(cmake/diffkinConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/diffkinConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfig.cmake
-              ${CMAKE_CURRENT_BINARY_DIR}/diffkinConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/diffkin)
+  include(cmake/install.cmake)
 endif()
 
 if(DIFFKIN_BUILD_TOOLS)
