@@ -10,7 +10,7 @@
 PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
-.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-examples test-octave docs setup vectors bench bench-octave extras
+.PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-packaging test-examples test-octave docs setup vectors bench bench-octave extras
 .PHONY: test-ik-cpp bench-ik test-cpp-clang
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
@@ -21,7 +21,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-cpp-clang test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-octave test-codegen docs
+test: test-cpp test-cpp-clang test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-packaging test-octave test-codegen docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -94,14 +94,17 @@ test-cpp-clang:
 	cmake --build build/cpp-clang
 	cd build/cpp-clang && ctest --output-on-failure
 
+# The C++ package installed, its prefix moved, and consumers built against it (CMake's
+# diffkin::diffkin and diffkin::core, pkg-config); cpp/ as a subproject builds no tests.
 test-consumer:
-	scripts/setup system
-	rm -rf build/consumer build/prefix
-	cmake -S cpp -B build/consumer/diffkin -G Ninja -DDIFFKIN_BUILD_TESTS=OFF -DCMAKE_INSTALL_PREFIX=$(CURDIR)/build/prefix >/dev/null
-	cmake --install build/consumer/diffkin >/dev/null
-	cmake -S examples/cpp-consumer -B build/consumer/app -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/build/prefix >/dev/null
-	cmake --build build/consumer/app
-	build/consumer/app/consumer models/puma560.json
+	scripts/setup cpp-packaging
+	examples/cpp-consumer/check
+
+# The Python sdist, a wheel built from it in isolation and repaired by auditwheel, installed
+# into a fresh environment outside the checkout and run from an empty folder.
+test-packaging:
+	scripts/setup packaging
+	examples/python-consumer/check
 
 # The Python package with each extra, each in a fresh environment from PyPI, and the size
 # each adds (not part of test: it downloads numpy, matplotlib, ... when pip has no cache).
