@@ -31,8 +31,8 @@ include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# diffkin::core: kinematics, Jacobians, analysis, inverse kinematics and the SIMD levels
-# (<diffkin/core.hpp>), on Eigen alone.
+# diffkin::core: kinematics, Jacobians, analysis and the SIMD levels (<diffkin/core.hpp>) and
+# inverse kinematics (<diffkin/ik.hpp>), on Eigen alone.
 add_library(diffkin_core INTERFACE)
 add_library(diffkin::core ALIAS diffkin_core)
 set_target_properties(diffkin_core PROPERTIES EXPORT_NAME core)
