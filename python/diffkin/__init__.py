@@ -9,7 +9,8 @@ C++ core. Conventions (twist order, frames, DH): spec/CONVENTIONS.md.
     >>> J_hybrid = robot.jacobian(q, frame="hybrid")      # (6, n), rows (omega, v)
 
 ``import diffkin`` needs numpy and jsonschema alone; ``dk.plots`` (matplotlib) comes with
-the extra ``diffkin[plot]`` and the ``diffkin`` command (Click, rich) with ``diffkin[cli]``.
+the extra ``diffkin[plot]`` and the ``diffkin`` command (Click, rich) with ``diffkin[cli]``;
+sweeps on Dask into Zarr or Parquet (``dk.sweep``) with ``diffkin[sweep]``.
 """
 
 from __future__ import annotations
@@ -32,6 +33,8 @@ from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityRep
                        analytic_jacobian, check, ellipsoid, equivalent, hessian, jacobian_dot,
                        manipulability, manipulability_gradient, singularities)
 from . import ik  # noqa: E402
+from . import sweeps  # noqa: E402
+from .sweeps import open_sweep, sweep  # noqa: E402
 
 ANGULAR = 0
 """Row offset of the angular half (omega) of a twist in order "wv"."""
@@ -46,6 +49,7 @@ __all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport"
             "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
             "singularities"]
 __all__ += ["ik", "view"]
+__all__ += ["open_sweep", "sweep", "sweeps"]
 
 if TYPE_CHECKING:
     from . import plots

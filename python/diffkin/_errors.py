@@ -11,3 +11,8 @@ class DiffkinError(ValueError):
     def __init__(self, code: str, message: str) -> None:
         super().__init__(message)
         self.code = code
+
+    def __reduce__(self) -> tuple[type, tuple[str, str]]:
+        """Pickles with its code, so that an error raised in a worker process (Dask,
+        multiprocessing) arrives whole."""
+        return (type(self), (self.code, str(self)))

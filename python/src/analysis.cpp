@@ -1,6 +1,7 @@
 // Python bindings of diffkin::analysis (functions analysis_* of diffkin._core). The public
 // API, with its documentation, is diffkin.analysis (python/diffkin/analysis.py), which checks
 // shapes and names before calling these; conventions: spec/CONVENTIONS.md.
+#include <atomic>
 #include <diffkin/analysis.hpp>
 
 #include "common.hpp"
@@ -156,6 +157,47 @@ nb::object measure_of_jacobians(const InArray& J, const std::string& measure_nam
   if (J.ndim() == 2) return nb::float_(one(0));
   Array out = new_array({N});
   for (size_t k = 0; k < N; ++k) out.data()[k] = one(k);
+  return nb::cast(out);
+}
+
+/// The min(k, n) singular values, descending, of the task rows of N Jacobians (N, 6, n) in
+/// order wv: (N, min(k, n)), by the one-sided Jacobi of manipulability(), so that every
+/// measure of a configuration comes from one decomposition (diffkin.sweep). The linear rows
+/// are divided by length. Spread over the batch threads (ThreadPool::shared(), set_threads)
+/// in blocks of 256 Jacobians; each value depends on its Jacobian alone, whatever the threads.
+nb::object task_singular_values(const InArray& J, int mask, double length) {
+  const dka::Task task = task_of(mask, length, "hybrid");
+  if (J.ndim() != 3 || J.shape(1) != 6 || J.shape(2) < 1) {
+    raise(diffkin::errc::wrong_shape, "J: expected shape (N, 6, n), got " + shape_string(J));
+  }
+  const size_t N = J.shape(0), n = J.shape(2);
+  const size_t p = std::min(task.rows.count(), n);
+  Array out = new_array({N, p});
+  const double* J_all = J.data();
+  double* sigma_all = out.data();
+  {
+    nb::gil_scoped_release release;
+    constexpr size_t block = 256;
+    const size_t blocks = (N + block - 1) / block;
+    std::atomic<size_t> next{0};
+    diffkin::ThreadPool& pool = diffkin::ThreadPool::shared();
+    pool.run(std::max<size_t>(1, std::min(pool.threads(), blocks)), [&](size_t) {
+      dka::Matrix6Xd rows(6, n);
+      diffkin::Matrix6d U;
+      diffkin::Vector6d sigma;
+      for (size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+        for (size_t i = b * block; i < std::min(N, (b + 1) * block); ++i) {
+          const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_i(J_all + 6 * n * i, 6, n);
+          if (!J_i.allFinite()) {
+            raise(diffkin::errc::non_finite, "J[" + std::to_string(i) + "]: contains NaN or infinity");
+          }
+          const int k = dka::detail::fill_task(J_i, task, rows);
+          dka::detail::row_jacobi(rows.topRows(k), U, sigma);
+          for (size_t j = 0; j < p; ++j) sigma_all[p * i + j] = sigma[j];
+        }
+      }
+    });
+  }
   return nb::cast(out);
 }
 
@@ -333,6 +375,7 @@ void bind_analysis(nb::module_& m) {
   m.def("analysis_hessian", &hessian, "robot"_a, "q"_a, "frame"_a, "order"_a);
   m.def("analysis_manipulability", &manipulability, "robot"_a, "q"_a, "measure"_a, "rows"_a, "length"_a, "frame"_a);
   m.def("analysis_measure_of_jacobians", &measure_of_jacobians, "J"_a, "measure"_a, "rows"_a, "length"_a);
+  m.def("analysis_task_singular_values", &task_singular_values, "J"_a, "rows"_a, "length"_a);
   m.def("analysis_gradient", &gradient, "robot"_a, "q"_a, "measure"_a, "rows"_a, "length"_a, "frame"_a);
   m.def("analysis_ellipsoid", &ellipsoid, "J"_a, "kind"_a, "rows"_a, "length"_a);
   m.def("analysis_singularities", &singularities, "J"_a, "rows"_a, "tolerance"_a);
