@@ -335,61 +335,161 @@ def plot(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] |
     ax.figure.savefig(output)
 
 
-SWEEP_CHUNK = 512
-"""Configurations evaluated per step of the progress bar."""
+class JointList(click.ParamType):
+    """Joints counted from 1, written as ``1,2,3`` or ``"1 2 3"``."""
+
+    name = "j1,j2,..."
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> tuple[int, ...]:
+        if isinstance(value, tuple):
+            return value
+        tokens = str(value).replace(",", " ").split()
+        try:
+            joints = tuple(int(token) for token in tokens)
+        except ValueError:
+            self.fail(f"{value!r}: expected joint numbers from 1 separated by commas, e.g. 1,2", param, ctx)
+        if not joints or min(joints) < 1:
+            self.fail(f"{value!r}: expected joint numbers from 1 separated by commas, e.g. 1,2", param, ctx)
+        if len(set(joints)) != len(joints):
+            self.fail(f"{value!r}: different joints, each once", param, ctx)
+        return joints
+
+
+def sweep_samples(arm: dk.Robot, samples: str, joints: tuple[int, ...], limits: tuple[float, float] | None,
+                  steps: int, q_fixed: NDArray[np.float64], deg: bool, seed: int) -> Any:
+    """What --samples, --joints, --range, --steps, --q and --seed ask for."""
+    kind, _, count = samples.partition(":")
+    if kind.lower() != "grid":
+        if samples.lower().endswith(".npy"):
+            return np.load(samples, mmap_mode="r")
+        return samples
+    if max(joints) > arm.dof:
+        raise click.BadParameter(f"{','.join(map(str, joints))}: joints of 1..{arm.dof}", param_hint="--joints")
+    per_joint = int(float(count)) if count else steps
+    swept = [j - 1 for j in joints]
+    if limits:
+        values = {j: np.linspace(*(np.deg2rad(limits) if deg and arm.joint_types[j] != "prismatic" else limits),
+                                 per_joint) for j in swept}
+        return dk.sweeps.Grid(values, q=q_fixed)
+    return dk.sweeps.Grid(swept, steps=per_joint, q=q_fixed)
+
+
+def sweep_picture(result: Any, picture: str, space: str) -> None:
+    """The picture of a sweep: the workspace atlas of its voxels, or the heat map of a
+    measure over a grid of two joints."""
+    from . import plots
+
+    if result.voxels is not None:
+        ax = plots.plot_workspace_atlas(result.voxels, result.robot)
+    else:
+        grid = result.samples if isinstance(result.samples, dk.sweeps.Grid) else None
+        measures = [m for m in dk.analysis.MEASURES if m in result]
+        if grid is None or len(grid.shape) != 2 or not measures:
+            raise click.UsageError("--plot draws the voxels of a sweep (--quantities ...,voxels), or a measure over a "
+                                   "grid of two joints (--joints i,j); this sweep has neither")
+        measure = result.measure if result.measure in measures else measures[0]
+        Q = np.asarray(result["q"][:]) if "q" in result else grid.rows(0, grid.count)
+        ax = plots.plot_manipulability_map(result.robot, Q, np.asarray(result[measure][:]), joints=grid._indices,
+                                           space=space, label=measure, log=measure == "condition")
+    ax.figure.savefig(picture)
 
 
 @app.command()
-@robot_options
+@click.argument("robot")
+@click.option("--base", metavar="LINK", help="URDF only: the base link.")
+@click.option("--tip", metavar="LINK", help="URDF only: the end-effector link.")
 @q_options
-@click.option("--joints", nargs=2, type=click.IntRange(1), default=(1, 2), show_default=True,
-              help="The two joints swept, counted from 1.")
+@click.option("--samples", default="grid", show_default=True,
+              help="grid (over --joints, --steps values each), grid:N, uniform:N or sobol:N (N such as 1e8, within "
+                   "the joint limits, --seed), or a .npy file of (N, n) configurations.")
+@click.option("--joints", type=JointList(), default="1,2", show_default=True,
+              help="The joints of a grid, counted from 1, e.g. 1,2 or 2,3,5; the others are held at --q.")
 @click.option("--range", "limits", nargs=2, type=float,
-              help="LO HI of both swept joints, degrees with --deg (default: each joint's limits; where it has "
+              help="LO HI of every joint of a grid, degrees with --deg (default: each joint's limits; where it has "
                    "none, -pi pi, or -1 1 m for a prismatic joint).")
-@click.option("--steps", type=click.IntRange(2, 1000), default=60, show_default=True, help="Grid points per swept joint.")
+@click.option("--steps", type=click.IntRange(1, 100000), default=60, show_default=True,
+              help="Grid values per joint.")
+@click.option("--seed", type=click.IntRange(0), default=0, show_default=True, help="Seed of uniform and sobol samples.")
+@click.option("--quantities", default="q,position,manipulability", show_default=True,
+              help="Comma-separated: q, pose, position, J_space, J_body, J_hybrid (and J_..._vw), manipulability "
+                   "(the --measure), yoshikawa, condition, inverse_condition, min_singular_value, isotropy, singular, "
+                   "rank; the reductions voxels and stats (of --measure, or voxels:condition).")
 @measure_options
-@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True, allow_dash=True), default="-",
-              help="The CSV file (default: standard output).")
-@click.option("--plot", "picture", callback=picture_path, help="A heat map, .png or .svg.")
+@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,
+              help="The Jacobian measured.")
+@click.option("--voxel-size", type=float, help="Edge of the voxels in m (default: about 1/40 of the arm's length).")
+@click.option("--chunk", type=click.IntRange(1), default=dk.sweeps.CHUNK, show_default=True,
+              help="Configurations a chunk: the unit of work and of writing.")
+@click.option("-o", "--output", default="-", show_default=True,
+              help="A Zarr store (.zarr), Parquet files (.parquet) or CSV (.csv; - for standard output).")
+@click.option("--overwrite", is_flag=True, help="Replace an existing store of a sweep.")
+@click.option("--scheduler", metavar="tcp://HOST:PORT", help="Run on the Dask cluster of this scheduler.")
+@click.option("--workers", type=click.IntRange(1), help="Run on a local Dask cluster of this many worker processes.")
+@click.option("--threads", type=click.IntRange(1), help="Batch threads in each Dask worker (default: its share of the cores).")
+@click.option("--plot", "picture", callback=picture_path,
+              help="A picture, .png or .svg: the workspace atlas of the voxels, or a heat map over two joints.")
 @click.option("--space", type=click.Choice(["auto", "joint", "workspace"]), default="auto", show_default=True,
-              help="Heat map over the two joint values or over the end-effector positions; auto: workspace for planar arms.")
-def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
-          joints: tuple[int, int], limits: tuple[float, float] | None, steps: int, measure: str, part: str,
-          output: str, picture: str | None, space: str) -> None:
-    """Manipulability over a grid of two joints, the others held at --q: a CSV and a heat map.
+              help="A heat map over the two joint values or over the end-effector positions; auto: workspace for "
+                   "planar arms.")
+def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, samples: str,
+          joints: tuple[int, ...], limits: tuple[float, float] | None, steps: int, seed: int, quantities: str,
+          measure: str, part: str, frame: str, voxel_size: float | None, chunk: int, output: str, overwrite: bool,
+          scheduler: str | None, workers: int | None, threads: int | None, picture: str | None, space: str) -> None:
+    """Quantities at many configurations, in-process or on Dask, into a store (see diffkin.sweep).
 
-    CSV columns: q_1 ... q_n (radians), the end-effector position x, y, z, and the measure.
+    ROBOT is a robot, or a store written by diffkin sweep to draw with --plot. Without
+    -o, CSV on standard output (columns q_1 ... q_n, x, y, z and the measure by default).
+
+        diffkin sweep panda --samples sobol:1e8 --quantities position,manipulability,voxels -o panda.zarr --workers 2
+        diffkin sweep panda.zarr --plot atlas.png
     """
-    from . import plots
+    from . import _sweep_store
 
+    if _sweep_store.is_store(robot):
+        if picture is None:
+            raise click.UsageError(f"{robot} is a sweep's store: give --plot FILE to draw it")
+        sweep_picture(dk.open_sweep(robot), picture, space)
+        return
+    if scheduler and workers:
+        raise click.UsageError("give --scheduler (a running cluster) or --workers (a local one), not both")
     arm = dk.load(robot, base=base, tip=tip)
-    q_fixed = joint_values(arm, q, deg)
-    swept = tuple(j - 1 for j in joints)
-    if max(swept) >= arm.dof or swept[0] == swept[1]:
-        raise click.BadParameter(f"{joints}: two different joints of 1..{arm.dof}", param_hint="--joints")
-    if limits:
-        ranges = [np.deg2rad(limits) if deg and arm.joint_types[j] != "prismatic" else limits for j in swept]
-    else:
-        ranges = dk.analysis.sampling_limits(arm)[list(swept)]
-    Q = plots.joint_grid(q_fixed, swept, [np.linspace(lo, hi, steps) for lo, hi in ranges])
-    values, positions = np.empty(len(Q)), np.empty((len(Q), 3))
-    console = Console(stderr=True)
-    with Progress(console=console, transient=True, disable=not console.is_terminal) as progress:
-        task = progress.add_task(f"{measure} of {arm.name}", total=len(Q))
-        for start in range(0, len(Q), SWEEP_CHUNK):
-            chunk = slice(start, start + SWEEP_CHUNK)
-            values[chunk] = dk.manipulability(arm, Q[chunk], measure=measure, part=part)
-            positions[chunk] = arm.fk(Q[chunk])[:, :3, 3]
-            progress.advance(task, len(Q[chunk]))
-    with click.open_file(output, "w") as out:
-        writer = csv.writer(out, lineterminator="\n")
-        writer.writerow([*(f"q_{j + 1}" for j in range(arm.dof)), "x", "y", "z", measure])
-        writer.writerows(map(repr, row) for row in np.column_stack([Q, positions, values]).tolist())
+    chosen = sweep_samples(arm, samples, joints, limits, steps, joint_values(arm, q, deg), deg, seed)
+    with _dask_client(scheduler, workers) as client:
+        result = dk.sweep(arm, chosen, quantities, store=output, client=client, measure=measure, part=part,
+                          frame=frame, voxel_size=voxel_size, seed=seed, chunk=chunk, overwrite=overwrite,
+                          threads=threads)
     if picture:
-        ax = plots.plot_manipulability_map(arm, Q, values, joints=swept, space=space, label=measure,
-                                           log=measure == "condition")
-        ax.figure.savefig(picture)
+        sweep_picture(result, picture, space)
+
+
+class _dask_client:
+    """A Dask client of the --scheduler cluster, of a local cluster of --workers processes, or None."""
+
+    def __init__(self, scheduler: str | None, workers: int | None) -> None:
+        self.scheduler, self.workers, self.client, self.cluster = scheduler, workers, None, None
+
+    def __enter__(self) -> Any:
+        if self.scheduler is None and self.workers is None:
+            return None
+        try:
+            import distributed
+        except ModuleNotFoundError as error:
+            raise missing_extra(error, "sweep", "diffkin sweep --scheduler and --workers") from error
+        import logging
+
+        if self.workers:
+            self.cluster = distributed.LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
+                                                    dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = distributed.Client(self.cluster)
+        else:
+            self.client = distributed.Client(self.scheduler, timeout="30s")
+        return self.client
+
+    def __exit__(self, *exc: Any) -> None:
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
 
 
 def pose_matrix(values: NDArray[np.float64], deg: bool) -> NDArray[np.float64]:
@@ -604,7 +704,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         click.echo(_error_line(error), err=True)
         return 1
     except ImportError as error:  # an extra that is not installed, e.g. matplotlib for plot
-        if error.name not in EXTRAS["plot"]:
+        if not any(error.name in packages for packages in EXTRAS.values()):
             raise
         click.echo(f"diffkin: error: {error}", err=True)
         return 1

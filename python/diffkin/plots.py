@@ -317,3 +317,56 @@ def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *,
         ax.set_title(f"{label} of {robot.name}")
     ax.figure.colorbar(image, ax=ax, label=label)
     return ax
+
+
+def plot_workspace_atlas(voxels: "dk.sweeps.VoxelMap", robot: dk.Robot | None = None, *,
+                         fig: "plt.Figure | None" = None) -> Axes:
+    """The workspace atlas of a sweep's voxels (:attr:`diffkin.sweeps.SweepResult.voxels`):
+    the reached voxels in 3-D, cut open at y = 0 so that the inside shows, and the best
+    measure seen from the side (over y) and from above (over z), each pixel the best voxel
+    along its line of sight. Colours: the voxel's best measure (the largest; the smallest
+    for the condition number). Returns the 3-D axes.
+    """
+    if fig is None:
+        fig = plt.figure(figsize=(12, 4.6), layout="constrained")
+    better = np.fmax if voxels.better == "max" else np.fmin
+    best = voxels.best
+    finite = best[np.isfinite(best)]
+    norm = None
+    if voxels.measure == "condition" and finite.size:
+        from matplotlib.colors import LogNorm
+        norm = LogNorm(vmin=max(float(finite.min()), 1.0), vmax=float(finite.max()))
+    lo = float(finite.min()) if finite.size else 0.0
+    hi = float(finite.max()) if finite.size else 1.0
+    cmap = "viridis" if voxels.better == "max" else "viridis_r"
+    ax3d = fig.add_subplot(1, 3, 1, projection="3d")
+    centres = voxels.centers()
+    values = best[voxels.count > 0]
+    shown = centres[:, 1] <= 0.0  # the half at y <= 0: a cut through the base's xz plane
+    ax3d.scatter(centres[shown, 0], centres[shown, 1], centres[shown, 2], c=values[shown], cmap=cmap, norm=norm,
+                 vmin=None if norm else lo, vmax=None if norm else hi, s=4, marker="s", linewidths=0, alpha=0.9)
+    ax3d.set_xlabel("x [m]")
+    ax3d.set_ylabel("y [m]")
+    ax3d.set_zlabel("z [m]")
+    ax3d.set_box_aspect(np.ptp(centres, axis=0) + voxels.size if len(centres) else (1, 1, 1))
+    ax3d.set_title("reached voxels, cut at y = 0")
+    extent_of = [(voxels.origin[a], voxels.origin[a] + voxels.size * voxels.count.shape[a]) for a in range(3)]
+    image = None
+    for column, (axis, (u, v)) in enumerate(((1, (0, 2)), (2, (0, 1))), start=2):
+        ax = fig.add_subplot(1, 3, column)
+        projected = better.reduce(best, axis=axis)  # NaN (no voxel) is skipped by fmax and fmin
+        image = ax.imshow(projected.T, origin="lower", cmap=cmap, norm=norm, vmin=None if norm else lo,
+                          vmax=None if norm else hi, interpolation="nearest",
+                          extent=(*extent_of[u], *extent_of[v]))
+        names = "xyz"
+        ax.set_xlabel(f"{names[u]} [m]")
+        ax.set_ylabel(f"{names[v]} [m]")
+        ax.set_title(f"best {voxels.measure} over {names[axis]}")
+        ax.set_aspect("equal")
+    label = f"best {voxels.measure} in the voxel"
+    if image is not None:
+        fig.colorbar(image, ax=fig.axes[1:], label=label, shrink=0.9)
+    name = robot.name if robot is not None else "the robot"
+    fig.suptitle(f"Workspace of {name}: {np.count_nonzero(voxels.count)} voxels of {voxels.size * 100:.3g} cm, "
+                 f"{voxels.volume:.3g} m^3 reached")
+    return ax3d

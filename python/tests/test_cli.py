@@ -242,13 +242,13 @@ def test_sweep_writes_the_csv_and_the_heat_map(tmp_path: pathlib.Path) -> None:
 
 
 def test_sweep_to_standard_output_over_chosen_joints_in_degrees() -> None:
-    rows = list(csv.reader(io.StringIO(succeeds("sweep", "puma560", "--joints", "2", "3", "--steps", "3",
+    rows = list(csv.reader(io.StringIO(succeeds("sweep", "puma560", "--joints", "2,3", "--steps", "3",
                                                 "--range", "-90", "90", "--deg"))))
     values = np.array(rows[1:], dtype=float)
     assert len(values) == 9
     np.testing.assert_allclose(sorted(set(values[:, 1])), np.deg2rad([-90, 0, 90]), atol=1e-15)
     np.testing.assert_array_equal(values[:, [0, 3, 4, 5]], 0.0)
-    assert "two different joints" in fails(2, "sweep", "planar2r", "--joints", "1", "1")
+    assert "different joints, each once" in fails(2, "sweep", "planar2r", "--joints", "1,1")
 
 
 def test_check_passes_for_builtin_robots() -> None:
