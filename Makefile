@@ -5,6 +5,7 @@
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
 #   make extras the Python package with and without its extras, in fresh environments, and their sizes
 #   make bench-ik  inverse kinematics against KDL, roboticstoolbox and TRAC-IK; its section of docs/performance.md
+#   make bench-sweep  dk.sweep in-process and on a two-worker Dask cluster, 10^6 to 10^8; its section of docs/performance.md
 #   make viewer-pictures  the viewer's reference picture and the README's screenshot, anew
 
 PYTHON := .venv/bin/python
@@ -14,6 +15,7 @@ CPP_BUILD := build/cpp
 .PHONY: test-ik-cpp bench-ik test-cpp-clang
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
+.PHONY: test-sweep bench-sweep
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -148,6 +150,15 @@ bench-ik:
 	cmake -S bench/ik -B build/bench-ik -G Ninja >/dev/null
 	cmake --build build/bench-ik
 	.venv-peers/bin/python bench/report.py --ik build/bench-ik/ik_bench --ik-only
+
+# dk.sweep's tests alone (make test-python, in make test, runs them with the rest).
+test-sweep: setup
+	$(PYTHON) -m pytest -q python/tests/test_sweep.py
+
+# Rewrites the sweep section of docs/performance.md (bench/report.py keeps it); about 20
+# minutes on two cores, most of it the 10^8 runs.
+bench-sweep: setup
+	$(PYTHON) bench/sweep.py --page
 
 # The MATLAB/Octave section of docs/performance.md alone, beside this checkout's Python call.
 bench-octave:

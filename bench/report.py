@@ -522,6 +522,15 @@ def symbolic_section() -> str:
     return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
 
 
+def sweep_section() -> str:
+    """The page's section of make bench-sweep (bench/sweep.py), kept as it last wrote it."""
+    old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
+    begin, end = "<!-- sweep: bench/sweep.py -->", "<!-- end sweep -->"
+    if begin not in old or end not in old:
+        return ""
+    return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cpp", help="the diffkin_bench binary")
@@ -551,7 +560,7 @@ def main() -> int:
     java = run_java(ROOT / "java" / "target" / "bench" / "benchmarks.jar")
     octave = run_octave()
     plots(cpp, python_results)
-    text = page(cpp, python_results, java, command, octave, native) + symbolic_section()
+    text = page(cpp, python_results, java, command, octave, native) + symbolic_section() + sweep_section()
     if args.ik:
         text = with_ik_section(text, ik_section(run_ik(args.ik)))
     (DOCS / "performance.md").write_text(text)
