@@ -111,7 +111,7 @@ class Samples:
         raise NotImplementedError
 
     def spec(self) -> dict[str, Any]:
-        """The definition as JSON (a store's ``diffkin.samples``): :func:`samples_of_spec` makes it again."""
+        """The definition as JSON (a store's ``diffkin.samples``): ``samples_of_spec`` makes it again."""
         raise NotImplementedError
 
 
@@ -1040,7 +1040,7 @@ def sweep(robot: Robot, samples: Any = "grid", quantities: Union[str, Sequence[s
         progress: a bar on standard error (None: when it is a terminal), or a function
             called with (configurations done, total) after each chunk.
         threads: threads of the batch kernel in each Dask worker (default: the worker
-            host's cores shared among its workers); in-process, :func:`diffkin.threads`.
+            host's cores shared among its workers); in-process, ``dk.threads()``.
         retries: how often Dask runs a chunk again after it raised (a lost worker's chunks
             run again anyway, as Dask recomputes lost results).
 
@@ -1048,12 +1048,12 @@ def sweep(robot: Robot, samples: Any = "grid", quantities: Union[str, Sequence[s
         A :class:`SweepResult`, reading from the store when there is one.
 
     Raises:
-        DiffkinError, before any work: unknown_quantity, unknown_samples, unknown_measure,
-        unknown_part, unknown_frame, out_of_range (counts, chunk, sizes), q_shape,
-        non_finite, bad_limits, no_space (results larger than the free disk or memory),
-        not_picklable (a robot or samples that cannot go to Dask workers), store_exists,
-        no_store (Dask without a store), wrong_type. ImportError naming ``diffkin[sweep]``
-        when a package it needs is missing.
+        DiffkinError: before any work: unknown_quantity, unknown_samples, unknown_measure,
+            unknown_part, unknown_frame, out_of_range (counts, chunk, sizes), q_shape,
+            non_finite, bad_limits, no_space (results larger than the free disk or memory),
+            not_picklable (a robot or samples that cannot go to Dask workers), store_exists,
+            unknown_store, no_store (Dask without a store), wrong_type.
+        ImportError: naming ``diffkin[sweep]`` when a package it needs is missing.
     """
     if not isinstance(robot, Robot):
         raise DiffkinError("wrong_type", f"robot: expected a diffkin.Robot, got {type(robot).__name__}")
