@@ -162,28 +162,34 @@ def section(results: dict) -> str:
                      f"{mib(there['worker_peak'])} | {mib(here['store_bytes'])} |")
     kernel = results["chunk_seconds"]
     largest = rows[-1]
-    per_there = rate(largest["count"], largest["cluster"]["seconds"], largest["cluster"]["threads"])
+    n = largest["count"]
+    per_here = rate(n, largest["in_process"]["seconds"], largest["in_process"]["threads"])
+    per_there = rate(n, largest["cluster"]["seconds"], largest["cluster"]["threads"])
     per_kernel = 65536 / kernel
-    lines += ["", f"The kernel alone (one chunk of 65536 evaluated on one thread, not written): "
-                  f"{per_kernel / 1e3:.0f} k configurations a second. Dask's overhead at "
-                  f"{largest['count']:.0e} configurations, per core: "
-                  f"{(1 - per_there / per_kernel) * 100:.0f} % below the kernel alone (writing, compressing, "
-                  f"scheduling, the reductions), against "
-                  f"{(1 - rate(largest['count'], largest['in_process']['seconds'], largest['in_process']['threads']) / per_kernel) * 100:.0f} % "
-                  f"in-process.", ""]
-    hours = TARGET / (MACHINES * CORES_EACH * per_there) / 3600
-    tasks = {chunk: TARGET / chunk / (hours * 3600) for chunk in (2**16, 2**20)}
+    lines += ["", f"The kernel alone (one chunk of 65536 evaluated on one thread, nothing written): "
+                  f"{per_kernel / 1e3:.0f} k configurations a second. At {n:.0e} configurations, per core, the "
+                  f"in-process sweep ran at {per_here / per_kernel:.2f} of it and the two workers at "
+                  f"{per_there / per_kernel:.2f}; both write and compress the store, and Dask adds the scheduling, "
+                  f"the plan and the partial reductions between processes: Dask's overhead is the ratio of the two, "
+                  f"{per_there / per_here:.2f}, on a machine whose noise here is some tens of percent. Memory: the client's peak over its start stays flat (a "
+                  f"window of futures and the reduction tree, never the results), and so does a worker's (a chunk "
+                  f"at a time).", ""]
+    seconds = TARGET / (MACHINES * CORES_EACH * per_there)
+    tasks = {chunk: TARGET / chunk / seconds for chunk in (2**16, 2**20)}
+    dof = 7  # the Panda
+    in_flight = 8 * dof + 8 * 16 + 8 * 6 * dof + 8 * 3 + 32  # q, T, J, sigma, the results
     lines += [f"Projection for {TARGET:.0e} configurations on {MACHINES} machines of {CORES_EACH} cores, at the "
-              f"two-worker rate per core measured here ({per_there / 1e3:.0f} k/s) and with Dask's overhead as "
-              f"measured: {hours * 60:.0f} minutes. With the default chunk of 65536 that is {TARGET / 2**16:,.0f} "
-              f"chunks, {tasks[2**16]:,.0f} tasks a second for the scheduler, which costs about a millisecond a "
-              f"task (Dask's best practices): too many for one; with `chunk=2**20` (`--chunk 1048576`) "
-              f"{TARGET / 2**20:,.0f} chunks, {tasks[2**20]:,.0f} a second, well within it, and "
-              f"{2**20 * 32 / 2**20:.0f} MiB of results a chunk in a worker. The store: about "
-              f"{TARGET / largest['count'] * largest['in_process']['store_bytes'] / 2**40:.1f} TiB at the "
-              f"compression measured here, on an object store or a parallel file system that every worker reaches. "
-              f"The client holds a window of futures and the reduction tree, never the results: its memory is the "
-              f"flat column above.", END]
+              f"two-worker rate per core measured here ({per_there / 1e3:.0f} k/s, Dask's overhead included): "
+              f"{seconds / 60:.1f} minutes of computing. With the default chunk of 65536 that is "
+              f"{TARGET / 2**16:,.0f} chunks, {tasks[2**16]:,.0f} tasks a second for the scheduler, which costs "
+              f"about a millisecond a task (Dask's best practices): too many for one. With `chunk=2**20` "
+              f"(`--chunk 1048576`): {TARGET / 2**20:,.0f} chunks, {tasks[2**20]:,.0f} a second, within it, and "
+              f"about {in_flight * 2**20 / 2**20:.0f} MiB in flight a chunk in a worker ({in_flight} bytes a "
+              f"configuration: q, T, J, the singular values, the results). The store: about "
+              f"{TARGET / n * largest['in_process']['store_bytes'] / 2**40:.1f} TiB at the compression measured "
+              f"here, on an object store or a parallel file system that every worker reaches; writing it at "
+              f"{TARGET / n * largest['in_process']['store_bytes'] / seconds / 2**30:.0f} GiB/s is then the "
+              f"bound, not the kernel.", END]
     return "\n".join(lines) + "\n"
 
 
