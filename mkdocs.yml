@@ -74,6 +74,7 @@ nav:
   - Analysis: analysis.md
   - Resolved rates and inverse kinematics: ik.md
   - Symbolic Jacobians and code generation: symbolic.md
+  - Sweeps on Dask: sweeps.md
   - SIMD levels and threads: simd.md
   - Performance: performance.md
   - API reference: api.md
