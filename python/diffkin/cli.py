@@ -33,7 +33,6 @@ try:
     import click
     from rich import box
     from rich.console import Console
-    from rich.progress import Progress
     from rich.table import Table
 except ModuleNotFoundError as error:
     raise missing_extra(error, "cli", "the diffkin command") from error
