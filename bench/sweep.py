@@ -149,7 +149,7 @@ def section(results: dict) -> str:
              f"and one batch thread each), one after the other in one run. Per core: configurations a second divided "
              f"by the threads that ran. This machine is shared: take the ratios, not the absolute figures.", "",
              "| configurations | in-process | per core | 2 workers | per core | Dask / in-process per core "
-             "| client memory (peak over start) | worker memory (peak) | store |",
+             "| client memory (peak RSS) | worker memory (peak RSS) | store |",
              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in rows:
         here, there, n = row["in_process"], row["cluster"], row["count"]
@@ -157,8 +157,7 @@ def section(results: dict) -> str:
         per_there = rate(n, there["seconds"], there["threads"])
         lines.append(f"| {n:.0e} | {here['seconds']:.1f} s | {per_here / 1e3:.0f} k/s | {there['seconds']:.1f} s | "
                      f"{per_there / 1e3:.0f} k/s | {per_there / per_here:.2f} | "
-                     f"{mib(here['peak_rss'] - here['rss_before'])} here, "
-                     f"{mib(there['peak_rss'] - there['rss_before'])} on Dask | "
+                     f"{mib(here['peak_rss'])} in-process, {mib(there['peak_rss'])} on Dask | "
                      f"{mib(there['worker_peak'])} | {mib(here['store_bytes'])} |")
     kernel = results["chunk_seconds"]
     largest = rows[-1]
@@ -169,11 +168,14 @@ def section(results: dict) -> str:
     lines += ["", f"The kernel alone (one chunk of 65536 evaluated on one thread, nothing written): "
                   f"{per_kernel / 1e3:.0f} k configurations a second. At {n:.0e} configurations, per core, the "
                   f"in-process sweep ran at {per_here / per_kernel:.2f} of it and the two workers at "
-                  f"{per_there / per_kernel:.2f}; both write and compress the store, and Dask adds the scheduling, "
-                  f"the plan and the partial reductions between processes: Dask's overhead is the ratio of the two, "
-                  f"{per_there / per_here:.2f}, on a machine whose noise here is some tens of percent. Memory: the client's peak over its start stays flat (a "
-                  f"window of futures and the reduction tree, never the results), and so does a worker's (a chunk "
-                  f"at a time).", ""]
+                  f"{per_there / per_kernel:.2f} (both write and compress the store; the rest is other users' load). "
+                  f"Dask on top adds the scheduling, the plan and the partial reductions between processes: the "
+                  f"two workers ran at {per_there / per_here:.2f} times the in-process rate a core, "
+                  f"{'so its overhead does not show beside' if per_there >= per_here else 'its overhead and'} "
+                  f"this machine's noise (a load average of {results.get('load', 'several times its cores')} during the "
+                  f"run). Memory: the client's peak stays flat from the first size to "
+                  f"the last (one process for every size in turn; a window of futures and the reduction tree, never "
+                  f"the results), and so does each worker's (a fresh cluster for each size; a chunk at a time).", ""]
     seconds = TARGET / (MACHINES * CORES_EACH * per_there)
     tasks = {chunk: TARGET / chunk / seconds for chunk in (2**16, 2**20)}
     dof = 7  # the Panda
@@ -220,9 +222,10 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
         for count in sizes:
             row = {"count": count, "in_process": in_process(robot, count, pathlib.Path(folder)),
-                   "cluster": on_cluster(robot, count, pathlib.Path(folder))}
+                   "cluster": on_cluster(robot, count, pathlib.Path(folder)), "load": os.getloadavg()[0]}
             results["sizes"].append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
+    results["load"] = f"{min(r['load'] for r in results['sizes']):.0f} to {max(r['load'] for r in results['sizes']):.0f}"
     text = section(results)
     SECTION.parent.mkdir(exist_ok=True)
     SECTION.write_text(text)
