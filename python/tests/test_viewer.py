@@ -312,8 +312,11 @@ def test_view_in_the_background_and_inline():
 
 def start_view(*args: str, env: dict[str, str] | None = None) -> tuple[subprocess.Popen, str]:
     """Runs ``diffkin view ARGS`` and returns the process and the address it printed."""
+    # Ctrl-C as a terminal sends it: a shell that starts a job in the background without job
+    # control (CI's, nohup's) makes it ignore SIGINT, which its children would inherit.
     process = subprocess.Popen([sys.executable, "-m", "diffkin", "view", *args], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, env={**os.environ, **(env or {})})
+                               stderr=subprocess.PIPE, text=True, env={**os.environ, **(env or {})},
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     line = process.stdout.readline()
     assert line.startswith("diffkin view: "), (line, process.stderr.read() if process.poll() is not None else "")
     return process, line.split(" at ")[1].split()[0]
