@@ -350,15 +350,12 @@ def processor() -> str:
     return platform.processor() or "unknown processor"
 
 
-def page(cpp: dict, python_results: dict, java: dict[str, float] | None, command: str,
-         octave: dict | None = None, native: dict[str, tuple[float, float]] | None = None) -> str:
-    lines = ["# Performance", "",
-             "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
-             "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
-             "times drift between runs; the ratios, taken in the same process, are what to compare.", "",
-             f"- Machine: {machine()}", f"- Versions: {versions(python_results)}",
-             f"- Date: {datetime.date.today().isoformat()}", f"- Command: `{command}` (`make bench`)", "",
-             "## C++, one configuration: FK plus the Jacobian", "",
+CPP_FIRST = "## C++, one configuration: FK plus the Jacobian"
+
+
+def cpp_sections(cpp: dict, native: dict[str, tuple[float, float]] | None) -> list[str]:
+    """The page's C++ sections: one configuration, chains of 6 to 100 joints, batches."""
+    lines = [CPP_FIRST, "",
              "The UR5 and Franka Panda from example-robot-data's URDFs (the Panda's finger joints locked in "
              "Pinocchio's model). diffkin's `jacobian()` computes the end-effector pose with the Jacobian; "
              "Pinocchio's `computeFrameJacobian` and KDL's `ChainFkSolverPos_recursive` + `ChainJntToJacSolver` "
@@ -380,6 +377,25 @@ def page(cpp: dict, python_results: dict, java: dict[str, float] | None, command
         lines.append(f"| {n} | {ns(d)} | {d / n:.1f} ns | {ns(p)} | {ns(k)} | {ratio(d, p)} |")
     lines += ["", "![time per joint against the number of joints](img/performance-dof.png)", "",
               ] + batch_section(cpp, native)
+    return lines
+
+
+def with_cpp_sections(page_text: str, lines: list[str], note: str) -> str:
+    """The page with its C++ sections (up to the batch plot before ## Python) replaced, and
+    `note` saying where they come from."""
+    start, end = page_text.index(CPP_FIRST + "\n"), page_text.index("![time per configuration against the batch size]")
+    return page_text[:start] + "\n".join(lines[:2] + [note, ""] + lines[2:]) + "\n\n" + page_text[end:]
+
+
+def page(cpp: dict, python_results: dict, java: dict[str, float] | None, command: str,
+         octave: dict | None = None, native: dict[str, tuple[float, float]] | None = None) -> str:
+    lines = ["# Performance", "",
+             "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
+             "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
+             "times drift between runs; the ratios, taken in the same process, are what to compare.", "",
+             f"- Machine: {machine()}", f"- Versions: {versions(python_results)}",
+             f"- Date: {datetime.date.today().isoformat()}", f"- Command: `{command}` (`make bench`)", ""]
+    lines += cpp_sections(cpp, native)
     lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
               "## Python", "",
               "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "
@@ -541,6 +557,29 @@ def sweep_section() -> str:
     return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
 
 
+def cpp_only(binary: str | None, from_json: str | None) -> int:
+    """Measures the C++ benchmarks alone (or reads them from `from_json`) and puts their sections
+    in the page, saying that they come from a run of their own."""
+    if from_json:
+        results = json.loads(pathlib.Path(from_json).read_text())
+        cpp, native = results["cpp"], results.get("native")
+        load = results.get("load", [None])[0]
+    else:
+        if not binary:
+            sys.exit("report.py: --cpp-only needs --cpp or --from-json")
+        load = os.getloadavg()[0]
+        cpp = run_cpp(binary)
+        native_binary = pathlib.Path(binary).with_name("diffkin_bench_native")
+        native = run_native(binary, str(native_binary), cpp["simd_levels"][-1]) if native_binary.exists() else None
+    note = (f"The C++ sections come from a run of their own (`python bench/report.py --cpp-only`, "
+            f"{datetime.date.today().isoformat()}, {processor()}, load average {load:.2f} at the start); the "
+            "plots and the other sections from the run named at the top of the page.")
+    page_text = (DOCS / "performance.md").read_text()
+    (DOCS / "performance.md").write_text(with_cpp_sections(page_text, cpp_sections(cpp, native), note))
+    print("\n".join(cpp_sections(cpp, native)))
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cpp", help="the diffkin_bench binary")
@@ -549,6 +588,9 @@ def main() -> int:
                         help="measure the MATLAB/Octave section alone (with this Python's diffkin) and put it in the page")
     parser.add_argument("--ik", help="the ik_bench binary: add the inverse-kinematics section")
     parser.add_argument("--ik-only", action="store_true", help="rewrite only the inverse-kinematics section")
+    parser.add_argument("--cpp-only", action="store_true",
+                        help="rewrite only the C++ sections (one configuration, chains, batches); the plots stay")
+    parser.add_argument("--from-json", help="with --cpp-only: the results of an earlier run ({'cpp': ..., 'native': ...})")
     if "--octave-only" in sys.argv:
         return octave_only()
     args = parser.parse_args()
@@ -559,6 +601,8 @@ def main() -> int:
         (DOCS / "performance.md").write_text(with_ik_section((DOCS / "performance.md").read_text(), section))
         print(section)
         return 0
+    if args.cpp_only:
+        return cpp_only(args.cpp, args.from_json)
     if not args.cpp:
         parser.error("--cpp is required")
     command = f"python bench/report.py --cpp {args.cpp} --python {args.python}"
