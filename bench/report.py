@@ -572,7 +572,7 @@ def cpp_only(binary: str | None, from_json: str | None) -> int:
         native_binary = pathlib.Path(binary).with_name("diffkin_bench_native")
         native = run_native(binary, str(native_binary), cpp["simd_levels"][-1]) if native_binary.exists() else None
     note = (f"The C++ sections come from a run of their own (`python bench/report.py --cpp-only`, "
-            f"{datetime.date.today().isoformat()}, {processor()}, load average {load:.2f} at the start); the "
+            f"{datetime.date.today().isoformat()}, {processor()}, load average {load:.2f}); the "
             "plots and the other sections from the run named at the top of the page.")
     page_text = (DOCS / "performance.md").read_text()
     (DOCS / "performance.md").write_text(with_cpp_sections(page_text, cpp_sections(cpp, native), note))
