@@ -114,9 +114,26 @@ function groups = readGroups()
             count = count + N;
         end
     end
-    expected = 88;
-    if ~diffkin.internal.compiled()
-        expected = 88 - 24;  % without the URDF groups
-    end
+    expected = casesIn(files, diffkin.internal.compiled());
     expectTrue(count == expected, sprintf('expected %d cases of spec/vectors, got %d', expected, count));
+end
+
+function n = casesIn(files, withUrdf)
+    % The cases of the vector files as jsondecode reads them, a reader apart from the package's,
+    % so that a group that readGroups leaves out shows as a difference.
+    n = 0;
+    for f = {files.name}
+        data = jsondecode(fileread(testPath(['spec/vectors/', f{1}])));
+        groups = data.groups;
+        for g = 1:numel(groups)
+            if iscell(groups)
+                group = groups{g};
+            else
+                group = groups(g);
+            end
+            if withUrdf || ~isfield(group.model, 'urdf')
+                n = n + numel(group.cases);
+            end
+        end
+    end
 end
