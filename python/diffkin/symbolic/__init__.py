@@ -75,7 +75,7 @@ class SymbolicRobot:
 
     def fk(self, simplify: bool = False) -> sp.Matrix:
         """T_w_e(q) = base T_chain(q) tool, (4, 4) (spec/CONVENTIONS.md §6); with
-        ``simplify``, each entry through :func:`simplify`."""
+        ``simplify``, each entry through ``diffkin.symbolic.simplify``."""
         return _to_sympy(self._derivation.T, simplify)
 
     def jacobian(self, frame: str = "space", order: str = "wv", simplify: bool = False) -> sp.Matrix:

@@ -256,8 +256,8 @@ class _Spec:
 
 
 def generate(robot: SymbolicRobot, lang: str, frame: str = "hybrid", order: str = "wv", name: str | None = None) -> str:
-    """The source text of one file, in ``lang`` (one of :data:`LANGUAGES`), that computes
-    the robot's pose T(q) and its Jacobian in ``frame`` and ``order``.
+    """The source text of one file, in ``lang`` (one of ``LANGUAGES``: c, cpp, java, octave,
+    wolfram), that computes the robot's pose T(q) and its Jacobian in ``frame`` and ``order``.
 
     ``name`` names the functions (C, C++ namespace, Octave), the Java class and the
     Wolfram Language functions; Java and MATLAB need it to be the file's stem. The
