@@ -1,17 +1,22 @@
 """Checks an implementation's conformance runner against spec/vectors.
 
-    python3 spec/conformance/check.py LANG
+    python3 spec/conformance/check.py LANG [--only PART[,PART...]]
 
-Sends every group of every vector file, and every case of spec/vectors/invalid, to
+Sends every group of every vector file, every case of spec/vectors/invalid and every group
+of spec/vectors/frames (with its "frames", spec/CONVENTIONS.md §6.7) to
 `spec/conformance/run LANG` and compares the answers with the stored peer values and
-error codes. A runner in LINE_MODE (one whose start is slow) gets all requests in one
-process, `spec/conformance/run LANG --lines` (spec/CONVENTIONS.md §11). Standard library
-only; prints 'N passed, N failed' and exits non-zero on any failure.
+error codes. --only limits the check to some of these parts: vectors, invalid, frames. A
+runner in LINE_MODE (one whose start is slow) gets all requests in one process,
+`spec/conformance/run LANG --lines` (spec/CONVENTIONS.md §11). Standard library only;
+prints 'N passed, N failed' and exits non-zero on any failure.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
+import math
+import os
 import pathlib
 import subprocess
 import sys
@@ -54,11 +59,24 @@ def run_all(lang: str, request_texts: list[str]) -> list[tuple[dict, int]]:
 
 
 def max_difference(a, b) -> float:
-    if isinstance(a, list):
-        if not isinstance(b, list) or len(a) != len(b):
-            return float("inf")
+    """The largest entrywise |a - b| of an answer a and a stored value b; infinite where a
+    has another shape or is not a number."""
+    if isinstance(b, list):
+        if not isinstance(a, list) or len(a) != len(b):
+            return math.inf
         return max((max_difference(x, y) for x, y in zip(a, b)), default=0.0)
+    if isinstance(a, bool) or not isinstance(a, (int, float)):
+        return math.inf
     return abs(a - b)
+
+
+def request_model(path: pathlib.Path, model: dict) -> dict:
+    """The model object of a vector file, with a URDF path made absolute: the runner would
+    resolve a relative one against its own folder, not the vector file's."""
+    model = dict(model)
+    if "urdf" in model:
+        model["urdf"] = dict(model["urdf"], path=os.path.normpath(path.parent / model["urdf"]["path"]))
+    return model
 
 
 def check_vectors(lang: str) -> tuple[list[str], int]:
@@ -67,9 +85,7 @@ def check_vectors(lang: str) -> tuple[list[str], int]:
     for path in sorted((SPEC / "vectors").glob("*.json")):
         data = json.loads(path.read_text())
         for group in data["groups"]:
-            model = dict(group["model"])
-            if "urdf" in model:  # the runner resolves relative paths against its own folder
-                model["urdf"] = dict(model["urdf"], path=str(path.parent / model["urdf"]["path"]))
+            model = request_model(path, group["model"])
             groups.append((path, data["tolerance"]["abs"], group))
             requests.append(json.dumps({"model": model, "q": [c["q"] for c in group["cases"]]}))
     for (path, tol, group), (response, status) in zip(groups, run_all(lang, requests)):
@@ -105,18 +121,98 @@ def check_invalid(lang: str) -> tuple[list[str], int]:
     return failures, len(cases)
 
 
+def describe(response: dict) -> str:
+    """A runner's answer in a line: its error, or the end of what it wrote to stderr."""
+    if isinstance(response.get("error"), dict):
+        return json.dumps(response["error"])[:500]
+    if "stderr" in response:
+        stderr = response["stderr"].strip().splitlines()
+        return f"output {response.get('unreadable', '')[:200]!r}; stderr ends: " + " | ".join(stderr[-3:])[-400:]
+    return json.dumps(response)[:500]
+
+
+def frame_shape_error(results: list, frame_count: int) -> str | None:
+    """Why the results of a frames request cannot be compared entry by entry, or None."""
+    for k, result in enumerate(results):
+        frames = result.get("frames") if isinstance(result, dict) else None
+        if not isinstance(frames, list) or len(frames) != frame_count:
+            got = "none" if frames is None else f"{type(frames).__name__} {json.dumps(frames)[:100]}"
+            return f'results[{k}] has no "frames" list of {frame_count} entries (got {got})'
+        if not all(isinstance(frame, dict) for frame in frames):
+            return f'results[{k}]["frames"] is not a list of objects'
+    return None
+
+
+def check_frames(lang: str) -> tuple[list[str], int, int]:
+    """Sends every group of spec/vectors/frames with its "frames" and compares each case's
+    frames with the stored values. Returns the failure messages, the number of failed
+    cases (a group that fails as a whole fails all its cases, in one message) and the
+    number of cases."""
+    failures, failed, count = [], 0, 0
+    groups, requests = [], []
+    for path in sorted((SPEC / "vectors" / "frames").glob("*.json")):
+        data = json.loads(path.read_text())
+        for group in data["groups"]:
+            groups.append((path, data["tolerance"]["abs"], group))
+            requests.append(json.dumps({"model": request_model(path, group["model"]),
+                                        "q": [c["q"] for c in group["cases"]],
+                                        "frames": group["frames"]}))
+    for (path, tol, group), (response, status) in zip(groups, run_all(lang, requests)):
+        cases = group["cases"]
+        count += len(cases)
+        label = f"frames/{path.name}: {group['model'].get('name', 'group')} ({len(cases)} cases)"
+        results = response.get("results")
+        if status != 0 or not isinstance(results, list) or len(results) != len(cases):
+            failures.append(f"{label}: status {status}: {describe(response)}")
+            failed += len(cases)
+            continue
+        shape_error = frame_shape_error(results, len(group["frames"]))
+        if shape_error:
+            failures.append(f"{label}: {shape_error}")
+            failed += len(cases)
+            continue
+        for case, result in zip(cases, results):
+            wrong = []
+            for index, (spec, expected, got) in enumerate(zip(group["frames"], case["frames"], result["frames"])):
+                errors = {key: max_difference(got.get(key), expected[key]) for key in QUANTITIES}
+                errors = {key: error for key, error in errors.items() if not error <= tol}
+                if errors:
+                    wrong.append(f"frame {index} {json.dumps(spec)[:80]}: {errors}")
+            if wrong:
+                failed += 1
+                more = f"; and {len(wrong) - 3} more frames" if len(wrong) > 3 else ""
+                failures.append(f"frames/{path.name}:{case['id']}: differs from the peers in "
+                                + "; ".join(wrong[:3]) + more)
+    return failures, failed, count
+
+
+PARTS = ("vectors", "invalid", "frames")
+
+
 def main() -> int:
-    if len(sys.argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    lang = sys.argv[1]
-    vector_failures, vector_count = check_vectors(lang)
-    invalid_failures, invalid_count = check_invalid(lang)
-    failures = vector_failures + invalid_failures
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("lang", help="the implementation: python, cpp, java, octave, wolfram")
+    parser.add_argument("--only", metavar="PART[,PART...]", default=",".join(PARTS),
+                        help="check only these parts: " + ", ".join(PARTS) + " (default: all)")
+    args = parser.parse_args()
+    parts = [part for part in args.only.split(",") if part]
+    unknown = [part for part in parts if part not in PARTS]
+    if unknown or not parts:
+        parser.error(f"--only: expected parts among {', '.join(PARTS)}, got {args.only!r}")
+    failures, failed, total = [], 0, 0
+    if "vectors" in parts:
+        vector_failures, vector_count = check_vectors(args.lang)
+        failures, failed, total = failures + vector_failures, failed + len(vector_failures), total + vector_count
+    if "invalid" in parts:
+        invalid_failures, invalid_count = check_invalid(args.lang)
+        failures, failed, total = failures + invalid_failures, failed + len(invalid_failures), total + invalid_count
+    if "frames" in parts:
+        frame_failures, frame_failed, frame_count = check_frames(args.lang)
+        failures, failed, total = failures + frame_failures, failed + frame_failed, total + frame_count
     for failure in failures:
         print(f"FAIL {failure}")
-    total = vector_count + invalid_count
-    print(f"conformance-{lang}: {total - len(failures)} passed, {len(failures)} failed")
+    print(f"conformance-{args.lang}: {total - failed} passed, {failed} failed")
     return 1 if failures or total == 0 else 0
 
 
