@@ -70,16 +70,17 @@ inline Eigen::Matrix4d fk(const Robot& robot, const Eigen::VectorXd& q) {
   return robot.fk(q, ws);
 }
 
-/// Central differences of FK on SE(3) along each joint: log(T(q+h e_i) T(q-h e_i)^-1)/2h
+/// Central differences on SE(3) of a pose T(q) along each joint: log(T(q+h e_i) T(q-h e_i)^-1)/2h
 /// (space), log(T(q-h e_i)^-1 T(q+h e_i))/2h (body); hybrid from the space angular part and
 /// the difference of positions.
-inline Matrix6Xd finite_difference(const Robot& robot, const Eigen::VectorXd& q, Frame frame, double h = 1e-6) {
-  Matrix6Xd J(6, robot.dof());
-  for (int i = 0; i < robot.dof(); ++i) {
+template <class PoseOf>
+Matrix6Xd finite_difference_of(const PoseOf& pose_of, const Eigen::VectorXd& q, Frame frame, double h = 1e-6) {
+  Matrix6Xd J(6, q.size());
+  for (int i = 0; i < q.size(); ++i) {
     Eigen::VectorXd qp = q, qm = q;
     qp[i] += h;
     qm[i] -= h;
-    const Eigen::Matrix4d Tp = fk(robot, qp), Tm = fk(robot, qm);
+    const Eigen::Matrix4d Tp = pose_of(qp), Tm = pose_of(qm);
     const Vector6d V_space = se3::log(Tp * se3::inverse(Tm)) / (2 * h);
     const Vector6d V_body = se3::log(se3::inverse(Tm) * Tp) / (2 * h);
     if (frame == Frame::Space) {
@@ -91,6 +92,11 @@ inline Matrix6Xd finite_difference(const Robot& robot, const Eigen::VectorXd& q,
     }
   }
   return J;
+}
+
+/// finite_difference_of the end-effector pose fk(q).
+inline Matrix6Xd finite_difference(const Robot& robot, const Eigen::VectorXd& q, Frame frame, double h = 1e-6) {
+  return finite_difference_of([&robot](const Eigen::VectorXd& x) { return fk(robot, x); }, q, frame, h);
 }
 
 inline nlohmann::json read_json_file(const std::filesystem::path& path) {

@@ -1026,19 +1026,21 @@ inline Eigen::VectorXd random_configuration(const Robot& robot, std::uint64_t se
 ///   body    log(T(q - h_i e_i)^-1 T(q + h_i e_i)) / 2h_i
 ///   hybrid  (the space angular part, (p(q + h_i e_i) - p(q - h_i e_i)) / 2h_i)
 /// rows in `order`. The reference of check().
-inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame,
-                                            const Eigen::Ref<const Eigen::VectorXd>& steps, Order order = Order::WV) {
-  const int n = robot.dof();
-  detail::check_joint_vector(q, n, "q");
-  detail::check_joint_vector(steps, n, "steps");
-  Workspace ws(robot);
+namespace detail {
+
+/// finite_difference_jacobian of the pose pose_of(q) of any frame.
+template <class PoseOf>
+Matrix6Xd finite_difference_of(const PoseOf& pose_of, const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame,
+                               const Eigen::Ref<const Eigen::VectorXd>& steps, Order order) {
+  const int n = static_cast<int>(q.size());
+  check_joint_vector(steps, n, "steps");
   Matrix6Xd J(6, n);
   for (int i = 0; i < n; ++i) {
-    detail::check_positive(steps[i], "steps[i]");
+    check_positive(steps[i], "steps[i]");
     Eigen::VectorXd qp = q, qm = q;
     qp[i] += steps[i];
     qm[i] -= steps[i];
-    const Eigen::Matrix4d Tp = robot.fk(qp, ws), Tm = robot.fk(qm, ws);
+    const Eigen::Matrix4d Tp = pose_of(qp), Tm = pose_of(qm);
     const double h2 = 2.0 * steps[i];
     if (frame == Frame::Body) {
       J.col(i) = se3::log(se3::inverse(Tm) * Tp) / h2;
@@ -1047,8 +1049,27 @@ inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref
       if (frame == Frame::Hybrid) J.col(i).segment<3>(LINEAR) = (Tp - Tm).topRightCorner<3, 1>() / h2;
     }
   }
-  if (order == Order::VW) detail::swap_halves_in_place(J);
+  if (order == Order::VW) swap_halves_in_place(J);
   return J;
+}
+
+}  // namespace detail
+
+inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame,
+                                            const Eigen::Ref<const Eigen::VectorXd>& steps, Order order = Order::WV) {
+  detail::check_joint_vector(q, robot.dof(), "q");
+  Workspace ws(robot);
+  return detail::finite_difference_of([&](const Eigen::VectorXd& x) { return robot.fk(x, ws); }, q, frame, steps, order);
+}
+
+/// The same for a frame on a link (spec/CONVENTIONS.md §6.7): of its pose frames(q)[link] T_link_frame.
+inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const FrameOnLink& on,
+                                            Frame frame, const Eigen::Ref<const Eigen::VectorXd>& steps, Order order = Order::WV) {
+  detail::check_joint_vector(q, robot.dof(), "q");
+  Workspace ws(robot);
+  const Eigen::Matrix4d X = on.T_link_frame().matrix();
+  const auto pose_of = [&](const Eigen::VectorXd& x) { return Eigen::Matrix4d(robot.frames(x, ws).at(on.link()) * X); };
+  return detail::finite_difference_of(pose_of, q, frame, steps, order);
 }
 
 /// Central differences of the Jacobian along qdot: (J(q + t qdot) - J(q - t qdot)) / 2t.
@@ -1109,6 +1130,9 @@ struct CheckOptions {
   std::optional<Frame> frame;
   /// The row order of the user's functions (and of diffkin's, when checking its own).
   Order order = Order::WV;
+  /// A frame on a link whose Jacobian is checked instead of the end effector's (jacobian
+  /// only: J-dot and the Hessian are the end effector's, and are then not checked).
+  std::optional<FrameOnLink> on_link;
 };
 
 /// One verified quantity in one frame: errors[c] is the largest |entry - reference| of
@@ -1265,6 +1289,13 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
   }
   const Frame frames[] = {Frame::Space, Frame::Body, Frame::Hybrid};
   const bool user = options.jacobian || options.jacobian_dot || options.hessian;
+  if (options.on_link && (options.jacobian_dot || options.hessian)) {
+    throw Error(diffkin::errc::wrong_type, "on_link: only a Jacobian can be checked on a frame on a link, not jacobian_dot or hessian");
+  }
+  const auto reference = [&](Frame frame, Order order) {  // central differences of the checked frame's pose
+    return options.on_link ? finite_difference_jacobian(robot, q, *options.on_link, frame, report.steps, order)
+                           : finite_difference_jacobian(robot, q, frame, report.steps, order);
+  };
   AnalysisWorkspace aws(robot);
   bool identify = false;
   if (!user) {
@@ -1272,12 +1303,19 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
     auto wanted = [&](Frame frame) { return !options.frame || *options.frame == frame; };
     for (Frame frame : frames) {
       if (!wanted(frame)) continue;
-      robot.jacobian(q, frame, ws, J, options.order);
-      report.entries.push_back(detail::make_entry(
-          "jacobian", frame, options.order, J, finite_difference_jacobian(robot, q, frame, report.steps, options.order),
-          tol_columns));
+      if (options.on_link) {
+        Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> J_on(6, n);
+        robot.jacobians(q, frame, ws, {*options.on_link}, J_on.data(), nullptr, options.order);
+        J = J_on;
+      } else {
+        robot.jacobian(q, frame, ws, J, options.order);
+      }
+      report.entries.push_back(detail::make_entry("jacobian", frame, options.order, J, reference(frame, options.order), tol_columns));
     }
-    if (aws.independent()) {
+    if (options.on_link) {
+      report.notes.push_back("checked the Jacobian of a frame on link " + std::to_string(options.on_link->link()) +
+                             "; jacobian_dot and hessian are the end effector's and were not checked");
+    } else if (aws.independent()) {
       for (Frame frame : frames) {
         if (!wanted(frame)) continue;
         jacobian_dot(robot, q, report.qdot, frame, aws, Jdot, options.order);
@@ -1304,9 +1342,7 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
       for (Frame frame : frames) {
         for (Order order : {Order::WV, Order::VW}) {
           if (!identify && (frame != *options.frame || order != options.order)) continue;
-          report.entries.push_back(detail::make_entry("jacobian", frame, order, J,
-                                                      finite_difference_jacobian(robot, q, frame, report.steps, order),
-                                                      tol_columns));
+          report.entries.push_back(detail::make_entry("jacobian", frame, order, J, reference(frame, order), tol_columns));
           if (report.entries.back().passed) report.matches.emplace_back(frame, order);
         }
       }

@@ -22,6 +22,7 @@
 #include "joint.hpp"
 #include "kernel/buffers.hpp"
 #include "kernel/chain.hpp"
+#include "kernel/link_frames.hpp"
 #include "poe.hpp"
 #include "se3.hpp"
 #include "simd.hpp"
@@ -56,6 +57,37 @@ struct ChainJoint {
   double pitch = 0.0;  // m/rad, Screw joints only
 };
 
+/// A link of a URDF that hangs from a chain link through fixed joints only (spec/CONVENTIONS.md
+/// §6.7): its name, the link it hangs from (0 the base, i link i) and T_link_frame.
+struct NamedFrame {
+  std::string name;
+  int link = 0;
+  Eigen::Isometry3d T_link_frame = Eigen::Isometry3d::Identity();
+};
+
+/// A frame fixed on a link of one robot (spec/CONVENTIONS.md §6.7): T_w_f(q) = frames(q)[link]
+/// T_link_frame. Made by Robot::frame, which checks it, and read by Robot::jacobians.
+class FrameOnLink {
+ public:
+  /// The link it is fixed on: 0 the base, i in 1..chain_size() link i.
+  int link() const { return link_; }
+  /// Its pose in the link's frame.
+  Eigen::Isometry3d T_link_frame() const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) T.linear()(row, col) = T_link_frame_.R[3 * row + col];
+      T.translation()[row] = T_link_frame_.p[row];
+    }
+    return T;
+  }
+
+ private:
+  friend class Robot;
+  FrameOnLink(int link, const Eigen::Isometry3d& T_link_frame) : link_(link), T_link_frame_(T_link_frame) {}
+  int link_;
+  kernel::Rigid T_link_frame_;
+};
+
 class Robot;
 
 /// Per-evaluation buffers for one Robot, reused across calls so that fk and jacobian
@@ -80,6 +112,7 @@ class Workspace {
  private:
   friend class Robot;
   kernel::SingleBuffers buffers_;  // the joints' values, sines and cosines, world axes and origins, columns, T_w_e
+  kernel::LinkBuffers links_;      // the link walk: space columns in rows of joints, link poses (jacobians)
 };
 
 /// An immutable serial manipulator, compiled from any description into the canonical chain
@@ -277,6 +310,135 @@ class Robot {
     return copy;
   }
 
+  /// The names of the base and the link frames (spec/CONVENTIONS.md §6.7), chain_size() + 1:
+  /// link_names()[i] names frames(q)[i]. "base", "link1", ... unless a URDF named them.
+  const std::vector<std::string>& link_names() const { return link_names_; }
+
+  /// The frames a URDF hangs from the chain's links through fixed joints (none otherwise).
+  const std::vector<NamedFrame>& named_frames() const { return named_frames_; }
+
+  /// The same robot with other link names (chain_size() + 1) and named frames. Throws Error
+  /// (wrong_shape, duplicate_name, out_of_range, not_rigid, non_finite) naming the entry.
+  Robot with_frames(std::vector<std::string> link_names, std::vector<NamedFrame> named_frames) const {
+    const int n = chain_size();
+    if (static_cast<int>(link_names.size()) != n + 1) {
+      throw Error(errc::wrong_shape, "link names: expected " + std::to_string(n + 1) + " (the base and " +
+                                         std::to_string(n) + " links), got " + std::to_string(link_names.size()));
+    }
+    std::unordered_map<std::string, std::string> seen;
+    const auto add = [&seen](const std::string& name, const std::string& what) {
+      if (name.empty()) throw Error(errc::wrong_shape, what + ": the name is empty");
+      const auto [it, fresh] = seen.emplace(name, what);
+      if (!fresh) throw Error(errc::duplicate_name, what + ": the name \"" + name + "\" is already used by " + it->second);
+    };
+    for (int i = 0; i <= n; ++i) add(link_names[i], "link " + std::to_string(i));
+    for (std::size_t f = 0; f < named_frames.size(); ++f) {
+      const NamedFrame& named = named_frames[f];
+      const std::string what = "named frame " + std::to_string(f) + " (\"" + named.name + "\")";
+      add(named.name, what);
+      if (named.link < 0 || named.link > n) {
+        throw Error(errc::out_of_range, what + ": link: expected 0.." + std::to_string(n) + ", got " + std::to_string(named.link));
+      }
+      se3::check_rigid(named.T_link_frame.matrix(), what + ": T_link_frame");
+    }
+    Robot robot = *this;
+    robot.link_names_ = std::move(link_names);
+    robot.named_frames_ = std::move(named_frames);
+    return robot;
+  }
+
+  /// The frame of link `link` (0 the base, 1..chain_size() the links) moved by T_link_frame.
+  /// Throws Error(out_of_range, not_rigid, non_finite).
+  FrameOnLink frame(int link, const Eigen::Isometry3d& T_link_frame = Eigen::Isometry3d::Identity()) const {
+    if (link < 0 || link > chain_size()) {
+      throw Error(errc::out_of_range, "link: expected an index in 0.." + std::to_string(chain_size()) + ", got " + std::to_string(link));
+    }
+    se3::check_rigid(T_link_frame.matrix(), "frame on link " + std::to_string(link));
+    return FrameOnLink(link, T_link_frame);
+  }
+
+  /// The frame of the link or named frame `name`, moved by T_frame_f: T_w_f = T_w_name T_frame_f.
+  /// Throws Error(not_in_chain) listing the names, or (not_rigid, non_finite).
+  FrameOnLink frame(const std::string& name, const Eigen::Isometry3d& T_frame_f = Eigen::Isometry3d::Identity()) const {
+    for (int i = 0; i <= chain_size(); ++i) {
+      if (link_names_[i] == name) return frame(i, T_frame_f);
+    }
+    for (const NamedFrame& named : named_frames_) {
+      if (named.name == name) {
+        se3::check_rigid(T_frame_f.matrix(), "frame on \"" + name + "\"");
+        return FrameOnLink(named.link, named.T_link_frame * T_frame_f);
+      }
+    }
+    std::string names;
+    for (const std::string& link : link_names_) names += (names.empty() ? "" : ", ") + link;
+    for (const NamedFrame& named : named_frames_) names += ", " + named.name;
+    throw Error(errc::not_in_chain, "frame \"" + name + "\": not a link or named frame of this robot; it has " + names);
+  }
+
+  /// A point fixed on the link or named frame `name`, given in that frame's coordinates.
+  FrameOnLink point(const std::string& name, const Eigen::Vector3d& p) const {
+    if (!p.allFinite()) throw Error(errc::non_finite, "point on \"" + name + "\": expected 3 finite numbers");
+    return frame(name, Eigen::Isometry3d(Eigen::Translation3d(p)));
+  }
+
+  /// The link frames 1..chain_size(), the frames jacobians() gives by default.
+  std::vector<FrameOnLink> link_frames() const {
+    std::vector<FrameOnLink> out;
+    for (int i = 1; i <= chain_size(); ++i) out.push_back(FrameOnLink(i, Eigen::Isometry3d::Identity()));
+    return out;
+  }
+
+  /// The Jacobians of several frames on links from one walk of the chain (spec/CONVENTIONS.md
+  /// §6.7), row-major (count, 6, dof) at J_out, and, unless null, their poses row-major
+  /// (count, 4, 4) at T_out. Allocation-free. Throws Error(q_shape, non_finite, wrong_shape,
+  /// out_of_range).
+  void jacobians(const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame, Workspace& ws, const std::vector<FrameOnLink>& frames,
+                 double* J_out, double* T_out = nullptr, Order order = Order::WV) const {
+    check_input(q, ws);
+    check_frames(frames);
+    jacobians_of(q.data(), frame, ws.buffers_.value.data(), ws.links_, frames, J_out, T_out, order);
+  }
+
+  /// The same for N configurations: Q row-major (N, dof), J_out row-major (N, count, 6, dof),
+  /// T_out (N, count, 4, 4) unless null; `threads` threads (0: all of ThreadPool::shared()).
+  /// Throws Error(non_finite) naming the configuration and joint, or (out_of_range).
+  void jacobians_batch(const double* Q, std::size_t N, Frame frame, const std::vector<FrameOnLink>& frames, double* J_out,
+                       double* T_out = nullptr, Order order = Order::WV, int threads = 0) const {
+    check_batch(Q, N);
+    check_frames(frames);
+    const std::size_t n = std::size_t(dof()), count = frames.size();
+    const auto run = [&](std::size_t first, std::size_t last) {
+      thread_local std::unique_ptr<kernel::LinkBuffers> kept;
+      thread_local std::vector<double> value;
+      if (!kept || kept->n != chain_size()) kept = std::make_unique<kernel::LinkBuffers>(chain_size());
+      if (value.size() < std::size_t(chain_size())) value.resize(chain_size());
+      for (std::size_t k = first; k < last; ++k) {
+        jacobians_of(Q + k * n, frame, value.data(), *kept, frames, J_out + k * count * 6 * n, T_out ? T_out + k * count * 16 : nullptr, order);
+      }
+    };
+    ThreadPool& pool = ThreadPool::shared();
+    std::size_t workers = threads > 0 ? std::size_t(threads) : pool.threads();
+    workers = std::max<std::size_t>(1, std::min({workers, pool.threads(), N * count / 512}));
+    if (workers == 1) {
+      run(0, N);
+      return;
+    }
+    const std::size_t block = 16;
+    std::atomic<std::size_t> next{0};
+    pool.run(workers, [&](std::size_t) {
+      for (std::size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) * block < N;) run(b * block, std::min(N, (b + 1) * block));
+    }, N >= 256 || pool.warm());
+  }
+
+  /// The end-effector pose T_w_e(q) and the Jacobian in `frame` from one evaluation: J as in
+  /// jacobian(), the pose returned. Allocation-free. Throws Error(q_shape, non_finite, wrong_shape).
+  template <class Derived>
+  Eigen::Matrix4d fk_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame, Workspace& ws,
+                              const Eigen::MatrixBase<Derived>& J_out, Order order = Order::WV) const {
+    jacobian(q, frame, ws, J_out, order);
+    return ws.end_effector();
+  }
+
   /// The base transform T_w_base and the tool transform (identity when none was given).
   const Eigen::Matrix4d& base() const { return base_; }
   const Eigen::Matrix4d& tool() const { return tool_; }
@@ -297,14 +459,13 @@ class Robot {
   /// poses (spec/CONVENTIONS.md §6.6). Allocates the returned vector.
   std::vector<Eigen::Matrix4d> frames(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
-    std::vector<Eigen::Matrix4d> out;
-    out.reserve(links_.size() + 1);
-    out.push_back(base_);
-    Eigen::Isometry3d T_w_j = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < chain_size(); ++i) {
-      T_w_j = T_w_j * links_[i].F;
-      apply_joint(links_[i], joint_value(links_[i], q), T_w_j);
-      out.push_back((T_w_j * links_[i].L).matrix());
+    joint_values(q.data(), ws.buffers_.value.data());
+    kernel::walk_links(link_steps_, base_rigid_, ws.buffers_.value.data(), ws.links_);
+    std::vector<Eigen::Matrix4d> out(links_.size() + 1);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      Eigen::Matrix<double, 4, 4, Eigen::RowMajor> T;
+      kernel::store_rigid(ws.links_.links[i], T.data());
+      out[i] = T;
     }
     return out;
   }
@@ -421,10 +582,11 @@ class Robot {
   Robot() = default;
 
   /// Every factory ends here: default names and no limits or mimics.
-  Robot finish() const { return with_joint_info(std::vector<JointInfo>(links_.size())); }
-
-  static double joint_value(const Link& link, const Eigen::Ref<const Eigen::VectorXd>& q) {
-    return link.multiplier * q[link.variable] + link.offset;
+  Robot finish() const {
+    Robot robot = with_joint_info(std::vector<JointInfo>(links_.size()));
+    robot.link_names_ = {"base"};
+    for (int i = 1; i <= chain_size(); ++i) robot.link_names_.push_back("link" + std::to_string(i));
+    return robot;
   }
 
   /// A frame with z along the unit `direction` and origin at `point`.
@@ -438,18 +600,53 @@ class Robot {
     return G;
   }
 
-  /// T <- T J(q): a turn of q about the local z axis (with its pitch), or a slide along it.
-  static void apply_joint(const Link& link, double q, Eigen::Isometry3d& T) {
-    auto R = T.linear();
-    if (link.type == JointType::Prismatic) {
-      T.translation() += q * R.col(2);
-      return;
+  /// Each chain joint's value from q (dof entries): multiplier * q[variable] + offset.
+  void joint_values(const double* q, double* value) const {
+    for (int i = 0; i < chain_size(); ++i) {
+      value[i] = chain_.has_mimic ? chain_.multiplier[i] * q[chain_.variable[i]] + chain_.offset[i] : q[i];
     }
-    const double c = std::cos(q), s = std::sin(q);
-    const Eigen::Vector3d x = R.col(0);
-    R.col(0) = c * x + s * R.col(1);
-    R.col(1) = c * R.col(1) - s * x;
-    if (link.type == JointType::Screw) T.translation() += link.pitch * q * R.col(2);
+  }
+
+  void check_frames(const std::vector<FrameOnLink>& frames) const {
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      if (frames[f].link_ > chain_size()) {
+        throw Error(errc::out_of_range, "frames[" + std::to_string(f) + "]: on link " + std::to_string(frames[f].link_) +
+                                            ", but this robot has links 0.." + std::to_string(chain_size()));
+      }
+    }
+  }
+
+  /// Refuses a batch with a non-finite joint value, naming the configuration and the joint.
+  void check_batch(const double* Q, std::size_t N) const {
+    const int n = dof();
+    if (kernel::active().all_finite(Q, N * n)) return;
+    for (std::size_t k = 0; k < N; ++k) {
+      for (int j = 0; j < n; ++j) {
+        if (std::isfinite(Q[k * n + j])) continue;
+        std::ostringstream msg;
+        msg << "q[" << k << "][" << j << "]: expected a finite joint value, got " << Q[k * n + j];
+        throw Error(errc::non_finite, msg.str());
+      }
+    }
+  }
+
+  /// One configuration's link walk and the Jacobians (and poses) of `frames`.
+  void jacobians_of(const double* q, Frame frame, double* value, kernel::LinkBuffers& b, const std::vector<FrameOnLink>& frames,
+                    double* J_out, double* T_out, Order order) const {
+    joint_values(q, value);
+    kernel::walk_links(link_steps_, base_rigid_, value, b);
+    const std::size_t size = 6 * std::size_t(dof());
+    kernel::Rigid T_w_f;
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const FrameOnLink& on = frames[f];
+      kernel::frame_pose(b.links[on.link_], on.T_link_frame_, T_w_f);
+      if (chain_.has_mimic) {
+        kernel::frame_jacobian_mimic(b, on.link_, T_w_f, frame, order, chain_, J_out + f * size);
+      } else {
+        kernel::frame_jacobian(b, on.link_, T_w_f, frame, order, J_out + f * size);
+      }
+      if (T_out) kernel::store_rigid(T_w_f, T_out + 16 * f);
+    }
   }
 
   void check_input(const Eigen::Ref<const Eigen::VectorXd>& q, const Workspace& ws) const {
@@ -488,6 +685,18 @@ class Robot {
       chain.multiplier.push_back(link.multiplier);
       chain.offset.push_back(link.offset);
     }
+    link_steps_.clear();
+    for (const Link& link : links_) {
+      kernel::LinkStep step;
+      step.F = kernel::Rigid(link.F);
+      step.L = kernel::Rigid(link.L);
+      step.kind = link.type == JointType::Prismatic ? kernel::Chain::Prismatic
+                  : link.type == JointType::Screw   ? kernel::Chain::Screw
+                                                    : kernel::Chain::Revolute;
+      step.pitch = link.pitch;
+      link_steps_.push_back(step);
+    }
+    base_rigid_ = kernel::Rigid(Eigen::Isometry3d(base_));
     chain.dof = dof();
     chain.F_end = F_end_.matrix();
     chain.has_mimic = has_mimic_;
@@ -500,16 +709,7 @@ class Robot {
   void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out, int threads) const {
     const int n = dof();
     const kernel::Level& level = kernel::active();
-    if (!level.all_finite(Q, N * n)) {
-      for (std::size_t k = 0; k < N; ++k) {
-        for (int j = 0; j < n; ++j) {
-          if (std::isfinite(Q[k * n + j])) continue;
-          std::ostringstream msg;
-          msg << "q[" << k << "][" << j << "]: expected a finite joint value, got " << Q[k * n + j];
-          throw Error(errc::non_finite, msg.str());
-        }
-      }
-    }
+    check_batch(Q, N);
     const std::size_t lanes = std::size_t(level.lanes);
     const std::size_t packs = N / lanes;  // whole packs; the rest of N goes through the single path
     kernel::BatchJob job;
@@ -594,11 +794,15 @@ class Robot {
   bool has_mimic_ = false;
   Eigen::Isometry3d F_end_ = Eigen::Isometry3d::Identity();
   kernel::Chain chain_;  // compiled from links_ and joints_ by compile()
+  std::vector<kernel::LinkStep> link_steps_;  // the link walk (frames, jacobians), by compile()
+  kernel::Rigid base_rigid_;                   // base_, as the link walk reads it
+  std::vector<std::string> link_names_;        // chain_size() + 1
+  std::vector<NamedFrame> named_frames_;
   Eigen::Matrix4d base_ = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d tool_ = Eigen::Matrix4d::Identity();
   std::string name_;
 };
 
-inline Workspace::Workspace(const Robot& robot) : buffers_(robot.chain_size()) {}
+inline Workspace::Workspace(const Robot& robot) : buffers_(robot.chain_size()), links_(robot.chain_size()) {}
 
 }  // namespace diffkin

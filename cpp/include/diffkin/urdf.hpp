@@ -153,7 +153,7 @@ class Reader {
     }
     std::reverse(chain.begin(), chain.end());
     const char* robot_name = robot->Attribute("name");
-    return build(chain, joints).with_name(robot_name ? robot_name : "");
+    return build(chain, joints, base).with_name(robot_name ? robot_name : "");
   }
 
  private:
@@ -222,7 +222,8 @@ class Reader {
     return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
   }
 
-  Robot build(const std::vector<const UrdfJoint*>& chain, const std::map<std::string, UrdfJoint>& joints) const {
+  Robot build(const std::vector<const UrdfJoint*>& chain, const std::map<std::string, UrdfJoint>& joints,
+              const std::string& base) const {
     std::vector<ChainJoint> links;
     std::vector<JointInfo> info;
     std::map<std::string, int> index;  // moving joint name -> chain index
@@ -259,7 +260,31 @@ class Reader {
       ++k;
     }
     if (links.empty()) fail(errc::empty_chain, "the chain has no moving joint");
-    return Robot::from_chain(links, pending).with_joint_info(info);
+    // Link names: the base link and each moving joint's child. Named frames: the other links
+    // that hang from these through fixed joints alone (spec/CONVENTIONS.md §6.7).
+    std::vector<std::string> link_names{base};
+    for (const UrdfJoint* j : chain) {
+      if (index.count(j->name)) link_names.push_back(j->child);
+    }
+    std::multimap<std::string, const UrdfJoint*> fixed_children;  // parent link -> its fixed joints
+    for (const auto& [name, j] : joints) {
+      if (j.type == "fixed") fixed_children.emplace(j.parent, &j);
+    }
+    std::vector<NamedFrame> named;
+    for (int k = 0; k < static_cast<int>(link_names.size()); ++k) {
+      std::vector<std::pair<std::string, Eigen::Isometry3d>> frontier{{link_names[k], Eigen::Isometry3d::Identity()}};
+      while (!frontier.empty()) {
+        const auto [parent, T_link_parent] = frontier.back();
+        frontier.pop_back();
+        const auto [first, last] = fixed_children.equal_range(parent);
+        for (auto it = first; it != last; ++it) {
+          const Eigen::Isometry3d T_link_child = T_link_parent * it->second->origin;
+          named.push_back({it->second->child, k, T_link_child});
+          frontier.emplace_back(it->second->child, T_link_child);
+        }
+      }
+    }
+    return Robot::from_chain(links, pending).with_joint_info(info).with_frames(link_names, named);
   }
 
   std::string source_;
