@@ -43,6 +43,26 @@ TEST(NoAllocation, FkAndJacobian) {
   }
 }
 
+TEST(NoAllocation, JacobiansOfEveryLinkAndAPoint) {
+  std::mt19937 rng(31);
+  const std::vector<Robot> robots = {random_dh_robot(rng, 7, DHConvention::Modified), random_poe_robot(rng, 6, PoeForm::Space)};
+  for (const Robot& robot : robots) {
+    Workspace ws(robot);
+    std::vector<FrameOnLink> frames = robot.link_frames();
+    frames.push_back(robot.point("link2", Eigen::Vector3d(0.1, 0.0, 0.2)));
+    std::vector<double> J(frames.size() * 6 * robot.dof()), T(frames.size() * 16);
+    const Eigen::VectorXd q = random_q(rng, robot.dof());
+    const long before = allocations.load();
+    for (int k = 0; k < 100; ++k) {
+      for (Frame frame : {Frame::Space, Frame::Body, Frame::Hybrid}) {
+        robot.jacobians(q, frame, ws, frames, J.data(), k % 2 ? T.data() : nullptr, k % 2 ? Order::VW : Order::WV);
+      }
+    }
+    EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_TRUE(std::isfinite(J[0] + T[0]));
+  }
+}
+
 TEST(NoAllocation, CounterCounts) {
   // A direct call of the replaceable operator new, which the compiler may not elide as it
   // may a new-expression.
