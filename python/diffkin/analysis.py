@@ -219,7 +219,8 @@ def _task_jacobians(robot_or_J: Any, q: Any, frame: Frame) -> tuple[NDArray[np.f
 
 
 def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure: Measure = "yoshikawa",
-                   part: Part = "translational", length: float | None = None, frame: Frame = "hybrid") -> Any:
+                   part: Part = "translational", length: float | None = None, frame: Frame = "hybrid", *,
+                   link: str | int | None = None, offset: ArrayLike | None = None) -> Any:
     """A manipulability measure of the task rows of the Jacobian at q: a float, or (N,) for a batch.
 
     ``robot`` may also be a (6, n) or (N, 6, n) Jacobian (order wv), without q.
@@ -237,11 +238,21 @@ def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure
     for a planar arm. ``frame``: the Jacobian measured; "hybrid" and "body" give the same
     values, "space" measures the velocity of the point at the world origin.
 
+    ``link`` and ``offset``: the Jacobian of a link, a named frame, or a point or frame fixed on
+    one (``Robot.jacobian``; spec/CONVENTIONS.md §6.7) instead of the end effector's.
+
     Raises:
         DiffkinError: unknown_measure, unknown_part, out_of_range (length), q_shape,
-            non_finite, unknown_frame, wrong_shape (J).
+            non_finite, unknown_frame, wrong_shape (J); not_in_chain, out_of_range,
+            wrong_type, wrong_shape, not_rigid for link and offset.
     """
     mask, scale = _rows_mask(part), _length(length)
+    if link is not None or offset is not None:
+        robot = _robot(robot)
+        if q is None:
+            raise DiffkinError("q_shape", f"q: expected shape ({robot.dof},) or (N, {robot.dof}), got None")
+        J = robot.jacobian(_joint_array(q, robot.dof, "q"), frame, link=link, offset=offset)
+        return _core.analysis_measure_of_jacobians(J, measure, mask, scale)
     if isinstance(robot, Robot):
         q_array = _joint_array(q, robot.dof, "q") if q is not None else None
         if q_array is None:
@@ -437,7 +448,7 @@ def check(robot: Robot, q: ArrayLike | None = None, *, tolerance: float | None =
           qdot: ArrayLike | None = None, jacobian: Callable[[NDArray[np.float64]], ArrayLike] | None = None,
           jacobian_dot: Callable[[NDArray[np.float64], NDArray[np.float64]], ArrayLike] | None = None,
           hessian: Callable[[NDArray[np.float64]], ArrayLike] | None = None, frame: Frame | None = None,
-          order: Order = "wv") -> CheckReport:
+          order: Order = "wv", link: str | int | None = None, offset: ArrayLike | None = None) -> CheckReport:
     """Verifies Jacobians against central differences of FK on SE(3), column by column.
 
     Without functions it checks diffkin's own Jacobians in the three frames against
@@ -456,9 +467,16 @@ def check(robot: Robot, q: ArrayLike | None = None, *, tolerance: float | None =
     ``q`` defaults to a random configuration within ``robot.limits`` (where finite; else
     [-pi, pi], [-1, 1] m) drawn with ``seed``; ``qdot`` to uniform [-1, 1] from ``seed``.
 
+    ``link`` and ``offset`` check the Jacobian of a link, a named frame, or a point or frame
+    fixed on one (``Robot.jacobian``; spec/CONVENTIONS.md §6.7) against central differences
+    of that frame's pose; J-dot and the Hessian, which are the end effector's, are then not
+    checked (a note says so), and a ``jacobian=fn`` is compared with that frame's.
+
     Raises:
         DiffkinError: q_shape, non_finite, out_of_range (tolerance), unknown_frame,
-            unknown_order, wrong_shape (a function's result).
+            unknown_order, wrong_shape (a function's result); not_in_chain, out_of_range,
+            wrong_type, wrong_shape, not_rigid for link and offset, wrong_type for
+            jacobian_dot or hessian with link.
     """
     robot = _robot(robot)
     q = _random_q(robot, seed) if q is None else _joint_array(q, robot.dof, "q", batch=False)
@@ -468,8 +486,11 @@ def check(robot: Robot, q: ArrayLike | None = None, *, tolerance: float | None =
     for name, fn in (("jacobian", jacobian), ("jacobian_dot", jacobian_dot), ("hessian", hessian)):
         if fn is not None and not callable(fn):
             raise DiffkinError("wrong_type", f"{name}: expected a function, got {type(fn).__name__}")
+    if link is None and offset is not None:
+        raise DiffkinError("wrong_type", "offset: given without link")
+    on_link = robot._frame_on_link(link, offset) if link is not None else None
     r = _core.analysis_check(robot, q, qdot, absolute, int(seed) % (1 << 64), jacobian, jacobian_dot, hessian, frame,
-                             order)
+                             order, on_link)
     entries = tuple(CheckEntry(e["quantity"], e["frame"], e["order"], e["errors"], e["tolerances"], bool(e["passed"]))
                     for e in r["entries"])
     return CheckReport(bool(r["passed"]), r["q"], r["qdot"], r["steps"], float(r["jacobian_dot_step"]), tolerance,

@@ -32,14 +32,64 @@ def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
     return request["model"], robot, request["q"]
 
 
+def read_frames(specs: object) -> tuple[list, list]:
+    """The links and offsets of the request's frames on links (spec/CONVENTIONS.md §11).
+
+    Raises:
+        DiffkinError: wrong_type, unknown_field, missing_field.
+    """
+    if not isinstance(specs, list):
+        raise dk.DiffkinError("wrong_type", "<stdin>: frames: expected a list of frames")
+    links, offsets = [], []
+    for f, spec in enumerate(specs):
+        where = f"<stdin>: frames[{f}]"
+        if not isinstance(spec, dict):
+            raise dk.DiffkinError("wrong_type", f"{where}: expected an object")
+        for key in spec:
+            if key not in ("link", "point", "X"):
+                raise dk.DiffkinError("unknown_field", f"{where}.{key}: unknown field (link, point, X)")
+        if "link" not in spec:
+            raise dk.DiffkinError("missing_field", f"{where}.link: required field is missing")
+        if "point" in spec and "X" in spec:
+            raise dk.DiffkinError("wrong_type", f"{where}: expected point or X, not both")
+        link = spec["link"]
+        if isinstance(link, bool) or not isinstance(link, (str, int)):
+            raise dk.DiffkinError("wrong_type", f"{where}.link: expected a link name or index")
+        key = "point" if "point" in spec else "X" if "X" in spec else None
+        offset = spec.get(key) if key else None
+        if key is not None:
+            rows = [offset] if key == "point" else offset  # a point is one row of 3, X four rows of 4
+            width, height = (3, 1) if key == "point" else (4, 4)
+            if not isinstance(rows, list) or len(rows) != height or any(
+                    not isinstance(row, list) or len(row) != width for row in rows):
+                raise dk.DiffkinError("wrong_shape", f"{where}.{key}: expected {'3' if key == 'point' else '4 x 4'} numbers")
+            if any(isinstance(x, bool) or not isinstance(x, (int, float)) for row in rows for x in row):
+                raise dk.DiffkinError("wrong_type", f"{where}.{key}: expected numbers")
+        links.append(link)
+        offsets.append(offset)
+    return links, offsets
+
+
 def respond(request_text: str) -> tuple[dict, int]:
     """The response object and exit status for one request."""
     try:
         _, robot, qs = read_request(request_text)
-        results = [{"T": robot.fk(q).tolist(),
-                    "J_space": robot.jacobian(q, "space").tolist(),
-                    "J_body": robot.jacobian(q, "body").tolist(),
-                    "J_hybrid": robot.jacobian(q, "hybrid").tolist()} for q in qs]
+        request = parse_strict(request_text, "<stdin>")
+        frames = read_frames(request["frames"]) if "frames" in request else None
+        results = []
+        for q in qs:
+            result = {"T": robot.fk(q).tolist(),
+                      "J_space": robot.jacobian(q, "space").tolist(),
+                      "J_body": robot.jacobian(q, "body").tolist(),
+                      "J_hybrid": robot.jacobian(q, "hybrid").tolist()}
+            if frames is not None:
+                links, offsets = frames
+                T, J_space = robot.jacobians(q, "space", links=links, offsets=offsets, poses=True)
+                J_body = robot.jacobians(q, "body", links=links, offsets=offsets)
+                J_hybrid = robot.jacobians(q, "hybrid", links=links, offsets=offsets)
+                result["frames"] = [{"T": T[f].tolist(), "J_space": J_space[f].tolist(), "J_body": J_body[f].tolist(),
+                                     "J_hybrid": J_hybrid[f].tolist()} for f in range(len(links))]
+            results.append(result)
     except dk.DiffkinError as e:
         return {"error": {"code": e.code, "message": str(e)}}, 1
     return {"results": results}, 0

@@ -264,9 +264,10 @@ nb::object analytic_jacobian(const PyRobot& self, const InArray& q, const std::s
 
 nb::dict check(const PyRobot& self, const InArray& q, nb::object qdot, double tolerance, uint64_t seed,
                nb::object jacobian, nb::object jacobian_dot_fn, nb::object hessian_fn, nb::object frame,
-               const std::string& order_name) {
+               const std::string& order_name, nb::object on_link) {
   const int n = self.robot.dof();
   dka::CheckOptions options;
+  if (!on_link.is_none()) options.on_link = nb::cast<diffkin::FrameOnLink>(on_link);
   options.tolerance = tolerance;
   options.seed = seed;
   options.order = order_of(order_name);
@@ -388,7 +389,7 @@ void bind_analysis(nb::module_& m) {
     return dka::representation_margin(rotation_of(R), representation_of(representation));
   }, "R"_a, "representation"_a);
   m.def("analysis_check", &check, "robot"_a, "q"_a, "qdot"_a.none(), "tolerance"_a, "seed"_a, "jacobian"_a.none(),
-        "jacobian_dot"_a.none(), "hessian"_a.none(), "frame"_a.none(), "order"_a);
+        "jacobian_dot"_a.none(), "hessian"_a.none(), "frame"_a.none(), "order"_a, "on_link"_a.none());
   m.def("analysis_equivalent", &equivalent, "a"_a, "b"_a, "samples"_a, "base_offset"_a, "tool_offset"_a, "seed"_a,
         "tolerance"_a, "limits"_a.none());
   m.def("analysis_finite_difference", &finite_difference, "robot"_a, "q"_a, "frame"_a, "order"_a, "steps"_a.none());

@@ -109,11 +109,101 @@ nb::object fk(PyRobot& self, nb::handle q_in, nb::handle out_in) {
   return out;
 }
 
-nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle out_in) {
+/// A Python object's type name, for messages.
+std::string type_name_of(nb::handle obj) { return nb::str(nb::type_name(obj.type())).c_str(); }
+
+/// T_link_frame from an offset: None (the frame itself), a point (3,) or a rigid transform (4, 4).
+/// Throws Error(wrong_type, wrong_shape, non_finite).
+Eigen::Isometry3d offset_of(nb::handle offset, const std::string& what) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (offset.is_none()) return X;
+  PyObject* converted = PyArray_FROMANY(offset.ptr(), NPY_DOUBLE, 0, 0, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
+  if (!converted) {
+    PyErr_Clear();
+    raise(diffkin::errc::wrong_type, what + ": expected a point (3,) or a transform (4, 4), got " + type_name_of(offset));
+  }
+  const nb::object array = nb::steal(converted);
+  PyArrayObject* a = reinterpret_cast<PyArrayObject*>(converted);
+  const double* x = static_cast<const double*>(PyArray_DATA(a));
+  if (PyArray_NDIM(a) == 1 && PyArray_DIM(a, 0) == 3) {
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(x[k])) raise(diffkin::errc::non_finite, what + ": expected 3 finite numbers, got a NaN or an infinity");
+    }
+    X.translation() = Eigen::Map<const Eigen::Vector3d>(x);
+  } else if (PyArray_NDIM(a) == 2 && PyArray_DIM(a, 0) == 4 && PyArray_DIM(a, 1) == 4) {
+    X = Eigen::Isometry3d(Eigen::Matrix4d(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(x)));
+    diffkin::se3::check_rigid(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(x), what);
+  } else {
+    raise(diffkin::errc::wrong_shape, what + ": expected a point (3,) or a transform (4, 4), got shape " + shape_of(a));
+  }
+  return X;
+}
+
+/// A frame on a link from a link name or index (link_names) and an offset.
+diffkin::FrameOnLink frame_on_link(const PyRobot& self, nb::handle link, nb::handle offset, const std::string& what) {
+  const Eigen::Isometry3d X = offset_of(offset, what + " offset");
+  if (nb::isinstance<nb::str>(link)) return self.robot.frame(nb::cast<std::string>(link), X);
+  if (PyLong_Check(link.ptr()) && !PyBool_Check(link.ptr())) {
+    const long long index = PyLong_AsLongLong(link.ptr());
+    if (PyErr_Occurred()) {
+      PyErr_Clear();
+      raise(diffkin::errc::out_of_range, what + ": expected a link index in 0.." + std::to_string(self.robot.chain_size()));
+    }
+    if (index < 0 || index > self.robot.chain_size()) {
+      raise(diffkin::errc::out_of_range, what + ": expected a link index in 0.." + std::to_string(self.robot.chain_size()) +
+                                             ", got " + std::to_string(index));
+    }
+    return self.robot.frame(static_cast<int>(index), X);
+  }
+  raise(diffkin::errc::wrong_type, what + ": expected a link name (str) or index (int), got " + type_name_of(link));
+}
+
+/// The frames of jacobians(): every link (links None), or the named ones with their offsets.
+std::vector<diffkin::FrameOnLink> frames_of(const PyRobot& self, nb::handle links, nb::handle offsets) {
+  if (links.is_none()) {
+    if (!offsets.is_none()) raise(diffkin::errc::wrong_type, "offsets: given without links");
+    return self.link_frames;
+  }
+  if (nb::isinstance<nb::str>(links) || !PySequence_Check(links.ptr())) {
+    raise(diffkin::errc::wrong_type, "links: expected a list of link names or indices, got " + type_name_of(links));
+  }
+  const nb::sequence names = nb::borrow<nb::sequence>(links);
+  const std::size_t count = nb::len(names);
+  if (!offsets.is_none() && (nb::isinstance<nb::str>(offsets) || !PySequence_Check(offsets.ptr()) || nb::len(offsets) != count)) {
+    raise(diffkin::errc::wrong_shape, "offsets: expected one offset (None, a point or a transform) per link, " +
+                                          std::to_string(count) + " in all");
+  }
+  std::vector<diffkin::FrameOnLink> frames;
+  frames.reserve(count);
+  for (std::size_t f = 0; f < count; ++f) {
+    const nb::object offset = offsets.is_none() ? nb::none() : nb::object(offsets[f]);
+    frames.push_back(frame_on_link(self, names[f], offset, "links[" + std::to_string(f) + "]"));
+  }
+  return frames;
+}
+
+nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle link,
+                    nb::handle offset, nb::handle out_in) {
   const diffkin::Frame frame = frame_of(frame_name);
   const diffkin::Order order = order_of(order_name);
   const int n = self.robot.dof();
   const nb::object q = q_array(q_in, n);
+  if (!link.is_none() || !offset.is_none()) {  // a frame on a link: the link walk
+    if (link.is_none()) raise(diffkin::errc::wrong_type, "offset: given without link");
+    const std::vector<diffkin::FrameOnLink> frames{frame_on_link(self, link, offset, "link")};
+    if (!is_batch(q)) {
+      nb::object out = result_array(out_in, {6, n}, q);
+      self.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), frame, self.ws, frames, data_of(out), nullptr, order);
+      return out;
+    }
+    const npy_intp N = rows_of(q);
+    nb::object out = result_array(out_in, {N, 6, n}, q);
+    double* J = data_of(out);
+    const double* Q = data_of(q);
+    nb::gil_scoped_release release;
+    self.robot.jacobians_batch(Q, N, frame, frames, J, nullptr, order);
+    return out;
+  }
   if (!is_batch(q)) {
     nb::object out = result_array(out_in, {6, n}, q);
     RowMajor6X J(data_of(out), 6, n);
@@ -127,6 +217,80 @@ nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, cons
   nb::gil_scoped_release release;
   self.robot.jacobian_batch(Q, N, frame, J, nullptr, order);
   return out;
+}
+
+nb::object jacobians(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle links,
+                     nb::handle offsets, bool poses, nb::handle out_in) {
+  const diffkin::Frame frame = frame_of(frame_name);
+  const diffkin::Order order = order_of(order_name);
+  const int n = self.robot.dof();
+  const nb::object q = q_array(q_in, n);
+  const std::vector<diffkin::FrameOnLink> frames = frames_of(self, links, offsets);
+  const npy_intp count = static_cast<npy_intp>(frames.size());
+  nb::object J_out = nb::none(), T_out = nb::none();
+  if (poses && !out_in.is_none()) {
+    if (!PyTuple_Check(out_in.ptr()) || nb::len(out_in) != 2) {
+      raise(diffkin::errc::wrong_type, "out: with poses=True, expected a tuple (T, J) of arrays, got " + type_name_of(out_in));
+    }
+  }
+  const nb::handle J_given = poses && !out_in.is_none() ? nb::handle(nb::tuple(nb::borrow(out_in))[1]) : out_in;
+  const nb::handle T_given = poses && !out_in.is_none() ? nb::handle(nb::tuple(nb::borrow(out_in))[0]) : nb::handle(Py_None);
+  if (!is_batch(q)) {
+    J_out = result_array(J_given, {count, 6, n}, q);
+    if (poses) T_out = result_array(T_given, {count, 4, 4}, q);
+    self.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), frame, self.ws, frames, data_of(J_out),
+                         poses ? data_of(T_out) : nullptr, order);
+  } else {
+    const npy_intp N = rows_of(q);
+    J_out = result_array(J_given, {N, count, 6, n}, q);
+    if (poses) T_out = result_array(T_given, {N, count, 4, 4}, q);
+    double* J = data_of(J_out);
+    double* T = poses ? data_of(T_out) : nullptr;
+    const double* Q = data_of(q);
+    nb::gil_scoped_release release;
+    self.robot.jacobians_batch(Q, N, frame, frames, J, T, order);
+  }
+  if (poses) return nb::make_tuple(T_out, J_out);
+  return J_out;
+}
+
+nb::object fk_jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle link,
+                       nb::handle offset, nb::handle out_in) {
+  const diffkin::Frame frame = frame_of(frame_name);
+  const diffkin::Order order = order_of(order_name);
+  const int n = self.robot.dof();
+  const nb::object q = q_array(q_in, n);
+  if (!out_in.is_none() && (!PyTuple_Check(out_in.ptr()) || nb::len(out_in) != 2)) {
+    raise(diffkin::errc::wrong_type, "out: expected a tuple (T, J) of arrays, got " + type_name_of(out_in));
+  }
+  const nb::handle T_given = out_in.is_none() ? nb::handle(Py_None) : nb::handle(PyTuple_GET_ITEM(out_in.ptr(), 0));
+  const nb::handle J_given = out_in.is_none() ? nb::handle(Py_None) : nb::handle(PyTuple_GET_ITEM(out_in.ptr(), 1));
+  const bool batch = is_batch(q);
+  const npy_intp N = batch ? rows_of(q) : 1;
+  nb::object T_out = batch ? result_array(T_given, {N, 4, 4}, q) : result_array(T_given, {4, 4}, q);
+  nb::object J_out = batch ? result_array(J_given, {N, 6, n}, q) : result_array(J_given, {6, n}, q);
+  if (!link.is_none() || !offset.is_none()) {  // a frame on a link: the link walk
+    if (link.is_none()) raise(diffkin::errc::wrong_type, "offset: given without link");
+    const std::vector<diffkin::FrameOnLink> frames{frame_on_link(self, link, offset, "link")};
+    if (!batch) {
+      self.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), frame, self.ws, frames, data_of(J_out),
+                           data_of(T_out), order);
+    } else {
+      double *J = data_of(J_out), *T = data_of(T_out);
+      const double* Q = data_of(q);
+      nb::gil_scoped_release release;
+      self.robot.jacobians_batch(Q, N, frame, frames, J, T, order);
+    }
+  } else if (!batch) {
+    RowMajor6X J(data_of(J_out), 6, n);
+    RowMajor4(data_of(T_out)) = self.robot.fk_jacobian(Eigen::Map<const Eigen::VectorXd>(data_of(q), n), frame, self.ws, J, order);
+  } else {
+    double *J = data_of(J_out), *T = data_of(T_out);
+    const double* Q = data_of(q);
+    nb::gil_scoped_release release;
+    self.robot.jacobian_batch(Q, N, frame, J, T, order);
+  }
+  return nb::make_tuple(T_out, J_out);
 }
 
 nb::object frames(PyRobot& self, nb::handle q_in) {
@@ -163,6 +327,10 @@ NB_MODULE(_core, m) {
       PyErr_SetObject(error_type.ptr(), exc.ptr());
     }
   });
+
+  nb::class_<diffkin::FrameOnLink>(m, "_FrameOnLink", "A frame fixed on a link of one robot (Robot._frame_on_link).")
+      .def_prop_ro("link", &diffkin::FrameOnLink::link)
+      .def_prop_ro("T_link_frame", [](const diffkin::FrameOnLink& f) { return matrix_out(f.T_link_frame().matrix()); });
 
   nb::class_<PyRobot>(m, "Robot", doc::robot)
       .def_static("from_dh", [](nb::handle joints, const std::string& convention, nb::handle base, nb::handle tool,
@@ -264,11 +432,47 @@ NB_MODULE(_core, m) {
            doc::fk)
       .def("frames", &frames, "q"_a,
            nb::sig("def frames(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]"), doc::frames)
-      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "out"_a = nb::none(),
+      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "link"_a = nb::none(),
+           "offset"_a = nb::none(), "out"_a = nb::none(),
            nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
-                   "order: typing.Literal['wv', 'vw'] = 'wv', *, "
+                   "order: typing.Literal['wv', 'vw'] = 'wv', *, link: str | int | None = None, "
+                   "offset: numpy.typing.ArrayLike | None = None, "
                    "out: numpy.typing.NDArray[numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]"),
            doc::jacobian)
+      .def("jacobians", &jacobians, "q"_a, "frame"_a = "space", "order"_a = "wv", "links"_a = nb::none(), nb::kw_only(),
+           "offsets"_a = nb::none(), "poses"_a = false, "out"_a = nb::none(),
+           nb::sig("def jacobians(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
+                   "order: typing.Literal['wv', 'vw'] = 'wv', links: typing.Sequence[str | int] | None = None, *, "
+                   "offsets: typing.Sequence[numpy.typing.ArrayLike | None] | None = None, poses: bool = False, "
+                   "out: typing.Any = None) -> typing.Any"),
+           doc::jacobians)
+      .def("fk_jacobian", &fk_jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "link"_a = nb::none(),
+           "offset"_a = nb::none(), "out"_a = nb::none(),
+           nb::sig("def fk_jacobian(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
+                   "order: typing.Literal['wv', 'vw'] = 'wv', *, link: str | int | None = None, "
+                   "offset: numpy.typing.ArrayLike | None = None, "
+                   "out: tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]] | None = None) "
+                   "-> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]"),
+           doc::fk_jacobian)
+      .def("_frame_on_link", [](const PyRobot& self, nb::handle link, nb::handle offset) {
+            return frame_on_link(self, link, offset, "link");
+          }, "link"_a, "offset"_a.none())
+      .def_prop_ro("link_names", [](const PyRobot& self) { return self.robot.link_names(); },
+                   nb::for_getter(nb::sig("def link_names(self) -> list[str]")),
+                   "The names of the base and the chain_size link frames, the poses of frames(q) (CONVENTIONS 6.7).")
+      .def_prop_ro("named_frames", [](const PyRobot& self) {
+            nb::list out;
+            for (const diffkin::NamedFrame& named : self.robot.named_frames()) {
+              nb::dict entry;
+              entry["name"] = named.name;
+              entry["link"] = self.robot.link_names()[named.link];
+              entry["T_link_frame"] = matrix_out(named.T_link_frame.matrix());
+              out.append(entry);
+            }
+            return out;
+          }, nb::for_getter(nb::sig("def named_frames(self) -> list[dict[str, typing.Any]]")),
+          "The frames a URDF hangs from chain links through fixed joints: dicts of name, link (the link it hangs "
+          "from) and T_link_frame (4, 4). Empty for DH and PoE robots.")
       .def("screws", [](const PyRobot& self, const std::string& form) {
             return matrix_out(self.robot.screws(form_of(form)));
           }, "form"_a = "space",

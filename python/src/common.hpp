@@ -131,7 +131,9 @@ struct PyRobot {
   diffkin::Robot robot;
   diffkin::Workspace ws;
   nlohmann::json description;
-  PyRobot(diffkin::Robot r, nlohmann::json d) : robot(std::move(r)), ws(robot), description(std::move(d)) {}
+  std::vector<diffkin::FrameOnLink> link_frames;  // links 1..chain_size, what jacobians() gives by default
+  PyRobot(diffkin::Robot r, nlohmann::json d)
+      : robot(std::move(r)), ws(robot), description(std::move(d)), link_frames(robot.link_frames()) {}
   /// The same robot with a workspace of its own.
   PyRobot copy() const { return PyRobot(robot, description); }
 };

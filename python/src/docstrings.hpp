@@ -90,6 +90,11 @@ Args:
         the definitions and a table of the equivalent peer calls.
     order: ``"wv"`` for rows (omega, v) or ``"vw"`` for rows (v, omega), the order of
         Pinocchio, roboticstoolbox and KDL.
+    link: instead of the end effector, the Jacobian of a link frame or named frame
+        (a name of ``link_names`` or ``named_frames``, or an index of ``link_names``;
+        spec/CONVENTIONS.md §6.7): only the joints before it move it.
+    offset: with ``link``, a point (3,) fixed on that frame, in its coordinates, or a
+        frame (4, 4) fixed on it, T_link_frame.
     out: optional array for the result, of the shape and type it returns; it is written
         and returned. Repeated large batches then reuse one array instead of a new one
         that the system must clear page by page at each call.
@@ -99,9 +104,53 @@ Returns:
     prismatic joints).
 
 Raises:
-    DiffkinError: q_shape, non_finite, unknown_frame, unknown_order; for out,
-        wrong_type (not a writeable C-contiguous float64 array, or one that shares
-        memory with q) and wrong_shape.)";
+    DiffkinError: q_shape, non_finite, unknown_frame, unknown_order; not_in_chain,
+        out_of_range, wrong_type, wrong_shape, non_finite, not_rigid for link and offset;
+        for out, wrong_type (not a writeable C-contiguous float64 array, or one that
+        shares memory with q) and wrong_shape.)";
+
+inline constexpr const char* jacobians = R"(The Jacobians of many frames on links at q, from one walk of the chain.
+
+Whole-body control, collision avoidance and visual servoing need the Jacobian of every link
+or of points on them: this gives all of them at once (spec/CONVENTIONS.md §6.7).
+
+Args:
+    q: (n,) joint values, or (N, n) for a batch.
+    frame: ``"space"``, ``"body"`` or ``"hybrid"``, as in ``jacobian``, each frame's
+        own: ``"hybrid"`` is the velocity of that frame's origin, ``"body"`` in its axes.
+    order: ``"wv"`` or ``"vw"``.
+    links: the frames, each a name of ``link_names`` or ``named_frames`` or an index of
+        ``link_names``; None (the default) for the link frames 1..chain_size, the order
+        of ``link_names[1:]``.
+    offsets: with ``links``, one entry per link: None, a point (3,) fixed on it (in its
+        coordinates) or a frame (4, 4) fixed on it.
+    poses: also return the frames' poses.
+    out: optional array for the Jacobians (a tuple (T, J) of arrays with poses=True), of
+        the shapes returned.
+
+Returns:
+    (count, 6, n), or (N, count, 6, n) for a batch; with poses=True a tuple (T, J) with T
+    (count, 4, 4) or (N, count, 4, 4).
+
+Raises:
+    DiffkinError: q_shape, non_finite, unknown_frame, unknown_order; not_in_chain (a name
+        the robot lacks; the message lists its names), out_of_range (an index outside
+        0..chain_size), wrong_type, wrong_shape (an offset that is neither (3,) nor
+        (4, 4), or offsets of another length than links), non_finite, not_rigid.)";
+
+inline constexpr const char* fk_jacobian = R"(The pose and the Jacobian at q from one evaluation: (T, J).
+
+Args:
+    q: (n,) joint values, or (N, n) for a batch.
+    frame, order, link, offset: as in ``jacobian``; T is the pose of the same frame (the
+        end effector unless ``link`` is given).
+    out: optional tuple (T, J) of arrays of the shapes returned.
+
+Returns:
+    (T, J): (4, 4) and (6, n), or (N, 4, 4) and (N, 6, n) for a batch.
+
+Raises:
+    DiffkinError: as ``jacobian``.)";
 
 inline constexpr const char* screws = R"(The screws at home, (n, 6) rows (omega, v).
 

@@ -14,22 +14,27 @@ SPEC = REPO / "spec"
 MODELS = REPO / "models"
 
 
-def finite_difference(robot: dk.Robot, q: np.ndarray, frame: str, h: float = 1e-6) -> np.ndarray:
-    """Central differences of FK on SE(3), column by column, in the Jacobian's own frame.
+def finite_difference_of(pose_of, q: np.ndarray, frame: str, h: float = 1e-6) -> np.ndarray:
+    """Central differences on SE(3) of a pose T(q), column by column, in the Jacobian's own frame.
 
     space: log(T(q+h e_i) T(q-h e_i)^-1) / 2h; body: log(T(q-h e_i)^-1 T(q+h e_i)) / 2h;
     hybrid: the space angular part and (p(q+h e_i) - p(q-h e_i)) / 2h.
     """
     columns = []
-    for i in range(robot.dof):
-        step = np.zeros(robot.dof)
+    for i in range(len(q)):
+        step = np.zeros(len(q))
         step[i] = h
-        T_plus, T_minus = robot.fk(q + step), robot.fk(q - step)
+        T_plus, T_minus = pose_of(q + step), pose_of(q - step)
         V_space = dk.se3.log(T_plus @ dk.se3.inverse(T_minus)) / (2 * h)
         V_body = dk.se3.log(dk.se3.inverse(T_minus) @ T_plus) / (2 * h)
         p_dot = (T_plus[:3, 3] - T_minus[:3, 3]) / (2 * h)
         columns.append({"space": V_space, "body": V_body, "hybrid": np.concatenate([V_space[:3], p_dot])}[frame])
     return np.array(columns).T
+
+
+def finite_difference(robot: dk.Robot, q: np.ndarray, frame: str, h: float = 1e-6) -> np.ndarray:
+    """finite_difference_of the end-effector pose robot.fk(q)."""
+    return finite_difference_of(robot.fk, q, frame, h)
 
 
 @pytest.fixture(params=dk.simd_levels())
