@@ -7,6 +7,9 @@ import com.fasterxml.jackson.databind.node.ObjectNode;
 import java.io.IOException;
 import java.io.PrintStream;
 import java.nio.charset.StandardCharsets;
+import java.util.ArrayList;
+import java.util.Arrays;
+import java.util.List;
 import java.util.Set;
 
 /**
@@ -14,11 +17,15 @@ import java.util.Set;
  * reads {@code {"model": <model object>, "q": [[q_1, ..., q_n], ...]}} on standard input and
  * writes {@code {"results": [{"T", "J_space", "J_body", "J_hybrid"}, ...]}} (order wv, nested
  * row-major lists) and exits 0, or writes {@code {"error": {"code", "message"}}} and exits 1.
- * A relative {@code urdf.path} resolves against the working directory.
+ * A request may also name frames on links (section 6.7),
+ * {@code "frames": [{"link": name or index, "point": [3] or "X": 4x4}, ...]}; then every
+ * result also holds {@code "frames": [{"T", "J_space", "J_body", "J_hybrid"}, ...]}, one per
+ * frame in the order asked. A relative {@code urdf.path} resolves against the working directory.
  */
 public final class Conformance {
     private static final ObjectMapper JSON = new ObjectMapper();
     private static final String SOURCE = "request";
+    private static final Set<String> FRAME_FIELDS = Set.of("link", "point", "X");
 
     private Conformance() {
     }
@@ -50,8 +57,9 @@ public final class Conformance {
     static ObjectNode respond(String request) {
         JsonNode root = ModelLoader.parse(request, SOURCE);
         Where where = Where.root(SOURCE);
-        ModelLoader.requireObject(root, where, Set.of("model", "q"));
+        ModelLoader.requireObject(root, where, Set.of("model", "q", "frames"));
         Robot robot = ModelLoader.fromTree(ModelLoader.field(root, "model", where), where.at("model"), null);
+        List<FrameOnLink> frames = root.has("frames") ? frames(root.get("frames"), where.at("frames"), robot) : null;
         JsonNode qs = ModelLoader.field(root, "q", where);
         if (!qs.isArray()) {
             throw where.at("q").error("q_shape", "expected a list of joint vectors, got " + ModelLoader.kind(qs));
@@ -69,8 +77,76 @@ public final class Conformance {
             put(result.putArray("J_space"), robot.jacobian(q, Frame.SPACE, Order.WV, ws, J), 6, n);
             put(result.putArray("J_body"), robot.jacobian(q, Frame.BODY, Order.WV, ws, J), 6, n);
             put(result.putArray("J_hybrid"), robot.jacobian(q, Frame.HYBRID, Order.WV, ws, J), 6, n);
+            if (frames != null) {
+                putFrames(result.putArray("frames"), robot, q, frames, ws);
+            }
         }
         return response;
+    }
+
+    /** The poses and the three Jacobians of each frame, one object per frame. */
+    private static void putFrames(ArrayNode out, Robot robot, double[] q, List<FrameOnLink> frames, Workspace ws) {
+        int n = robot.dof(), count = frames.size();
+        double[] T = new double[16 * count];
+        double[][] J = new double[3][6 * n * count];
+        Frame[] kinds = {Frame.SPACE, Frame.BODY, Frame.HYBRID};
+        for (int k = 0; k < kinds.length; k++) {
+            robot.jacobians(q, kinds[k], Order.WV, frames, ws, J[k], T);
+        }
+        for (int f = 0; f < count; f++) {
+            ObjectNode frame = out.addObject();
+            put(frame.putArray("T"), Arrays.copyOfRange(T, 16 * f, 16 * f + 16), 4, 4);
+            put(frame.putArray("J_space"), Arrays.copyOfRange(J[0], 6 * n * f, 6 * n * (f + 1)), 6, n);
+            put(frame.putArray("J_body"), Arrays.copyOfRange(J[1], 6 * n * f, 6 * n * (f + 1)), 6, n);
+            put(frame.putArray("J_hybrid"), Arrays.copyOfRange(J[2], 6 * n * f, 6 * n * (f + 1)), 6, n);
+        }
+    }
+
+    /**
+     * The frame specs of a request: {@code link} a name of {@code robot.linkNames()} or
+     * {@code robot.namedFrames()}, or an index into the link names; at most one of
+     * {@code point} (3 numbers) and {@code X} (a rigid 4x4 transform) after it.
+     */
+    private static List<FrameOnLink> frames(JsonNode node, Where where, Robot robot) {
+        ModelLoader.requireArray(node, where);
+        List<FrameOnLink> frames = new ArrayList<>();
+        for (int f = 0; f < node.size(); f++) {
+            JsonNode spec = node.get(f);
+            Where at = where.index(f);
+            ModelLoader.requireObject(spec, at, FRAME_FIELDS);
+            if (spec.has("point") && spec.has("X")) {
+                throw at.error("wrong_type", "expected at most one of \"point\" and \"X\", got both");
+            }
+            JsonNode link = ModelLoader.field(spec, "link", at);
+            double[] point = spec.has("point") ? ModelLoader.vector(spec.get("point"), at.at("point"), 3) : null;
+            double[] X = spec.has("X") ? ModelLoader.matrix4(spec.get("X"), at.at("X")) : null;
+            if (X != null) {
+                Check.rigid(X, at.at("X").toString());
+            }
+            frames.add(frame(robot, link, at.at("link"), point, X));
+        }
+        return frames;
+    }
+
+    private static FrameOnLink frame(Robot robot, JsonNode link, Where where, double[] point, double[] X) {
+        if (link.isTextual()) {
+            String name = link.textValue();
+            try {
+                return point != null ? robot.point(name, point) : X != null ? robot.frame(name, X) : robot.frame(name);
+            } catch (DiffkinException e) {
+                throw where.error(e.code(), e.getMessage());
+            }
+        }
+        if (!link.isIntegralNumber()) {
+            throw where.error("wrong_type", "expected a link name or an integer link index, got "
+                    + ModelLoader.kind(link));
+        }
+        if (!link.canConvertToInt() || link.intValue() < 0 || link.intValue() > robot.chainSize()) {
+            throw where.error("out_of_range", "expected a link index in 0.." + robot.chainSize() + ", got "
+                    + link.asText());
+        }
+        int k = link.intValue();
+        return point != null ? robot.point(k, point) : X != null ? robot.frame(k, X) : robot.frame(k);
     }
 
     private static double[] jointVector(JsonNode node, Where where, int n) {

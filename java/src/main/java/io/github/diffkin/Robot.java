@@ -1,5 +1,6 @@
 package io.github.diffkin;
 
+import java.util.ArrayList;
 import java.util.Arrays;
 import java.util.HashMap;
 import java.util.List;
@@ -15,9 +16,17 @@ import java.util.stream.IntStream;
  * {@link #chainSize()} counts the chain joints, {@link #dof()} the independent ones, which are
  * the entries of {@code q} and the columns of a Jacobian, in chain order.
  *
+ * <p>Its links are named (section 6.7): {@link #linkNames()} names the base and the
+ * {@link #chainSize()} links of {@link #frames}, and a URDF robot also has
+ * {@link #namedFrames()}, the links fixed to them. {@link #frame(String)},
+ * {@link #point(String, double[])} and their siblings name a {@link FrameOnLink}, and
+ * {@link #jacobians} gives the Jacobians and poses of any list of them from one walk of the
+ * chain.
+ *
  * <p>Immutable and thread-safe: share one robot between threads, and give each thread its
- * own {@link Workspace}. With a workspace, {@link #fk}, {@link #frames} and
- * {@link #jacobian} allocate nothing: they write into caller-provided {@code double[]}.
+ * own {@link Workspace}. With a workspace, {@link #fk}, {@link #frames}, {@link #jacobian},
+ * {@link #fkJacobian} and {@link #jacobians} allocate nothing: they write into
+ * caller-provided {@code double[]}.
  *
  * <p>Arrays: a transform is a row-major 4x4 {@code double[16]} ({@code T[4 * i + j]});
  * a Jacobian is a row-major 6 x dof {@code double[6 * dof]} ({@code J[dof * row + joint]}),
@@ -48,18 +57,28 @@ public final class Robot {
     private final double[] offset;
     /** The chain as the walk takes it. */
     private final WalkPlan plan;
+    /** {@code n + 1} names: the base, then each link of {@link #frames}. */
+    private final String[] linkNames;
+    /** The frames fixed to the links (URDF). */
+    private final NamedFrame[] namedFrames;
+    /** The frames of links {@code 1..n}, made on first use; immutable, so a race makes equal lists. */
+    private List<FrameOnLink> linkFrames;
 
     /** A chain with default joint names, no limits and no followers. */
     Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
           double[] T_w_base, double[] T_ee_tool) {
         this(F, types, pitch, linkOffsets, T_w_base, T_ee_tool,
                 IntStream.range(0, types.length).mapToObj(i -> JointInfo.unlimited(defaultName(i)))
-                        .toArray(JointInfo[]::new), "");
+                        .toArray(JointInfo[]::new), "", defaultLinkNames(types.length), new NamedFrame[0]);
     }
 
-    /** {@code joints} are checked, one per chain joint, named. */
+    /**
+     * {@code joints} are checked, one per chain joint, named; link names and named frames are
+     * checked by {@link #withLinks}.
+     */
     private Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
-                  double[] T_w_base, double[] T_ee_tool, JointInfo[] joints, String name) {
+                  double[] T_w_base, double[] T_ee_tool, JointInfo[] joints, String name,
+                  String[] linkNames, NamedFrame[] namedFrames) {
         this.n = types.length;
         this.F = F;
         this.types = types;
@@ -69,6 +88,8 @@ public final class Robot {
         this.T_ee_tool = T_ee_tool;
         this.joints = joints;
         this.name = name;
+        this.linkNames = linkNames;
+        this.namedFrames = namedFrames;
         this.plan = new WalkPlan(F, n, linkOffsets);
         this.variables = IntStream.range(0, n).filter(i -> joints[i].mimic() == null).toArray();
         boolean followers = variables.length < n;
@@ -132,7 +153,7 @@ public final class Robot {
     /**
      * The same robot with names, limits and mimic relations (section 6.5), one entry per chain
      * joint. Followers leave the degrees of freedom: {@link #dof()} counts the independent
-     * joints, in chain order.
+     * joints, in chain order. Its link names and named frames stay.
      *
      * @param info {@link #chainSize()} entries; a null or empty name is {@code joint<i + 1>}
      * @return the robot with that information
@@ -173,7 +194,7 @@ public final class Robot {
             checkMimic(info, i, prefix, id);
             named[i] = new JointInfo(id, j.lower(), j.upper(), j.mimic());
         }
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, named, name);
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, named, name, linkNames, namedFrames);
     }
 
     private void checkMimic(List<JointInfo> info, int i, String prefix, String id) {
@@ -200,7 +221,7 @@ public final class Robot {
 
     /**
      * This robot between a further base and tool: {@code T'(q) = base T(q) tool}; its frames
-     * move with the base.
+     * move with the base, and its link names and named frames stay.
      *
      * @param base row-major 4x4, or null for the identity
      * @param tool row-major 4x4, or null for the identity
@@ -215,15 +236,16 @@ public final class Robot {
         SE3.multiply(B, 0, F, 0, F2, 0);
         SE3.multiply(F, 16 * n, T, 0, F2, 16 * n);
         return new Robot(F2, types, pitch, linkOffsets, SE3.multiply(B, T_w_base, new double[16]),
-                SE3.multiply(T_ee_tool, T, new double[16]), joints, name);
+                SE3.multiply(T_ee_tool, T, new double[16]), joints, name, linkNames, namedFrames);
     }
 
     /**
      * @param name the robot's name, or null for none
-     * @return the same robot with that name
+     * @return the same robot with that name, link names and named frames
      */
     public Robot withName(String name) {
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, name == null ? "" : name);
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, name == null ? "" : name,
+                linkNames, namedFrames);
     }
 
     /** @return the robot's name, {@code ""} when none was given */
@@ -300,7 +322,7 @@ public final class Robot {
      */
     public double[] fk(double[] q, Workspace ws, double[] out) {
         Check.length(out, 16, "fk out");
-        walk(q, ws, null);
+        walk(q, ws, null, null);
         System.arraycopy(ws.T, 0, out, 0, 16);
         return out;
     }
@@ -321,7 +343,7 @@ public final class Robot {
      */
     public double[] frames(double[] q, Workspace ws, double[] out) {
         Check.length(out, 16 * (n + 1), "frames out");
-        walk(q, ws, out);
+        walk(q, ws, out, null);
         return out;
     }
 
@@ -339,14 +361,9 @@ public final class Robot {
      *                          {@code unknown_frame} or {@code unknown_order} for a null frame or order
      */
     public double[] jacobian(double[] q, Frame frame, Order order, Workspace ws, double[] out) {
-        if (frame == null) {
-            throw new DiffkinException("unknown_frame", "frame: expected space, body or hybrid, got null");
-        }
-        if (order == null) {
-            throw new DiffkinException("unknown_order", "order: expected wv or vw, got null");
-        }
+        requireFrameOrder(frame, order);
         Check.length(out, 6 * variables.length, "jacobian out");
-        walk(q, ws, null);
+        walk(q, ws, null, null);
         Jacobian.fill(types, pitch, column, multiplier, variables.length, ws.T, ws.z, ws.o, frame, order, out);
         return out;
     }
@@ -357,6 +374,302 @@ public final class Robot {
      */
     public double[] jacobian(double[] q, Frame frame, Workspace ws, double[] out) {
         return jacobian(q, frame, Order.WV, ws, out);
+    }
+
+    /**
+     * The end-effector pose and one geometric Jacobian from one walk of the chain: what
+     * {@link #fk} and {@link #jacobian(double[], Frame, Order, Workspace, double[])} give, for
+     * the price of one of them.
+     *
+     * @param q     {@link #dof()} joint values
+     * @param frame space, body or hybrid
+     * @param order row order of the twist halves
+     * @param ws    this thread's workspace
+     * @param outT  {@code double[16]}, row-major {@code T_w_e}
+     * @param outJ  {@code double[6 * dof()]}, row-major 6 x dof
+     * @return {@code outJ}
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape},
+     *                          {@code unknown_frame}, {@code unknown_order}
+     */
+    public double[] fkJacobian(double[] q, Frame frame, Order order, Workspace ws, double[] outT, double[] outJ) {
+        requireFrameOrder(frame, order);
+        Check.length(outT, 16, "fkJacobian outT");
+        Check.length(outJ, 6 * variables.length, "fkJacobian outJ");
+        walk(q, ws, null, null);
+        System.arraycopy(ws.T, 0, outT, 0, 16);
+        Jacobian.fill(types, pitch, column, multiplier, variables.length, ws.T, ws.z, ws.o, frame, order, outJ);
+        return outJ;
+    }
+
+    /**
+     * The Jacobians, and the poses, of frames on links (section 6.7), from one walk of the
+     * chain: each joint's world axis and its space column once, each link pose that a frame
+     * needs once, then each frame's columns. The Jacobian of a frame {@code f} on link
+     * {@code k} is that of section 4 with the end effector replaced by {@code f}: chain joint
+     * {@code i} (1-based) contributes its column when {@code i <= k} and nothing otherwise; a
+     * follower adds its column, times its multiplier, to its leader's only when the follower
+     * itself is at {@code i <= k}. A frame on the base ({@code k = 0}) has a zero Jacobian.
+     *
+     * @param q      {@link #dof()} joint values
+     * @param frame  space, body or hybrid, with the reference point and rotation of each
+     *               frame {@code f}
+     * @param order  row order of the twist halves
+     * @param frames the frames, on links {@code 0..chainSize()}, for example
+     *               {@link #linkFrames()} or {@code List.of(frame("panda_hand"), point(3, p))}
+     * @param ws     this thread's workspace
+     * @param outJ   {@code double[frames.size() * 6 * dof()]}: frame {@code f}'s row-major 6 x
+     *               dof Jacobian at {@code outJ[6 dof f ..]}
+     * @param outT   {@code double[16 * frames.size()]} for the poses {@code T_w_f}, row-major,
+     *               at {@code outT[16 f ..]}; or null
+     * @return {@code outJ}
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape} (an
+     *                          output of another length, a null list), {@code wrong_type} (a
+     *                          null frame), {@code out_of_range} (a link outside
+     *                          {@code 0..chainSize()}), {@code unknown_frame},
+     *                          {@code unknown_order}
+     */
+    public double[] jacobians(double[] q, Frame frame, Order order, List<FrameOnLink> frames, Workspace ws,
+                              double[] outJ, double[] outT) {
+        requireFrameOrder(frame, order);
+        if (frames == null) {
+            throw new DiffkinException("wrong_shape", "frames: expected a list of frames on links, got null");
+        }
+        int count = frames.size();
+        Check.length(outJ, count * 6 * variables.length, "jacobians outJ");
+        if (outT != null) {
+            Check.length(outT, 16 * count, "jacobians outT");
+        }
+        if (ws == null) {
+            throw new DiffkinException("wrong_shape", "workspace: expected a workspace, got null");
+        }
+        ws.require(n);
+        ws.requireFrames(n);
+        boolean[] needed = ws.needed;
+        Arrays.fill(needed, 0, n + 1, false);
+        for (int f = 0; f < count; f++) {
+            FrameOnLink on = frames.get(f);
+            if (on == null) {
+                throw new DiffkinException("wrong_type", "frames[" + f + "]: expected a frame on a link, got null");
+            }
+            if (on.link() > n) {
+                throw new DiffkinException("out_of_range", "frames[" + f + "].link: expected a link index in 0.."
+                        + n + ", got " + on.link());
+            }
+            needed[on.link()] = true;
+        }
+        walk(q, ws, ws.links, needed);
+        Jacobian.spaceColumns(types, pitch, ws.z, ws.o, ws.space);
+        Jacobian.frames(column, multiplier, variables.length, ws.links, ws.space, frames, frame, order, outJ, outT,
+                ws.frame);
+        return outJ;
+    }
+
+    /**
+     * {@link #jacobians(double[], Frame, Order, List, Workspace, double[], double[])} of every
+     * link, {@link #linkFrames()}: {@code outJ} holds {@code chainSize()} Jacobians, link
+     * {@code k}'s at {@code outJ[6 dof (k - 1) ..]}, and {@code outT} (or null) the link poses
+     * {@code frames(q)[1..]}.
+     */
+    public double[] jacobians(double[] q, Frame frame, Order order, Workspace ws, double[] outJ, double[] outT) {
+        return jacobians(q, frame, order, linkFrames(), ws, outJ, outT);
+    }
+
+    private static void requireFrameOrder(Frame frame, Order order) {
+        if (frame == null) {
+            throw new DiffkinException("unknown_frame", "frame: expected space, body or hybrid, got null");
+        }
+        if (order == null) {
+            throw new DiffkinException("unknown_order", "order: expected wv or vw, got null");
+        }
+    }
+
+    /**
+     * @return the {@link #chainSize()} + 1 link names (section 6.7): {@code linkNames().get(0)}
+     *         names the base and {@code get(i)} link {@code i}, whose pose is
+     *         {@code frames(q)[i]}; for a URDF robot the base link and the child link of each
+     *         moving joint, for DH and PoE robots {@code base}, {@code link1}, ...
+     */
+    public List<String> linkNames() {
+        return List.of(linkNames);
+    }
+
+    /**
+     * @return the named frames (section 6.7): for a URDF robot every other link that hangs
+     *         from a chain link or the base link through fixed joints only, in the order of
+     *         their links; none for DH and PoE robots
+     */
+    public List<NamedFrame> namedFrames() {
+        return List.of(namedFrames);
+    }
+
+    /**
+     * @return the frames of links {@code 1..chainSize()}, in order, each with
+     *         {@code T_link_frame = I}: the list {@link #jacobians} takes for every link
+     */
+    public List<FrameOnLink> linkFrames() {
+        List<FrameOnLink> frames = linkFrames;
+        if (frames == null) {
+            FrameOnLink[] all = new FrameOnLink[n];
+            for (int k = 1; k <= n; k++) {
+                all[k - 1] = FrameOnLink.of(k);
+            }
+            frames = List.of(all);
+            linkFrames = frames;
+        }
+        return frames;
+    }
+
+    /**
+     * @param name a link name ({@link #linkNames()}) or a named frame ({@link #namedFrames()})
+     * @return that link's frame, or that named frame on its link
+     * @throws DiffkinException {@code not_in_chain} for any other name, listing the names
+     */
+    public FrameOnLink frame(String name) {
+        for (int k = 0; k <= n; k++) {
+            if (linkNames[k].equals(name)) {
+                return FrameOnLink.of(k);
+            }
+        }
+        for (NamedFrame f : namedFrames) {
+            if (f.name().equals(name)) {
+                return f.frame();
+            }
+        }
+        throw new DiffkinException("not_in_chain", "frame " + Names.quote(name)
+                + ": expected a link name or a named frame of this robot; links: " + names(List.of(linkNames))
+                + "; named frames: " + names(namedFrames().stream().map(NamedFrame::name).toList()));
+    }
+
+    /**
+     * @param name a link name or a named frame
+     * @param X    row-major 4x4 {@code double[16]}, rigid: a transform applied after the named one
+     * @return the frame {@code (k, T_link_name X)}
+     * @throws DiffkinException {@code not_in_chain}; {@code wrong_shape}, {@code non_finite}
+     *                          or {@code not_rigid} for {@code X}
+     */
+    public FrameOnLink frame(String name, double[] X) {
+        Check.rigid(X, "X");
+        FrameOnLink named = frame(name);
+        return new FrameOnLink(named.link(), SE3.multiply(named.transform(), X, new double[16]));
+    }
+
+    /**
+     * @param name a link name or a named frame
+     * @param p    3 numbers, a point in the coordinates of that frame
+     * @return the frame at {@code p} with the named frame's axes: {@code (k, T_link_name [[I, p], [0, 1]])}
+     * @throws DiffkinException {@code not_in_chain}; {@code wrong_shape} (not 3 numbers) or
+     *                          {@code non_finite} for {@code p}
+     */
+    public FrameOnLink point(String name, double[] p) {
+        double[] X = translation(p);
+        FrameOnLink named = frame(name);
+        return new FrameOnLink(named.link(), SE3.multiply(named.transform(), X, new double[16]));
+    }
+
+    /**
+     * @param link a link index, {@code 0..chainSize()}: 0 the base, {@code k} link {@code k}
+     * @return that link's frame
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public FrameOnLink frame(int link) {
+        return FrameOnLink.of(linkIndex(link));
+    }
+
+    /**
+     * @param link a link index, {@code 0..chainSize()}
+     * @param X    row-major 4x4 {@code double[16]}, rigid: {@code T_link_frame}
+     * @return the frame {@code (link, X)}
+     * @throws DiffkinException {@code out_of_range}; {@code wrong_shape}, {@code non_finite}
+     *                          or {@code not_rigid} for {@code X}
+     */
+    public FrameOnLink frame(int link, double[] X) {
+        Check.rigid(X, "X");
+        return new FrameOnLink(linkIndex(link), X);
+    }
+
+    /**
+     * @param link a link index, {@code 0..chainSize()}
+     * @param p    3 numbers, a point in the link's frame
+     * @return the frame {@code (link, [[I, p], [0, 1]])}
+     * @throws DiffkinException {@code out_of_range}; {@code wrong_shape} (not 3 numbers) or
+     *                          {@code non_finite} for {@code p}
+     */
+    public FrameOnLink point(int link, double[] p) {
+        double[] X = translation(p);
+        return new FrameOnLink(linkIndex(link), X);
+    }
+
+    private int linkIndex(int link) {
+        if (link < 0 || link > n) {
+            throw new DiffkinException("out_of_range", "link: expected a link index in 0.." + n + ", got " + link);
+        }
+        return link;
+    }
+
+    /** {@code [[I, p], [0, 1]]}, {@code p} checked. */
+    private static double[] translation(double[] p) {
+        if (p == null) {
+            throw new DiffkinException("wrong_shape", "point: expected 3 numbers, got null");
+        }
+        if (p.length != 3) {
+            throw new DiffkinException("wrong_shape", "point: expected 3 numbers, got " + p.length);
+        }
+        for (int i = 0; i < 3; i++) {
+            if (!Double.isFinite(p[i])) {
+                throw new DiffkinException("non_finite", "point[" + i + "]: expected a finite number, got " + p[i]);
+            }
+        }
+        double[] X = SE3.identity(new double[16]);
+        X[3] = p[0];
+        X[7] = p[1];
+        X[11] = p[2];
+        return X;
+    }
+
+    /** A list of names for a message, the first 20 of a longer one. */
+    private static String names(List<String> names) {
+        if (names.isEmpty()) {
+            return "(none)";
+        }
+        int shown = Math.min(names.size(), 20);
+        String listed = String.join(", ", names.subList(0, shown));
+        return shown == names.size() ? listed : listed + ", ... (" + (names.size() - shown) + " more)";
+    }
+
+    /**
+     * The same robot with link names and named frames (section 6.7).
+     *
+     * @param names  {@code chainSize() + 1} names, unique
+     * @param frames named frames on links {@code 0..chainSize()}, their names unique and none a link name
+     * @param prefix before every message
+     * @throws DiffkinException {@code wrong_shape}, {@code duplicate_name}, {@code out_of_range}
+     */
+    Robot withLinks(List<String> names, List<NamedFrame> frames, String prefix) {
+        if (names.size() != n + 1) {
+            throw new DiffkinException("wrong_shape", prefix + "link names: expected " + (n + 1) + " names, got "
+                    + names.size());
+        }
+        Map<String, String> seen = new HashMap<>();
+        List<String> all = new ArrayList<>(names);
+        frames.forEach(f -> all.add(f.name()));
+        for (int i = 0; i < all.size(); i++) {
+            String id = all.get(i);
+            String what = i <= n ? "link " + i : "named frame on link " + frames.get(i - n - 1).link();
+            if (id == null || id.isEmpty()) {
+                throw new DiffkinException("wrong_type", prefix + what + ": expected a name, got " + Names.quote(id));
+            }
+            String before = seen.putIfAbsent(id, what);
+            if (before != null) {
+                throw new DiffkinException("duplicate_name", prefix + what + " (" + Names.quote(id)
+                        + "): the name is already used by " + before);
+            }
+            if (i > n && frames.get(i - n - 1).link() > n) {
+                throw new DiffkinException("out_of_range", prefix + "named frame " + Names.quote(id)
+                        + ": expected a link index in 0.." + n + ", got " + frames.get(i - n - 1).link());
+            }
+        }
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, name,
+                names.toArray(String[]::new), frames.toArray(NamedFrame[]::new));
     }
 
     /**
@@ -422,7 +735,9 @@ public final class Robot {
 
     /**
      * The same robot described as a product of exponentials, with the same names, limits,
-     * mimics and name: equal {@link #fk} and Jacobians; its {@link #frames} are joint frames.
+     * mimics and name: equal {@link #fk} and Jacobians; its {@link #frames} are joint frames,
+     * so its link names are the defaults ({@code base}, {@code link1}, ...) and it has no named
+     * frames (CONVENTIONS 6.7), as in C++ and Python.
      *
      * @param form the form of the description
      * @return {@code fromPoe(screws(form), home(), form, base(), tool())} with this joint information
@@ -444,14 +759,25 @@ public final class Robot {
         return "joint" + (i + 1);
     }
 
+    /** {@code base}, {@code link1}, ..., {@code link<n>}. */
+    private static String[] defaultLinkNames(int n) {
+        String[] names = new String[n + 1];
+        names[0] = "base";
+        for (int i = 1; i <= n; i++) {
+            names[i] = "link" + i;
+        }
+        return names;
+    }
+
     /**
      * Walks the chain in the form of {@link WalkPlan}: leaves {@code T_w_e} in {@code ws.T},
      * each joint's world axis and a point on it in {@code ws.z}, {@code ws.o}, and the link
-     * frames in {@code framesOut} when it is not null. The sines and cosines of all joints are
+     * frames in {@code framesOut} when it is not null (only those marked in {@code needed}
+     * when that is not null). The sines and cosines of all joints are
      * taken first; the pose is kept in locals, and each joint is a step {@code Tx(a) Rx(alpha)}
      * (30 multiply-adds with the joint's motion) or, where the plan keeps one, a rigid product.
      */
-    private void walk(double[] q, Workspace ws, double[] framesOut) {
+    private void walk(double[] q, Workspace ws, double[] framesOut, boolean[] needed) {
         if (ws == null) {
             throw new DiffkinException("wrong_shape", "workspace: expected a workspace, got null");
         }
@@ -529,7 +855,7 @@ public final class Robot {
             if (shift != 0) {
                 t03 += shift * t02; t13 += shift * t12; t23 += shift * t22;
             }
-            if (framesOut != null) {
+            if (framesOut != null && (needed == null || needed[i + 1])) {
                 store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
                 SE3.multiply(ws.T, 0, p.frameOffsets, 16 * i, framesOut, 16 * (i + 1));
             }

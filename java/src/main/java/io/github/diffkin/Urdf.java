@@ -82,7 +82,45 @@ final class Urdf {
         String to = tip == null || tip.isEmpty() ? onlyLeaf(tree.joints(), from) : tip;
         requireLink("base", from, tree.links());
         requireLink("tip", to, tree.links());
-        return build(chain(tree, from, to), tree.joints()).withName(robot.getAttribute("name"));
+        List<Joint> chain = chain(tree, from, to);
+        List<String> links = new ArrayList<>(List.of(from));
+        chain.stream().filter(j -> !j.type().equals("fixed")).forEach(j -> links.add(j.child()));
+        return build(chain, tree.joints()).withName(robot.getAttribute("name"))
+                .withLinks(links, namedFrames(tree, links), source + ": ");
+    }
+
+    /**
+     * The links that hang from a chain link (or the base link) through fixed joints only
+     * (spec/CONVENTIONS.md, section 6.7), each with the product of the fixed origins from that
+     * link: by link, then breadth first, joints in name order.
+     */
+    private List<NamedFrame> namedFrames(Tree tree, List<String> links) {
+        Map<String, List<Joint>> fixedBelow = new HashMap<>();
+        for (Joint j : tree.joints().values()) {
+            if (j.type().equals("fixed")) {
+                fixedBelow.computeIfAbsent(j.parent(), k -> new ArrayList<>()).add(j);
+            }
+        }
+        Set<String> chainLinks = new HashSet<>(links);
+        List<NamedFrame> frames = new ArrayList<>();
+        for (int k = 0; k < links.size(); k++) {
+            Deque<NamedFrame> todo = new ArrayDeque<>();
+            todo.add(new NamedFrame(links.get(k), k, SE3.identity(new double[16])));
+            while (!todo.isEmpty()) {
+                NamedFrame above = todo.poll();
+                for (Joint j : fixedBelow.getOrDefault(above.name(), List.of())) {
+                    if (chainLinks.contains(j.child())) {
+                        continue;
+                    }
+                    double[] T = SE3.multiply(above.transform(), j.origin(), new double[16]);
+                    Check.rigid(T, source + ": frame " + Names.quote(j.child()));
+                    NamedFrame frame = new NamedFrame(j.child(), k, T);
+                    frames.add(frame);
+                    todo.add(frame);
+                }
+            }
+        }
+        return frames;
     }
 
     /** The {@code <link>} and {@code <joint>} children of {@code <robot>}, checked to form a forest. */

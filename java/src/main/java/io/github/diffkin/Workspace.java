@@ -2,7 +2,9 @@ package io.github.diffkin;
 
 /**
  * Scratch buffers for one evaluation of a {@link Robot}: with a workspace the calls
- * {@link Robot#fk}, {@link Robot#frames} and {@link Robot#jacobian} allocate nothing.
+ * {@link Robot#fk}, {@link Robot#frames}, {@link Robot#jacobian}, {@link Robot#fkJacobian}
+ * and {@link Robot#jacobians} allocate nothing ({@code jacobians} grows its buffers on its
+ * first call for a chain, and allocates nothing after that).
  *
  * <p>Not thread-safe: give each thread its own workspace (one per thread, reused across
  * calls and across robots of at most {@link #capacity()} chain joints, mimic followers
@@ -20,6 +22,14 @@ public final class Workspace {
     final double[] angle;
     final double[] s;
     final double[] c;
+    /** The link poses of {@code jacobians}, {@code 16 (chain size + 1)}; grown on use. */
+    double[] links = new double[0];
+    /** Which link poses {@code jacobians} needs, {@code chain size + 1}; grown on use. */
+    boolean[] needed = new boolean[0];
+    /** The space column of each chain joint, {@code 6 * chain size}; grown on use. */
+    double[] space = new double[0];
+    /** One pose of a frame on a link. */
+    final double[] frame = new double[16];
     private final int capacity;
 
     /**
@@ -42,6 +52,15 @@ public final class Workspace {
     /** @return the largest chain size this workspace serves */
     public int capacity() {
         return capacity;
+    }
+
+    /** Grows the buffers of {@code jacobians} to a chain of {@code chainSize} joints. */
+    void requireFrames(int chainSize) {
+        if (links.length < 16 * (chainSize + 1)) {
+            links = new double[16 * (chainSize + 1)];
+            needed = new boolean[chainSize + 1];
+            space = new double[6 * chainSize];
+        }
     }
 
     /** {@code wrong_shape} unless this workspace serves a chain of {@code chainSize} joints. */

@@ -1,16 +1,20 @@
 package io.github.diffkin;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertThrows;
+import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import com.fasterxml.jackson.databind.JsonNode;
 import com.fasterxml.jackson.databind.ObjectMapper;
 import com.fasterxml.jackson.databind.node.ObjectNode;
 import java.nio.file.Files;
 import java.nio.file.Path;
+import java.util.Arrays;
+import java.util.List;
 import org.junit.jupiter.api.Test;
 
-/** The request and response of spec/CONVENTIONS.md, section 11. */
+/** The request and response of spec/CONVENTIONS.md, section 11, frames on links included. */
 class ConformanceTest {
     @Test
     void answersEveryConfiguration() throws Exception {
@@ -58,5 +62,96 @@ class ConformanceTest {
         double[] q = {0.1, -0.5, 0.9, 0.2, -0.3, 0.4};
         Fixtures.assertClose(robot.jacobian(q, Frame.BODY, robot.newWorkspace(), new double[36]),
                 Fixtures.rowMajor(result.get("J_body")), 6, 0, "J_body");
+    }
+
+    @Test
+    void answersFramesOnLinks() throws Exception {
+        String model = Files.readString(Fixtures.repo().resolve("models/planar2r.json"));
+        String X = "[[0, -1, 0, 0.5], [1, 0, 0, 0], [0, 0, 1, 0.25], [0, 0, 0, 1]]";
+        JsonNode response = Conformance.respond("{\"model\": " + model + ", \"q\": [[0.5, -0.3], [1, 2]], \"frames\": "
+                + "[{\"link\": \"link1\"}, {\"link\": 2, \"point\": [0.1, 0.2, 0]}, {\"link\": \"base\", \"X\": " + X + "}]}");
+        assertEquals(2, response.get("results").size());
+        JsonNode frames = response.get("results").get(0).get("frames");
+        assertEquals(3, frames.size());
+        double q1 = 0.5, q2 = -0.3, c1 = Math.cos(q1), s1 = Math.sin(q1);
+        double c12 = Math.cos(q1 + q2), s12 = Math.sin(q1 + q2);
+        double x1 = c1, y1 = s1, px = x1 + 0.8 * c12 + 0.1 * c12 - 0.2 * s12, py = y1 + 0.8 * s12 + 0.1 * s12 + 0.2 * c12;
+        // Rows w_x, w_y, w_z, v_x, v_y, v_z: link 1's frame, then the point on link 2, by hand.
+        Fixtures.assertClose(new double[] {0, 0, 0, 0, 1, 0, -y1, 0, x1, 0, 0, 0},
+                Fixtures.rowMajor(frames.get(0).get("J_hybrid")), 2, 1e-12, "link1 J_hybrid");
+        Fixtures.assertClose(new double[] {0, 0, 0, 0, 1, 1, -py, -(py - y1), px, px - x1, 0, 0},
+                Fixtures.rowMajor(frames.get(1).get("J_hybrid")), 2, 1e-12, "point on link 2 J_hybrid");
+        Fixtures.assertClose(new double[] {0, 0, 0, 0, 1, 1, 0, y1, 0, -x1, 0, 0},
+                Fixtures.rowMajor(frames.get(1).get("J_space")), 2, 1e-12, "point on link 2 J_space");
+        Fixtures.assertClose(new double[] {px, py, 0}, Arrays.stream(new int[] {3, 7, 11})
+                .mapToDouble(i -> Fixtures.rowMajor(frames.get(1).get("T"))[i]).toArray(), 1, 1e-12, "the point");
+        Fixtures.assertClose(new double[12], Fixtures.rowMajor(frames.get(2).get("J_body")), 2, 0, "the base's J");
+        Fixtures.assertClose(Fixtures.rowMajor(new ObjectMapper().readTree(X)), Fixtures.rowMajor(frames.get(2).get("T")),
+                4, 0, "the base's T");
+        assertFalse(Conformance.respond("{\"model\": " + model + ", \"q\": [[0, 0]]}").get("results").get(0).has("frames"),
+                "no frames asked, none answered");
+        assertEquals(0, Conformance.respond("{\"model\": " + model + ", \"q\": [[0, 0]], \"frames\": []}")
+                .get("results").get(0).get("frames").size());
+    }
+
+    @Test
+    void answersNamedFramesOfAUrdf() throws Exception {
+        Path panda = Fixtures.repo().resolve("spec/vectors/urdf/panda.urdf");
+        ObjectMapper json = new ObjectMapper();
+        ObjectNode request = json.createObjectNode();
+        request.putObject("model").putObject("urdf").put("path", panda.toString()).put("base", "panda_link0")
+                .put("tip", "panda_link8");
+        double[] q = {0.1, -0.7, 0.4, -2.0, 0.3, 1.6, -0.5};
+        Arrays.stream(q).forEach(request.putArray("q").addArray()::add);
+        request.putArray("frames").add(json.createObjectNode().put("link", "panda_hand"))
+                .add(json.createObjectNode().put("link", "panda_hand").set("point", json.readTree("[0, 0, 0.1]")))
+                .add(json.createObjectNode().put("link", 4));
+        JsonNode frames = Conformance.respond(json.writeValueAsString(request)).get("results").get(0).get("frames");
+        Robot robot = ModelLoader.load(panda, "panda_link0", "panda_link8");
+        List<FrameOnLink> expected = List.of(robot.frame("panda_hand"),
+                robot.point("panda_hand", new double[] {0, 0, 0.1}), robot.frame(4));
+        String[] names = {"J_space", "J_body", "J_hybrid"};
+        Frame[] kinds = {Frame.SPACE, Frame.BODY, Frame.HYBRID};
+        for (int k = 0; k < 3; k++) {
+            double[][] J = FramesTest.evaluate(robot, q, kinds[k], Order.WV, expected);
+            for (int f = 0; f < 3; f++) {
+                Fixtures.assertClose(Arrays.copyOfRange(J[0], 42 * f, 42 * f + 42), Fixtures.rowMajor(frames.get(f).get(names[k])),
+                        7, 0, "frame " + f + " " + names[k]);
+                Fixtures.assertClose(Arrays.copyOfRange(J[1], 16 * f, 16 * f + 16), Fixtures.rowMajor(frames.get(f).get("T")),
+                        4, 0, "frame " + f + " T");
+            }
+        }
+    }
+
+    @Test
+    void refusesBadFrameSpecs() throws Exception {
+        String model = Files.readString(Fixtures.repo().resolve("models/planar2r.json"));
+        String I = "[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]";
+        String[][] cases = {
+            {"unknown_field", "[{\"link\": 1, \"pt\": [0, 0, 0]}]", "request: frames[0]: unknown field \"pt\""},
+            {"missing_field", "[{\"point\": [0, 0, 0]}]", "request: frames[0]: expected a field \"link\""},
+            {"wrong_type", "{\"link\": 1}", "request: frames: expected an array, got an object"},
+            {"wrong_type", "[\"link1\"]", "request: frames[0]: expected an object, got a string"},
+            {"wrong_type", "[{\"link\": true}]", "request: frames[0].link: expected a link name or an integer link index, got a boolean"},
+            {"wrong_type", "[{\"link\": 1.5}]", "request: frames[0].link: expected a link name or an integer link index, got a number 1.5"},
+            {"wrong_type", "[{\"link\": 1, \"point\": \"up\"}]", "request: frames[0].point: expected an array"},
+            {"wrong_type", "[{\"link\": 1, \"point\": [0, \"a\", 0]}]", "request: frames[0].point[1]: expected a number"},
+            {"wrong_type", "[{\"link\": 1, \"point\": [0, 0, 0], \"X\": " + I + "}]", "request: frames[0]: expected at most one of"},
+            {"not_in_chain", "[{\"link\": 1}, {\"link\": \"link9\"}]", "request: frames[1].link: frame \"link9\""},
+            {"out_of_range", "[{\"link\": 3}]", "request: frames[0].link: expected a link index in 0..2, got 3"},
+            {"out_of_range", "[{\"link\": -1}]", "got -1"},
+            {"out_of_range", "[{\"link\": 100000000000000000000}]", "got 100000000000000000000"},
+            {"wrong_shape", "[{\"link\": 1, \"point\": [0, 0]}]", "request: frames[0].point: expected 3 numbers, got 2"},
+            {"wrong_shape", "[{\"link\": 1, \"X\": [[1, 0, 0, 0]]}]", "request: frames[0].X: expected a 4x4 matrix (4 rows), got 1 rows"},
+            {"non_finite", "[{\"link\": 1, \"point\": [0, 1e999, 0]}]", "request: frames[0].point[1]: expected a finite number"},
+            {"not_rigid", "[{\"link\": \"link2\", \"X\": [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}]",
+                "request: frames[0].X: expected a rigid transform"},
+        };
+        for (String[] c : cases) {
+            DiffkinException e = assertThrows(DiffkinException.class,
+                    () -> Conformance.respond("{\"model\": " + model + ", \"q\": [[0, 0]], \"frames\": " + c[1] + "}"), c[1]);
+            assertEquals(c[0], e.code(), c[1] + ": " + e.getMessage());
+            assertTrue(e.getMessage().contains(c[2]), c[1] + ": the message names " + c[2] + ", got " + e.getMessage());
+        }
     }
 }

@@ -4,6 +4,8 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.nio.file.Path;
+import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.List;
 import org.junit.jupiter.api.Test;
 
@@ -43,5 +45,39 @@ class ReadmeExampleTest {
         assertEquals(-2.8973, limits[0][0]);
         assertEquals(panda.jointInfo(), ModelLoader.loadJson(model, "panda.json").jointInfo());
         assertTrue(urdf.contains("<link name=\"tool0\"/>"), urdf);
+    }
+
+    @Test
+    void wholeBody() {
+        Path urdfFile = Fixtures.repo().resolve("spec/vectors/urdf/panda.urdf");
+        double[] q = {0.1, -0.7, 0.4, -2.0, 0.3, 1.6, -0.5};
+        // --- README whole-body example begins
+        Robot panda = ModelLoader.load(urdfFile, "panda_link0", "panda_link8");
+        List<String> links = panda.linkNames();      // "panda_link0" (the base), ..., "panda_link7"
+        List<FrameOnLink> frames = new ArrayList<>(panda.linkFrames());   // links 1..7
+        frames.add(panda.point("panda_hand", new double[] {0, 0, 0.1}));  // 10 cm along the hand's z
+        int n = panda.dof();
+        double[] J = new double[frames.size() * 6 * n];  // frame f's 6 x n Jacobian at J[6 n f ..]
+        double[] T = new double[frames.size() * 16];     // frame f's pose at T[16 f ..]
+        Workspace ws = panda.newWorkspace();
+
+        panda.jacobians(q, Frame.HYBRID, Order.WV, frames, ws, J, T);   // one walk of the chain
+        double vz_point_joint2 = J[6 * n * 7 + n * (Twist.LINEAR + 2) + 1];  // the point's v_z, joint 2
+        // --- README whole-body example ends
+        assertEquals("panda_link7", links.get(7));
+        double[] tool = new double[16];
+        tool[0] = 1; tool[5] = 1; tool[10] = 1; tool[15] = 1; tool[11] = 0.1;
+        Robot toHand = ModelLoader.load(urdfFile, "panda_link0", "panda_hand").withBaseTool(null, tool);
+        double[] expected = toHand.jacobian(q, Frame.HYBRID, toHand.newWorkspace(), new double[6 * n]);
+        assertEquals(expected[n * (Twist.LINEAR + 2) + 1], vz_point_joint2, 1e-12, "the chain to the hand, 10 cm on");
+        for (int k = 1; k <= 7; k++) {
+            for (int row = 0; row < 6; row++) {
+                for (int c = k; c < n; c++) {
+                    assertEquals(0.0, J[6 * n * (k - 1) + n * row + c], "link " + k + " moves with joints 1.." + k + " only");
+                }
+            }
+        }
+        double[] poses = panda.frames(q, ws, new double[16 * 8]);
+        Fixtures.assertClose(Arrays.copyOfRange(poses, 16, 128), Arrays.copyOfRange(T, 0, 112), 4, 1e-12, "link poses");
     }
 }
