@@ -17,6 +17,13 @@ classdef Robot
     %     T_w_e = robot.fk(q)                        4-by-4, or 4-by-4-by-N
     %     J = robot.jacobian(q, frame, order)        6-by-Dof, or 6-by-Dof-by-N
     %     poses = robot.frames(q)                    4-by-4-by-(ChainSize + 1)
+    %     [J, T_w_f] = robot.jacobians(q, frame, order, frames)   6-by-Dof-by-count, and poses
+    %     f = robot.frameOnLink(link, 'Point', p)    a frame on a link, for jacobians
+    %
+    %   jacobians gives the Jacobians of every link frame (by default) or of frames and points
+    %   on links, named by LinkNames and NamedFrames or by link index, from one walk
+    %   (spec/CONVENTIONS.md section 6.7); [J, T_w_e] = robot.jacobian(q) gives the
+    %   end-effector pose with its Jacobian.
     %
     %   frame is 'space' (default), 'body' or 'hybrid' (MATLAB's geometricJacobian); order is
     %   'wv' (default, rows [omega; v]) or 'vw'. Errors are MATLAB errors whose identifier is
@@ -36,6 +43,14 @@ classdef Robot
         Tool = eye(4)    % the end effector in the last frame of the description
         JointTypes = {}  % 1-by-ChainSize: 'revolute', 'prismatic' or 'screw'
         Pitches = []     % 1-by-ChainSize pitch (m/rad), 0 unless 'screw'
+        % 1-by-(ChainSize + 1) names of the base and the links, one per pose of frames(q):
+        % LinkNames{i + 1} names link i (spec/CONVENTIONS.md section 6.7). URDF: the base link
+        % and the child link of each moving joint; DH and PoE: 'base', 'link1', 'link2', ...
+        LinkNames = {}
+        % 1-by-K struct array of the URDF links fixed to a chain link (or the base link)
+        % through fixed joints only: name, link (the index k of the link it hangs from,
+        % 0 .. ChainSize) and T_link_frame (4-by-4). Empty for DH and PoE robots.
+        NamedFrames = struct('name', cell(1, 0), 'link', [], 'T_link_frame', [])
         Backend = 'm'    % 'compiled' or 'm'
     end
 
@@ -64,6 +79,8 @@ classdef Robot
             obj.Tool = spec.tool;
             obj.JointTypes = spec.types;
             obj.Pitches = spec.pitch;
+            obj.LinkNames = spec.linkNames;
+            obj.NamedFrames = spec.namedFrames;
             obj.Hot = struct('id', 0, 'chain', chain, 'names', {obj.JointNames});
             obj = obj.withBackend(backend);
         end
@@ -164,6 +181,86 @@ classdef Robot
             if ~all(isfinite(poses(:)))
                 diffkin.internal.raise('non_finite', 'frames: the result overflows a double');
             end
+        end
+
+        function [J, T_w_f] = jacobians(obj, q, frame, order, frames)
+            % JACOBIANS  The Jacobians and poses of several frames on links, from one walk.
+            %
+            %   [J, T_w_f] = robot.jacobians(q, frame, order, frames): J is 6-by-Dof-by-count,
+            %   J(:, :, f) the Jacobian of frames' f-th frame, and T_w_f 4-by-4-by-count its
+            %   world pose; for an N-by-Dof q, 6-by-Dof-by-count-by-N and 4-by-4-by-count-by-N
+            %   (J(:, :, f, k): frame f at configuration k). frame ('space', default, 'body',
+            %   'hybrid') and order ('wv', default, or 'vw') as in robot.jacobian, with the
+            %   end effector replaced by each frame: the body and hybrid Jacobians refer to the
+            %   frame's origin, the body one to its axes. Frame f on link k moves with the
+            %   chain joints i <= k only: the columns of the others are zero (a follower's
+            %   adds to its leader's only when it is itself at i <= k), and a frame on the base
+            %   (k = 0) has a zero Jacobian (spec/CONVENTIONS.md section 6.7).
+            %
+            %   frames: [] or absent for the link frames 1 .. ChainSize (in that order); a
+            %   vector of link indices (0 .. ChainSize); a name of LinkNames or NamedFrames; a
+            %   struct array of robot.frameOnLink values (fields link and T_link_frame); or a
+            %   cell array of any of these, one frame each. One walk of the chain serves all
+            %   frames (and all configurations): each joint's axis and point, and each link's
+            %   pose, are formed once. In M code on both backends (diffkin.chain.jacobians).
+            %
+            %   Errors: those of robot.frameOnLink for each frame (diffkin:not_in_chain,
+            %   diffkin:out_of_range, diffkin:wrong_shape, diffkin:non_finite,
+            %   diffkin:not_rigid, diffkin:wrong_type), diffkin:unknown_frame,
+            %   diffkin:unknown_order, diffkin:q_shape.
+            if nargin < 3
+                frame = 'space';
+            end
+            if nargin < 4
+                order = 'wv';
+            end
+            if nargin < 5
+                frames = [];
+            end
+            frame = diffkin.internal.textArg(frame, 'frame');
+            order = diffkin.internal.textArg(order, 'order');
+            [links, T_link_frame] = obj.framesOnLinks(frames, 'jacobians: frames');
+            hot = obj.Hot;
+            q = diffkin.internal.checkQ(q, hot.chain.dof, hot.names);
+            [J, T_w_f] = diffkin.chain.jacobians(hot.chain, q, frame, order, links, T_link_frame);
+            if ~all(isfinite(J(:))) || ~all(isfinite(T_w_f(:)))  % finite input overflows only near 1e308
+                diffkin.internal.raise('non_finite', 'jacobians: the result overflows a double');
+            end
+        end
+
+        function f = frameOnLink(obj, link, varargin)
+            % FRAMEONLINK  A frame fixed on a link of this robot, for robot.jacobians.
+            %
+            %   f = robot.frameOnLink(link): link is a name of LinkNames or of NamedFrames,
+            %   or a link index k in 0 .. ChainSize (0 the base, i the link after chain
+            %   joint i: the frame of frames(q)(:, :, k + 1)).
+            %   f = robot.frameOnLink(link, 'Point', p): the point p (3 numbers, m, in that
+            %   frame's coordinates), with that frame's axes: [I p; 0 0 0 1] after it.
+            %   f = robot.frameOnLink(link, 'X', X): the rigid 4-by-4 X after it.
+            %   f is a struct with name (the link's or named frame's), link (k) and
+            %   T_link_frame (4-by-4): T_w_f(q) = frames(q)(:, :, k + 1) * T_link_frame
+            %   (spec/CONVENTIONS.md section 6.7).
+            %
+            %   Errors: diffkin:not_in_chain (a name that is neither a link nor a named frame;
+            %   the message lists the names), diffkin:out_of_range (an index outside
+            %   0 .. ChainSize, or not a whole number), diffkin:wrong_shape (a point that is
+            %   not 3 numbers, an X that is not 4-by-4), diffkin:non_finite,
+            %   diffkin:not_rigid (X), diffkin:wrong_type (a link that is neither text nor a
+            %   number, Point and X both given), diffkin:unknown_field (another option).
+            options = diffkin.Robot.options(varargin, struct('Point', [], 'X', []), 'frameOnLink');
+            [k, T_link_frame, name] = obj.linkOf(link, 'frameOnLink: link');
+            hasPoint = ~isequal(options.Point, []);
+            hasX = ~isequal(options.X, []);
+            if hasPoint && hasX
+                diffkin.internal.raise('wrong_type', ['frameOnLink: expected at most one of ''Point'' and ', ...
+                                                      '''X'', got both']);
+            end
+            if hasPoint
+                T_link_frame = T_link_frame * diffkin.Robot.pointFrame(options.Point, 'frameOnLink: Point');
+            elseif hasX
+                T_link_frame = T_link_frame * diffkin.internal.checkRigid(options.X, 'frameOnLink: X');
+            end
+            f = struct('name', name, 'link', k, 'T_link_frame', T_link_frame);
         end
 
         function S = screws(obj, form)
@@ -386,6 +483,89 @@ classdef Robot
             for i = 2:size(F, 3)
                 W(:, :, i) = W(:, :, i - 1) * F(:, :, i);
             end
+        end
+
+        function [links, T_link_frame] = framesOnLinks(obj, frames, where)
+            % The link indices (1-by-count) and T_link_frame (4-by-4-by-count) of the frames
+            % that robot.jacobians takes, each checked as robot.frameOnLink checks it.
+            if isempty(frames) && isnumeric(frames)
+                links = 1:obj.ChainSize;
+                T_link_frame = repmat(eye(4), [1, 1, obj.ChainSize]);
+                return
+            end
+            if ischar(frames) || (isa(frames, 'string') && isscalar(frames))
+                frames = {frames};
+            elseif isnumeric(frames) || isstruct(frames) || isa(frames, 'string')
+                frames = num2cell(frames);
+            elseif ~iscell(frames)
+                diffkin.internal.raise('wrong_type', sprintf(['%s: expected link indices, a name, frameOnLink ', ...
+                                                              'values or a cell array of them, got %s'], where, ...
+                                                             diffkin.internal.describe(frames)));
+            end
+            count = numel(frames);
+            links = zeros(1, count);
+            T_link_frame = zeros(4, 4, count);
+            for f = 1:count
+                at = sprintf('%s{%d}', where, f);
+                entry = frames{f};
+                if isstruct(entry) && isscalar(entry)
+                    for key = {'link', 'T_link_frame'}
+                        if ~isfield(entry, key{1})
+                            message = sprintf('%s: expected a field "%s" (a frameOnLink value), got none', ...
+                                              at, key{1});
+                            diffkin.internal.raise('missing_field', message);
+                        end
+                    end
+                    if ~isnumeric(entry.link)
+                        diffkin.internal.raise('wrong_type', sprintf('%s.link: expected a link index, got %s', at, ...
+                                                                     diffkin.internal.describe(entry.link)));
+                    end
+                    links(f) = obj.linkOf(entry.link, [at, '.link']);
+                    T_link_frame(:, :, f) = diffkin.internal.checkRigid(entry.T_link_frame, [at, '.T_link_frame']);
+                else
+                    [links(f), T_link_frame(:, :, f)] = obj.linkOf(entry, at);
+                end
+            end
+        end
+
+        function [k, T_link_frame, name] = linkOf(obj, link, where)
+            % The link index, T_link_frame and name of a link name, a named frame's name or a
+            % link index.
+            if ischar(link) || (isa(link, 'string') && isscalar(link))
+                name = diffkin.internal.textArg(link, where);
+                k = find(strcmp(obj.LinkNames, name), 1) - 1;
+                if ~isempty(k)
+                    T_link_frame = eye(4);
+                    return
+                end
+                named = obj.NamedFrames;
+                at = find(strcmp({named.name}, name), 1);
+                if isempty(at)
+                    names = [obj.LinkNames, {named.name}];
+                    diffkin.internal.raise('not_in_chain', sprintf(['%s: "%s" is not a link or named frame of ', ...
+                                                                    'this robot; it has %s'], where, name, ...
+                                                                   strjoin(names, ', ')));
+                end
+                k = named(at).link;
+                T_link_frame = named(at).T_link_frame;
+                return
+            end
+            if ~(isnumeric(link) && isreal(link)) || ~isscalar(link)
+                diffkin.internal.raise('wrong_type', sprintf(['%s: expected a link name or a link index in ', ...
+                                                              '0 .. %d, got %s'], where, obj.ChainSize, ...
+                                                             diffkin.internal.describe(link)));
+            end
+            k = double(link);
+            if ~isfinite(k)
+                diffkin.internal.raise('non_finite', sprintf('%s: expected a link index in 0 .. %d, got %g', where, ...
+                                                             obj.ChainSize, k));
+            end
+            if k < 0 || k > obj.ChainSize || k ~= round(k)
+                diffkin.internal.raise('out_of_range', sprintf(['%s: expected a link index in 0 .. %d (0 the ', ...
+                                                                'base), got %.15g'], where, obj.ChainSize, k));
+            end
+            T_link_frame = eye(4);
+            name = obj.LinkNames{k + 1};
         end
 
         function chain = mexChain(obj)
@@ -643,6 +823,20 @@ classdef Robot
                 here = fileparts(mfilename('fullpath'));  % matlab/+diffkin
                 folder = fullfile(fileparts(fileparts(here)), 'models');
             end
+        end
+
+        function T = pointFrame(p, where)
+            % [I p; 0 0 0 1] of a point given as 3 finite numbers.
+            if ~(isnumeric(p) || islogical(p)) || ~isreal(p)
+                diffkin.internal.raise('wrong_type', sprintf('%s: expected 3 numbers, got %s', where, ...
+                                                             diffkin.internal.describe(p)));
+            end
+            if ~isvector(p) || numel(p) ~= 3
+                diffkin.internal.raise('wrong_shape', sprintf('%s: expected 3 numbers (a point), got %s', where, ...
+                                                              diffkin.internal.describe(p)));
+            end
+            p = reshape(diffkin.internal.checkMatrix(reshape(p, 1, 3), [1, 3], where), 3, 1);
+            T = [eye(3), p; 0, 0, 0, 1];
         end
 
         function id = choice(id, ids, code, where)

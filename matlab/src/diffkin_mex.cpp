@@ -10,7 +10,7 @@
 //   [J, T] = diffkin_mex('jacobian', id, q, frame, order [, keeper])
 //                                                  (keeper, ignored: what keeps id registered
 //                                                  in the handles of robot.jacobianFunction)
-//   chain = diffkin_mex('urdf', text, base, tip, source)
+//   chain = diffkin_mex('urdf', text, base, tip, source)   with link_names and named_frames
 //   n = diffkin_mex('count')                       how many robots it holds (for the tests)
 //
 // Errors are MATLAB errors 'diffkin:<code>' with the codes of section 9; an id that this
@@ -302,9 +302,23 @@ mxArray* strings(const std::vector<std::string>& values) {
   return out;
 }
 
+/// The named frames of a robot as a 1-by-K struct array: name, link (0 the base, i link i)
+/// and T_link_frame (4x4), as diffkin.Robot's NamedFrames holds them.
+mxArray* named_frames(const std::vector<diffkin::NamedFrame>& frames) {
+  const char* fields[] = {"name", "link", "T_link_frame"};
+  mxArray* out = mxCreateStructMatrix(1, frames.size(), 3, fields);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    mxSetField(out, f, "name", mxCreateString(frames[f].name.c_str()));
+    mxSetField(out, f, "link", mxCreateDoubleScalar(frames[f].link));
+    mxSetField(out, f, "T_link_frame", pose_out(frames[f].T_link_frame.matrix()));
+  }
+  return out;
+}
+
 /// The chain of a URDF between two links, for diffkin.internal.readUrdf: the fixed
 /// transforms F_i from the joint frames at home, the link offsets L_i from frames(q = 0),
-/// and the joints' types, pitches, names, limits and mimics.
+/// the joints' types, pitches, names, limits and mimics, the link names (chain_size + 1) and
+/// the named frames (spec/CONVENTIONS.md section 6.7).
 void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   if (nrhs != 5) fail("wrong_shape", "urdf: expected (text, base, tip, source)");
   const diffkin::Robot robot = diffkin::urdf::from_urdf(text(prhs[1], "urdf text"), text(prhs[2], "base"),
@@ -345,8 +359,9 @@ void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
     multiplier.push_back(info[i].mimic ? info[i].mimic->multiplier : 1.0);
     offset.push_back(info[i].mimic ? info[i].mimic->offset : 0.0);
   }
-  const char* fields[] = {"F", "L", "types", "pitch", "names", "lower", "upper", "leader", "multiplier", "offset", "name"};
-  plhs[0] = mxCreateStructMatrix(1, 1, 11, fields);
+  const char* fields[] = {"F",      "L",          "types",  "pitch", "names",      "lower",       "upper",
+                          "leader", "multiplier", "offset", "name",  "link_names", "named_frames"};
+  plhs[0] = mxCreateStructMatrix(1, 1, 13, fields);
   mxSetField(plhs[0], 0, "F", F);
   mxSetField(plhs[0], 0, "L", L);
   mxSetField(plhs[0], 0, "types", strings(types));
@@ -358,6 +373,8 @@ void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   mxSetField(plhs[0], 0, "multiplier", row(multiplier));
   mxSetField(plhs[0], 0, "offset", row(offset));
   mxSetField(plhs[0], 0, "name", mxCreateString(robot.name().c_str()));
+  mxSetField(plhs[0], 0, "link_names", strings(robot.link_names()));
+  mxSetField(plhs[0], 0, "named_frames", named_frames(robot.named_frames()));
   (void)nlhs;
 }
 

@@ -5,7 +5,11 @@ function diffkin_conformance(mode)
     %                                  standard input, writes the results (T, J_space, J_body,
     %                                  J_hybrid per configuration, order wv) or
     %                                  {"error": {"code", "message"}} on standard output, and
-    %                                  exits with status 0 or 1;
+    %                                  exits with status 0 or 1; a request with "frames"
+    %                                  ([{"link": name or index, "point": [3] or "X": 4x4}])
+    %                                  has each result hold "frames", the pose and the three
+    %                                  Jacobians of every frame asked for, in its order
+    %                                  (robot.jacobians; spec/CONVENTIONS.md sections 6.7, 11);
     %   diffkin_conformance('--lines') answers every input line, a JSON string whose value is a
     %                                  request's text, with one line {"status", "response"}.
     %
@@ -59,6 +63,11 @@ function out = results(text)
     if ~isstruct(request)
         diffkin.internal.raise('wrong_type', '<stdin>: expected a request object');
     end
+    unknown = find(~ismember(request.keys, {'model', 'q', 'frames'}), 1);
+    if ~isempty(unknown)
+        diffkin.internal.raise('unknown_field', sprintf(['<stdin>: unknown field "%s"; expected only ', ...
+                                                         'model, q and frames'], request.keys{unknown}));
+    end
     fields = {'model', 'q'};
     values = cell(1, 2);
     for k = 1:2
@@ -69,6 +78,11 @@ function out = results(text)
         values{k} = request.values{at};
     end
     robot = diffkin.Robot.fromModel(values{1}, '<stdin> model').withBackend('m');
+    at = find(strcmp(request.keys, 'frames'), 1);
+    hasFrames = ~isempty(at);
+    if hasFrames
+        frames = framesOf(request.values{at}, robot);
+    end
     qs = values{2};
     if ~iscell(qs)
         diffkin.internal.raise('q_shape', '<stdin>: q: expected a list of joint-value lists');
@@ -78,6 +92,122 @@ function out = results(text)
         q = jointValues(qs{k}, robot.Dof, k);
         out{k} = struct('T', robot.fk(q), 'J_space', robot.jacobian(q, 'space'), ...
                         'J_body', robot.jacobian(q, 'body'), 'J_hybrid', robot.jacobian(q, 'hybrid'));
+        if hasFrames
+            out{k}.frames = frameResults(robot, q, frames);
+        end
+    end
+end
+
+function entries = frameResults(robot, q, frames)
+    % The pose and the three Jacobians of each frame, from robot.jacobians.
+    [J_space, T] = robot.jacobians(q, 'space', 'wv', frames);
+    J_body = robot.jacobians(q, 'body', 'wv', frames);
+    J_hybrid = robot.jacobians(q, 'hybrid', 'wv', frames);
+    entries = cell(1, numel(frames));
+    for f = 1:numel(frames)
+        entries{f} = struct('T', T(:, :, f), 'J_space', J_space(:, :, f), 'J_body', J_body(:, :, f), ...
+                            'J_hybrid', J_hybrid(:, :, f));
+    end
+end
+
+function frames = framesOf(node, robot)
+    % The request's frames as robot.frameOnLink values: each {"link": name or index} with at
+    % most one of "point" (3 numbers) and "X" (4x4, rigid).
+    if ~iscell(node)
+        diffkin.internal.raise('wrong_type', ['<stdin>: frames: expected an array of frame objects, got ', ...
+                                              kind(node)]);
+    end
+    frames = cell(1, numel(node));
+    for f = 1:numel(node)
+        where = sprintf('<stdin>: frames[%d]', f - 1);
+        spec = node{f};
+        if ~isstruct(spec)
+            diffkin.internal.raise('wrong_type', sprintf('%s: expected a frame object, got %s', where, kind(spec)));
+        end
+        unknown = find(~ismember(spec.keys, {'link', 'point', 'X'}), 1);
+        if ~isempty(unknown)
+            diffkin.internal.raise('unknown_field', sprintf('%s: unknown field "%s"; expected only link, point, X', ...
+                                                            where, spec.keys{unknown}));
+        end
+        at = find(strcmp(spec.keys, 'link'), 1);
+        if isempty(at)
+            diffkin.internal.raise('missing_field', sprintf('%s: link: required field is missing', where));
+        end
+        link = spec.values{at};
+        if ~ischar(link) && ~(isnumeric(link) && isscalar(link))
+            diffkin.internal.raise('wrong_type', sprintf('%s.link: expected a link name or index, got %s', where, ...
+                                                         kind(link)));
+        end
+        args = {};
+        hasPoint = any(strcmp(spec.keys, 'point'));
+        hasX = any(strcmp(spec.keys, 'X'));
+        if hasPoint && hasX
+            diffkin.internal.raise('wrong_type', sprintf('%s: expected at most one of point and X, got both', where));
+        end
+        if hasPoint
+            args = {'Point', numbers(spec.values{strcmp(spec.keys, 'point')}, 3, [where, '.point'])};
+        elseif hasX
+            rows = spec.values{strcmp(spec.keys, 'X')};
+            if ~iscell(rows)
+                diffkin.internal.raise('wrong_type', sprintf('%s.X: expected a 4x4 matrix (4 rows), got %s', where, ...
+                                                             kind(rows)));
+            end
+            if numel(rows) ~= 4
+                diffkin.internal.raise('wrong_shape', sprintf('%s.X: expected a 4x4 matrix (4 rows), got %d rows', ...
+                                                              where, numel(rows)));
+            end
+            X = zeros(4);
+            for r = 1:4
+                X(r, :) = numbers(rows{r}, 4, sprintf('%s.X[%d]', where, r - 1));
+            end
+            args = {'X', X};
+        end
+        try
+            frames{f} = robot.frameOnLink(link, args{:});
+        catch err
+            if ~strncmp(err.identifier, 'diffkin:', 8)
+                rethrow(err);
+            end
+            error(err.identifier, '%s.%s', where, regexprep(err.message, '^frameOnLink: ', ''));
+        end
+    end
+end
+
+function x = numbers(node, n, where)
+    % A JSON array of n finite numbers, as a row.
+    if ~iscell(node)
+        diffkin.internal.raise('wrong_type', sprintf('%s: expected %d numbers, got %s', where, n, kind(node)));
+    end
+    if numel(node) ~= n
+        diffkin.internal.raise('wrong_shape', sprintf('%s: expected %d numbers, got %d', where, n, numel(node)));
+    end
+    bad = find(~cellfun(@(v) isnumeric(v) && isscalar(v), node), 1);
+    if ~isempty(bad)
+        diffkin.internal.raise('wrong_type', sprintf('%s[%d]: expected a number, got %s', where, bad - 1, ...
+                                                     kind(node{bad})));
+    end
+    x = cell2mat(node);
+    bad = find(~isfinite(x), 1);
+    if ~isempty(bad)
+        diffkin.internal.raise('non_finite', sprintf(['%s[%d]: expected a finite number, got one that ', ...
+                                                      'overflows a double'], where, bad - 1));
+    end
+end
+
+function s = kind(node)
+    % The JSON type of a parsed value, for messages.
+    if isstruct(node)
+        s = 'an object';
+    elseif iscell(node)
+        s = 'an array';
+    elseif ischar(node)
+        s = sprintf('a string "%s"', node);
+    elseif islogical(node)
+        s = 'a boolean';
+    elseif isempty(node)
+        s = 'null';
+    else
+        s = sprintf('a number %.15g', node);
     end
 end
 

@@ -5,7 +5,8 @@ function spec = readUrdf(text, base, tip, source)
     %   '' for the root and the only leaf; source names the text in messages. Octave has no XML
     %   reader, so the URDF is parsed by the C++ library (cpp/include/diffkin/urdf.hpp) in the
     %   compiled file diffkin_mex, which returns the chain's fixed transforms, link offsets,
-    %   joint types, names, limits and mimics.
+    %   joint types, names, limits and mimics, its link names and its named frames (section
+    %   6.7).
     %
     %   Errors: diffkin:io_error without the compiled file, and the URDF codes of section 9
     %   (xml_syntax, urdf_cycle, not_in_chain, ...) from the C++ reader.
@@ -20,6 +21,11 @@ function spec = readUrdf(text, base, tip, source)
     n = numel(chain.types);
     spec = diffkin.internal.newSpec(chain.F, chain.L, chain.types, chain.pitch, eye(4), eye(4));
     spec.name = chain.name;
+    spec.linkNames = chain.link_names;
+    spec.namedFrames = struct('name', cell(1, 0), 'link', [], 'T_link_frame', []);
+    if ~isempty(chain.named_frames)
+        spec.namedFrames = reshape(chain.named_frames, 1, []);
+    end
     for i = 1:n
         spec.joints(i) = struct('name', chain.names{i}, 'lower', chain.lower(i), ...
                                 'upper', chain.upper(i), 'leader', chain.leader(i), ...
