@@ -15,7 +15,7 @@ CPP_BUILD := build/cpp
 .PHONY: test-ik-cpp bench-ik test-cpp-clang
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
-.PHONY: test-sweep bench-sweep
+.PHONY: test-sweep bench-sweep bench-frames
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -154,6 +154,14 @@ bench-ik:
 	cmake --build build/bench-ik
 	.venv-peers/bin/python bench/report.py --ik build/bench-ik/ik_bench --ik-only
 
+# Every link's Jacobian and fk_jacobian against Pinocchio (C++ and Python); rewrites the
+# frames section of docs/performance.md (bench/report.py keeps it).
+bench-frames:
+	scripts/setup bench
+	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
+	cmake --build build/bench --target diffkin_bench
+	.venv-peers/bin/python bench/frames.py --cpp build/bench/diffkin_bench --page
+
 # dk.sweep's tests alone (make test-python, in make test, runs them with the rest).
 test-sweep: setup
 	$(PYTHON) -m pytest -q python/tests/test_sweep.py
@@ -173,3 +181,4 @@ vectors:
 	scripts/setup peers
 	.venv-peers/bin/python spec/generate_vectors.py
 	.venv-peers/bin/python spec/generate_analysis_vectors.py
+	.venv-peers/bin/python spec/generate_frame_vectors.py

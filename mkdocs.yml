@@ -69,6 +69,7 @@ nav:
       - The viewer: viewer.md
   - Conventions: conventions.md
   - Which Jacobian do I have?: which-jacobian.md
+  - Every link, and any point on it: frames.md
   - The lesson, worked and checked: lesson.md
   - The lesson's errata: errata.md
   - Analysis: analysis.md

@@ -541,8 +541,12 @@ def kept_ik_section() -> str:
 
 def symbolic_section() -> str:
     """The page's section of make bench-symbolic (bench/symbolic.py), kept as it last wrote it."""
+    return kept_section("<!-- symbolic: bench/symbolic.py -->", "<!-- end symbolic -->")
+
+
+def kept_section(begin: str, end: str) -> str:
+    """A section of the page that another script writes, kept as it last wrote it."""
     old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
-    begin, end = "<!-- symbolic: bench/symbolic.py -->", "<!-- end symbolic -->"
     if begin not in old or end not in old:
         return ""
     return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
@@ -550,11 +554,12 @@ def symbolic_section() -> str:
 
 def sweep_section() -> str:
     """The page's section of make bench-sweep (bench/sweep.py), kept as it last wrote it."""
-    old = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
-    begin, end = "<!-- sweep: bench/sweep.py -->", "<!-- end sweep -->"
-    if begin not in old or end not in old:
-        return ""
-    return "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
+    return kept_section("<!-- sweep: bench/sweep.py -->", "<!-- end sweep -->")
+
+
+def frames_section() -> str:
+    """The page's section of make bench-frames (bench/frames.py), kept as it last wrote it."""
+    return kept_section("<!-- frames: bench/frames.py -->", "<!-- end frames -->")
 
 
 def cpp_only(binary: str | None, from_json: str | None) -> int:
@@ -615,7 +620,7 @@ def main() -> int:
     octave = run_octave()
     plots(cpp, python_results)
     ik = ik_section(run_ik(args.ik)) if args.ik else kept_ik_section()
-    text = page(cpp, python_results, java, command, octave, native) + symbolic_section() + sweep_section()
+    text = page(cpp, python_results, java, command, octave, native) + symbolic_section() + sweep_section() + frames_section()
     if ik:
         text = with_ik_section(text, ik)
     (DOCS / "performance.md").write_text(text)

@@ -92,6 +92,42 @@ struct Level {
   }
 };
 
+/// diffkin's Jacobians of every link against Pinocchio's, to 1e-12, before either is timed.
+void check_links(const Model& model) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  diffkin::Workspace ws(model.robot);
+  const int n = model.robot.dof();
+  const std::vector<diffkin::FrameOnLink> frames = model.robot.link_frames();
+  std::vector<double> J(frames.size() * 6 * n);
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<double> q(n);
+    for (double& x : q) x = angle(rng);
+    model.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, frames, J.data(), nullptr,
+                          diffkin::Order::VW);
+    const std::vector<double> peer = bench::pinocchio_links(model.name, q);
+    double error = peer.size() == J.size() ? 0.0 : INFINITY;
+    for (std::size_t k = 0; k < J.size() && k < peer.size(); ++k) error = std::max(error, std::abs(J[k] - peer[k]));
+    if (!(error < 1e-12)) {
+      std::cerr << "diffkin_bench: Pinocchio's link Jacobians and diffkin's differ by " << error << " on " << model.name << "\n";
+      std::exit(1);
+    }
+  }
+}
+
+/// Every link's hybrid Jacobian from one walk (Robot::jacobians).
+void links(benchmark::State& state, const diffkin::Robot* robot) {
+  diffkin::Workspace ws(*robot);
+  const std::vector<diffkin::FrameOnLink> frames = robot->link_frames();
+  std::vector<double> J(frames.size() * 6 * robot->dof());
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(robot->dof(), 0.2, -0.6);
+  for (auto _ : state) {
+    robot->jacobians(q, diffkin::Frame::Hybrid, ws, frames, J.data(), nullptr, diffkin::Order::VW);
+    benchmark::DoNotOptimize(J.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, bool jacobian, const Level& level = {}) {
   level.use();
   diffkin::Workspace ws(*robot);
@@ -193,6 +229,15 @@ int main(int argc, char** argv) {
   kdl_chains.emplace_back("panda", plain_chain(models()[1].robot));
   bench::register_pinocchio(urdf_dir, chains);
   bench::register_kdl(kdl_chains);
+  std::vector<std::string> names;
+  for (const Model& model : models()) names.push_back(model.name);
+  bench::register_pinocchio_links(names);
+  for (const Model& model : models()) {
+    check_links(model);
+    const diffkin::Robot* robot_links = &model.robot;
+    benchmark::RegisterBenchmark(("links/hybrid/" + model.name + "/diffkin").c_str(),
+                                 [robot_links](benchmark::State& s) { links(s, robot_links); });
+  }
   for (const Model& model : models()) {
     check_peer(model, "Pinocchio", bench::pinocchio_hybrid);
     check_peer(model, "KDL", bench::kdl_hybrid);

@@ -26,6 +26,11 @@ struct Result {
 void register_pinocchio(const std::string& urdf_dir, const std::vector<std::pair<std::string, Chain>>& chains);
 Result pinocchio_hybrid(const std::string& model, const std::vector<double>& q);
 
+/// The hybrid Jacobians of every link frame (order v, omega), row-major (links, 6, n), from
+/// computeJointJacobians and getFrameJacobian of each link; registers their benchmarks.
+void register_pinocchio_links(const std::vector<std::string>& models);
+std::vector<double> pinocchio_links(const std::string& model, const std::vector<double>& q);
+
 void register_kdl(const std::vector<std::pair<std::string, Chain>>& chains);
 Result kdl_hybrid(const std::string& model, const std::vector<double>& q);
 

@@ -19,6 +19,8 @@ struct Peer {
   std::unique_ptr<pinocchio::Data> data;
   pinocchio::FrameIndex tip = 0;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  std::vector<pinocchio::FrameIndex> links;  // the frame of each moving joint's child link
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> J_links;
 };
 
 std::map<std::string, Peer>& peers() {
@@ -61,6 +63,38 @@ pinocchio::Model chain_model(const Chain& chain) {
   return model;
 }
 
+/// The frames of the links that the moving joints carry: a URDF's link frames, a chain's joint frames.
+void find_links(Peer& peer) {
+  peer.links.clear();
+  for (pinocchio::JointIndex j = 1; j < peer.model.joints.size(); ++j) {
+    pinocchio::FrameIndex found = 0;
+    for (pinocchio::FrameIndex f = 0; f < peer.model.frames.size(); ++f) {
+      const pinocchio::Frame& frame = peer.model.frames[f];
+      if (frame.parentJoint == j && (frame.type == pinocchio::BODY || frame.type == pinocchio::JOINT) &&
+          frame.placement.isIdentity()) {
+        found = f;
+        if (frame.type == pinocchio::BODY) break;
+      }
+    }
+    if (found == 0) {  // a chain built joint by joint: add a frame on the joint
+      found = peer.model.addFrame(pinocchio::Frame("link" + std::to_string(j), j, pinocchio::SE3::Identity(), pinocchio::OP_FRAME));
+      peer.data = std::make_unique<pinocchio::Data>(peer.model);
+    }
+    peer.links.push_back(found);
+  }
+  peer.J_links.assign(peer.links.size(), Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, peer.model.nv));
+}
+
+/// Every link's hybrid Jacobian, as a user of Pinocchio asks for them.
+void all_links(Peer& peer, const Eigen::VectorXd& q) {
+  pinocchio::computeJointJacobians(peer.model, *peer.data, q);
+  pinocchio::updateFramePlacements(peer.model, *peer.data);
+  for (std::size_t k = 0; k < peer.links.size(); ++k) {
+    peer.J_links[k].setZero();
+    pinocchio::getFrameJacobian(peer.model, *peer.data, peer.links[k], pinocchio::LOCAL_WORLD_ALIGNED, peer.J_links[k]);
+  }
+}
+
 void run(benchmark::State& state, Peer* peer, pinocchio::ReferenceFrame frame, bool jacobian) {
   Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(peer->model.nq, 0.2, -0.6);
   for (auto _ : state) {
@@ -93,6 +127,32 @@ void register_pinocchio(const std::string& urdf_dir, const std::vector<std::pair
     benchmark::RegisterBenchmark(("single/fk/" + name + "/pinocchio").c_str(),
                                  [p](benchmark::State& s) { run(s, p, pinocchio::WORLD, false); });
   }
+}
+
+void register_pinocchio_links(const std::vector<std::string>& models) {
+  for (const std::string& name : models) {
+    Peer* p = &peers().at(name);
+    find_links(*p);
+    benchmark::RegisterBenchmark(("links/hybrid/" + name + "/pinocchio").c_str(), [p](benchmark::State& s) {
+      const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(p->model.nq, 0.2, -0.6);
+      for (auto _ : s) {
+        all_links(*p, q);
+        benchmark::DoNotOptimize(p->J_links.back().data());
+        benchmark::ClobberMemory();
+      }
+    });
+  }
+}
+
+std::vector<double> pinocchio_links(const std::string& name, const std::vector<double>& q_in) {
+  Peer& peer = peers().at(name);
+  all_links(peer, Eigen::Map<const Eigen::VectorXd>(q_in.data(), q_in.size()));
+  const std::size_t n = std::size_t(peer.model.nv);
+  std::vector<double> out(peer.links.size() * 6 * n);
+  for (std::size_t k = 0; k < peer.links.size(); ++k) {
+    Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(out.data() + k * 6 * n, 6, n) = peer.J_links[k];
+  }
+  return out;
 }
 
 Result pinocchio_hybrid(const std::string& name, const std::vector<double>& q_in) {

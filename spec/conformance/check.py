@@ -25,6 +25,11 @@ SPEC = pathlib.Path(__file__).resolve().parents[1]
 RUN = SPEC / "conformance" / "run"
 QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
 LINE_MODE: set[str] = {"octave", "wolfram"}
+WITHOUT_FRAMES: dict[str, str] = {
+    "wolfram": "the Wolfram Language package (wolfram/Diffkin.wl) has no frames on links yet",
+}
+"""The languages whose runners do not yet answer "frames" (spec/CONVENTIONS.md §11), and why:
+their frames part is reported as not run, never as passed."""
 """The languages whose runners take every request in one process (`run LANG --lines`)."""
 
 
@@ -207,7 +212,9 @@ def main() -> int:
     if "invalid" in parts:
         invalid_failures, invalid_count = check_invalid(args.lang)
         failures, failed, total = failures + invalid_failures, failed + len(invalid_failures), total + invalid_count
-    if "frames" in parts:
+    if "frames" in parts and args.lang in WITHOUT_FRAMES:
+        print(f"frames: not run for {args.lang}: {WITHOUT_FRAMES[args.lang]}")
+    elif "frames" in parts:
         frame_failures, frame_failed, frame_count = check_frames(args.lang)
         failures, failed, total = failures + frame_failures, failed + frame_failed, total + frame_count
     for failure in failures:

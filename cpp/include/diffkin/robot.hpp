@@ -396,7 +396,7 @@ class Robot {
                  double* J_out, double* T_out = nullptr, Order order = Order::WV) const {
     check_input(q, ws);
     check_frames(frames);
-    jacobians_of(q.data(), frame, ws.buffers_.value.data(), ws.links_, frames, J_out, T_out, order);
+    jacobians_of(q.data(), frame, ws.buffers_, ws.links_, frames, J_out, T_out, order);
   }
 
   /// The same for N configurations: Q row-major (N, dof), J_out row-major (N, count, 6, dof),
@@ -409,11 +409,10 @@ class Robot {
     const std::size_t n = std::size_t(dof()), count = frames.size();
     const auto run = [&](std::size_t first, std::size_t last) {
       thread_local std::unique_ptr<kernel::LinkBuffers> kept;
-      thread_local std::vector<double> value;
       if (!kept || kept->n != chain_size()) kept = std::make_unique<kernel::LinkBuffers>(chain_size());
-      if (value.size() < std::size_t(chain_size())) value.resize(chain_size());
+      kernel::SingleBuffers& values = kept_single();
       for (std::size_t k = first; k < last; ++k) {
-        jacobians_of(Q + k * n, frame, value.data(), *kept, frames, J_out + k * count * 6 * n, T_out ? T_out + k * count * 16 : nullptr, order);
+        jacobians_of(Q + k * n, frame, values, *kept, frames, J_out + k * count * 6 * n, T_out ? T_out + k * count * 16 : nullptr, order);
       }
     };
     ThreadPool& pool = ThreadPool::shared();
@@ -459,8 +458,10 @@ class Robot {
   /// poses (spec/CONVENTIONS.md §6.6). Allocates the returned vector.
   std::vector<Eigen::Matrix4d> frames(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
-    joint_values(q.data(), ws.buffers_.value.data());
-    kernel::walk_links(link_steps_, base_rigid_, ws.buffers_.value.data(), ws.links_);
+    kernel::SingleBuffers& b = ws.buffers_;
+    joint_values(q.data(), b.value.data());
+    kernel::active().sincos(b.value.data(), b.sin.data(), b.cos.data(), chain_size());
+    kernel::walk_links(link_steps_, base_rigid_, b.value.data(), b.sin.data(), b.cos.data(), ws.links_);
     std::vector<Eigen::Matrix4d> out(links_.size() + 1);
     for (std::size_t i = 0; i < out.size(); ++i) {
       Eigen::Matrix<double, 4, 4, Eigen::RowMajor> T;
@@ -631,10 +632,11 @@ class Robot {
   }
 
   /// One configuration's link walk and the Jacobians (and poses) of `frames`.
-  void jacobians_of(const double* q, Frame frame, double* value, kernel::LinkBuffers& b, const std::vector<FrameOnLink>& frames,
-                    double* J_out, double* T_out, Order order) const {
-    joint_values(q, value);
-    kernel::walk_links(link_steps_, base_rigid_, value, b);
+  void jacobians_of(const double* q, Frame frame, kernel::SingleBuffers& values, kernel::LinkBuffers& b,
+                    const std::vector<FrameOnLink>& frames, double* J_out, double* T_out, Order order) const {
+    joint_values(q, values.value.data());
+    kernel::active().sincos(values.value.data(), values.sin.data(), values.cos.data(), chain_size());
+    kernel::walk_links(link_steps_, base_rigid_, values.value.data(), values.sin.data(), values.cos.data(), b);
     const std::size_t size = 6 * std::size_t(dof());
     kernel::Rigid T_w_f;
     for (std::size_t f = 0; f < frames.size(); ++f) {

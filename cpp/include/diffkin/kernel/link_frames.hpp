@@ -63,9 +63,11 @@ struct LinkBuffers {
   std::vector<double> frame_J;  // one frame's columns per chain joint (w, v), for followers
 };
 
-/// Walks the chain for joint values `value` (one per chain joint): each joint's space column
-/// (spec/CONVENTIONS.md §4) and each link's pose T_w_link_i = T_w_j_i L_i, links[0] = base.
-inline void walk_links(const std::vector<LinkStep>& steps, const Rigid& base, const double* value, LinkBuffers& b) {
+/// Walks the chain for joint values `value` (one per chain joint; sin and cos of each, read for
+/// revolute and screw joints): each joint's space column (spec/CONVENTIONS.md §4) and each
+/// link's pose T_w_link_i = T_w_j_i L_i, links[0] = base.
+inline void walk_links(const std::vector<LinkStep>& steps, const Rigid& base, const double* value, const double* sin,
+                       const double* cos, LinkBuffers& b) {
   const int n = static_cast<int>(steps.size());
   b.links[0] = base;
   Rigid A, next;  // the joint frame, world coordinates
@@ -92,7 +94,7 @@ inline void walk_links(const std::vector<LinkStep>& steps, const Rigid& base, co
       b.v[i] = o[1] * z[2] - o[2] * z[1] + step.pitch * z[0];
       b.v[n + i] = o[2] * z[0] - o[0] * z[2] + step.pitch * z[1];
       b.v[2 * n + i] = o[0] * z[1] - o[1] * z[0] + step.pitch * z[2];
-      const double c = std::cos(q), s = std::sin(q);
+      const double c = cos[i], s = sin[i];
       for (int row = 0; row < 3; ++row) {
         const double x = A.R[3 * row], y = A.R[3 * row + 1];
         A.R[3 * row] = c * x + s * y;
