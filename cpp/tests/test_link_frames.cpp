@@ -213,7 +213,7 @@ TEST(LinkFrames, FkJacobianGivesBoth) {
   Workspace ws(robot);
   Matrix6Xd J(6, robot.dof());
   const Eigen::Matrix4d T = robot.fk_jacobian(q, Frame::Hybrid, ws, J);
-  expect_near(T, fk(robot, q), 0.0, "pose");
+  expect_near(T, fk(robot, q), 1e-12, "pose");  // fk() and jacobian() walk with different needs: may round apart
   expect_near(J, jacobian(robot, q, Frame::Hybrid), 0.0, "Jacobian");
 }
 

@@ -84,7 +84,7 @@ def test_fk_jacobian_gives_both_from_one_call() -> None:
     rng = np.random.default_rng(8)
     q, Q = rng.uniform(-3, 3, robot.dof), rng.uniform(-3, 3, (9, robot.dof))
     T, J = robot.fk_jacobian(q, "hybrid")
-    np.testing.assert_array_equal(T, robot.fk(q))
+    np.testing.assert_allclose(T, robot.fk(q), atol=1e-12)  # fk and jacobian walk with different needs
     np.testing.assert_array_equal(J, robot.jacobian(q, "hybrid"))
     T, J = robot.fk_jacobian(Q, "body", "vw")
     np.testing.assert_allclose(T, robot.fk(Q), atol=1e-12)
