@@ -27,7 +27,7 @@ DiffkinFK::usage = "DiffkinFK[robot, q] is the end-effector pose T_w_e(q) = base
 DiffkinJacobian::usage = "DiffkinJacobian[robot, q, frame] is the 6 x n Jacobian in frame \"space\", \
 \"body\" or \"hybrid\", rows (omega, v).";
 DiffkinKinematics::usage = "DiffkinKinematics[robot, q] is <|\"T\" -> T, \"J_space\" -> Js, \"J_body\" -> Jb, \
-\"J_hybrid\" -> Jh|>, or a Failure with code \"q_shape\" or \"non_finite\" for q that is not n finite numbers.";
+\"J_hybrid\" -> Jh|>, or a Failure with code \"q_shape\" or \"non_finite\" for q that is not n finite numbers, \"out_of_range\" for a value beyond 1e100.";
 DiffkinSpaceJacobianByProducts::usage = "DiffkinSpaceJacobianByProducts[robot, q] is J_space from \
 [V_s] = T' T^-1 with every dT/dq_k multiplied out by the product rule: the lesson's route taken \
 literally, slower than DiffkinJacobian, which factors it.";
@@ -183,6 +183,8 @@ checkedQ[robot_, q_] := Which[
     fail["q_shape", "q: expected " <> ToString[DiffkinDof[robot]] <> " joint values, got " <> ToString[q, InputForm]],
   !VectorQ[q, NumberQ],
     fail["non_finite", "q: expected finite numbers, got " <> ToString[q, InputForm]],
+  Max[Abs[q]] > 10^100,
+    fail["out_of_range", "q: expected joint values of magnitude at most 1e100, got " <> ToString[q, InputForm]],
   True, True];
 
 DiffkinKinematics[robot : DiffkinRobot[r_Association], q_] := With[{ok = checkedQ[robot, q]},

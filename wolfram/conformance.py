@@ -69,7 +69,8 @@ def prepared(request_text: str) -> tuple[str | None, tuple[dict, int] | None]:
     """The request as Wolfram Language arguments (model, qs), or its answer where diffkin's
     loader already rejects it."""
     try:
-        model, robot, qs = read_request(request_text)
+        request, robot, qs = read_request(request_text)
+        model = request["model"]
         if "urdf" in model:
             model = dk.to_model(robot)
     except dk.DiffkinError as e:

@@ -8,6 +8,8 @@ import functools
 import json
 import os
 import pathlib
+import re
+import stat
 from typing import Any, Mapping
 
 import jsonschema
@@ -20,6 +22,10 @@ _ENUM_CODES = {"convention": "unknown_convention", "type": "unknown_joint_type",
                "angle_unit": "unknown_angle_unit"}
 # At equal depth, report what the C++ and Java readers report first.
 _PRIORITY = {"additionalProperties": 0, "required": 1, "oneOf": 3}
+# The limits of spec/CONVENTIONS.md §8.1.
+MAX_FILE_BYTES = 64 * 1024 * 1024
+MAX_DEPTH = 64
+_SURROGATE = re.compile("[\ud800-\udfff]")
 
 
 def _models_dir() -> pathlib.Path:
@@ -59,8 +65,10 @@ def _schema_error(error: jsonschema.ValidationError, source: str) -> DiffkinErro
         code = "unknown_field"
     elif kind == "type":
         code = "wrong_type"
-    elif kind == "enum":
+    elif kind == "enum" and isinstance(error.instance, str):
         code = _ENUM_CODES.get(str(path[-1]) if path else "", "wrong_type")
+    elif kind == "enum":
+        code = "wrong_type"  # an enumeration given as a number, a list, ...: §8.1
     elif kind == "oneOf":
         code = "model_form"
     elif kind == "minItems" and error.instance == [] and path and path[-1] in ("joints", "screws"):
@@ -84,24 +92,83 @@ def validate_model(model: Any, source: str = "<model>") -> None:
 
 
 def parse_strict(text: str, source: str) -> Any:
-    """Parses JSON, rejecting NaN and Infinity tokens as diffkin does in every language."""
+    """Parses JSON text by the rules of spec/CONVENTIONS.md §8.1: one leading byte-order
+    mark skipped; NaN and Infinity tokens, duplicate keys, nesting deeper than 64 and lone
+    surrogates refused (json_syntax); every number read as the nearest double, one beyond
+    the double range being infinite, which the model checks refuse as non_finite."""
 
     def reject(token: str) -> Any:
         raise DiffkinError("json_syntax", f"{source}: not well-formed JSON: the token {token} is not JSON")
 
+    def unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        obj = dict(pairs)
+        if len(obj) != len(pairs):
+            seen: set[str] = set()
+            for key, _ in pairs:
+                if key in seen:
+                    raise DiffkinError("json_syntax", f"{source}: not well-formed JSON: the key {key!r} is given twice "
+                                                      "in one object")
+                seen.add(key)
+        return obj
+
+    def integer(digits: str) -> int | float:
+        return int(digits) if len(digits) <= 18 else float(digits)  # float() has no digit limit
+
+    if text.startswith("\ufeff"):
+        text = text[1:]
     try:
-        return json.loads(text, parse_constant=reject)
+        value = json.loads(text, parse_constant=reject, parse_int=integer, object_pairs_hook=unique)
     except json.JSONDecodeError as e:
         raise DiffkinError("json_syntax", f"{source}: not well-formed JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
+    except RecursionError:
+        raise DiffkinError("json_syntax", f"{source}: not well-formed JSON: nested deeper than {MAX_DEPTH} levels") from None
+    _check_depth_and_strings(value, source, "json_syntax")
+    return value
 
 
-def _read(path: pathlib.Path) -> str:
+def _check_depth_and_strings(value: Any, source: str, code: str) -> None:
+    """Refuses nesting deeper than MAX_DEPTH (a list or dict that holds itself included) and
+    strings holding lone surrogates, with ``code``."""
+    stack = [(value, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if isinstance(node, dict):
+            items = list(node.items())
+            for key, _ in items:
+                if _SURROGATE.search(key):
+                    raise DiffkinError(code, f"{source}: a key holds a lone surrogate")
+            children = [child for _, child in items]
+        elif isinstance(node, list):
+            children = node
+        else:
+            if isinstance(node, str) and _SURROGATE.search(node):
+                raise DiffkinError(code, f"{source}: a string holds a lone surrogate "
+                                         f"({node.encode('utf-8', 'backslashreplace').decode('ascii')!r})")
+            continue
+        if depth > MAX_DEPTH:
+            raise DiffkinError(code, f"{source}: nested deeper than {MAX_DEPTH} levels")
+        stack.extend((child, depth + 1) for child in children if isinstance(child, (dict, list, str)))
+
+
+def _read(path: pathlib.Path, kind: str = "json") -> str:
+    """The text of a model file or URDF: a regular file of at most 64 MiB in UTF-8
+    (spec/CONVENTIONS.md §8.1)."""
     try:
-        return path.read_text(encoding="utf-8")
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode):
+            what = "a directory" if stat.S_ISDIR(info.st_mode) else "a FIFO" if stat.S_ISFIFO(info.st_mode) \
+                else "a device" if stat.S_ISCHR(info.st_mode) or stat.S_ISBLK(info.st_mode) else "not a regular file"
+            raise DiffkinError("io_error", f"{path}: expected a regular file, got {what}")
+        if info.st_size > MAX_FILE_BYTES:
+            raise DiffkinError("io_error", f"{path}: expected a file of at most 64 MiB, got {info.st_size} bytes")
+        data = path.read_bytes()
     except OSError as e:
         raise DiffkinError("io_error", f"{path}: cannot read the file: {e.strerror or e}") from None
+    try:
+        return data.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise DiffkinError("io_error", f"{path}: not UTF-8 text: {e}") from None
+        code = "json_syntax" if kind == "json" else "xml_syntax"
+        raise DiffkinError(code, f"{path}: not UTF-8 text: byte {e.start} is {data[e.start]:#04x}") from None
 
 
 def load(path_or_name: str | os.PathLike[str], base: str | None = None, tip: str | None = None) -> Robot:
@@ -117,6 +184,8 @@ def load(path_or_name: str | os.PathLike[str], base: str | None = None, tip: str
             unknown name); the codes of spec/CONVENTIONS.md §9 for its content, each
             message starting with the path.
     """
+    if not isinstance(path_or_name, (str, os.PathLike)):
+        raise DiffkinError("wrong_type", f"path_or_name: expected a path or a model name, got {type(path_or_name).__name__}")
     path = pathlib.Path(path_or_name)
     if not path.exists() and path.suffix == "" and path.parent == pathlib.Path("."):
         if str(path_or_name) not in models():
@@ -124,10 +193,15 @@ def load(path_or_name: str | os.PathLike[str], base: str | None = None, tip: str
                                            + ", ".join(models()))
         path = _models_dir() / f"{path_or_name}.json"
     if path.suffix in (".urdf", ".xml"):
-        return load_urdf(_read(path), base, tip, str(path))
+        return load_urdf(_read(path, "urdf"), base, tip, str(path))
     if base is not None or tip is not None:
         raise DiffkinError("wrong_type", f"{path}: base and tip links apply to URDF files only")
     return load_json(_read(path), str(path), base_dir=str(path.parent))
+
+
+def _expect_text(text: Any, name: str) -> None:
+    if not isinstance(text, str):
+        raise DiffkinError("wrong_type", f"{name}: expected a str, got {type(text).__name__}")
 
 
 def load_urdf(text: str, base: str | None = None, tip: str | None = None, source: str = "<urdf>") -> Robot:
@@ -140,17 +214,26 @@ def load_urdf(text: str, base: str | None = None, tip: str | None = None, source
             duplicate_name, not_in_chain (listing the candidate links), unsupported_joint,
             zero_axis, bad_mimic, bad_limits, naming the joint or link.
     """
+    _expect_text(text, "text")
+    if _SURROGATE.search(text):
+        raise DiffkinError("xml_syntax", f"{source}: not well-formed XML: the text holds a lone surrogate")
     return Robot._from_urdf(text, base or "", tip or "", source)
 
 
 def load_json(text: str, source: str = "<string>", base_dir: str | os.PathLike[str] = "") -> Robot:
     """A robot from model JSON text; ``source`` names it in error messages and relative URDF
     paths resolve against ``base_dir``."""
-    return load_model(parse_strict(text, source), source, base_dir)
+    _expect_text(text, "text")
+    return _load_parsed(parse_strict(text, source), source, base_dir)
 
 
 def load_model(model: Mapping[str, Any], source: str = "<model>", base_dir: str | os.PathLike[str] = "") -> Robot:
     """A robot from a model object already parsed from JSON (a dict)."""
+    _check_depth_and_strings(model, source, "wrong_type")
+    return _load_parsed(model, source, base_dir)
+
+
+def _load_parsed(model: Any, source: str, base_dir: str | os.PathLike[str]) -> Robot:
     validate_model(model, source)
     return Robot._from_model(model, source, os.fspath(base_dir))
 

@@ -53,11 +53,14 @@ class JointValues(click.ParamType):
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> NDArray[np.float64]:
         if isinstance(value, np.ndarray):
             return value
-        tokens = str(value).replace(",", " ").split()
-        if not tokens:
+        text = str(value).strip()
+        tokens = [token.strip() for token in text.split(",")] if "," in text else text.split()
+        if not tokens or tokens == [""]:
             self.fail("expected numbers separated by commas, e.g. 0.1,-0.5,0.3", param, ctx)
         numbers = []
-        for token in tokens:
+        for k, token in enumerate(tokens):
+            if not token:
+                self.fail(f"{text!r}: value {k + 1} is empty", param, ctx)
             try:
                 numbers.append(float(token))
             except ValueError:

@@ -15,21 +15,49 @@ from diffkin._io import parse_strict
 
 
 def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
-    """The request's model object, its robot and its list of q (each as it came).
+    """The request object, its robot and its list of q, each a list of floats.
 
     Raises:
-        DiffkinError: json_syntax, wrong_type, missing_field, the loader's codes, q_shape.
+        DiffkinError: json_syntax, wrong_type, missing_field, unknown_field, the loader's
+            codes, q_shape (spec/CONVENTIONS.md §11).
     """
     request = parse_strict(request_text, "<stdin>")
     if not isinstance(request, dict):
-        raise dk.DiffkinError("wrong_type", "<stdin>: expected a request object")
+        raise dk.DiffkinError("wrong_type", f"<stdin>: expected a request object, got {_json_type(request)}")
+    for key in request:
+        if key not in ("model", "q", "frames"):
+            raise dk.DiffkinError("unknown_field", f"<stdin>: {key}: unknown field (model, q, frames)")
     for key in ("model", "q"):
         if key not in request:
             raise dk.DiffkinError("missing_field", f"<stdin>: {key}: required field is missing")
     robot = dk.load_model(request["model"], source="<stdin> model")
-    if not isinstance(request["q"], list):
-        raise dk.DiffkinError("q_shape", "<stdin>: q: expected a list of joint-value lists")
-    return request["model"], robot, request["q"]
+    return request, robot, read_q(request["q"])
+
+
+def _json_type(value: object) -> str:
+    return ("null" if value is None else "a boolean" if isinstance(value, bool) else "a string" if isinstance(value, str)
+            else "a number" if isinstance(value, (int, float)) else "a list" if isinstance(value, list) else "an object")
+
+
+def read_q(qs: object) -> list[list[float]]:
+    """The request's q: a list of lists of JSON numbers.
+
+    Raises:
+        DiffkinError: q_shape for another nesting, wrong_type for a value that is not a number.
+    """
+    if not isinstance(qs, list):
+        raise dk.DiffkinError("q_shape", f"<stdin>: q: expected a list of joint-value lists, got {_json_type(qs)}")
+    out = []
+    for k, q in enumerate(qs):
+        if not isinstance(q, list):
+            raise dk.DiffkinError("q_shape", f"<stdin>: q[{k}]: expected a list of joint values, got {_json_type(q)}")
+        for j, x in enumerate(q):
+            if isinstance(x, list):
+                raise dk.DiffkinError("q_shape", f"<stdin>: q[{k}][{j}]: expected a number, got a list")
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise dk.DiffkinError("wrong_type", f"<stdin>: q[{k}][{j}]: expected a number, got {_json_type(x)}")
+        out.append([float(x) for x in q])
+    return out
 
 
 def read_frames(specs: object) -> tuple[list, list]:
@@ -73,8 +101,7 @@ def read_frames(specs: object) -> tuple[list, list]:
 def respond(request_text: str) -> tuple[dict, int]:
     """The response object and exit status for one request."""
     try:
-        _, robot, qs = read_request(request_text)
-        request = parse_strict(request_text, "<stdin>")
+        request, robot, qs = read_request(request_text)
         frames = read_frames(request["frames"]) if "frames" in request else None
         results = []
         for q in qs:

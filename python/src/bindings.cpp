@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <nanobind/stl/string_view.h>
 #include <nanobind/stl/tuple.h>
 
 // fk and jacobian, the hot calls, read q and create their results through numpy's C API:
@@ -20,23 +21,59 @@ namespace {
 
 nb::object error_type;  // diffkin.DiffkinError, registered by the package at import
 
+/// A Python object's type name, for messages.
+std::string type_name_of(nb::handle obj) { return nb::str(nb::type_name(obj.type())).c_str(); }
+
 std::string shape_of(PyArrayObject* a) { return shape_string(PyArray_DIMS(a), size_t(PyArray_NDIM(a))); }
 
-/// q as a C-contiguous float64 numpy array of shape (dof,) or (N, dof); such arrays pass
-/// through, anything else is converted by numpy. Throws Error(q_shape).
+/// Whether a list or tuple of joint values (or of rows of them) holds an element that numpy
+/// would quietly turn into a number: a bool, a string or bytes.
+bool holds_non_number(PyObject* obj, int depth) {
+  if (PyBool_Check(obj) || PyUnicode_Check(obj) || PyBytes_Check(obj)) return true;
+  if (depth == 0 || !(PyList_Check(obj) || PyTuple_Check(obj))) return false;
+  const Py_ssize_t size = PySequence_Fast_GET_SIZE(obj);
+  PyObject** items = PySequence_Fast_ITEMS(obj);
+  for (Py_ssize_t i = 0; i < size; ++i) {
+    if (holds_non_number(items[i], depth - 1)) return true;
+  }
+  return false;
+}
+
+/// q as a C-contiguous float64 numpy array of shape (dof,) or (N, dof). Native float64 arrays
+/// pass through; integer and other float arrays (byte-swapped ones included), lists and
+/// tuples of numbers are converted. Booleans, strings, complex numbers, objects and masked
+/// entries are refused, not converted. Throws Error(wrong_type, q_shape).
 nb::object q_array(nb::handle q, int dof) {
   nb::object array;
   PyObject* obj = q.ptr();
-  if (PyArray_Check(obj) && PyArray_TYPE(reinterpret_cast<PyArrayObject*>(obj)) == NPY_DOUBLE &&
-      PyArray_IS_C_CONTIGUOUS(reinterpret_cast<PyArrayObject*>(obj))) {
+  if (PyArray_CheckExact(obj) && PyArray_TYPE(reinterpret_cast<PyArrayObject*>(obj)) == NPY_DOUBLE &&
+      PyArray_IS_C_CONTIGUOUS(reinterpret_cast<PyArrayObject*>(obj)) && PyArray_ISNOTSWAPPED(reinterpret_cast<PyArrayObject*>(obj)) &&
+      PyArray_ISALIGNED(reinterpret_cast<PyArrayObject*>(obj))) {
     array = nb::borrow(q);
   } else {
-    PyObject* converted = PyArray_FROMANY(obj, NPY_DOUBLE, 0, 0, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
-    if (!converted) {
-      PyErr_Clear();
-      raise(diffkin::errc::q_shape, "q: expected an array of joint values, got " +
-                                        std::string(nb::str(nb::type_name(q.type())).c_str()));
+    const std::string got = type_name_of(q);
+    if (PyArray_Check(obj) && nb::hasattr(q, "mask")) {
+      const nb::object masked = nb::module_::import_("numpy.ma").attr("is_masked")(q);
+      if (nb::cast<bool>(masked)) raise(diffkin::errc::wrong_type, "q: expected joint values, got a masked array with masked entries");
     }
+    if (holds_non_number(obj, 2)) raise(diffkin::errc::wrong_type, "q: expected numbers, got a " + got + " holding a bool or a string");
+    PyObject* natural = PyArray_FromAny(obj, nullptr, 0, 0, 0, nullptr);
+    if (!natural) {
+      if (!PyErr_ExceptionMatches(PyExc_TypeError) && !PyErr_ExceptionMatches(PyExc_ValueError)) {
+        throw nb::python_error();  // KeyboardInterrupt, MemoryError, ...: not the caller's q
+      }
+      PyErr_Clear();
+      raise(diffkin::errc::q_shape, "q: expected an array of joint values, got " + got);
+    }
+    const nb::object natural_array = nb::steal(natural);
+    const int type = PyArray_TYPE(reinterpret_cast<PyArrayObject*>(natural));
+    if (!PyTypeNum_ISINTEGER(type) && !PyTypeNum_ISFLOAT(type)) {
+      const std::string dtype = nb::str(nb::handle(reinterpret_cast<PyObject*>(PyArray_DESCR(reinterpret_cast<PyArrayObject*>(natural))))).c_str();
+      raise(diffkin::errc::wrong_type, "q: expected an array of real numbers, got " + got + " of dtype " + dtype);
+    }
+    PyObject* converted = PyArray_FromAny(natural, PyArray_DescrFromType(NPY_DOUBLE), 0, 0,
+                                          NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED | NPY_ARRAY_NOTSWAPPED | NPY_ARRAY_ENSUREARRAY, nullptr);
+    if (!converted) throw nb::python_error();
     array = nb::steal(converted);
   }
   PyArrayObject* a = reinterpret_cast<PyArrayObject*>(array.ptr());
@@ -63,7 +100,7 @@ nb::object result_array(nb::handle out, std::initializer_list<npy_intp> shape, c
   PyObject* obj = out.ptr();
   PyArrayObject* a = reinterpret_cast<PyArrayObject*>(obj);
   if (!PyArray_Check(obj) || PyArray_TYPE(a) != NPY_DOUBLE || !PyArray_IS_C_CONTIGUOUS(a) || !PyArray_ISWRITEABLE(a) ||
-      !PyArray_ISALIGNED(a)) {
+      !PyArray_ISALIGNED(a) || !PyArray_ISNOTSWAPPED(a)) {
     const std::string got = PyArray_Check(obj) ? std::string("a ") + (PyArray_ISWRITEABLE(a) ? "" : "read-only ") +
                                                      (PyArray_IS_C_CONTIGUOUS(a) ? "" : "non-contiguous ") +
                                                      nb::str(nb::handle(reinterpret_cast<PyObject*>(PyArray_DESCR(a)))).c_str() + " array"
@@ -109,8 +146,6 @@ nb::object fk(PyRobot& self, nb::handle q_in, nb::handle out_in) {
   return out;
 }
 
-/// A Python object's type name, for messages.
-std::string type_name_of(nb::handle obj) { return nb::str(nb::type_name(obj.type())).c_str(); }
 
 /// T_link_frame from an offset: None (the frame itself), a point (3,) or a rigid transform (4, 4).
 /// Throws Error(wrong_type, wrong_shape, non_finite).
@@ -182,7 +217,7 @@ std::vector<diffkin::FrameOnLink> frames_of(const PyRobot& self, nb::handle link
   return frames;
 }
 
-nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle link,
+nb::object jacobian(PyRobot& self, nb::handle q_in, std::string_view frame_name, std::string_view order_name, nb::handle link,
                     nb::handle offset, nb::handle out_in) {
   const diffkin::Frame frame = frame_of(frame_name);
   const diffkin::Order order = order_of(order_name);
@@ -219,7 +254,7 @@ nb::object jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, cons
   return out;
 }
 
-nb::object jacobians(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle links,
+nb::object jacobians(PyRobot& self, nb::handle q_in, std::string_view frame_name, std::string_view order_name, nb::handle links,
                      nb::handle offsets, bool poses, nb::handle out_in) {
   const diffkin::Frame frame = frame_of(frame_name);
   const diffkin::Order order = order_of(order_name);
@@ -254,7 +289,7 @@ nb::object jacobians(PyRobot& self, nb::handle q_in, const char* frame_name, con
   return J_out;
 }
 
-nb::object fk_jacobian(PyRobot& self, nb::handle q_in, const char* frame_name, const char* order_name, nb::handle link,
+nb::object fk_jacobian(PyRobot& self, nb::handle q_in, std::string_view frame_name, std::string_view order_name, nb::handle link,
                        nb::handle offset, nb::handle out_in) {
   const diffkin::Frame frame = frame_of(frame_name);
   const diffkin::Order order = order_of(order_name);
@@ -388,14 +423,16 @@ NB_MODULE(_core, m) {
                     "The tool transform applied after the chain, (4, 4).")
       .def_prop_ro("joint_types", [](const PyRobot& self) {
             std::vector<std::string> types;
-            for (int i = 0; i < self.robot.dof(); ++i) types.push_back(diffkin::to_string(self.robot.joint_type(i)));
+            for (int k = 0; k < self.robot.dof(); ++k) {
+              types.push_back(diffkin::to_string(self.robot.joint_type(self.robot.chain_index(k))));
+            }
             return types;
-          }, "Each joint's type: \"revolute\", \"prismatic\" or \"screw\".")
+          }, "The type of each entry of q (the dof independent joints): \"revolute\", \"prismatic\" or \"screw\".")
       .def_prop_ro("pitches", [](const PyRobot& self) {
             std::vector<double> pitches;
-            for (int i = 0; i < self.robot.dof(); ++i) pitches.push_back(self.robot.pitch(i));
+            for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.pitch(self.robot.chain_index(k)));
             return pitches;
-          }, "Each joint's pitch in m/rad (0 unless a screw joint).")
+          }, "The pitch of each entry of q (the dof independent joints) in m/rad (0 unless a screw joint).")
       .def_prop_ro("chain_size", [](const PyRobot& self) { return self.robot.chain_size(); },
                    "The number of moving joints in the chain, mimic followers included (>= dof).")
       .def_prop_ro("joint_names", [](const PyRobot& self) {
@@ -426,27 +463,27 @@ NB_MODULE(_core, m) {
             return out;
           }, nb::for_getter(nb::sig("def mimics(self) -> list[dict[str, typing.Any]]")),
           "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
-      .def("fk", &fk, "q"_a, nb::kw_only(), "out"_a = nb::none(),
+      .def("fk", &fk, "q"_a.none(), nb::kw_only(), "out"_a = nb::none(),
            nb::sig("def fk(self, q: numpy.typing.ArrayLike, *, out: numpy.typing.NDArray[numpy.float64] | None = None) "
                    "-> numpy.typing.NDArray[numpy.float64]"),
            doc::fk)
-      .def("frames", &frames, "q"_a,
+      .def("frames", &frames, "q"_a.none(),
            nb::sig("def frames(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]"), doc::frames)
-      .def("jacobian", &jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "link"_a = nb::none(),
+      .def("jacobian", &jacobian, "q"_a.none(), "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "link"_a = nb::none(),
            "offset"_a = nb::none(), "out"_a = nb::none(),
            nb::sig("def jacobian(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
                    "order: typing.Literal['wv', 'vw'] = 'wv', *, link: str | int | None = None, "
                    "offset: numpy.typing.ArrayLike | None = None, "
                    "out: numpy.typing.NDArray[numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]"),
            doc::jacobian)
-      .def("jacobians", &jacobians, "q"_a, "frame"_a = "space", "order"_a = "wv", "links"_a = nb::none(), nb::kw_only(),
+      .def("jacobians", &jacobians, "q"_a.none(), "frame"_a = "space", "order"_a = "wv", "links"_a = nb::none(), nb::kw_only(),
            "offsets"_a = nb::none(), "poses"_a = false, "out"_a = nb::none(),
            nb::sig("def jacobians(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
                    "order: typing.Literal['wv', 'vw'] = 'wv', links: typing.Sequence[str | int] | None = None, *, "
                    "offsets: typing.Sequence[numpy.typing.ArrayLike | None] | None = None, poses: bool = False, "
                    "out: typing.Any = None) -> typing.Any"),
            doc::jacobians)
-      .def("fk_jacobian", &fk_jacobian, "q"_a, "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "link"_a = nb::none(),
+      .def("fk_jacobian", &fk_jacobian, "q"_a.none(), "frame"_a = "space", "order"_a = "wv", nb::kw_only(), "link"_a = nb::none(),
            "offset"_a = nb::none(), "out"_a = nb::none(),
            nb::sig("def fk_jacobian(self, q: numpy.typing.ArrayLike, frame: typing.Literal['space', 'body', 'hybrid'] = 'space', "
                    "order: typing.Literal['wv', 'vw'] = 'wv', *, link: str | int | None = None, "

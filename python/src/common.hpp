@@ -45,45 +45,92 @@ std::string shape_string(const Extent* extents, size_t ndim) {
 }
 inline std::string shape_string(const InArray& a) { return shape_string(a.shape_ptr(), a.ndim()); }
 
+/// A string as a message quotes it: in double quotes, control characters escaped (a NUL
+/// inside a frame name shows as \x00 rather than ending the message).
+inline std::string quoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      static constexpr char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[(static_cast<unsigned char>(c) >> 4) & 0xf];
+      out += hex[static_cast<unsigned char>(c) & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 inline diffkin::Frame frame_of(std::string_view name) {
   if (name == "space") return diffkin::Frame::Space;
   if (name == "body") return diffkin::Frame::Body;
   if (name == "hybrid") return diffkin::Frame::Hybrid;
-  raise(diffkin::errc::unknown_frame, "frame: expected \"space\", \"body\" or \"hybrid\", got \"" + std::string(name) + "\"");
+  raise(diffkin::errc::unknown_frame, "frame: expected \"space\", \"body\" or \"hybrid\", got " + quoted(name));
 }
 
 inline diffkin::Order order_of(std::string_view name) {
   if (name == "wv") return diffkin::Order::WV;
   if (name == "vw") return diffkin::Order::VW;
-  raise(diffkin::errc::unknown_order, "order: expected \"wv\" or \"vw\", got \"" + std::string(name) + "\"");
+  raise(diffkin::errc::unknown_order, "order: expected \"wv\" or \"vw\", got " + quoted(name));
 }
 
 inline diffkin::PoeForm form_of(std::string_view name) {
   if (name == "space") return diffkin::PoeForm::Space;
   if (name == "body") return diffkin::PoeForm::Body;
-  raise(diffkin::errc::unknown_form, "form: expected \"space\" or \"body\", got \"" + std::string(name) + "\"");
+  raise(diffkin::errc::unknown_form, "form: expected \"space\" or \"body\", got " + quoted(name));
 }
 
-/// A Python object (dict, list, tuple, numpy array, number, string, bool, None) as JSON.
-inline nlohmann::json to_json(nb::handle obj, const std::string& path) {
+/// A Python str as UTF-8, or Error(wrong_type) naming `path` for one holding lone surrogates.
+inline std::string utf8_of(nb::handle str, const std::string& path) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(str.ptr(), &size);
+  if (!data) {
+    PyErr_Clear();
+    raise(diffkin::errc::wrong_type, path + ": expected a string of Unicode characters, got one holding a lone surrogate");
+  }
+  return std::string(data, static_cast<size_t>(size));
+}
+
+/// A Python object (dict, list, tuple, numpy array, number, string, bool, None) as JSON, read
+/// as a model file is (spec/CONVENTIONS.md §8.1): an integer as its nearest double, and
+/// nesting deeper than 64 levels (a list that holds itself included) refused with wrong_type.
+inline nlohmann::json to_json(nb::handle obj, const std::string& path, int depth = 1) {
+  constexpr int max_depth = 64;
   if (obj.is_none()) return nullptr;
   if (nb::isinstance<nb::bool_>(obj)) return nb::cast<bool>(obj);
-  if (nb::isinstance<nb::int_>(obj)) return nb::cast<double>(obj);
+  if (nb::isinstance<nb::int_>(obj)) {
+    const double value = PyLong_AsDouble(obj.ptr());
+    if (value == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      raise(diffkin::errc::non_finite, path + ": expected a finite number, got an integer beyond the double range");
+    }
+    return value;
+  }
   if (nb::isinstance<nb::float_>(obj)) return nb::cast<double>(obj);
-  if (nb::isinstance<nb::str>(obj)) return nb::cast<std::string>(obj);
+  if (nb::isinstance<nb::str>(obj)) return utf8_of(obj, path);
+  const bool container = nb::isinstance<nb::dict>(obj) || nb::isinstance<nb::list>(obj) || nb::isinstance<nb::tuple>(obj);
+  if (container && depth > max_depth) {
+    raise(diffkin::errc::wrong_type, (path.empty() ? std::string("model") : path) + ": expected at most " +
+                                         std::to_string(max_depth) + " levels of nesting (or a list that holds itself)");
+  }
   if (nb::isinstance<nb::dict>(obj)) {
     nlohmann::json out = nlohmann::json::object();
     for (auto [key, value] : nb::borrow<nb::dict>(obj)) {
-      const std::string k = nb::cast<std::string>(nb::str(key));
-      out[k] = to_json(value, path.empty() ? k : path + "." + k);
+      if (!nb::isinstance<nb::str>(key)) {
+        raise(diffkin::errc::wrong_type, (path.empty() ? std::string("model") : path) + ": expected string keys, got a " +
+                                             std::string(nb::str(nb::type_name(key.type())).c_str()));
+      }
+      const std::string k = utf8_of(key, path);
+      out[k] = to_json(value, path.empty() ? k : path + "." + k, depth + 1);
     }
     return out;
   }
-  if (nb::hasattr(obj, "tolist")) return to_json(obj.attr("tolist")(), path);  // numpy arrays and scalars
-  if (nb::isinstance<nb::list>(obj) || nb::isinstance<nb::tuple>(obj)) {
+  if (!container && nb::hasattr(obj, "tolist")) return to_json(obj.attr("tolist")(), path, depth);  // numpy arrays, scalars
+  if (container) {
     nlohmann::json out = nlohmann::json::array();
     size_t i = 0;
-    for (nb::handle item : obj) out.push_back(to_json(item, path + "[" + std::to_string(i++) + "]"));
+    for (nb::handle item : obj) out.push_back(to_json(item, path + "[" + std::to_string(i++) + "]", depth + 1));
     return out;
   }
   raise(diffkin::errc::wrong_type,

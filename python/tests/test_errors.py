@@ -35,6 +35,12 @@ def evaluate(case: dict) -> None:
     qs = case["q"] if "q" in case else json.loads(case["q_text"]) if "q_text" in case else [np.zeros(robot.dof)]
     for q in qs:
         assert np.all(np.isfinite(robot.jacobian(q, "hybrid"))) and np.all(np.isfinite(robot.fk(q)))
+    if "same_as" in case:  # an odd spelling of a plain model (spec/CONVENTIONS.md §8.1)
+        plain = dk.load_model(case["same_as"], f"{case['id']} same_as")
+        for q in (np.zeros(robot.dof), 0.1 * np.arange(1, robot.dof + 1)):
+            np.testing.assert_allclose(robot.fk(q), plain.fk(q), rtol=0, atol=1e-12)
+            for frame in ("space", "body", "hybrid"):
+                np.testing.assert_allclose(robot.jacobian(q, frame), plain.jacobian(q, frame), rtol=0, atol=1e-12)
 
 
 def test_corpus_is_present() -> None:
@@ -77,7 +83,7 @@ def test_missing_file() -> None:
 
 @pytest.mark.parametrize("q, code", [
     ([0.1] * 5, "q_shape"), (np.zeros((2, 3, 6)), "q_shape"), ([0.1, 0.2, np.nan, 0, 0, 0], "non_finite"),
-    ([0.1, 0.2, np.inf, 0, 0, 0], "non_finite"), (["a"] * 6, "q_shape"), (np.zeros((4, 5)), "q_shape"),
+    ([0.1, 0.2, np.inf, 0, 0, 0], "non_finite"), (["a"] * 6, "wrong_type"), (np.zeros((4, 5)), "q_shape"),
 ])
 def test_bad_q(q, code: str) -> None:
     robot = dk.load(MODELS / "puma560.json")

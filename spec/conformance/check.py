@@ -2,10 +2,11 @@
 
     python3 spec/conformance/check.py LANG [--only PART[,PART...]]
 
-Sends every group of every vector file, every case of spec/vectors/invalid and every group
-of spec/vectors/frames (with its "frames", spec/CONVENTIONS.md §6.7) to
-`spec/conformance/run LANG` and compares the answers with the stored peer values and
-error codes. --only limits the check to some of these parts: vectors, invalid, frames. A
+Sends every group of every vector file, every case of spec/vectors/invalid, every raw
+request of spec/vectors/requests and every group of spec/vectors/frames (with its
+"frames", spec/CONVENTIONS.md §6.7) to `spec/conformance/run LANG` and compares the answers
+with the stored peer values, error codes and plain requests' answers. --only limits the
+check to some of these parts: vectors, invalid, requests, frames. A
 runner in LINE_MODE (one whose start is slow) gets all requests in one process,
 `spec/conformance/run LANG --lines` (spec/CONVENTIONS.md §11). Standard library only;
 prints 'N passed, N failed' and exits non-zero on any failure.
@@ -25,12 +26,12 @@ SPEC = pathlib.Path(__file__).resolve().parents[1]
 RUN = SPEC / "conformance" / "run"
 QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
 LINE_MODE: set[str] = {"octave", "wolfram"}
+"""The languages whose runners take every request in one process (`run LANG --lines`)."""
 WITHOUT_FRAMES: dict[str, str] = {
     "wolfram": "the Wolfram Language package (wolfram/Diffkin.wl) has no frames on links yet",
 }
 """The languages whose runners do not yet answer "frames" (spec/CONVENTIONS.md §11), and why:
 their frames part is reported as not run, never as passed."""
-"""The languages whose runners take every request in one process (`run LANG --lines`)."""
 
 
 def run(lang: str, request_text: str) -> tuple[dict, int]:
@@ -108,21 +109,77 @@ def check_vectors(lang: str) -> tuple[list[str], int]:
 
 
 def check_invalid(lang: str) -> tuple[list[str], int]:
+    """Every model case of spec/vectors/invalid: refused with its code, or, for a case with
+    "same_as", answered as the plain model is (spec/CONVENTIONS.md §8.1)."""
     failures = []
     cases, requests = [], []
     for path in sorted((SPEC / "vectors" / "invalid").glob("*.json")):
         for case in json.loads(path.read_text())["cases"]:
-            if "input" not in case or case["expected_error"] is None:
+            if "input" not in case or (case["expected_error"] is None and "same_as" not in case):
                 continue  # URDF text and generated models are not requests; each suite runs them
             model = case["input"] if isinstance(case["input"], str) else json.dumps(case["input"])
+            if model.startswith("\ufeff"):
+                continue  # a byte-order mark starts a file, not a value inside a request: each suite loads it as a file
             q = case.get("q_text") or json.dumps(case.get("q", []))
+            if case["expected_error"] is None:
+                q = json.dumps(sample_q(case["same_as"]))
             cases.append((path, case))
             requests.append('{"model": ' + model + ', "q": ' + q + "}")
-    for (path, case), (response, status) in zip(cases, run_all(lang, requests)):
+            if case["expected_error"] is None:
+                requests.append('{"model": ' + json.dumps(case["same_as"]) + ', "q": ' + q + "}")
+    answers = iter(run_all(lang, requests))
+    for path, case in cases:
+        response, status = next(answers)
+        where = f"invalid/{path.name}:{case['id']}"
+        if case["expected_error"] is None:
+            failures += same_answers(where, (response, status), next(answers))
+            continue
         code = response.get("error", {}).get("code")
         if status != 1 or code != case["expected_error"]:
-            failures.append(f"invalid/{path.name}:{case['id']}: expected {case['expected_error']}, "
+            failures.append(f"{where}: expected {case['expected_error']}, "
                             f"got status {status} and {json.dumps(response)[:300]}")
+    return failures, len(cases)
+
+
+def sample_q(model: dict) -> list[list[float]]:
+    """q = 0 and q_i = 0.1 (i + 1) for a DH or PoE model object."""
+    n = len(model["dh"]["joints"]) if "dh" in model else len(model["poe"]["screws"])
+    return [[0.0] * n, [0.1 * (i + 1) for i in range(n)]]
+
+
+def same_answers(where: str, odd: tuple[dict, int], plain: tuple[dict, int]) -> list[str]:
+    """A failure unless both requests were answered (status 0) with results within 1e-12."""
+    (odd_response, odd_status), (plain_response, plain_status) = odd, plain
+    if odd_status != 0 or plain_status != 0:
+        return [f"{where}: expected an answer, got status {odd_status} ({describe(odd_response)}); "
+                f"the plain request: status {plain_status} ({describe(plain_response)})"]
+    pairs = list(zip(odd_response.get("results", []), plain_response.get("results", [])))
+    if not pairs or len(pairs) != len(plain_response.get("results", [])):
+        return [f"{where}: expected {len(plain_response.get('results', []))} results, got {json.dumps(odd_response)[:200]}"]
+    worst = max(max_difference(a.get(key), b[key]) for a, b in pairs for key in QUANTITIES)
+    return [] if worst <= 1e-12 else [f"{where}: differs from the plain request's answer by {worst}"]
+
+
+def check_requests(lang: str) -> tuple[list[str], int]:
+    """Every raw request of spec/vectors/requests: refused with its code, or answered as its
+    "same_as" request is (spec/CONVENTIONS.md §11)."""
+    failures, cases, requests = [], [], []
+    for path in sorted((SPEC / "vectors" / "requests").glob("*.json")):
+        for case in json.loads(path.read_text())["cases"]:
+            cases.append((path, case))
+            requests.append(case["request"])
+            if case["expected_error"] is None:
+                requests.append(case["same_as"])
+    answers = iter(run_all(lang, requests))
+    for path, case in cases:
+        response, status = next(answers)
+        where = f"requests/{path.name}:{case['id']}"
+        if case["expected_error"] is None:
+            failures += same_answers(where, (response, status), next(answers))
+            continue
+        code = response.get("error", {}).get("code") if isinstance(response.get("error"), dict) else None
+        if status != 1 or code != case["expected_error"]:
+            failures.append(f"{where}: expected {case['expected_error']}, got status {status} and {describe(response)}")
     return failures, len(cases)
 
 
@@ -191,7 +248,7 @@ def check_frames(lang: str) -> tuple[list[str], int, int]:
     return failures, failed, count
 
 
-PARTS = ("vectors", "invalid", "frames")
+PARTS = ("vectors", "invalid", "requests", "frames")
 
 
 def main() -> int:
@@ -212,6 +269,9 @@ def main() -> int:
     if "invalid" in parts:
         invalid_failures, invalid_count = check_invalid(args.lang)
         failures, failed, total = failures + invalid_failures, failed + len(invalid_failures), total + invalid_count
+    if "requests" in parts:
+        request_failures, request_count = check_requests(args.lang)
+        failures, failed, total = failures + request_failures, failed + len(request_failures), total + request_count
     if "frames" in parts and args.lang in WITHOUT_FRAMES:
         print(f"frames: not run for {args.lang}: {WITHOUT_FRAMES[args.lang]}")
     elif "frames" in parts:
