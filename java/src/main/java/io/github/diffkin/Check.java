@@ -23,7 +23,16 @@ final class Check {
         }
     }
 
-    /** {@code q_shape} and {@code non_finite} checks of a joint vector. */
+    /**
+     * The largest magnitude of a joint value (spec/CONVENTIONS.md, section 8.1): no robot
+     * moves that far, and beyond it a pose may overflow to infinity from finite input.
+     */
+    static final double MAX_JOINT_VALUE = 1e100;
+
+    /**
+     * {@code q_shape}, {@code non_finite} and {@code out_of_range} (a magnitude beyond
+     * {@link #MAX_JOINT_VALUE}) checks of a joint vector.
+     */
     static void q(double[] q, int dof) {
         if (q == null) {
             throw new DiffkinException("q_shape", "q: expected " + dof + " joint values, got null");
@@ -36,6 +45,10 @@ final class Check {
             if (!Double.isFinite(q[i])) {
                 throw new DiffkinException("non_finite",
                         "q[" + i + "] (joint " + i + "): expected a finite number, got " + q[i]);
+            }
+            if (Math.abs(q[i]) > MAX_JOINT_VALUE) {
+                throw new DiffkinException("out_of_range",
+                        "q[" + i + "] (joint " + i + "): expected a magnitude of at most 1e100, got " + q[i]);
             }
         }
     }

@@ -32,7 +32,7 @@ public final class Conformance {
 
     /** @param args none */
     public static void main(String[] args) throws IOException {
-        String request = new String(System.in.readAllBytes(), StandardCharsets.UTF_8);
+        byte[] request = System.in.readAllBytes();
         PrintStream out = new PrintStream(System.out, false, StandardCharsets.UTF_8);
         ObjectNode response;
         int status;
@@ -50,9 +50,23 @@ public final class Conformance {
     }
 
     /**
-     * @param request the JSON request text
+     * @param request the request as it came on standard input
      * @return the response object
-     * @throws DiffkinException for an invalid request, model or q
+     * @throws DiffkinException {@code json_syntax} for bytes that are not UTF-8, and the codes
+     *                          of {@link #respond(String)}
+     */
+    static ObjectNode respond(byte[] request) {
+        return respond(ModelLoader.utf8(request, SOURCE, "json_syntax"));
+    }
+
+    /**
+     * @param request the JSON request text: an object of {@code model}, {@code q} and
+     *                optionally {@code frames}, read by the rules of spec/CONVENTIONS.md, section 8.1
+     * @return the response object
+     * @throws DiffkinException for an invalid request, model or q: {@code unknown_field} for
+     *                          another key, {@code wrong_type} for a joint value that is not a
+     *                          JSON number, {@code q_shape} for rows of the wrong length or
+     *                          nested deeper, {@code out_of_range} for one beyond 1e100
      */
     static ObjectNode respond(String request) {
         JsonNode root = ModelLoader.parse(request, SOURCE);
@@ -149,6 +163,7 @@ public final class Conformance {
         return point != null ? robot.point(k, point) : X != null ? robot.frame(k, X) : robot.frame(k);
     }
 
+    /** One row of {@code q}: {@code n} JSON numbers, each at most {@link Check#MAX_JOINT_VALUE} in magnitude. */
     private static double[] jointVector(JsonNode node, Where where, int n) {
         if (!node.isArray() || node.size() != n) {
             throw where.error("q_shape", "expected " + n + " joint values, got "
@@ -156,7 +171,16 @@ public final class Conformance {
         }
         double[] q = new double[n];
         for (int i = 0; i < n; i++) {
-            q[i] = ModelLoader.number(node.get(i), where.index(i));
+            JsonNode value = node.get(i);
+            if (value.isContainerNode()) {
+                throw where.index(i).error("q_shape", "expected a joint value, got " + ModelLoader.kind(value)
+                        + ": q is a list of lists of numbers");
+            }
+            q[i] = ModelLoader.number(value, where.index(i));
+            if (Math.abs(q[i]) > Check.MAX_JOINT_VALUE) {
+                throw where.index(i).error("out_of_range", "expected a magnitude of at most 1e100, got "
+                        + value.asText());
+            }
         }
         return q;
     }

@@ -1,23 +1,38 @@
 package io.github.diffkin;
 
+import com.fasterxml.jackson.core.JsonFactory;
 import com.fasterxml.jackson.core.JsonLocation;
+import com.fasterxml.jackson.core.JsonParser;
 import com.fasterxml.jackson.core.JsonProcessingException;
-import com.fasterxml.jackson.core.StreamReadFeature;
+import com.fasterxml.jackson.core.JsonToken;
+import com.fasterxml.jackson.core.StreamReadConstraints;
 import com.fasterxml.jackson.core.json.JsonReadFeature;
-import com.fasterxml.jackson.databind.DeserializationFeature;
 import com.fasterxml.jackson.databind.JsonNode;
 import com.fasterxml.jackson.databind.ObjectMapper;
-import com.fasterxml.jackson.databind.json.JsonMapper;
 import com.fasterxml.jackson.databind.node.ArrayNode;
+import com.fasterxml.jackson.databind.node.BigIntegerNode;
+import com.fasterxml.jackson.databind.node.BooleanNode;
+import com.fasterxml.jackson.databind.node.DoubleNode;
+import com.fasterxml.jackson.databind.node.IntNode;
+import com.fasterxml.jackson.databind.node.LongNode;
+import com.fasterxml.jackson.databind.node.NullNode;
 import com.fasterxml.jackson.databind.node.ObjectNode;
+import com.fasterxml.jackson.databind.node.TextNode;
 import java.io.IOException;
 import java.io.InputStream;
 import java.io.UncheckedIOException;
+import java.math.BigInteger;
 import java.net.URL;
+import java.nio.ByteBuffer;
+import java.nio.CharBuffer;
+import java.nio.charset.CharsetDecoder;
+import java.nio.charset.CoderResult;
+import java.nio.charset.CodingErrorAction;
 import java.nio.charset.StandardCharsets;
 import java.nio.file.Files;
 import java.nio.file.InvalidPathException;
 import java.nio.file.Path;
+import java.nio.file.attribute.BasicFileAttributes;
 import java.util.ArrayList;
 import java.util.Arrays;
 import java.util.Iterator;
@@ -37,11 +52,26 @@ import java.util.stream.Stream;
  * {@code q} are always radians.
  */
 public final class ModelLoader {
-    private static final ObjectMapper JSON = JsonMapper.builder()
+    /** The largest model file or URDF that is read, in bytes (spec/CONVENTIONS.md, section 8.1). */
+    public static final long MAX_FILE_BYTES = 64L << 20;
+    /** The deepest nesting of arrays and objects in JSON text (section 8.1). */
+    public static final int MAX_DEPTH = 64;
+
+    /** Writes models; {@link #parse} reads them. */
+    private static final ObjectMapper JSON = new ObjectMapper();
+    /**
+     * Tokens of strict JSON. Jackson's own limits on numbers and strings are lifted: the
+     * text is bounded by the file size, numbers are rounded by {@link #parse}, and nesting
+     * is refused by it beyond {@link #MAX_DEPTH}.
+     */
+    private static final JsonFactory TOKENS = JsonFactory.builder()
             .disable(JsonReadFeature.ALLOW_NON_NUMERIC_NUMBERS)
-            .enable(StreamReadFeature.STRICT_DUPLICATE_DETECTION)
-            .enable(DeserializationFeature.FAIL_ON_TRAILING_TOKENS)
-            .enable(DeserializationFeature.USE_BIG_DECIMAL_FOR_FLOATS)
+            .streamReadConstraints(StreamReadConstraints.builder()
+                    .maxNestingDepth(MAX_DEPTH + 1)
+                    .maxNumberLength(Integer.MAX_VALUE)
+                    .maxStringLength(Integer.MAX_VALUE)
+                    .maxNameLength(Integer.MAX_VALUE)
+                    .build())
             .build();
 
     private static final Set<String> MODEL_FIELDS =
@@ -78,22 +108,26 @@ public final class ModelLoader {
     /**
      * A robot from a model file, whose relative URDF paths resolve against its folder, or
      * from a URDF ({@code .urdf}, {@code .xml}): the chain from link {@code base} to link
-     * {@code tip}.
+     * {@code tip}. The file, and a URDF that a model file names, must be a regular file (after
+     * following links) of at most {@link #MAX_FILE_BYTES} in UTF-8, one leading byte-order
+     * mark allowed (spec/CONVENTIONS.md, section 8.1).
      *
      * @param path a model file (UTF-8 JSON) or a URDF
      * @param base a URDF's base link; null or empty for its only root
      * @param tip  a URDF's tip link; null or empty for the only leaf below {@code base}
      * @return the robot it describes
-     * @throws DiffkinException {@code io_error} when it cannot be read, {@code wrong_type}
+     * @throws DiffkinException {@code io_error} when it cannot be read, is not a regular file
+     *                          (a directory, a FIFO, a device) or is larger, {@code json_syntax}
+     *                          or {@code xml_syntax} when it is not UTF-8, {@code wrong_type}
      *                          for links given with a model file, or any code of section 9
      *                          for its content, the message starting with the path
      */
     public static Robot load(Path path, String base, String tip) {
-        String text = read(path);
         String name = path.getFileName() == null ? "" : path.getFileName().toString();
         if (name.endsWith(".urdf") || name.endsWith(".xml")) {
-            return Urdf.read(text, base, tip, path.toString());
+            return Urdf.read(read(path, "xml_syntax"), base, tip, path.toString());
         }
+        String text = read(path, "json_syntax");
         if (given(base) || given(tip)) {
             throw new DiffkinException("wrong_type", path + ": base and tip links apply to URDF files only");
         }
@@ -159,6 +193,11 @@ public final class ModelLoader {
     }
 
     /**
+     * A robot from the JSON text of a model, read by the rules of spec/CONVENTIONS.md,
+     * section 8.1: one leading byte-order mark is skipped; a key given twice, nesting deeper
+     * than {@link #MAX_DEPTH} or a lone surrogate is {@code json_syntax}; every number reads
+     * as the nearest double, one beyond the double range being {@code non_finite}.
+     *
      * @param text    the JSON text of a model
      * @param source  what to call it in messages (a file name), or null
      * @param baseDir the folder a relative {@code urdf.path} resolves against; null for the
@@ -281,10 +320,14 @@ public final class ModelLoader {
 
     /**
      * The robot as URDF text (section 8): links {@code base_link}, {@code link1}, ...,
-     * {@code tool0}, one per chain joint, with the joints' names, limits and mimics; revolute
-     * joints with two finite limits are {@code revolute}, others {@code continuous}.
+     * {@code tool0}, one per chain joint, with the joints' names (escaped, so that any name
+     * reads back), limits and mimics; revolute joints with two finite limits are
+     * {@code revolute}, others {@code continuous}; a prismatic joint's missing limit is
+     * written as {@code 1e9} (or {@code -1e9}), and every {@code <limit>} has
+     * {@code effort="1e9" velocity="1e9"}, the bound that stands for none.
      * {@code loadUrdf(toUrdf(robot), "base_link", "tool0", ...)} has the same {@code T(q)} and
-     * Jacobians, base and tool folded into the chain.
+     * Jacobians, base and tool folded into the chain, and the same joint information but
+     * for a prismatic joint without limits, which reads back limited to ±1e9 m.
      *
      * @param robot any robot without screw joints
      * @return the URDF text
@@ -295,37 +338,159 @@ public final class ModelLoader {
     }
 
     /**
-     * Parses JSON strictly: no NaN or Infinity tokens, no duplicate keys, nothing after the
-     * value, not empty. Decimals are kept exact until {@link #number} rounds them, so that an
-     * overflowing number is reported as it was written.
+     * Parses JSON strictly (spec/CONVENTIONS.md, section 8.1): one leading byte-order mark is
+     * skipped; no NaN or Infinity tokens, no comments, nothing after the value, not empty; a
+     * key given twice in one object, nesting deeper than {@link #MAX_DEPTH} and a lone
+     * surrogate in a string are refused. Every number is read as the nearest double, so that
+     * integers and decimals of any length and exponent read alike, an underflow is 0 and an
+     * overflow is infinite (refused by {@link #number}, which quotes it as it was written).
      *
      * @throws DiffkinException {@code json_syntax}, with line and column
      */
     static JsonNode parse(String text, String source) {
-        JsonNode node;
-        try {
-            node = JSON.readTree(text);
+        String body = text.startsWith("\uFEFF") ? text.substring(1) : text;
+        try (JsonParser p = TOKENS.createParser(body)) {
+            JsonToken first = p.nextToken();
+            if (first == null) {
+                throw new DiffkinException("json_syntax", Names.prefix(source) + "not well-formed JSON: the text is empty");
+            }
+            JsonNode node = value(p, first, 1, source);
+            if (p.nextToken() != null) {
+                throw syntax(source, p.currentTokenLocation(), "content after the end of the JSON value");
+            }
+            return node;
         } catch (JsonProcessingException e) {
-            JsonLocation at = e.getLocation();
-            String where = at == null ? "" : " at line " + at.getLineNr() + ", column " + at.getColumnNr();
-            throw new DiffkinException("json_syntax",
-                    Names.prefix(source) + "not well-formed JSON" + where + ": " + reason(e));
+            throw syntax(source, e.getLocation(), reason(e));
+        } catch (IOException e) {
+            throw new DiffkinException("json_syntax", Names.prefix(source) + "not well-formed JSON: " + e);
         }
-        if (node == null || node.isMissingNode()) {
-            throw new DiffkinException("json_syntax", Names.prefix(source) + "not well-formed JSON: the text is empty");
-        }
-        return node;
     }
 
-    /** Jackson's reason, without its advice to relax the parser. */
+    /** The value that starts with token {@code t}, at nesting {@code depth} when it is an array or an object. */
+    private static JsonNode value(JsonParser p, JsonToken t, int depth, String source) throws IOException {
+        switch (t) {
+            case START_OBJECT: {
+                requireDepth(p, depth, source);
+                ObjectNode object = JSON.createObjectNode();
+                for (JsonToken k = p.nextToken(); k != JsonToken.END_OBJECT; k = p.nextToken()) {
+                    String key = p.currentName();
+                    requireUnicode(key, p, source);
+                    if (object.has(key)) {
+                        throw syntax(source, p.currentTokenLocation(), "the key " + Names.quote(key)
+                                + " is given twice in one object");
+                    }
+                    object.set(key, value(p, p.nextToken(), depth + 1, source));
+                }
+                return object;
+            }
+            case START_ARRAY: {
+                requireDepth(p, depth, source);
+                ArrayNode array = JSON.createArrayNode();
+                for (JsonToken e = p.nextToken(); e != JsonToken.END_ARRAY; e = p.nextToken()) {
+                    array.add(value(p, e, depth + 1, source));
+                }
+                return array;
+            }
+            case VALUE_STRING: {
+                String string = p.getText();
+                requireUnicode(string, p, source);
+                return TextNode.valueOf(string);
+            }
+            case VALUE_NUMBER_INT: {
+                String digits = p.getText();
+                if (digits.length() <= 18) {
+                    long n = p.getLongValue();
+                    return n == (int) n ? IntNode.valueOf((int) n) : LongNode.valueOf(n);
+                }
+                double x = Double.parseDouble(digits);
+                return Double.isFinite(x) ? BigIntegerNode.valueOf(new BigInteger(digits)) : new Overflow(x, digits);
+            }
+            case VALUE_NUMBER_FLOAT: {
+                String spelling = p.getText();
+                double x = Double.parseDouble(spelling);
+                return Double.isFinite(x) ? DoubleNode.valueOf(x) : new Overflow(x, spelling);
+            }
+            case VALUE_TRUE:
+                return BooleanNode.TRUE;
+            case VALUE_FALSE:
+                return BooleanNode.FALSE;
+            case VALUE_NULL:
+                return NullNode.instance;
+            default:
+                throw syntax(source, p.currentTokenLocation(), "unexpected " + t);
+        }
+    }
+
+    /** A JSON number beyond the double range: infinite, and quoted in messages as it was written. */
+    private static final class Overflow extends DoubleNode {
+        private static final long serialVersionUID = 1L;
+        private final String spelling;
+
+        Overflow(double value, String spelling) {
+            super(value);
+            this.spelling = spelling;
+        }
+
+        @Override
+        public String asText() {
+            return spelling;
+        }
+    }
+
+    private static void requireDepth(JsonParser p, int depth, String source) {
+        if (depth > MAX_DEPTH) {
+            throw syntax(source, p.currentTokenLocation(), "arrays and objects nested deeper than "
+                    + MAX_DEPTH + " levels");
+        }
+    }
+
+    /** Refuses a string or key that holds a UTF-16 surrogate without its partner ({@code "\\ud800"}). */
+    private static void requireUnicode(String s, JsonParser p, String source) {
+        for (int i = 0; i < s.length(); i++) {
+            char c = s.charAt(i);
+            if (Character.isHighSurrogate(c) && i + 1 < s.length() && Character.isLowSurrogate(s.charAt(i + 1))) {
+                i++;
+            } else if (Character.isSurrogate(c)) {
+                throw syntax(source, p.currentTokenLocation(), "the string " + Names.quote(s)
+                        + " holds a lone surrogate, which is not Unicode text");
+            }
+        }
+    }
+
+    private static DiffkinException syntax(String source, JsonLocation at, String reason) {
+        String where = at == null || at.getLineNr() < 1 ? "" : " at line " + at.getLineNr() + ", column " + at.getColumnNr();
+        return new DiffkinException("json_syntax", Names.prefix(source) + "not well-formed JSON" + where + ": " + reason);
+    }
+
+    /** Jackson's reason, without its advice to relax the parser, its source, or raw characters. */
     private static String reason(JsonProcessingException e) {
         String message = e.getOriginalMessage();
-        if (message.startsWith("Trailing token")) {
-            return "content after the end of the JSON value";
-        }
         int advice = message.indexOf(": enable `");
         String reason = advice < 0 ? message : message.substring(0, advice);
-        return reason.replace("[Source: REDACTED (`StreamReadFeature.INCLUDE_SOURCE_IN_LOCATION` disabled); ", "[");
+        return Names.ascii(reason.replace("[Source: REDACTED (`StreamReadFeature.INCLUDE_SOURCE_IN_LOCATION` disabled); ", "["));
+    }
+
+    /**
+     * Bytes as UTF-8 text (spec/CONVENTIONS.md, section 8.1).
+     *
+     * @param source what to call them in messages
+     * @param code   the code of bytes that are not UTF-8: {@code json_syntax} or {@code xml_syntax}
+     * @throws DiffkinException {@code code}, naming the offset and the value of the first bad byte
+     */
+    static String utf8(byte[] bytes, String source, String code) {
+        CharsetDecoder decoder = StandardCharsets.UTF_8.newDecoder()
+                .onMalformedInput(CodingErrorAction.REPORT).onUnmappableCharacter(CodingErrorAction.REPORT);
+        ByteBuffer in = ByteBuffer.wrap(bytes);
+        CharBuffer out = CharBuffer.allocate(bytes.length);
+        CoderResult result = decoder.decode(in, out, true);
+        if (!result.isError()) {
+            result = decoder.flush(out);
+        }
+        if (result.isError()) {
+            throw new DiffkinException(code, Names.prefix(source) + "not UTF-8 text: byte " + in.position()
+                    + " is 0x" + String.format("%02x", bytes[in.position()] & 0xff));
+        }
+        return out.flip().toString();
     }
 
     /** Reads a model object found at {@code where}; a relative URDF path resolves against {@code baseDir}. */
@@ -390,7 +555,7 @@ public final class ModelLoader {
         String link1 = urdf.has("tip") ? text(urdf.get("tip"), at.at("tip")) : null;
         String text;
         try {
-            text = read(file);
+            text = read(file, "xml_syntax");
         } catch (DiffkinException e) {
             throw at.at("path").error(e.code(), e.getMessage());
         }
@@ -438,12 +603,58 @@ public final class ModelLoader {
         return new Mimic(index, multiplier, offset);
     }
 
-    /** The whole text of a UTF-8 file. */
-    private static String read(Path path) {
+    /**
+     * The whole text of a model file or URDF (spec/CONVENTIONS.md, section 8.1): a regular
+     * file, after following links, of at most {@link #MAX_FILE_BYTES}, in UTF-8.
+     *
+     * @param code the code of a file that is not UTF-8: {@code json_syntax} or {@code xml_syntax}
+     * @throws DiffkinException {@code io_error} naming the path and what it is, or {@code code}
+     */
+    private static String read(Path path, String code) {
+        BasicFileAttributes attributes;
         try {
-            return Files.readString(path, StandardCharsets.UTF_8);
+            attributes = Files.readAttributes(path, BasicFileAttributes.class);
         } catch (IOException | RuntimeException e) {
             throw new DiffkinException("io_error", path + ": cannot read the file: " + e);
+        }
+        if (!attributes.isRegularFile()) {
+            throw new DiffkinException("io_error", path + ": expected a regular file, got " + kind(path, attributes));
+        }
+        if (attributes.size() > MAX_FILE_BYTES) {
+            throw tooLarge(path, attributes.size() + " bytes");
+        }
+        byte[] bytes;
+        try (InputStream in = Files.newInputStream(path)) {
+            bytes = in.readNBytes((int) MAX_FILE_BYTES + 1);
+        } catch (IOException | RuntimeException e) {
+            throw new DiffkinException("io_error", path + ": cannot read the file: " + e);
+        }
+        if (bytes.length > MAX_FILE_BYTES) {
+            throw tooLarge(path, "more than that");
+        }
+        return utf8(bytes, path.toString(), code);
+    }
+
+    private static DiffkinException tooLarge(Path path, String size) {
+        return new DiffkinException("io_error", path + ": expected a file of at most " + (MAX_FILE_BYTES >> 20)
+                + " MiB, got " + size);
+    }
+
+    /** What a path that is not a regular file is, for messages. */
+    private static String kind(Path path, BasicFileAttributes attributes) {
+        if (attributes.isDirectory()) {
+            return "a directory";
+        }
+        try {
+            switch ((Integer) Files.getAttribute(path, "unix:mode") & 0170000) {
+                case 0010000: return "a FIFO";
+                case 0020000: return "a character device";
+                case 0060000: return "a block device";
+                case 0140000: return "a socket";
+                default: return "a special file";
+            }
+        } catch (IOException | RuntimeException e) {
+            return "a special file";
         }
     }
 

@@ -10,9 +10,38 @@ final class Names {
     private Names() {
     }
 
-    /** @return {@code s} in double quotes, or {@code null} */
+    /**
+     * @return {@code s} in double quotes, or {@code null}, with double quotes, backslashes,
+     *         control and non-ASCII characters escaped as in JSON (spec/CONVENTIONS.md, section 8.1)
+     */
     static String quote(String s) {
-        return s == null ? "null" : "\"" + s + "\"";
+        return s == null ? "null" : "\"" + ascii(s).replace("\"", "\\\"") + "\"";
+    }
+
+    /**
+     * @return {@code s} with backslashes doubled and control and non-ASCII characters written
+     *         as JSON's four-hex-digit escapes (a lone surrogate included), so that a message
+     *         never carries raw bytes
+     */
+    static String ascii(String s) {
+        StringBuilder out = null;
+        for (int i = 0; i < s.length(); i++) {
+            char c = s.charAt(i);
+            boolean plain = c >= 0x20 && c < 0x7f && c != '\\';
+            if (out == null && !plain) {
+                out = new StringBuilder(s.length() + 16).append(s, 0, i);
+            }
+            if (out != null) {
+                if (plain) {
+                    out.append(c);
+                } else if (c == '\\') {
+                    out.append("\\\\");
+                } else {
+                    out.append(String.format("\\u%04x", (int) c));
+                }
+            }
+        }
+        return out == null ? s : out.toString();
     }
 
     /** @return {@code "source: "}, or nothing when there is no source */

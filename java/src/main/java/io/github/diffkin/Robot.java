@@ -31,9 +31,10 @@ import java.util.stream.IntStream;
  * <p>Arrays: a transform is a row-major 4x4 {@code double[16]} ({@code T[4 * i + j]});
  * a Jacobian is a row-major 6 x dof {@code double[6 * dof]} ({@code J[dof * row + joint]}),
  * rows in the {@link Order} asked for; {@code q} is in radians (revolute, screw) or metres
- * (prismatic). Invalid models and {@code q} throw {@link DiffkinException} with the codes of
- * section 9, and so do output arrays of the wrong length and workspaces too small for the
- * robot ({@code wrong_shape}).
+ * (prismatic), each finite ({@code non_finite}) and at most 1e100 in magnitude
+ * ({@code out_of_range}, section 8.1). Invalid models and {@code q} throw
+ * {@link DiffkinException} with the codes of section 9, and so do output arrays of the wrong
+ * length and workspaces too small for the robot ({@code wrong_shape}).
  */
 public final class Robot {
     /** The chain size. */
@@ -318,7 +319,7 @@ public final class Robot {
      * @param ws  this thread's workspace
      * @param out {@code double[16]}, row-major
      * @return {@code out}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape}
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape}
      */
     public double[] fk(double[] q, Workspace ws, double[] out) {
         Check.length(out, 16, "fk out");
@@ -339,7 +340,7 @@ public final class Robot {
      * @param ws  this thread's workspace
      * @param out {@code double[16 * (chainSize() + 1)]}: pose {@code i}, row-major, at {@code out[16 i ..]}
      * @return {@code out}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape}
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape}
      */
     public double[] frames(double[] q, Workspace ws, double[] out) {
         Check.length(out, 16 * (n + 1), "frames out");
@@ -357,7 +358,7 @@ public final class Robot {
      * @param ws    this thread's workspace
      * @param out   {@code double[6 * dof()]}, row-major 6 x dof; columns per radian or per metre
      * @return {@code out}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape},
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape},
      *                          {@code unknown_frame} or {@code unknown_order} for a null frame or order
      */
     public double[] jacobian(double[] q, Frame frame, Order order, Workspace ws, double[] out) {
@@ -388,7 +389,7 @@ public final class Robot {
      * @param outT  {@code double[16]}, row-major {@code T_w_e}
      * @param outJ  {@code double[6 * dof()]}, row-major 6 x dof
      * @return {@code outJ}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape},
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape},
      *                          {@code unknown_frame}, {@code unknown_order}
      */
     public double[] fkJacobian(double[] q, Frame frame, Order order, Workspace ws, double[] outT, double[] outJ) {
@@ -422,7 +423,7 @@ public final class Robot {
      * @param outT   {@code double[16 * frames.size()]} for the poses {@code T_w_f}, row-major,
      *               at {@code outT[16 f ..]}; or null
      * @return {@code outJ}
-     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code wrong_shape} (an
+     * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape} (an
      *                          output of another length, a null list), {@code wrong_type} (a
      *                          null frame), {@code out_of_range} (a link outside
      *                          {@code 0..chainSize()}), {@code unknown_frame},

@@ -40,6 +40,11 @@ final class Urdf {
     /** What {@code strtod} reads as an infinity or a NaN. */
     private static final Pattern NOT_FINITE = Pattern.compile("[+-]?(inf|infinity|nan)", Pattern.CASE_INSENSITIVE);
     private static final Set<String> MOVING = Set.of("revolute", "continuous", "prismatic");
+    /**
+     * The bound that stands for none in an exported URDF (spec/CONVENTIONS.md, section 8):
+     * effort and velocity, and the missing limits of a prismatic joint.
+     */
+    static final String NO_LIMIT = "1e9";
 
     /** One {@code <joint>}; {@code leader} is null without a {@code <mimic>}. */
     private record Joint(String name, String type, String parent, String child, double[] origin, double[] axis,
@@ -57,14 +62,15 @@ final class Urdf {
     }
 
     /**
-     * @param text   URDF text
+     * @param text   URDF text, one leading byte-order mark allowed (spec/CONVENTIONS.md, section 8.1)
      * @param base   the link the chain starts at; null or empty for the only root
      * @param tip    the link the chain ends at; null or empty for the only leaf below {@code base}
      * @param source what to call the text in messages; null for {@code <urdf>}
      * @return the robot along the chain, named after {@code <robot name>}
      */
     static Robot read(String text, String base, String tip, String source) {
-        return new Urdf(source == null ? "<urdf>" : source).robot(text, base, tip);
+        String body = text.startsWith("\uFEFF") ? text.substring(1) : text;
+        return new Urdf(source == null ? "<urdf>" : source).robot(body, base, tip);
     }
 
     private DiffkinException fail(String code, String what) {
@@ -183,9 +189,9 @@ final class Urdf {
             return builder.parse(new InputSource(new StringReader(text))).getDocumentElement();
         } catch (SAXParseException e) {
             String line = e.getLineNumber() > 0 ? " at line " + e.getLineNumber() : "";
-            throw fail("xml_syntax", "not well-formed XML" + line + ": " + e.getMessage());
+            throw fail("xml_syntax", "not well-formed XML" + line + ": " + Names.ascii(String.valueOf(e.getMessage())));
         } catch (SAXException | IOException e) {
-            throw fail("xml_syntax", "not well-formed XML: " + e.getMessage());
+            throw fail("xml_syntax", "not well-formed XML: " + Names.ascii(String.valueOf(e.getMessage())));
         } catch (ParserConfigurationException e) {
             throw new IllegalStateException("the JDK's XML parser refuses the secure configuration", e);
         }
@@ -460,8 +466,12 @@ final class Urdf {
     /**
      * The robot as URDF text (spec/CONVENTIONS.md, section 8): links {@code base_link}, one
      * link per chain joint (its joint frame) and {@code tool0}; revolute joints with two
-     * finite limits as {@code revolute}, others as {@code continuous}. Read from
-     * {@code base_link} to {@code tool0} it gives the same {@code T(q)} and Jacobians.
+     * finite limits as {@code revolute}, others as {@code continuous}; prismatic joints with
+     * their limits, {@link #NO_LIMIT} standing for a side without one. Every revolute or
+     * prismatic joint's {@code <limit>} gives {@code effort} and {@code velocity} as
+     * {@link #NO_LIMIT}, which urdfdom and Pinocchio require and diffkin does not read. Names
+     * are escaped, so any name reads back. Read from {@code base_link} to {@code tool0} it
+     * gives the same {@code T(q)} and Jacobians.
      *
      * @throws DiffkinException {@code unsupported_joint} for a screw joint
      */
@@ -487,9 +497,10 @@ final class Urdf {
                     .append("\" type=\"").append(type).append("\">\n    <parent link=\"").append(parent)
                     .append("\"/>\n    <child link=\"").append(child).append("\"/>\n    ").append(origin(origin))
                     .append("\n    <axis xyz=\"0 0 1\"/>\n");
-            if (j.limited()) {
-                out.append("    <limit lower=\"").append(number(j.lower())).append("\" upper=\"").append(number(j.upper()))
-                        .append("\" effort=\"0\" velocity=\"0\"/>\n");
+            if (!type.equals("continuous")) {
+                out.append("    <limit lower=\"").append(limit(j.lower())).append("\" upper=\"").append(limit(j.upper()))
+                        .append("\" effort=\"").append(NO_LIMIT).append("\" velocity=\"").append(NO_LIMIT)
+                        .append("\"/>\n");
             }
             if (j.mimic() != null) {
                 out.append("    <mimic joint=\"").append(escape(info.get(j.mimic().leader()).name()))
@@ -522,7 +533,32 @@ final class Urdf {
         return x == Math.rint(x) && Math.abs(x) < 1e15 ? Long.toString((long) x) : Double.toString(x);
     }
 
+    /** A limit as written: the number, or {@link #NO_LIMIT} (signed) for an infinite one. */
+    private static String limit(double x) {
+        return Double.isInfinite(x) ? (x < 0 ? "-" : "") + NO_LIMIT : number(x);
+    }
+
+    /**
+     * {@code s} for an XML attribute: {@code & < > " '} as entities, and tab, line feed and
+     * carriage return as character references, which attribute-value normalisation would
+     * otherwise turn into spaces.
+     */
     private static String escape(String s) {
-        return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("\"", "&quot;");
+        StringBuilder out = new StringBuilder(s.length() + 16);
+        for (int i = 0; i < s.length(); i++) {
+            char c = s.charAt(i);
+            switch (c) {
+                case '&': out.append("&amp;"); break;
+                case '<': out.append("&lt;"); break;
+                case '>': out.append("&gt;"); break;
+                case '"': out.append("&quot;"); break;
+                case '\'': out.append("&apos;"); break;
+                case '\t': out.append("&#9;"); break;
+                case '\n': out.append("&#10;"); break;
+                case '\r': out.append("&#13;"); break;
+                default: out.append(c);
+            }
+        }
+        return out.toString();
     }
 }

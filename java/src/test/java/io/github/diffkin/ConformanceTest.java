@@ -8,11 +8,16 @@ import static org.junit.jupiter.api.Assertions.assertTrue;
 import com.fasterxml.jackson.databind.JsonNode;
 import com.fasterxml.jackson.databind.ObjectMapper;
 import com.fasterxml.jackson.databind.node.ObjectNode;
+import java.nio.charset.StandardCharsets;
 import java.nio.file.Files;
 import java.nio.file.Path;
+import java.util.ArrayList;
 import java.util.Arrays;
 import java.util.List;
+import java.util.stream.Stream;
+import org.junit.jupiter.api.DynamicTest;
 import org.junit.jupiter.api.Test;
+import org.junit.jupiter.api.TestFactory;
 
 /** The request and response of spec/CONVENTIONS.md, section 11, frames on links included. */
 class ConformanceTest {
@@ -39,6 +44,78 @@ class ConformanceTest {
         DiffkinException e = assertThrows(DiffkinException.class, () -> Conformance.respond(request));
         assertEquals("q_shape", e.code());
         assertEquals("request: q[1]: expected 1 joint values, got 2 values", e.getMessage());
+    }
+
+    /**
+     * Every raw request of spec/vectors/requests (spec/CONVENTIONS.md, section 11): refused
+     * with its code, or, with {@code expected_error} null, answered as its {@code same_as}
+     * request is.
+     */
+    @TestFactory
+    Stream<DynamicTest> oddRequests() throws Exception {
+        Path dir = Fixtures.repo().resolve("spec/vectors/requests");
+        List<DynamicTest> tests = new ArrayList<>();
+        ObjectMapper json = new ObjectMapper();
+        try (Stream<Path> files = Files.list(dir)) {
+            for (Path file : files.filter(p -> p.toString().endsWith(".json")).sorted().toList()) {
+                JsonNode root = json.readTree(file.toFile());
+                assertEquals("diffkin-requests/1", root.get("schema").textValue(), file + ": schema");
+                assertEquals(root.get("number_of_cases").intValue(), root.get("cases").size(), file + ": number_of_cases");
+                for (JsonNode c : root.get("cases")) {
+                    String id = file.getFileName() + ":" + c.get("id").textValue();
+                    byte[] request = c.get("request").textValue().getBytes(StandardCharsets.UTF_8);
+                    tests.add(DynamicTest.dynamicTest(id, () -> {
+                        if (c.get("expected_error").isNull()) {
+                            assertEquals(Conformance.respond(c.get("same_as").textValue()), Conformance.respond(request), id);
+                        } else {
+                            String code = c.get("expected_error").textValue();
+                            DiffkinException e = assertThrows(DiffkinException.class, () -> Conformance.respond(request),
+                                    id + ": expected " + code);
+                            assertEquals(code, e.code(), id + ": " + e.getMessage());
+                            assertTrue(e.getMessage().startsWith("request: "), id + ": names the request: " + e.getMessage());
+                        }
+                    }));
+                }
+            }
+        }
+        assertFalse(tests.isEmpty(), "no requests in " + dir);
+        return tests.stream();
+    }
+
+    @Test
+    void bytesThatAreNotUtf8AreAJsonError() {
+        String head = "{\"model\": {\"name\": \"";
+        byte[] plain = (head + "arm\", \"poe\": {\"form\": \"space\", \"screws\": [[0,0,1,0,0,0]], "
+                + "\"M\": [[1,0,0,1],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}}, \"q\": [[0.5]]}").getBytes(StandardCharsets.UTF_8);
+        int at = head.length();
+        // A lone byte 0xff, a lead byte without its continuation, an encoded surrogate, an overlong '/'.
+        for (byte[] bad : List.of(new byte[] {(byte) 0xff}, new byte[] {(byte) 0xc3}, new byte[] {(byte) 0xed, (byte) 0xa0,
+                (byte) 0x80}, new byte[] {(byte) 0xc0, (byte) 0xaf})) {
+            byte[] request = Arrays.copyOf(plain, plain.length + bad.length);
+            System.arraycopy(plain, at, request, at + bad.length, plain.length - at);
+            System.arraycopy(bad, 0, request, at, bad.length);
+            DiffkinException e = assertThrows(DiffkinException.class, () -> Conformance.respond(request));
+            assertEquals("json_syntax", e.code(), e.getMessage());
+            assertTrue(e.getMessage().startsWith("request: not UTF-8 text: byte " + at + " is 0x"), e.getMessage());
+            assertTrue(e.getMessage().chars().allMatch(ch -> ch >= 0x20 && ch < 0x7f), e.getMessage());
+        }
+        assertEquals(Conformance.respond(new String(plain, StandardCharsets.UTF_8)), Conformance.respond(plain));
+    }
+
+    @Test
+    void jointValuesBeyond1e100AreOutOfRange() throws Exception {
+        String model = Files.readString(Fixtures.repo().resolve("models/planar2r.json"));
+        DiffkinException e = assertThrows(DiffkinException.class,
+                () -> Conformance.respond("{\"model\": " + model + ", \"q\": [[0, 0], [0.5, -1.5e100]]}"));
+        assertEquals("out_of_range", e.code());
+        assertEquals("request: q[1][1]: expected a magnitude of at most 1e100, got -1.5E100", e.getMessage());
+        assertEquals(2, Conformance.respond("{\"model\": " + model + ", \"q\": [[1e100, -1e100], [0, 0]]}")
+                .get("results").size());
+        DiffkinException nested = assertThrows(DiffkinException.class, () -> Conformance.respond(
+                "{\"model\": {\"poe\": {\"form\": \"space\", \"screws\": [[0,0,1,0,0,0]], "
+                        + "\"M\": [[1,0,0,1],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}}, \"q\": [[[0.1]]]}"));
+        assertEquals("q_shape", nested.code(), nested.getMessage());
+        assertTrue(nested.getMessage().startsWith("request: q[0][0]: "), nested.getMessage());
     }
 
     @Test

@@ -8,6 +8,7 @@ import static org.junit.jupiter.api.Assertions.assertTrue;
 import com.fasterxml.jackson.databind.JsonNode;
 import com.fasterxml.jackson.databind.ObjectMapper;
 import java.nio.file.Path;
+import java.util.ArrayList;
 import java.util.List;
 import java.util.stream.Stream;
 import org.junit.jupiter.api.DynamicTest;
@@ -23,7 +24,11 @@ class ExportTest {
     private static final Path URDFS = Fixtures.repo().resolve("spec/vectors/urdf");
     private static final double TOL = 1e-9;
 
-    /** Both exports read back with the same kinematics and joint information. */
+    /**
+     * Both exports read back with the same kinematics and joint information, but for a
+     * prismatic joint without limits, which a URDF holds as limited to ±1e9 m
+     * (spec/CONVENTIONS.md, section 8).
+     */
     static void assertRoundTrips(Robot robot) {
         double[] q = new double[robot.dof()];
         for (int i = 0; i < q.length; i++) {
@@ -37,8 +42,58 @@ class ExportTest {
         Fixtures.assertClose(robot.tool(), json.tool(), 4, 1e-15, "toJson tool");
         Robot urdf = ModelLoader.loadUrdf(ModelLoader.toUrdf(robot), "base_link", "tool0", "export.urdf");
         KinematicsProperties.assertSameKinematics(robot, urdf, q, TOL);
-        assertEquals(robot.jointInfo(), urdf.jointInfo(), "toUrdf joint information");
+        List<JointInfo> expected = new ArrayList<>();
+        for (int i = 0; i < robot.chainSize(); i++) {
+            JointInfo j = robot.jointInfo().get(i);
+            boolean slide = robot.jointType(i) == JointType.PRISMATIC;
+            expected.add(!slide ? j : new JointInfo(j.name(), Double.isFinite(j.lower()) ? j.lower() : -1e9,
+                    Double.isFinite(j.upper()) ? j.upper() : 1e9, j.mimic()));
+        }
+        assertEquals(expected, urdf.jointInfo(), "toUrdf joint information");
         assertEquals(robot.name().isEmpty() ? "robot" : robot.name(), urdf.name(), "toUrdf name");
+    }
+
+    @Test
+    void anyNameRoundTrips() {
+        String[] names = {"q\"uote", "<tag>", "a&b", "it's", "&amp;", "tab\there", "two\nlines", "cr\rlf", "\u00e9\u4e2d\ud83d\ude00",
+            "\"/><joint name=\"x"};
+        List<JointInfo> info = new ArrayList<>();
+        List<DHJoint> rows = new ArrayList<>();
+        for (int i = 0; i < names.length; i++) {
+            info.add(i == 1 ? new JointInfo(names[i], -1, 1, new Mimic(0, 0.5, 0)) : JointInfo.unlimited(names[i]));
+            rows.add(DHJoint.revolute(0.1 * (i + 1), 0.2, 0.05, 0.1));
+        }
+        Robot robot = Robot.fromDh(rows, DHConvention.STANDARD, null, null).withJointInfo(info)
+                .withName("a \"robot\" & <'arm'>\n");
+        assertRoundTrips(robot);
+        String urdf = ModelLoader.toUrdf(robot);
+        assertTrue(urdf.contains("<joint name=\"it&apos;s\""), urdf);
+        assertTrue(urdf.contains("<robot name=\"a &quot;robot&quot; &amp; &lt;&apos;arm&apos;&gt;&#10;\">"), urdf);
+        assertTrue(urdf.contains("<mimic joint=\"q&quot;uote\""), urdf);
+    }
+
+    @Test
+    void limitsAsUrdfdomAndPinocchioRequire() {
+        Robot robot = Robot.fromDh(List.of(DHJoint.revolute(0.3, 0.2, 0.1, 0), DHJoint.revolute(0.2, 0, 0, 0),
+                DHJoint.prismatic(0.1, 0.3, 0.2, 0), DHJoint.prismatic(0, 0, 0.1, 0), DHJoint.prismatic(0, 0.4, 0, 0)),
+                DHConvention.STANDARD, null, null)
+                .withJointInfo(List.of(new JointInfo("r", -1.5, 2.5, null), JointInfo.unlimited("c"),
+                        new JointInfo("p", -0.25, 0.5, null), JointInfo.unlimited("free"),
+                        new JointInfo("half", 0, Double.POSITIVE_INFINITY, null)));
+        String urdf = ModelLoader.toUrdf(robot);
+        assertTrue(urdf.contains("<joint name=\"r\" type=\"revolute\">"), urdf);
+        assertTrue(urdf.contains("<limit lower=\"-1.5\" upper=\"2.5\" effort=\"1e9\" velocity=\"1e9\"/>"), urdf);
+        assertTrue(urdf.contains("<joint name=\"c\" type=\"continuous\">"), urdf);
+        assertTrue(urdf.contains("<limit lower=\"-0.25\" upper=\"0.5\" effort=\"1e9\" velocity=\"1e9\"/>"), urdf);
+        assertTrue(urdf.contains("<limit lower=\"-1e9\" upper=\"1e9\" effort=\"1e9\" velocity=\"1e9\"/>"), urdf);
+        assertTrue(urdf.contains("<limit lower=\"0\" upper=\"1e9\" effort=\"1e9\" velocity=\"1e9\"/>"), urdf);
+        assertEquals(4, urdf.split("<limit ", -1).length - 1, "one <limit> per revolute or prismatic joint: " + urdf);
+        assertFalse(urdf.contains("\"0\" velocity") || urdf.contains("effort=\"0\""), urdf);
+        Robot back = ModelLoader.loadUrdf(urdf, "base_link", "tool0", "export.urdf");
+        KinematicsProperties.assertSameKinematics(robot, back, new double[] {0.4, -0.3, 0.2, 0.1, -0.2}, TOL);
+        assertEquals(new JointInfo("half", 0, 1e9, null), back.jointInfo().get(4));
+        assertEquals(new JointInfo("free", -1e9, 1e9, null), back.jointInfo().get(3));
+        assertEquals(JointInfo.unlimited("c"), back.jointInfo().get(1));
     }
 
     @TestFactory

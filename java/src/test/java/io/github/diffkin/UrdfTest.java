@@ -2,12 +2,15 @@ package io.github.diffkin;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertThrows;
+import static org.junit.jupiter.api.Assertions.assertTimeoutPreemptively;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.nio.file.Files;
 import java.nio.file.Path;
+import java.time.Duration;
 import java.util.Arrays;
 import java.util.List;
+import java.util.Locale;
 import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.io.TempDir;
 
@@ -312,6 +315,47 @@ class UrdfTest {
         Robot spaced = read(twoJoints(String.format(origin, "  .5\t-1E-1 +2.  ")));
         double[] T = spaced.frames(new double[2], spaced.newWorkspace(), new double[48]);
         Fixtures.assertClose(new double[] {0.5, -0.1, 2}, new double[] {T[32 + 3], T[32 + 7], T[32 + 11]}, 3, 1e-15, "xyz");
+    }
+
+    @Test
+    void numbersDoNotFollowTheLocale() {
+        Locale before = Locale.getDefault();
+        try {
+            Locale.setDefault(Locale.GERMANY);
+            Robot robot = read(twoJoints("<origin xyz=\"0.5 -0.25 1e-1\"/>"));
+            double[] T = robot.frames(new double[2], robot.newWorkspace(), new double[48]);
+            Fixtures.assertClose(new double[] {0.5, -0.25, 0.1}, new double[] {T[32 + 3], T[32 + 7], T[32 + 11]}, 3, 1e-15,
+                    "xyz under de_DE");
+            assertUrdfCode("wrong_type", () -> read(twoJoints("<origin xyz=\"0,5 0 0\"/>")),
+                    "joint \"j2\" <origin> xyz: expected numbers, got \"0,5 0 0\"");
+            assertUrdfCode("wrong_type", () -> read(twoJoints("<limit lower=\"-0,5\" upper=\"1\"/>")), "<limit> lower");
+        } finally {
+            Locale.setDefault(before);
+        }
+    }
+
+    /**
+     * A chain of 20000 revolute joints whose link and joint names sort against the chain
+     * order, read with its default tip: in time linear in the chain (a generous bound).
+     */
+    @Test
+    void aLongChainWithNamesAgainstItsOrderLoadsQuickly() {
+        int n = 20000;
+        StringBuilder text = new StringBuilder("<robot name=\"long\">");
+        for (int i = 0; i <= n; i++) {
+            text.append("<link name=\"l").append(String.format("%06d", n - i)).append("\"/>");
+        }
+        for (int i = 0; i < n; i++) {
+            text.append(joint(String.format("j%06d", n - i), "revolute", String.format("l%06d", n - i),
+                    String.format("l%06d", n - i - 1), "<origin xyz=\"0.001 0 0\"/><axis xyz=\"0 0 1\"/>"));
+        }
+        String urdf = text.append("</robot>").toString();
+        Robot robot = assertTimeoutPreemptively(Duration.ofSeconds(30), () -> read(urdf));
+        assertEquals(n, robot.dof());
+        assertEquals(String.format("j%06d", n), robot.jointInfo().get(0).name());
+        assertEquals("l000000", robot.linkNames().get(n));
+        double[] T = robot.fk(new double[n], robot.newWorkspace(), new double[16]);
+        assertEquals(n * 0.001, T[3], 1e-9, "x at q = 0: the sum of the offsets");
     }
 
     private static Robot read(String text) {

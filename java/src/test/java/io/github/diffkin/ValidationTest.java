@@ -117,7 +117,7 @@ class ValidationTest {
 
     @Test
     void nonFinite() {
-        assertCode("non_finite", dh(JOINT + ", " + JOINT.replace("\"d\": 0.0", "\"d\": 1e400")), "dh.joints[1].d", "1E+400");
+        assertCode("non_finite", dh(JOINT + ", " + JOINT.replace("\"d\": 0.0", "\"d\": 1e400")), "dh.joints[1].d", "got 1e400,");
         assertCode("non_finite", poe("[0,0,1,0,0,-1e999]", I4), "poe.screws[0][5]");
         StringBuilder huge = new StringBuilder("1");
         huge.append("0".repeat(400));

@@ -120,11 +120,16 @@ class VectorTest {
      * {@code q} (a list of joint vectors) or {@code q_text} (that list as raw JSON) invalid
      * joint values for it, checked through the conformance request and, for {@code q},
      * through the Robot API. An {@code expected_error} of null means it must load and
-     * evaluate at q (default 0) with finite results.
+     * evaluate at q (default 0) with finite results; with {@code same_as} (a plain model) it
+     * must also give that model's fk and three Jacobians to 1e-12 at q = 0 and at
+     * q_i = 0.1 (i + 1) (spec/CONVENTIONS.md, section 8.1).
      */
     private static void checkInvalid(JsonNode c) {
         String id = c.get("id").asText();
         JsonNode expected = c.get("expected_error");
+        if (expected.isNull() && c.has("same_as")) {
+            assertSameRobot(ModelLoader.loadJson(c.get("same_as").toString(), id + " same_as"), robot(c), id);
+        }
         if (expected.isNull()) {
             assertTimeout(Duration.ofSeconds(30), () -> evaluate(robot(c), c.has("q") ? c.get("q") : null, id),
                     id + ": bounded time");
@@ -147,6 +152,25 @@ class VectorTest {
                     assertCode(code, () -> robot.jacobian(values, frame, robot.newWorkspace(),
                             new double[6 * robot.dof()]), id + " jacobian " + frame);
                 }
+            }
+        }
+    }
+
+    /** fk and the three Jacobians of {@code actual} equal those of {@code expected} to 1e-12, at q = 0 and q_i = 0.1 (i + 1). */
+    private static void assertSameRobot(Robot expected, Robot actual, String id) {
+        int n = expected.dof();
+        assertEquals(n, actual.dof(), id + ": dof");
+        double[] ramp = new double[n];
+        for (int i = 0; i < n; i++) {
+            ramp[i] = 0.1 * (i + 1);
+        }
+        for (double[] q : List.of(new double[n], ramp)) {
+            String at = id + " at q = " + Arrays.toString(q);
+            Fixtures.assertClose(expected.fk(q, expected.newWorkspace(), new double[16]),
+                    actual.fk(q, actual.newWorkspace(), new double[16]), 4, 1e-12, at + " T");
+            for (Frame frame : Frame.values()) {
+                Fixtures.assertClose(expected.jacobian(q, frame, expected.newWorkspace(), new double[6 * n]),
+                        actual.jacobian(q, frame, actual.newWorkspace(), new double[6 * n]), n, 1e-12, at + " J " + frame);
             }
         }
     }
