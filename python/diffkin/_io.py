@@ -85,10 +85,30 @@ def validate_model(model: Any, source: str = "<model>") -> None:
         DiffkinError: missing_field, unknown_field, wrong_type, wrong_shape, model_form,
             empty_chain or an unknown_* code, naming the field path.
     """
-    errors = list(_validator().iter_errors(model))
+    reduced = _distinct_rows(model)
+    if reduced is not model and not _validator().is_valid(reduced):
+        reduced = model  # report the first error with its index in the model as given
+    errors = list(_validator().iter_errors(reduced))
     if errors:
         first = min(errors, key=lambda e: (-len(e.absolute_path), _PRIORITY.get(e.validator, 2)))
         raise _schema_error(first, source)
+
+
+def _distinct_rows(model: Any) -> Any:
+    """The model with each long list of joints or screws cut to its distinct entries, which
+    the schema checks as it checks the whole list (a 100 000-joint chain of equal rows is
+    checked as one row); the model itself where there is nothing to cut."""
+    if not isinstance(model, dict):
+        return model
+    cut = dict(model)
+    for form, key in (("dh", "joints"), ("poe", "joints"), ("poe", "screws")):
+        block = cut.get(form)
+        rows = block.get(key) if isinstance(block, dict) else None
+        if isinstance(rows, list) and len(rows) > 64:
+            distinct = list({repr(row): row for row in rows}.values())  # repr tells JSON values apart
+            if len(distinct) < len(rows):
+                cut[form] = {**cut[form], key: distinct}
+    return cut if any(cut.get(form) is not model.get(form) for form in ("dh", "poe")) else model
 
 
 def parse_strict(text: str, source: str) -> Any:

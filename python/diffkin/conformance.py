@@ -11,7 +11,7 @@ import json
 import sys
 
 import diffkin as dk
-from diffkin._io import parse_strict
+from diffkin._io import _load_parsed, parse_strict
 
 
 def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
@@ -30,7 +30,7 @@ def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
     for key in ("model", "q"):
         if key not in request:
             raise dk.DiffkinError("missing_field", f"<stdin>: {key}: required field is missing")
-    robot = dk.load_model(request["model"], source="<stdin> model")
+    robot = _load_parsed(request["model"], "<stdin> model", "")  # parse_strict has checked its nesting and strings
     return request, robot, read_q(request["q"])
 
 

@@ -280,3 +280,16 @@ def test_the_command_refuses_empty_joint_values(text: str) -> None:
     done = subprocess.run([str(DIFFKIN), "fk", "planar2r", "--q", text], capture_output=True, text=True, timeout=120)
     assert done.returncode != 0
     assert "empty" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_long_chain_reports_its_bad_row_by_index() -> None:
+    row = {"type": "revolute", "a": 0.01, "alpha": 0.3, "d": 0.0, "theta": 0.0}
+    rows = [dict(row) for _ in range(5000)]
+    rows[3777] = {**row, "alpah": 0.3}
+    with pytest.raises(dk.DiffkinError, match=r"dh\.joints\[3777\]") as error:
+        dk.load_model({"dh": {"convention": "standard", "joints": rows}})
+    assert error.value.code == "unknown_field"
+    rows[3777] = {**row, "a": "0.01"}
+    with pytest.raises(dk.DiffkinError, match=r"dh\.joints\[3777\]\.a") as error:
+        dk.load_model({"dh": {"convention": "standard", "joints": rows}})
+    assert error.value.code == "wrong_type"
