@@ -1,25 +1,24 @@
 function tests = test_errors
     % TEST_ERRORS  Bad input gets a diffkin:<code> error naming the field and joint: the
-    %   invalid corpus of spec/vectors/invalid (every case, URDF text included), the generated
-    %   100 000-joint chain, and the public calls.
-    tests = {@invalidModels, @invalidUrdf, @longChain, @jointValues, @frameAndOrder, ...
+    %   invalid corpus of spec/vectors/invalid (every case of every file, URDF text included,
+    %   and the odd inputs that must load as their "same_as" model), the generated 100 000-joint
+    %   chain, and the public calls.
+    tests = {@invalidModels, @oddModelsLoad, @invalidUrdf, @longChain, @jointValues, @frameAndOrder, ...
              @constructors, @jointInfo, @files, @helpers, @analysisInput};
 end
 
 function invalidModels()
-    % Model text, model objects and joint values of both corpus files, through fromJson.
+    % Model text, model objects and joint values of every corpus file, through fromJson.
     count = 0;
-    for file = {'core', 'urdf'}
-        cases = jsonGet(testData(['spec/vectors/invalid/', file{1}, '.json']), 'cases');
+    files = corpusFiles();
+    for f = 1:numel(files)
+        cases = jsonGet(testData(['spec/vectors/invalid/', files{f}]), 'cases');
         for k = 1:numel(cases)
             c = cases{k};
             if ~jsonHas(c, 'input') || isempty(jsonGet(c, 'expected_error'))
                 continue
             end
-            input = jsonGet(c, 'input');
-            if ~ischar(input)
-                input = diffkin.internal.toJson(toPlain(input));
-            end
+            input = inputText(c);
             code = jsonGet(c, 'expected_error');
             id = jsonGet(c, 'id');
             if jsonHas(c, 'q') || jsonHas(c, 'q_text')
@@ -41,7 +40,58 @@ function invalidModels()
             count = count + 1;
         end
     end
-    expectTrue(count == 39, sprintf('expected 39 model cases, got %d', count));
+    expectTrue(count == 55, sprintf('expected 55 model cases, got %d', count));
+end
+
+function oddModelsLoad()
+    % A case with "expected_error": null and "same_as" loads, and its pose and its three
+    % Jacobians equal those of the plain model same_as (to 1e-12) at q = 0 and at
+    % q_i = 0.1 (i + 1), on both backends.
+    count = 0;
+    files = corpusFiles();
+    for f = 1:numel(files)
+        cases = jsonGet(testData(['spec/vectors/invalid/', files{f}]), 'cases');
+        for k = 1:numel(cases)
+            c = cases{k};
+            if ~isempty(jsonGet(c, 'expected_error')) || ~jsonHas(c, 'same_as')
+                continue
+            end
+            id = jsonGet(c, 'id');
+            robot = diffkin.Robot.fromJson(inputText(c), id);
+            plain = diffkin.Robot.fromJson(jsonText(jsonGet(c, 'same_as')), [id, ' same_as']);
+            expectTrue(robot.Dof == plain.Dof, sprintf('%s: %d joints, same_as %d', id, robot.Dof, plain.Dof));
+            for q = {zeros(1, plain.Dof), 0.1 * (1:plain.Dof)}
+                for backend = testBackends()
+                    r = robot.withBackend(backend{1});
+                    p = plain.withBackend(backend{1});
+                    where = sprintf('%s (%s) at q = %s', id, backend{1}, mat2str(q{1}));
+                    expectClose(r.fk(q{1}), p.fk(q{1}), 1e-12, [where, ': fk']);
+                    for frame = {'space', 'body', 'hybrid'}
+                        expectClose(r.jacobian(q{1}, frame{1}), p.jacobian(q{1}, frame{1}), 1e-12, ...
+                                    [where, ': J_', frame{1}]);
+                    end
+                end
+            end
+            count = count + 1;
+        end
+    end
+    expectTrue(count == 4, sprintf('expected 4 odd models that load, got %d', count));
+end
+
+function files = corpusFiles()
+    % The file names of spec/vectors/invalid, sorted; odd.json among them.
+    listing = dir(testPath('spec/vectors/invalid/*.json'));
+    files = sort({listing.name});
+    expectTrue(all(ismember({'core.json', 'urdf.json', 'odd.json'}, files)), ...
+               ['spec/vectors/invalid holds ', strjoin(files, ', ')]);
+end
+
+function text = inputText(c)
+    % A case's model as JSON text: the text itself, or the model object written back.
+    text = jsonGet(c, 'input');
+    if ~ischar(text)
+        text = jsonText(text);
+    end
 end
 
 function invalidUrdf()
@@ -241,17 +291,19 @@ function write(file, text)
     fclose(fid);
 end
 
-function value = toPlain(node)
-    % A parsed JSON value as the values toJson writes (objects as structs): corpus objects
-    % written back as JSON text, since their keys are valid field names.
+function text = jsonText(node)
+    % A value of diffkin.internal.parseJson written back as JSON text, every JSON type kept:
+    % null (an empty double) as null, true and false, keys in their order.
     if isstruct(node)
-        value = struct();
-        for k = 1:numel(node.keys)
-            value.(node.keys{k}) = toPlain(node.values{k});
-        end
+        parts = cellfun(@(key, value) [diffkin.internal.toJson(key), ': ', jsonText(value)], node.keys, ...
+                        node.values, 'UniformOutput', false);
+        text = ['{', strjoin(parts, ', '), '}'];
     elseif iscell(node)
-        value = cellfun(@toPlain, node, 'UniformOutput', false);
+        parts = cellfun(@jsonText, node, 'UniformOutput', false);
+        text = ['[', strjoin(parts, ', '), ']'];
+    elseif isnumeric(node) && isempty(node)
+        text = 'null';
     else
-        value = node;
+        text = diffkin.internal.toJson(node);
     end
 end

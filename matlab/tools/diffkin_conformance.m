@@ -9,7 +9,12 @@ function diffkin_conformance(mode)
     %                                  ([{"link": name or index, "point": [3] or "X": 4x4}])
     %                                  has each result hold "frames", the pose and the three
     %                                  Jacobians of every frame asked for, in its order
-    %                                  (robot.jacobians; spec/CONVENTIONS.md sections 6.7, 11);
+    %                                  (robot.jacobians; spec/CONVENTIONS.md sections 6.7, 11).
+    %                                  Another key is unknown_field; q must be a list of lists
+    %                                  of JSON numbers (true, a string or null: wrong_type; a
+    %                                  list nested deeper, a row of the wrong length: q_shape;
+    %                                  beyond 1e100: out_of_range); the text is read by the
+    %                                  rules of section 8.1 (diffkin.internal.parseJson);
     %   diffkin_conformance('--lines') answers every input line, a JSON string whose value is a
     %                                  request's text, with one line {"status", "response"}.
     %
@@ -66,7 +71,8 @@ function out = results(text)
     unknown = find(~ismember(request.keys, {'model', 'q', 'frames'}), 1);
     if ~isempty(unknown)
         diffkin.internal.raise('unknown_field', sprintf(['<stdin>: unknown field "%s"; expected only ', ...
-                                                         'model, q and frames'], request.keys{unknown}));
+                                                         'model, q and frames'], ...
+                                                        diffkin.internal.printable(request.keys{unknown})));
     end
     fields = {'model', 'q'};
     values = cell(1, 2);
@@ -78,14 +84,17 @@ function out = results(text)
         values{k} = request.values{at};
     end
     robot = diffkin.Robot.fromModel(values{1}, '<stdin> model').withBackend('m');
+    qs = values{2};
+    if ~iscell(qs)
+        diffkin.internal.raise('q_shape', ['<stdin>: q: expected a list of joint-value lists, got ', kind(qs)]);
+    end
+    for k = 1:numel(qs)
+        checkRow(qs{k}, k);
+    end
     at = find(strcmp(request.keys, 'frames'), 1);
     hasFrames = ~isempty(at);
     if hasFrames
         frames = framesOf(request.values{at}, robot);
-    end
-    qs = values{2};
-    if ~iscell(qs)
-        diffkin.internal.raise('q_shape', '<stdin>: q: expected a list of joint-value lists');
     end
     out = cell(1, numel(qs));
     for k = 1:numel(qs)
@@ -127,7 +136,7 @@ function frames = framesOf(node, robot)
         unknown = find(~ismember(spec.keys, {'link', 'point', 'X'}), 1);
         if ~isempty(unknown)
             diffkin.internal.raise('unknown_field', sprintf('%s: unknown field "%s"; expected only link, point, X', ...
-                                                            where, spec.keys{unknown}));
+                                                            where, diffkin.internal.printable(spec.keys{unknown})));
         end
         at = find(strcmp(spec.keys, 'link'), 1);
         if isempty(at)
@@ -201,7 +210,7 @@ function s = kind(node)
     elseif iscell(node)
         s = 'an array';
     elseif ischar(node)
-        s = sprintf('a string "%s"', node);
+        s = sprintf('a string "%s"', diffkin.internal.printable(node));
     elseif islogical(node)
         s = 'a boolean';
     elseif isempty(node)
@@ -211,22 +220,42 @@ function s = kind(node)
     end
 end
 
-function q = jointValues(node, dof, k)
+function checkRow(node, k)
+    % Configuration k of q as JSON gives it: a list (else q_shape) of JSON numbers, each item
+    % in turn: a list is q_shape (q nested too deep), true, a string or null wrong_type.
     where = sprintf('<stdin>: q[%d]', k - 1);
     if ~iscell(node)
-        diffkin.internal.raise('q_shape', sprintf('%s: expected a list of %d joint values', where, dof));
+        diffkin.internal.raise('q_shape', sprintf('%s: expected a list of joint values, got %s', where, kind(node)));
     end
+    for j = 1:numel(node)
+        x = node{j};
+        if iscell(x)
+            diffkin.internal.raise('q_shape', sprintf('%s[%d]: expected a number, got a list', where, j - 1));
+        end
+        if ~isnumeric(x) || ~isscalar(x)
+            diffkin.internal.raise('wrong_type', sprintf('%s[%d]: expected a number, got %s', where, j - 1, ...
+                                                         kind(x)));
+        end
+    end
+end
+
+function q = jointValues(node, dof, k)
+    % Configuration k of q, checked by checkRow: dof finite values within 1e100
+    % (spec/CONVENTIONS.md section 8.1).
+    where = sprintf('<stdin>: q[%d]', k - 1);
     if numel(node) ~= dof
         diffkin.internal.raise('q_shape', sprintf('%s: expected %d joint values, got %d', where, dof, ...
                                                   numel(node)));
-    end
-    if ~all(cellfun(@(x) isnumeric(x) && isscalar(x), node))
-        diffkin.internal.raise('wrong_type', sprintf('%s: expected numbers', where));
     end
     q = cell2mat(node);
     bad = find(~isfinite(q), 1);
     if ~isempty(bad)
         diffkin.internal.raise('non_finite', sprintf(['%s[%d]: expected a finite joint value, got a ', ...
                                                       'number that overflows a double'], where, bad - 1));
+    end
+    bad = find(abs(q) > 1e100, 1);
+    if ~isempty(bad)
+        diffkin.internal.raise('out_of_range', sprintf(['%s[%d]: expected a joint value of magnitude at ', ...
+                                                        'most 1e100, got %g'], where, bad - 1, q(bad)));
     end
 end

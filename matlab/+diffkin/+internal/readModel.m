@@ -170,7 +170,8 @@ function spec = jointFields(spec, rows, where, angleScale)
         leader = textOf(field(mimic, 'joint', mimicAt), at(mimicAt, 'joint'));
         k = find(strcmp(givenNames, leader), 1);
         if isempty(k)
-            failAt(at(mimicAt, 'joint'), 'bad_mimic', sprintf('no joint is named "%s"', leader));
+            failAt(at(mimicAt, 'joint'), 'bad_mimic', sprintf('no joint is named "%s"', ...
+                                                              diffkin.internal.printable(leader)));
         end
         scale = angleScale;
         if strcmp(spec.types{i}, 'prismatic')
@@ -266,7 +267,7 @@ end
 function id = choice(id, ids, code, where)
     if ~any(strcmp(id, ids))
         failAt(where, code, sprintf('expected %s, got "%s"', ...
-                                    strjoin(strcat('"', ids, '"'), ' or '), id));
+                                    strjoin(strcat('"', ids, '"'), ' or '), diffkin.internal.printable(id)));
     end
 end
 
@@ -293,7 +294,8 @@ function requireObject(node, where, allowed)
     unknown = find(~ismember(node.keys, allowed), 1);
     if ~isempty(unknown)
         failAt(where, 'unknown_field', sprintf('unknown field "%s"; expected only %s', ...
-                                               node.keys{unknown}, strjoin(sort(allowed), ', ')));
+                                               diffkin.internal.printable(node.keys{unknown}), ...
+                                               strjoin(sort(allowed), ', ')));
     end
 end
 
@@ -311,7 +313,7 @@ function s = kind(node)
     elseif iscell(node)
         s = 'an array';
     elseif ischar(node)
-        s = sprintf('a string "%s"', node);
+        s = sprintf('a string "%s"', diffkin.internal.printable(node));
     elseif islogical(node)
         words = {'false', 'true'};
         s = ['a boolean ', words{node + 1}];
