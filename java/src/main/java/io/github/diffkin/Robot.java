@@ -801,6 +801,20 @@ public final class Robot {
         double[] B = p.G;
         for (int i = 0; i <= n; i++) {
             int b = 16 * i;
+            if ((i & 1023) == 0 && i > 0) {  // R <- R (3 I - R^T R) / 2
+                double m00 = 1.5 - 0.5 * (t00 * t00 + t10 * t10 + t20 * t20);
+                double m11 = 1.5 - 0.5 * (t01 * t01 + t11 * t11 + t21 * t21);
+                double m22 = 1.5 - 0.5 * (t02 * t02 + t12 * t12 + t22 * t22);
+                double m01 = -0.5 * (t00 * t01 + t10 * t11 + t20 * t21);
+                double m02 = -0.5 * (t00 * t02 + t10 * t12 + t20 * t22);
+                double m12 = -0.5 * (t01 * t02 + t11 * t12 + t21 * t22);
+                double x0 = t00, x1 = t01, x2 = t02;
+                t00 = x0 * m00 + x1 * m01 + x2 * m02; t01 = x0 * m01 + x1 * m11 + x2 * m12; t02 = x0 * m02 + x1 * m12 + x2 * m22;
+                x0 = t10; x1 = t11; x2 = t12;
+                t10 = x0 * m00 + x1 * m01 + x2 * m02; t11 = x0 * m01 + x1 * m11 + x2 * m12; t12 = x0 * m02 + x1 * m12 + x2 * m22;
+                x0 = t20; x1 = t21; x2 = t22;
+                t20 = x0 * m00 + x1 * m01 + x2 * m02; t21 = x0 * m01 + x1 * m11 + x2 * m12; t22 = x0 * m02 + x1 * m12 + x2 * m22;
+            }
             if (i == n) {
                 B = F;  // the last step: F_{n+1}
             }

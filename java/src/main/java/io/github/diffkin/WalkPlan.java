@@ -18,7 +18,8 @@ final class WalkPlan {
     final double[] G;
     final double[] a, cosAlpha, sinAlpha, theta0, cosTheta0, sinTheta0, d0;
     /**
-     * Per joint: link frame {@code i} in the moved joint frame, {@code moved_i^-1 W_i L_i}, so
+     * Per joint: link frame {@code i} in the moved joint frame, {@code M_i^-1 L_i} ({@code M_i}
+     * the move of joint frame {@code i}, in its own frame), so
      * that {@code frames[i]} is the walk's pose after joint {@code i} times it.
      */
     final double[] frameOffsets;
@@ -39,66 +40,71 @@ final class WalkPlan {
         d0 = new double[n];
         java.util.Arrays.fill(cosAlpha, 1);
         java.util.Arrays.fill(cosTheta0, 1);
-        double[] W = new double[16 * n];  // home world frames of the joints
-        System.arraycopy(F, 0, W, 0, 16);
-        for (int i = 1; i < n; i++) {
-            SE3.multiply(W, 16 * (i - 1), F, 16 * i, W, 16 * i);
-        }
-        double[] moved = W.clone();
-        for (int i = 0; i + 1 < n; i++) {  // the last frame stays: F_{n+1} follows it
-            moveToCommonNormal(W, i, moved);
-        }
-        start = java.util.Arrays.copyOfRange(moved, 0, 16);
-        frameOffsets = new double[16 * n];
-        double[] inverse = new double[16], D = new double[16];
+        // Each joint frame's move M_i, in its own frame; each step M_{i-1}^-1 F_i M_i. Made from
+        // the relative transforms F_i, never from world frames accumulated along the chain, so
+        // that a step carries its own rounding only, at any length of chain.
+        double[] moves = new double[16 * n];
         for (int i = 0; i < n; i++) {
-            SE3.inverse(java.util.Arrays.copyOfRange(moved, 16 * i, 16 * i + 16), inverse);
-            SE3.multiply(inverse, 0, W, 16 * i, frameOffsets, 16 * i);
+            moves[16 * i] = moves[16 * i + 5] = moves[16 * i + 10] = moves[16 * i + 15] = 1;
+        }
+        for (int i = 0; i + 1 < n; i++) {  // the last frame stays: F_{n+1} follows it
+            moveToCommonNormal(F, i, moves);
+        }
+        start = new double[16];
+        SE3.multiply(F, 0, moves, 0, start, 0);
+        frameOffsets = new double[16 * n];
+        double[] inverse = new double[16], previous = new double[16], step = new double[16], D = new double[16];
+        for (int i = 0; i < n; i++) {
+            SE3.inverse(java.util.Arrays.copyOfRange(moves, 16 * i, 16 * i + 16), inverse);
             if (linkOffsets != null) {
-                SE3.multiply(frameOffsets, 16 * i, linkOffsets, 16 * i, frameOffsets, 16 * i);
+                SE3.multiply(inverse, 0, linkOffsets, 16 * i, frameOffsets, 16 * i);
+            } else {
+                System.arraycopy(inverse, 0, frameOffsets, 16 * i, 16);
             }
             if (i > 0) {
-                SE3.inverse(java.util.Arrays.copyOfRange(moved, 16 * (i - 1), 16 * i), inverse);
-                SE3.multiply(inverse, 0, moved, 16 * i, D, 0);
+                SE3.multiply(F, 16 * i, moves, 16 * i, step, 0);
+                SE3.multiply(previous, 0, step, 0, D, 0);
                 decompose(D, i);
             }
+            System.arraycopy(inverse, 0, previous, 0, 16);
         }
     }
 
-    /** Moves frame {@code i} of {@code moved} to the common normal with axis {@code i + 1}. */
-    private static void moveToCommonNormal(double[] W, int i, double[] moved) {
+    /**
+     * Moves joint frame {@code i} along and about its own axis to the common normal with axis
+     * {@code i + 1}: writes the move {@code Rz(phi) Tz(t)} to {@code moves[16 i ..]}. Found in
+     * frame {@code i}, where axis {@code i} is z through the origin and axis {@code i + 1} is
+     * {@code F_{i+1}}'s z through its origin.
+     */
+    private static void moveToCommonNormal(double[] F, int i, double[] moves) {
         int b = 16 * i, c = 16 * (i + 1);
-        double[] z = {W[b + 2], W[b + 6], W[b + 10]}, o = {W[b + 3], W[b + 7], W[b + 11]};
-        double[] zNext = {W[c + 2], W[c + 6], W[c + 10]};
-        double[] d = {W[c + 3] - o[0], W[c + 7] - o[1], W[c + 11] - o[2]};
+        double[] z = {0, 0, 1};
+        double[] zNext = {F[c + 2], F[c + 6], F[c + 10]};
+        double[] d = {F[c + 3], F[c + 7], F[c + 11]};
         double[] normal = cross(z, zNext);
         double normalNorm = norm(normal), dNorm = norm(d);
         double[] x;
-        double t = 0;  // the foot o + t z
+        double t = 0;  // the foot t z
         if (normalNorm > 1e-9) {
             x = scale(normal, 1 / normalNorm);
             t = dot(cross(d, zNext), normal) / (normalNorm * normalNorm);
         } else {
-            double along = dot(z, d);
-            double[] across = {d[0] - along * z[0], d[1] - along * z[1], d[2] - along * z[2]};
+            double[] across = {d[0], d[1], 0};
             double acrossNorm = norm(across);
-            x = acrossNorm > 1e-12 * (1 + dNorm) ? scale(across, 1 / acrossNorm)
-                    : new double[] {W[b], W[b + 4], W[b + 8]};
+            x = acrossNorm > 1e-12 * (1 + dNorm) ? scale(across, 1 / acrossNorm) : new double[] {1, 0, 0};
         }
         if (Math.abs(t) > 10 * (1 + dNorm)) {  // far away, the step would lose digits
             return;
         }
-        // Cancellation leaves x off the perpendicular to z by up to 1e-16 / |normal| (or
-        // / |across|): taken out again, so that the moved frame is rigid whatever x's direction.
-        double along = dot(z, x);
-        x = new double[] {x[0] - along * z[0], x[1] - along * z[1], x[2] - along * z[2]};
+        // x is taken into the plane z = 0 again, so that the move is rigid whatever x's direction.
+        x[2] = 0;
         x = scale(x, 1 / norm(x));
         double[] y = cross(z, x);
         for (int r = 0; r < 3; r++) {
-            moved[b + 4 * r] = x[r];
-            moved[b + 4 * r + 1] = y[r];
-            moved[b + 4 * r + 3] = o[r] + t * z[r];
+            moves[b + 4 * r] = x[r];
+            moves[b + 4 * r + 1] = y[r];
         }
+        moves[b + 11] = t;
     }
 
     /** Step {@code D} between moved frames {@code i - 1} and {@code i}, as {@code Tx Rx Rz Tz} or general. */
