@@ -124,20 +124,23 @@ nlohmann::json generated_model(const nlohmann::json& spec) {
   return {{"dh", {{"convention", "standard"}, {"joints", nlohmann::json(spec.at("joints").get<std::size_t>(), row)}}}};
 }
 
-/// Loads a corpus case's URDF, model (raw text or object) or generated model, and
-/// evaluates its q (default: q = 0 for a generated model).
-void evaluate(const nlohmann::json& c) {
+/// The robot of a corpus case: its URDF, model (raw text or object) or generated model.
+Robot robot_of(const nlohmann::json& c) {
   const std::string id = c.at("id").get<std::string>();
   const std::string source = id + ".json";
-  const auto robot = [&] {
-    if (c.contains("urdf")) return urdf::from_urdf(c["urdf"].get<std::string>(), c.value("base", ""), c.value("tip", ""), id + ".urdf");
-    if (c.contains("generate")) return from_json(generated_model(c["generate"]), source);
-    const nlohmann::json& input = c.at("input");
-    return input.is_string() ? load_json(input.get<std::string>(), source) : from_json(input, source);
-  }();
+  if (c.contains("urdf")) return urdf::from_urdf(c["urdf"].get<std::string>(), c.value("base", ""), c.value("tip", ""), id + ".urdf");
+  if (c.contains("generate")) return from_json(generated_model(c["generate"]), source);
+  const nlohmann::json& input = c.at("input");
+  return input.is_string() ? load_json(input.get<std::string>(), source) : from_json(input, source);
+}
+
+/// Loads a corpus case and evaluates its q (default: q = 0).
+void evaluate(const nlohmann::json& c) {
+  const std::string id = c.at("id").get<std::string>();
+  const Robot robot = robot_of(c);
   nlohmann::json qs = nlohmann::json::array({std::vector<double>(robot.dof(), 0.0)});
   if (c.contains("q")) qs = c["q"];
-  if (c.contains("q_text")) qs = io_detail::parse(c["q_text"].get<std::string>(), source + " q");
+  if (c.contains("q_text")) qs = io_detail::parse(c["q_text"].get<std::string>(), id + ".json q");
   Workspace ws(robot);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, robot.dof());
   for (const auto& q_json : qs) {
@@ -148,6 +151,22 @@ void evaluate(const nlohmann::json& c) {
   }
 }
 
+/// A case that loads must give what its plain model "same_as" gives: the pose and the three
+/// Jacobians to 1e-12 at q = 0 and at q_i = 0.1 (i + 1).
+void expect_same_as(const nlohmann::json& c) {
+  const std::string id = c.at("id").get<std::string>();
+  const Robot robot = robot_of(c), plain = from_json(c.at("same_as"), id + ".json same_as");
+  ASSERT_EQ(robot.dof(), plain.dof()) << id;
+  Eigen::VectorXd q_rising(robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) q_rising[i] = 0.1 * (i + 1);
+  for (const Eigen::VectorXd& q : {Eigen::VectorXd(Eigen::VectorXd::Zero(robot.dof())), q_rising}) {
+    expect_near(fk(robot, q), fk(plain, q), 1e-12, id + " fk");
+    for (Frame frame : {Frame::Space, Frame::Body, Frame::Hybrid}) {
+      expect_near(jacobian(robot, q, frame), jacobian(plain, q, frame), 1e-12, id + " jacobian");
+    }
+  }
+}
+
 TEST(Errors, InvalidCorpus) {
   int cases = 0;
   for (const auto& entry : std::filesystem::directory_iterator(DIFFKIN_SPEC_DIR "/vectors/invalid")) {
@@ -155,7 +174,12 @@ TEST(Errors, InvalidCorpus) {
     for (const auto& c : file.at("cases")) {
       const std::string id = c.at("id").get<std::string>();
       if (c.at("expected_error").is_null()) {
-        evaluate(c);
+        try {
+          evaluate(c);
+          if (c.contains("same_as")) expect_same_as(c);
+        } catch (const Error& e) {
+          ADD_FAILURE() << id << ": expected to load, got " << e.code() << ": " << e.what();
+        }
         ++cases;
         continue;
       }

@@ -67,7 +67,15 @@ std::vector<diffkin::FrameOnLink> frames_of(const diffkin::Robot& robot, const n
 
 nlohmann::json respond(const std::string& text) {
   const nlohmann::json request = diffkin::io_detail::parse(text, "<stdin>");
-  if (!request.is_object()) throw diffkin::Error(diffkin::errc::wrong_type, "<stdin>: expected a request object");
+  if (!request.is_object()) {
+    throw diffkin::Error(diffkin::errc::wrong_type, std::string("<stdin>: expected a request object, got ") + request.type_name());
+  }
+  for (const auto& item : request.items()) {
+    if (item.key() != "model" && item.key() != "q" && item.key() != "frames") {
+      throw diffkin::Error(diffkin::errc::unknown_field, diffkin::io_detail::printable("<stdin>: " + item.key()) +
+                                                              ": unknown field; expected one of: model, q, frames");
+    }
+  }
   for (const char* key : {"model", "q"}) {
     if (!request.contains(key)) throw diffkin::Error(diffkin::errc::missing_field, std::string("<stdin>: ") + key + ": required field is missing");
   }
@@ -85,8 +93,11 @@ nlohmann::json respond(const std::string& text) {
     if (!qs[k].is_array()) throw diffkin::Error(diffkin::errc::q_shape, where + ": expected a list of joint values");
     Eigen::VectorXd q(qs[k].size());
     for (std::size_t j = 0; j < qs[k].size(); ++j) {
-      if (!qs[k][j].is_number()) throw diffkin::Error(diffkin::errc::wrong_type, where + "[" + std::to_string(j) + "]: expected a number");
-      q[j] = qs[k][j].get<double>();
+      const nlohmann::json& value = qs[k][j];
+      const std::string at = where + "[" + std::to_string(j) + "]";
+      if (value.is_array()) throw diffkin::Error(diffkin::errc::q_shape, at + ": expected a joint value, got a list (q nested too deep)");
+      if (!value.is_number()) throw diffkin::Error(diffkin::errc::wrong_type, at + ": expected a number, got " + value.type_name());
+      q[j] = value.get<double>();
     }
     nlohmann::json result = {{"T", matrix_json(robot.fk(q, ws))}};
     for (const auto& [key, frame] : {std::pair<const char*, diffkin::Frame>{"J_space", diffkin::Frame::Space},
@@ -118,10 +129,13 @@ nlohmann::json respond(const std::string& text) {
 int main() {
   const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
   try {
-    std::cout << respond(text).dump() << "\n";
+    std::cout << respond(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   } catch (const diffkin::Error& e) {
-    std::cout << nlohmann::json{{"error", {{"code", e.code()}, {"message", e.what()}}}}.dump() << "\n";
+    // Messages quote input with its odd bytes escaped; replace guards against any left.
+    const std::string message = diffkin::io_detail::printable(e.what());
+    std::cout << nlohmann::json{{"error", {{"code", e.code()}, {"message", message}}}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+              << "\n";
     return 1;
   }
 }

@@ -2,13 +2,16 @@
 #pragma once
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <iomanip>
+#include <locale>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,7 +33,7 @@ class ModelReader {
       : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
 
   [[noreturn]] void fail(const char* code, const std::string& path, const std::string& what) const {
-    throw Error(code, source_ + ": " + path + ": " + what);
+    throw Error(code, printable(source_ + ": " + path + ": " + what));
   }
 
   const json& field(const json& object, const std::string& path, const char* key) const {
@@ -110,8 +113,9 @@ class ModelReader {
                                             : read_urdf(model["urdf"], base, tool);
       return model.contains("name") ? robot.with_name(model["name"].get<std::string>()) : robot;
     } catch (const Error& e) {
-      if (std::string(e.what()).rfind(source_ + ": ", 0) == 0) throw;
-      throw Error(e.code(), source_ + ": " + e.what());
+      const std::string prefix = printable(source_ + ": ");
+      if (std::string(e.what()).rfind(prefix, 0) == 0) throw;
+      throw Error(e.code(), prefix + printable(e.what()));
     }
   }
 
@@ -225,28 +229,150 @@ class ModelReader {
   std::filesystem::path base_dir_;
 };
 
-/// The whole content of a file, or Error(io_error) naming it.
+/// The most bytes a model file or a URDF may hold (spec/CONVENTIONS.md §8.1).
+inline constexpr std::uintmax_t kMaxFileSize = std::uintmax_t(64) << 20;
+
+/// The whole content of a regular file of at most kMaxFileSize bytes (links followed), or
+/// Error(io_error) naming the path and what it is: missing, a directory, a FIFO, a device,
+/// a socket, or too large (spec/CONVENTIONS.md §8.1).
 inline std::string read_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  const std::string where = printable(path);
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (status.type() == fs::file_type::not_found) throw Error(errc::io_error, where + ": no such file");
+  if (error) throw Error(errc::io_error, where + ": cannot read the file (" + error.message() + ")");
+  const char* kind = nullptr;
+  switch (status.type()) {
+    case fs::file_type::regular: break;
+    case fs::file_type::directory: kind = "a directory"; break;
+    case fs::file_type::fifo: kind = "a FIFO"; break;
+    case fs::file_type::character: kind = "a character device"; break;
+    case fs::file_type::block: kind = "a block device"; break;
+    case fs::file_type::socket: kind = "a socket"; break;
+    default: kind = "not a regular file"; break;
+  }
+  if (kind) throw Error(errc::io_error, where + ": expected a regular file, got " + kind);
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (!error && size > kMaxFileSize) {
+    throw Error(errc::io_error, where + ": expected a file of at most 64 MiB, got " + std::to_string(size) + " bytes");
+  }
   std::ifstream file(path, std::ios::binary);
-  if (!file) throw Error(errc::io_error, path + ": cannot open the file for reading");
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw Error(errc::io_error, path + ": read failed");
-  return text.str();
+  if (!file) throw Error(errc::io_error, where + ": cannot open the file for reading");
+  // Read at most one byte past the limit, in case the file grew since it was measured.
+  std::string text;
+  char buffer[1 << 16];
+  while (file && text.size() <= kMaxFileSize) {
+    file.read(buffer, sizeof buffer);
+    text.append(buffer, static_cast<std::size_t>(file.gcount()));
+  }
+  if (file.bad()) throw Error(errc::io_error, where + ": read failed");
+  if (text.size() > kMaxFileSize) throw Error(errc::io_error, where + ": expected a file of at most 64 MiB, got more");
+  return text;
 }
 
-/// Parses JSON text strictly, mapping the parser's errors to diffkin codes.
-inline json parse(const std::string& text, const std::string& source) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
+/// The deepest nesting of arrays and objects that JSON text may have (spec/CONVENTIONS.md §8.1).
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// Builds a json value from nlohmann's SAX events by the rules of spec/CONVENTIONS.md §8.1:
+/// a key given twice in one object and nesting deeper than kMaxJsonDepth are json_syntax;
+/// a number beyond the double range is non_finite; every other parse error is json_syntax.
+class StrictJsonBuilder {
+ public:
+  explicit StrictJsonBuilder(const std::string& source) : source_(source) {}
+
+  json result;
+
+  bool null() { return put(nullptr); }
+  bool boolean(bool value) { return put(value); }
+  bool number_integer(json::number_integer_t value) { return put(value); }
+  bool number_unsigned(json::number_unsigned_t value) { return put(value); }
+  bool number_float(json::number_float_t value, const json::string_t&) { return put(value); }
+  bool string(json::string_t& value) { return put(std::move(value)); }
+  bool binary(json::binary_t& value) { return put(json::binary(std::move(value))); }
+  bool start_object(std::size_t) { return open(json::object()); }
+  bool start_array(std::size_t) { return open(json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+
+  bool key(json::string_t& name) {
+    if (open_.back().value->contains(name)) {
+      const std::string& at = open_.back().path;
+      throw Error(errc::json_syntax, printable(source_ + ": " + (at.empty() ? "" : at + ": ") + "the key \"" + name +
+                                               "\" is given twice in one object"));
+    }
+    key_ = std::move(name);
+    return true;
+  }
+
+  bool parse_error(std::size_t, const std::string& token, const json::exception& e) {
+    if (e.id == 406) {  // nlohmann's out_of_range.406: a number that overflows
+      const std::string shown = token.size() > 40 ? token.substr(0, 40) + "... (" + std::to_string(token.size()) + " characters)" : token;
+      throw Error(errc::non_finite, printable(source_ + ": expected a finite number, got " + shown + ", beyond the double range"));
+    }
     std::string reason = e.what();
     const auto at = reason.find("parse error");
     if (at != std::string::npos) reason = reason.substr(at + std::string("parse error").size() + 1);
-    throw Error(errc::json_syntax, source + ": not well-formed JSON " + reason);
-  } catch (const json::out_of_range& e) {
-    throw Error(errc::non_finite, source + ": a number overflows to infinity (" + e.what() + ")");
+    throw Error(errc::json_syntax, printable(source_ + ": not well-formed JSON " + reason));
   }
+
+ private:
+  struct Open {
+    json* value;
+    std::string path;
+  };
+
+  /// The place of the next value: the root, the next entry of the open array, or the key
+  /// just read in the open object.
+  std::pair<json*, std::string> place(json value) {
+    if (open_.empty()) {
+      result = std::move(value);
+      return {&result, ""};
+    }
+    Open& parent = open_.back();
+    if (parent.value->is_array()) {
+      const std::string path = parent.path + "[" + std::to_string(parent.value->size()) + "]";
+      parent.value->push_back(std::move(value));
+      return {&parent.value->back(), path};
+    }
+    json& slot = (*parent.value)[key_];
+    slot = std::move(value);
+    return {&slot, parent.path.empty() ? key_ : parent.path + "." + key_};
+  }
+
+  bool put(json value) {
+    place(std::move(value));
+    return true;
+  }
+
+  bool open(json container) {
+    if (open_.size() >= kMaxJsonDepth) {
+      throw Error(errc::json_syntax, printable(source_) + ": arrays and objects nested deeper than " +
+                                         std::to_string(kMaxJsonDepth) + " levels");
+    }
+    auto [value, path] = place(std::move(container));
+    open_.push_back({value, std::move(path)});
+    return true;
+  }
+
+  bool close() {
+    open_.pop_back();
+    return true;
+  }
+
+  const std::string& source_;
+  std::vector<Open> open_;
+  std::string key_;
+};
+
+/// Parses JSON text strictly (spec/CONVENTIONS.md §8.1), mapping the parser's errors to
+/// diffkin codes: one leading byte-order mark is skipped; malformed text, invalid UTF-8, a
+/// lone surrogate escape, a duplicate key or nesting deeper than 64 levels is json_syntax;
+/// a number beyond the double range is non_finite.
+inline json parse(const std::string& text, const std::string& source) {
+  StrictJsonBuilder builder(source);
+  json::sax_parse(text, &builder);
+  return std::move(builder.result);
 }
 
 }  // namespace io_detail
@@ -348,15 +474,38 @@ inline nlohmann::json to_json(const Robot& robot) {
   return model;
 }
 
-/// The robot as URDF text: links "base_link", one link per chain joint (its joint frame),
-/// and "tool0"; revolute joints with finite limits as "revolute", without as "continuous".
+/// The robot as URDF text (spec/CONVENTIONS.md §8): links "base_link", one link per chain
+/// joint (its joint frame), and "tool0"; names escaped for XML, so that any name round-trips.
+/// Revolute joints with limits as "revolute", without as "continuous"; prismatic joints
+/// with their limits, or with -1e9 and 1e9 when they have none (URDF has no unlimited
+/// prismatic joint); effort and velocity limits of 1e9, the bound that stands for none.
+/// Numbers are written in the C locale's spelling whatever the process's locale.
 /// Loading it with base "base_link" and tip "tool0" gives the same T(q) and Jacobians.
 /// Throws Error(unsupported_joint) for a screw joint, which URDF cannot describe.
 inline std::string to_urdf(const Robot& robot) {
   const auto number = [](double x) {
-    std::ostringstream out;
-    out << std::setprecision(17) << x;
-    return out.str();
+    char text[32];
+    const auto result = std::to_chars(text, text + sizeof text, x);  // shortest text that reads back as x
+    return std::string(text, result.ptr);
+  };
+  const auto escape = [](const std::string& name) {  // for an XML attribute value
+    std::string out;
+    for (const char c : name) {
+      switch (c) {
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '"': out += "&quot;"; break;
+        case '\'': out += "&apos;"; break;
+        default:
+          if (static_cast<unsigned char>(c) < 0x20) {  // kept through attribute-value normalisation
+            out += "&#" + std::to_string(static_cast<unsigned char>(c)) + ";";
+          } else {
+            out += c;
+          }
+      }
+    }
+    return out;
   };
   const auto origin = [&](const Eigen::Matrix4d& T) {
     const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
@@ -369,10 +518,16 @@ inline std::string to_urdf(const Robot& robot) {
     return "<origin xyz=\"" + number(T(0, 3)) + " " + number(T(1, 3)) + " " + number(T(2, 3)) + "\" rpy=\"" +
            number(roll) + " " + number(pitch) + " " + number(yaw) + "\"/>";
   };
+  // The fixed joint to tool0, named apart from every chain joint.
+  std::set<std::string> names;
+  for (const JointInfo& info : robot.joint_info()) names.insert(info.name);
+  std::string tool_joint = "tool0_fixed";
+  for (int k = 1; names.count(tool_joint); ++k) tool_joint = "tool0_fixed_" + std::to_string(k);
   // The chain's fixed transforms, recovered from the joint frames at q = 0.
   const std::vector<Eigen::Matrix4d> frames_home = robot.chain_frames_home();
   std::ostringstream out;
-  out << "<?xml version=\"1.0\"?>\n<robot name=\"" << (robot.name().empty() ? "robot" : robot.name()) << "\">\n";
+  out.imbue(std::locale::classic());
+  out << "<?xml version=\"1.0\"?>\n<robot name=\"" << escape(robot.name().empty() ? "robot" : robot.name()) << "\">\n";
   out << "  <link name=\"base_link\"/>\n";
   std::string parent = "base_link";
   Eigen::Matrix4d T_w_parent = Eigen::Matrix4d::Identity();
@@ -380,29 +535,29 @@ inline std::string to_urdf(const Robot& robot) {
     const JointInfo& info = robot.joint_info()[i];
     const JointType type = robot.joint_type(i);
     if (type == JointType::Screw) {
-      throw Error(errc::unsupported_joint, "joint \"" + info.name + "\": a screw joint (pitch " + number(robot.pitch(i)) +
-                                               " m/rad) has no URDF equivalent");
+      throw Error(errc::unsupported_joint, io_detail::printable("joint \"" + info.name + "\": a screw joint (pitch " +
+                                                               number(robot.pitch(i)) + " m/rad) has no URDF equivalent"));
     }
-    const bool limited = std::isfinite(info.lower) && std::isfinite(info.upper);
+    const bool limited = std::isfinite(info.lower) || std::isfinite(info.upper);
     const std::string child = "link" + std::to_string(i + 1);
     const char* urdf_type = type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";
-    out << "  <link name=\"" << child << "\"/>\n  <joint name=\"" << info.name << "\" type=\"" << urdf_type << "\">\n"
-        << "    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n    "
+    out << "  <link name=\"" << child << "\"/>\n  <joint name=\"" << escape(info.name) << "\" type=\"" << urdf_type
+        << "\">\n    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n    "
         << origin(se3::inverse(T_w_parent) * frames_home[i]) << "\n    <axis xyz=\"0 0 1\"/>\n";
-    if (limited) {
-      out << "    <limit lower=\"" << number(info.lower) << "\" upper=\"" << number(info.upper)
-          << "\" effort=\"0\" velocity=\"0\"/>\n";
+    if (limited || type == JointType::Prismatic) {
+      out << "    <limit lower=\"" << (std::isfinite(info.lower) ? number(info.lower) : "-1e9") << "\" upper=\""
+          << (std::isfinite(info.upper) ? number(info.upper) : "1e9") << "\" effort=\"1e9\" velocity=\"1e9\"/>\n";
     }
     if (info.mimic) {
-      out << "    <mimic joint=\"" << robot.joint_info()[info.mimic->leader].name << "\" multiplier=\""
+      out << "    <mimic joint=\"" << escape(robot.joint_info()[info.mimic->leader].name) << "\" multiplier=\""
           << number(info.mimic->multiplier) << "\" offset=\"" << number(info.mimic->offset) << "\"/>\n";
     }
     out << "  </joint>\n";
     parent = child;
     T_w_parent = frames_home[i];
   }
-  out << "  <link name=\"tool0\"/>\n  <joint name=\"tool0_fixed\" type=\"fixed\">\n    <parent link=\"" << parent
-      << "\"/>\n    <child link=\"tool0\"/>\n    " << origin(se3::inverse(T_w_parent) * frames_home.back())
+  out << "  <link name=\"tool0\"/>\n  <joint name=\"" << escape(tool_joint) << "\" type=\"fixed\">\n    <parent link=\""
+      << parent << "\"/>\n    <child link=\"tool0\"/>\n    " << origin(se3::inverse(T_w_parent) * frames_home.back())
       << "\n  </joint>\n</robot>\n";
   return out.str();
 }

@@ -401,7 +401,7 @@ class Robot {
 
   /// The same for N configurations: Q row-major (N, dof), J_out row-major (N, count, 6, dof),
   /// T_out (N, count, 4, 4) unless null; `threads` threads (0: all of ThreadPool::shared()).
-  /// Throws Error(non_finite) naming the configuration and joint, or (out_of_range).
+  /// Throws Error(non_finite, out_of_range) naming the configuration and joint.
   void jacobians_batch(const double* Q, std::size_t N, Frame frame, const std::vector<FrameOnLink>& frames, double* J_out,
                        double* T_out = nullptr, Order order = Order::WV, int threads = 0) const {
     check_batch(Q, N);
@@ -430,7 +430,7 @@ class Robot {
   }
 
   /// The end-effector pose T_w_e(q) and the Jacobian in `frame` from one evaluation: J as in
-  /// jacobian(), the pose returned. Allocation-free. Throws Error(q_shape, non_finite, wrong_shape).
+  /// jacobian(), the pose returned. Allocation-free. Throws Error(q_shape, non_finite, out_of_range, wrong_shape).
   template <class Derived>
   Eigen::Matrix4d fk_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame, Workspace& ws,
                               const Eigen::MatrixBase<Derived>& J_out, Order order = Order::WV) const {
@@ -447,7 +447,7 @@ class Robot {
   double pitch(int i) const { return links_.at(i).pitch; }
 
   /// The end-effector pose T_w_e(q), 4x4. q: dof joint values (rad, m for prismatic).
-  /// Allocation-free. Throws Error(q_shape, non_finite, wrong_shape).
+  /// Allocation-free. Throws Error(q_shape, non_finite, out_of_range, wrong_shape).
   Eigen::Matrix4d fk(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
     check_input(q, ws);
     kernel::active().evaluate_one(chain_, q.data(), nullptr, ws.buffers_);
@@ -475,7 +475,7 @@ class Robot {
   /// the end effector; spec/CONVENTIONS.md §4), rows in `order`, written into J (6 x dof,
   /// any Eigen dense expression that can be written to, e.g. a Matrix<double, 6, Dynamic>
   /// or a row-major Map). Columns per radian (per metre for prismatic joints).
-  /// Allocation-free. Throws Error(q_shape, non_finite, wrong_shape).
+  /// Allocation-free. Throws Error(q_shape, non_finite, out_of_range, wrong_shape).
   template <class Derived>
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame, Workspace& ws,
                 const Eigen::MatrixBase<Derived>& J_out, Order order = Order::WV) const {
@@ -510,7 +510,7 @@ class Robot {
   /// FK of N configurations at once: Q row-major (N, dof), T_out row-major (N, 4, 4).
   /// SIMD across configurations (simd_level()), `threads` threads (0: all of
   /// ThreadPool::shared(), set_threads). Equals fk() to 1e-12.
-  /// Throws Error(non_finite) naming the configuration and joint.
+  /// Throws Error(non_finite, out_of_range) naming the configuration and joint.
   void fk_batch(const double* Q, std::size_t N, double* T_out, int threads = 0) const {
     batch(Q, N, Frame::Space, Order::WV, nullptr, T_out, threads);
   }
@@ -519,7 +519,7 @@ class Robot {
   /// (N, 6, dof), and, unless null, T_out row-major (N, 4, 4). SIMD across configurations
   /// (simd_level()), `threads` threads (0: all of ThreadPool::shared(), set_threads). Equals
   /// jacobian() to 1e-12.
-  /// Throws Error(non_finite) naming the configuration and joint.
+  /// Throws Error(non_finite, out_of_range) naming the configuration and joint.
   void jacobian_batch(const double* Q, std::size_t N, Frame frame, double* J_out, double* T_out = nullptr,
                       Order order = Order::WV, int threads = 0) const {
     batch(Q, N, frame, order, J_out, T_out, threads);
@@ -617,16 +617,42 @@ class Robot {
     }
   }
 
-  /// Refuses a batch with a non-finite joint value, naming the configuration and the joint.
+  /// The largest joint value in magnitude (spec/CONVENTIONS.md §8.1): beyond it a pose may
+  /// overflow to infinity from finite input.
+  static constexpr double kMaxJointValue = 1e100;
+
+  /// Refuses joint value q (named `where`), non-finite (non_finite) or beyond kMaxJointValue
+  /// in magnitude (out_of_range).
+  [[noreturn]] static void refuse_value(double q, const std::string& where) {
+    std::ostringstream msg;
+    msg << where << (std::isfinite(q) ? ": expected a joint value of magnitude at most 1e100, got "
+                                      : ": expected a finite joint value, got ") << q;
+    throw Error(std::isfinite(q) ? errc::out_of_range : errc::non_finite, msg.str());
+  }
+
+  /// Refuses a batch with a non-finite joint value (non_finite) or one beyond 1e100 in
+  /// magnitude (out_of_range), naming the configuration and the joint. One pass, one
+  /// compare per value on the bits: |q| as an integer (sign cleared) exceeds 1e100's bits
+  /// exactly when |q| > 1e100, q is infinite or q is NaN; limit - |q| then has its top bit
+  /// set, and an OR over the batch keeps it (a loop the compiler turns into vector code).
   void check_batch(const double* Q, std::size_t N) const {
     const int n = dof();
-    if (kernel::active().all_finite(Q, N * n)) return;
+    const std::size_t count = N * std::size_t(n);
+    using Bits = unsigned long long;
+    static_assert(sizeof(Bits) == sizeof(double), "a double's bits as one integer");
+    constexpr Bits kMagnitude = ~(Bits(1) << 63);
+    Bits limit = 0, outside = 0;
+    std::memcpy(&limit, &kMaxJointValue, sizeof limit);
+    for (std::size_t i = 0; i < count; ++i) {
+      Bits bits = 0;
+      std::memcpy(&bits, Q + i, sizeof bits);
+      outside |= limit - (bits & kMagnitude);
+    }
+    if ((outside >> 63) == 0) return;
     for (std::size_t k = 0; k < N; ++k) {
       for (int j = 0; j < n; ++j) {
-        if (std::isfinite(Q[k * n + j])) continue;
-        std::ostringstream msg;
-        msg << "q[" << k << "][" << j << "]: expected a finite joint value, got " << Q[k * n + j];
-        throw Error(errc::non_finite, msg.str());
+        if (std::abs(Q[k * n + j]) <= kMaxJointValue) continue;
+        refuse_value(Q[k * n + j], "q[" + std::to_string(k) + "][" + std::to_string(j) + "]");
       }
     }
   }
@@ -657,13 +683,9 @@ class Robot {
       msg << "q: expected " << dof() << " joint values, got " << q.size();
       throw Error(errc::q_shape, msg.str());
     }
-    if (!std::isfinite((q.array() - q.array()).sum())) {  // NaN unless every entry is finite
+    if (!(q.array().abs() <= kMaxJointValue).all()) {  // false for NaN, infinities and huge values
       for (int i = 0; i < dof(); ++i) {
-        if (!std::isfinite(q[i])) {
-          std::ostringstream msg;
-          msg << "q[" << i << "]: expected a finite joint value, got " << q[i];
-          throw Error(errc::non_finite, msg.str());
-        }
+        if (!(std::abs(q[i]) <= kMaxJointValue)) refuse_value(q[i], "q[" + std::to_string(i) + "]");
       }
     }
     if (ws.chain_size() != chain_size()) {

@@ -4,16 +4,113 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <clocale>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "robot.hpp"
 
 namespace diffkin {
+namespace io_detail {
+
+/// `text` with every control character and every byte outside ASCII written as \xHH, so
+/// that a message quotes what came without raw bytes (spec/CONVENTIONS.md §8.1). Applying
+/// it twice changes nothing.
+inline std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f) {
+      out += c;
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+      out += escaped;
+    }
+  }
+  return out;
+}
+
+/// Parses one number as C spells it, [+-]digits[.digits][(e|E)[+-]digits] (or inf,
+/// infinity, nan in any case), whatever the process's locale: "0,5" is no number. False
+/// for anything else. A value below the smallest subnormal reads as 0, one beyond the
+/// double range as an infinity.
+inline bool parse_double(std::string_view token, double& value) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < token.size() && token[i] >= '0' && token[i] <= '9') ++i;
+    return i - from;
+  };
+  const bool negative = !token.empty() && token[0] == '-';
+  if (!token.empty() && (token[0] == '+' || token[0] == '-')) ++i;
+  std::string word;
+  for (std::size_t k = i; k < token.size() && word.size() < 9; ++k) word += char(std::tolower(static_cast<unsigned char>(token[k])));
+  if (i + word.size() == token.size() && (word == "inf" || word == "infinity" || word == "nan")) {
+    value = word == "nan" ? std::numeric_limits<double>::quiet_NaN()
+                          : (negative ? -1.0 : 1.0) * std::numeric_limits<double>::infinity();
+    return true;
+  }
+  // The decimal exponent of the leading nonzero digit, to tell overflow from underflow.
+  const std::size_t integer_from = i;
+  const std::size_t integer = digits();
+  long long leading = 0;
+  bool nonzero = false;
+  for (std::size_t k = integer_from; k < integer_from + integer && !nonzero; ++k) {
+    if (token[k] != '0') nonzero = true, leading = static_cast<long long>(integer_from + integer - k) - 1;
+  }
+  std::size_t fraction = 0;
+  if (i < token.size() && token[i] == '.') {
+    ++i;
+    const std::size_t fraction_from = i;
+    fraction = digits();
+    for (std::size_t k = fraction_from; k < i && !nonzero; ++k) {
+      if (token[k] != '0') nonzero = true, leading = -static_cast<long long>(k - fraction_from) - 1;
+    }
+  }
+  if (integer + fraction == 0) return false;
+  long long exponent = 0;
+  if (i < token.size() && (token[i] == 'e' || token[i] == 'E')) {
+    ++i;
+    const bool exponent_negative = i < token.size() && token[i] == '-';
+    if (i < token.size() && (token[i] == '+' || token[i] == '-')) ++i;
+    const std::size_t exponent_from = i;
+    if (digits() == 0) return false;
+    for (std::size_t k = exponent_from; k < i; ++k) exponent = std::min(exponent * 10 + (token[k] - '0'), 1000000000000LL);
+    if (exponent_negative) exponent = -exponent;
+  }
+  if (i != token.size()) return false;
+  const std::string_view body = token.substr(token[0] == '+' ? 1 : 0);
+#if defined(__cpp_lib_to_chars)
+  const auto result = std::from_chars(body.data(), body.data() + body.size(), value, std::chars_format::general);
+  if (result.ec == std::errc::result_out_of_range) {
+    value = (negative ? -1.0 : 1.0) * (leading + exponent > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+  }
+  return result.ec == std::errc() || result.ec == std::errc::result_out_of_range;
+#else
+  // No std::from_chars for double in this C++ library: strtod, given the locale's decimal point.
+  (void)leading;
+  std::string text;
+  for (const char c : body) text += c == '.' ? std::string(std::localeconv()->decimal_point) : std::string(1, c);
+  value = std::strtod(text.c_str(), nullptr);
+  return true;
+#endif
+}
+
+}  // namespace io_detail
+
 namespace urdf {
 namespace detail {
 
@@ -33,7 +130,7 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const char* code, const std::string& what) const {
-    throw Error(code, source_ + ": " + what);
+    throw Error(code, io_detail::printable(source_ + ": " + what));
   }
 
   /// Up to `count` numbers from a space-separated attribute, or `fallback` when absent.
@@ -41,17 +138,23 @@ class Reader {
                               const std::vector<double>& fallback, const std::string& where) const {
     const char* text = e ? e->Attribute(attribute) : nullptr;
     if (!text) return fallback;
-    std::istringstream in(text);
     std::vector<double> values;
-    std::string token;
-    while (in >> token) {
-      char* end = nullptr;
-      const double value = std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0') {
+    const std::string_view all(text);
+    const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+    for (std::size_t at = 0; at < all.size();) {
+      if (is_space(all[at])) {
+        ++at;
+        continue;
+      }
+      std::size_t end = at;
+      while (end < all.size() && !is_space(all[end])) ++end;
+      double value = 0.0;
+      if (!io_detail::parse_double(all.substr(at, end - at), value)) {
         fail(errc::wrong_type, where + " " + attribute + ": expected numbers, got \"" + text + "\"");
       }
       if (!std::isfinite(value)) fail(errc::non_finite, where + " " + attribute + ": expected finite numbers, got \"" + text + "\"");
       values.push_back(value);
+      at = end;
     }
     if (values.size() != count) {
       fail(errc::wrong_shape, where + " " + attribute + ": expected " + std::to_string(count) + " numbers, got \"" + text + "\"");
@@ -190,15 +293,18 @@ class Reader {
     return *roots.begin();
   }
 
+  /// The links below `base`, each found once from its parent (n log n in the number of joints).
   static std::set<std::string> descendants(const std::map<std::string, UrdfJoint>& joints, const std::string& base) {
-    std::set<std::string> found{base}, out;
-    for (bool grew = true; grew;) {
-      grew = false;
-      for (const auto& [name, j] : joints) {
-        if (found.count(j.parent) && found.insert(j.child).second) {
-          out.insert(j.child);
-          grew = true;
-        }
+    std::multimap<std::string, const std::string*> children;  // parent link -> child links
+    for (const auto& [name, j] : joints) children.emplace(j.parent, &j.child);
+    std::set<std::string> out;
+    std::vector<const std::string*> frontier{&base};
+    while (!frontier.empty()) {
+      const std::string& link = *frontier.back();
+      frontier.pop_back();
+      const auto [first, last] = children.equal_range(link);
+      for (auto it = first; it != last; ++it) {
+        if (out.insert(*it->second).second) frontier.push_back(it->second);
       }
     }
     return out;
@@ -300,7 +406,11 @@ class Reader {
 /// source and the joint or link.
 inline Robot from_urdf(const std::string& text, const std::string& base = "", const std::string& tip = "",
                        const std::string& source = "<urdf>") {
-  return detail::Reader(source).read(text, base, tip);
+  try {
+    return detail::Reader(source).read(text, base, tip);
+  } catch (const Error& e) {  // the robot's own checks quote names as they came
+    throw Error(e.code(), io_detail::printable(e.what()));
+  }
 }
 
 }  // namespace urdf
