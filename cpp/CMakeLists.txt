@@ -99,7 +99,9 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_batch.cpp
     tests/test_simd.cpp
     tests/test_analysis.cpp
-    tests/test_link_frames.cpp)
+    tests/test_link_frames.cpp
+    tests/test_long_chain.cpp
+    tests/test_hardening.cpp)
   target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest pthread)
   target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
   # The kernel's levels compiled once, in test_batch.cpp (kernel/levels.hpp), not in every file.

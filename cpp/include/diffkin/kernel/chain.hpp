@@ -90,40 +90,43 @@ inline std::pair<double, double> turn(double angle) {
 /// product's 36 and a turn's 12. A step that does not take that form to 1e-14 (axes parallel
 /// up to rounding; a foot more than 10 (1 + d) m away, d the distance between the joint
 /// origins) stays a general product.
+/// Each move M_i = Rz(phi_i) Tz(t_i) is found in joint frame i from F_{i+1} alone, and each
+/// step is M_{i-1}^-1 F_i M_i: made from the chain's relative transforms, never from world
+/// frames accumulated along it, so that a step carries its own rounding only and the walk of
+/// a chain of any length keeps the accuracy of a plain product of its steps.
 inline void plan_batch_walk(Chain& chain, const std::vector<Eigen::Matrix4d>& F) {
   const int n = chain.size();
   chain.batch_link.assign(n, BatchLink{});
   if (n == 0) return;
-  std::vector<Eigen::Matrix4d> W(n);  // home world frames of the joints: as compiled, then moved
-  for (int i = 0; i < n; ++i) W[i] = i == 0 ? F[0] : Eigen::Matrix4d(W[i - 1] * F[i]);
-  std::vector<Eigen::Matrix4d> moved = W;
+  // The moves of the joint frames, each in its own frame: the identity where a frame stays.
+  std::vector<Eigen::Isometry3d> move(n, Eigen::Isometry3d::Identity());
   for (int i = 0; i + 1 < n; ++i) {  // the last frame stays: F_end follows it
-    const Eigen::Vector3d z = W[i].block<3, 1>(0, 2), o = W[i].block<3, 1>(0, 3);
-    const Eigen::Vector3d z_next = W[i + 1].block<3, 1>(0, 2), d = W[i + 1].block<3, 1>(0, 3) - o;
+    // Joint i's axis is z = (0, 0, 1) through the origin; joint i + 1's is F_{i+1}'s z
+    // through its origin d.
+    const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d z_next = F[i + 1].block<3, 1>(0, 2), d = F[i + 1].block<3, 1>(0, 3);
     const Eigen::Vector3d normal = z.cross(z_next);
     Eigen::Vector3d x;
-    double t = 0.0;  // the foot o + t z
+    double t = 0.0;  // the foot t z
     if (normal.norm() > 1e-9) {
       x = normal.normalized();
       t = d.cross(z_next).dot(normal) / normal.squaredNorm();
     } else {
       const Eigen::Vector3d across = d - z * z.dot(d);
-      x = across.norm() > 1e-12 * (1.0 + d.norm()) ? Eigen::Vector3d(across.normalized())
-                                                    : Eigen::Vector3d(W[i].block<3, 1>(0, 0));
+      x = across.norm() > 1e-12 * (1.0 + d.norm()) ? Eigen::Vector3d(across.normalized()) : Eigen::Vector3d::UnitX();
     }
     if (std::abs(t) > 10.0 * (1.0 + d.norm())) continue;  // far away, the step would lose digits
-    // Cancellation leaves x off the perpendicular to z by up to 1e-16 / |normal| (or / |across|):
-    // taken out again, so that the moved frame is rigid whatever x's direction.
-    x = (x - z * z.dot(x)).normalized();
-    moved[i].block<3, 1>(0, 0) = x;
-    moved[i].block<3, 1>(0, 1) = z.cross(x);
-    moved[i].block<3, 1>(0, 3) = o + t * z;
+    // x is taken into the plane z = 0 again, so that the move is rigid whatever x's direction.
+    x.z() = 0.0;
+    x.normalize();
+    move[i].linear().col(0) = x;
+    move[i].linear().col(1) = z.cross(x);
+    move[i].translation() = t * z;
   }
-  chain.batch_start = moved[0];
+  chain.batch_start = F[0] * move[0].matrix();
   for (int i = 1; i < n; ++i) {
     BatchLink& link = chain.batch_link[i];
-    const Eigen::Isometry3d previous(moved[i - 1]);
-    const Eigen::Matrix4d D = (previous.inverse() * Eigen::Isometry3d(moved[i])).matrix();
+    const Eigen::Matrix4d D = (move[i - 1].inverse(Eigen::Isometry) * Eigen::Isometry3d(F[i]) * move[i]).matrix();
     // Rounding leaves 1e-17 where the description has 0 (a joint at 0, a link of no
     // length): such parts are set to 0, so that the walk skips them.
     const double scale = 1.0 + D.block<3, 1>(0, 3).cwiseAbs().maxCoeff();

@@ -17,6 +17,27 @@ DIFFKIN_KERNEL_INLINE void compose(const Pose<T>& A, const Eigen::Matrix4d& F_in
   }
 }
 
+/// Joints walked between two rounds of make_rigid: their rounding leaves R off a rotation by
+/// at most 1e-13 (kept rigid, the walk of 100 000 joints is within 1e-9 m of the exact pose).
+inline constexpr int kRigidBlock = 1024;
+
+/// R <- R (3 I - R^T R) / 2: R, off a rotation by e, made a rotation to e^2.
+template <class T>
+DIFFKIN_KERNEL_INLINE void make_rigid(Pose<T>& A) {
+  T M[9];  // (3 I - R^T R) / 2, symmetric
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      const T dot = A.R[3 * a] * A.R[3 * b] + A.R[3 * a + 1] * A.R[3 * b + 1] + A.R[3 * a + 2] * A.R[3 * b + 2];
+      M[3 * b + a] = (a == b ? T(1.5) : T(0.0)) - T(0.5) * dot;
+    }
+  }
+  T R[9];
+  for (int col = 0; col < 3; ++col) {
+    for (int row = 0; row < 3; ++row) R[3 * col + row] = A.R[row] * M[3 * col] + A.R[3 + row] * M[3 * col + 1] + A.R[6 + row] * M[3 * col + 2];
+  }
+  for (int k = 0; k < 9; ++k) A.R[k] = R[k];
+}
+
 /// The parts of the end-effector pose a caller reads: the rotation (the body Jacobian, the
 /// pose), the position (the hybrid and body Jacobians, the pose); the space Jacobian needs
 /// neither.
@@ -38,48 +59,53 @@ DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const 
   for (int k = 0; k < 3; ++k) A.p[k] = chain.batch_start(k, 3);
   const BatchLink* links = chain.batch_link.data();
   const int n = kJoints ? kJoints : chain.size();
-  DIFFKIN_KERNEL_UNROLL
-  for (int i = 0; i < n; ++i) {
-    const BatchLink& link = links[i];
-    const unsigned steps = link.steps;
-    if (steps & BatchLink::kGeneral) {
-      compose(A, link.G, E);
-      A = E;
-    }
-    if (steps & BatchLink::kSlideX) {
-      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.a * A.R[k];
-    }
-    if (steps & (BatchLink::kQuarterPlus | BatchLink::kQuarterMinus)) {  // y' = +-z, z' = -+y
-      for (int k = 0; k < 3; ++k) {
-        const T y = A.R[3 + k], z = A.R[6 + k];
-        A.R[3 + k] = steps & BatchLink::kQuarterPlus ? z : -z;
-        A.R[6 + k] = steps & BatchLink::kQuarterPlus ? -y : y;
+  // Chains of up to kRigidBlock joints, all but the longest, take the inner loop once.
+  for (int first = 0; first < n; first += kRigidBlock) {
+    if (first > 0) make_rigid(A);
+    const int last = n - first > kRigidBlock ? first + kRigidBlock : n;
+    DIFFKIN_KERNEL_UNROLL
+    for (int i = first; i < last; ++i) {
+      const BatchLink& link = links[i];
+      const unsigned steps = link.steps;
+      if (steps & BatchLink::kGeneral) {
+        compose(A, link.G, E);
+        A = E;
       }
-    } else if (steps & BatchLink::kTurnX) {
-      for (int k = 0; k < 3; ++k) {
-        const T y = A.R[3 + k], z = A.R[6 + k];
-        A.R[3 + k] = link.cos_alpha * y + link.sin_alpha * z;
-        A.R[6 + k] = link.cos_alpha * z - link.sin_alpha * y;
+      if (steps & BatchLink::kSlideX) {
+        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.a * A.R[k];
       }
-    }
-    for (int k = 0; k < 3; ++k) {
-      axes[3 * i + k] = A.R[6 + k];
-      origins[3 * i + k] = A.p[k];
-    }
-    if (steps & (BatchLink::kTurnJoint | BatchLink::kTurnFixed)) {
-      const T ci = steps & BatchLink::kTurnJoint ? c[i] : T(link.cos_theta0);
-      const T si = steps & BatchLink::kTurnJoint ? s[i] : T(link.sin_theta0);
-      for (int k = 0; k < 3; ++k) {
-        const T x = A.R[k], y = A.R[3 + k];
-        A.R[k] = ci * x + si * y;
-        A.R[3 + k] = ci * y - si * x;
+      if (steps & (BatchLink::kQuarterPlus | BatchLink::kQuarterMinus)) {  // y' = +-z, z' = -+y
+        for (int k = 0; k < 3; ++k) {
+          const T y = A.R[3 + k], z = A.R[6 + k];
+          A.R[3 + k] = steps & BatchLink::kQuarterPlus ? z : -z;
+          A.R[6 + k] = steps & BatchLink::kQuarterPlus ? -y : y;
+        }
+      } else if (steps & BatchLink::kTurnX) {
+        for (int k = 0; k < 3; ++k) {
+          const T y = A.R[3 + k], z = A.R[6 + k];
+          A.R[3 + k] = link.cos_alpha * y + link.sin_alpha * z;
+          A.R[6 + k] = link.cos_alpha * z - link.sin_alpha * y;
+        }
       }
-    }
-    if (steps & BatchLink::kSlideFixed) {
-      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.d0 * A.R[6 + k];
-    } else if (steps & (BatchLink::kSlideJoint | BatchLink::kSlideScrew)) {
-      const T shift = link.d0 + (steps & BatchLink::kSlideJoint ? value[i] : chain.pitch[i] * value[i]);
-      for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + shift * A.R[6 + k];
+      for (int k = 0; k < 3; ++k) {
+        axes[3 * i + k] = A.R[6 + k];
+        origins[3 * i + k] = A.p[k];
+      }
+      if (steps & (BatchLink::kTurnJoint | BatchLink::kTurnFixed)) {
+        const T ci = steps & BatchLink::kTurnJoint ? c[i] : T(link.cos_theta0);
+        const T si = steps & BatchLink::kTurnJoint ? s[i] : T(link.sin_theta0);
+        for (int k = 0; k < 3; ++k) {
+          const T x = A.R[k], y = A.R[3 + k];
+          A.R[k] = ci * x + si * y;
+          A.R[3 + k] = ci * y - si * x;
+        }
+      }
+      if (steps & BatchLink::kSlideFixed) {
+        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + link.d0 * A.R[6 + k];
+      } else if (steps & (BatchLink::kSlideJoint | BatchLink::kSlideScrew)) {
+        const T shift = link.d0 + (steps & BatchLink::kSlideJoint ? value[i] : chain.pitch[i] * value[i]);
+        for (int k = 0; k < 3; ++k) A.p[k] = A.p[k] + shift * A.R[6 + k];
+      }
     }
   }
   const double* F = chain.F_end.data();
