@@ -266,6 +266,23 @@ TEST(ThreadPool, RunsEveryTaskOnceAndRethrows) {
   EXPECT_EQ(total, 4 * 50 * 4);
 }
 
+TEST(ThreadPool, BatchesInsideATaskRunOnTheTasksThread) {
+  // A batch called from a pool task (a user's own parallel loop over robots) neither waits
+  // for the pool it runs on nor tries the run mutex its thread holds.
+  ThreadPool pool(2);
+  std::mt19937 rng(61);
+  const Robot robot = random_dh_robot(rng, 6, DHConvention::Standard);
+  std::atomic<int> elsewhere{0};
+  pool.run(2, [&](std::size_t) {
+    const std::thread::id mine = std::this_thread::get_id();
+    pool.run(4, [&](std::size_t) {
+      if (std::this_thread::get_id() != mine) ++elsewhere;
+    });
+    expect_batch_equals_single(robot, 600, 2);
+  });
+  EXPECT_EQ(elsewhere.load(), 0);
+}
+
 TEST(ThreadPool, LeavesSleepingWorkersAsleepWithoutWake) {
   // Long after its last run the worker sleeps; a run that does not wake it takes its task.
   ThreadPool pool(1);

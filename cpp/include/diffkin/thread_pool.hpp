@@ -91,7 +91,12 @@ class ThreadPool {
   /// never waits for a worker to wake. Tasks beyond threads(), or all of them while another
   /// thread's run holds the pool, run on the calling thread in turn.
   void run(std::size_t count, const std::function<void(std::size_t)>& task, bool wake = true) {
-    std::unique_lock<std::mutex> exclusive(run_mutex_, std::try_to_lock);
+    // A run from inside a task (a batch within a batch) runs on its own thread, and never
+    // tries the run mutex that this thread, or the caller it works for, holds.
+    const bool nested = inside_run();
+    std::unique_lock<std::mutex> exclusive(run_mutex_, std::defer_lock);
+    if (!nested) exclusive.try_lock();
+    const InsideRun inside;
     const std::size_t spread = exclusive && !forked() ? std::min(count, threads()) : 1;
     if (spread > 1) {
       {
@@ -196,7 +201,21 @@ class ThreadPool {
     }
   }
 
+  /// Whether this thread is running a run or a worker's task, flagged for the run's span.
+  static bool& inside_run() {
+    thread_local bool inside = false;
+    return inside;
+  }
+  struct InsideRun {
+    bool was = inside_run();
+    InsideRun() { inside_run() = true; }
+    ~InsideRun() { inside_run() = was; }
+    InsideRun(const InsideRun&) = delete;
+    InsideRun& operator=(const InsideRun&) = delete;
+  };
+
   void work() {
+    inside_run() = true;   // a task's own batches run on this worker
     std::size_t seen = 0;  // the generation of the latest run this worker has seen
     for (;;) {
       spin([&] { return generation_.load(std::memory_order_acquire) != seen || stop_.load(); });
