@@ -13,6 +13,7 @@ CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-packaging test-examples test-octave docs setup vectors bench bench-octave extras
 .PHONY: test-ik-cpp bench-ik test-cpp-clang
+.PHONY: test-fuzz fuzz
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
 .PHONY: test-sweep bench-sweep bench-frames
@@ -23,7 +24,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-cpp-clang test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-packaging test-octave test-codegen docs
+test: test-cpp test-cpp-clang test-fuzz test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-packaging test-octave test-codegen docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -95,6 +96,20 @@ test-cpp-clang:
 	  -DCMAKE_CXX_FLAGS=-stdlib=libc++ -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
 	cmake --build build/cpp-clang
 	cd build/cpp-clang && ctest --output-on-failure
+
+# The readers fuzzed (cpp/fuzz/run): model-file text, URDF text and conformance requests, by
+# libFuzzer in C++ (Clang, AddressSanitizer and UndefinedBehaviorSanitizer, build/fuzz) and by
+# atheris in Python, FUZZ_SECONDS each; a finding fails it and leaves its input in
+# build/fuzz/findings/. `make fuzz` runs them longer. Java's FuzzTest runs in test-java.
+FUZZ_SECONDS := 20
+test-fuzz:
+	scripts/setup fuzz
+	cmake -S cpp/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+	cmake --build build/fuzz
+	FUZZ_SECONDS=$(FUZZ_SECONDS) PYTHON=$(PYTHON) cpp/fuzz/run
+
+fuzz:
+	$(MAKE) test-fuzz FUZZ_SECONDS=600
 
 # The C++ package installed, its prefix moved, and consumers built against it (CMake's
 # diffkin::diffkin and diffkin::core, pkg-config); cpp/ as a subproject builds no tests.
@@ -182,3 +197,4 @@ vectors:
 	.venv-peers/bin/python spec/generate_vectors.py
 	.venv-peers/bin/python spec/generate_analysis_vectors.py
 	.venv-peers/bin/python spec/generate_frame_vectors.py
+	.venv-peers/bin/python spec/generate_long_chain_vectors.py

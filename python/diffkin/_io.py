@@ -163,7 +163,7 @@ def _check_depth_and_strings(value: Any, source: str, code: str) -> None:
         else:
             if isinstance(node, str) and _SURROGATE.search(node):
                 raise DiffkinError(code, f"{source}: a string holds a lone surrogate "
-                                         f"({node.encode('utf-8', 'backslashreplace').decode('ascii')!r})")
+                                         f"({node.encode('ascii', 'backslashreplace').decode('ascii')!r})")
             continue
         if depth > MAX_DEPTH:
             raise DiffkinError(code, f"{source}: nested deeper than {MAX_DEPTH} levels")
