@@ -68,6 +68,7 @@ nav:
       - Pictures: pictures.md
       - The viewer: viewer.md
   - Conventions: conventions.md
+  - Bad input, limits and threads: robustness.md
   - Which Jacobian do I have?: which-jacobian.md
   - Every link, and any point on it: frames.md
   - The lesson, worked and checked: lesson.md

@@ -65,9 +65,11 @@ Returns:
     (4, 4) float64, or (N, 4, 4) for a batch.
 
 Raises:
-    DiffkinError: q_shape for a wrong shape, non_finite for NaN or inf in q; for out,
-        wrong_type (not a writeable C-contiguous float64 array, or one that shares
-        memory with q) and wrong_shape.)";
+    DiffkinError: q_shape for a wrong shape, non_finite for NaN or inf in q,
+        out_of_range for a joint value beyond 1e100, wrong_type for booleans, strings,
+        complex numbers, None or masked entries in q (integer and byte-swapped arrays
+        are read as their values); for out, wrong_type (not a writeable C-contiguous
+        native-endian float64 array, or one that shares memory with q) and wrong_shape.)";
 
 inline constexpr const char* frames = R"(The base and the n link frames in world coordinates.
 
