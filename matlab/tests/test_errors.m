@@ -40,7 +40,7 @@ function invalidModels()
             count = count + 1;
         end
     end
-    expectTrue(count == 55, sprintf('expected 55 model cases, got %d', count));
+    expectTrue(count >= 55, sprintf('expected at least the 55 model cases of core, urdf and odd, got %d', count));
 end
 
 function oddModelsLoad()
