@@ -631,24 +631,11 @@ class Robot {
   }
 
   /// Refuses a batch with a non-finite joint value (non_finite) or one beyond 1e100 in
-  /// magnitude (out_of_range), naming the configuration and the joint. One pass, one
-  /// compare per value on the bits: |q| as an integer (sign cleared) exceeds 1e100's bits
-  /// exactly when |q| > 1e100, q is infinite or q is NaN; limit - |q| then has its top bit
-  /// set, and an OR over the batch keeps it (a loop the compiler turns into vector code).
+  /// magnitude (out_of_range), naming the configuration and the joint: one SIMD pass, then,
+  /// only where it fails, a search for the first value outside.
   void check_batch(const double* Q, std::size_t N) const {
     const int n = dof();
-    const std::size_t count = N * std::size_t(n);
-    using Bits = unsigned long long;
-    static_assert(sizeof(Bits) == sizeof(double), "a double's bits as one integer");
-    constexpr Bits kMagnitude = ~(Bits(1) << 63);
-    Bits limit = 0, outside = 0;
-    std::memcpy(&limit, &kMaxJointValue, sizeof limit);
-    for (std::size_t i = 0; i < count; ++i) {
-      Bits bits = 0;
-      std::memcpy(&bits, Q + i, sizeof bits);
-      outside |= limit - (bits & kMagnitude);
-    }
-    if ((outside >> 63) == 0) return;
+    if (kernel::active().all_within(Q, N * std::size_t(n), kMaxJointValue)) return;
     for (std::size_t k = 0; k < N; ++k) {
       for (int j = 0; j < n; ++j) {
         if (std::abs(Q[k * n + j]) <= kMaxJointValue) continue;

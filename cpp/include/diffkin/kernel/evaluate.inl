@@ -21,17 +21,26 @@ inline void evaluate_one(const Chain& chain, const double* q, const Frame* frame
   }
 }
 
-/// Whether all of x[0 .. count) are finite: x * 0 is 0 for a finite x and NaN otherwise, a
-/// pack at a time in four independent sums.
-inline bool all_finite(const double* x, std::size_t count) {
-  Pack sum[4] = {0.0, 0.0, 0.0, 0.0};
+/// Whether all of x[0 .. count) are finite and at most `bound` in magnitude: x * 0 is 0 for
+/// a finite x and NaN otherwise, and the largest |x| is kept beside, a pack at a time in four
+/// independent sums and maxima.
+inline bool all_within(const double* x, std::size_t count, double bound) {
+  Pack sum[4] = {0.0, 0.0, 0.0, 0.0}, top[4] = {0.0, 0.0, 0.0, 0.0};
   std::size_t i = 0;
   for (; i + 4 * kLanes <= count; i += 4 * kLanes) {
-    for (int k = 0; k < 4; ++k) sum[k] += loadu_pack(x + i + k * kLanes) * 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const Pack value = loadu_pack(x + i + k * kLanes);
+      sum[k] += value * 0.0;
+      top[k] = max_of(top[k], abs_of(value));
+    }
   }
-  double rest = 0.0;
-  for (; i < count; ++i) rest += x[i] * 0.0;
-  return rest == 0.0 && all_at_most(abs_of((sum[0] + sum[1]) + (sum[2] + sum[3])), 0.0);
+  double rest = 0.0, rest_top = 0.0;
+  for (; i < count; ++i) {
+    rest += x[i] * 0.0;
+    rest_top = std::abs(x[i]) > rest_top ? std::abs(x[i]) : rest_top;
+  }
+  return rest == 0.0 && rest_top <= bound && all_at_most(abs_of((sum[0] + sum[1]) + (sum[2] + sum[3])), 0.0) &&
+         all_at_most(max_of(max_of(top[0], top[1]), max_of(top[2], top[3])), bound);
 }
 
 /// kLanes configurations from k0 on, their results written in place or, where the

@@ -171,7 +171,7 @@ struct Level {
   void (*evaluate_batch)(const Chain&, Frame, const BatchJob&, std::size_t first_pack, std::size_t last_pack,
                          BatchBuffers&);
   void (*sincos)(const double* x, double* s, double* c, int n);
-  bool (*all_finite)(const double* x, std::size_t count);
+  bool (*all_within)(const double* x, std::size_t count, double bound);
 };
 
 /// The level's table, or null where this build does not carry it.
@@ -183,15 +183,15 @@ const Level* compiled_level(SimdLevel id) {
 #else
 inline const Level* compiled_level(SimdLevel id) {
 #endif
-  static const Level scalar_level{SimdLevel::Scalar, 1, scalar::evaluate_one, scalar::evaluate_batch, scalar::sincos_padded, scalar::all_finite};
+  static const Level scalar_level{SimdLevel::Scalar, 1, scalar::evaluate_one, scalar::evaluate_batch, scalar::sincos_padded, scalar::all_within};
 #if defined(DIFFKIN_KERNEL_HAS_SSE2)
-  static const Level sse2_level{SimdLevel::SSE2, 2, sse2::evaluate_one, sse2::evaluate_batch, sse2::sincos_padded, sse2::all_finite};
+  static const Level sse2_level{SimdLevel::SSE2, 2, sse2::evaluate_one, sse2::evaluate_batch, sse2::sincos_padded, sse2::all_within};
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX2)
-  static const Level avx2_level{SimdLevel::AVX2, 4, avx2::evaluate_one, avx2::evaluate_batch, avx2::sincos_padded, avx2::all_finite};
+  static const Level avx2_level{SimdLevel::AVX2, 4, avx2::evaluate_one, avx2::evaluate_batch, avx2::sincos_padded, avx2::all_within};
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX512)
-  static const Level avx512_level{SimdLevel::AVX512, 8, avx512::evaluate_one, avx512::evaluate_batch, avx512::sincos_padded, avx512::all_finite};
+  static const Level avx512_level{SimdLevel::AVX512, 8, avx512::evaluate_one, avx512::evaluate_batch, avx512::sincos_padded, avx512::all_within};
 #endif
   switch (id) {
     case SimdLevel::Scalar: return &scalar_level;
