@@ -111,7 +111,6 @@ def check_vectors(lang: str) -> tuple[list[str], int]:
 def check_invalid(lang: str) -> tuple[list[str], int]:
     """Every model case of spec/vectors/invalid: refused with its code, or, for a case with
     "same_as", answered as the plain model is (spec/CONVENTIONS.md §8.1)."""
-    failures = []
     cases, requests = [], []
     for path in sorted((SPEC / "vectors" / "invalid").glob("*.json")):
         for case in json.loads(path.read_text())["cases"]:
@@ -127,18 +126,7 @@ def check_invalid(lang: str) -> tuple[list[str], int]:
             requests.append('{"model": ' + model + ', "q": ' + q + "}")
             if case["expected_error"] is None:
                 requests.append('{"model": ' + json.dumps(case["same_as"]) + ', "q": ' + q + "}")
-    answers = iter(run_all(lang, requests))
-    for path, case in cases:
-        response, status = next(answers)
-        where = f"invalid/{path.name}:{case['id']}"
-        if case["expected_error"] is None:
-            failures += same_answers(where, (response, status), next(answers))
-            continue
-        code = response.get("error", {}).get("code")
-        if status != 1 or code != case["expected_error"]:
-            failures.append(f"{where}: expected {case['expected_error']}, "
-                            f"got status {status} and {json.dumps(response)[:300]}")
-    return failures, len(cases)
+    return judge(lang, "invalid", cases, requests), len(cases)
 
 
 def sample_q(model: dict) -> list[list[float]]:
@@ -163,24 +151,31 @@ def same_answers(where: str, odd: tuple[dict, int], plain: tuple[dict, int]) -> 
 def check_requests(lang: str) -> tuple[list[str], int]:
     """Every raw request of spec/vectors/requests: refused with its code, or answered as its
     "same_as" request is (spec/CONVENTIONS.md §11)."""
-    failures, cases, requests = [], [], []
+    cases, requests = [], []
     for path in sorted((SPEC / "vectors" / "requests").glob("*.json")):
         for case in json.loads(path.read_text())["cases"]:
             cases.append((path, case))
             requests.append(case["request"])
             if case["expected_error"] is None:
                 requests.append(case["same_as"])
+    return judge(lang, "requests", cases, requests), len(cases)
+
+
+def judge(lang: str, folder: str, cases: list, requests: list[str]) -> list[str]:
+    """The failures among the answers to `requests`: one request per case that expects an
+    error code, two (the odd one, then its plain "same_as") per case that expects none."""
+    failures = []
     answers = iter(run_all(lang, requests))
     for path, case in cases:
         response, status = next(answers)
-        where = f"requests/{path.name}:{case['id']}"
+        where = f"{folder}/{path.name}:{case['id']}"
         if case["expected_error"] is None:
             failures += same_answers(where, (response, status), next(answers))
             continue
         code = response.get("error", {}).get("code") if isinstance(response.get("error"), dict) else None
         if status != 1 or code != case["expected_error"]:
             failures.append(f"{where}: expected {case['expected_error']}, got status {status} and {describe(response)}")
-    return failures, len(cases)
+    return failures
 
 
 def describe(response: dict) -> str:
