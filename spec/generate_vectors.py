@@ -78,6 +78,8 @@ FLAG_NOTES = {
     "urdf": "a URDF model, imported between two links; its path is relative to the vector file",
     "mimic": "the robot has mimic joints: followers whose value is multiplier * leader + offset, "
              "not entries of q (spec/CONVENTIONS.md section 6.5)",
+    "off_chain": "a follower's leader is off the chain (another branch of the URDF): an entry of "
+                 "q that moves the chain only through its followers (spec/CONVENTIONS.md section 6.5)",
 }
 
 BOOK_SCREWS = [
@@ -755,11 +757,12 @@ def pin_urdf_peer(path, base, tip, joint_names, mimic=False):
     robot = pin.buildModelFromUrdf(str(path), mimic=mimic)
     data = robot.createData()
     base_id, tip_id = robot.getFrameId(base), robot.getFrameId(tip)
-    columns = [robot.joints[robot.getJointId(name)].idx_v for name in joint_names]
+    joints = [robot.joints[robot.getJointId(name)] for name in joint_names]
+    columns, entries = [joint.idx_v for joint in joints], [joint.idx_q for joint in joints]
 
     def evaluate(q):
         q_full = pin.neutral(robot)
-        q_full[columns] = q
+        q_full[entries] = q
         pin.framesForwardKinematics(robot, data, q_full)
         T_w_base = data.oMf[base_id]
         Ad_base_w = T_w_base.inverse().action  # (v, w) order, as Pinocchio's Jacobians
@@ -791,6 +794,30 @@ def rtb_urdf_peer(path, base, tip):
             "T": T,
             "J_space": shift_reference_point(hybrid, -T[:3, 3]),
             "J_body": vw_to_wv(robot.jacobe(q_full, start=base, end=tip)),
+            "J_hybrid": hybrid,
+        }
+
+    return evaluate
+
+
+def rtb_urdf_chain_peer(path, base, tip, child_links):
+    """roboticstoolbox's T_base_tip and Jacobians (order wv) for the chain joints that move
+    child_links, each taken as independent, the other joints of the URDF held at 0; the
+    Jacobians have a column per joint of the path from base to tip, in order."""
+    robot = rtb.Robot.URDF(str(path))
+    index = {link.name: link.jindex for link in robot.links if link.jindex is not None}
+    columns = [index[link] for link in child_links]
+
+    def evaluate(q):
+        q_full = np.zeros(robot.n)
+        q_full[columns] = q
+        T = robot.fkine(q_full, start=base, end=tip).A
+        hybrid = vw_to_wv(robot.jacob0(q_full, start=base, end=tip))
+        body = vw_to_wv(robot.jacobe(q_full, start=base, end=tip))
+        return {
+            "T": T,
+            "J_space": shift_reference_point(hybrid, -T[:3, 3]),
+            "J_body": body,
             "J_hybrid": hybrid,
         }
 
@@ -910,6 +937,99 @@ MIMIC_URDF = """<?xml version="1.0"?>
 """A small arm whose elbow j3 follows its shoulder j2 (q has three entries: j1, j2, j4)."""
 
 
+DH_MIMIC_BEFORE_PRISMATIC = {
+    "name": "DH modified with a follower before a prismatic joint",
+    "source": "Written for spec/vectors: chain joint 2 follows joint 1, so the prismatic joint "
+              "is chain joint 3 and the second entry of q (spec/CONVENTIONS.md section 6.5).",
+    "angle_unit": "deg",
+    "dh": {"convention": "modified", "joints": [
+        {"type": "revolute", "a": 0.0, "alpha": 0.0, "d": 0.4, "theta": 0.0, "name": "turn",
+         "limits": [-170.0, 170.0]},
+        {"type": "revolute", "a": 0.3, "alpha": -90.0, "d": 0.0, "theta": 15.0, "name": "coupled",
+         "mimic": {"joint": "turn", "multiplier": 0.5, "offset": 10.0}},
+        {"type": "prismatic", "a": 0.2, "alpha": 90.0, "d": 0.1, "theta": 30.0, "name": "slide",
+         "limits": [0.0, 0.8]},
+        {"type": "revolute", "a": 0.1, "alpha": -90.0, "d": 0.05, "theta": 0.0, "name": "wrist"}]},
+    "tool": [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.12], [0.0, 0.0, 0.0, 1.0]],
+}
+"""q = (turn, slide, wrist): the chain's joint types are (revolute, revolute, prismatic,
+revolute) and q's are (revolute, prismatic, revolute), so code that indexes q by chain joint
+takes the slide for a revolute joint."""
+
+# stem: (file, folder in example-robot-data, base link, tip link): chains whose followers'
+# leader is off the chain (spec/CONVENTIONS.md section 6.5).
+OFF_CHAIN_ROBOTS = {
+    "panda": ("panda.urdf", "panda_description", "panda_link0", "panda_rightfinger"),
+    "tiago_pro": ("tiago_pro.urdf", "tiago_pro_description", "base_footprint", "gripper_left_fingertip_left_link"),
+}
+
+
+def urdf_chain_variables(path, base, tip):
+    """The chain joints from base to tip of a URDF, and its joint variables: the chain's
+    independent joints and its off-chain leaders, in chain order, an off-chain leader at the
+    place of its first follower; with (E, c), q_chain = E q + c, and the variables' types."""
+    joints = ET.parse(path).getroot().findall("joint")
+    by_child = {j.find("child").get("link"): j for j in joints}
+    by_name = {j.get("name"): j for j in joints}
+    chain, link = [], tip
+    while link != base:
+        joint = by_child[link]
+        if joint.get("type") != "fixed":
+            chain.append(joint)
+        link = joint.find("parent").get("link")
+    chain.reverse()
+    variables = []
+    for joint in chain:
+        mimic = joint.find("mimic")
+        leader = joint.get("name") if mimic is None else mimic.get("joint")
+        if leader not in variables:
+            variables.append(leader)
+    E, c = np.zeros((len(chain), len(variables))), np.zeros(len(chain))
+    for i, joint in enumerate(chain):
+        mimic = joint.find("mimic")
+        if mimic is None:
+            E[i, variables.index(joint.get("name"))] = 1.0
+        else:
+            E[i, variables.index(mimic.get("joint"))] = float(mimic.get("multiplier", "1"))
+            c[i] = float(mimic.get("offset", "0"))
+    types = ["prismatic" if by_name[name].get("type") == "prismatic" else "revolute" for name in variables]
+    return chain, variables, E, c, types
+
+
+def off_chain_groups():
+    """The Panda's right finger and a fingertip of Tiago Pro's left gripper: chains whose followers
+    lead from a joint on another branch, evaluated by Pinocchio's mimic joints and by
+    roboticstoolbox on the chain with every joint independent, by the chain rule."""
+    groups = []
+    for seed, (stem, (name, folder, base, tip)) in enumerate(OFF_CHAIN_ROBOTS.items(), start=36):
+        copy = VECTORS / "urdf" / f"{stem}.urdf"
+        kinematic_copy(example_robot_data_urdf(name, folder), copy)
+        joints, variables, E, c, types = urdf_chain_variables(copy, base, tip)
+        chain = [joint.get("name") for joint in joints]
+        off_chain = [v for v in variables if v not in chain]
+        model = {"name": f"{stem} (URDF), {base} to {tip}",
+                 "source": f"{name} of example-robot-data "
+                           f"{importlib.metadata.version('example-robot-data')}, copied "
+                           f"without its visual and collision elements",
+                 "urdf": {"path": f"urdf/{stem}.urdf", "base": base, "tip": tip}}
+        peers = {"pin": pin_urdf_peer(copy, base, tip, variables, mimic=True),
+                 "rtb": chain_rule_peer(rtb_urdf_chain_peer(copy, base, tip,
+                                                            [joint.find("child").get("link") for joint in joints]),
+                                        E, c)}
+        followers = [chain[i] for i in range(len(chain)) if chain[i] not in variables]
+        home = np.zeros(len(variables))
+        home_rank = np.linalg.svd(peers["pin"](home)["J_hybrid"], compute_uv=False)[-1]
+        cases = random_cases(seed, types, 6) + [
+            case(home, "home configuration q = 0",
+                 ["zero"] + (["singular"] if home_rank <= SINGULAR_VALUE_ZERO else []))]
+        groups.append(group(model, f"{name}, the chain from {base} to {tip}: "
+                                   f"{', '.join(followers)} {'follows' if len(followers) == 1 else 'follow'} "
+                                   f"{', '.join(off_chain)}, "
+                                   f"which is off the chain; q = ({', '.join(variables)}).",
+                            peers, cases, flags=["mimic", "off_chain", "urdf"]))
+    return groups
+
+
 def joint_cases(seed, types, small_angle=True):
     """Random q, q = 0 and (unless modern_robotics is the second peer, which declines it)
     every joint at 1e-7, for robots that are not singular there."""
@@ -948,7 +1068,12 @@ def joints_file():
                   joint_cases(33, dh_types), flags=["mimic", "prismatic", "base_tool"]),
             group(urdf_model, "A URDF whose joint j3 follows j2; q = (j1, j2, j4).", urdf_peers,
                   joint_cases(34, urdf_types), flags=["mimic", "prismatic", "urdf"]),
-        ],
+            group(DH_MIMIC_BEFORE_PRISMATIC, "Modified DH whose follower comes before its prismatic "
+                  "joint; q = (turn, slide, wrist).",
+                  {"pin": pin_peer(DH_MIMIC_BEFORE_PRISMATIC),
+                   "rtb": chain_rule_peer(rtb_peer(DH_MIMIC_BEFORE_PRISMATIC), *mimic_map(DH_MIMIC_BEFORE_PRISMATIC))},
+                  joint_cases(35, ["revolute", "prismatic", "revolute"]), flags=["mimic", "prismatic", "base_tool"]),
+        ] + off_chain_groups(),
     )
 
 
