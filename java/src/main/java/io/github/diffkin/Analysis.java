@@ -332,19 +332,16 @@ public final class Analysis {
     }
 
     /**
-     * The central-difference step of each joint: {@link #PRISMATIC_STEP} for a joint whose
-     * Jacobian column has no angular part (a prismatic joint), else {@link #REVOLUTE_STEP}.
+     * The central-difference step of each joint variable: {@link #PRISMATIC_STEP} for a
+     * prismatic variable ({@link Robot#variableType(int)}), else {@link #REVOLUTE_STEP}.
      *
      * @param robot the robot
      * @return a new array of dof steps
      */
     public static double[] defaultSteps(Robot robot) {
-        int n = robot.dof();
-        double[] J = robot.jacobian(new double[n], Frame.SPACE, Order.WV, robot.newWorkspace(), new double[6 * n]);
-        double[] steps = new double[n];
-        for (int c = 0; c < n; c++) {
-            double w = Math.sqrt(J[c] * J[c] + J[n + c] * J[n + c] + J[2 * n + c] * J[2 * n + c]);
-            steps[c] = w <= Check.ZERO_TOL ? PRISMATIC_STEP : REVOLUTE_STEP;
+        double[] steps = new double[robot.dof()];
+        for (int k = 0; k < steps.length; k++) {
+            steps[k] = robot.variableType(k) == JointType.PRISMATIC ? PRISMATIC_STEP : REVOLUTE_STEP;
         }
         return steps;
     }

@@ -205,10 +205,13 @@ public final class Ik {
         }
     }
 
-    /** lower, upper, and the box restarts draw from ([-pi, pi] or [-1, 1] m where unlimited). */
+    /**
+     * lower, upper, and the box restarts draw from ([-pi, pi] or [-1, 1] m where unlimited), one
+     * column per joint variable, its range by the variable's type.
+     */
     private static double[][] limits(Robot robot, double[][] given) {
         int n = robot.dof();
-        double[][] own = robot.limits();
+        double[][] own = robot.variableLimits();
         if (given != null && given.length != n) {
             throw new DiffkinException("wrong_shape", "limits: expected " + n + " rows, got " + given.length);
         }
@@ -226,7 +229,7 @@ public final class Ik {
                 throw new DiffkinException("out_of_range",
                         "limits[" + j + "]: expected lower <= upper, got [" + lower + ", " + upper + "]");
             }
-            double range = robot.jointType(robot.chainIndex(j)) == JointType.PRISMATIC ? 1 : Math.PI;
+            double range = robot.variableType(j) == JointType.PRISMATIC ? 1 : Math.PI;
             double drawLower = Double.isFinite(lower) ? lower : -range, drawUpper = Double.isFinite(upper) ? upper : range;
             if (!Double.isFinite(lower)) {
                 drawLower = Math.min(drawLower, drawUpper);

@@ -6,16 +6,19 @@ import java.util.List;
 /**
  * Jacobian columns from the joint axes of a chain walk (spec/CONVENTIONS.md, section 4):
  * space {@code (z, o x z + h z)}, hybrid {@code (z, z x (p - o) + h z)}, prismatic
- * {@code (0, z)} in both, and body {@code = blkdiag(R^T, R^T)} hybrid. With mimic joints
- * (section 6.5) a follower's column, times its multiplier, is added to its leader's. For frames
- * on links (section 6.7) each joint's space column is taken once and moved to each frame.
+ * {@code (0, z)} in both, and body {@code = blkdiag(R^T, R^T)} hybrid. The output has one
+ * column per joint variable; with mimic joints (section 6.5) each chain joint's column, times
+ * its multiplier, is added to the column of the variable that drives it, so an off-chain
+ * leader's column is the sum over its followers. For frames on links (section 6.7) each
+ * joint's space column is taken once and moved to each frame.
  */
 final class Jacobian {
     private Jacobian() {
     }
 
     /**
-     * @param column the output column of each chain joint, or null when column {@code i} is joint {@code i}
+     * @param column the joint variable (output column) that drives each chain joint, or null
+     *               when column {@code i} is chain joint {@code i} (no followers)
      * @param scale  the multiplier of each chain joint (used only with {@code column})
      * @param cols   the number of output columns, the robot's dof
      * @param T_w_e  end-effector pose, row-major 4x4

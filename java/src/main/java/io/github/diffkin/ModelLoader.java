@@ -76,12 +76,13 @@ public final class ModelLoader {
 
     private static final Set<String> MODEL_FIELDS =
             Set.of("name", "source", "angle_unit", "dh", "poe", "urdf", "base", "tool");
-    private static final Set<String> DH_FIELDS = Set.of("convention", "joints");
+    private static final Set<String> DH_FIELDS = Set.of("convention", "joints", "off_chain");
     private static final Set<String> JOINT_FIELDS =
             Set.of("type", "a", "alpha", "d", "theta", "name", "limits", "mimic");
-    private static final Set<String> POE_FIELDS = Set.of("form", "screws", "M", "joints");
+    private static final Set<String> POE_FIELDS = Set.of("form", "screws", "M", "joints", "off_chain");
     private static final Set<String> POE_JOINT_FIELDS = Set.of("name", "limits", "mimic");
     private static final Set<String> MIMIC_FIELDS = Set.of("joint", "multiplier", "offset");
+    private static final Set<String> OFF_CHAIN_FIELDS = Set.of("name", "type", "limits");
     private static final Set<String> URDF_FIELDS = Set.of("path", "base", "tip");
     private static final JointType[] DH_JOINT_TYPES = {JointType.REVOLUTE, JointType.PRISMATIC};
 
@@ -276,14 +277,15 @@ public final class ModelLoader {
     }
 
     /**
-     * The robot as a model in PoE space form with its base, tool, name and its chain joints'
-     * names, limits and mimics (section 8): {@code loadJson(toJson(robot), ...)} has the same
-     * {@code T(q)}, Jacobians and joint information.
+     * The robot as a model in PoE space form with its base, tool, name, its chain joints'
+     * names, limits and mimics, and its off-chain leaders as {@code poe.off_chain} when it has
+     * any (section 8): {@code loadJson(toJson(robot), ...)} has the same {@code T(q)},
+     * Jacobians, joint information and off-chain leaders.
      *
      * @param robot any robot
      * @return the model, pretty-printed JSON
-     * @throws DiffkinException {@code bad_limits} for a joint with one finite limit, which a
-     *                          model file cannot hold
+     * @throws DiffkinException {@code bad_limits} for a joint (or an off-chain leader) with one
+     *                          finite limit, which a model file cannot hold
      */
     public static String toJson(Robot robot) {
         ObjectNode model = JSON.createObjectNode();
@@ -298,19 +300,19 @@ public final class ModelLoader {
         }
         putMatrix(poe.putArray("M"), robot.home());
         ArrayNode joints = poe.putArray("joints");
-        List<JointInfo> info = robot.jointInfo();
-        for (JointInfo j : info) {
+        for (JointInfo j : robot.chainJointInfo()) {
             ObjectNode joint = joints.addObject().put("name", j.name());
-            if (Double.isFinite(j.lower()) || Double.isFinite(j.upper())) {
-                if (!j.limited()) {
-                    throw new DiffkinException("bad_limits", "joint " + Names.quote(j.name())
-                            + ": a model file holds two finite limits or none, got [" + j.lower() + ", " + j.upper() + "]");
-                }
-                joint.putArray("limits").add(j.lower()).add(j.upper());
-            }
+            putLimits(joint, "joint " + Names.quote(j.name()), j.lower(), j.upper());
             if (j.mimic() != null) {
-                joint.putObject("mimic").put("joint", info.get(j.mimic().leader()).name())
+                joint.putObject("mimic").put("joint", robot.leaderName(j.mimic()))
                         .put("multiplier", j.mimic().multiplier()).put("offset", j.mimic().offset());
+            }
+        }
+        if (!robot.offChain().isEmpty()) {
+            ArrayNode offChain = poe.putArray("off_chain");
+            for (OffChainJoint j : robot.offChain()) {
+                putLimits(offChain.addObject().put("name", j.name()).put("type", j.type().id()),
+                        "off-chain leader " + Names.quote(j.name()), j.lower(), j.upper());
             }
         }
         putMatrix(model.putArray("base"), robot.base());
@@ -321,13 +323,16 @@ public final class ModelLoader {
     /**
      * The robot as URDF text (section 8): links {@code base_link}, {@code link1}, ...,
      * {@code tool0}, one per chain joint, with the joints' names (escaped, so that any name
-     * reads back), limits and mimics; revolute joints with two finite limits are
+     * reads back), limits and mimics, and each off-chain leader as a joint about z from
+     * {@code base_link} to a link {@code off_chain1}, {@code off_chain2}, ..., which its
+     * followers' {@code <mimic>} names; revolute joints with two finite limits are
      * {@code revolute}, others {@code continuous}; a prismatic joint's missing limit is
      * written as {@code 1e9} (or {@code -1e9}), and every {@code <limit>} has
      * {@code effort="1e9" velocity="1e9"}, the bound that stands for none.
      * {@code loadUrdf(toUrdf(robot), "base_link", "tool0", ...)} has the same {@code T(q)} and
-     * Jacobians, base and tool folded into the chain, and the same joint information but
-     * for a prismatic joint without limits, which reads back limited to ±1e9 m.
+     * Jacobians, base and tool folded into the chain, and the same joint variables and joint
+     * information (off-chain leaders in the order of their first followers) but for a
+     * prismatic joint without limits, which reads back limited to ±1e9 m.
      *
      * @param robot any robot without screw joints
      * @return the URDF text
@@ -521,7 +526,9 @@ public final class ModelLoader {
                 "unknown_convention", at.at("convention"));
         JsonNode rows = field(dh, "joints", at);
         List<DHJoint> joints = joints(rows, at.at("joints"), angleScale);
-        return withJointFields(Dh.compile(joints, convention, base, tool, at, where), rows, at.at("joints"), angleScale);
+        List<OffChainJoint> offChain = offChain(dh, at, angleScale);
+        return withJointFields(Dh.compile(joints, convention, base, tool, at, where), rows, at.at("joints"),
+                offChain, at.at("off_chain"), angleScale);
     }
 
     private static Robot poe(JsonNode poe, Where where, double angleScale, double[] base, double[] tool) {
@@ -533,10 +540,14 @@ public final class ModelLoader {
         double[] M = matrix4(field(poe, "M", at), at.at("M"));
         Robot robot = Poe.compile(screws, M, form, base, tool, at, where);
         JsonNode joints = poe.get("joints");
-        if (joints == null) {
-            return robot;
-        }
+        List<OffChainJoint> offChain = offChain(poe, at, angleScale);
         Where wj = at.at("joints");
+        if (joints == null) {
+            joints = JSON.createArrayNode();
+            for (int i = 0; i < screws.length; i++) {
+                ((ArrayNode) joints).addObject();
+            }
+        }
         requireArray(joints, wj);
         if (joints.size() != screws.length) {
             throw wj.error("wrong_shape", "expected " + screws.length + " entries, one per screw, got " + joints.size());
@@ -544,7 +555,7 @@ public final class ModelLoader {
         for (int i = 0; i < joints.size(); i++) {
             requireObject(joints.get(i), wj.index(i), POE_JOINT_FIELDS);
         }
-        return withJointFields(robot, joints, wj, angleScale);
+        return withJointFields(robot, joints, wj, offChain, at.at("off_chain"), angleScale);
     }
 
     private static Robot urdf(JsonNode urdf, Where where, Path baseDir, double[] base, double[] tool) {
@@ -563,44 +574,79 @@ public final class ModelLoader {
     }
 
     /**
-     * Names, limits and mimics from one object per chain joint (DH rows or
-     * {@code poe.joints}, at {@code where}); revolute limits and offsets in the file's angle unit.
+     * The off-chain leaders of {@code off_chain} in {@code dh} or {@code poe} at {@code where}
+     * (section 8), none when it is absent; revolute limits in the file's angle unit.
      */
-    private static Robot withJointFields(Robot robot, JsonNode rows, Where where, double angleScale) {
+    private static List<OffChainJoint> offChain(JsonNode form, Where where, double angleScale) {
+        JsonNode node = form.get("off_chain");
+        if (node == null) {
+            return List.of();
+        }
+        Where list = where.at("off_chain");
+        requireArray(node, list);
+        List<OffChainJoint> offChain = new ArrayList<>();
+        for (int l = 0; l < node.size(); l++) {
+            JsonNode j = node.get(l);
+            Where at = list.index(l);
+            requireObject(j, at, OFF_CHAIN_FIELDS);
+            String name = text(field(j, "name", at), at.at("name"));
+            JointType type = Names.choice(DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")),
+                    "unknown_joint_type", at.at("type"));
+            double scale = type == JointType.PRISMATIC ? 1 : angleScale;
+            double[] limits = j.has("limits") ? vector(j.get("limits"), at.at("limits"), 2)
+                    : new double[] {Double.NEGATIVE_INFINITY, Double.POSITIVE_INFINITY};
+            offChain.add(new OffChainJoint(name, type, scale * limits[0], scale * limits[1]));
+        }
+        return offChain;
+    }
+
+    /**
+     * Names, limits and mimics from one object per chain joint (DH rows or
+     * {@code poe.joints}, at {@code where}), with the off-chain leaders of {@code off_chain}
+     * (at {@code offChainWhere}); revolute limits and offsets in the file's angle unit. The
+     * names are checked before a mimic's leader is looked up among them.
+     */
+    private static Robot withJointFields(Robot robot, JsonNode rows, Where where, List<OffChainJoint> offChain,
+                                         Where offChainWhere, double angleScale) {
         JointInfo[] info = new JointInfo[rows.size()];
         for (int i = 0; i < info.length; i++) {
             JsonNode row = rows.get(i);
             Where at = where.index(i);
-            double scale = robot.jointType(i) == JointType.PRISMATIC ? 1 : angleScale;
+            double scale = robot.chainJointType(i) == JointType.PRISMATIC ? 1 : angleScale;
             String name = row.has("name") ? text(row.get("name"), at.at("name")) : null;
             double[] limits = row.has("limits") ? vector(row.get("limits"), at.at("limits"), 2)
                     : new double[] {Double.NEGATIVE_INFINITY, Double.POSITIVE_INFINITY};
             info[i] = new JointInfo(name, scale * limits[0], scale * limits[1], null);
         }
+        String prefix = where + ": ", offChainPrefix = offChainWhere + ": ";
+        robot.checkNames(List.of(info), offChain, prefix, offChainPrefix);
         for (int i = 0; i < info.length; i++) {
             if (rows.get(i).has("mimic")) {
-                double scale = robot.jointType(i) == JointType.PRISMATIC ? 1 : angleScale;
-                Mimic mimic = mimic(rows.get(i).get("mimic"), where.index(i).at("mimic"), info, scale);
+                double scale = robot.chainJointType(i) == JointType.PRISMATIC ? 1 : angleScale;
+                Mimic mimic = mimic(rows.get(i).get("mimic"), where.index(i).at("mimic"), info, offChain, scale);
                 info[i] = new JointInfo(info[i].name(), info[i].lower(), info[i].upper(), mimic);
             }
         }
-        return robot.withJointInfo(List.of(info), where + ": ");
+        return robot.withJointInfo(List.of(info), offChain, prefix, offChainPrefix);
     }
 
-    /** A mimic object; its leader is the first joint with that name in the file. */
-    private static Mimic mimic(JsonNode node, Where at, JointInfo[] info, double scale) {
+    /**
+     * A mimic object; its leader is the chain joint named so in the file, or the off-chain
+     * leader of that name.
+     */
+    private static Mimic mimic(JsonNode node, Where at, JointInfo[] info, List<OffChainJoint> offChain,
+                               double scale) {
         requireObject(node, at, MIMIC_FIELDS);
         String leader = text(field(node, "joint", at), at.at("joint"));
-        int index = 0;
-        while (index < info.length && !leader.equals(info[index].name())) {
-            index++;
-        }
-        if (index == info.length) {
-            throw at.at("joint").error("bad_mimic", "no joint is named " + Names.quote(leader));
+        int chain = Arrays.stream(info).map(JointInfo::name).toList().indexOf(leader);
+        int off = offChain.stream().map(OffChainJoint::name).toList().indexOf(leader);
+        if (chain < 0 && off < 0) {
+            throw at.at("joint").error("bad_mimic", "no joint is named " + Names.quote(leader)
+                    + ", neither on the chain nor in off_chain");
         }
         double multiplier = node.has("multiplier") ? number(node.get("multiplier"), at.at("multiplier")) : 1;
         double offset = node.has("offset") ? scale * number(node.get("offset"), at.at("offset")) : 0;
-        return new Mimic(index, multiplier, offset);
+        return chain >= 0 ? new Mimic(chain, multiplier, offset) : Mimic.offChain(off, multiplier, offset);
     }
 
     /**
@@ -677,6 +723,16 @@ public final class ModelLoader {
             return new String(in.readAllBytes(), StandardCharsets.UTF_8);
         } catch (IOException e) {
             throw new DiffkinException("io_error", resource + ": cannot read the resource: " + e);
+        }
+    }
+
+    /** {@code "limits": [lower, upper]} when both are finite, nothing when neither is. */
+    private static void putLimits(ObjectNode joint, String what, double lower, double upper) {
+        if (Double.isFinite(lower) || Double.isFinite(upper)) {
+            if (!Double.isFinite(lower) || !Double.isFinite(upper)) {
+                throw new DiffkinException("bad_limits", what + ": a model file holds two finite limits or none, got [" + lower + ", " + upper + "]");
+            }
+            joint.putArray("limits").add(lower).add(upper);
         }
     }
 

@@ -12,9 +12,17 @@ import java.util.stream.IntStream;
  * product of exponentials or a URDF chain to the canonical chain
  * {@code T(q) = F_1 J_1(q_1) ... F_n J_n(q_n) F_{n+1}} of spec/CONVENTIONS.md, section 6.3.
  *
- * <p>Every chain joint has a name, limits and possibly a leader it follows (section 6.5):
- * {@link #chainSize()} counts the chain joints, {@link #dof()} the independent ones, which are
- * the entries of {@code q} and the columns of a Jacobian, in chain order.
+ * <p><b>Two index spaces</b> (section 6.5). The <em>chain joints</em>
+ * {@code i = 0 .. chainSize() - 1} are the moving joints along the chain, followers included:
+ * {@link #frames}, {@link #screws}, link {@code i + 1} and {@link #chainJointType(int)},
+ * {@link #chainJointPitch(int)} and {@link #chainJointInfo()} are indexed by chain joint. The
+ * <em>joint variables</em> {@code k = 0 .. dof() - 1} are the entries of {@code q} and the
+ * columns of every Jacobian: the chain's independent joints and its off-chain leaders
+ * ({@link #offChain()}), in chain order, an off-chain leader at the place of its first follower.
+ * {@link #variableName(int)}, {@link #variableType(int)}, {@link #variableLower(int)} and their
+ * siblings are indexed by joint variable, and {@link #variableChainIndex(int)} maps a variable to
+ * its chain joint. A chain joint that follows another ({@link Mimic}) moves with its leader's
+ * variable; {@link #hasFollowers()} says whether any does.
  *
  * <p>Its links are named (section 6.7): {@link #linkNames()} names the base and the
  * {@link #chainSize()} links of {@link #frames}, and a URDF robot also has
@@ -29,31 +37,38 @@ import java.util.stream.IntStream;
  * caller-provided {@code double[]}.
  *
  * <p>Arrays: a transform is a row-major 4x4 {@code double[16]} ({@code T[4 * i + j]});
- * a Jacobian is a row-major 6 x dof {@code double[6 * dof]} ({@code J[dof * row + joint]}),
- * rows in the {@link Order} asked for; {@code q} is in radians (revolute, screw) or metres
- * (prismatic), each finite ({@code non_finite}) and at most 1e100 in magnitude
- * ({@code out_of_range}, section 8.1). Invalid models and {@code q} throw
- * {@link DiffkinException} with the codes of section 9, and so do output arrays of the wrong
- * length and workspaces too small for the robot ({@code wrong_shape}).
+ * a Jacobian is a row-major 6 x dof {@code double[6 * dof]} ({@code J[dof * row + k]}, column
+ * {@code k} the joint variable {@code k}), rows in the {@link Order} asked for; {@code q} holds
+ * the {@link #dof()} joint variables in radians (revolute, screw) or metres (prismatic), each
+ * finite ({@code non_finite}) and at most 1e100 in magnitude ({@code out_of_range}, section
+ * 8.1). Invalid models and {@code q} throw {@link DiffkinException} with the codes of section
+ * 9, and so do output arrays of the wrong length and workspaces too small for the robot
+ * ({@code wrong_shape}), and indices out of range ({@code out_of_range}).
  */
 public final class Robot {
     /** The chain size. */
     private final int n;
     /** {@code F_1 .. F_{n+1}}, 16 entries each. */
     private final double[] F;
+    /** The type and pitch of each chain joint. */
     private final JointType[] types;
     private final double[] pitch;
     /** {@code L_i} with {@code frames[i] = T_w_ji L_i} (standard DH: {@code C_i}); null when all are I. */
     private final double[] linkOffsets;
     private final double[] T_w_base;
     private final double[] T_ee_tool;
+    /** Names, limits and mimics of the chain joints. */
     private final JointInfo[] joints;
+    /** The off-chain leaders, in the order they were given. */
+    private final OffChainJoint[] offChain;
     private final String name;
-    /** The chain index of each independent joint, in chain order. */
-    private final int[] variables;
-    /** Null without followers; else the entry of {@code q} (the Jacobian column) that drives chain joint i. */
+    /** The chain joint of each joint variable, -1 for an off-chain leader. */
+    private final int[] variableChain;
+    /** The index in {@link #offChain} of each joint variable, -1 for a chain joint. */
+    private final int[] variableOffChain;
+    /** Null without followers; else the joint variable (the Jacobian column) that drives chain joint i. */
     private final int[] column;
-    /** With followers, joint value {@code i} is {@code multiplier[i] * q[column[i]] + offset[i]}. */
+    /** With followers, chain joint value {@code i} is {@code multiplier[i] * q[column[i]] + offset[i]}. */
     private final double[] multiplier;
     private final double[] offset;
     /** The chain as the walk takes it. */
@@ -70,15 +85,16 @@ public final class Robot {
           double[] T_w_base, double[] T_ee_tool) {
         this(F, types, pitch, linkOffsets, T_w_base, T_ee_tool,
                 IntStream.range(0, types.length).mapToObj(i -> JointInfo.unlimited(defaultName(i)))
-                        .toArray(JointInfo[]::new), "", defaultLinkNames(types.length), new NamedFrame[0]);
+                        .toArray(JointInfo[]::new), new OffChainJoint[0], "", defaultLinkNames(types.length),
+                new NamedFrame[0]);
     }
 
     /**
-     * {@code joints} are checked, one per chain joint, named; link names and named frames are
-     * checked by {@link #withLinks}.
+     * {@code joints} (one per chain joint, named) and {@code offChain} are checked; link names
+     * and named frames are checked by {@link #withLinks}.
      */
     private Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
-                  double[] T_w_base, double[] T_ee_tool, JointInfo[] joints, String name,
+                  double[] T_w_base, double[] T_ee_tool, JointInfo[] joints, OffChainJoint[] offChain, String name,
                   String[] linkNames, NamedFrame[] namedFrames) {
         this.n = types.length;
         this.F = F;
@@ -88,23 +104,37 @@ public final class Robot {
         this.T_w_base = T_w_base;
         this.T_ee_tool = T_ee_tool;
         this.joints = joints;
+        this.offChain = offChain;
         this.name = name;
         this.linkNames = linkNames;
         this.namedFrames = namedFrames;
         this.plan = new WalkPlan(F, n, linkOffsets);
-        this.variables = IntStream.range(0, n).filter(i -> joints[i].mimic() == null).toArray();
-        boolean followers = variables.length < n;
+        boolean followers = Arrays.stream(joints).anyMatch(j -> j.mimic() != null);
+        int[] ofChain = new int[n], ofOffChain = new int[offChain.length];
+        Arrays.fill(ofOffChain, -1);
+        int[] chainOf = new int[n + offChain.length], offChainOf = new int[n + offChain.length];
+        int dof = 0;
+        for (int i = 0; i < n; i++) {
+            Mimic m = joints[i].mimic();
+            if (m == null) {
+                chainOf[dof] = i;
+                offChainOf[dof] = -1;
+                ofChain[i] = dof++;
+            } else if (m.leaderOffChain() && ofOffChain[m.leader()] < 0) {
+                chainOf[dof] = -1;
+                offChainOf[dof] = m.leader();
+                ofOffChain[m.leader()] = dof++;
+            }
+        }
+        this.variableChain = Arrays.copyOf(chainOf, dof);
+        this.variableOffChain = Arrays.copyOf(offChainOf, dof);
         this.column = followers ? new int[n] : null;
         this.multiplier = followers ? new double[n] : null;
         this.offset = followers ? new double[n] : null;
         if (followers) {
-            int[] variableOf = new int[n];
-            for (int k = 0; k < variables.length; k++) {
-                variableOf[variables[k]] = k;
-            }
             for (int i = 0; i < n; i++) {
                 Mimic m = joints[i].mimic();
-                column[i] = variableOf[m == null ? i : m.leader()];
+                column[i] = m == null ? ofChain[i] : m.leaderOffChain() ? ofOffChain[m.leader()] : ofChain[m.leader()];
                 multiplier[i] = m == null ? 1 : m.multiplier();
                 offset[i] = m == null ? 0 : m.offset();
             }
@@ -152,77 +182,163 @@ public final class Robot {
     }
 
     /**
-     * The same robot with names, limits and mimic relations (section 6.5), one entry per chain
-     * joint. Followers leave the degrees of freedom: {@link #dof()} counts the independent
-     * joints, in chain order. Its link names and named frames stay.
+     * {@link #withJointInfo(List, List)} without off-chain leaders: every follower's leader is
+     * a chain joint.
      *
-     * @param info {@link #chainSize()} entries; a null or empty name is {@code joint<i + 1>}
+     * @param info {@link #chainSize()} entries, one per chain joint
      * @return the robot with that information
-     * @throws DiffkinException {@code wrong_shape} (another number of entries),
-     *                          {@code wrong_type} (a null entry), {@code duplicate_name},
-     *                          {@code bad_limits} (lower > upper, NaN), {@code bad_mimic} (a
-     *                          leader out of range, the joint itself, or a follower),
-     *                          {@code non_finite} (multiplier, offset), naming the joint
      */
     public Robot withJointInfo(List<JointInfo> info) {
-        return withJointInfo(info, "");
+        return withJointInfo(info, List.of());
     }
 
-    /** {@link #withJointInfo(List)}, with {@code prefix} before every message. */
-    Robot withJointInfo(List<JointInfo> info, String prefix) {
+    /**
+     * The same robot with names, limits and mimic relations (section 6.5), one entry per chain
+     * joint, and the off-chain leaders that some of them follow. Its joint variables are the
+     * independent chain joints and the off-chain leaders, in chain order, each off-chain leader
+     * at the place of its first follower. Its link names and named frames stay.
+     *
+     * @param info     {@link #chainSize()} entries; a null or empty name is {@code joint<i + 1>}
+     * @param offChain the off-chain leaders, in any order, each led by at least one chain
+     *                 joint; a {@link Mimic#leaderOffChain()} mimic indexes this list
+     * @return the robot with that information
+     * @throws DiffkinException {@code wrong_shape} (another number of entries, a null list),
+     *                          {@code wrong_type} (a null entry, an off-chain leader without a
+     *                          name), {@code duplicate_name} (among chain joints and off-chain
+     *                          leaders), {@code bad_limits} (lower > upper, NaN),
+     *                          {@code unknown_joint_type} (an off-chain leader neither revolute
+     *                          nor prismatic), {@code bad_mimic} (a leader out of range, the joint
+     *                          itself, or a follower; an off-chain leader that leads no chain
+     *                          joint), {@code non_finite} (multiplier, offset), naming the joint
+     */
+    public Robot withJointInfo(List<JointInfo> info, List<OffChainJoint> offChain) {
+        return withJointInfo(info, offChain, "", "");
+    }
+
+    /**
+     * {@link #withJointInfo(List, List)}, with {@code prefix} before every message about a
+     * chain joint and {@code offChainPrefix} before every message about an off-chain leader.
+     */
+    Robot withJointInfo(List<JointInfo> info, List<OffChainJoint> offChain, String prefix, String offChainPrefix) {
+        String[] ids = checkNames(info, offChain, prefix, offChainPrefix);
+        JointInfo[] named = new JointInfo[n];
+        for (int i = 0; i < n; i++) {
+            JointInfo j = info.get(i);
+            checkLimits(j.lower(), j.upper(), "bad_limits", jointError(prefix, i, ids[i]));
+            checkMimic(info, offChain.size(), i, prefix, ids[i]);
+            named[i] = new JointInfo(ids[i], j.lower(), j.upper(), j.mimic());
+        }
+        for (int l = 0; l < offChain.size(); l++) {
+            OffChainJoint j = offChain.get(l);
+            String what = offChainError(offChainPrefix, l, j.name());
+            if (j.type() != JointType.REVOLUTE && j.type() != JointType.PRISMATIC) {
+                throw new DiffkinException("unknown_joint_type", what + "type: expected revolute or prismatic, got "
+                        + (j.type() == null ? "null" : j.type().id()));
+            }
+            checkLimits(j.lower(), j.upper(), "bad_limits", what);
+            final int leader = l;
+            if (info.stream().map(JointInfo::mimic).noneMatch(m -> m != null && m.leaderOffChain()
+                    && m.leader() == leader)) {
+                throw new DiffkinException("bad_mimic", what + "leads no chain joint; an off-chain leader is an "
+                        + "entry of q only through its followers");
+            }
+        }
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, named,
+                offChain.toArray(OffChainJoint[]::new), name, linkNames, namedFrames);
+    }
+
+    /**
+     * Checks the entries and the names of {@link #withJointInfo(List, List)}: one entry per
+     * chain joint, none null, every off-chain leader named, no name given twice among the chain
+     * joints (a null or empty name being {@code joint<i + 1>}) and the off-chain leaders.
+     *
+     * @return the name of each chain joint
+     * @throws DiffkinException {@code wrong_shape}, {@code wrong_type}, {@code duplicate_name}
+     */
+    String[] checkNames(List<JointInfo> info, List<OffChainJoint> offChain, String prefix, String offChainPrefix) {
         if (info == null || info.size() != n) {
             throw new DiffkinException("wrong_shape", prefix + "joints: expected " + n + " entries, got "
                     + (info == null ? "null" : info.size()));
+        }
+        if (offChain == null) {
+            throw new DiffkinException("wrong_shape", offChainPrefix + "off-chain leaders: expected a list, got null");
         }
         for (int i = 0; i < n; i++) {
             if (info.get(i) == null) {
                 throw new DiffkinException("wrong_type", prefix + "joint " + i + ": expected a JointInfo, got null");
             }
         }
-        JointInfo[] named = new JointInfo[n];
-        Map<String, Integer> seen = new HashMap<>();
-        for (int i = 0; i < n; i++) {
-            JointInfo j = info.get(i);
-            String id = j.name() == null || j.name().isEmpty() ? defaultName(i) : j.name();
-            Integer before = seen.putIfAbsent(id, i);
-            if (before != null) {
-                throw jointError("duplicate_name", prefix, i, id, "the name is already used by joint " + before);
+        for (int l = 0; l < offChain.size(); l++) {
+            OffChainJoint j = offChain.get(l);
+            if (j == null || j.name() == null || j.name().isEmpty()) {
+                throw new DiffkinException("wrong_type", offChainPrefix + "off-chain leader " + l + ": expected "
+                        + (j == null ? "an OffChainJoint, got null" : "a name, got " + Names.quote(j.name())));
             }
-            if (Double.isNaN(j.lower()) || Double.isNaN(j.upper()) || j.lower() > j.upper()) {
-                throw jointError("bad_limits", prefix, i, id,
-                        "limits: expected lower <= upper, got [" + j.lower() + ", " + j.upper() + "]");
-            }
-            checkMimic(info, i, prefix, id);
-            named[i] = new JointInfo(id, j.lower(), j.upper(), j.mimic());
         }
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, named, name, linkNames, namedFrames);
+        String[] ids = new String[n];
+        Map<String, String> seen = new HashMap<>();
+        for (int i = 0; i < n; i++) {
+            String given = info.get(i).name();
+            ids[i] = given == null || given.isEmpty() ? defaultName(i) : given;
+            String before = seen.putIfAbsent(ids[i], "joint " + i);
+            if (before != null) {
+                throw new DiffkinException("duplicate_name", jointError(prefix, i, ids[i])
+                        + "the name is already used by " + before);
+            }
+        }
+        for (int l = 0; l < offChain.size(); l++) {
+            String id = offChain.get(l).name();
+            String before = seen.putIfAbsent(id, "off-chain leader " + l);
+            if (before != null) {
+                throw new DiffkinException("duplicate_name", offChainError(offChainPrefix, l, id)
+                        + "the name is already used by " + before);
+            }
+        }
+        return ids;
     }
 
-    private void checkMimic(List<JointInfo> info, int i, String prefix, String id) {
+    private static void checkLimits(double lower, double upper, String code, String what) {
+        if (Double.isNaN(lower) || Double.isNaN(upper) || lower > upper) {
+            throw new DiffkinException(code, what + "limits: expected lower <= upper, got [" + lower + ", " + upper + "]");
+        }
+    }
+
+    private void checkMimic(List<JointInfo> info, int offChainCount, int i, String prefix, String id) {
         Mimic m = info.get(i).mimic();
         if (m == null) {
             return;
         }
-        if (m.leader() < 0 || m.leader() >= n || m.leader() == i) {
-            throw jointError("bad_mimic", prefix, i, id, "mimics joint index " + m.leader()
+        if (m.leaderOffChain()) {
+            if (m.leader() < 0 || m.leader() >= offChainCount) {
+                throw new DiffkinException("bad_mimic", jointError(prefix, i, id) + "mimics off-chain leader index "
+                        + m.leader() + ", which is not one of the robot's " + offChainCount + " off-chain leaders");
+            }
+        } else if (m.leader() < 0 || m.leader() >= n || m.leader() == i) {
+            throw new DiffkinException("bad_mimic", jointError(prefix, i, id) + "mimics joint index " + m.leader()
                     + ", which is not another joint of the chain");
-        }
-        if (info.get(m.leader()).mimic() != null) {
-            throw jointError("bad_mimic", prefix, i, id, "mimics joint " + m.leader() + ", which is itself a follower");
+        } else if (info.get(m.leader()).mimic() != null) {
+            throw new DiffkinException("bad_mimic", jointError(prefix, i, id) + "mimics joint " + m.leader()
+                    + ", which is itself a follower");
         }
         if (!Double.isFinite(m.multiplier()) || !Double.isFinite(m.offset())) {
-            throw jointError("non_finite", prefix, i, id, "mimic multiplier and offset must be finite, got "
-                    + m.multiplier() + " and " + m.offset());
+            throw new DiffkinException("non_finite", jointError(prefix, i, id)
+                    + "mimic multiplier and offset must be finite, got " + m.multiplier() + " and " + m.offset());
         }
     }
 
-    private static DiffkinException jointError(String code, String prefix, int i, String id, String what) {
-        return new DiffkinException(code, prefix + "joint " + i + " (" + Names.quote(id) + "): " + what);
+    /** {@code prefix joint i ("id"): }, the start of a message about chain joint {@code i}. */
+    private static String jointError(String prefix, int i, String id) {
+        return prefix + "joint " + i + " (" + Names.quote(id) + "): ";
+    }
+
+    /** The start of a message about off-chain leader {@code l}. */
+    private static String offChainError(String prefix, int l, String id) {
+        return prefix + "off-chain leader " + l + " (" + Names.quote(id) + "): ";
     }
 
     /**
      * This robot between a further base and tool: {@code T'(q) = base T(q) tool}; its frames
-     * move with the base, and its link names and named frames stay.
+     * move with the base, and its joint information, link names and named frames stay.
      *
      * @param base row-major 4x4, or null for the identity
      * @param tool row-major 4x4, or null for the identity
@@ -237,16 +353,16 @@ public final class Robot {
         SE3.multiply(B, 0, F, 0, F2, 0);
         SE3.multiply(F, 16 * n, T, 0, F2, 16 * n);
         return new Robot(F2, types, pitch, linkOffsets, SE3.multiply(B, T_w_base, new double[16]),
-                SE3.multiply(T_ee_tool, T, new double[16]), joints, name, linkNames, namedFrames);
+                SE3.multiply(T_ee_tool, T, new double[16]), joints, offChain, name, linkNames, namedFrames);
     }
 
     /**
      * @param name the robot's name, or null for none
-     * @return the same robot with that name, link names and named frames
+     * @return the same robot with that name, joint information, link names and named frames
      */
     public Robot withName(String name) {
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, name == null ? "" : name,
-                linkNames, namedFrames);
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, offChain,
+                name == null ? "" : name, linkNames, namedFrames);
     }
 
     /** @return the robot's name, {@code ""} when none was given */
@@ -254,57 +370,152 @@ public final class Robot {
         return name;
     }
 
-    /** @return the number of independent joints: the length of {@code q}, the columns of a Jacobian */
+    /**
+     * @return the number of joint variables: the length of {@code q}, the columns of a
+     *         Jacobian (the independent chain joints and the off-chain leaders)
+     */
     public int dof() {
-        return variables.length;
+        return variableChain.length;
     }
 
-    /** @return the number of moving chain joints, mimic followers included ({@code >= dof()}) */
+    /** @return the number of chain joints, the moving joints of the chain, followers included */
     public int chainSize() {
         return n;
     }
 
-    /**
-     * @param k independent joint index, 0-based, below {@link #dof()}
-     * @return its chain index
-     */
-    public int chainIndex(int k) {
-        return variables[k];
+    /** @return whether some chain joint is a follower ({@link JointInfo#mimic()} not null) */
+    public boolean hasFollowers() {
+        return column != null;
     }
 
     /**
      * @param i chain joint index, 0-based, below {@link #chainSize()}
      * @return the type of chain joint {@code i}, as classified from its screw
+     * @throws DiffkinException {@code out_of_range} for another index
      */
-    public JointType jointType(int i) {
-        return types[i];
+    public JointType chainJointType(int i) {
+        return types[chainJoint(i)];
     }
 
     /**
      * @param i chain joint index, 0-based, below {@link #chainSize()}
      * @return its pitch in m/rad, 0 unless {@link JointType#SCREW}
+     * @throws DiffkinException {@code out_of_range} for another index
      */
-    public double pitch(int i) {
-        return pitch[i];
-    }
-
-    /** @return names, limits and mimics of the {@link #chainSize()} chain joints, unmodifiable */
-    public List<JointInfo> jointInfo() {
-        return List.of(joints);
-    }
-
-    /** @return the names of the {@link #dof()} independent joints, the entries of {@code q} */
-    public List<String> jointNames() {
-        return IntStream.of(variables).mapToObj(i -> joints[i].name()).toList();
+    public double chainJointPitch(int i) {
+        return pitch[chainJoint(i)];
     }
 
     /**
-     * @return {@link #dof()} new arrays {@code {lower, upper}}, the limits of {@code q} in rad
-     *         or m, infinite where unlimited
+     * @return names, limits and mimics of the {@link #chainSize()} chain joints, indexed by
+     *         chain joint, unmodifiable
      */
-    public double[][] limits() {
-        return IntStream.of(variables).mapToObj(i -> new double[] {joints[i].lower(), joints[i].upper()})
+    public List<JointInfo> chainJointInfo() {
+        return List.of(joints);
+    }
+
+    /**
+     * @return the off-chain leaders (section 6.5), in the order given, unmodifiable; a
+     *         {@link Mimic#leaderOffChain()} mimic indexes this list. Empty when every follower
+     *         follows a chain joint.
+     */
+    public List<OffChainJoint> offChain() {
+        return List.of(offChain);
+    }
+
+    /**
+     * @param k joint variable index, 0-based, below {@link #dof()}
+     * @return its chain joint index, or -1 for an off-chain leader
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public int variableChainIndex(int k) {
+        return variableChain[variable(k)];
+    }
+
+    /**
+     * @param k joint variable index, 0-based, below {@link #dof()}
+     * @return its name: the chain joint's or the off-chain leader's
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public String variableName(int k) {
+        int i = variableChain[variable(k)];
+        return i >= 0 ? joints[i].name() : offChain[variableOffChain[k]].name();
+    }
+
+    /**
+     * @param k joint variable index, 0-based, below {@link #dof()}
+     * @return its type: the chain joint's, or the off-chain leader's (revolute or prismatic)
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public JointType variableType(int k) {
+        int i = variableChain[variable(k)];
+        return i >= 0 ? types[i] : offChain[variableOffChain[k]].type();
+    }
+
+    /**
+     * @param k joint variable index, 0-based, below {@link #dof()}
+     * @return its pitch in m/rad: the chain joint's, 0 for an off-chain leader
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public double variablePitch(int k) {
+        int i = variableChain[variable(k)];
+        return i >= 0 ? pitch[i] : 0;
+    }
+
+    /**
+     * @param k joint variable index, 0-based, below {@link #dof()}
+     * @return its lower limit, rad or m, {@code -Infinity} when unlimited
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public double variableLower(int k) {
+        int i = variableChain[variable(k)];
+        return i >= 0 ? joints[i].lower() : offChain[variableOffChain[k]].lower();
+    }
+
+    /**
+     * @param k joint variable index, 0-based, below {@link #dof()}
+     * @return its upper limit, rad or m, {@code +Infinity} when unlimited
+     * @throws DiffkinException {@code out_of_range} for another index
+     */
+    public double variableUpper(int k) {
+        int i = variableChain[variable(k)];
+        return i >= 0 ? joints[i].upper() : offChain[variableOffChain[k]].upper();
+    }
+
+    /** @return the names of the {@link #dof()} joint variables, the entries of {@code q} */
+    public List<String> variableNames() {
+        return IntStream.range(0, dof()).mapToObj(this::variableName).toList();
+    }
+
+    /**
+     * @return {@link #dof()} new arrays {@code {lower, upper}}, the limits of the joint
+     *         variables in rad or m, infinite where unlimited
+     */
+    public double[][] variableLimits() {
+        return IntStream.range(0, dof()).mapToObj(k -> new double[] {variableLower(k), variableUpper(k)})
                 .toArray(double[][]::new);
+    }
+
+    /** The name of a mimic's leader, a chain joint or an off-chain leader of this robot. */
+    String leaderName(Mimic m) {
+        return m.leaderOffChain() ? offChain[m.leader()].name() : joints[m.leader()].name();
+    }
+
+    /** {@code i}, checked to be a chain joint index. */
+    private int chainJoint(int i) {
+        if (i < 0 || i >= n) {
+            throw new DiffkinException("out_of_range", "chain joint: expected an index in 0.." + (n - 1) + ", got " + i);
+        }
+        return i;
+    }
+
+    /** {@code k}, checked to be a joint variable index. */
+    private int variable(int k) {
+        if (k < 0 || k >= variableChain.length) {
+            throw new DiffkinException("out_of_range", "joint variable: expected an index in 0.."
+                    + (variableChain.length - 1) + ", got " + k);
+        }
+        return k;
     }
 
     /** @return a workspace sized for this robot's chain */
@@ -315,7 +526,7 @@ public final class Robot {
     /**
      * End-effector pose {@code T_w_e(q)}.
      *
-     * @param q   {@link #dof()} joint values
+     * @param q   {@link #dof()} joint variables
      * @param ws  this thread's workspace
      * @param out {@code double[16]}, row-major
      * @return {@code out}
@@ -336,7 +547,7 @@ public final class Robot {
      * at home at the point of the axis nearest the base origin (the base origin itself for a
      * prismatic joint) and a fixed x axis perpendicular to z.
      *
-     * @param q   {@link #dof()} joint values
+     * @param q   {@link #dof()} joint variables
      * @param ws  this thread's workspace
      * @param out {@code double[16 * (chainSize() + 1)]}: pose {@code i}, row-major, at {@code out[16 i ..]}
      * @return {@code out}
@@ -349,10 +560,12 @@ public final class Robot {
     }
 
     /**
-     * Geometric Jacobian in {@code frame} (section 4), {@code V = J qdot}; a follower's column,
-     * times its multiplier, is added to its leader's (section 6.5).
+     * Geometric Jacobian in {@code frame} (section 4), {@code V = J qdot}, one column per joint
+     * variable: a chain joint's own column plus each follower's column times its multiplier
+     * (section 6.5); an off-chain leader's column is the sum of its followers' columns times
+     * their multipliers.
      *
-     * @param q     {@link #dof()} joint values
+     * @param q     {@link #dof()} joint variables
      * @param frame space ({@code Js}), body ({@code Jb}) or hybrid ({@code Jh})
      * @param order row order of the twist halves
      * @param ws    this thread's workspace
@@ -363,9 +576,9 @@ public final class Robot {
      */
     public double[] jacobian(double[] q, Frame frame, Order order, Workspace ws, double[] out) {
         requireFrameOrder(frame, order);
-        Check.length(out, 6 * variables.length, "jacobian out");
+        Check.length(out, 6 * variableChain.length, "jacobian out");
         walk(q, ws, null, null);
-        Jacobian.fill(types, pitch, column, multiplier, variables.length, ws.T, ws.z, ws.o, frame, order, out);
+        Jacobian.fill(types, pitch, column, multiplier, variableChain.length, ws.T, ws.z, ws.o, frame, order, out);
         return out;
     }
 
@@ -382,7 +595,7 @@ public final class Robot {
      * {@link #fk} and {@link #jacobian(double[], Frame, Order, Workspace, double[])} give, for
      * the price of one of them.
      *
-     * @param q     {@link #dof()} joint values
+     * @param q     {@link #dof()} joint variables
      * @param frame space, body or hybrid
      * @param order row order of the twist halves
      * @param ws    this thread's workspace
@@ -395,10 +608,10 @@ public final class Robot {
     public double[] fkJacobian(double[] q, Frame frame, Order order, Workspace ws, double[] outT, double[] outJ) {
         requireFrameOrder(frame, order);
         Check.length(outT, 16, "fkJacobian outT");
-        Check.length(outJ, 6 * variables.length, "fkJacobian outJ");
+        Check.length(outJ, 6 * variableChain.length, "fkJacobian outJ");
         walk(q, ws, null, null);
         System.arraycopy(ws.T, 0, outT, 0, 16);
-        Jacobian.fill(types, pitch, column, multiplier, variables.length, ws.T, ws.z, ws.o, frame, order, outJ);
+        Jacobian.fill(types, pitch, column, multiplier, variableChain.length, ws.T, ws.z, ws.o, frame, order, outJ);
         return outJ;
     }
 
@@ -408,10 +621,11 @@ public final class Robot {
      * needs once, then each frame's columns. The Jacobian of a frame {@code f} on link
      * {@code k} is that of section 4 with the end effector replaced by {@code f}: chain joint
      * {@code i} (1-based) contributes its column when {@code i <= k} and nothing otherwise; a
-     * follower adds its column, times its multiplier, to its leader's only when the follower
-     * itself is at {@code i <= k}. A frame on the base ({@code k = 0}) has a zero Jacobian.
+     * follower adds its column, times its multiplier, to its leader's variable only when the
+     * follower itself is at {@code i <= k}, so an off-chain leader's column is zero on the links
+     * before its first follower. A frame on the base ({@code k = 0}) has a zero Jacobian.
      *
-     * @param q      {@link #dof()} joint values
+     * @param q      {@link #dof()} joint variables
      * @param frame  space, body or hybrid, with the reference point and rotation of each
      *               frame {@code f}
      * @param order  row order of the twist halves
@@ -436,7 +650,7 @@ public final class Robot {
             throw new DiffkinException("wrong_shape", "frames: expected a list of frames on links, got null");
         }
         int count = frames.size();
-        Check.length(outJ, count * 6 * variables.length, "jacobians outJ");
+        Check.length(outJ, count * 6 * variableChain.length, "jacobians outJ");
         if (outT != null) {
             Check.length(outT, 16 * count, "jacobians outT");
         }
@@ -460,7 +674,7 @@ public final class Robot {
         }
         walk(q, ws, ws.links, needed);
         Jacobian.spaceColumns(types, pitch, ws.z, ws.o, ws.space);
-        Jacobian.frames(column, multiplier, variables.length, ws.links, ws.space, frames, frame, order, outJ, outT,
+        Jacobian.frames(column, multiplier, variableChain.length, ws.links, ws.space, frames, frame, order, outJ, outT,
                 ws.frame);
         return outJ;
     }
@@ -669,7 +883,7 @@ public final class Robot {
                         + ": expected a link index in 0.." + n + ", got " + frames.get(i - n - 1).link());
             }
         }
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, name,
+        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, offChain, name,
                 names.toArray(String[]::new), frames.toArray(NamedFrame[]::new));
     }
 
@@ -736,7 +950,7 @@ public final class Robot {
 
     /**
      * The same robot described as a product of exponentials, with the same names, limits,
-     * mimics and name: equal {@link #fk} and Jacobians; its {@link #frames} are joint frames,
+     * mimics, off-chain leaders and name: equal {@link #fk} and Jacobians; its {@link #frames} are joint frames,
      * so its link names are the defaults ({@code base}, {@code link1}, ...) and it has no named
      * frames (CONVENTIONS 6.7), as in C++ and Python.
      *
@@ -744,7 +958,8 @@ public final class Robot {
      * @return {@code fromPoe(screws(form), home(), form, base(), tool())} with this joint information
      */
     public Robot toPoe(PoeForm form) {
-        return fromPoe(screws(form), home(), form, T_w_base, T_ee_tool).withJointInfo(jointInfo()).withName(name);
+        return fromPoe(screws(form), home(), form, T_w_base, T_ee_tool).withJointInfo(chainJointInfo(), offChain())
+                .withName(name);
     }
 
     /** Checks a base or tool transform; null is the identity. */
@@ -783,7 +998,7 @@ public final class Robot {
             throw new DiffkinException("wrong_shape", "workspace: expected a workspace, got null");
         }
         ws.require(n);
-        Check.q(q, variables.length);
+        Check.q(q, variableChain.length);
         final WalkPlan p = plan;
         double[] value = ws.value, angle = ws.angle, s = ws.s, c = ws.c, z = ws.z, o = ws.o;
         for (int i = 0; i < n; i++) {

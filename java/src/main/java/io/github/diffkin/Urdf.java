@@ -9,6 +9,7 @@ import java.util.Collections;
 import java.util.Deque;
 import java.util.HashMap;
 import java.util.HashSet;
+import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
@@ -390,7 +391,8 @@ final class Urdf {
             L.add(pending);
             moving.add(j);
         }
-        List<JointInfo> info = jointInfo(moving, joints);
+        List<OffChainJoint> offChain = new ArrayList<>();
+        List<JointInfo> info = jointInfo(moving, joints, offChain);
         if (moving.isEmpty()) {
             throw fail("empty_chain", "the chain has no moving joint");
         }
@@ -399,7 +401,8 @@ final class Urdf {
                 .map(j -> j.type().equals("prismatic") ? JointType.PRISMATIC : JointType.REVOLUTE)
                 .toArray(JointType[]::new);
         return new Robot(concat(F, "chain joint "), types, new double[types.length], concat(L, "link offset "),
-                SE3.identity(new double[16]), SE3.identity(new double[16])).withJointInfo(info, source + ": ");
+                SE3.identity(new double[16]), SE3.identity(new double[16]))
+                .withJointInfo(info, offChain, source + ": ", source + ": ");
     }
 
     /** The transforms one after the other, each checked rigid and finite. */
@@ -412,26 +415,56 @@ final class Urdf {
         return out;
     }
 
-    private List<JointInfo> jointInfo(List<Joint> moving, Map<String, Joint> joints) {
+    /**
+     * Names, limits and mimics of the moving joints of the chain. A follower's leader off the
+     * chain (section 6.4) must be a revolute, continuous or prismatic joint of the file that
+     * follows no other; it joins {@code offChain}, in the order of the first followers, with
+     * its type and limits.
+     */
+    private List<JointInfo> jointInfo(List<Joint> moving, Map<String, Joint> joints, List<OffChainJoint> offChain) {
         Map<String, Integer> index = new HashMap<>();
         for (int i = 0; i < moving.size(); i++) {
             index.put(moving.get(i).name(), i);
         }
+        Map<String, Integer> offChainIndex = new HashMap<>();
         List<JointInfo> info = new ArrayList<>();
         for (Joint j : moving) {
             Mimic mimic = null;
             if (j.leader() != null) {
                 Integer leader = index.get(j.leader());
-                if (leader == null) {
-                    throw fail("bad_mimic", "joint " + Names.quote(j.name()) + " mimics " + Names.quote(j.leader())
-                            + ", which is " + (joints.containsKey(j.leader())
-                            ? "not a moving joint of the chain" : "not in the URDF"));
+                if (leader != null) {
+                    mimic = new Mimic(leader, j.multiplier(), j.offset());
+                } else {
+                    Integer off = offChainIndex.get(j.leader());
+                    if (off == null) {
+                        off = offChain.size();
+                        offChain.add(offChainLeader(j, joints.get(j.leader())));
+                        offChainIndex.put(j.leader(), off);
+                    }
+                    mimic = Mimic.offChain(off, j.multiplier(), j.offset());
                 }
-                mimic = new Mimic(leader, j.multiplier(), j.offset());
             }
             info.add(new JointInfo(j.name(), j.lower(), j.upper(), mimic));
         }
         return info;
+    }
+
+    /** The off-chain leader {@code leader} of {@code follower}, checked. */
+    private OffChainJoint offChainLeader(Joint follower, Joint leader) {
+        String what = "joint " + Names.quote(follower.name()) + " mimics " + Names.quote(follower.leader());
+        if (leader == null) {
+            throw fail("bad_mimic", what + ", which is not in the URDF");
+        }
+        if (!MOVING.contains(leader.type())) {
+            throw fail("bad_mimic", what + ", a " + Names.quote(leader.type()) + " joint that is not a moving "
+                    + "joint of the chain; a leader off the chain must be revolute, continuous or prismatic");
+        }
+        if (leader.leader() != null) {
+            throw fail("bad_mimic", what + ", a joint off the chain which itself mimics "
+                    + Names.quote(leader.leader()) + "; a leader is never a follower");
+        }
+        JointType type = leader.type().equals("prismatic") ? JointType.PRISMATIC : JointType.REVOLUTE;
+        return new OffChainJoint(leader.name(), type, leader.lower(), leader.upper());
     }
 
     /**
@@ -465,9 +498,12 @@ final class Urdf {
 
     /**
      * The robot as URDF text (spec/CONVENTIONS.md, section 8): links {@code base_link}, one
-     * link per chain joint (its joint frame) and {@code tool0}; revolute joints with two
-     * finite limits as {@code revolute}, others as {@code continuous}; prismatic joints with
-     * their limits, {@link #NO_LIMIT} standing for a side without one. Every revolute or
+     * link per chain joint (its joint frame) and {@code tool0}, and each off-chain leader as a
+     * joint about z from {@code base_link} to a link {@code off_chain1}, {@code off_chain2}, ...,
+     * which its followers' {@code <mimic>} names; revolute joints with a finite limit as
+     * {@code revolute}, others as {@code continuous} unless a mimic couples them to a joint of
+     * another kind; prismatic joints with their limits, {@link #NO_LIMIT} standing for a side
+     * without one. The fixed joint to {@code tool0} is named apart from every joint. Every revolute or
      * prismatic joint's {@code <limit>} gives {@code effort} and {@code velocity} as
      * {@link #NO_LIMIT}, which urdfdom and Pinocchio require and diffkin does not read. Names
      * are escaped, so any name reads back. Read from {@code base_link} to {@code tool0} it
@@ -477,7 +513,15 @@ final class Urdf {
      */
     static String write(Robot robot) {
         double[] home = robot.chainFramesHome();
-        List<JointInfo> info = robot.jointInfo();
+        List<JointInfo> info = robot.chainJointInfo();
+        Set<String> limitedToNoLimit = coupledToAnotherKind(robot);
+        Set<String> names = new HashSet<>();
+        info.forEach(j -> names.add(j.name()));
+        robot.offChain().forEach(j -> names.add(j.name()));
+        String toolJoint = "tool0_fixed";
+        for (int k = 1; names.contains(toolJoint); k++) {
+            toolJoint = "tool0_fixed_" + k;
+        }
         StringBuilder out = new StringBuilder("<?xml version=\"1.0\"?>\n<robot name=\"")
                 .append(escape(robot.name().isEmpty() ? "robot" : robot.name())).append("\">\n")
                 .append("  <link name=\"base_link\"/>\n");
@@ -486,24 +530,17 @@ final class Urdf {
         double[] origin = new double[16];
         for (int i = 0; i < robot.chainSize(); i++) {
             JointInfo j = info.get(i);
-            if (robot.jointType(i) == JointType.SCREW) {
+            if (robot.chainJointType(i) == JointType.SCREW) {
                 throw new DiffkinException("unsupported_joint", "joint " + Names.quote(j.name())
-                        + ": a screw joint (pitch " + robot.pitch(i) + " m/rad) has no URDF equivalent");
+                        + ": a screw joint (pitch " + robot.chainJointPitch(i) + " m/rad) has no URDF equivalent");
             }
             String child = "link" + (i + 1);
-            String type = robot.jointType(i) == JointType.PRISMATIC ? "prismatic" : j.limited() ? "revolute" : "continuous";
             SE3.multiply(T_parent_w, 0, home, 16 * i, origin, 0);
-            out.append("  <link name=\"").append(child).append("\"/>\n  <joint name=\"").append(escape(j.name()))
-                    .append("\" type=\"").append(type).append("\">\n    <parent link=\"").append(parent)
-                    .append("\"/>\n    <child link=\"").append(child).append("\"/>\n    ").append(origin(origin))
-                    .append("\n    <axis xyz=\"0 0 1\"/>\n");
-            if (!type.equals("continuous")) {
-                out.append("    <limit lower=\"").append(limit(j.lower())).append("\" upper=\"").append(limit(j.upper()))
-                        .append("\" effort=\"").append(NO_LIMIT).append("\" velocity=\"").append(NO_LIMIT)
-                        .append("\"/>\n");
-            }
+            out.append("  <link name=\"").append(child).append("\"/>\n");
+            joint(out, j.name(), robot.chainJointType(i), j.lower(), j.upper(), limitedToNoLimit.contains(j.name()),
+                    parent, child, origin(origin));
             if (j.mimic() != null) {
-                out.append("    <mimic joint=\"").append(escape(info.get(j.mimic().leader()).name()))
+                out.append("    <mimic joint=\"").append(escape(robot.leaderName(j.mimic())))
                         .append("\" multiplier=\"").append(number(j.mimic().multiplier()))
                         .append("\" offset=\"").append(number(j.mimic().offset())).append("\"/>\n");
             }
@@ -512,9 +549,74 @@ final class Urdf {
             SE3.inverse(Arrays.copyOfRange(home, 16 * i, 16 * i + 16), T_parent_w);
         }
         SE3.multiply(T_parent_w, 0, home, 16 * robot.chainSize(), origin, 0);
-        return out.append("  <link name=\"tool0\"/>\n  <joint name=\"tool0_fixed\" type=\"fixed\">\n    <parent link=\"")
+        out.append("  <link name=\"tool0\"/>\n  <joint name=\"").append(escape(toolJoint))
+                .append("\" type=\"fixed\">\n    <parent link=\"")
                 .append(parent).append("\"/>\n    <child link=\"tool0\"/>\n    ").append(origin(origin))
-                .append("\n  </joint>\n</robot>\n").toString();
+                .append("\n  </joint>\n");
+        List<OffChainJoint> offChain = robot.offChain();
+        for (int l = 0; l < offChain.size(); l++) {
+            OffChainJoint j = offChain.get(l);
+            String child = "off_chain" + (l + 1);
+            out.append("  <link name=\"").append(child).append("\"/>\n");
+            joint(out, j.name(), j.type(), j.lower(), j.upper(), limitedToNoLimit.contains(j.name()), "base_link", child,
+                    origin(SE3.identity(new double[16])));
+            out.append("  </joint>\n");
+        }
+        return out.append("</robot>\n").toString();
+    }
+
+    /**
+     * The names of the revolute joints without limits that a leader and its followers couple to
+     * a joint of another kind (prismatic, or limited): they are written as {@code revolute} with
+     * limits of {@link #NO_LIMIT}, since Pinocchio couples only joints whose configurations have
+     * the same size, and a continuous joint's has two entries (spec/CONVENTIONS.md, section 8).
+     */
+    private static Set<String> coupledToAnotherKind(Robot robot) {
+        Map<String, Boolean> unlimitedRevolute = new HashMap<>();
+        List<JointInfo> info = robot.chainJointInfo();
+        for (int i = 0; i < robot.chainSize(); i++) {
+            JointInfo j = info.get(i);
+            unlimitedRevolute.put(j.name(), robot.chainJointType(i) == JointType.REVOLUTE
+                    && !Double.isFinite(j.lower()) && !Double.isFinite(j.upper()));
+        }
+        for (OffChainJoint j : robot.offChain()) {
+            unlimitedRevolute.put(j.name(), j.type() == JointType.REVOLUTE
+                    && !Double.isFinite(j.lower()) && !Double.isFinite(j.upper()));
+        }
+        Map<String, List<String>> groups = new LinkedHashMap<>();
+        for (JointInfo j : info) {
+            if (j.mimic() != null) {
+                String leader = robot.leaderName(j.mimic());
+                groups.computeIfAbsent(leader, name -> new ArrayList<>(List.of(name))).add(j.name());
+            }
+        }
+        Set<String> out = new HashSet<>();
+        for (List<String> members : groups.values()) {
+            if (!members.stream().allMatch(unlimitedRevolute::get)) {
+                members.stream().filter(unlimitedRevolute::get).forEach(out::add);
+            }
+        }
+        return out;
+    }
+
+    /**
+     * The start of a moving joint about z: {@code <joint>} with its name and type,
+     * {@code <parent>}, {@code <child>}, {@code <origin>}, {@code <axis>} and, unless it is
+     * continuous (a revolute joint without limits, not {@code coupled} to a joint of another
+     * kind), {@code <limit>}, {@link #NO_LIMIT} standing for a side without one.
+     */
+    private static void joint(StringBuilder out, String name, JointType type, double lower, double upper,
+                              boolean coupled, String parent, String child, String origin) {
+        String kind = type == JointType.PRISMATIC ? "prismatic"
+                : coupled || Double.isFinite(lower) || Double.isFinite(upper) ? "revolute" : "continuous";
+        out.append("  <joint name=\"").append(escape(name)).append("\" type=\"").append(kind)
+                .append("\">\n    <parent link=\"").append(parent).append("\"/>\n    <child link=\"").append(child)
+                .append("\"/>\n    ").append(origin).append("\n    <axis xyz=\"0 0 1\"/>\n");
+        if (!kind.equals("continuous")) {
+            out.append("    <limit lower=\"").append(limit(lower)).append("\" upper=\"").append(limit(upper))
+                    .append("\" effort=\"").append(NO_LIMIT).append("\" velocity=\"").append(NO_LIMIT)
+                    .append("\"/>\n");
+        }
     }
 
     /** {@code <origin xyz rpy/>} of a transform, with the whole turn in yaw at gimbal lock. */

@@ -78,17 +78,13 @@ class FrameProperties {
         for (int k = 0; k <= n; k++) {
             frames.add(mimic.frame(k, X));
         }
+        int[] of = s.variables();
         int[] column = new int[n];
         double[] multiplier = new double[n];
-        for (int i = 0, next = 0; i < n; i++) {
+        for (int i = 0; i < n; i++) {
             Mimic m = s.info().get(i).mimic();
             multiplier[i] = m == null ? 1 : m.multiplier();
-            column[i] = m == null ? next++ : -1 - m.leader();
-        }
-        for (int i = 0; i < n; i++) {
-            if (column[i] < 0) {
-                column[i] = column[-1 - column[i]];
-            }
+            column[i] = m == null ? of[i] : m.leaderOffChain() ? of[n] : of[m.leader()];
         }
         for (Frame kind : FRAMES) {
             double[] got = FramesTest.evaluate(mimic, s.q(), kind, Order.WV, frames)[0];

@@ -143,7 +143,7 @@ class FramesTest {
         Robot panda = panda();
         double[] base = origin(0.3, -0.2, 0.1, 0.2, 0.1, -0.4);
         double[] tool = origin(0, 0, 0.2, 0, 0, 0.3);
-        List<JointInfo> info = new ArrayList<>(panda.jointInfo());
+        List<JointInfo> info = new ArrayList<>(panda.chainJointInfo());
         info.set(3, new JointInfo("elbow", -3, 0, null));
         List<Robot> copies = List.of(panda.withName("p"), panda.withBaseTool(null, tool), panda.withJointInfo(info));
         for (Robot copy : copies) {

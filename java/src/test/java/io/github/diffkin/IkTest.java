@@ -48,7 +48,7 @@ class IkTest {
     @Test
     void reachesTargetsMadeByFkInEveryFrame() {
         Random random = new Random(3);
-        double[][] limits = PANDA.limits();
+        double[][] limits = PANDA.variableLimits();
         double[] q0 = Ik.nominalConfiguration(PANDA, null);
         for (Frame frame : Frame.values()) {
             Ik.Options options = new Ik.Options();
@@ -76,7 +76,7 @@ class IkTest {
         options.frame = Frame.HYBRID;
         options.rows = new boolean[] {false, false, false, true, true, true};
         for (int trial = 0; trial < 10; trial++) {
-            double[] target = fk(within(random, PANDA.limits()));
+            double[] target = fk(within(random, PANDA.variableLimits()));
             double[] turned = SE3.multiply(target, SE3.exp(new double[] {0.3, -0.2, 0.5, 0, 0, 0}, new double[16]),
                     new double[16]);
             Ik.Result result = Ik.solve(PANDA, turned, Ik.nominalConfiguration(PANDA, null), options);
@@ -93,7 +93,7 @@ class IkTest {
         Ik.Result result = Ik.solve(PANDA, target, Ik.nominalConfiguration(PANDA, null), options);
         assertFalse(result.converged());
         assertTrue(Double.isFinite(result.positionError()) && result.positionError() < 2.5);
-        double[][] limits = PANDA.limits();
+        double[][] limits = PANDA.variableLimits();
         for (int j = 0; j < 7; j++) {
             assertTrue(Double.isFinite(result.q()[j]));
             assertTrue(result.q()[j] >= limits[j][0] && result.q()[j] <= limits[j][1]);

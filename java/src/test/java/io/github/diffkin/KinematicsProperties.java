@@ -181,7 +181,7 @@ class KinematicsProperties {
             double[] o = {F[3], F[7], F[11]};
             double[] w = {J_space[i], J_space[n + i], J_space[2 * n + i]};
             double[] v = {J_space[3 * n + i], J_space[4 * n + i], J_space[5 * n + i]};
-            if (s.robot().jointType(i) == JointType.PRISMATIC) {
+            if (s.robot().chainJointType(i) == JointType.PRISMATIC) {
                 Fixtures.assertClose(new double[3], w, 3, TOL, "prismatic joint " + i + " omega");
                 Fixtures.assertClose(z, v, 3, TOL, "prismatic joint " + i + " axis");
             } else {
@@ -204,7 +204,7 @@ class KinematicsProperties {
                     actual.jacobian(q, frame, Order.WV, ws, new double[6 * n]), n, tol, "J " + frame);
         }
         for (int i = 0; i < expected.chainSize(); i++) {
-            assertEquals(expected.jointType(i), actual.jointType(i), "joint " + i + " type");
+            assertEquals(expected.chainJointType(i), actual.chainJointType(i), "joint " + i + " type");
         }
     }
 

@@ -14,32 +14,57 @@ import net.jqwik.api.Provide;
 /**
  * Mimic joints (spec/CONVENTIONS.md, section 6.5) against their closed form: a robot whose
  * followers move as {@code q_f = m q_leader + o} is the unconstrained robot evaluated at the
- * expanded joint vector, and its Jacobian column of an independent joint {@code k} is the
- * unconstrained column of {@code k} plus {@code m} times the column of each of its followers.
- * And such robots, with random bases and tools, survive export to a model and to a URDF.
+ * expanded joint vector, and its Jacobian column of a joint variable is the unconstrained
+ * column of its chain joint (none for an off-chain leader) plus {@code m} times the column of
+ * each of its followers. The leaders are chain joints or an off-chain leader {@code "off"},
+ * a joint variable at the place of its first follower. And such robots, with random bases and
+ * tools, survive export to a model and to a URDF.
  */
 class MimicProperties {
     private static final double TOL = 1e-12;
 
-    /** An unconstrained robot, the mimics laid on it, and a configuration of the independent joints. */
-    record Sample(Robot free, List<JointInfo> info, double[] q) {
+    /**
+     * An unconstrained robot, the mimics laid on it, its off-chain leaders (none, or one that
+     * some joint follows), and a configuration of the joint variables.
+     */
+    record Sample(Robot free, List<JointInfo> info, List<OffChainJoint> offChain, double[] q) {
         Robot mimic() {
-            return free.withJointInfo(info);
+            return free.withJointInfo(info, offChain);
         }
 
-        /** The chain values: independent joints from q, in chain order; followers from their leaders. */
-        double[] expanded() {
-            double[] full = new double[info.size()];
+        /**
+         * The entry of q of each chain joint's own variable (-1 for a follower), then, last,
+         * that of the off-chain leader (-1 without one): variables in chain order, the
+         * off-chain leader at its first follower.
+         */
+        int[] variables() {
+            int[] of = new int[info.size() + 1];
+            of[info.size()] = -1;
             int k = 0;
+            for (int i = 0; i < info.size(); i++) {
+                Mimic m = info.get(i).mimic();
+                of[i] = m == null ? k++ : -1;
+                if (m != null && m.leaderOffChain() && of[info.size()] < 0) {
+                    of[info.size()] = k++;
+                }
+            }
+            return of;
+        }
+
+        /** The chain values: independent joints from q; followers from their leaders. */
+        double[] expanded() {
+            int[] of = variables();
+            double[] full = new double[info.size()];
             for (int i = 0; i < full.length; i++) {
-                if (info.get(i).mimic() == null) {
-                    full[i] = q[k++];
+                if (of[i] >= 0) {
+                    full[i] = q[of[i]];
                 }
             }
             for (int i = 0; i < full.length; i++) {
                 Mimic m = info.get(i).mimic();
                 if (m != null) {
-                    full[i] = m.multiplier() * full[m.leader()] + m.offset();
+                    double leader = m.leaderOffChain() ? q[of[full.length]] : full[m.leader()];
+                    full[i] = m.multiplier() * leader + m.offset();
                 }
             }
             return full;
@@ -55,7 +80,7 @@ class MimicProperties {
         return joint.list().ofMinSize(2).ofMaxSize(7).flatMap(joints -> Combinators.combine(
                 Arbitraries.of(DHConvention.class), Arbitraries.of(false, true),
                 KinematicsProperties.transform(), KinematicsProperties.transform(),
-                Arbitraries.integers().between(-1, joints.size() - 1).list().ofSize(joints.size()),
+                Arbitraries.integers().between(-2, joints.size() - 1).list().ofSize(joints.size()),
                 KinematicsProperties.real(-2, 2).list().ofSize(joints.size()),
                 KinematicsProperties.real(-1, 1).list().ofSize(joints.size()),
                 KinematicsProperties.real(-Math.PI, Math.PI).list().ofSize(joints.size()))
@@ -63,14 +88,19 @@ class MimicProperties {
                     Robot dh = Robot.fromDh(joints, convention, base, tool);
                     Robot free = asPoe ? dh.toPoe(PoeForm.BODY) : dh;
                     List<JointInfo> info = mimics(leaders, multipliers, offsets);
-                    int dof = (int) info.stream().filter(j -> j.mimic() == null).count();
-                    return new Sample(free, info, values.subList(0, dof).stream().mapToDouble(x -> x).toArray());
+                    boolean led = info.stream().anyMatch(j -> j.mimic() != null && j.mimic().leaderOffChain());
+                    List<OffChainJoint> offChain = led ? List.of(new OffChainJoint("off", joints.get(0).type(), -2, 2))
+                            : List.of();
+                    int dof = (int) info.stream().filter(j -> j.mimic() == null).count() + offChain.size();
+                    return new Sample(free, info, offChain,
+                            values.subList(0, dof).stream().mapToDouble(x -> x).toArray());
                 }));
     }
 
     /**
      * Joint {@code i} follows {@code leaders[i]} when that is another joint that follows no
      * one, and no joint follows {@code i} yet; leaders are independent, as section 6.5 requires.
+     * A leader of -2 is the off-chain leader "off".
      */
     private static List<JointInfo> mimics(List<Integer> leaders, List<Double> multipliers, List<Double> offsets) {
         int n = leaders.size();
@@ -79,7 +109,10 @@ class MimicProperties {
         for (int i = 0; i < n; i++) {
             int l = leaders.get(i);
             Mimic mimic = null;
-            if (l >= 0 && l != i && !follower[l] && !leader[i]) {
+            if (l == -2 && !leader[i]) {
+                follower[i] = true;
+                mimic = Mimic.offChain(0, multipliers.get(i), offsets.get(i));
+            } else if (l >= 0 && l != i && !follower[l] && !leader[i]) {
                 follower[i] = true;
                 leader[l] = true;
                 mimic = new Mimic(l, multipliers.get(i), offsets.get(i));
@@ -107,20 +140,17 @@ class MimicProperties {
         Robot mimic = s.mimic();
         int n = s.info().size(), dof = mimic.dof();
         double[] full = s.expanded();
+        int[] of = s.variables();
         for (Frame frame : Frame.values()) {
             for (Order order : Order.values()) {
                 double[] J_free = s.free().jacobian(full, frame, order, s.free().newWorkspace(), new double[6 * n]);
                 double[] expected = new double[6 * dof];
-                for (int k = 0; k < dof; k++) {
-                    int leader = mimic.chainIndex(k);
+                for (int i = 0; i < n; i++) {
+                    Mimic m = s.info().get(i).mimic();
+                    int k = m == null ? of[i] : m.leaderOffChain() ? of[n] : of[m.leader()];
+                    double scale = m == null ? 1 : m.multiplier();
                     for (int r = 0; r < 6; r++) {
-                        expected[dof * r + k] = J_free[n * r + leader];
-                    }
-                    for (int f = 0; f < n; f++) {
-                        Mimic m = s.info().get(f).mimic();
-                        for (int r = 0; m != null && m.leader() == leader && r < 6; r++) {
-                            expected[dof * r + k] += m.multiplier() * J_free[n * r + f];
-                        }
+                        expected[dof * r + k] += scale * J_free[n * r + i];
                     }
                 }
                 Fixtures.assertClose(expected, mimic.jacobian(s.q(), frame, order, mimic.newWorkspace(),
@@ -147,7 +177,8 @@ class MimicProperties {
         Robot mimic = s.mimic();
         for (PoeForm form : PoeForm.values()) {
             Robot poe = mimic.toPoe(form);
-            assertEquals(mimic.jointInfo(), poe.jointInfo(), "joint information");
+            assertEquals(mimic.chainJointInfo(), poe.chainJointInfo(), "joint information");
+            assertEquals(mimic.offChain(), poe.offChain(), "off-chain leaders");
             KinematicsProperties.assertSameKinematics(mimic, poe, s.q(), 1e-9);
         }
     }

@@ -36,14 +36,14 @@ class ReadmeExampleTest {
         // --- README URDF example begins
         Robot ur5 = ModelLoader.load("ur5");                                // a built-in model, by name
         Robot panda = ModelLoader.load(urdfFile, "panda_link0", "panda_link8");  // a URDF chain
-        List<String> names = panda.jointNames();   // "panda_joint1", ...: the entries of q
-        double[][] limits = panda.limits();        // {lower, upper} of each entry, rad or m
+        List<String> names = panda.variableNames();   // "panda_joint1", ...: the entries of q
+        double[][] limits = panda.variableLimits();   // {lower, upper} of each entry, rad or m
         String model = ModelLoader.toJson(panda);  // PoE space form, with names and limits
         String urdf = ModelLoader.toUrdf(ur5);     // links base_link, link1, ..., tool0
         // --- README URDF example ends
         assertEquals("panda_joint1", names.get(0));
         assertEquals(-2.8973, limits[0][0]);
-        assertEquals(panda.jointInfo(), ModelLoader.loadJson(model, "panda.json").jointInfo());
+        assertEquals(panda.chainJointInfo(), ModelLoader.loadJson(model, "panda.json").chainJointInfo());
         assertTrue(urdf.contains("<link name=\"tool0\"/>"), urdf);
     }
 

@@ -91,10 +91,10 @@ class UrdfTest {
     void linkFramesAndFkAreTheUrdfComposition() {
         Robot arm = ModelLoader.loadUrdf(ARM, "world", "flange", "arm.urdf");
         assertEquals("arm", arm.name());
-        assertEquals(List.of("j1", "j2", "j3"), arm.jointNames());
+        assertEquals(List.of("j1", "j2", "j3"), arm.variableNames());
         assertEquals(List.of(JointType.REVOLUTE, JointType.REVOLUTE, JointType.PRISMATIC),
-                List.of(arm.jointType(0), arm.jointType(1), arm.jointType(2)));
-        double[][] limits = arm.limits();
+                List.of(arm.chainJointType(0), arm.chainJointType(1), arm.chainJointType(2)));
+        double[][] limits = arm.variableLimits();
         assertEquals(List.of(-2.0, 2.0, -INF, INF, 0.0, 0.5),
                 List.of(limits[0][0], limits[0][1], limits[1][0], limits[1][1], limits[2][0], limits[2][1]),
                 "continuous joints have no limits");
@@ -142,9 +142,9 @@ class UrdfTest {
         String mimic = twoJoints("<mimic joint=\"j1\" multiplier=\"-0.5\" offset=\"0.2\"/>");
         Robot robot = ModelLoader.loadUrdf(mimic, null, null, "mimic");
         Robot free = ModelLoader.loadUrdf(twoJoints(""), null, null, "free");
-        assertEquals(List.of("j1"), robot.jointNames());
+        assertEquals(List.of("j1"), robot.variableNames());
         assertEquals(2, robot.chainSize());
-        assertEquals(new Mimic(0, -0.5, 0.2), robot.jointInfo().get(1).mimic());
+        assertEquals(new Mimic(0, -0.5, 0.2), robot.chainJointInfo().get(1).mimic());
         double q = 0.8;
         double[] full = {q, -0.5 * q + 0.2};
         Fixtures.assertClose(free.fk(full, free.newWorkspace(), new double[16]),
@@ -161,19 +161,98 @@ class UrdfTest {
         Robot ur5 = ModelLoader.load(URDFS.resolve("ur5.urdf"), "base_link", "tool0");
         assertEquals("ur5", ur5.name());
         assertEquals(List.of("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
-                "wrist_2_joint", "wrist_3_joint"), ur5.jointNames());
-        assertEquals(3.14159265359, ur5.limits()[2][1]);
+                "wrist_2_joint", "wrist_3_joint"), ur5.variableNames());
+        assertEquals(3.14159265359, ur5.variableLimits()[2][1]);
         assertUrdfCode("not_in_chain", () -> ModelLoader.load(URDFS.resolve("ur5.urdf")),
                 "no tip link given", "tree under \"world\"", "base, ee_link, tool0");
         Path panda = URDFS.resolve("panda.urdf");
         assertEquals(7, ModelLoader.load(panda, "panda_link0", "panda_link8").dof());
         Robot gripper = ModelLoader.load(panda, null, "panda_leftfinger");
         assertEquals(8, gripper.dof());
-        assertEquals(JointType.PRISMATIC, gripper.jointType(7));
-        assertEquals(0.04, gripper.limits()[7][1]);
-        assertUrdfCode("bad_mimic", () -> ModelLoader.load(panda, null, "panda_rightfinger"),
-                "\"panda_finger_joint2\" mimics \"panda_finger_joint1\"", "not a moving joint of the chain");
+        assertEquals(JointType.PRISMATIC, gripper.chainJointType(7));
+        assertEquals(0.04, gripper.variableLimits()[7][1]);
+        Robot right = ModelLoader.load(panda, null, "panda_rightfinger");
+        assertEquals(8, right.dof(), "the seven arm joints and the off-chain panda_finger_joint1");
+        assertEquals(8, right.chainSize(), "panda_finger_joint2 follows, so it is no entry of q");
+        assertEquals("panda_finger_joint1", right.variableName(7));
+        assertEquals(-1, right.variableChainIndex(7), "panda_finger_joint1 is off the chain");
+        assertEquals(JointType.PRISMATIC, right.variableType(7));
+        assertEquals(List.of(0.0, 0.04), List.of(right.variableLower(7), right.variableUpper(7)));
+        assertEquals(List.of(new OffChainJoint("panda_finger_joint1", JointType.PRISMATIC, 0, 0.04)), right.offChain());
+        assertEquals(Mimic.offChain(0, 1, 0), right.chainJointInfo().get(7).mimic());
+        assertTrue(right.hasFollowers());
         assertUrdfCode("not_in_chain", () -> ModelLoader.load(panda), "panda_hand_tcp, panda_leftfinger, panda_rightfinger");
+    }
+
+    /**
+     * The Panda's right finger: panda_finger_joint2 follows panda_finger_joint1, which is off
+     * the chain and the last joint variable. Every Jacobian column, the leader's included, is
+     * the central difference of fk; on the links before its follower the leader's column is zero.
+     */
+    @Test
+    void offChainLeaderColumnIsTheFiniteDifference() {
+        Robot right = ModelLoader.load(URDFS.resolve("panda.urdf"), "panda_link0", "panda_rightfinger");
+        double[] q = {0.1, -0.7, 0.4, -2.0, 0.3, 1.6, -0.5, 0.015};
+        int n = right.dof();
+        Workspace ws = right.newWorkspace();
+        double h = 1e-6;
+        for (Frame frame : Frame.values()) {
+            double[] J = right.jacobian(q, frame, ws, new double[6 * n]);
+            for (int k = 0; k < n; k++) {
+                double[] plus = q.clone(), minus = q.clone();
+                plus[k] += h;
+                minus[k] -= h;
+                double[] Tp = right.fk(plus, ws, new double[16]), Tm = right.fk(minus, ws, new double[16]);
+                double[] V = frame == Frame.BODY
+                        ? SE3.log(SE3.multiply(SE3.inverse(Tm, new double[16]), Tp, new double[16]), new double[6])
+                        : SE3.log(SE3.multiply(Tp, SE3.inverse(Tm, new double[16]), new double[16]), new double[6]);
+                if (frame == Frame.HYBRID) {
+                    V[3] = Tp[3] - Tm[3];
+                    V[4] = Tp[7] - Tm[7];
+                    V[5] = Tp[11] - Tm[11];
+                }
+                for (int r = 0; r < 6; r++) {
+                    assertEquals(V[r] / (2 * h), J[n * r + k], 1e-7, frame + " row " + r + ", variable " + k);
+                }
+            }
+        }
+        double[] J_tip = right.jacobian(q, Frame.HYBRID, ws, new double[6 * n]);
+        double[] J = right.jacobians(q, Frame.HYBRID, Order.WV, ws, new double[8 * 6 * n], null);
+        for (int link = 1; link <= 7; link++) {
+            for (int r = 0; r < 6; r++) {
+                assertEquals(0.0, J[6 * n * (link - 1) + n * r + 7], "link " + link + " row " + r
+                        + ": panda_finger_joint1 moves only the finger");
+            }
+        }
+        Fixtures.assertClose(J_tip, Arrays.copyOfRange(J, 6 * n * 7, 6 * n * 8), n, 1e-15, "panda_rightfinger");
+        assertTrue(Analysis.check(right, q).passed(), "Analysis.check");
+        assertEquals(Analysis.PRISMATIC_STEP, Analysis.defaultSteps(right)[7]);
+        assertEquals(0.02, Ik.nominalConfiguration(right, null)[7], 1e-17, "the middle of [0, 0.04] m");
+    }
+
+    @Test
+    void offChainLeadersMustLead() {
+        String gripper = robot(links("base", "palm", "left", "right")
+                + joint("arm", "revolute", "base", "palm", "<axis xyz=\"0 0 1\"/>")
+                + joint("left_finger", "%s", "palm", "left", "<axis xyz=\"0 1 0\"/>%s")
+                + joint("right_finger", "prismatic", "palm", "right",
+                        "<axis xyz=\"0 -1 0\"/><limit lower=\"0\" upper=\"0.04\"/><mimic joint=\"left_finger\" multiplier=\"2\"/>"));
+        Robot continuous = ModelLoader.loadUrdf(String.format(gripper, "continuous", "<limit lower=\"0\" upper=\"1\"/>"),
+                "base", "right", "gripper");
+        assertEquals(List.of(OffChainJoint.unlimited("left_finger", JointType.REVOLUTE)), continuous.offChain(),
+                "a continuous joint has no limits");
+        Robot revolute = ModelLoader.loadUrdf(String.format(gripper, "revolute", "<limit lower=\"-0.5\" upper=\"1\"/>"),
+                "base", "right", "gripper");
+        assertEquals(List.of(new OffChainJoint("left_finger", JointType.REVOLUTE, -0.5, 1)), revolute.offChain());
+        assertEquals(List.of("arm", "left_finger"), revolute.variableNames());
+        assertUrdfCode("bad_mimic", () -> ModelLoader.loadUrdf(String.format(gripper, "fixed", ""), "base", "right",
+                "gripper"), "\"right_finger\" mimics \"left_finger\"", "\"fixed\"");
+        assertUrdfCode("bad_mimic", () -> ModelLoader.loadUrdf(String.format(gripper, "prismatic",
+                "<mimic joint=\"arm\"/>"), "base", "right", "gripper"),
+                "\"right_finger\" mimics \"left_finger\"", "itself mimics \"arm\"");
+        assertUrdfCode("bad_mimic", () -> ModelLoader.loadUrdf(String.format(gripper, "prismatic", "")
+                .replace("<mimic joint=\"left_finger\"", "<mimic joint=\"nowhere\""), "base", "right", "gripper"),
+                "\"right_finger\" mimics \"nowhere\"", "not in the URDF");
     }
 
     @Test
@@ -287,7 +366,7 @@ class UrdfTest {
                 "joint \"j1\" <axis>: the axis is zero");
         assertUrdfCode("empty_chain", () -> read(robot(links("a", "b") + joint("j", "fixed", "a", "b", ""))), "no moving joint");
         assertUrdfCode("bad_limits", () -> read(twoJoints("<limit lower=\"1\" upper=\"-1\"/>")), "joint 1 (\"j2\")");
-        assertEquals(0.0, read(twoJoints("<limit effort=\"1\"/>")).limits()[1][1], "URDF's default limits are 0");
+        assertEquals(0.0, read(twoJoints("<limit effort=\"1\"/>")).variableLimits()[1][1], "URDF's default limits are 0");
     }
 
     @Test
@@ -352,7 +431,7 @@ class UrdfTest {
         String urdf = text.append("</robot>").toString();
         Robot robot = assertTimeoutPreemptively(Duration.ofSeconds(30), () -> read(urdf));
         assertEquals(n, robot.dof());
-        assertEquals(String.format("j%06d", n), robot.jointInfo().get(0).name());
+        assertEquals(String.format("j%06d", n), robot.chainJointInfo().get(0).name());
         assertEquals("l000000", robot.linkNames().get(n));
         double[] T = robot.fk(new double[n], robot.newWorkspace(), new double[16]);
         assertEquals(n * 0.001, T[3], 1e-9, "x at q = 0: the sum of the offsets");

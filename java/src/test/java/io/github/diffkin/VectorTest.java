@@ -44,24 +44,66 @@ class VectorTest {
         return nodes.stream();
     }
 
+    /** One container per group, each holding its cases: every group of the file is read. */
     private static DynamicContainer vectorFile(Path file) throws IOException {
         JsonNode root = JSON.readTree(file.toFile());
         assertEquals("diffkin-vectors/1", root.path("schema").asText(), file + ": schema");
         double tol = root.get("tolerance").get("abs").doubleValue();
-        List<DynamicNode> cases = new ArrayList<>();
+        List<DynamicNode> containers = new ArrayList<>();
         int count = 0;
         JsonNode groups = root.get("groups");
         for (int g = 0; g < groups.size(); g++) {
             JsonNode group = groups.get(g);
-            String source = file.getFileName() + " groups[" + g + "].model";
-            Robot robot = ModelLoader.loadJson(group.get("model").toString(), source, VECTORS);
+            Robot robot = groupRobot(file, g, group);
+            List<DynamicNode> cases = new ArrayList<>();
             for (JsonNode c : group.get("cases")) {
                 count++;
                 cases.add(DynamicTest.dynamicTest(c.get("id").asText(), () -> checkCase(robot, c, tol)));
             }
+            assertFalse(cases.isEmpty(), file + " groups[" + g + "]: no cases");
+            containers.add(DynamicContainer.dynamicContainer("groups[" + g + "] "
+                    + group.get("model").path("name").asText(), cases));
         }
+        assertEquals(groups.size(), containers.size(), file + ": every group");
         assertEquals(root.get("number_of_cases").intValue(), count, file + ": number_of_cases");
-        return DynamicContainer.dynamicContainer(file.getFileName().toString(), cases);
+        return DynamicContainer.dynamicContainer(file.getFileName().toString(), containers);
+    }
+
+    private static Robot groupRobot(Path file, int g, JsonNode group) {
+        String source = file.getFileName() + " groups[" + g + "].model";
+        return ModelLoader.loadJson(group.get("model").toString(), source, VECTORS);
+    }
+
+    /**
+     * The groups of joints.json whose cases are flagged {@code off_chain} (the Panda's right
+     * finger and Tiago Pro's fingertip) load with their off-chain leader as the last joint
+     * variable, and the follower before a prismatic joint takes no entry of q.
+     */
+    @TestFactory
+    Stream<DynamicTest> offChainGroupsOfJointsJson() throws IOException {
+        Path file = VECTORS.resolve("joints.json");
+        JsonNode groups = JSON.readTree(file.toFile()).get("groups");
+        List<DynamicTest> tests = new ArrayList<>();
+        for (int g = 0; g < groups.size(); g++) {
+            JsonNode group = groups.get(g);
+            boolean offChain = false;
+            for (JsonNode c : group.get("cases")) {
+                offChain |= c.get("flags").toString().contains("\"off_chain\"");
+            }
+            if (offChain) {
+                Robot robot = groupRobot(file, g, group);
+                tests.add(DynamicTest.dynamicTest(group.get("model").path("name").asText(), () -> {
+                    assertEquals(1, robot.offChain().size(), "one off-chain leader");
+                    assertEquals(-1, robot.variableChainIndex(robot.dof() - 1), "the last variable is off the chain");
+                    assertEquals(robot.offChain().get(0).name(), robot.variableName(robot.dof() - 1));
+                    for (JsonNode c : group.get("cases")) {
+                        assertEquals(robot.dof(), c.get("q").size(), c.get("id").asText() + ": q");
+                    }
+                }));
+            }
+        }
+        assertEquals(2, tests.size(), "the Panda's right finger and Tiago Pro's fingertip");
+        return tests.stream();
     }
 
     private static void checkCase(Robot robot, JsonNode c, double tol) {
