@@ -384,7 +384,7 @@ TEST(Hardening, ExportedUrdfRoundTripsAnyName) {
   ASSERT_EQ(again.chain_size(), robot.chain_size());
   for (int i = 0; i < robot.chain_size(); ++i) {
     EXPECT_EQ(again.joint_info()[i].name, robot.joint_info()[i].name) << i;
-    EXPECT_EQ(again.joint_type(i), robot.joint_type(i)) << i;
+    EXPECT_EQ(again.chain_joint_type(i), robot.chain_joint_type(i)) << i;
   }
   ASSERT_TRUE(again.joint_info()[3].mimic.has_value());
   EXPECT_EQ(again.joint_info()[3].mimic->leader, 0);
@@ -403,14 +403,19 @@ TEST(Hardening, ExportedUrdfLimits) {
   const auto type = [&](int i) { return std::string(joints.at(robot.joint_info()[i].name)->Attribute("type")); };
   const auto limit = [&](int i) { return joints.at(robot.joint_info()[i].name)->FirstChildElement("limit"); };
   // spec/CONVENTIONS.md §8: a revolute or prismatic joint gets lower, upper, and effort and
-  // velocity of 1e9; a revolute joint without limits is continuous; a prismatic one gets ±1e9.
+  // velocity of 1e9; a revolute joint without limits is continuous; a prismatic one gets ±1e9,
+  // and so does a revolute one without limits that follows a limited joint (joint 3 of joint 0:
+  // Pinocchio couples no continuous joint to a revolute one).
   EXPECT_EQ(type(0), "revolute");
   EXPECT_EQ(type(1), "prismatic");
   EXPECT_EQ(type(2), "continuous");
-  EXPECT_EQ(type(3), "continuous");
+  EXPECT_EQ(type(3), "revolute");
   EXPECT_EQ(type(4), "prismatic");
   EXPECT_EQ(limit(2), nullptr);
-  for (int i : {0, 1, 4}) {
+  ASSERT_NE(limit(3), nullptr);
+  EXPECT_EQ(limit(3)->DoubleAttribute("lower"), -1e9);
+  EXPECT_EQ(limit(3)->DoubleAttribute("upper"), 1e9);
+  for (int i : {0, 1, 3, 4}) {
     ASSERT_NE(limit(i), nullptr) << i;
     EXPECT_EQ(limit(i)->DoubleAttribute("effort"), 1e9) << i;
     EXPECT_EQ(limit(i)->DoubleAttribute("velocity"), 1e9) << i;

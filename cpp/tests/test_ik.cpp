@@ -37,8 +37,8 @@ Robot iiwa14() {
 MatrixXd limits_of(const Robot& robot) {
   MatrixXd limits(robot.dof(), 2);
   for (int k = 0; k < robot.dof(); ++k) {
-    limits(k, 0) = robot.joint_info()[robot.chain_index(k)].lower;
-    limits(k, 1) = robot.joint_info()[robot.chain_index(k)].upper;
+    limits(k, 0) = robot.variable_lower(k);
+    limits(k, 1) = robot.variable_upper(k);
   }
   return limits;
 }

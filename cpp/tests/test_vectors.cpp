@@ -17,12 +17,17 @@ TEST(Vectors, FilesArePresent) { EXPECT_GE(vector_files().size(), 5u); }
 
 TEST(Vectors, EveryCaseMatchesThePeers) {
   int cases = 0;
+  int off_chain_groups = 0, moved_variable_groups = 0;  // groups of robots with off-chain leaders, with variables moved
   for (const auto& path : vector_files()) {
     const nlohmann::json file = read_json_file(path);
     const double tol = file.at("tolerance").at("abs").get<double>();
     int file_cases = 0;
     for (const auto& group : file.at("groups")) {
       const Robot robot = from_json(group.at("model"), path.string(), path.parent_path().string());
+      off_chain_groups += !robot.off_chain().empty();
+      bool moved = false;
+      for (int k = 0; k < robot.dof(); ++k) moved = moved || robot.variable_chain_index(k) != k;
+      moved_variable_groups += moved;
       for (const auto& c : group.at("cases")) {
         const std::string id = path.filename().string() + ":" + c.at("id").get<std::string>();
         const Eigen::VectorXd q = matrix_from_json(nlohmann::json::array({c.at("q")})).row(0).transpose();
@@ -42,6 +47,11 @@ TEST(Vectors, EveryCaseMatchesThePeers) {
     cases += file_cases;
   }
   EXPECT_GT(cases, 0);
+  // joints.json: the Panda's right finger and Tiago Pro's fingertip (off-chain leaders), and
+  // these with the DH follower before a prismatic joint and the mimic arms (variables k whose
+  // chain joint is not k).
+  EXPECT_GE(off_chain_groups, 2);
+  EXPECT_GE(moved_variable_groups, 4);
 }
 
 }  // namespace

@@ -147,11 +147,11 @@ class AnalysisWorkspace {
         H(6, robot.dof() * robot.dof()),
         task(6, robot.dof()),
         dof_(robot.dof()),
-        independent_(robot.screws(PoeForm::Space).rows() == robot.dof()) {}
+        independent_(!robot.has_followers()) {}
 
   /// The number of joint variables of the robot it was made for.
   int dof() const { return dof_; }
-  /// False when some chain joint follows another (a mimic joint): then the closed forms of
+  /// False when some chain joint follows another (a mimic joint, Robot::has_followers): then the closed forms of
   /// jacobian_dot, hessian and manipulability_gradient do not apply (mimic_unsupported).
   bool independent() const { return independent_; }
 
@@ -953,19 +953,12 @@ inline Eigen::MatrixXd analytic_jacobian(const Robot& robot, const Eigen::Ref<co
 // ----------------------------------------------------------------------------------------
 // Finite differences and configurations
 
-/// True when joint variable k slides (its Jacobian column has no angular part at q = 0):
-/// the prismatic joints, and for robots without followers exactly joint_type(k) == Prismatic.
+/// True when joint variable k slides: variable_type(k) == Prismatic (spec/CONVENTIONS.md
+/// §6.5), whether it is a chain joint or an off-chain leader.
 inline std::vector<bool> sliding_joints(const Robot& robot) {
   const int n = robot.dof();
   std::vector<bool> sliding(n);
-  if (robot.screws(PoeForm::Space).rows() == n) {
-    for (int k = 0; k < n; ++k) sliding[k] = robot.joint_type(k) == JointType::Prismatic;
-    return sliding;
-  }
-  Workspace ws(robot);
-  Matrix6Xd J(6, n);
-  robot.jacobian(Eigen::VectorXd::Zero(n), Frame::Space, ws, J);
-  for (int k = 0; k < n; ++k) sliding[k] = J.col(k).segment<3>(ANGULAR).norm() <= kZeroTolerance;
+  for (int k = 0; k < n; ++k) sliding[k] = robot.variable_type(k) == JointType::Prismatic;
   return sliding;
 }
 

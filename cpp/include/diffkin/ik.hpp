@@ -224,16 +224,16 @@ inline void check_workspace(const Robot& robot, const IkWorkspace& ws) {
   }
 }
 
-/// The limits in force into ws.lower and ws.upper: `limits` (n x 2) or, when empty, the
-/// robot's; and the box restarts draw from into ws.draw_lower, ws.draw_upper.
+/// The limits in force into ws.lower and ws.upper, per joint variable k: `limits` (n x 2)
+/// or, when empty, the robot's (variable_lower, variable_upper); and the box restarts draw
+/// from into ws.draw_lower, ws.draw_upper (by variable_type where a bound is infinite).
 /// Throws Error(wrong_shape, non_finite: NaN, out_of_range: lower > upper).
 inline void load_limits(const Robot& robot, const Eigen::MatrixXd& limits, IkWorkspace& ws) {
   const int n = robot.dof();
   if (limits.size() != 0) check_shape(limits.rows(), limits.cols(), n, 2, "limits");
   for (int k = 0; k < n; ++k) {
-    const JointInfo& info = robot.joint_info()[robot.chain_index(k)];
-    const double lower = limits.size() ? limits(k, 0) : info.lower;
-    const double upper = limits.size() ? limits(k, 1) : info.upper;
+    const double lower = limits.size() ? limits(k, 0) : robot.variable_lower(k);
+    const double upper = limits.size() ? limits(k, 1) : robot.variable_upper(k);
     if (std::isnan(lower) || std::isnan(upper)) {
       throw Error(errc::non_finite, "limits[" + std::to_string(k) + "]: contains NaN");
     }
@@ -244,7 +244,7 @@ inline void load_limits(const Robot& robot, const Eigen::MatrixXd& limits, IkWor
     }
     ws.lower[k] = lower;
     ws.upper[k] = upper;
-    const double range = robot.joint_type(robot.chain_index(k)) == JointType::Prismatic ? 1.0 : analysis::kPi;
+    const double range = robot.variable_type(k) == JointType::Prismatic ? 1.0 : analysis::kPi;
     double draw_lower = std::isfinite(lower) ? lower : -range;
     double draw_upper = std::isfinite(upper) ? upper : range;
     if (!std::isfinite(lower)) draw_lower = std::min(draw_lower, draw_upper);

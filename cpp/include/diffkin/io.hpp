@@ -10,6 +10,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <locale>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -121,7 +122,7 @@ class ModelReader {
 
  private:
   Robot read_dh(const json& dh, double angle_scale, const Eigen::Matrix4d& base, const Eigen::Matrix4d& tool) const {
-    expect_object(dh, "dh", {"convention", "joints"});
+    expect_object(dh, "dh", {"convention", "joints", "off_chain"});
     const std::string convention_name = string(field(dh, "dh", "convention"), "dh.convention");
     DHConvention convention;
     if (convention_name == "standard") {
@@ -155,34 +156,83 @@ class ModelReader {
       joints.push_back(joint);
     }
     const Robot robot = Robot::from_dh(joints, convention, base, tool);
-    return robot.with_joint_info(read_joint_info(rows, "dh.joints", robot, angle_scale));
+    const std::vector<OffChainJoint> off_chain = read_off_chain(dh, "dh", angle_scale);
+    return robot.with_joint_info(read_joint_info(&rows, "dh.joints", robot, angle_scale, off_chain), off_chain);
   }
 
-  /// Names, limits and mimics from one object per chain joint (DH rows or poe.joints).
-  std::vector<JointInfo> read_joint_info(const json& rows, const std::string& path, const Robot& robot,
-                                         double angle_scale) const {
-    std::vector<JointInfo> info(rows.size());
-    for (std::size_t i = 0; i < rows.size(); ++i) {
+  /// The off-chain leaders of `form` ("dh" or "poe"; spec/CONVENTIONS.md §8), none when absent:
+  /// each a name, a type (revolute or prismatic) and optional limits, rad (or degrees by
+  /// angle_unit) for revolute ones.
+  std::vector<OffChainJoint> read_off_chain(const json& form, const std::string& path, double angle_scale) const {
+    std::vector<OffChainJoint> out;
+    if (!form.contains("off_chain")) return out;
+    const std::string list_path = path + ".off_chain";
+    const json& list = array(form["off_chain"], list_path);
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      const std::string at = list_path + "[" + std::to_string(j) + "]";
+      expect_object(list[j], at, {"name", "type", "limits"});
+      OffChainJoint joint;
+      joint.name = string(field(list[j], at, "name"), at + ".name");
+      const std::string type = string(field(list[j], at, "type"), at + ".type");
+      if (type == "revolute") {
+        joint.type = JointType::Revolute;
+      } else if (type == "prismatic") {
+        joint.type = JointType::Prismatic;
+      } else {
+        fail(errc::unknown_joint_type, at + ".type", "expected \"revolute\" or \"prismatic\", got \"" + type + "\"");
+      }
+      if (list[j].contains("limits")) {
+        const double scale = joint.type == JointType::Prismatic ? 1.0 : angle_scale;
+        const json& limits = array(list[j]["limits"], at + ".limits", 2);
+        joint.lower = scale * number(limits[0], at + ".limits[0]");
+        joint.upper = scale * number(limits[1], at + ".limits[1]");
+      }
+      out.push_back(joint);
+    }
+    return out;
+  }
+
+  /// Names, limits and mimics from one object per chain joint (DH rows or poe.joints; null
+  /// for none: default names, no limits, no mimics); a mimic's joint names a chain joint or
+  /// one of `off_chain`, whose names are checked against the chain's first.
+  std::vector<JointInfo> read_joint_info(const json* rows, const std::string& path, const Robot& robot, double angle_scale,
+                                         const std::vector<OffChainJoint>& off_chain) const {
+    const int n = robot.chain_size();
+    std::vector<JointInfo> info(n);
+    std::unordered_map<std::string, int> leaders;  // a name given in the model -> leader index (Mimic::leader)
+    for (int i = 0; rows && i < n; ++i) {
       const std::string at = path + "[" + std::to_string(i) + "]";
-      const json& row = rows[i];
-      const double scale = robot.joint_type(static_cast<int>(i)) == JointType::Prismatic ? 1.0 : angle_scale;
-      if (row.contains("name")) info[i].name = string(row["name"], at + ".name");
+      const json& row = (*rows)[i];
+      const double scale = robot.chain_joint_type(i) == JointType::Prismatic ? 1.0 : angle_scale;
+      if (row.contains("name")) {
+        info[i].name = string(row["name"], at + ".name");
+        leaders.emplace(info[i].name, i);
+      }
       if (row.contains("limits")) {
         const json& limits = array(row["limits"], at + ".limits", 2);
         info[i].lower = scale * number(limits[0], at + ".limits[0]");
         info[i].upper = scale * number(limits[1], at + ".limits[1]");
       }
     }
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (!rows[i].contains("mimic")) continue;
+    for (std::size_t j = 0; j < off_chain.size(); ++j) {
+      const auto [it, fresh] = leaders.emplace(off_chain[j].name, n + static_cast<int>(j));
+      if (!fresh) {
+        const std::string other = it->second < n ? path + "[" + std::to_string(it->second) + "]"
+                                                 : path.substr(0, path.find('.')) + ".off_chain[" + std::to_string(it->second - n) + "]";
+        fail(errc::duplicate_name, path.substr(0, path.find('.')) + ".off_chain[" + std::to_string(j) + "].name",
+             "the name \"" + off_chain[j].name + "\" is already used by " + other);
+      }
+    }
+    for (int i = 0; rows && i < n; ++i) {
+      if (!(*rows)[i].contains("mimic")) continue;
       const std::string at = path + "[" + std::to_string(i) + "].mimic";
-      const json& mimic = rows[i]["mimic"];
+      const json& mimic = (*rows)[i]["mimic"];
       expect_object(mimic, at, {"joint", "multiplier", "offset"});
       const std::string leader = string(field(mimic, at, "joint"), at + ".joint");
-      const auto it = std::find_if(info.begin(), info.end(), [&](const JointInfo& j) { return j.name == leader; });
-      if (it == info.end()) fail(errc::bad_mimic, at + ".joint", "no joint is named \"" + leader + "\"");
-      const double scale = robot.joint_type(static_cast<int>(i)) == JointType::Prismatic ? 1.0 : angle_scale;
-      info[i].mimic = Mimic{static_cast<int>(it - info.begin()),
+      const auto it = leaders.find(leader);
+      if (it == leaders.end()) fail(errc::bad_mimic, at + ".joint", "no joint is named \"" + leader + "\"");
+      const double scale = robot.chain_joint_type(i) == JointType::Prismatic ? 1.0 : angle_scale;
+      info[i].mimic = Mimic{it->second,
                             mimic.contains("multiplier") ? number(mimic["multiplier"], at + ".multiplier") : 1.0,
                             mimic.contains("offset") ? scale * number(mimic["offset"], at + ".offset") : 0.0};
     }
@@ -198,7 +248,7 @@ class ModelReader {
   }
 
   Robot read_poe(const json& poe, double angle_scale, const Eigen::Matrix4d& base, const Eigen::Matrix4d& tool) const {
-    expect_object(poe, "poe", {"form", "screws", "M", "joints"});
+    expect_object(poe, "poe", {"form", "screws", "M", "joints", "off_chain"});
     const std::string form_name = string(field(poe, "poe", "form"), "poe.form");
     PoeForm form;
     if (form_name == "space") {
@@ -217,12 +267,16 @@ class ModelReader {
     }
     const Eigen::Matrix4d M = matrix4(field(poe, "poe", "M"), "poe.M");
     const Robot robot = Robot::from_poe(screws, M, form, base, tool);
-    if (!poe.contains("joints")) return robot;
-    const json& joints = array(poe["joints"], "poe.joints", rows.size());
-    for (std::size_t i = 0; i < joints.size(); ++i) {
-      expect_object(joints[i], "poe.joints[" + std::to_string(i) + "]", {"name", "limits", "mimic"});
+    const std::vector<OffChainJoint> off_chain = read_off_chain(poe, "poe", angle_scale);
+    if (!poe.contains("joints") && !poe.contains("off_chain")) return robot;
+    const json* joints = nullptr;
+    if (poe.contains("joints")) {
+      joints = &array(poe["joints"], "poe.joints", rows.size());
+      for (std::size_t i = 0; i < joints->size(); ++i) {
+        expect_object((*joints)[i], "poe.joints[" + std::to_string(i) + "]", {"name", "limits", "mimic"});
+      }
     }
-    return robot.with_joint_info(read_joint_info(joints, "poe.joints", robot, angle_scale));
+    return robot.with_joint_info(read_joint_info(joints, "poe.joints", robot, angle_scale, off_chain), off_chain);
   }
 
   std::string source_;
@@ -448,20 +502,25 @@ inline nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
 
 }  // namespace io_detail
 
-/// The robot as a model object in PoE space form with its base, tool, joint names, limits
-/// and mimics (spec/CONVENTIONS.md §8): from_json(to_json(robot)) is the same robot.
+/// The robot as a model object in PoE space form with its base, tool, joint names, limits,
+/// mimics and off-chain leaders (poe.off_chain, when there are any; spec/CONVENTIONS.md §8):
+/// from_json(to_json(robot)) is the same robot. Throws Error(bad_limits) for a joint limited
+/// on one side only, which a model file cannot hold.
 inline nlohmann::json to_json(const Robot& robot) {
+  const auto add_limits = [](nlohmann::json& joint, const std::string& name, double lower, double upper) {
+    if (std::isfinite(lower) || std::isfinite(upper)) {
+      if (!std::isfinite(lower) || !std::isfinite(upper)) {
+        throw Error(errc::bad_limits, "joint \"" + name + "\": a model file holds two finite limits or none");
+      }
+      joint["limits"] = {lower, upper};
+    }
+  };
   nlohmann::json joints = nlohmann::json::array();
   for (const JointInfo& info : robot.joint_info()) {
     nlohmann::json joint = {{"name", info.name}};
-    if (std::isfinite(info.lower) || std::isfinite(info.upper)) {
-      if (!std::isfinite(info.lower) || !std::isfinite(info.upper)) {
-        throw Error(errc::bad_limits, "joint \"" + info.name + "\": a model file holds two finite limits or none");
-      }
-      joint["limits"] = {info.lower, info.upper};
-    }
+    add_limits(joint, info.name, info.lower, info.upper);
     if (info.mimic) {
-      joint["mimic"] = {{"joint", robot.joint_info()[info.mimic->leader].name},
+      joint["mimic"] = {{"joint", robot.leader_name(*info.mimic)},
                         {"multiplier", info.mimic->multiplier}, {"offset", info.mimic->offset}};
     }
     joints.push_back(joint);
@@ -470,16 +529,29 @@ inline nlohmann::json to_json(const Robot& robot) {
                                    {"M", io_detail::matrix_json(robot.home())}, {"joints", joints}}},
                           {"base", io_detail::matrix_json(robot.base())},
                           {"tool", io_detail::matrix_json(robot.tool())}};
+  if (!robot.off_chain().empty()) {
+    nlohmann::json off_chain = nlohmann::json::array();
+    for (const OffChainJoint& leader : robot.off_chain()) {
+      nlohmann::json joint = {{"name", leader.name}, {"type", to_string(leader.type)}};
+      add_limits(joint, leader.name, leader.lower, leader.upper);
+      off_chain.push_back(joint);
+    }
+    model["poe"]["off_chain"] = off_chain;
+  }
   if (!robot.name().empty()) model["name"] = robot.name();
   return model;
 }
 
 /// The robot as URDF text (spec/CONVENTIONS.md §8): links "base_link", one link per chain
 /// joint (its joint frame), and "tool0"; names escaped for XML, so that any name round-trips.
-/// Revolute joints with limits as "revolute", without as "continuous"; prismatic joints
-/// with their limits, or with -1e9 and 1e9 when they have none (URDF has no unlimited
-/// prismatic joint); effort and velocity limits of 1e9, the bound that stands for none.
+/// Revolute joints with limits as "revolute", without as "continuous" (unless a mimic
+/// couples them to a joint of another kind: then "revolute" with -1e9 and 1e9); prismatic
+/// joints with their limits, or with -1e9 and 1e9 when they have none (URDF has no unlimited
+/// prismatic joint); a missing side of a limit as -1e9 or 1e9; effort and velocity limits
+/// of 1e9, the bound that stands for none.
 /// Numbers are written in the C locale's spelling whatever the process's locale.
+/// Each off-chain leader is a joint of its type about z from base_link to a link "off_chain1",
+/// "off_chain2", ... (a branch beside the chain), which its followers' <mimic> names.
 /// Loading it with base "base_link" and tip "tool0" gives the same T(q) and Jacobians.
 /// Throws Error(unsupported_joint) for a screw joint, which URDF cannot describe.
 inline std::string to_urdf(const Robot& robot) {
@@ -521,6 +593,7 @@ inline std::string to_urdf(const Robot& robot) {
   // The fixed joint to tool0, named apart from every chain joint.
   std::set<std::string> names;
   for (const JointInfo& info : robot.joint_info()) names.insert(info.name);
+  for (const OffChainJoint& leader : robot.off_chain()) names.insert(leader.name);
   std::string tool_joint = "tool0_fixed";
   for (int k = 1; names.count(tool_joint); ++k) tool_joint = "tool0_fixed_" + std::to_string(k);
   // The chain's fixed transforms, recovered from the joint frames at q = 0.
@@ -529,27 +602,64 @@ inline std::string to_urdf(const Robot& robot) {
   out.imbue(std::locale::classic());
   out << "<?xml version=\"1.0\"?>\n<robot name=\"" << escape(robot.name().empty() ? "robot" : robot.name()) << "\">\n";
   out << "  <link name=\"base_link\"/>\n";
+  // The revolute joints without limits that a mimic couples to a joint of another kind
+  // (prismatic or limited): written as revolute with limits of 1e9, since Pinocchio couples
+  // only joints whose configurations have the same size, and a continuous joint's has two.
+  std::map<std::string, bool> unlimited_revolute;
+  for (int i = 0; i < robot.chain_size(); ++i) {
+    const JointInfo& info = robot.joint_info()[i];
+    unlimited_revolute[info.name] = robot.chain_joint_type(i) == JointType::Revolute && !std::isfinite(info.lower) &&
+                                    !std::isfinite(info.upper);
+  }
+  for (const OffChainJoint& leader : robot.off_chain()) {
+    unlimited_revolute[leader.name] = leader.type == JointType::Revolute && !std::isfinite(leader.lower) && !std::isfinite(leader.upper);
+  }
+  std::map<std::string, std::vector<std::string>> couplings;  // a leader, then its followers
+  for (const JointInfo& info : robot.joint_info()) {
+    if (!info.mimic) continue;
+    std::vector<std::string>& members = couplings[robot.leader_name(*info.mimic)];
+    if (members.empty()) members.push_back(robot.leader_name(*info.mimic));
+    members.push_back(info.name);
+  }
+  std::set<std::string> held_limited;
+  for (const auto& [leader, members] : couplings) {
+    if (std::all_of(members.begin(), members.end(), [&](const std::string& name) { return unlimited_revolute[name]; })) continue;
+    for (const std::string& name : members) {
+      if (unlimited_revolute[name]) held_limited.insert(name);
+    }
+  }
+  // A moving joint's element up to its limits: type, parent, child, origin, axis z, limits.
+  const auto moving_joint = [&](const std::string& name, JointType type, double lower, double upper, const std::string& parent,
+                                const std::string& child, const Eigen::Matrix4d& T_parent_joint) {
+    const bool limited = std::isfinite(lower) || std::isfinite(upper) || held_limited.count(name) > 0;
+    const char* urdf_type = type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";
+    out << "  <link name=\"" << child << "\"/>\n  <joint name=\"" << escape(name) << "\" type=\"" << urdf_type
+        << "\">\n    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n    "
+        << origin(T_parent_joint) << "\n    <axis xyz=\"0 0 1\"/>\n";
+    if (limited || type == JointType::Prismatic) {
+      out << "    <limit lower=\"" << (std::isfinite(lower) ? number(lower) : "-1e9") << "\" upper=\""
+          << (std::isfinite(upper) ? number(upper) : "1e9") << "\" effort=\"1e9\" velocity=\"1e9\"/>\n";
+    }
+  };
+  for (std::size_t j = 0; j < robot.off_chain().size(); ++j) {
+    const OffChainJoint& leader = robot.off_chain()[j];
+    moving_joint(leader.name, leader.type, leader.lower, leader.upper, "base_link", "off_chain" + std::to_string(j + 1),
+                 Eigen::Matrix4d::Identity());
+    out << "  </joint>\n";
+  }
   std::string parent = "base_link";
   Eigen::Matrix4d T_w_parent = Eigen::Matrix4d::Identity();
   for (int i = 0; i < robot.chain_size(); ++i) {
     const JointInfo& info = robot.joint_info()[i];
-    const JointType type = robot.joint_type(i);
+    const JointType type = robot.chain_joint_type(i);
     if (type == JointType::Screw) {
       throw Error(errc::unsupported_joint, io_detail::printable("joint \"" + info.name + "\": a screw joint (pitch " +
-                                                               number(robot.pitch(i)) + " m/rad) has no URDF equivalent"));
+                                                               number(robot.chain_joint_pitch(i)) + " m/rad) has no URDF equivalent"));
     }
-    const bool limited = std::isfinite(info.lower) || std::isfinite(info.upper);
     const std::string child = "link" + std::to_string(i + 1);
-    const char* urdf_type = type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";
-    out << "  <link name=\"" << child << "\"/>\n  <joint name=\"" << escape(info.name) << "\" type=\"" << urdf_type
-        << "\">\n    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n    "
-        << origin(se3::inverse(T_w_parent) * frames_home[i]) << "\n    <axis xyz=\"0 0 1\"/>\n";
-    if (limited || type == JointType::Prismatic) {
-      out << "    <limit lower=\"" << (std::isfinite(info.lower) ? number(info.lower) : "-1e9") << "\" upper=\""
-          << (std::isfinite(info.upper) ? number(info.upper) : "1e9") << "\" effort=\"1e9\" velocity=\"1e9\"/>\n";
-    }
+    moving_joint(info.name, type, info.lower, info.upper, parent, child, se3::inverse(T_w_parent) * frames_home[i]);
     if (info.mimic) {
-      out << "    <mimic joint=\"" << escape(robot.joint_info()[info.mimic->leader].name) << "\" multiplier=\""
+      out << "    <mimic joint=\"" << escape(robot.leader_name(*info.mimic)) << "\" multiplier=\""
           << number(info.mimic->multiplier) << "\" offset=\"" << number(info.mimic->offset) << "\"/>\n";
     }
     out << "  </joint>\n";

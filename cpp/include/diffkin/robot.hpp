@@ -33,9 +33,22 @@ namespace diffkin {
 
 /// A joint that follows another: q_follower = multiplier * q_leader + offset (URDF <mimic>).
 struct Mimic {
-  int leader = -1;  // index of the leading joint in the chain
+  /// The leader: its chain index 0..chain_size()-1 for a joint of the chain, or
+  /// chain_size() + j for off-chain joint j (Robot::off_chain()[j]).
+  int leader = -1;
   double multiplier = 1.0;
-  double offset = 0.0;  // rad or m
+  double offset = 0.0;  // rad or m, by the follower's type
+};
+
+/// A joint off the chain that leads followers on it (spec/CONVENTIONS.md §6.5), such as the
+/// other finger of a gripper: an entry of q that moves the chain only through its followers.
+/// Its name is unique among all the robot's joint names; limits in rad or m (infinite when
+/// absent).
+struct OffChainJoint {
+  std::string name;
+  JointType type = JointType::Revolute;  // Revolute or Prismatic
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
 };
 
 /// What a model says about one joint of the chain besides its motion: a name, limits
@@ -231,74 +244,177 @@ class Robot {
   }
 
   /// The same robot with names, limits and mimic relations for its chain joints, one
-  /// JointInfo per chain joint (chain_size()). Followers leave the robot's degrees of
-  /// freedom: dof() counts the independent joints, in chain order. Throws Error
-  /// (wrong_shape, bad_limits, duplicate_name, bad_mimic) naming the joint.
-  Robot with_joint_info(std::vector<JointInfo> info) const {
+  /// JointInfo per chain joint (chain_size()), and the off-chain joints that lead some of
+  /// them (a Mimic's leader chain_size() + j is off_chain[j]). The joint variables (dof(),
+  /// the entries of q) are then the chain's independent joints and the off-chain joints, in
+  /// chain order, each off-chain joint at the place of its first follower; off_chain() keeps
+  /// that order, and the leaders of the mimics are renumbered to it. An empty chain-joint
+  /// name becomes "joint<i + 1>". Throws Error naming the joint, e.g. "off_chain[0]
+  /// (\"finger\")": wrong_shape (not one JointInfo per chain joint), missing_field (an
+  /// off-chain joint without a name), duplicate_name (over chain and off-chain joints alike),
+  /// unknown_joint_type (an off-chain joint neither revolute nor prismatic), bad_limits,
+  /// bad_mimic (a leader that is missing, the follower itself or itself a follower; an
+  /// off-chain joint that leads no chain joint), non_finite (a mimic's multiplier or offset).
+  Robot with_joint_info(std::vector<JointInfo> info, std::vector<OffChainJoint> off_chain = {}) const {
     const int n = chain_size();
+    const int m = static_cast<int>(off_chain.size());
     if (static_cast<int>(info.size()) != n) {
       throw Error(errc::wrong_shape, "joints: expected " + std::to_string(n) + " entries, got " + std::to_string(info.size()));
     }
-    std::unordered_map<std::string, int> seen;
+    std::unordered_map<std::string, std::string> seen;  // name -> where it is used
+    const auto check_limits = [](const std::string& where, double lower, double upper) {
+      if (std::isnan(lower) || std::isnan(upper) || lower > upper) {
+        std::ostringstream msg;
+        msg << where << ": limits: expected lower <= upper, got [" << lower << ", " << upper << "]";
+        throw Error(errc::bad_limits, msg.str());
+      }
+    };
+    const auto check_name = [&seen](const std::string& name, const std::string& label) {
+      const auto [it, fresh] = seen.emplace(name, label);
+      if (!fresh) {
+        throw Error(errc::duplicate_name, label + " (\"" + name + "\"): the name is already used by " + it->second);
+      }
+    };
     for (int i = 0; i < n; ++i) {
       JointInfo& joint = info[i];
       if (joint.name.empty()) joint.name = "joint" + std::to_string(i + 1);
       const std::string where = "joint " + std::to_string(i) + " (\"" + joint.name + "\")";
-      if (!seen.emplace(joint.name, i).second) {
-        throw Error(errc::duplicate_name, where + ": the name is already used by joint " + std::to_string(seen[joint.name]));
-      }
-      if (std::isnan(joint.lower) || std::isnan(joint.upper) || joint.lower > joint.upper) {
-        std::ostringstream msg;
-        msg << where << ": limits: expected lower <= upper, got [" << joint.lower << ", " << joint.upper << "]";
-        throw Error(errc::bad_limits, msg.str());
-      }
-      if (joint.mimic) {
-        const Mimic& m = *joint.mimic;
-        if (m.leader < 0 || m.leader >= n || m.leader == i) {
-          throw Error(errc::bad_mimic, where + ": mimics joint index " + std::to_string(m.leader) + ", which is not another joint of the chain");
-        }
-        if (info[m.leader].mimic) {
-          throw Error(errc::bad_mimic, where + ": mimics joint " + std::to_string(m.leader) + ", which is itself a follower");
-        }
-        if (!std::isfinite(m.multiplier) || !std::isfinite(m.offset)) {
-          throw Error(errc::non_finite, where + ": mimic multiplier and offset must be finite");
-        }
-      }
+      check_name(joint.name, "joint " + std::to_string(i));
+      check_limits(where, joint.lower, joint.upper);
     }
-    Robot robot = *this;
-    robot.joints_ = std::move(info);
-    robot.variables_.clear();
-    robot.has_mimic_ = false;
-    std::vector<int> variable_of(n, -1);
+    for (int j = 0; j < m; ++j) {
+      const OffChainJoint& joint = off_chain[j];
+      const std::string at = "off_chain[" + std::to_string(j) + "]";
+      if (joint.name.empty()) throw Error(errc::missing_field, at + ": an off-chain joint needs a name");
+      const std::string where = at + " (\"" + joint.name + "\")";
+      check_name(joint.name, at);
+      if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic) {
+        throw Error(errc::unknown_joint_type, where + ": expected a revolute or prismatic joint, got " + to_string(joint.type));
+      }
+      check_limits(where, joint.lower, joint.upper);
+    }
+    std::vector<int> followers(m, 0);
     for (int i = 0; i < n; ++i) {
-      if (!robot.joints_[i].mimic) {
-        variable_of[i] = static_cast<int>(robot.variables_.size());
-        robot.variables_.push_back(i);
+      const JointInfo& joint = info[i];
+      if (!joint.mimic) continue;
+      const std::string where = "joint " + std::to_string(i) + " (\"" + joint.name + "\")";
+      const Mimic& mimic = *joint.mimic;
+      if (mimic.leader < 0 || mimic.leader >= n + m || mimic.leader == i) {
+        throw Error(errc::bad_mimic, where + ": mimics joint index " + std::to_string(mimic.leader) +
+                                         ", which is neither another joint of the chain (0.." + std::to_string(n - 1) +
+                                         ") nor an off-chain joint (" + std::to_string(n) + ".." + std::to_string(n + m - 1) + ")");
+      }
+      if (mimic.leader < n && info[mimic.leader].mimic) {
+        throw Error(errc::bad_mimic, where + ": mimics joint " + std::to_string(mimic.leader) + " (\"" +
+                                         info[mimic.leader].name + "\"), which is itself a follower");
+      }
+      if (!std::isfinite(mimic.multiplier) || !std::isfinite(mimic.offset)) {
+        throw Error(errc::non_finite, where + ": mimic multiplier and offset must be finite");
+      }
+      if (mimic.leader >= n) ++followers[mimic.leader - n];
+    }
+    for (int j = 0; j < m; ++j) {
+      if (followers[j] == 0) {
+        throw Error(errc::bad_mimic, "off_chain[" + std::to_string(j) + "] (\"" + off_chain[j].name +
+                                         "\"): no chain joint follows it; an off-chain joint must lead at least one");
       }
     }
+    // The variables in chain order: each independent chain joint at its place, each
+    // off-chain joint at its first follower's; off_chain_ in that order.
+    Robot robot = *this;
+    robot.variables_.clear();
+    robot.off_chain_.clear();
+    std::vector<int> renumbered(m, -1);  // off-chain joint j as given -> its place in off_chain_
+    std::vector<int> variable_of(n + m, -1);  // leader index (as given) -> joint variable
+    for (int i = 0; i < n; ++i) {
+      const auto& mimic = info[i].mimic;
+      if (!mimic) {
+        variable_of[i] = robot.dof();
+        robot.variables_.push_back(i);
+      } else if (mimic->leader >= n && renumbered[mimic->leader - n] < 0) {
+        const int j = mimic->leader - n;
+        renumbered[j] = static_cast<int>(robot.off_chain_.size());
+        variable_of[mimic->leader] = robot.dof();
+        robot.variables_.push_back(n + renumbered[j]);
+        robot.off_chain_.push_back(std::move(off_chain[j]));
+      }
+    }
+    robot.has_followers_ = false;
     for (int i = 0; i < n; ++i) {
       Link& link = robot.links_[i];
-      const auto& mimic = robot.joints_[i].mimic;
+      const auto& mimic = info[i].mimic;
       link.variable = mimic ? variable_of[mimic->leader] : variable_of[i];
       link.multiplier = mimic ? mimic->multiplier : 1.0;
       link.offset = mimic ? mimic->offset : 0.0;
-      robot.has_mimic_ = robot.has_mimic_ || mimic.has_value();
+      robot.has_followers_ = robot.has_followers_ || mimic.has_value();
     }
+    for (JointInfo& joint : info) {
+      if (joint.mimic && joint.mimic->leader >= n) joint.mimic->leader = n + renumbered[joint.mimic->leader - n];
+    }
+    robot.joints_ = std::move(info);
     robot.compile();
     return robot;
   }
 
-  /// The number of independent joint variables n (the length of q, the columns of J).
+  /// The number of joint variables n: the length of q and the columns of J (spec/CONVENTIONS.md
+  /// §6.5): the chain's independent joints and the off-chain joints.
   int dof() const { return static_cast<int>(variables_.size()); }
 
-  /// The number of moving joints in the chain, followers (mimic joints) included.
+  /// The number of moving joints in the chain (chain joints i), followers (mimic joints) included.
   int chain_size() const { return static_cast<int>(links_.size()); }
 
-  /// Names, limits and mimic relations of the chain joints (chain_size() entries).
+  /// Whether some chain joint follows another joint (a mimic joint): then q_chain = E q + c
+  /// (spec/CONVENTIONS.md §6.5) and the closed forms of J-dot and the Hessian do not apply.
+  bool has_followers() const { return has_followers_; }
+
+  /// Names, limits and mimic relations of the chain joints, indexed by chain joint i
+  /// (chain_size() entries).
   const std::vector<JointInfo>& joint_info() const { return joints_; }
 
-  /// The chain index of independent joint variable k.
-  int chain_index(int k) const { return variables_.at(k); }
+  /// The off-chain joints that lead followers of the chain, in the order of their joint
+  /// variables (each at its first follower's place); a Mimic's leader chain_size() + j is
+  /// off_chain()[j].
+  const std::vector<OffChainJoint>& off_chain() const { return off_chain_; }
+
+  /// Chain joint i's type, i in [0, chain_size()).
+  JointType chain_joint_type(int i) const { return links_.at(i).type; }
+  /// Chain joint i's pitch (m/rad; 0 unless Screw), i in [0, chain_size()).
+  double chain_joint_pitch(int i) const { return links_.at(i).pitch; }
+
+  /// The chain index of joint variable k in [0, dof()), or -1 for an off-chain joint.
+  int variable_chain_index(int k) const {
+    const int v = variables_.at(k);
+    return v < chain_size() ? v : -1;
+  }
+  /// The name of joint variable k (entry k of q).
+  const std::string& variable_name(int k) const {
+    const int v = variables_.at(k);
+    return v < chain_size() ? joints_[v].name : off_chain_[v - chain_size()].name;
+  }
+  /// The type of joint variable k: its chain joint's, or its off-chain joint's.
+  JointType variable_type(int k) const {
+    const int v = variables_.at(k);
+    return v < chain_size() ? links_[v].type : off_chain_[v - chain_size()].type;
+  }
+  /// The pitch of joint variable k (m/rad; 0 unless a Screw chain joint, 0 off the chain).
+  double variable_pitch(int k) const {
+    const int v = variables_.at(k);
+    return v < chain_size() ? links_[v].pitch : 0.0;
+  }
+  /// The lower limit of joint variable k (rad or m; -inf when unlimited).
+  double variable_lower(int k) const {
+    const int v = variables_.at(k);
+    return v < chain_size() ? joints_[v].lower : off_chain_[v - chain_size()].lower;
+  }
+  /// The upper limit of joint variable k (rad or m; inf when unlimited).
+  double variable_upper(int k) const {
+    const int v = variables_.at(k);
+    return v < chain_size() ? joints_[v].upper : off_chain_[v - chain_size()].upper;
+  }
+  /// The name of a mimic's leader: a chain joint's or an off-chain joint's.
+  const std::string& leader_name(const Mimic& mimic) const {
+    return mimic.leader < chain_size() ? joints_.at(mimic.leader).name : off_chain_.at(mimic.leader - chain_size()).name;
+  }
 
   /// The robot's name ("" when none was given).
   const std::string& name() const { return name_; }
@@ -442,10 +558,6 @@ class Robot {
   const Eigen::Matrix4d& base() const { return base_; }
   const Eigen::Matrix4d& tool() const { return tool_; }
 
-  /// Chain joint i's type and pitch (m/rad; 0 unless Screw), i in [0, chain_size()).
-  JointType joint_type(int i) const { return links_.at(i).type; }
-  double pitch(int i) const { return links_.at(i).pitch; }
-
   /// The end-effector pose T_w_e(q), 4x4. q: dof joint values (rad, m for prismatic).
   /// Allocation-free. Throws Error(q_shape, non_finite, out_of_range, wrong_shape).
   Eigen::Matrix4d fk(const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) const {
@@ -566,7 +678,7 @@ class Robot {
 
   /// The same robot described by PoE screws in the given form, with the same base and tool.
   Robot to_poe(PoeForm form) const {
-    return from_poe(screws(form), home(), form, base_, tool_).with_joint_info(joints_).with_name(name_);
+    return from_poe(screws(form), home(), form, base_, tool_).with_joint_info(joints_, off_chain_).with_name(name_);
   }
 
  private:
@@ -710,7 +822,7 @@ class Robot {
     base_rigid_ = kernel::Rigid(Eigen::Isometry3d(base_));
     chain.dof = dof();
     chain.F_end = F_end_.matrix();
-    chain.has_mimic = has_mimic_;
+    chain.has_mimic = has_followers_;
     kernel::plan_batch_walk(chain, F);
     chain_ = std::move(chain);
   }
@@ -801,8 +913,9 @@ class Robot {
 
   std::vector<Link> links_;
   std::vector<JointInfo> joints_;  // one per link
-  std::vector<int> variables_;     // chain index of each independent joint
-  bool has_mimic_ = false;
+  std::vector<OffChainJoint> off_chain_;  // in the order of their variables
+  std::vector<int> variables_;  // per joint variable: its chain index, or chain_size() + j for off_chain_[j]
+  bool has_followers_ = false;
   Eigen::Isometry3d F_end_ = Eigen::Isometry3d::Identity();
   kernel::Chain chain_;  // compiled from links_ and joints_ by compile()
   std::vector<kernel::LinkStep> link_steps_;  // the link walk (frames, jacobians), by compile()

@@ -352,16 +352,41 @@ class Reader {
       info.push_back({j->name, j->lower, j->upper, std::nullopt});
       index[j->name] = static_cast<int>(links.size()) - 1;
     }
+    // A follower's leader off the chain becomes an off-chain leader (spec/CONVENTIONS.md §6.4):
+    // a revolute, continuous or prismatic joint of the file that follows no other.
+    const int n = static_cast<int>(links.size());
+    std::vector<OffChainJoint> off_chain;
+    std::map<std::string, int> off_index;  // off-chain leader name -> Mimic::leader
     for (std::size_t i = 0, k = 0; i < chain.size(); ++i) {
       const UrdfJoint* j = chain[i];
       if (!index.count(j->name)) continue;
       if (j->has_mimic) {
-        const auto leader = index.find(j->mimic_leader);
-        if (leader == index.end()) {
-          fail(errc::bad_mimic, "joint \"" + j->name + "\" mimics \"" + j->mimic_leader + "\", which is " +
-                                    (joints.count(j->mimic_leader) ? "not a moving joint of the chain" : "not in the URDF"));
+        const std::string where = "joint \"" + j->name + "\" mimics \"" + j->mimic_leader + "\"";
+        int leader = -1;
+        if (const auto on_chain = index.find(j->mimic_leader); on_chain != index.end()) {
+          leader = on_chain->second;
+        } else if (const auto known = off_index.find(j->mimic_leader); known != off_index.end()) {
+          leader = known->second;
+        } else {
+          const auto found = joints.find(j->mimic_leader);
+          if (found == joints.end()) fail(errc::bad_mimic, where + ", which is not in the URDF");
+          const UrdfJoint& off = found->second;
+          if (off.type == "fixed" && std::any_of(chain.begin(), chain.end(), [&](const UrdfJoint* c) { return c == &off; })) {
+            fail(errc::bad_mimic, where + ", a fixed joint of the chain, which does not move");
+          }
+          if (off.type != "revolute" && off.type != "continuous" && off.type != "prismatic") {
+            fail(errc::bad_mimic, where + ", which is off the chain and of type \"" + off.type +
+                                      "\"; an off-chain leader is revolute, continuous or prismatic");
+          }
+          if (off.has_mimic) {
+            fail(errc::bad_mimic, where + ", which is off the chain and itself follows \"" + off.mimic_leader +
+                                      "\"; a leader follows no other joint");
+          }
+          leader = n + static_cast<int>(off_chain.size());
+          off_index[off.name] = leader;
+          off_chain.push_back({off.name, off.type == "prismatic" ? JointType::Prismatic : JointType::Revolute, off.lower, off.upper});
         }
-        info[k].mimic = Mimic{leader->second, j->mimic_multiplier, j->mimic_offset};
+        info[k].mimic = Mimic{leader, j->mimic_multiplier, j->mimic_offset};
       }
       ++k;
     }
@@ -390,7 +415,7 @@ class Reader {
         }
       }
     }
-    return Robot::from_chain(links, pending).with_joint_info(info).with_frames(link_names, named);
+    return Robot::from_chain(links, pending).with_joint_info(info, off_chain).with_frames(link_names, named);
   }
 
   std::string source_;
@@ -401,7 +426,8 @@ class Reader {
 /// A robot from URDF text: the chain from link `base` to link `tip` (empty strings: the
 /// root and the only leaf). Fixed joints fold into the neighbouring transforms; revolute,
 /// continuous and prismatic joints move about their (normalised) axes; <limit> and <mimic>
-/// are kept. Throws Error (xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,
+/// are kept, a follower's leader off the chain becoming an off-chain leader of the robot
+/// (Robot::off_chain) with its type and limits. Throws Error (xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,
 /// duplicate_name, not_in_chain, unsupported_joint, zero_axis, bad_mimic, ...) naming the
 /// source and the joint or link.
 inline Robot from_urdf(const std::string& text, const std::string& base = "", const std::string& tip = "",
