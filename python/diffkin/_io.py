@@ -227,12 +227,15 @@ def _expect_text(text: Any, name: str) -> None:
 def load_urdf(text: str, base: str | None = None, tip: str | None = None, source: str = "<urdf>") -> Robot:
     """A robot from URDF text: the chain from link ``base`` to link ``tip`` (default: the root
     and the only leaf). Fixed joints fold into their neighbours; revolute, continuous and
-    prismatic joints keep their names, limits and mimics (spec/CONVENTIONS.md §6.4).
+    prismatic joints keep their names, limits and mimics (spec/CONVENTIONS.md §6.4); a
+    follower's leader off the chain becomes an off-chain leader (``robot.off_chain``).
 
     Raises:
         DiffkinError: xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,
             duplicate_name, not_in_chain (listing the candidate links), unsupported_joint,
-            zero_axis, bad_mimic, bad_limits, naming the joint or link.
+            zero_axis, bad_mimic (also for a leader off the chain that is not a revolute,
+            continuous or prismatic joint, or that follows another), bad_limits, naming the
+            joint or link.
     """
     _expect_text(text, "text")
     if _SURROGATE.search(text):
@@ -260,12 +263,15 @@ def _load_parsed(model: Any, source: str, base_dir: str | os.PathLike[str]) -> R
 
 def to_model(robot: Robot) -> dict[str, Any]:
     """The robot as a model object in PoE space form, with its base, tool, joint names,
-    limits and mimics: ``load_model(to_model(robot))`` is the same robot."""
+    limits, mimics and off-chain leaders (``poe.off_chain``, when it has any):
+    ``load_model(to_model(robot))`` is the same robot."""
     return json.loads(robot._to_model_json())
 
 
 def to_urdf(robot: Robot) -> str:
-    """The robot as URDF text, links ``base_link`` to ``tool0``.
+    """The robot as URDF text, links ``base_link`` to ``tool0``; each off-chain leader is a
+    joint from ``base_link`` to a link ``off_chain1``, ``off_chain2``, ..., so the text reads
+    back as the same robot with ``tip="tool0"``.
 
     Raises:
         DiffkinError: unsupported_joint for a screw joint, which URDF cannot describe.

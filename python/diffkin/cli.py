@@ -76,7 +76,7 @@ def joint_values(robot: dk.Robot, q: NDArray[np.float64] | None, deg: bool) -> N
         raise dk.DiffkinError("q_shape", f"--q: {robot.name} has {robot.dof} joints, got {len(q)} values")
     if not deg:
         return q
-    angular = np.array([kind != "prismatic" for kind in robot.joint_types])
+    angular = np.array([kind != "prismatic" for kind in robot.variable_types])
     return np.where(angular, np.deg2rad(q), q)
 
 
@@ -279,9 +279,9 @@ JOINT_LETTERS = {"revolute": "R", "prismatic": "P", "screw": "H"}
 def models(fmt: str, precision: int) -> None:
     """The built-in robots, usable as ROBOT by name."""
     robots = {name: dk.load(name) for name in dk.models()}
-    rows = [[name, arm.name, arm.dof, "".join(JOINT_LETTERS[kind] for kind in arm.joint_types)]
+    rows = [[name, arm.name, arm.dof, "".join(JOINT_LETTERS[kind] for kind in arm.variable_types)]
             for name, arm in robots.items()]
-    record = {"models": [{"name": name, "robot": arm.name, "dof": arm.dof, "joints": arm.joint_types}
+    record = {"models": [{"name": name, "robot": arm.name, "dof": arm.dof, "joints": arm.variable_types}
                          for name, arm in robots.items()]}
     emit(fmt, ["name", "robot", "dof", "joints"], rows, record,
          "Built-in robots (joints: R revolute, P prismatic, H screw)", precision)
@@ -370,7 +370,7 @@ def sweep_samples(arm: dk.Robot, samples: str, joints: tuple[int, ...], limits: 
     per_joint = int(float(count)) if count else steps
     swept = [j - 1 for j in joints]
     if limits:
-        values = {j: np.linspace(*(np.deg2rad(limits) if deg and arm.joint_types[j] != "prismatic" else limits),
+        values = {j: np.linspace(*(np.deg2rad(limits) if deg and arm.variable_types[j] != "prismatic" else limits),
                                  per_joint) for j in swept}
         return dk.sweeps.Grid(values, q=q_fixed)
     return dk.sweeps.Grid(swept, steps=per_joint, q=q_fixed)
@@ -557,12 +557,12 @@ def ik_command(robot: str, base: str | None, tip: str | None, pose: NDArray[np.f
     result = dk.ik.solve(arm, T_target, start, rows=rows, frame=frame, position_tolerance=tolerance,
                          rotation_tolerance=rotation_tolerance, max_iterations=max_iterations, max_restarts=restarts,
                          seed=seed)
-    angular = np.array([kind != "prismatic" for kind in arm.joint_types])
+    angular = np.array([kind != "prismatic" for kind in arm.variable_types])
     shown = np.where(angular, np.rad2deg(result.q), result.q) if deg else result.q
     record = {"robot": arm.name, "target": T_target.tolist(), "rows": rows, "converged": result.converged,
               "q": result.q.tolist(), "T": result.T.tolist(), "position_error": result.position_error,
               "rotation_error": result.rotation_error, "iterations": result.iterations, "restart": result.restart}
-    emit(fmt, ["joint", "q"], [[name, float(x)] for name, x in zip(arm.joint_names, shown)], record,
+    emit(fmt, ["joint", "q"], [[name, float(x)] for name, x in zip(arm.variable_names, shown)], record,
          f"IK of {arm.name}: {result}", precision)
     if not result.converged:
         click.get_current_context().exit(FAILED)

@@ -175,7 +175,7 @@ def plot_arm(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, all_frame
     _line(ax, np.vstack([frames_w[:, :3, 3], T_w_e[:3, 3]]), color=LINK_COLOR, linewidth=3,
           solid_capstyle="round", zorder=2)
     for i, (point, direction) in enumerate(joint_axes(robot, q)):
-        prismatic = robot.joint_types[i] == "prismatic"
+        prismatic = robot.variable_types[i] == "prismatic"
         if _is_3d(ax) or prismatic:
             ends = [point - 0.12 * size * direction, point + 0.12 * size * direction]
             _line(ax, ends, color=AXIS_COLOR, linewidth=1.5, linestyle="--", zorder=3)
@@ -247,7 +247,7 @@ def plot_screws(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None) -> Axes:
         pitch = float(omega @ v)
         text = f"S{i + 1}" + (f" (h = {pitch:.3g} m/rad)" if abs(pitch) > 1e-12 else "")
         tip = point + 0.3 * size * direction
-        if robot.joint_types[i] == "prismatic":
+        if robot.variable_types[i] == "prismatic":
             _arrow(ax, point, tip - point, color)
         elif _is_3d(ax):
             _line(ax, [point - 0.3 * size * direction, tip], color=color, linewidth=1.5)
@@ -311,7 +311,7 @@ def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *,
         image = ax.pcolormesh(Q[:, i].reshape(shape), Q[:, j].reshape(shape),
                               np.ma.masked_where(~finite, values).reshape(shape), shading="auto", cmap="viridis",
                               norm="log" if log else None)
-        units = ["m" if kind == "prismatic" else "rad" for kind in robot.joint_types]
+        units = ["m" if kind == "prismatic" else "rad" for kind in robot.variable_types]
         ax.set_xlabel(f"q_{i + 1} [{units[i]}]")
         ax.set_ylabel(f"q_{j + 1} [{units[j]}]")
         ax.set_title(f"{label} of {robot.name}")

@@ -169,7 +169,7 @@ class Grid(Samples):
     _q: Any = field(default=None, repr=False)
 
     def bind(self, robot: Robot) -> "Grid":
-        names = robot.joint_names
+        names = robot.variable_names
         items = list(self.joints.items()) if isinstance(self.joints, Mapping) else [(j, self.steps) for j in self.joints]
         if not items:
             raise DiffkinError("out_of_range", "Grid.joints: expected at least one joint")

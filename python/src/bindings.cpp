@@ -369,21 +369,25 @@ NB_MODULE(_core, m) {
 
   nb::class_<PyRobot>(m, "Robot", doc::robot)
       .def_static("from_dh", [](nb::handle joints, const std::string& convention, nb::handle base, nb::handle tool,
-                                const std::string& angle_unit, const std::string& name) {
-            return robot_of_model(dh_model(joints, convention, base, tool, angle_unit, name), "Robot.from_dh", "");
+                                const std::string& angle_unit, const std::string& name, nb::handle off_chain) {
+            return robot_of_model(dh_model(joints, convention, base, tool, angle_unit, name, off_chain), "Robot.from_dh", "");
           }, "joints"_a, "convention"_a = "standard", "base"_a = nb::none(), "tool"_a = nb::none(),
-          "angle_unit"_a = "rad", "name"_a = "",
+          "angle_unit"_a = "rad", "name"_a = "", nb::kw_only(), "off_chain"_a = nb::none(),
           nb::sig("def from_dh(joints: typing.Any, convention: typing.Literal['standard', 'modified'] = 'standard', "
                   "base: numpy.typing.ArrayLike | None = None, tool: numpy.typing.ArrayLike | None = None, "
-                  "angle_unit: typing.Literal['rad', 'deg'] = 'rad', name: str = '') -> Robot"),
+                  "angle_unit: typing.Literal['rad', 'deg'] = 'rad', name: str = '', *, "
+                  "off_chain: typing.Sequence[typing.Mapping[str, typing.Any]] | None = None) -> Robot"),
           doc::from_dh)
       .def_static("from_poe", [](nb::handle screws, nb::handle M, const std::string& form, nb::handle base,
-                                 nb::handle tool, const std::string& name) {
-            return robot_of_model(poe_model(screws, M, form, base, tool, name), "Robot.from_poe", "");
+                                 nb::handle tool, const std::string& name, nb::handle joints, nb::handle off_chain) {
+            return robot_of_model(poe_model(screws, M, form, base, tool, name, joints, off_chain), "Robot.from_poe", "");
           }, "screws"_a, "M"_a, "form"_a = "space", "base"_a = nb::none(), "tool"_a = nb::none(), "name"_a = "",
+          nb::kw_only(), "joints"_a = nb::none(), "off_chain"_a = nb::none(),
           nb::sig("def from_poe(screws: numpy.typing.ArrayLike, M: numpy.typing.ArrayLike, "
                   "form: typing.Literal['space', 'body'] = 'space', base: numpy.typing.ArrayLike | None = None, "
-                  "tool: numpy.typing.ArrayLike | None = None, name: str = '') -> Robot"),
+                  "tool: numpy.typing.ArrayLike | None = None, name: str = '', *, "
+                  "joints: typing.Sequence[typing.Mapping[str, typing.Any]] | None = None, "
+                  "off_chain: typing.Sequence[typing.Mapping[str, typing.Any]] | None = None) -> Robot"),
           doc::from_poe)
       .def_static("_from_model", [](nb::handle model, const std::string& source, const std::string& base_dir) {
             return robot_of_model(to_json(model, ""), source, base_dir);
@@ -415,54 +419,107 @@ NB_MODULE(_core, m) {
       .def("__hash__", [](const PyRobot& self) { return robot_hash(self.robot); })
       .def("_to_model_json", [](const PyRobot& self) { return diffkin::to_json(self.robot).dump(); })
       .def("_to_urdf", [](const PyRobot& self) { return diffkin::to_urdf(self.robot); })
-      .def_prop_ro("dof", [](const PyRobot& self) { return self.robot.dof(); }, "The number of joints n.")
+      .def_prop_ro("dof", [](const PyRobot& self) { return self.robot.dof(); },
+                   "The number of joint variables n: the entries of q and the columns of every Jacobian.")
       .def_prop_ro("name", [](const PyRobot& self) { return self.robot.name(); }, "The robot's name.")
       .def_prop_ro("base", [](const PyRobot& self) { return matrix_out(self.robot.base()); }, nb::rv_policy::move,
                     "The base transform T_w_base, (4, 4).")
       .def_prop_ro("tool", [](const PyRobot& self) { return matrix_out(self.robot.tool()); }, nb::rv_policy::move,
                     "The tool transform applied after the chain, (4, 4).")
+      .def_prop_ro("variable_types", [](const PyRobot& self) {
+            std::vector<std::string> types;
+            for (int k = 0; k < self.robot.dof(); ++k) types.push_back(diffkin::to_string(self.robot.variable_type(k)));
+            return types;
+          }, "The type of each joint variable k, the entries of q (spec/CONVENTIONS.md §6.5): \"revolute\", "
+          "\"prismatic\" or \"screw\"; an off-chain leader's own type.")
       .def_prop_ro("joint_types", [](const PyRobot& self) {
             std::vector<std::string> types;
-            for (int k = 0; k < self.robot.dof(); ++k) {
-              types.push_back(diffkin::to_string(self.robot.joint_type(self.robot.chain_index(k))));
-            }
+            for (int k = 0; k < self.robot.dof(); ++k) types.push_back(diffkin::to_string(self.robot.variable_type(k)));
             return types;
-          }, "The type of each entry of q (the dof independent joints): \"revolute\", \"prismatic\" or \"screw\".")
+          }, "The types of the entries of q: variable_types, by another name.")
+      .def_prop_ro("variable_pitches", [](const PyRobot& self) {
+            std::vector<double> pitches;
+            for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.variable_pitch(k));
+            return pitches;
+          }, "The pitch of each joint variable k in m/rad (0 unless a screw joint; 0 for an off-chain leader).")
       .def_prop_ro("pitches", [](const PyRobot& self) {
             std::vector<double> pitches;
-            for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.pitch(self.robot.chain_index(k)));
+            for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.variable_pitch(k));
             return pitches;
-          }, "The pitch of each entry of q (the dof independent joints) in m/rad (0 unless a screw joint).")
-      .def_prop_ro("chain_size", [](const PyRobot& self) { return self.robot.chain_size(); },
-                   "The number of moving joints in the chain, mimic followers included (>= dof).")
+          }, "The pitches of the entries of q: variable_pitches, by another name.")
+      .def_prop_ro("variable_names", [](const PyRobot& self) {
+            std::vector<std::string> names;
+            for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.variable_name(k));
+            return names;
+          }, "The name of each joint variable k, the entries of q: the chain's independent joints and its off-chain "
+          "leaders, in chain order, each off-chain leader at its first follower's place.")
       .def_prop_ro("joint_names", [](const PyRobot& self) {
             std::vector<std::string> names;
-            for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.joint_info()[self.robot.chain_index(k)].name);
+            for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.variable_name(k));
             return names;
-          }, "The names of the dof independent joints, the entries of q.")
+          }, "The names of the entries of q: variable_names, by another name.")
+      .def_prop_ro("chain_size", [](const PyRobot& self) { return self.robot.chain_size(); },
+                   "The number of chain joints i, the moving joints from base to tip, mimic followers included.")
+      .def_prop_ro("chain_joint_names", [](const PyRobot& self) {
+            std::vector<std::string> names;
+            for (const diffkin::JointInfo& info : self.robot.joint_info()) names.push_back(info.name);
+            return names;
+          }, "The name of each chain joint i (chain_size entries), followers included.")
+      .def_prop_ro("chain_joint_types", [](const PyRobot& self) {
+            std::vector<std::string> types;
+            for (int i = 0; i < self.robot.chain_size(); ++i) types.push_back(diffkin::to_string(self.robot.chain_joint_type(i)));
+            return types;
+          }, "The type of each chain joint i (chain_size entries): \"revolute\", \"prismatic\" or \"screw\".")
+      .def_prop_ro("chain_joint_pitches", [](const PyRobot& self) {
+            std::vector<double> pitches;
+            for (int i = 0; i < self.robot.chain_size(); ++i) pitches.push_back(self.robot.chain_joint_pitch(i));
+            return pitches;
+          }, "The pitch of each chain joint i in m/rad (chain_size entries; 0 unless a screw joint).")
+      .def_prop_ro("has_followers", [](const PyRobot& self) { return self.robot.has_followers(); },
+                   "Whether some chain joint follows another joint (a mimic joint): then J = J_chain E "
+                   "(spec/CONVENTIONS.md §6.5), and J-dot, the Hessian and the manipulability gradient refuse the "
+                   "robot (mimic_unsupported).")
       .def_prop_ro("limits", [](const PyRobot& self) {
             Array out = new_array({size_t(self.robot.dof()), 2});
             for (int k = 0; k < self.robot.dof(); ++k) {
-              const diffkin::JointInfo& info = self.robot.joint_info()[self.robot.chain_index(k)];
-              out.data()[2 * k] = info.lower;
-              out.data()[2 * k + 1] = info.upper;
+              out.data()[2 * k] = self.robot.variable_lower(k);
+              out.data()[2 * k + 1] = self.robot.variable_upper(k);
             }
             return out;
-          }, nb::rv_policy::move, "(dof, 2) lower and upper limits of q in rad or m; -inf/inf where unlimited.")
+          }, nb::rv_policy::move, "(dof, 2) lower and upper limits of each joint variable k (the entries of q) in rad "
+                                  "or m; -inf/inf where unlimited.")
+      .def_prop_ro("off_chain", [](const PyRobot& self) {
+            nb::list out;
+            for (const diffkin::OffChainJoint& leader : self.robot.off_chain()) {
+              nb::dict entry;
+              entry["name"] = leader.name;
+              entry["type"] = diffkin::to_string(leader.type);
+              nb::list limits;
+              limits.append(leader.lower);
+              limits.append(leader.upper);
+              entry["limits"] = limits;
+              out.append(entry);
+            }
+            return out;
+          }, nb::for_getter(nb::sig("def off_chain(self) -> list[dict[str, typing.Any]]")),
+          "The off-chain leaders (spec/CONVENTIONS.md §6.5), joints off the chain that move it only through their "
+          "followers, in the order of their joint variables: dicts of name, type (\"revolute\" or \"prismatic\") "
+          "and limits [lower, upper] (rad or m; -inf/inf where unlimited). Empty for most robots.")
       .def_prop_ro("mimics", [](const PyRobot& self) {
             nb::list out;
             for (const diffkin::JointInfo& info : self.robot.joint_info()) {
               if (!info.mimic) continue;
               nb::dict entry;
               entry["joint"] = info.name;
-              entry["leader"] = self.robot.joint_info()[info.mimic->leader].name;
+              entry["leader"] = self.robot.leader_name(*info.mimic);
               entry["multiplier"] = info.mimic->multiplier;
               entry["offset"] = info.mimic->offset;
               out.append(entry);
             }
             return out;
           }, nb::for_getter(nb::sig("def mimics(self) -> list[dict[str, typing.Any]]")),
-          "The mimic joints: dicts of joint, leader, multiplier, offset (follower = multiplier * leader + offset).")
+          "The mimic joints (followers) of the chain: dicts of joint, leader (a chain joint or an off-chain leader), "
+          "multiplier, offset (follower = multiplier * leader + offset).")
       .def("fk", &fk, "q"_a.none(), nb::kw_only(), "out"_a = nb::none(),
            nb::sig("def fk(self, q: numpy.typing.ArrayLike, *, out: numpy.typing.NDArray[numpy.float64] | None = None) "
                    "-> numpy.typing.NDArray[numpy.float64]"),
@@ -523,7 +580,7 @@ NB_MODULE(_core, m) {
           doc::to_poe)
       .def("__repr__", [](const PyRobot& self) {
             std::string types;
-            for (int i = 0; i < self.robot.dof(); ++i) types += diffkin::to_string(self.robot.joint_type(i))[0];
+            for (int k = 0; k < self.robot.dof(); ++k) types += diffkin::to_string(self.robot.variable_type(k))[0];
             return "Robot(name=\"" + self.robot.name() + "\", dof=" + std::to_string(self.robot.dof()) + ", joints=" + types + ")";
           });
 

@@ -137,9 +137,10 @@ inline nlohmann::json to_json(nb::handle obj, const std::string& path, int depth
         path + ": cannot be read as JSON: " + std::string(nb::str(nb::type_name(obj.type())).c_str()));
 }
 
-/// The model object of a DH robot given from Python (rows may be 4-number arrays).
+/// The model object of a DH robot given from Python (rows may be 4-number arrays), with its
+/// off-chain leaders unless off_chain is None.
 inline nlohmann::json dh_model(nb::handle joints, const std::string& convention, nb::handle base, nb::handle tool,
-                        const std::string& angle_unit, const std::string& name) {
+                        const std::string& angle_unit, const std::string& name, nb::handle off_chain) {
   nlohmann::json rows = to_json(joints, "dh.joints");
   if (rows.is_array()) {
     for (auto& row : rows) {
@@ -149,15 +150,20 @@ inline nlohmann::json dh_model(nb::handle joints, const std::string& convention,
     }
   }
   nlohmann::json model = {{"dh", {{"convention", convention}, {"joints", rows}}}, {"angle_unit", angle_unit}};
+  if (!off_chain.is_none()) model["dh"]["off_chain"] = to_json(off_chain, "dh.off_chain");
   if (!name.empty()) model["name"] = name;
   if (!base.is_none()) model["base"] = to_json(base, "base");
   if (!tool.is_none()) model["tool"] = to_json(tool, "tool");
   return model;
 }
 
+/// The model object of a PoE robot given from Python, with the names, limits and mimics of
+/// its joints and its off-chain leaders unless joints or off_chain is None.
 inline nlohmann::json poe_model(nb::handle screws, nb::handle M, const std::string& form, nb::handle base,
-                         nb::handle tool, const std::string& name) {
+                         nb::handle tool, const std::string& name, nb::handle joints, nb::handle off_chain) {
   nlohmann::json model = {{"poe", {{"form", form}, {"screws", to_json(screws, "poe.screws")}, {"M", to_json(M, "poe.M")}}}};
+  if (!joints.is_none()) model["poe"]["joints"] = to_json(joints, "poe.joints");
+  if (!off_chain.is_none()) model["poe"]["off_chain"] = to_json(off_chain, "poe.off_chain");
   if (!name.empty()) model["name"] = name;
   if (!base.is_none()) model["base"] = to_json(base, "base");
   if (!tool.is_none()) model["tool"] = to_json(tool, "tool");

@@ -70,20 +70,26 @@ inline diffkin::Robot robot_from_description(const nlohmann::json& d) {
   throw diffkin::Error(diffkin::errc::wrong_type, "Robot.__setstate__: not the state of a diffkin robot");
 }
 
-/// Whether two robots are the same model: the same name, the same joints (types, pitches,
-/// names, limits, mimics), the same base and tool, and the same chain, compared exactly at
-/// home: every joint frame, every link frame and the end effector.
+/// Whether two robots are the same model: the same name, the same chain joints (types,
+/// pitches, names, limits, mimics), the same off-chain leaders (names, types, limits), the
+/// same base and tool, and the same chain, compared exactly at home: every joint frame,
+/// every link frame and the end effector.
 inline bool robot_equal(const diffkin::Robot& a, const diffkin::Robot& b) {
   if (a.name() != b.name() || a.chain_size() != b.chain_size() || a.dof() != b.dof() || a.base() != b.base() ||
-      a.tool() != b.tool()) {
+      a.tool() != b.tool() || a.off_chain().size() != b.off_chain().size()) {
     return false;
+  }
+  for (std::size_t j = 0; j < a.off_chain().size(); ++j) {
+    const diffkin::OffChainJoint &x = a.off_chain()[j], &y = b.off_chain()[j];
+    if (x.name != y.name || x.type != y.type || x.lower != y.lower || x.upper != y.upper) return false;
   }
   for (int i = 0; i < a.chain_size(); ++i) {
     const diffkin::JointInfo &x = a.joint_info()[i], &y = b.joint_info()[i];
     const bool same_mimic = x.mimic.has_value() == y.mimic.has_value() &&
                             (!x.mimic || (x.mimic->leader == y.mimic->leader && x.mimic->multiplier == y.mimic->multiplier &&
                                           x.mimic->offset == y.mimic->offset));
-    if (a.joint_type(i) != b.joint_type(i) || a.pitch(i) != b.pitch(i) || x.name != y.name || x.lower != y.lower ||
+    if (a.chain_joint_type(i) != b.chain_joint_type(i) || a.chain_joint_pitch(i) != b.chain_joint_pitch(i) ||
+        x.name != y.name || x.lower != y.lower ||
         x.upper != y.upper || !same_mimic) {
       return false;
     }

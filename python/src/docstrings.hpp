@@ -27,17 +27,24 @@ inline constexpr const char* from_dh = R"(A robot from Denavit-Hartenberg parame
 
 Args:
     joints: a sequence of dicts ``{"type": "revolute" | "prismatic", "a", "alpha", "d",
-        "theta"}``, or an (n, 4) array of rows ``(a, alpha, d, theta)`` of revolute joints.
+        "theta"}`` (with optional ``"name"``, ``"limits"`` and ``"mimic"``, as in a model
+        file, spec/CONVENTIONS.md §8), or an (n, 4) array of rows ``(a, alpha, d, theta)``
+        of revolute joints.
     convention: ``"standard"`` (A = Rz Tz Tx Rx) or ``"modified"`` (Craig, A = Rx Tx Rz Tz);
         spec/CONVENTIONS.md §6.2.
     base, tool: optional 4x4 rigid transforms; T = base A_1 ... A_n tool.
-    angle_unit: ``"rad"`` or ``"deg"`` for alpha and theta (q is always in radians).
+    angle_unit: ``"rad"`` or ``"deg"`` for alpha and theta, and the limits and mimic
+        offsets of revolute joints (q is always in radians).
     name: the robot's name.
+    off_chain: the off-chain leaders (spec/CONVENTIONS.md §6.5), dicts ``{"name", "type":
+        "revolute" | "prismatic", "limits"}`` (limits optional) that a joint's
+        ``"mimic": {"joint": name}`` may name; each becomes a joint variable.
 
 Raises:
     DiffkinError: with the field path, e.g. ``dh.joints[2].alpha``, and a code of
         spec/CONVENTIONS.md §9 (non_finite, unknown_joint_type, unknown_convention,
-        not_rigid, missing_field, wrong_type, empty_chain).)";
+        not_rigid, missing_field, wrong_type, empty_chain, duplicate_name, bad_limits,
+        bad_mimic).)";
 
 inline constexpr const char* from_poe = R"(A robot from product-of-exponentials screws.
 
@@ -48,10 +55,15 @@ Args:
     form: ``"space"`` (T = e^[S1]q1 ... e^[Sn]qn M) or ``"body"`` (T = M e^[B1]q1 ... e^[Bn]qn).
     base, tool: optional 4x4 rigid transforms; T = base T_poe tool.
     name: the robot's name.
+    joints: one dict per screw with optional ``"name"``, ``"limits"`` and ``"mimic"``
+        (``poe.joints`` of a model file, spec/CONVENTIONS.md §8), in radians and metres.
+    off_chain: the off-chain leaders (spec/CONVENTIONS.md §6.5), dicts ``{"name", "type":
+        "revolute" | "prismatic", "limits"}`` (limits optional) that a mimic may name.
 
 Raises:
     DiffkinError: bad_screw_axis, bad_prismatic_axis, not_rigid, non_finite, wrong_shape,
-        unknown_form, naming the screw, e.g. ``poe.screws[1]``.)";
+        unknown_form, naming the screw, e.g. ``poe.screws[1]``; duplicate_name, bad_limits,
+        bad_mimic, unknown_joint_type for the joints and off-chain leaders.)";
 
 inline constexpr const char* fk = R"(The end-effector pose T_w_e(q).
 

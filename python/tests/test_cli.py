@@ -106,6 +106,21 @@ def test_degrees_leave_prismatic_joints_in_metres() -> None:
     np.testing.assert_allclose(record["q"], expected, atol=1e-15)
 
 
+def test_degrees_follow_the_variables_not_the_chain_joints(tmp_path: pathlib.Path) -> None:
+    # Chain joints turn, coupled (a follower), slide, wrist; q = (turn, slide, wrist): the
+    # second entry of q is the prismatic slide although chain joint 2 is revolute.
+    groups = json.loads((MODELS.parent / "spec" / "vectors" / "joints.json").read_text())["groups"]
+    model = next(g["model"] for g in groups if g["model"].get("name") == "DH modified with a follower before a prismatic joint")
+    path = tmp_path / "follower.json"
+    path.write_text(json.dumps(model))
+    in_degrees = strict_json(succeeds("fk", str(path), "--q", "30,0.5,20", "--deg", "--format", "json"))
+    q = [float(np.deg2rad(30.0)), 0.5, float(np.deg2rad(20.0))]
+    in_radians = strict_json(succeeds("fk", str(path), "--q", ",".join(map(repr, q)), "--format", "json"))
+    np.testing.assert_allclose(in_degrees["q"], q, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(in_degrees["T"], in_radians["T"], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(in_radians["T"], dk.load(path).fk(q), rtol=0, atol=1e-15)
+
+
 @pytest.mark.parametrize("frame", ["space", "body", "hybrid"])
 @pytest.mark.parametrize("order", ["wv", "vw"])
 def test_jacobian_json_is_the_library_call(frame: str, order: str) -> None:

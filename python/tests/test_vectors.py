@@ -31,6 +31,22 @@ def test_vector_files_are_present() -> None:
         assert flags <= set(data["notes"]), f"{path.name}: flags without a note: {flags - set(data['notes'])}"
 
 
+def test_the_groups_include_off_chain_leaders_and_moved_variables() -> None:
+    # joints.json: the Panda's right finger and Tiago Pro's fingertip lead off the chain; they,
+    # the DH follower before a prismatic joint and the mimic arms have variables k whose chain
+    # joint is not k.
+    off_chain, moved = [], []
+    for path in FILES:
+        for group in json.loads(path.read_text())["groups"]:
+            robot = dk.load_model(group["model"], source=path.name, base_dir=SPEC / "vectors")
+            if robot.off_chain:
+                off_chain.append(robot.off_chain[0]["name"])
+            if robot.variable_names != robot.chain_joint_names[:robot.dof]:
+                moved.append(robot.name)
+    assert {"panda_finger_joint1", "gripper_left_finger_joint"} <= set(off_chain)
+    assert len(moved) >= 4
+
+
 @pytest.mark.usefixtures("each_simd_level")
 @pytest.mark.parametrize("model, case, tol", list(cases()))
 def test_case(model: dict, case: dict, tol: float) -> None:

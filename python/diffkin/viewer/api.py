@@ -147,7 +147,7 @@ def robot_info(key: str, robot: dk.Robot) -> dict[str, Any]:
     q = default_q(robot)
     ranges = dk.analysis.sampling_limits(robot)
     joints = [{"name": name, "type": kind, "pitch": pitch, "limits": _floats(limits), "range": _floats(span)}
-              for name, kind, pitch, limits, span in zip(robot.joint_names, robot.joint_types, robot.pitches,
+              for name, kind, pitch, limits, span in zip(robot.variable_names, robot.variable_types, robot.variable_pitches,
                                                          robot.limits, ranges)]
     return {"robot": key, "name": robot.name, "dof": robot.dof, "chain_size": robot.chain_size,
             "planar": plots.is_planar(robot), "joints": joints, "q": _floats(q),
@@ -181,8 +181,8 @@ def _screw_axes(robot: dk.Robot, q: NDArray[np.float64], J_space: NDArray[np.flo
     axes = []
     for i, (point, direction) in enumerate(plots.joint_axes(robot, q)):
         omega, v = J_space[dk.ANGULAR:dk.ANGULAR + 3, i], J_space[dk.LINEAR:dk.LINEAR + 3, i]
-        prismatic = robot.joint_types[i] == "prismatic"
-        axes.append({"joint": robot.joint_names[i], "type": robot.joint_types[i], "point": _floats(point),
+        prismatic = robot.variable_types[i] == "prismatic"
+        axes.append({"joint": robot.variable_names[i], "type": robot.variable_types[i], "point": _floats(point),
                      "direction": _floats(direction), "pitch": None if prismatic else float(omega @ v)})
     return axes
 
@@ -196,7 +196,7 @@ def reach(robot: dk.Robot) -> float:
     values does not change with the unit of length (docs/analysis.md)."""
     q = default_q(robot)
     ranges = dk.analysis.sampling_limits(robot)
-    for i, kind in enumerate(robot.joint_types):
+    for i, kind in enumerate(robot.variable_types):
         if kind == "prismatic":
             q[i] = max(ranges[i], key=abs)
     points = np.vstack([robot.frames(q)[:, :3, 3], robot.fk(q)[:3, 3]])
@@ -226,7 +226,7 @@ def _singularity(robot: dk.Robot, q: NDArray[np.float64], J_hybrid: NDArray[np.f
             "singular_values": _floats(s),
             "lost_directions": _floats(_reorder(np.asarray(report.lost_directions), order).T),
             "joint_motions": _floats(motions.T), "joints_involved": involved,
-            "joint_names_involved": [robot.joint_names[j] for j in involved]}
+            "joint_names_involved": [robot.variable_names[j] for j in involved]}
 
 
 def state(key: str, robot: dk.Robot, q: NDArray[np.float64], order: str = "wv") -> dict[str, Any]:
