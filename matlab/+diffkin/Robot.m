@@ -33,16 +33,37 @@ classdef Robot
     %   (built by scripts/setup octave); 'm' in this package's M code. Both give the same
     %   values to 1e-12; a robot takes 'compiled' when the file is on the path.
 
+    % A robot numbers its joints in two index spaces (spec/CONVENTIONS.md section 6.5): the
+    % chain joints i = 1 .. ChainSize, the moving joints from base to tip, followers (mimic
+    % joints) included, which index frames, screws, links and the Chain* properties; and the
+    % joint variables k = 1 .. Dof, the entries of q and the columns of every Jacobian, which
+    % index the Variable* properties and Limits. The variables are the chain's independent
+    % joints and its off-chain leaders (OffChain), in chain order, each off-chain leader at the
+    % place of its first follower.
     properties (SetAccess = private)
         Name = ''        % the robot's name ('' when none was given)
-        Dof = 0          % independent joints: the length of q, the columns of a Jacobian
+        Dof = 0          % joint variables: the length of q, the columns of a Jacobian
         ChainSize = 0    % chain joints, followers (mimic joints) included
-        JointNames = {}  % 1-by-Dof names of the entries of q
-        Limits = []      % Dof-by-2 [lower, upper] of each entry of q (rad or m), +-Inf when none
+        VariableNames = {}     % 1-by-Dof names of the joint variables (the entries of q)
+        VariableTypes = {}     % 1-by-Dof: 'revolute', 'prismatic' or 'screw', per joint variable
+        VariablePitches = []   % 1-by-Dof pitch (m/rad), 0 unless 'screw' (0 off the chain)
+        % 1-by-Dof chain index i of each joint variable k, 0 for an off-chain leader
+        VariableChainIndex = []
+        Limits = []      % Dof-by-2 [lower, upper] of each joint variable (rad or m), +-Inf when none
+        ChainJointNames = {}   % 1-by-ChainSize names of the chain joints, followers included
+        ChainJointTypes = {}   % 1-by-ChainSize: 'revolute', 'prismatic' or 'screw', per chain joint
+        ChainJointPitches = [] % 1-by-ChainSize pitch (m/rad), 0 unless 'screw'
+        HasFollowers = false   % whether some chain joint follows another joint (a mimic joint)
+        % 1-by-M struct array of the off-chain leaders (spec/CONVENTIONS.md section 6.5),
+        % joints off the chain that move it only through their followers, each a joint
+        % variable: name, type ('revolute' or 'prismatic') and limits ([lower, upper], rad or
+        % m), in the order of their joint variables. Empty for most robots.
+        OffChain = struct('name', cell(1, 0), 'type', '', 'limits', [])
+        JointNames = {}  % VariableNames under its former name: 1-by-Dof names of the entries of q
+        JointTypes = {}  % VariableTypes under its former name: 1-by-Dof types of the entries of q
+        Pitches = []     % VariablePitches under its former name: 1-by-Dof
         Base = eye(4)    % T_w_base
         Tool = eye(4)    % the end effector in the last frame of the description
-        JointTypes = {}  % 1-by-ChainSize: 'revolute', 'prismatic' or 'screw'
-        Pitches = []     % 1-by-ChainSize pitch (m/rad), 0 unless 'screw'
         % 1-by-(ChainSize + 1) names of the base and the links, one per pose of frames(q):
         % LinkNames{i + 1} names link i (spec/CONVENTIONS.md section 6.7). URDF: the base link
         % and the child link of each moving joint; DH and PoE: 'base', 'link1', 'link2', ...
@@ -59,7 +80,7 @@ classdef Robot
         % What fk and jacobian read, in one property, since each property read costs
         % microseconds in Octave (docs/performance.md): id, the robot's number in
         % diffkin_mex (0 on the M path), chain (diffkin.internal.chainOf(Spec)) and names
-        % (JointNames, for messages).
+        % (VariableNames, for messages).
         Hot = struct('id', 0, 'chain', [], 'names', {{}})
         Keeper = []      % the diffkin.internal.CompiledRobot that keeps Hot.id registered
     end
@@ -68,20 +89,47 @@ classdef Robot
 
         function obj = Robot(spec, backend)
             obj.Spec = spec;
-            chain = diffkin.internal.chainOf(spec);
-            independent = [spec.joints.leader] == 0;
+            [chain, variables] = diffkin.internal.chainOf(spec);
+            n = numel(spec.types);
             obj.Name = spec.name;
             obj.Dof = chain.dof;
-            obj.ChainSize = numel(spec.types);
-            obj.JointNames = {spec.joints(independent).name};
-            obj.Limits = [[spec.joints(independent).lower]', [spec.joints(independent).upper]'];
+            obj.ChainSize = n;
+            obj.ChainJointNames = {spec.joints.name};
+            obj.ChainJointTypes = spec.types;
+            obj.ChainJointPitches = spec.pitch;
+            obj.HasFollowers = chain.mimic;
+            off = spec.offChain;
+            obj.OffChain = struct('name', cell(1, numel(off)), 'type', '', 'limits', []);
+            for j = 1:numel(off)
+                obj.OffChain(j) = struct('name', off(j).name, 'type', off(j).type, ...
+                                         'limits', [off(j).lower, off(j).upper]);
+            end
+            % Per joint variable: from its chain joint, or from its off-chain leader.
+            onChain = variables <= n;
+            chainIndex = variables .* onChain;
+            names = cell(1, chain.dof);
+            names(onChain) = obj.ChainJointNames(variables(onChain));
+            names(~onChain) = {off(variables(~onChain) - n).name};
+            types = cell(1, chain.dof);
+            types(onChain) = spec.types(variables(onChain));
+            types(~onChain) = {off(variables(~onChain) - n).type};
+            pitches = zeros(1, chain.dof);
+            pitches(onChain) = spec.pitch(variables(onChain));
+            lower = [[spec.joints.lower], [off.lower]];
+            upper = [[spec.joints.upper], [off.upper]];
+            obj.VariableNames = names;
+            obj.VariableTypes = types;
+            obj.VariablePitches = pitches;
+            obj.VariableChainIndex = chainIndex;
+            obj.Limits = [lower(variables)', upper(variables)'];
+            obj.JointNames = names;
+            obj.JointTypes = types;
+            obj.Pitches = pitches;
             obj.Base = spec.base;
             obj.Tool = spec.tool;
-            obj.JointTypes = spec.types;
-            obj.Pitches = spec.pitch;
             obj.LinkNames = spec.linkNames;
             obj.NamedFrames = spec.namedFrames;
-            obj.Hot = struct('id', 0, 'chain', chain, 'names', {obj.JointNames});
+            obj.Hot = struct('id', 0, 'chain', chain, 'names', {names});
             obj = obj.withBackend(backend);
         end
 
@@ -172,7 +220,7 @@ classdef Robot
             %   included. One configuration: q is a vector of Dof values.
             %
             %   Errors: diffkin:wrong_type, diffkin:q_shape, diffkin:non_finite.
-            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+            [q, isBatch] = diffkin.internal.checkQ(q, obj.Dof, obj.VariableNames);
             if isBatch && size(q, 1) ~= 1
                 diffkin.internal.raise('q_shape', sprintf(['frames: expected one configuration ', ...
                                                            '(%d joint values), got %d'], obj.Dof, size(q, 1)));
@@ -279,8 +327,8 @@ classdef Robot
             base_inv = diffkin.internal.rigidInverse(obj.Base);
             S = zeros(obj.ChainSize, 6);
             for i = 1:obj.ChainSize
-                local = [0; 0; 1; 0; 0; obj.Pitches(i)];
-                if strcmp(obj.JointTypes{i}, 'prismatic')
+                local = [0; 0; 1; 0; 0; obj.ChainJointPitches(i)];
+                if strcmp(obj.ChainJointTypes{i}, 'prismatic')
                     local = [0; 0; 0; 0; 0; 1];
                 end
                 S(i, :) = (diffkin.internal.adjoint(base_inv * W(:, :, i)) * local)';
@@ -300,8 +348,8 @@ classdef Robot
 
         function robot = toPoe(obj, form)
             % TOPOE  The same robot as PoE screws in form 'space' (default) or 'body', with
-            %   the same base, tool, names, limits, mimics and name: equal fk and Jacobians;
-            %   its frames are joint frames.
+            %   the same base, tool, names, limits, mimics, off-chain leaders and name: equal
+            %   fk and Jacobians; its frames are joint frames.
             if nargin < 2
                 form = 'space';
             end
@@ -311,6 +359,7 @@ classdef Robot
             spec = diffkin.internal.compilePoe(obj.screws(form), obj.home(), form, obj.Base, ...
                                                obj.Tool, labels);
             spec.joints = obj.Spec.joints;
+            spec.offChain = obj.Spec.offChain;
             spec.name = obj.Name;
             robot = diffkin.Robot(spec, obj.Backend);
         end
@@ -333,24 +382,35 @@ classdef Robot
             robot = diffkin.Robot(diffkin.internal.specWithBaseTool(obj.Spec, base, tool), obj.Backend);
         end
 
-        function robot = withJointInfo(obj, info)
+        function robot = withJointInfo(obj, info, offChain)
             % WITHJOINTINFO  The same robot with names, limits and mimics of its chain joints.
             %
-            %   info: a struct array of ChainSize entries with any of the fields name
-            %   (default joint<i>), limits ([lower, upper], rad or m) and mimic (a struct with
-            %   joint, the leader's name or chain index, and optional multiplier (1) and
-            %   offset (0)): a follower's value is multiplier * q_leader + offset and it
-            %   leaves q (spec/CONVENTIONS.md section 6.5).
+            %   robot.withJointInfo(info): info is a struct array of ChainSize entries, one per
+            %   chain joint, with any of the fields name (default joint<i>), limits ([lower,
+            %   upper], rad or m) and mimic (a struct with joint, the leader's name or chain
+            %   index, and optional multiplier (1) and offset (0)): a follower's value is
+            %   multiplier * q_leader + offset and it leaves q (spec/CONVENTIONS.md section
+            %   6.5).
+            %   robot.withJointInfo(info, offChain): also off-chain leaders, a struct array
+            %   with the fields name, type ('revolute' or 'prismatic') and optionally limits;
+            %   a mimic's joint may name one (or give ChainSize + j for offChain(j)). Each
+            %   becomes a joint variable at the place of its first follower (OffChain).
             %
-            %   Errors: diffkin:wrong_shape, diffkin:wrong_type, diffkin:duplicate_name,
-            %   diffkin:bad_limits, diffkin:bad_mimic, diffkin:non_finite.
+            %   Errors: diffkin:wrong_shape, diffkin:wrong_type, diffkin:missing_field,
+            %   diffkin:duplicate_name, diffkin:unknown_joint_type, diffkin:bad_limits,
+            %   diffkin:bad_mimic (an off-chain leader that leads no chain joint included),
+            %   diffkin:non_finite.
+            if nargin < 3
+                offChain = struct('name', cell(1, 0), 'type', '');
+            end
             spec = obj.Spec;
             defaults = diffkin.internal.newSpec(spec.F, spec.L, spec.types, spec.pitch, ...
                                                 spec.base, spec.tool);
             spec.joints = defaults.joints;
-            [entries, labels] = diffkin.Robot.jointEntries(info, obj.ChainSize, 'withJointInfo');
-            robot = diffkin.Robot(diffkin.internal.applyJointInfo(spec, entries, labels, 'withJointInfo: '), ...
-                                  obj.Backend);
+            [entries, labels] = diffkin.internal.jointEntries(info, obj.ChainSize, 'withJointInfo');
+            [leaders, offLabels] = diffkin.internal.offChainEntries(offChain, 'withJointInfo');
+            robot = diffkin.Robot(diffkin.internal.applyJointInfo(spec, entries, [labels, offLabels], ...
+                                                                  'withJointInfo: ', leaders), obj.Backend);
         end
 
         function robot = withName(obj, name)
@@ -437,16 +497,18 @@ classdef Robot
         end
 
         function info = jointInfo(obj)
-            % JOINTINFO  Every chain joint, followers included: a 1-by-ChainSize struct array
-            %   with name, type, pitch, limits ([lower, upper]), leader (the leader's name,
-            %   '' for an independent joint), multiplier and offset.
+            % JOINTINFO  Every chain joint, followers included: a 1-by-ChainSize struct array,
+            %   indexed by chain joint, with name, type, pitch, limits ([lower, upper]), leader
+            %   (the leader's name, a chain joint's or an off-chain leader's (OffChain), '' for
+            %   an independent joint), multiplier and offset.
             joints = obj.Spec.joints;
-            info = struct('name', {joints.name}, 'type', obj.JointTypes, ...
-                          'pitch', num2cell(obj.Pitches), ...
+            info = struct('name', {joints.name}, 'type', obj.ChainJointTypes, ...
+                          'pitch', num2cell(obj.ChainJointPitches), ...
                           'limits', num2cell([[joints.lower]', [joints.upper]'], 2)', ...
                           'leader', '', 'multiplier', {joints.multiplier}, 'offset', {joints.offset});
+            leaders = [obj.ChainJointNames, {obj.OffChain.name}];  % by leader index
             for i = find([joints.leader] > 0)
-                info(i).leader = joints(joints(i).leader).name;
+                info(i).leader = leaders{joints(i).leader};
             end
         end
 
@@ -464,11 +526,15 @@ classdef Robot
             if isempty(name)
                 name = '(unnamed)';
             end
-            fprintf('  diffkin.Robot %s: %d joints (%d in the chain), backend ''%s''\n', name, ...
-                    obj.Dof, obj.ChainSize, obj.Backend);
+            fprintf('  diffkin.Robot %s: %d joint variables (%d joints in the chain), backend ''%s''\n', ...
+                    name, obj.Dof, obj.ChainSize, obj.Backend);
             for k = 1:obj.Dof
-                fprintf('    q(%d)  %-24s [%g, %g]\n', k, obj.JointNames{k}, obj.Limits(k, 1), ...
-                        obj.Limits(k, 2));
+                where = '';
+                if obj.VariableChainIndex(k) == 0
+                    where = '  (off the chain)';
+                end
+                fprintf('    q(%d)  %-24s [%g, %g]%s\n', k, obj.VariableNames{k}, obj.Limits(k, 1), ...
+                        obj.Limits(k, 2), where);
             end
         end
 
@@ -569,14 +635,19 @@ classdef Robot
         end
 
         function chain = mexChain(obj)
-            % The chain as diffkin_mex's register takes it.
+            % The chain as diffkin_mex's register takes it: per chain joint, its kind, pitch,
+            % name and mimic (leader index: chain joint, or ChainSize + j for off-chain leader
+            % j); per off-chain leader, its name and kind (0 revolute, 1 prismatic).
             spec = obj.Spec;
             kind = zeros(1, numel(spec.types));
             kind(strcmp(spec.types, 'prismatic')) = 1;
             kind(strcmp(spec.types, 'screw')) = 2;
+            offKind = double(strcmp({spec.offChain.type}, 'prismatic'));
             chain = struct('F', spec.F, 'L', spec.L, 'kind', kind, 'pitch', spec.pitch, ...
                            'leader', [spec.joints.leader], ...
-                           'multiplier', [spec.joints.multiplier], 'offset', [spec.joints.offset]);
+                           'multiplier', [spec.joints.multiplier], 'offset', [spec.joints.offset], ...
+                           'names', {{spec.joints.name}}, 'off_chain_names', {{spec.offChain.name}}, ...
+                           'off_chain_kind', offKind);
         end
 
         function varargout = retry(obj, err, operation, q, varargin)
@@ -594,7 +665,7 @@ classdef Robot
             if strcmp(err.identifier, 'diffkin:unregistered')
                 diffkin.internal.callMex('register', obj.mexChain(), obj.Hot.id);
             elseif isnumeric(q) && (~isa(q, 'double') || issparse(q)) && isreal(q)
-                q = diffkin.internal.checkQ(q, obj.Dof, obj.JointNames);
+                q = diffkin.internal.checkQ(q, obj.Dof, obj.VariableNames);
             elseif isequal(args, varargin)
                 diffkin.internal.rethrowMex(err);
             end
@@ -660,7 +731,7 @@ classdef Robot
             spec = diffkin.internal.compileDh(table(:, 1)', table(:, 2)', table(:, 3)', ...
                                               table(:, 4)', prismatic, convention, base, tool);
             if ~isempty(info)
-                [entries, labels] = diffkin.Robot.jointEntries(info, n, 'fromDh');
+                [entries, labels] = diffkin.internal.jointEntries(info, n, 'fromDh');
                 spec = diffkin.internal.applyJointInfo(spec, entries, labels, 'fromDh: ');
             end
             spec.name = diffkin.internal.textArg(options.Name, 'fromDh: Name');
@@ -888,55 +959,6 @@ classdef Robot
             end
             types = {rows.type};
             info = rows;
-        end
-
-        function [entries, labels] = jointEntries(info, n, where)
-            % Joint information given as a struct array, as diffkin.internal.applyJointInfo takes it.
-            if ~isstruct(info) || numel(info) ~= n
-                diffkin.internal.raise('wrong_shape', sprintf('%s: expected a struct array of %d joints, got %s', ...
-                                                              where, n, diffkin.internal.describe(info)));
-            end
-            labels = arrayfun(@(k) sprintf('joint %d', k), 1:n, 'UniformOutput', false);
-            entries = struct('name', cell(1, n), 'limits', [], 'mimic', []);
-            names = cell(1, n);
-            for i = 1:n
-                if isfield(info, 'name') && ~isempty(info(i).name)
-                    names{i} = diffkin.internal.textArg(info(i).name, sprintf('%s: joint %d: name', where, i));
-                end
-                entries(i).name = names{i};
-                if isfield(info, 'limits') && ~isempty(info(i).limits)
-                    entries(i).limits = diffkin.internal.checkMatrix(reshape(info(i).limits, 1, []), ...
-                                                                     [1, 2], sprintf('%s: joint %d: limits', where, i));
-                end
-            end
-            if ~isfield(info, 'mimic')
-                return
-            end
-            for i = 1:n
-                mimic = info(i).mimic;
-                if isempty(mimic)
-                    continue
-                end
-                at = sprintf('%s: joint %d: mimic', where, i);
-                if ~isstruct(mimic) || ~isfield(mimic, 'joint')
-                    diffkin.internal.raise('missing_field', sprintf('%s: expected a struct with a field "joint"', at));
-                end
-                leader = mimic.joint;
-                if ischar(leader) || isa(leader, 'string')
-                    leader = find(strcmp(names, char(leader)), 1);
-                    if isempty(leader)
-                        message = sprintf('%s: no joint is named "%s"', at, char(mimic.joint));
-                        diffkin.internal.raise('bad_mimic', message);
-                    end
-                end
-                entry = struct('joint', leader, 'multiplier', 1, 'offset', 0);
-                for key = {'multiplier', 'offset'}
-                    if isfield(mimic, key{1})
-                        entry.(key{1}) = diffkin.internal.checkMatrix(mimic.(key{1}), [1, 1], [at, '.', key{1}]);
-                    end
-                end
-                entries(i).mimic = entry;
-            end
         end
 
     end

@@ -10,7 +10,7 @@
 //   [J, T] = diffkin_mex('jacobian', id, q, frame, order [, keeper])
 //                                                  (keeper, ignored: what keeps id registered
 //                                                  in the handles of robot.jacobianFunction)
-//   chain = diffkin_mex('urdf', text, base, tip, source)   with link_names and named_frames
+//   chain = diffkin_mex('urdf', text, base, tip, source)   with link_names, named_frames, off_chain
 //   n = diffkin_mex('count')                       how many robots it holds (for the tests)
 //
 // Errors are MATLAB errors 'diffkin:<code>' with the codes of section 9; an id that this
@@ -34,8 +34,8 @@
 
 namespace {
 
-/// A registered robot, its workspace (the interpreter calls in one thread) and the joint
-/// names for messages.
+/// A registered robot, its workspace (the interpreter calls in one thread) and the names of
+/// its joint variables (the entries of q) for messages.
 struct Entry {
   std::unique_ptr<diffkin::Robot> robot;
   std::unique_ptr<diffkin::Workspace> ws;
@@ -95,6 +95,27 @@ const mxArray* member(const mxArray* s, const char* name, std::size_t count) {
   return f;
 }
 
+/// A cell array of count texts in the struct s.
+std::vector<std::string> texts(const mxArray* s, const char* name, std::size_t count) {
+  const mxArray* f = mxIsStruct(s) ? mxGetField(s, 0, name) : nullptr;
+  if (!f || !mxIsCell(f) || mxGetNumberOfElements(f) != count) {
+    fail("wrong_shape", std::string("chain.") + name + ": expected " + std::to_string(count) + " texts");
+  }
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < count; ++k) {
+    const mxArray* item = mxGetCell(f, k);
+    if (!item) fail("wrong_type", std::string("chain.") + name + ": expected texts");
+    out.push_back(text(item, name));
+  }
+  return out;
+}
+
+/// The number of entries of a field of the struct s (0 when it is missing).
+std::size_t count_of(const mxArray* s, const char* name) {
+  const mxArray* f = mxIsStruct(s) ? mxGetField(s, 0, name) : nullptr;
+  return f ? mxGetNumberOfElements(f) : 0;
+}
+
 Eigen::Isometry3d pose(const double* column_major) {
   Eigen::Isometry3d T;
   T.matrix() = Eigen::Map<const Eigen::Matrix4d>(column_major);
@@ -113,8 +134,11 @@ Entry& entry(const mxArray* a) {
   return it->second;
 }
 
-/// A robot from diffkin.Robot's mexChain: F (4x4x(n+1)), L (4x4xn), kind (0 revolute,
-/// 1 prismatic, 2 screw), pitch, leader (1-based, 0 for none), multiplier, offset.
+/// A robot from diffkin.Robot's mexChain: per chain joint (n), F (4x4x(n+1)), L (4x4xn),
+/// kind (0 revolute, 1 prismatic, 2 screw), pitch, names, leader (the 1-based leader index:
+/// chain joint 1..n, or n + j for off-chain leader j; 0 for none), multiplier, offset; per
+/// off-chain leader (m, spec/CONVENTIONS.md 6.5), off_chain_names and off_chain_kind (0
+/// revolute, 1 prismatic).
 std::uint64_t register_chain(const mxArray* chain, std::uint64_t wanted) {
   if (!mxIsStruct(chain)) fail("wrong_type", "chain: expected a struct");
   const mxArray* kind = mxGetField(chain, 0, "kind");
@@ -127,8 +151,17 @@ std::uint64_t register_chain(const mxArray* chain, std::uint64_t wanted) {
   const double* multiplier = mxGetPr(member(chain, "multiplier", n));
   const double* offset = mxGetPr(member(chain, "offset", n));
   const double* kinds = mxGetPr(kind);
+  const std::vector<std::string> names = texts(chain, "names", n);
+  const std::size_t m = count_of(chain, "off_chain_names");
+  const std::vector<std::string> off_names = texts(chain, "off_chain_names", m);
+  const double* off_kinds = m ? mxGetPr(member(chain, "off_chain_kind", m)) : nullptr;
   std::vector<diffkin::ChainJoint> joints(n);
   std::vector<diffkin::JointInfo> info(n);
+  std::vector<diffkin::OffChainJoint> off_chain(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    off_chain[j].name = off_names[j];
+    off_chain[j].type = off_kinds[j] == 1 ? diffkin::JointType::Prismatic : diffkin::JointType::Revolute;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     joints[i].F = pose(F + 16 * i);
     joints[i].L = pose(L + 16 * i);
@@ -136,14 +169,14 @@ std::uint64_t register_chain(const mxArray* chain, std::uint64_t wanted) {
                      : kinds[i] == 2 ? diffkin::JointType::Screw
                                      : diffkin::JointType::Revolute;
     joints[i].pitch = pitch[i];
+    info[i].name = names[i];
     if (leader[i] > 0) info[i].mimic = diffkin::Mimic{static_cast<int>(leader[i]) - 1, multiplier[i], offset[i]};
   }
   Entry e;
-  e.robot = std::make_unique<diffkin::Robot>(diffkin::Robot::from_chain(joints, pose(F + 16 * n)).with_joint_info(info));
+  e.robot = std::make_unique<diffkin::Robot>(
+      diffkin::Robot::from_chain(joints, pose(F + 16 * n)).with_joint_info(info, off_chain));
   e.ws = std::make_unique<diffkin::Workspace>(*e.robot);
-  for (const diffkin::JointInfo& j : e.robot->joint_info()) {
-    if (!j.mimic) e.names.push_back(j.name);
-  }
+  for (int k = 0; k < e.robot->dof(); ++k) e.names.push_back(e.robot->variable_name(k));
   static std::mt19937_64 random{std::random_device{}()};
   std::uint64_t id = wanted;
   while (id == 0 || (wanted == 0 && registry().count(id))) id = (random() >> 11) + 1;  // exact in a double
@@ -315,10 +348,25 @@ mxArray* named_frames(const std::vector<diffkin::NamedFrame>& frames) {
   return out;
 }
 
+/// The off-chain leaders of a robot as a 1-by-M struct array: name, type ('revolute' or
+/// 'prismatic'), lower and upper, as diffkin.internal.newSpec's offChain holds them.
+mxArray* off_chain_out(const std::vector<diffkin::OffChainJoint>& leaders) {
+  const char* fields[] = {"name", "type", "lower", "upper"};
+  mxArray* out = mxCreateStructMatrix(1, leaders.size(), 4, fields);
+  for (std::size_t j = 0; j < leaders.size(); ++j) {
+    mxSetField(out, j, "name", mxCreateString(leaders[j].name.c_str()));
+    mxSetField(out, j, "type", mxCreateString(diffkin::to_string(leaders[j].type)));
+    mxSetField(out, j, "lower", mxCreateDoubleScalar(leaders[j].lower));
+    mxSetField(out, j, "upper", mxCreateDoubleScalar(leaders[j].upper));
+  }
+  return out;
+}
+
 /// The chain of a URDF between two links, for diffkin.internal.readUrdf: the fixed
 /// transforms F_i from the joint frames at home, the link offsets L_i from frames(q = 0),
-/// the joints' types, pitches, names, limits and mimics, the link names (chain_size + 1) and
-/// the named frames (spec/CONVENTIONS.md section 6.7).
+/// the chain joints' types, pitches, names, limits and mimics (leader: the 1-based leader
+/// index, chain joint 1..n or n + j for off-chain leader j), the off-chain leaders
+/// (spec/CONVENTIONS.md 6.5), the link names (chain_size + 1) and the named frames (6.7).
 void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   if (nrhs != 5) fail("wrong_shape", "urdf: expected (text, base, tip, source)");
   const diffkin::Robot robot = diffkin::urdf::from_urdf(text(prhs[1], "urdf text"), text(prhs[2], "base"),
@@ -342,16 +390,16 @@ void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
     const Eigen::Matrix4d F_i = Eigen::Map<Eigen::Matrix4d>(mxGetPr(F) + 16 * i);
     const double value = info[i].mimic ? info[i].mimic->offset : 0.0;
     Eigen::Matrix4d motion = Eigen::Matrix4d::Identity();
-    if (robot.joint_type(i) == diffkin::JointType::Prismatic) {
+    if (robot.chain_joint_type(i) == diffkin::JointType::Prismatic) {
       motion(2, 3) = value;
     } else {
       motion.topLeftCorner<2, 2>() << std::cos(value), -std::sin(value), std::sin(value), std::cos(value);
-      motion(2, 3) = robot.pitch(i) * value;
+      motion(2, 3) = robot.chain_joint_pitch(i) * value;
     }
     T_w_j = T_w_j * F_i * motion;
     Eigen::Map<Eigen::Matrix4d>(mxGetPr(L) + 16 * i) = diffkin::se3::inverse(T_w_j) * links[i + 1];
-    types.push_back(diffkin::to_string(robot.joint_type(i)));
-    pitch.push_back(robot.pitch(i));
+    types.push_back(diffkin::to_string(robot.chain_joint_type(i)));
+    pitch.push_back(robot.chain_joint_pitch(i));
     names.push_back(info[i].name);
     lower.push_back(info[i].lower);
     upper.push_back(info[i].upper);
@@ -359,9 +407,9 @@ void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
     multiplier.push_back(info[i].mimic ? info[i].mimic->multiplier : 1.0);
     offset.push_back(info[i].mimic ? info[i].mimic->offset : 0.0);
   }
-  const char* fields[] = {"F",      "L",          "types",  "pitch", "names",      "lower",       "upper",
-                          "leader", "multiplier", "offset", "name",  "link_names", "named_frames"};
-  plhs[0] = mxCreateStructMatrix(1, 1, 13, fields);
+  const char* fields[] = {"F",      "L",          "types",  "pitch", "names",      "lower",        "upper",
+                          "leader", "multiplier", "offset", "name",  "link_names", "named_frames", "off_chain"};
+  plhs[0] = mxCreateStructMatrix(1, 1, 14, fields);
   mxSetField(plhs[0], 0, "F", F);
   mxSetField(plhs[0], 0, "L", L);
   mxSetField(plhs[0], 0, "types", strings(types));
@@ -375,6 +423,7 @@ void urdf(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   mxSetField(plhs[0], 0, "name", mxCreateString(robot.name().c_str()));
   mxSetField(plhs[0], 0, "link_names", strings(robot.link_names()));
   mxSetField(plhs[0], 0, "named_frames", named_frames(robot.named_frames()));
+  mxSetField(plhs[0], 0, "off_chain", off_chain_out(robot.off_chain()));
   (void)nlhs;
 }
 

@@ -86,7 +86,7 @@ function checkPasses()
     end
     stanford = diffkin.Robot.load('stanford');
     steps = diffkin.analysis.defaultSteps(stanford);
-    expectTrue(isequal(steps == diffkin.analysis.PRISMATIC_STEP, strcmp(stanford.JointTypes, 'prismatic')), ...
+    expectTrue(isequal(steps == diffkin.analysis.PRISMATIC_STEP, strcmp(stanford.VariableTypes, 'prismatic')), ...
                'the prismatic joint takes the prismatic step');
 end
 

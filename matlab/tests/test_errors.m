@@ -3,8 +3,8 @@ function tests = test_errors
     %   invalid corpus of spec/vectors/invalid (every case of every file, URDF text included,
     %   and the odd inputs that must load as their "same_as" model), the generated 100 000-joint
     %   chain, and the public calls.
-    tests = {@invalidModels, @oddModelsLoad, @invalidUrdf, @longChain, @jointValues, @frameAndOrder, ...
-             @constructors, @jointInfo, @files, @helpers, @analysisInput};
+    tests = {@invalidModels, @oddModelsLoad, @invalidUrdf, @offChainMessages, @longChain, @jointValues, ...
+             @frameAndOrder, @constructors, @jointInfo, @files, @helpers, @analysisInput};
 end
 
 function invalidModels()
@@ -95,27 +95,58 @@ function text = inputText(c)
 end
 
 function invalidUrdf()
-    % The URDF texts of invalid/urdf.json, read between their base and tip links.
+    % The URDF texts of every corpus file (urdf.json, off_chain.json, ...), read between their
+    % base and tip links.
     requireCompiled();
-    cases = jsonGet(testData('spec/vectors/invalid/urdf.json'), 'cases');
-    count = 0;
+    files = corpusFiles();
+    count = struct();
+    for f = 1:numel(files)
+        cases = jsonGet(testData(['spec/vectors/invalid/', files{f}]), 'cases');
+        key = strrep(files{f}(1:end - 5), '-', '_');
+        count.(key) = 0;
+        for k = 1:numel(cases)
+            c = cases{k};
+            if ~jsonHas(c, 'urdf')
+                continue
+            end
+            links = {'', ''};
+            keys = {'base', 'tip'};
+            for j = 1:2
+                if jsonHas(c, keys{j})
+                    links{j} = jsonGet(c, keys{j});
+                end
+            end
+            expectError(@() diffkin.Robot.fromUrdf(jsonGet(c, 'urdf'), links{1}, links{2}, jsonGet(c, 'id')), ...
+                        ['diffkin:', jsonGet(c, 'expected_error')]);
+            count.(key) = count.(key) + 1;
+        end
+    end
+    expectTrue(count.urdf == 13, sprintf('expected 13 URDF cases in urdf.json, got %d', count.urdf));
+    expectTrue(count.off_chain == 3, sprintf('expected 3 URDF cases in off_chain.json, got %d', count.off_chain));
+end
+
+function offChainMessages()
+    % A URDF follower whose leader off the chain cannot lead: the message names both joints.
+    requireCompiled();
+    cases = jsonGet(testData('spec/vectors/invalid/off_chain.json'), 'cases');
     for k = 1:numel(cases)
         c = cases{k};
-        if ~jsonHas(c, 'urdf')
-            continue
+        if jsonHas(c, 'urdf')
+            expectError(@() diffkin.Robot.fromUrdf(jsonGet(c, 'urdf'), jsonGet(c, 'base'), jsonGet(c, 'tip'), ...
+                                                   jsonGet(c, 'id')), 'diffkin:bad_mimic', ...
+                        '"right_finger".*"left_finger"');
         end
-        links = {'', ''};
-        keys = {'base', 'tip'};
-        for j = 1:2
-            if jsonHas(c, keys{j})
-                links{j} = jsonGet(c, keys{j});
-            end
-        end
-        expectError(@() diffkin.Robot.fromUrdf(jsonGet(c, 'urdf'), links{1}, links{2}, jsonGet(c, 'id')), ...
-                    ['diffkin:', jsonGet(c, 'expected_error')]);
-        count = count + 1;
     end
-    expectTrue(count == 13, sprintf('expected 13 URDF cases, got %d', count));
+    % A model's off-chain leader that leads nothing, and one named like a chain joint.
+    idle = ['{"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0]], ', ...
+            '"M": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], ', ...
+            '"off_chain": [{"name": "finger", "type": "prismatic"}]}}'];
+    expectError(@() diffkin.Robot.fromJson(idle, 'arm.json'), 'diffkin:bad_mimic', ...
+                '^arm.json: poe.off_chain\[0\] \("finger"\): no chain joint follows it');
+    clash = ['{"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": 1, "alpha": 0, ', ...
+             '"d": 0, "theta": 0}], "off_chain": [{"name": "joint1", "type": "revolute"}]}}'];
+    expectError(@() diffkin.Robot.fromJson(clash, 'arm.json'), 'diffkin:duplicate_name', ...
+                'off_chain\[0\] \("joint1"\): the name is already used by dh.joints\[0\]');
 end
 
 function longChain()

@@ -1,8 +1,10 @@
 function tests = test_models
     % TEST_MODELS  Built-in models by name, model files in degrees, URDF chains and their link
-    %   frames, and mimic joints in model files and URDF.
+    %   frames, mimic joints in model files and URDF, and off-chain leaders with the two index
+    %   spaces (chain joints and joint variables, spec/CONVENTIONS.md section 6.5).
     tests = {@builtInModels, @degrees, @urdfFrames, @poeFramesAreJointFrames, @mimicInAModel, ...
-             @mimicInUrdf, @jointInfoApi, @dhStructRows, @names};
+             @mimicInUrdf, @jointInfoApi, @dhStructRows, @names, @followerBeforePrismatic, ...
+             @offChainInAModel, @offChainApi, @pandaRightFinger};
 end
 
 function builtInModels()
@@ -64,8 +66,8 @@ function poeFramesAreJointFrames()
     for i = 1:6
         z = poses(1:3, 3, i + 1);
         o = poses(1:3, 4, i + 1);
-        h = robot.Pitches(i);
-        if strcmp(robot.JointTypes{i}, 'prismatic')
+        h = robot.ChainJointPitches(i);
+        if strcmp(robot.ChainJointTypes{i}, 'prismatic')
             expectClose(J(:, i), [0; 0; 0; z], 1e-12, sprintf('prismatic joint %d', i));
         else
             expectClose(J(:, i), [z; cross(o, z) + h * z], 1e-12, sprintf('joint %d', i));
@@ -159,4 +161,172 @@ function names()
     urdf = diffkin.Robot.load(testPath('spec/vectors/urdf/ur5.urdf'), 'base_link', 'tool0');
     expectTrue(strcmp(urdf.Name, 'ur5'), 'a URDF keeps its robot name');
     expectTrue(strcmp(urdf.JointNames{3}, 'elbow_joint'), 'and its joint names');
+end
+
+function followerBeforePrismatic()
+    % The group of spec/vectors/joints.json whose chain joint 2 follows joint 1: the chain's
+    % types are R, R, P, R and those of q R, P, R, so that per-variable data never comes from
+    % the chain joint of the same index.
+    groups = jsonGet(testData('spec/vectors/joints.json'), 'groups');
+    names = cellfun(@(g) jsonGet(g, 'model', 'name'), groups, 'UniformOutput', false);
+    at = find(strcmp(names, 'DH modified with a follower before a prismatic joint'), 1);
+    expectTrue(~isempty(at), 'joints.json has the group of a follower before a prismatic joint');
+    robot = diffkin.Robot.fromModel(jsonGet(groups{at}, 'model'), 'joints.json');
+    expectTrue(robot.Dof == 3 && robot.ChainSize == 4 && robot.HasFollowers, 'three variables, four chain joints');
+    expectTrue(isequal(robot.VariableNames, {'turn', 'slide', 'wrist'}), 'the names of q');
+    expectTrue(isequal(robot.VariableTypes, {'revolute', 'prismatic', 'revolute'}), 'the types of q');
+    expectTrue(isequal(robot.JointTypes, robot.VariableTypes), 'JointTypes are the types of q');
+    expectTrue(isequal(robot.ChainJointTypes, {'revolute', 'revolute', 'prismatic', 'revolute'}), ...
+               'the types of the chain joints');
+    expectTrue(isequal(robot.ChainJointNames, {'turn', 'coupled', 'slide', 'wrist'}), 'the chain joints');
+    expectTrue(isequal(robot.VariableChainIndex, [1, 3, 4]), 'where each variable sits in the chain');
+    expectClose(robot.Limits, [-170 * pi / 180, 170 * pi / 180; 0, 0.8; -Inf, Inf], 1e-15, ...
+                'the limits of q: degrees converted for the turn, metres kept for the slide');
+    expectTrue(isempty(robot.OffChain), 'no off-chain leaders');
+    steps = diffkin.analysis.defaultSteps(robot);
+    expectTrue(isequal(steps == diffkin.analysis.PRISMATIC_STEP, [false, true, false]), ...
+               'the finite-difference steps of q: the slide, q(2), takes the prismatic one');
+    % The screws are indexed by chain joint: the same robot in PoE form has the same motion.
+    q = [0.4, 0.3, -0.7];
+    for form = {'space', 'body'}
+        poe = robot.toPoe(form{1});
+        expectClose(poe.fk(q), robot.fk(q), 1e-12, ['toPoe ', form{1}, ' fk']);
+        expectClose(poe.jacobian(q, 'body'), robot.jacobian(q, 'body'), 1e-12, ['toPoe ', form{1}, ' jacobian']);
+    end
+    S = robot.screws('space');
+    expectClose(norm(S(3, 1:3)), 0, 0, 'chain joint 3, the slide, has a prismatic screw');
+    expectClose(norm(S(2, 1:3)), 1, 1e-15, 'chain joint 2, the follower, a revolute one');
+end
+
+function [robot, plain, E, c] = offChainRobot()
+    % A modified-DH arm whose off-chain leaders grip (prismatic) and tilt (revolute, in
+    % degrees) lead chain joints: left and right follow grip, elbow follows tilt; off_chain
+    % lists tilt first, yet grip's variable comes first, at its first follower's place. plain
+    % is the same chain with every joint independent, E and c the map q_chain = E q + c of
+    % spec/CONVENTIONS.md section 6.5, written out from the model.
+    text = ['{"angle_unit": "deg", "dh": {"convention": "modified", "joints": [', ...
+            '{"type": "revolute", "a": 0, "alpha": 0, "d": 0.3, "theta": 0, "name": "turn"}, ', ...
+            '{"type": "prismatic", "a": 0.1, "alpha": 90, "d": 0.2, "theta": 0, "name": "left", ', ...
+            '"mimic": {"joint": "grip", "multiplier": 1, "offset": 0.01}}, ', ...
+            '{"type": "revolute", "a": 0.3, "alpha": -90, "d": 0, "theta": 20, "name": "elbow", ', ...
+            '"mimic": {"joint": "tilt", "multiplier": 2, "offset": 5}}, ', ...
+            '{"type": "prismatic", "a": 0.2, "alpha": 90, "d": 0.1, "theta": 30, "name": "right", ', ...
+            '"mimic": {"joint": "grip", "multiplier": -0.5}}, ', ...
+            '{"type": "revolute", "a": 0.1, "alpha": -90, "d": 0.05, "theta": 0, "name": "wrist"}], ', ...
+            '"off_chain": [{"name": "tilt", "type": "revolute", "limits": [-90, 45]}, ', ...
+            '{"name": "grip", "type": "prismatic", "limits": [0, 0.04]}]}}'];
+    robot = diffkin.Robot.fromJson(text, 'arm.json');
+    d = pi / 180;
+    plain = diffkin.Robot.fromDh([0, 0, 0.3, 0; 0.1, 90 * d, 0.2, 0; 0.3, -90 * d, 0, 20 * d; ...
+                                  0.2, 90 * d, 0.1, 30 * d; 0.1, -90 * d, 0.05, 0], 'Convention', 'modified', ...
+                                 'Types', {'revolute', 'prismatic', 'revolute', 'prismatic', 'revolute'});
+    E = [1, 0, 0, 0; 0, 1, 0, 0; 0, 0, 2, 0; 0, -0.5, 0, 0; 0, 0, 0, 1];  % q = (turn, grip, tilt, wrist)
+    c = [0; 0.01; 5 * d; 0; 0];
+end
+
+function offChainInAModel()
+    [robot, plain, E, c] = offChainRobot();
+    expectTrue(robot.Dof == 4 && robot.ChainSize == 5 && robot.HasFollowers, 'four variables, five chain joints');
+    expectTrue(isequal(robot.VariableNames, {'turn', 'grip', 'tilt', 'wrist'}), ...
+               'each off-chain leader at its first follower''s place');
+    expectTrue(isequal(robot.VariableTypes, {'revolute', 'prismatic', 'revolute', 'revolute'}), 'the types of q');
+    expectTrue(isequal(robot.VariableChainIndex, [1, 0, 0, 5]), 'off-chain leaders have no chain index');
+    expectTrue(isequal({robot.OffChain.name}, {'grip', 'tilt'}) && ...
+               isequal({robot.OffChain.type}, {'prismatic', 'revolute'}), 'OffChain in the order of q');
+    expectClose(robot.OffChain(2).limits, [-90, 45] * pi / 180, 1e-15, 'a revolute leader''s limits in rad');
+    expectClose(robot.Limits, [-Inf, Inf; 0, 0.04; [-90, 45] * pi / 180; -Inf, Inf], 1e-15, 'the limits of q');
+    info = robot.jointInfo();
+    expectTrue(isequal({info.leader}, {'', 'grip', 'tilt', 'grip', ''}), 'jointInfo names the leaders');
+    q = [0.3, 0.02, -0.4, 0.8];
+    full = (E * q' + c)';
+    for backend = testBackends()
+        r = robot.withBackend(backend{1});
+        expectClose(r.fk(q), plain.fk(full), 1e-12, [backend{1}, ' fk']);
+        for frame = {'space', 'body', 'hybrid'}
+            expectClose(r.jacobian(q, frame{1}), plain.jacobian(full, frame{1}) * E, 1e-12, ...
+                        [backend{1}, ' ', frame{1}, ': J = J_chain E']);
+        end
+        Q = [q; 0.5 * q; -q];
+        expected = zeros(6, 4, 3);
+        for k = 1:3
+            expected(:, :, k) = plain.jacobian((E * Q(k, :)' + c)', 'hybrid') * E;
+        end
+        expectClose(r.jacobian(Q, 'hybrid'), expected, 1e-12, [backend{1}, ' batch']);
+    end
+    expectClose(robot.frames(q), plain.frames(full), 1e-12, 'frames of the chain joints');
+    J = robot.jacobians(q, 'body');
+    J_plain = plain.jacobians(full, 'body');
+    for f = 1:5
+        expectClose(J(:, :, f), J_plain(:, :, f) * E, 1e-12, sprintf('jacobians: link %d', f));
+    end
+    expectClose(J(:, 2, 1), zeros(6, 1), 0, 'grip''s column is zero before its first follower');
+    report = diffkin.analysis.check(robot, q);
+    expectTrue(report.passed, report.text);
+    for form = {'space', 'body'}
+        poe = robot.toPoe(form{1});
+        expectTrue(isequal(poe.OffChain, robot.OffChain), ['toPoe ', form{1}, ' keeps the off-chain leaders']);
+        expectClose(poe.jacobian(q, 'space'), robot.jacobian(q, 'space'), 1e-12, ['toPoe ', form{1}]);
+    end
+    moved = robot.withBaseTool(eye(4), eye(4));
+    expectTrue(isequal(moved.VariableNames, robot.VariableNames), 'withBaseTool keeps them');
+end
+
+function offChainApi()
+    % withJointInfo(info, offChain) gives the robot that the model file gives.
+    [robot, plain] = offChainRobot();
+    info = struct('name', {'turn', 'left', 'elbow', 'right', 'wrist'}, 'limits', [], ...
+                  'mimic', {[], struct('joint', 'grip', 'offset', 0.01), ...
+                            struct('joint', 'tilt', 'multiplier', 2, 'offset', 5 * pi / 180), ...
+                            struct('joint', 6, 'multiplier', -0.5), []});
+    leaders = struct('name', {'grip', 'tilt'}, 'type', {'prismatic', 'revolute'}, ...
+                     'limits', {[0, 0.04], [-pi / 2, pi / 4]});
+    same = plain.withJointInfo(info, leaders);
+    expectTrue(isequal(same.VariableNames, robot.VariableNames), 'the same variables');
+    q = [0.3, 0.02, -0.4, 0.8];
+    expectClose(same.jacobian(q, 'hybrid'), robot.jacobian(q, 'hybrid'), 1e-12, 'the same Jacobian');
+    expectClose(same.Limits, robot.Limits, 1e-15, 'the same limits');
+    idle = leaders;
+    idle(3) = struct('name', 'spare', 'type', 'revolute', 'limits', []);
+    expectError(@() plain.withJointInfo(info, idle), 'diffkin:bad_mimic', ...
+                '^withJointInfo: off-chain leader 3 \("spare"\): no chain joint follows it');
+    twice = leaders;
+    twice(2).name = 'elbow';
+    expectError(@() plain.withJointInfo(info, twice), 'diffkin:duplicate_name', ...
+                'off-chain leader 2 \("elbow"\): the name is already used by joint 3');
+    screw = leaders;
+    screw(1).type = 'screw';
+    expectError(@() plain.withJointInfo(info, screw), 'diffkin:unknown_joint_type', 'off-chain leader 1');
+    expectError(@() plain.withJointInfo(info), 'diffkin:bad_mimic', 'no joint is named "grip"');
+    info(2).mimic.joint = 8;
+    expectError(@() plain.withJointInfo(info, leaders), 'diffkin:bad_mimic', 'nor an off-chain leader \(6 .. 7\)');
+    expectTrue(isempty(plain.withJointInfo(struct('name', plain.ChainJointNames)).OffChain), 'none by default');
+end
+
+function pandaRightFinger()
+    % The Panda from panda_link0 to panda_rightfinger: panda_finger_joint2 follows
+    % panda_finger_joint1, on the other finger, which becomes the last entry of q, prismatic,
+    % with the URDF's limits; its column is the follower's chain column (multiplier 1).
+    requireCompiled();
+    robot = diffkin.Robot.load(testPath('spec/vectors/urdf/panda.urdf'), 'panda_link0', 'panda_rightfinger');
+    expectTrue(robot.Dof == 8 && robot.ChainSize == 8 && robot.HasFollowers, 'eight variables and chain joints');
+    expectTrue(strcmp(robot.VariableNames{8}, 'panda_finger_joint1'), 'the last variable is the left finger''s');
+    expectTrue(strcmp(robot.VariableTypes{8}, 'prismatic'), 'prismatic');
+    expectTrue(robot.VariableChainIndex(8) == 0 && isequal(robot.VariableChainIndex(1:7), 1:7), 'off the chain');
+    expectClose(robot.Limits(8, :), [0, 0.04], 0, 'the limits of panda_finger_joint1 in the URDF');
+    expectTrue(isequal(robot.OffChain, struct('name', 'panda_finger_joint1', 'type', 'prismatic', ...
+                                              'limits', [0, 0.04])), 'OffChain');
+    expectTrue(strcmp(robot.ChainJointNames{8}, 'panda_finger_joint2'), 'the chain ends at the follower');
+    info = robot.jointInfo();
+    expectTrue(strcmp(info(8).leader, 'panda_finger_joint1') && info(8).multiplier == 1, 'its mimic');
+    chain = robot.withJointInfo(struct('name', robot.ChainJointNames));  % every chain joint independent
+    q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.5, 0.7, 0.03];
+    for backend = testBackends()
+        r = robot.withBackend(backend{1});
+        for frame = {'space', 'body', 'hybrid'}
+            expectClose(r.jacobian(q, frame{1}), chain.jacobian(q, frame{1}), 1e-12, ...
+                        [backend{1}, ' ', frame{1}, ': the finger''s column is the follower''s']);
+        end
+        report = diffkin.analysis.check(r, q);
+        expectTrue(report.passed, report.text);
+    end
 end

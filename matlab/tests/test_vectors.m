@@ -2,7 +2,35 @@ function tests = test_vectors
     % TEST_VECTORS  FK and the three Jacobians against the peer values of spec/vectors/*.json
     %   (Pinocchio, roboticstoolbox, modern_robotics; spec/generate_vectors.py), on the M path
     %   one configuration at a time and vectorised, and on the compiled path.
-    tests = {@mPathSingle, @mPathBatch, @compiledPath, @orderVw, @dhFramesEndAtTheTool};
+    tests = {@mPathSingle, @mPathBatch, @compiledPath, @orderVw, @dhFramesEndAtTheTool, @offChainGroups};
+end
+
+function offChainGroups()
+    % The groups of the follower before a prismatic joint and of the off-chain leaders (the
+    % Panda's right finger, Tiago Pro's fingertip; URDF, so with the compiled reader) are
+    % among those the other tests compare, with the joint variables their cases name.
+    wanted = {'DH modified with a follower before a prismatic joint', 3
+              'panda (URDF), panda_link0 to panda_rightfinger', 8
+              'tiago_pro (URDF), base_footprint to gripper_left_fingertip_left_link', 9};
+    groups = vectorGroups();
+    names = cellfun(@(c) jsonGet(c.model, 'name'), groups, 'UniformOutput', false);
+    for k = 1:size(wanted, 1)
+        if k > 1 && ~diffkin.internal.compiled()
+            continue
+        end
+        at = find(strcmp(names, wanted{k, 1}), 1);
+        expectTrue(~isempty(at), ['the vector tests run the group "', wanted{k, 1}, '"']);
+        robot = diffkin.Robot.fromModel(groups{at}.model, groups{at}.file, testPath('spec/vectors'));
+        expectTrue(robot.Dof == wanted{k, 2} && size(groups{at}.Q, 2) == wanted{k, 2}, ...
+                   sprintf('%s: %d joint variables, got %d', wanted{k, 1}, wanted{k, 2}, robot.Dof));
+        if k == 3
+            info = robot.jointInfo();
+            expectTrue(strcmp(robot.VariableNames{end}, 'gripper_left_finger_joint') && ...
+                       robot.VariableChainIndex(end) == 0 && numel(robot.OffChain) == 1 && ...
+                       sum(strcmp({info.leader}, 'gripper_left_finger_joint')) == 2, ...
+                       'Tiago Pro: gripper_left_finger_joint, off the chain and leading two, ends q');
+        end
+    end
 end
 
 function mPathSingle()
@@ -74,15 +102,21 @@ end
 
 function eachGroup(compare)
     % compare(robot, Q, expected, tolerance, what, model) for every group of every vector file.
-    persistent groups
-    if isempty(groups)
-        groups = readGroups();
-    end
+    groups = vectorGroups();
     for g = 1:numel(groups)
         c = groups{g};
         robot = diffkin.Robot.fromModel(c.model, c.file, testPath('spec/vectors'));
         compare(robot, c.Q, c.expected, c.tolerance, c.what, c.model);
     end
+end
+
+function groups = vectorGroups()
+    % The groups of every vector file, read once.
+    persistent known
+    if isempty(known)
+        known = readGroups();
+    end
+    groups = known;
 end
 
 function groups = readGroups()

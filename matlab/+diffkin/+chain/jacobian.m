@@ -6,10 +6,13 @@ function [J, T_w_e] = jacobian(chain, q, frame, order)
     %   chain: robot.chain(); q: chain.dof finite joint values (rad, m for prismatic joints),
     %   not checked; frame: 'space' (Js), 'body' (Jb) or 'hybrid' (world-aligned at the end
     %   effector); order: 'wv' (rows omega, v) or 'vw' (spec/CONVENTIONS.md sections 2 and 4).
-    %   Column i of Js is (z, o x z + h z) for a revolute or screw joint with axis z through o
-    %   and pitch h, (0, z) for a prismatic one; Jh = [I 0; -[p] I] Js and Jb = [R' 0; 0 R'] Jh.
-    %   A follower's column, times its multiplier, adds to its leader's (section 6.5). For
-    %   MATLAB Function blocks (fixed size); diffkin.Robot's jacobian checks q and takes batches.
+    %   Chain joint i's column of Js is (z, o x z + h z) for a revolute or screw joint with
+    %   axis z through o and pitch h, (0, z) for a prismatic one; Jh = [I 0; -[p] I] Js and
+    %   Jb = [R' 0; 0 R'] Jh. Column k of J, joint variable k, is the sum of the columns of
+    %   the chain joints i with chain.column(i) = k, each times its multiplier: a follower's
+    %   adds to its leader's, and an off-chain leader's column is the sum over its followers
+    %   (section 6.5). For MATLAB Function blocks (fixed size); diffkin.Robot's jacobian
+    %   checks q and takes batches.
     %
     %   Errors: diffkin:unknown_frame, diffkin:unknown_order.
 
@@ -37,7 +40,7 @@ function [J, T_w_e] = jacobian(chain, q, frame, order)
         J_w = R' * J_w;
         J_v = R' * J_v;
     end
-    if chain.mimic  % a follower's column, times its multiplier, adds to its leader's
+    if chain.mimic  % chain joint i's column, times its multiplier, adds to variable column(i)'s
         w = zeros(3, chain.dof);
         v = zeros(3, chain.dof);
         for i = 1:n

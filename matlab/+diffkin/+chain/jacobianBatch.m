@@ -45,7 +45,7 @@ function [J, T_w_e] = jacobianBatch(chain, Q, frame, order)
     else
         J = [J_v; J_w];
     end
-    if chain.mimic  % a follower's column, times its multiplier, adds to its leader's
+    if chain.mimic  % chain joint i's column, times its multiplier, adds to variable column(i)'s
         chainColumns = J;
         J = zeros(6, N, chain.dof);
         for i = 1:n

@@ -15,8 +15,10 @@ function [J, T_w_f] = jacobians(chain, Q, frame, order, links, T_link_frame)
     %   The chain is walked once for all configurations, stacked as in
     %   diffkin.chain.walkBatch, keeping each joint frame; each joint's space column
     %   (z, o x z + h z), or (0, z), is formed once, and frame f's space Jacobian is the sum of
-    %   the columns of the chain joints i <= k_f, each (a follower's times its multiplier)
-    %   added to its entry of q: one product with a 0/1 mask per frame. The hybrid Jacobian
+    %   the columns of the chain joints i <= k_f, each times its multiplier added to the
+    %   column of its joint variable chain.column(i) (a follower's to its leader's, so that
+    %   an off-chain leader's column sums its followers'): one product with a 0/1 mask per
+    %   frame. The hybrid Jacobian
     %   shifts the reference point to the frame's origin p_f, [I 0; -[p_f] I] Js, and the
     %   body one turns the hybrid one to the frame's axes, [R_f' 0; 0 R_f'] Jh. For MATLAB
     %   Function blocks (fixed size); diffkin.Robot's jacobians checks its input.

@@ -7,9 +7,10 @@ function spec = readModel(model, source, baseDir)
     %   name, '<stdin> model'), '' for none; baseDir: the folder a relative urdf.path resolves
     %   against ('' for the working folder). The checks and their order are those of the C++
     %   and Java readers: unknown fields, types, shapes and finiteness field by field, then the
-    %   description (screws, rigid transforms), then names, limits and mimics. With
-    %   "angle_unit": "deg" the DH angles and the limits and mimic offsets of revolute joints
-    %   are converted to radians.
+    %   description (screws, rigid transforms), then the off-chain leaders (dh.off_chain,
+    %   poe.off_chain), names, limits and mimics. With "angle_unit": "deg" the DH angles and
+    %   the limits and mimic offsets of revolute joints (off-chain leaders included) are
+    %   converted to radians.
     %
     %   Errors: every model code of section 9, the message naming the source and the field path
     %   (for example 'arm.json: dh.joints[2].alpha: expected a number, got a string "1.0"').
@@ -45,7 +46,7 @@ function spec = readModel(model, source, baseDir)
 end
 
 function spec = readDh(dh, where, angleScale, base, tool)
-    requireObject(dh, where, {'convention', 'joints'});
+    requireObject(dh, where, {'convention', 'joints', 'off_chain'});
     convention = choice(textOf(field(dh, 'convention', where), at(where, 'convention')), ...
                         {'standard', 'modified'}, 'unknown_convention', at(where, 'convention'));
     rowsAt = at(where, 'joints');
@@ -74,11 +75,11 @@ function spec = readDh(dh, where, angleScale, base, tool)
     base = diffkin.internal.checkRigid(base, label(at(rootOf(where), 'base')));
     tool = diffkin.internal.checkRigid(tool, label(at(rootOf(where), 'tool')));
     spec = diffkin.internal.compileDh(a, alpha, d, theta, prismatic, convention, base, tool);
-    spec = jointFields(spec, rows, rowsAt, angleScale);
+    spec = jointFields(spec, rows, rowsAt, offChainOf(dh, where, angleScale), at(where, 'off_chain'), angleScale);
 end
 
 function spec = readPoe(poe, where, angleScale, base, tool)
-    requireObject(poe, where, {'form', 'screws', 'M', 'joints'});
+    requireObject(poe, where, {'form', 'screws', 'M', 'joints', 'off_chain'});
     form = choice(textOf(field(poe, 'form', where), at(where, 'form')), {'space', 'body'}, ...
                   'unknown_form', at(where, 'form'));
     screwsAt = at(where, 'screws');
@@ -97,10 +98,14 @@ function spec = readPoe(poe, where, angleScale, base, tool)
     labels = arrayfun(@(k) label(item(screwsAt, k)), 1:numel(rows), 'UniformOutput', false);
     spec = diffkin.internal.compilePoe(screws, M, form, base, tool, labels);
     [joints, hasJoints] = member(poe, 'joints');
-    if ~hasJoints
+    [~, hasOffChain] = member(poe, 'off_chain');
+    if ~hasJoints && ~hasOffChain
         return
     end
     jointsAt = at(where, 'joints');
+    if ~hasJoints  % off-chain leaders alone: they lead nothing, which jointFields reports
+        joints = repmat({struct('keys', {{}}, 'values', {{}})}, 1, numel(rows));
+    end
     joints = requireArray(joints, jointsAt);
     if numel(joints) ~= numel(rows)
         failAt(jointsAt, 'wrong_shape', sprintf('expected %d entries, one per screw, got %d', ...
@@ -109,7 +114,8 @@ function spec = readPoe(poe, where, angleScale, base, tool)
     for i = 1:numel(joints)
         requireObject(joints{i}, item(jointsAt, i), {'name', 'limits', 'mimic'});
     end
-    spec = jointFields(spec, joints, jointsAt, angleScale);
+    spec = jointFields(spec, joints, jointsAt, offChainOf(poe, where, angleScale), at(where, 'off_chain'), ...
+                       angleScale);
 end
 
 function spec = readUrdfForm(urdf, where, baseDir, base, tool)
@@ -142,8 +148,37 @@ function yes = isAbsolute(path)
                              (numel(path) > 1 && path(2) == ':'));
 end
 
-function spec = jointFields(spec, rows, where, angleScale)
-    % Names, limits and mimics from one object per chain joint (DH rows or poe.joints).
+function offChain = offChainOf(form, where, angleScale)
+    % The off-chain leaders of dh or poe (spec/CONVENTIONS.md section 8), none when absent:
+    % each a name, a type (revolute or prismatic) and optional limits, in rad (or degrees by
+    % angle_unit) for revolute ones.
+    offChain = struct('name', cell(1, 0), 'type', '', 'limits', []);
+    [list, given] = member(form, 'off_chain');
+    if ~given
+        return
+    end
+    listAt = at(where, 'off_chain');
+    list = requireArray(list, listAt);
+    for j = 1:numel(list)
+        itemAt = item(listAt, j);
+        requireObject(list{j}, itemAt, {'name', 'type', 'limits'});
+        offChain(j).name = textOf(field(list{j}, 'name', itemAt), at(itemAt, 'name'));
+        offChain(j).type = choice(textOf(field(list{j}, 'type', itemAt), at(itemAt, 'type')), ...
+                                  {'revolute', 'prismatic'}, 'unknown_joint_type', at(itemAt, 'type'));
+        [limits, hasLimits] = member(list{j}, 'limits');
+        if hasLimits
+            scale = angleScale;
+            if strcmp(offChain(j).type, 'prismatic')
+                scale = 1;
+            end
+            offChain(j).limits = scale * vector(limits, at(itemAt, 'limits'), 2);
+        end
+    end
+end
+
+function spec = jointFields(spec, rows, where, offChain, offChainAt, angleScale)
+    % Names, limits and mimics from one object per chain joint (DH rows or poe.joints), and the
+    % off-chain leaders that a mimic's joint may name besides the chain joints' given names.
     n = numel(rows);
     info = struct('name', cell(1, n), 'limits', [], 'mimic', []);
     givenNames = cell(1, n);
@@ -160,6 +195,22 @@ function spec = jointFields(spec, rows, where, angleScale)
             info(i).limits = scale * vector(limits, at(rowAt, 'limits'), 2);
         end
     end
+    m = numel(offChain);
+    offLabels = arrayfun(@(j) sprintf('%s[%d]', offChainAt.path, j - 1), 1:m, 'UniformOutput', false);
+    leaders = [givenNames, {offChain.name}];  % leader index -> the name a mimic's joint gives
+    for j = 1:m
+        before = find(strcmp(leaders(1:n + j - 1), offChain(j).name), 1);
+        if ~isempty(before)
+            if before <= n
+                used = sprintf('%s[%d]', where.path, before - 1);
+            else
+                used = offLabels{before - n};
+            end
+            message = sprintf('the name "%s" is already used by %s', ...
+                              diffkin.internal.printable(offChain(j).name), used);
+            failAt(at(item(offChainAt, j), 'name'), 'duplicate_name', message);
+        end
+    end
     for i = 1:n
         [mimic, given] = member(rows{i}, 'mimic');
         if ~given
@@ -168,7 +219,7 @@ function spec = jointFields(spec, rows, where, angleScale)
         mimicAt = at(item(where, i), 'mimic');
         requireObject(mimic, mimicAt, {'joint', 'multiplier', 'offset'});
         leader = textOf(field(mimic, 'joint', mimicAt), at(mimicAt, 'joint'));
-        k = find(strcmp(givenNames, leader), 1);
+        k = find(strcmp(leaders, leader), 1);
         if isempty(k)
             failAt(at(mimicAt, 'joint'), 'bad_mimic', sprintf('no joint is named "%s"', ...
                                                               diffkin.internal.printable(leader)));
@@ -194,7 +245,7 @@ function spec = jointFields(spec, rows, where, angleScale)
     if ~isempty(where.source)
         prefix = [where.source, ': '];
     end
-    spec = diffkin.internal.applyJointInfo(spec, info, labels, prefix);
+    spec = diffkin.internal.applyJointInfo(spec, info, [labels, offLabels], prefix, offChain);
 end
 
 function angleScale = angleUnit(model, where)

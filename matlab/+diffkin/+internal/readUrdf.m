@@ -5,11 +5,13 @@ function spec = readUrdf(text, base, tip, source)
     %   '' for the root and the only leaf; source names the text in messages. Octave has no XML
     %   reader, so the URDF is parsed by the C++ library (cpp/include/diffkin/urdf.hpp) in the
     %   compiled file diffkin_mex, which returns the chain's fixed transforms, link offsets,
-    %   joint types, names, limits and mimics, its link names and its named frames (section
-    %   6.7).
+    %   joint types, names, limits and mimics, its off-chain leaders (section 6.5: a follower's
+    %   leader off the chain, a revolute, continuous or prismatic joint of the file that is
+    %   no mimic, with its type and limits; a mimic's leader index n + j names the j-th), its
+    %   link names and its named frames (section 6.7).
     %
     %   Errors: diffkin:io_error without the compiled file, and the URDF codes of section 9
-    %   (xml_syntax, urdf_cycle, not_in_chain, ...) from the C++ reader.
+    %   (xml_syntax, urdf_cycle, not_in_chain, bad_mimic, ...) from the C++ reader.
 
     if ~diffkin.internal.compiled()
         message = ['%s: reading URDF needs the compiled file diffkin_mex, which is not on the ', ...
@@ -30,5 +32,8 @@ function spec = readUrdf(text, base, tip, source)
         spec.joints(i) = struct('name', chain.names{i}, 'lower', chain.lower(i), ...
                                 'upper', chain.upper(i), 'leader', chain.leader(i), ...
                                 'multiplier', chain.multiplier(i), 'offset', chain.offset(i));
+    end
+    if ~isempty(chain.off_chain)
+        spec.offChain = reshape(chain.off_chain, 1, []);
     end
 end
