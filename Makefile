@@ -12,7 +12,7 @@ PYTHON := .venv/bin/python
 CPP_BUILD := build/cpp
 
 .PHONY: demo test test-cpp test-python test-java test-java-consumer test-conformance test-consumer test-packaging test-examples test-octave docs setup vectors bench bench-octave extras
-.PHONY: test-ik-cpp bench-ik test-cpp-clang
+.PHONY: test-ik-cpp bench-ik test-cpp-clang test-cpp-tsan test-export
 .PHONY: test-fuzz fuzz
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
@@ -24,7 +24,7 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-cpp-clang test-fuzz test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-consumer test-packaging test-octave test-codegen docs
+test: test-cpp test-cpp-clang test-cpp-tsan test-fuzz test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-export test-consumer test-packaging test-octave test-codegen docs
 	@echo "make test: all suites passed"
 
 test-cpp:
@@ -97,6 +97,17 @@ test-cpp-clang:
 	cmake --build build/cpp-clang
 	cd build/cpp-clang && ctest --output-on-failure
 
+# The thread pool and batches from several threads at once (diffkin_thread_tests: test_batch.cpp
+# and test_concurrency.cpp) under ThreadSanitizer, at every SIMD level; a data race fails it.
+test-cpp-tsan:
+	scripts/setup clang
+	cmake -S cpp -B build/cpp-tsan -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_FLAGS=-fsanitize=thread -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
+	cmake --build build/cpp-tsan --target diffkin_thread_tests
+	for level in scalar sse2 avx2 avx512; do \
+	  DIFFKIN_SIMD=$$level TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build/cpp-tsan/diffkin_thread_tests --gtest_brief=1; \
+	  status=$$?; [ $$status -eq 0 ] || [ $$status -eq 77 ] || exit $$status; done
+
 # The readers fuzzed (cpp/fuzz/run): model-file text, URDF text and conformance requests, by
 # libFuzzer in C++ (Clang, AddressSanitizer and UndefinedBehaviorSanitizer, build/fuzz) and by
 # atheris in Python, FUZZ_SECONDS each; a finding fails it and leaves its input in
@@ -110,6 +121,18 @@ test-fuzz:
 
 fuzz:
 	$(MAKE) test-fuzz FUZZ_SECONDS=600
+
+# Exported URDFs checked from outside diffkin: the samples of spec/export_samples.py (every
+# built-in model, every vector robot, names that need escaping, mimic joints, an off-chain
+# leader) exported by the Python package (the C++ core's to_urdf) and by Java's toUrdf, each
+# through urdfdom's check_urdf and Pinocchio (spec/check_exported_urdf.py).
+test-export: setup
+	scripts/setup export
+	rm -rf build/export
+	$(PYTHON) spec/export_samples.py build/export/python
+	if [ -f java/pom.xml ]; then cd java && mvn -q -B test -Dtest=ExportSamplesTest -Dsurefire.failIfNoSpecifiedTests=false \
+	  -Ddiffkin.export.dir=$(CURDIR)/build/export/java; fi
+	.venv-pin/bin/python spec/check_exported_urdf.py build/export/python $(if $(wildcard java/pom.xml),build/export/java)
 
 # The C++ package installed, its prefix moved, and consumers built against it (CMake's
 # diffkin::diffkin and diffkin::core, pkg-config); cpp/ as a subproject builds no tests.

@@ -101,13 +101,22 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_analysis.cpp
     tests/test_link_frames.cpp
     tests/test_long_chain.cpp
-    tests/test_hardening.cpp)
-  target_link_libraries(diffkin_tests PRIVATE diffkin GTest::gtest pthread)
-  target_compile_options(diffkin_tests PRIVATE -Wall -Wextra -Wpedantic)
-  # The kernel's levels compiled once, in test_batch.cpp (kernel/levels.hpp), not in every file.
-  target_compile_definitions(diffkin_tests PRIVATE DIFFKIN_SEPARATE_KERNEL
-    DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
-    DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+    tests/test_hardening.cpp
+    tests/test_concurrency.cpp)
+  # The thread pool and batches from several threads at once, alone: the program that
+  # make test-cpp-tsan builds with ThreadSanitizer (not built by default).
+  add_executable(diffkin_thread_tests EXCLUDE_FROM_ALL
+    tests/main.cpp
+    tests/test_batch.cpp
+    tests/test_concurrency.cpp)
+  foreach(program diffkin_tests diffkin_thread_tests)
+    target_link_libraries(${program} PRIVATE diffkin GTest::gtest pthread)
+    target_compile_options(${program} PRIVATE -Wall -Wextra -Wpedantic)
+    # The kernel's levels compiled once, in test_batch.cpp (kernel/levels.hpp), not in every file.
+    target_compile_definitions(${program} PRIVATE DIFFKIN_SEPARATE_KERNEL
+      DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
+      DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
+  endforeach()
   set_source_files_properties(tests/test_batch.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
   add_executable(diffkin_alloc_test tests/main.cpp tests/test_no_allocation.cpp)
   target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest)
