@@ -71,6 +71,7 @@ nav:
   - Bad input, limits and threads: robustness.md
   - Which Jacobian do I have?: which-jacobian.md
   - Every link, and any point on it: frames.md
+  - Joints and joint variables: joints.md
   - The lesson, worked and checked: lesson.md
   - The lesson's errata: errata.md
   - Analysis: analysis.md
