@@ -163,7 +163,7 @@ test-symbolic:
 	scripts/setup symbolic
 	$(PYTHON) spec/codegen/check.py --all
 	python3 spec/conformance/check.py wolfram
-	$(PYTHON) -m pytest -q python/tests/test_symbolic.py
+	DIFFKIN_SYMBOLIC_ALL=1 $(PYTHON) -m pytest -q python/tests/test_symbolic.py
 
 # Derivation and generation times, and generated C++ against the generic path (not part of
 # test); writes its section of docs/performance.md.

@@ -21,8 +21,10 @@ BeginPackage["Diffkin`"];
 
 DiffkinRobot::usage = "DiffkinRobot[model] is the robot of a model association with the fields of \
 a diffkin model file (spec/CONVENTIONS.md section 8): \"dh\" (\"convention\", \"joints\") or \"poe\" \
-(\"form\", \"screws\", \"M\", \"joints\"), and optionally \"angle_unit\", \"base\", \"tool\" and each \
-joint's \"name\" and \"mimic\". It is a Failure for a model of another shape.";
+(\"form\", \"screws\", \"M\", \"joints\"), and optionally \"angle_unit\", \"base\", \"tool\", each \
+joint's \"name\" and \"mimic\", and the off-chain leaders \"off_chain\" of \"dh\" or \"poe\" (section 6.5). \
+It is a Failure for a model of another shape, and with code \"bad_mimic\" for a mimic whose leader is neither \
+an independent joint of the chain nor an off-chain leader.";
 DiffkinFK::usage = "DiffkinFK[robot, q] is the end-effector pose T_w_e(q) = base T_chain(q) tool, 4 x 4.";
 DiffkinJacobian::usage = "DiffkinJacobian[robot, q, frame] is the 6 x n Jacobian in frame \"space\", \
 \"body\" or \"hybrid\", rows (omega, v).";
@@ -31,7 +33,11 @@ DiffkinKinematics::usage = "DiffkinKinematics[robot, q] is <|\"T\" -> T, \"J_spa
 DiffkinSpaceJacobianByProducts::usage = "DiffkinSpaceJacobianByProducts[robot, q] is J_space from \
 [V_s] = T' T^-1 with every dT/dq_k multiplied out by the product rule: the lesson's route taken \
 literally, slower than DiffkinJacobian, which factors it.";
-DiffkinDof::usage = "DiffkinDof[robot] is the number n of joint values q (followers of mimic joints excluded).";
+DiffkinDof::usage = "DiffkinDof[robot] is the number n of joint variables, the entries of q: the chain's \
+independent joints and its off-chain leaders (followers of mimic joints excluded).";
+DiffkinVariableNames::usage = "DiffkinVariableNames[robot] is the name of each joint variable k, the entries of q, \
+in their order (spec/CONVENTIONS.md section 6.5): the chain's independent joints and its off-chain leaders, in \
+chain order, an off-chain leader at its first follower's place.";
 DiffkinHat::usage = "DiffkinHat[w] is the skew matrix [w] of a 3-vector; DiffkinHat[V] the 4 x 4 [V] of a twist (omega, v).";
 DiffkinVee::usage = "DiffkinVee[X] is the twist (omega, v) of a 4 x 4 matrix [V]; the inverse of DiffkinHat.";
 DiffkinTwistExp::usage = "DiffkinTwistExp[S, x] is e^([S] x) for a screw S = (omega, v) with a unit omega, \
@@ -40,11 +46,13 @@ DiffkinRigidInverse::usage = "DiffkinRigidInverse[T] is T^-1 of a rigid transfor
 
 Begin["`Private`"];
 
-(* A robot is DiffkinRobot[<|"dof", "factors", "joints"|>]: the factors are constant
-   4 x 4 matrices or {"joint", i} for chain joint i, whose motion is motion[[i]] in the
-   variable x (and its derivative dmotion[[i]] = D[motion[[i]], x]); joints[[i]] is
-   {k, m, c}: the joint's value is m q[[k]] + c (a follower of a mimic joint has m and c
-   of its mimic, k its leader's). *)
+(* Two index spaces (spec/CONVENTIONS.md section 6.5): chain joints i, the moving joints
+   from base to tip, followers included; and joint variables k, the entries of q. A robot is
+   DiffkinRobot[<|"variables", "joints", "factors", ...|>]: variables[[k]] is the name of
+   variable k; the factors are constant 4 x 4 matrices or {"joint", i} for chain joint i,
+   whose motion is motions[[i]] in the variable x (and its derivative dmotions[[i]] =
+   D[motions[[i]], x]); joints[[i]] is {k, m, c}: chain joint i's value is m q[[k]] + c (a
+   follower of a mimic joint has m and c of its mimic, k its leader's variable). *)
 
 fail[code_String, message_String] := Failure[code, <|"MessageTemplate" -> message|>];
 
@@ -98,41 +106,66 @@ prismaticQ[model_, i_] := If[has[model, "dh"],
   get[model["dh"]["joints"][[i]], "type", "revolute"] == "prismatic",
   model["poe"]["screws"][[i, 1 ;; 3]] == {0, 0, 0}];
 
-(* {k, m, c} of every chain joint: q[[k]] drives it as m q[[k]] + c (section 6.5). *)
-jointMap[model_, scale_] := Module[{rows = jointRows[model], names, leaders},
+(* The names of the joint variables (section 6.5): walking the chain joints, each
+   independent joint, and each off-chain leader at its first follower. *)
+variableNames[model_] := Module[{rows = jointRows[model], section, offChain, names = {}, name, leader},
+  section = If[has[model, "dh"], model["dh"], model["poe"]];
+  offChain = #["name"] & /@ get[section, "off_chain", {}];
+  Do[name = get[rows[[i]], "name", "joint" <> ToString[i]];
+    If[!has[rows[[i]], "mimic"], AppendTo[names, name],
+      leader = rows[[i]]["mimic"]["joint"];
+      If[MemberQ[offChain, leader] && !MemberQ[names, leader], AppendTo[names, leader]]],
+    {i, Length[rows]}];
+  names];
+
+(* {k, m, c} of every chain joint i: q[[k]] drives it as m q[[k]] + c (section 6.5); for a
+   mimic whose leader is no joint variable (missing, or itself a follower), the leader's name. *)
+jointMap[model_, scale_, variables_] := Module[{rows = jointRows[model], names},
   names = Table[get[rows[[i]], "name", "joint" <> ToString[i]], {i, Length[rows]}];
-  leaders = Pick[names, has[#, "mimic"] & /@ rows, False];
   Table[If[has[rows[[i]], "mimic"],
-      {Position[leaders, rows[[i]]["mimic"]["joint"]][[1, 1]], get[rows[[i]]["mimic"], "multiplier", 1],
-        get[rows[[i]]["mimic"], "offset", 0] If[prismaticQ[model, i], 1, scale]},
-      {Position[leaders, names[[i]]][[1, 1]], 1, 0}], {i, Length[rows]}]];
+      If[MemberQ[variables, rows[[i]]["mimic"]["joint"]],
+        {Position[variables, rows[[i]]["mimic"]["joint"]][[1, 1]], get[rows[[i]]["mimic"], "multiplier", 1],
+          get[rows[[i]]["mimic"], "offset", 0] If[prismaticQ[model, i], 1, scale]},
+        rows[[i]]["mimic"]["joint"]],
+      {Position[variables, names[[i]]][[1, 1]], 1, 0}], {i, Length[rows]}]];
 
 (* A model becomes DiffkinRobot[<|"factors" -> ...|>], which stays as it is. *)
 DiffkinRobot[model_Association /; !has[model, "factors"]] := If[Length[Intersection[Keys[model], {"dh", "poe"}]] != 1,
   fail["model_form", "a model has exactly one of \"dh\" and \"poe\""],
-  Module[{scale, factors, motions, x, n, base, tool},
+  Module[{scale, variables, joints, unknown},
     scale = If[get[model, "angle_unit", "rad"] == "deg", Degree, 1];
-    base = get[model, "base", IdentityMatrix[4]];
-    tool = get[model, "tool", IdentityMatrix[4]];
-    If[has[model, "dh"],
-      motions = dhRow[#, model["dh"]["convention"], scale, x] & /@ model["dh"]["joints"];
-      factors = Join[{base}, Table[{"joint", i}, {i, Length[motions]}], {tool}],
-      motions = DiffkinTwistExp[unitScrew[#], x] & /@ model["poe"]["screws"];
-      n = Length[motions];
-      factors = Join[{base}, If[model["poe"]["form"] == "space",
-        Append[Table[{"joint", i}, {i, n}], model["poe"]["M"]],
-        Prepend[Table[{"joint", i}, {i, n}], model["poe"]["M"]]], {tool}]];
-    (* Functions of the joint value: unlike expressions in x they are not evaluated again
-       each time the robot is read, which costs Mathics3 more than the kinematics. The
-       twist of each motion, A' A^-1 = e^([S] x) [S] e^(-[S] x) C^-1 ... for a motion
-       C e^([S] x) C', is the same at every x; it is taken at x = 0. *)
-    DiffkinRobot[<|"joints" -> jointMap[model, scale],
-      "factors" -> Select[factors, # =!= IdentityMatrix[4] &],
-      "motions" -> (Function[Evaluate[x], Evaluate[#]] & /@ motions),
-      "dmotions" -> (Function[Evaluate[x], Evaluate[#]] & /@ D[motions, x]),
-      "twists" -> (DiffkinVee[(D[#, x] . DiffkinRigidInverse[#]) /. x -> 0] & /@ motions)|>]]];
+    variables = variableNames[model];
+    joints = jointMap[model, scale, variables];
+    unknown = Select[joints, StringQ];
+    If[unknown =!= {},
+      fail["bad_mimic", "a mimic's joint \"" <> unknown[[1]] <> "\" is no independent joint of the chain " <>
+        "nor one of its off-chain leaders"],
+      robotOf[model, scale, variables, joints]]]];
 
-DiffkinDof[DiffkinRobot[r_Association]] := Max[r["joints"][[All, 1]]];
+robotOf[model_, scale_, variables_, joints_] := Module[{factors, motions, x, n, base, tool},
+  base = get[model, "base", IdentityMatrix[4]];
+  tool = get[model, "tool", IdentityMatrix[4]];
+  If[has[model, "dh"],
+    motions = dhRow[#, model["dh"]["convention"], scale, x] & /@ model["dh"]["joints"];
+    factors = Join[{base}, Table[{"joint", i}, {i, Length[motions]}], {tool}],
+    motions = DiffkinTwistExp[unitScrew[#], x] & /@ model["poe"]["screws"];
+    n = Length[motions];
+    factors = Join[{base}, If[model["poe"]["form"] == "space",
+      Append[Table[{"joint", i}, {i, n}], model["poe"]["M"]],
+      Prepend[Table[{"joint", i}, {i, n}], model["poe"]["M"]]], {tool}]];
+  (* Functions of the joint value: unlike expressions in x they are not evaluated again
+     each time the robot is read, which costs Mathics3 more than the kinematics. The
+     twist of each motion, A' A^-1 = e^([S] x) [S] e^(-[S] x) C^-1 ... for a motion
+     C e^([S] x) C', is the same at every x; it is taken at x = 0. *)
+  DiffkinRobot[<|"variables" -> variables, "joints" -> joints,
+    "factors" -> Select[factors, # =!= IdentityMatrix[4] &],
+    "motions" -> (Function[Evaluate[x], Evaluate[#]] & /@ motions),
+    "dmotions" -> (Function[Evaluate[x], Evaluate[#]] & /@ D[motions, x]),
+    "twists" -> (DiffkinVee[(D[#, x] . DiffkinRigidInverse[#]) /. x -> 0] & /@ motions)|>]];
+
+DiffkinDof[DiffkinRobot[r_Association]] := Length[r["variables"]];
+
+DiffkinVariableNames[DiffkinRobot[r_Association]] := r["variables"];
 
 (* Each chain joint's value at q: m q[[k]] + c. *)
 jointValues[joints_, q_] := (#[[2]] q[[#[[1]]]] + #[[3]]) & /@ joints;
@@ -153,7 +186,7 @@ walk[factors_, motions_, values_] := Module[{P = IdentityMatrix[4], before = {}}
 kinematics[r_, q_] := Module[{joints = r["joints"], twists = r["twists"], T, before, R, Rt, p, w, v, k, columns},
   {T, before} = walk[r["factors"], r["motions"], jointValues[joints, q]];
   R = T[[1 ;; 3, 1 ;; 3]]; Rt = Transpose[R]; p = T[[1 ;; 3, 4]];
-  columns = Table[ConstantArray[0, 6], {Max[joints[[All, 1]]]}];
+  columns = Table[ConstantArray[0, 6], {Length[r["variables"]]}];
   Do[
     w = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 1 ;; 3]];
     v = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 4 ;; 6]] + Cross[before[[i, 1 ;; 3, 4]], w];
@@ -175,7 +208,7 @@ DiffkinSpaceJacobianByProducts[DiffkinRobot[r_Association], q_] := Module[{joint
   slots = Flatten[Position[factors, {"joint", _}, {1}]];
   dT = Table[Total[Table[If[joints[[i, 1]] == k,
       joints[[i, 2]] Dot @@ ReplacePart[mats, slots[[i]] -> r["dmotions"][[i]][values[[i]]]],
-      ConstantArray[0, {4, 4}]], {i, Length[joints]}]], {k, Max[joints[[All, 1]]]}];
+      ConstantArray[0, {4, 4}]], {i, Length[joints]}]], {k, Length[r["variables"]]}];
   Transpose[DiffkinVee[# . DiffkinRigidInverse[T]] & /@ dT]];
 
 checkedQ[robot_, q_] := Which[

@@ -5,10 +5,10 @@ from wolfram/Diffkin.wl, evaluated by one Mathics3 process for all requests.
     spec/conformance/run wolfram --lines < requests.lines
 
 Models are read by diffkin's loader, which answers a bad model with its error and code,
-as every runner does; a URDF robot goes to the package as the loader's PoE export. The
-package gets the model object itself (DH rows or PoE screws, angle unit, base, tool,
-mimics) and q as they came, and checks q itself (q_shape, non_finite). Mathics3 runs the
-program as `mathics -q -f FILE` and exits 0 even after a syntax error, so every line it
+as every runner does; a URDF robot goes to the package as the loader's PoE export (with
+poe.off_chain for a follower's leader off the chain). The package gets the model object
+itself (DH rows or PoE screws, angle unit, base, tool, mimics, off-chain leaders) and q as
+they came, and checks q itself (q_shape, non_finite). Mathics3 runs the program as `mathics -q -f FILE` and exits 0 even after a syntax error, so every line it
 prints must be an answer: anything else fails the requests it could belong to.
 """
 

@@ -8,7 +8,9 @@ does not take (it reads each column off the joint's axis).
 
 from __future__ import annotations
 
+import functools
 import json
+import os
 import pathlib
 import re
 import subprocess
@@ -23,6 +25,7 @@ import sympy as sp
 import diffkin as dk
 import diffkin.symbolic as ds
 from diffkin.symbolic import _exact
+from diffkin.symbolic._chain import read_chain
 from diffkin.symbolic.codegen import LANGUAGES, fold_constants, generate, wolfram_number
 from conftest import MODELS, REPO, SPEC
 
@@ -30,16 +33,29 @@ VECTORS = sorted((SPEC / "vectors").glob("*.json"))
 DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
 
 
+# Groups whose derivation takes minutes and gigabytes (Tiago Pro's fingertip: 184 s and 13.7 GB
+# on two cores), run by make test-symbolic (DIFFKIN_SYMBOLIC_ALL=1) rather than by make test.
+SLOW_GROUPS = {"joints-6"}
+
+
 def groups() -> list:
+    everything = os.environ.get("DIFFKIN_SYMBOLIC_ALL") == "1"
     return [pytest.param(path, group, id=f"{path.stem}-{k}")
-            for path in VECTORS for k, group in enumerate(json.loads(path.read_text())["groups"])]
+            for path in VECTORS for k, group in enumerate(json.loads(path.read_text())["groups"])
+            if everything or f"{path.stem}-{k}" not in SLOW_GROUPS]
+
+
+@functools.cache
+def compiled(arm: ds.SymbolicRobot, frame: str | None, order: str) -> tuple[se.Lambdify, int, int]:
+    """SymEngine's numeric function of the expressions, made once per robot, frame and order."""
+    matrix = arm.expressions(frame, order)
+    return se.Lambdify(list(arm._derivation.q), list(matrix)), matrix.rows, matrix.cols
 
 
 def evaluate(arm: ds.SymbolicRobot, frame: str | None, q, order: str = "wv") -> np.ndarray:
     """The expressions at q, by SymEngine's numeric evaluation."""
-    matrix = arm.expressions(frame, order)
-    values = se.Lambdify(list(arm._derivation.q), list(matrix))(np.asarray(q, dtype=float))
-    return np.asarray(values, dtype=float).reshape(matrix.rows, matrix.cols)
+    function, rows, cols = compiled(arm, frame, order)
+    return np.asarray(function(np.asarray(q, dtype=float)), dtype=float).reshape(rows, cols)
 
 
 @pytest.mark.parametrize("path, group", groups())
@@ -195,6 +211,87 @@ def test_bad_input_gets_the_loaders_codes() -> None:
     assert e.value.code == "wrong_type"
 
 
+# Two robots with an off-chain leader "finger" (spec/CONVENTIONS.md §6.5), each with a follower
+# before an independent joint, so that the variables are (finger, a). DH: a planar 2R arm whose
+# first joint follows finger as finger / 2 + 1/10. PoE: a slide along x that follows finger as
+# -finger + 1/100, a turn about z, then a slide along y that follows finger as 2 finger.
+OFF_CHAIN_DH = {"dh": {"convention": "standard", "joints": [
+    {"type": "revolute", "a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "b",
+     "mimic": {"joint": "finger", "multiplier": 0.5, "offset": 0.1}},
+    {"type": "revolute", "a": 0.8, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "a"}],
+    "off_chain": [{"name": "finger", "type": "revolute", "limits": [-1.0, 1.0]}]}}
+OFF_CHAIN_POE = {"poe": {"form": "space", "screws": [[0, 0, 0, 1, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 1, 0]],
+                         "M": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]],
+                         "joints": [{"name": "f1", "mimic": {"joint": "finger", "multiplier": -1.0, "offset": 0.01}},
+                                    {"name": "a"}, {"name": "f2", "mimic": {"joint": "finger", "multiplier": 2.0}}],
+                         "off_chain": [{"name": "finger", "type": "prismatic", "limits": [0.0, 0.04]}]}}
+
+
+def off_chain_closed_form(form: str, q) -> tuple[np.ndarray, np.ndarray]:
+    """T and J_hybrid of OFF_CHAIN_DH or OFF_CHAIN_POE at q = (finger, a), by hand."""
+    s, t = q
+    if form == "dh":  # Rz(x) Tx(1) Rz(t) Tx(0.8), x = s / 2 + 1/10
+        x = s / 2 + 0.1
+        angle, p = x + t, [np.cos(x) + 0.8 * np.cos(x + t), np.sin(x) + 0.8 * np.sin(x + t), 0.0]
+        J = np.array([[0, 0], [0, 0], [0.5, 1], [-0.5 * p[1], -0.8 * np.sin(x + t)], [0.5 * p[0], 0.8 * np.cos(x + t)],
+                      [0, 0]])
+    else:  # Tx(x1) Rz(t) Ty(x3) Tz(0.5), x1 = 1/100 - s, x3 = 2 s
+        x1, x3 = 0.01 - s, 2 * s
+        angle, p = t, [x1 - x3 * np.sin(t), x3 * np.cos(t), 0.5]
+        J = np.array([[0, 0], [0, 0], [0, 1], [-1 - 2 * np.sin(t), -x3 * np.cos(t)], [2 * np.cos(t), -x3 * np.sin(t)],
+                      [0, 0]])
+    T = np.eye(4)
+    T[:2, :2] = [[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]
+    T[:3, 3] = p
+    return T, J
+
+
+@pytest.mark.parametrize("form", ["dh", "poe"])
+def test_an_off_chain_leader_is_a_variable_at_its_first_followers_place(form: str) -> None:
+    model = OFF_CHAIN_DH if form == "dh" else OFF_CHAIN_POE
+    arm = ds.load(model)
+    assert arm.variable_names == ["finger", "a"] and arm.dof == 2
+    assert arm.variable_types == ["revolute" if form == "dh" else "prismatic", "revolute"]
+    for q in ([0.3, -0.7], [-0.02, 1.9]):
+        T, J = off_chain_closed_form(form, q)
+        assert np.abs(evaluate(arm, None, q) - T).max() <= 1e-12
+        assert np.abs(evaluate(arm, "hybrid", q) - J).max() <= 1e-12
+    by_derivatives = space_jacobian_by_derivatives(arm)
+    q = [0.4, -1.1]
+    assert np.abs(evaluate(arm, "space", q) - np.asarray(by_derivatives(q), dtype=float).reshape(6, 2)).max() <= 1e-12
+    assert "q: the 2 joint variables q1, q2 (finger, a)" in generate(arm, "c", name="arm")
+
+
+def test_the_chain_reads_off_chain_leaders_of_a_urdf_in_the_variables_order() -> None:
+    """The Panda's right finger: the seven arm joints, then panda_finger_joint1, which is off
+    the chain (spec/CONVENTIONS.md §6.5); Tiago Pro's fingertip: two followers of one leader."""
+    panda = read_chain({"urdf": {"path": "panda.urdf", "base": "panda_link0", "tip": "panda_rightfinger"}}, "panda",
+                       str(SPEC / "vectors" / "urdf"), None)
+    assert [v.name for v in panda.variables] == [f"panda_joint{k}" for k in range(1, 8)] + ["panda_finger_joint1"]
+    assert panda.variables[-1].type == "prismatic" and panda.variables[-1].chain_index is None
+    assert [j.leader for j in panda.joints][-1] == "panda_finger_joint1"
+    tiago = read_chain({"urdf": {"path": "tiago_pro.urdf", "base": "base_footprint",
+                                 "tip": "gripper_left_fingertip_left_link"}}, "tiago", str(SPEC / "vectors" / "urdf"), None)
+    assert [v.name for v in tiago.variables][-1] == "gripper_left_finger_joint" and len(tiago.variables) == 9
+    assert [j.leader for j in tiago.joints].count("gripper_left_finger_joint") == 2
+
+
+def test_the_chain_rejects_off_chain_leaders_with_the_loaders_codes(tmp_path: pathlib.Path) -> None:
+    """Every case of spec/vectors/invalid/off_chain.json, read by the symbolic chain itself."""
+    corpus = json.loads((SPEC / "vectors" / "invalid" / "off_chain.json").read_text())
+    assert len(corpus["cases"]) == corpus["number_of_cases"]
+    for case in corpus["cases"]:
+        if "urdf" in case:
+            (tmp_path / "robot.urdf").write_text(case["urdf"])
+            model = {"urdf": {"path": "robot.urdf", "base": case["base"], "tip": case["tip"]}}
+        else:
+            model = case["input"]
+        with pytest.raises(dk.DiffkinError) as e:
+            read_chain(model, "<model>", str(tmp_path), None)
+        assert e.value.code == case["expected_error"], (case["id"], str(e.value))
+        assert str(e.value).startswith("<model>: "), case["id"]
+
+
 def test_a_robot_made_in_code_derives_from_its_export() -> None:
     robot = dk.Robot.from_dh([(1.0, 0.0, 0.0, 0.0), (0.8, 0.0, 0.0, 0.0)])
     arm = ds.load(robot)
@@ -289,3 +386,32 @@ def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
     assert all(wl.from_wolfram(line.split(" ", 1)[1]) <= 1e-12 for line in lines[:2]), lines
     hybrid = np.array(wl.from_wolfram(lines[2].split(" ", 1)[1]))
     assert np.abs(hybrid - [[-0.6384, -0.1589], [1.6616, 0.7841]]).max() <= 1e-4
+
+
+def test_the_wolfram_package_reads_off_chain_leaders(tmp_path: pathlib.Path) -> None:
+    """wolfram/Diffkin.wl orders the variables as spec/CONVENTIONS.md §6.5 says (an off-chain
+    leader at its first follower's place) and sums the followers' columns, for dh.off_chain
+    and poe.off_chain; a mimic of no joint is a Failure with code bad_mimic."""
+    sys.path.insert(0, str(REPO / "wolfram"))
+    import conformance as wl
+
+    q = [0.3, -0.7]
+    program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']
+    for form, model in (("dh", OFF_CHAIN_DH), ("poe", OFF_CHAIN_POE)):
+        program += [f"robot = DiffkinRobot[{wl.wolfram(model)}];",
+                    f'Print["{form} ", ToString[DiffkinVariableNames[robot], InputForm]];',
+                    f'Print["{form} ", ToString[N[{{DiffkinFK[robot, {wl.wolfram(q)}], '
+                    f'DiffkinJacobian[robot, {wl.wolfram(q)}, "hybrid"]}}], InputForm]];']
+    missing = {"dh": {**OFF_CHAIN_DH["dh"], "off_chain": []}}
+    program += [f"bad = DiffkinRobot[{wl.wolfram(missing)}];", 'Print["bad ", bad[[1]], " ", bad[[2]]["MessageTemplate"]];']
+    (tmp_path / "off_chain.wl").write_text("\n".join(program) + "\n")
+    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "off_chain.wl"],
+                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    lines = run.stdout.splitlines()
+    assert len(lines) == 5, run.stdout + run.stderr  # anything else is a message
+    for k, form in enumerate(("dh", "poe")):
+        assert lines[2 * k] == f'{form} {{"finger", "a"}}'
+        T, J = wl.from_wolfram(lines[2 * k + 1].split(" ", 1)[1])
+        expected_T, expected_J = off_chain_closed_form(form, q)
+        assert np.abs(np.array(T) - expected_T).max() <= 1e-12 and np.abs(np.array(J) - expected_J).max() <= 1e-12
+    assert lines[4].startswith('bad bad_mimic a mimic\'s joint "finger"'), lines[4]

@@ -42,6 +42,8 @@ CI_GROUPS = {
     "ur5 (URDF)": "URDF",
     "DH standard with mimic joints": "mimic, DH",
     "mimic arm (URDF)": "mimic, URDF",
+    "DH modified with a follower before a prismatic joint": "mimic, variable types other than the chain's",
+    "panda (URDF), panda_link0 to panda_rightfinger": "off-chain leader, URDF",
 }
 """The groups checked without --all: one robot of each form."""
 

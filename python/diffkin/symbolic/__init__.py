@@ -46,16 +46,23 @@ class SymbolicRobot:
         self.name: str = chain.name or robot.name
         """The robot's name."""
         self.q: tuple[sp.Symbol, ...] = tuple(sp.Symbol(str(s)) for s in self._derivation.q)
-        """The joint variables q1 .. qn, one per independent joint, in chain order."""
+        """The joint variables q1 .. qn (spec/CONVENTIONS.md §6.5): the independent chain
+        joints and the off-chain leaders, in chain order, an off-chain leader at its first
+        follower's place."""
         self.parameters: dict[str, sp.Symbol] = {name: sp.Symbol(name) for name in chain.parameters}
         """The kept parameters by name, in the order they were given."""
-        self.joint_names: list[str] = [j.name for j in chain.joints if j.leader is None]
-        """The names of the independent joints, the entries of q."""
-        self.joint_types: list[str] = [j.type for j in chain.joints if j.leader is None]
-        """Each independent joint's type: "revolute", "prismatic" or "screw"."""
-        if len(self.q) != robot.dof or self.joint_names != robot.joint_names:
-            raise AssertionError(f"{self.name}: the symbolic chain has joints {self.joint_names}, diffkin's loader "
-                                 f"{robot.joint_names}")
+        self.variable_names: list[str] = [v.name for v in chain.variables]
+        """The name of each joint variable k, the entries of q."""
+        self.variable_types: list[str] = [v.type for v in chain.variables]
+        """Each joint variable's type: "revolute", "prismatic" or "screw" (an off-chain
+        leader's own type, revolute or prismatic)."""
+        self.joint_names: list[str] = self.variable_names
+        """The names of the entries of q: variable_names, by another name."""
+        self.joint_types: list[str] = self.variable_types
+        """The types of the entries of q: variable_types, by another name."""
+        if len(self.q) != robot.dof or self.variable_names != robot.variable_names:
+            raise AssertionError(f"{self.name}: the symbolic chain has joint variables {self.variable_names}, "
+                                 f"diffkin's loader {robot.variable_names}")
 
     @property
     def dof(self) -> int:

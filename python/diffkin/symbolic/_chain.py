@@ -2,9 +2,15 @@
 
 Every description becomes one product of factors, base and tool included
 (spec/CONVENTIONS.md §6): constant rigid transforms and joint motions, each motion a turn
-about (or a slide along) an axis through a point of the frame before it. Joint i's
-column of the space Jacobian is then read off that frame as §4 gives it, (z, o x z + h z)
-or (0, z), and the body and hybrid Jacobians follow by the exact relations of §4.
+about (or a slide along) an axis through a point of the frame before it. Chain joint i's
+twist is then read off that frame as §4 gives it, (z, o x z + h z) or (0, z), and adds to
+the column of the joint variable k that drives it, times the follower's multiplier (§6.5);
+the body and hybrid Jacobians follow by the exact relations of §4.
+
+Two index spaces (spec/CONVENTIONS.md §6.5): chain joints i (``Chain.joints``, the moving
+joints from base to tip, followers included) and joint variables k (``Chain.variables``,
+the entries of q: the independent chain joints and the off-chain leaders, in chain order,
+an off-chain leader at its first follower's place).
 """
 
 from __future__ import annotations
@@ -22,8 +28,8 @@ from ._exact import ZERO, Numbers, unit
 
 @dataclass(frozen=True)
 class Motion:
-    """Joint ``joint`` of the chain: exp([S] (value + offset)) in the frame before it, S the
-    screw of the unit ``axis`` through ``point`` with ``pitch`` (or a slide along ``axis``)."""
+    """Chain joint ``joint`` (an index i): exp([S] (value + offset)) in the frame before it, S
+    the screw of the unit ``axis`` through ``point`` with ``pitch`` (or a slide along ``axis``)."""
 
     joint: int
     prismatic: bool
@@ -55,8 +61,9 @@ class Motion:
 
 @dataclass(frozen=True)
 class Joint:
-    """A chain joint: its name and type, and for a follower (mimic) the name of its leader,
-    so that its value is multiplier * leader + offset (spec/CONVENTIONS.md §6.5)."""
+    """A chain joint: its name and type, and for a follower (mimic) the name of its leader
+    (a chain joint or an off-chain leader), so that its value is multiplier * leader +
+    offset (spec/CONVENTIONS.md §6.5)."""
 
     name: str
     type: str
@@ -65,13 +72,26 @@ class Joint:
     offset: se.Basic = se.Integer(0)
 
 
+@dataclass(frozen=True)
+class Variable:
+    """Joint variable k, an entry of q: an independent chain joint (``chain_index`` its chain
+    joint i) or an off-chain leader (``chain_index`` None), which moves the chain only
+    through its followers (spec/CONVENTIONS.md §6.5)."""
+
+    name: str
+    type: str
+    chain_index: int | None = None
+
+
 @dataclass
 class Chain:
-    """T(q) = the product of ``factors`` (constant 4x4 transforms and Motions)."""
+    """T(q) = the product of ``factors`` (constant 4x4 transforms and Motions), with the
+    chain joints i and the joint variables k (spec/CONVENTIONS.md §6.5)."""
 
     name: str
     factors: list[Any]
     joints: list[Joint]
+    variables: list[Variable]
     parameters: dict[str, se.Symbol]
 
 
@@ -128,7 +148,47 @@ def _joint_info(rows: Sequence[Mapping[str, Any]], types: list[str], path: str, 
     return joints
 
 
-def _dh(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint]]:
+def _off_chain(form: Mapping[str, Any], path: str, source: str) -> list[Variable]:
+    """The off-chain leaders of ``form`` (the dh or poe object; spec/CONVENTIONS.md §8), in
+    the order given, as variables without a chain joint; none when absent.
+
+    Raises:
+        DiffkinError: wrong_type, missing_field, unknown_field, unknown_joint_type,
+            bad_limits, as the loaders do.
+    """
+    entries = form.get("off_chain", [])
+    at = f"{source}: {path}.off_chain"
+    if not isinstance(entries, list):
+        raise DiffkinError("wrong_type", f"{at}: expected a list of off-chain leaders, got {type(entries).__name__}")
+    leaders = []
+    for j, entry in enumerate(entries):
+        where = f"{at}[{j}]"
+        if not isinstance(entry, Mapping):
+            raise DiffkinError("wrong_type", f"{where}: expected an object, got {type(entry).__name__}")
+        unknown = sorted(set(entry) - {"name", "type", "limits"})
+        if unknown:
+            raise DiffkinError("unknown_field", f"{where}.{unknown[0]}: unknown field; an off-chain leader has "
+                                                f"name, type and limits")
+        for key in ("name", "type"):
+            if key not in entry:
+                raise DiffkinError("missing_field", f"{where}.{key}: missing; an off-chain leader has a {key}")
+            if not isinstance(entry[key], str):
+                raise DiffkinError("wrong_type", f"{where}.{key}: expected a string, got {entry[key]!r}")
+        if entry["type"] not in ("revolute", "prismatic"):
+            raise DiffkinError("unknown_joint_type", f"{where}.type: expected \"revolute\" or \"prismatic\", "
+                                                     f"got {entry['type']!r}")
+        limits = entry.get("limits")
+        if limits is not None:
+            if not isinstance(limits, list) or len(limits) != 2 or not all(
+                    isinstance(x, (int, float)) and not isinstance(x, bool) for x in limits):
+                raise DiffkinError("wrong_type", f"{where}.limits: expected [lower, upper], got {limits!r}")
+            if limits[0] > limits[1]:
+                raise DiffkinError("bad_limits", f"{where}.limits: expected lower <= upper, got {limits!r}")
+        leaders.append(Variable(entry["name"], entry["type"]))
+    return leaders
+
+
+def _dh(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint], list[Variable]]:
     """DH rows as factors (spec/CONVENTIONS.md §6.2): the joint variable adds to theta
     (revolute) or d (prismatic) of its row."""
     modified = model["dh"]["convention"] == "modified"
@@ -150,10 +210,10 @@ def _dh(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list
             factors += link[::-1] + turn + [motion] + shift
         else:  # Rz(theta) Tz(d) Tx(a) Rx(alpha)
             factors += turn + [motion] + shift + link
-    return factors, _joint_info(rows, types, "dh.joints", numbers, degrees)
+    return factors, _joint_info(rows, types, "dh.joints", numbers, degrees), _off_chain(model["dh"], "dh", numbers.source)
 
 
-def _poe(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint]]:
+def _poe(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint], list[Variable]]:
     """PoE screws as factors (spec/CONVENTIONS.md §5, §6.1): a screw (omega, v) with
     omega = 0 slides along v; otherwise it turns about omega through omega x v with pitch
     omega . v, the axis as diffkin's core classifies it."""
@@ -175,7 +235,7 @@ def _poe(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[lis
     M = numbers.transform(poe["M"], "poe.M")
     factors = motions + [M] if poe["form"] == "space" else [M] + motions
     joints = poe.get("joints") or [{} for _ in motions]
-    return factors, _joint_info(joints, types, "poe.joints", numbers, degrees)
+    return factors, _joint_info(joints, types, "poe.joints", numbers, degrees), _off_chain(poe, "poe", numbers.source)
 
 
 def _urdf_vector(element: ET.Element | None, attribute: str, default: str, path: str, numbers: Numbers,
@@ -186,10 +246,17 @@ def _urdf_vector(element: ET.Element | None, attribute: str, default: str, path:
             for k, t in enumerate(tokens)]
 
 
-def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[list[Any], list[Joint]]:
+def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[list[Any], list[Joint], list[Variable]]:
     """The URDF chain from link ``base`` to link ``tip`` (spec/CONVENTIONS.md §6.4): each
     joint's origin Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then its motion about or along
-    its normalised axis. The file was read by diffkin's loader first, so it is valid."""
+    its normalised axis; and the off-chain leaders, the joints off the chain that its
+    followers mimic, in the order of their first followers. The file was read by diffkin's
+    loader first, so it is well formed.
+
+    Raises:
+        DiffkinError: bad_mimic for a follower whose leader off the chain is missing, is
+            not revolute, continuous or prismatic, or follows another joint.
+    """
     path = pathlib.Path(base_dir) / spec["path"]
     root = ET.fromstring(path.read_text(encoding="utf-8"))
     joints = {j.get("name"): j for j in root.findall("joint")}
@@ -229,7 +296,26 @@ def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[lis
             infos.append(Joint(name, joint_type, mimic.get("joint"),
                                numbers.number(mimic.get("multiplier", "1"), f"{at}.mimic.multiplier"),
                                numbers.number(mimic.get("offset", "0"), f"{at}.mimic.offset")))
-    return factors, infos
+    moving = {info.name for info in infos}
+    off_chain: dict[str, Variable] = {}
+    for info in infos:
+        if info.leader is None or info.leader in moving or info.leader in off_chain:
+            continue
+        where = f"{numbers.source}: urdf.joints[{info.name}].mimic: \"{info.name}\" mimics \"{info.leader}\""
+        leader = joints.get(info.leader)
+        if leader is None:
+            raise DiffkinError("bad_mimic", f"{where}, which is not in the URDF")
+        if leader in chain:
+            raise DiffkinError("bad_mimic", f"{where}, a fixed joint of the chain, which does not move")
+        kind = leader.get("type")
+        if kind not in ("revolute", "continuous", "prismatic"):
+            raise DiffkinError("bad_mimic", f"{where}, which is off the chain and of type \"{kind}\"; an off-chain "
+                                            f"leader is revolute, continuous or prismatic")
+        if leader.find("mimic") is not None:
+            raise DiffkinError("bad_mimic", f"{where}, which is off the chain and itself follows "
+                                            f"\"{leader.find('mimic').get('joint')}\"")
+        off_chain[info.leader] = Variable(info.leader, "prismatic" if kind == "prismatic" else "revolute")
+    return factors, infos, list(off_chain.values())
 
 
 def _reaches(link: str, base: str, parent_joint: Mapping[str, ET.Element]) -> bool:
@@ -241,28 +327,77 @@ def _reaches(link: str, base: str, parent_joint: Mapping[str, ET.Element]) -> bo
     return True
 
 
+def _variables(joints: Sequence[Joint], off_chain: Sequence[Variable], path: str, source: str) -> list[Variable]:
+    """The joint variables k (spec/CONVENTIONS.md §6.5): the independent chain joints and the
+    off-chain leaders, in chain order, each off-chain leader at its first follower's place.
+
+    Raises:
+        DiffkinError: duplicate_name for an off-chain leader named like another joint;
+            bad_mimic for a leader that is missing, the follower itself or a follower, and
+            for an off-chain leader that leads no chain joint.
+    """
+    chain = {joint.name: joint for joint in joints}
+    leaders: dict[str, Variable] = {}
+    for j, leader in enumerate(off_chain):
+        if leader.name in chain or leader.name in leaders:
+            raise DiffkinError("duplicate_name", f"{source}: {path}.off_chain[{j}].name: the name \"{leader.name}\" "
+                                                 f"is already used by another joint")
+        leaders[leader.name] = leader
+    variables: list[Variable] = []
+    placed: set[str] = set()
+    for i, joint in enumerate(joints):
+        if joint.leader is None:
+            variables.append(Variable(joint.name, joint.type, i))
+            continue
+        where = f"{source}: chain joint {i} (\"{joint.name}\") mimics \"{joint.leader}\""
+        if joint.leader in leaders:
+            if joint.leader not in placed:
+                placed.add(joint.leader)
+                variables.append(leaders[joint.leader])
+        elif joint.leader == joint.name:
+            raise DiffkinError("bad_mimic", f"{where}: a joint cannot follow itself")
+        elif joint.leader not in chain:
+            raise DiffkinError("bad_mimic", f"{where}: no joint of the chain or off it has that name")
+        elif chain[joint.leader].leader is not None:
+            raise DiffkinError("bad_mimic", f"{where}, which itself follows \"{chain[joint.leader].leader}\"")
+    for j, leader in enumerate(off_chain):
+        if leader.name not in placed:
+            raise DiffkinError("bad_mimic", f"{source}: {path}.off_chain[{j}]: the off-chain leader \"{leader.name}\" "
+                                            f"leads no chain joint")
+    return variables
+
+
 def read_chain(model: Mapping[str, Any], source: str, base_dir: str, keep: Mapping[str, str] | None) -> Chain:
-    """The exact chain of a model object that diffkin's loader has accepted."""
+    """The exact chain of a model object that diffkin's loader has accepted, with its chain
+    joints and joint variables.
+
+    Raises:
+        DiffkinError: the loaders' codes for off-chain leaders and their followers
+            (spec/vectors/invalid/off_chain.json); unknown_field for a kept path that names
+            no number of the model.
+    """
     numbers = Numbers(keep, source)
     degrees = model.get("angle_unit", "rad") == "deg"
     if "dh" in model:
-        factors, joints = _dh(model, numbers, degrees)
+        factors, joints, off_chain = _dh(model, numbers, degrees)
     elif "poe" in model:
-        factors, joints = _poe(model, numbers, degrees)
+        factors, joints, off_chain = _poe(model, numbers, degrees)
     else:
-        factors, joints = _urdf(model["urdf"], base_dir, numbers)
+        factors, joints, off_chain = _urdf(model["urdf"], base_dir, numbers)
+    variables = _variables(joints, off_chain, "dh" if "dh" in model else "poe" if "poe" in model else "urdf", source)
     if "base" in model:
         factors.insert(0, numbers.transform(model["base"], "base"))
     if "tool" in model:
         factors.append(numbers.transform(model["tool"], "tool"))
     numbers.check_all_used()
-    return Chain(str(model.get("name", "")), _merge(factors), joints, dict(numbers.symbols))
+    return Chain(str(model.get("name", "")), _merge(factors), joints, variables, dict(numbers.symbols))
 
 
 @dataclass(frozen=True)
 class Axis:
     """A chain joint's world axis at q: direction z, a point o on it (None for a slide),
-    pitch h; its column of J and the multiplier it enters that column with."""
+    pitch h; the column k of J (its joint variable's) and the multiplier it enters that
+    column with."""
 
     column: int
     scale: se.Basic
@@ -273,7 +408,7 @@ class Axis:
 
 @dataclass
 class Derivation:
-    """The pose T(q) of a chain and its joints' world axes, in the joint variables q."""
+    """The pose T(q) of a chain and its chain joints' world axes, in the joint variables q."""
 
     q: tuple[se.Symbol, ...]
     T: se.DenseMatrix
@@ -281,9 +416,10 @@ class Derivation:
 
     def jacobian(self, frame: str) -> se.DenseMatrix:
         """J_space, J_hybrid or J_body in order wv (spec/CONVENTIONS.md §4): the columns
-        (z, o x z + h z) and (z, z x (p - o) + h z), (0, z) for a slide, each follower's
-        scaled by its multiplier and added to its leader's (§6.5); J_body is J_hybrid with
-        both halves turned by R^T."""
+        (z, o x z + h z) and (z, z x (p - o) + h z), (0, z) for a slide, one per joint
+        variable k: its chain joint's twist, plus each follower's scaled by its multiplier
+        (§6.5; an off-chain leader's column is its followers' alone); J_body is J_hybrid
+        with both halves turned by R^T."""
         p = self.T[:3, 3]
         J = se.zeros(6, len(self.q))
         for axis in self.axes:
@@ -303,13 +439,12 @@ class Derivation:
 
 
 def derive(chain: Chain) -> Derivation:
-    """T(q), the product of the chain's factors, and each joint's world axis, read off the
-    frame before its motion. Joint variables q1 .. qn are the independent joints in chain
-    order; a follower's value is multiplier * leader + offset."""
-    independent = [j for j in chain.joints if j.leader is None]
-    q = tuple(se.Symbol(f"q{k + 1}") for k in range(len(independent)))
-    variable = {j.name: q[k] for k, j in enumerate(independent)}
-    column_of = {j.name: k for k, j in enumerate(independent)}
+    """T(q), the product of the chain's factors, and each chain joint's world axis, read off
+    the frame before its motion. The joint variables q1 .. qn are the chain's variables k in
+    their order (§6.5); a follower's value is multiplier * leader + offset."""
+    q = tuple(se.Symbol(f"q{k + 1}") for k in range(len(chain.variables)))
+    variable = {v.name: q[k] for k, v in enumerate(chain.variables)}
+    column_of = {v.name: k for k, v in enumerate(chain.variables)}
     axes = []
     T = se.eye(4)
     for factor in chain.factors:
