@@ -343,6 +343,26 @@ nb::object frames(PyRobot& self, nb::handle q_in) {
   return out;
 }
 
+// The joint variables' names, types and pitches (spec/CONVENTIONS.md §6.5), one entry per
+// element of q: the variable_* properties and their joint_* aliases.
+std::vector<std::string> variable_names(const PyRobot& self) {
+  std::vector<std::string> names;
+  for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.variable_name(k));
+  return names;
+}
+
+std::vector<std::string> variable_types(const PyRobot& self) {
+  std::vector<std::string> types;
+  for (int k = 0; k < self.robot.dof(); ++k) types.push_back(diffkin::to_string(self.robot.variable_type(k)));
+  return types;
+}
+
+std::vector<double> variable_pitches(const PyRobot& self) {
+  std::vector<double> pitches;
+  for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.variable_pitch(k));
+  return pitches;
+}
+
 }  // namespace
 
 void bind_analysis(nb::module_& m);  // python/src/analysis.cpp
@@ -426,38 +446,14 @@ NB_MODULE(_core, m) {
                     "The base transform T_w_base, (4, 4).")
       .def_prop_ro("tool", [](const PyRobot& self) { return matrix_out(self.robot.tool()); }, nb::rv_policy::move,
                     "The tool transform applied after the chain, (4, 4).")
-      .def_prop_ro("variable_types", [](const PyRobot& self) {
-            std::vector<std::string> types;
-            for (int k = 0; k < self.robot.dof(); ++k) types.push_back(diffkin::to_string(self.robot.variable_type(k)));
-            return types;
-          }, "The type of each joint variable k, the entries of q (spec/CONVENTIONS.md §6.5): \"revolute\", "
+      .def_prop_ro("variable_types", &variable_types, "The type of each joint variable k, the entries of q (spec/CONVENTIONS.md §6.5): \"revolute\", "
           "\"prismatic\" or \"screw\"; an off-chain leader's own type.")
-      .def_prop_ro("joint_types", [](const PyRobot& self) {
-            std::vector<std::string> types;
-            for (int k = 0; k < self.robot.dof(); ++k) types.push_back(diffkin::to_string(self.robot.variable_type(k)));
-            return types;
-          }, "The types of the entries of q: variable_types, by another name.")
-      .def_prop_ro("variable_pitches", [](const PyRobot& self) {
-            std::vector<double> pitches;
-            for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.variable_pitch(k));
-            return pitches;
-          }, "The pitch of each joint variable k in m/rad (0 unless a screw joint; 0 for an off-chain leader).")
-      .def_prop_ro("pitches", [](const PyRobot& self) {
-            std::vector<double> pitches;
-            for (int k = 0; k < self.robot.dof(); ++k) pitches.push_back(self.robot.variable_pitch(k));
-            return pitches;
-          }, "The pitches of the entries of q: variable_pitches, by another name.")
-      .def_prop_ro("variable_names", [](const PyRobot& self) {
-            std::vector<std::string> names;
-            for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.variable_name(k));
-            return names;
-          }, "The name of each joint variable k, the entries of q: the chain's independent joints and its off-chain "
+      .def_prop_ro("joint_types", &variable_types, "The types of the entries of q: variable_types, by another name.")
+      .def_prop_ro("variable_pitches", &variable_pitches, "The pitch of each joint variable k in m/rad (0 unless a screw joint; 0 for an off-chain leader).")
+      .def_prop_ro("pitches", &variable_pitches, "The pitches of the entries of q: variable_pitches, by another name.")
+      .def_prop_ro("variable_names", &variable_names, "The name of each joint variable k, the entries of q: the chain's independent joints and its off-chain "
           "leaders, in chain order, each off-chain leader at its first follower's place.")
-      .def_prop_ro("joint_names", [](const PyRobot& self) {
-            std::vector<std::string> names;
-            for (int k = 0; k < self.robot.dof(); ++k) names.push_back(self.robot.variable_name(k));
-            return names;
-          }, "The names of the entries of q: variable_names, by another name.")
+      .def_prop_ro("joint_names", &variable_names, "The names of the entries of q: variable_names, by another name.")
       .def_prop_ro("chain_size", [](const PyRobot& self) { return self.robot.chain_size(); },
                    "The number of chain joints i, the moving joints from base to tip, mimic followers included.")
       .def_prop_ro("chain_joint_names", [](const PyRobot& self) {

@@ -141,14 +141,7 @@ class ModelReader {
       const json& row = rows[i];
       expect_object(row, path, {"type", "a", "alpha", "d", "theta", "name", "limits", "mimic"});
       DHJoint joint;
-      const std::string type = string(field(row, path, "type"), path + ".type");
-      if (type == "revolute") {
-        joint.type = JointType::Revolute;
-      } else if (type == "prismatic") {
-        joint.type = JointType::Prismatic;
-      } else {
-        fail(errc::unknown_joint_type, path + ".type", "expected \"revolute\" or \"prismatic\", got \"" + type + "\"");
-      }
+      joint.type = joint_type(row, path);
       joint.a = number(field(row, path, "a"), path + ".a");
       joint.alpha = angle_scale * number(field(row, path, "alpha"), path + ".alpha");
       joint.d = number(field(row, path, "d"), path + ".d");
@@ -158,6 +151,23 @@ class ModelReader {
     const Robot robot = Robot::from_dh(joints, convention, base, tool);
     const std::vector<OffChainJoint> off_chain = read_off_chain(dh, "dh", angle_scale);
     return robot.with_joint_info(read_joint_info(&rows, "dh.joints", robot, angle_scale, off_chain), off_chain);
+  }
+
+  /// The "type" field of a DH row or an off-chain leader at `path`: revolute or prismatic.
+  JointType joint_type(const json& object, const std::string& path) const {
+    const std::string type = string(field(object, path, "type"), path + ".type");
+    if (type == "revolute") return JointType::Revolute;
+    if (type != "prismatic") {
+      fail(errc::unknown_joint_type, path + ".type", "expected \"revolute\" or \"prismatic\", got \"" + type + "\"");
+    }
+    return JointType::Prismatic;
+  }
+
+  /// The "limits" field [lower, upper] of the joint at `at`, times `scale` (rad per unit).
+  void read_limits(const json& value, const std::string& at, double scale, double& lower, double& upper) const {
+    const json& limits = array(value, at + ".limits", 2);
+    lower = scale * number(limits[0], at + ".limits[0]");
+    upper = scale * number(limits[1], at + ".limits[1]");
   }
 
   /// The off-chain leaders of `form` ("dh" or "poe"; spec/CONVENTIONS.md §8), none when absent:
@@ -173,19 +183,9 @@ class ModelReader {
       expect_object(list[j], at, {"name", "type", "limits"});
       OffChainJoint joint;
       joint.name = string(field(list[j], at, "name"), at + ".name");
-      const std::string type = string(field(list[j], at, "type"), at + ".type");
-      if (type == "revolute") {
-        joint.type = JointType::Revolute;
-      } else if (type == "prismatic") {
-        joint.type = JointType::Prismatic;
-      } else {
-        fail(errc::unknown_joint_type, at + ".type", "expected \"revolute\" or \"prismatic\", got \"" + type + "\"");
-      }
+      joint.type = joint_type(list[j], at);
       if (list[j].contains("limits")) {
-        const double scale = joint.type == JointType::Prismatic ? 1.0 : angle_scale;
-        const json& limits = array(list[j]["limits"], at + ".limits", 2);
-        joint.lower = scale * number(limits[0], at + ".limits[0]");
-        joint.upper = scale * number(limits[1], at + ".limits[1]");
+        read_limits(list[j]["limits"], at, joint.type == JointType::Prismatic ? 1.0 : angle_scale, joint.lower, joint.upper);
       }
       out.push_back(joint);
     }
@@ -208,11 +208,7 @@ class ModelReader {
         info[i].name = string(row["name"], at + ".name");
         leaders.emplace(info[i].name, i);
       }
-      if (row.contains("limits")) {
-        const json& limits = array(row["limits"], at + ".limits", 2);
-        info[i].lower = scale * number(limits[0], at + ".limits[0]");
-        info[i].upper = scale * number(limits[1], at + ".limits[1]");
-      }
+      if (row.contains("limits")) read_limits(row["limits"], at, scale, info[i].lower, info[i].upper);
     }
     for (std::size_t j = 0; j < off_chain.size(); ++j) {
       const auto [it, fresh] = leaders.emplace(off_chain[j].name, n + static_cast<int>(j));

@@ -590,8 +590,7 @@ public final class ModelLoader {
             Where at = list.index(l);
             requireObject(j, at, OFF_CHAIN_FIELDS);
             String name = text(field(j, "name", at), at.at("name"));
-            JointType type = Names.choice(DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")),
-                    "unknown_joint_type", at.at("type"));
+            JointType type = jointType(j, at);
             double scale = type == JointType.PRISMATIC ? 1 : angleScale;
             double[] limits = j.has("limits") ? vector(j.get("limits"), at.at("limits"), 2)
                     : new double[] {Double.NEGATIVE_INFINITY, Double.POSITIVE_INFINITY};
@@ -758,6 +757,11 @@ public final class ModelLoader {
         throw at.error("unknown_angle_unit", "expected \"rad\" or \"deg\", got " + Names.quote(id));
     }
 
+    /** The "type" field of a DH row or an off-chain leader: revolute or prismatic. */
+    private static JointType jointType(JsonNode j, Where at) {
+        return Names.choice(DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")), "unknown_joint_type", at.at("type"));
+    }
+
     private static List<DHJoint> joints(JsonNode node, Where where, double angleScale) {
         requireArray(node, where);
         List<DHJoint> joints = new ArrayList<>();
@@ -765,8 +769,7 @@ public final class ModelLoader {
             JsonNode j = node.get(i);
             Where at = where.index(i);
             requireObject(j, at, JOINT_FIELDS);
-            JointType type = Names.choice(DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")),
-                    "unknown_joint_type", at.at("type"));
+            JointType type = jointType(j, at);
             joints.add(new DHJoint(type,
                     number(field(j, "a", at), at.at("a")),
                     number(field(j, "alpha", at), at.at("alpha")) * angleScale,
