@@ -233,6 +233,14 @@ TEST(Io, OffChainLeadersRoundTrip) {
   const std::string text = to_urdf(robot);
   EXPECT_NE(text.find("<child link=\"off_chain1\"/>"), std::string::npos) << text;
   EXPECT_NE(text.find("<child link=\"off_chain2\"/>"), std::string::npos) << text;
+  // The chain hangs from a fixed joint named after the greatest leader name, which sorts
+  // after both leaders (spec/CONVENTIONS.md §8).
+  EXPECT_NE(text.find("<joint name=\"thumb &amp; &lt;&quot;&apos;&gt;_chain\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n"
+                      "    <child link=\"chain_base\"/>\n  </joint>"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("<parent link=\"chain_base\"/>\n    <child link=\"link1\"/>"), std::string::npos) << text;
+  EXPECT_EQ(to_urdf(load("ur5")).find("chain_base"), std::string::npos);
   const Robot from_model = load_json(model.dump());
   const Robot from_urdf = urdf::from_urdf(text, "", "tool0");
   const Eigen::Vector3d q(-0.6, 0.2, 0.03);

@@ -270,8 +270,10 @@ def to_model(robot: Robot) -> dict[str, Any]:
 
 def to_urdf(robot: Robot) -> str:
     """The robot as URDF text, links ``base_link`` to ``tool0``; each off-chain leader is a
-    joint from ``base_link`` to a link ``off_chain1``, ``off_chain2``, ..., so the text reads
-    back as the same robot with ``tip="tool0"``.
+    joint from ``base_link`` to a link ``off_chain1``, ``off_chain2``, ..., and the chain
+    then hangs from ``base_link`` by a fixed joint to ``chain_base``, named to sort after
+    every leader (Pinocchio meets a link's children in the order of their joint names). The
+    text reads back as the same robot with ``tip="tool0"``.
 
     Raises:
         DiffkinError: unsupported_joint for a screw joint, which URDF cannot describe.

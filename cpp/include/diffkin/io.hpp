@@ -547,7 +547,10 @@ inline nlohmann::json to_json(const Robot& robot) {
 /// of 1e9, the bound that stands for none.
 /// Numbers are written in the C locale's spelling whatever the process's locale.
 /// Each off-chain leader is a joint of its type about z from base_link to a link "off_chain1",
-/// "off_chain2", ... (a branch beside the chain), which its followers' <mimic> names.
+/// "off_chain2", ... (a branch beside the chain), which its followers' <mimic> names; the
+/// chain then hangs from base_link by a fixed joint to a link "chain_base", its name the
+/// greatest leader name (in byte order) and "_chain", so that a reader walking the children
+/// of base_link in the order of their joint names, as Pinocchio does, meets the leaders first.
 /// Loading it with base "base_link" and tip "tool0" gives the same T(q) and Jacobians.
 /// Throws Error(unsupported_joint) for a screw joint, which URDF cannot describe.
 inline std::string to_urdf(const Robot& robot) {
@@ -590,6 +593,17 @@ inline std::string to_urdf(const Robot& robot) {
   std::set<std::string> names;
   for (const JointInfo& info : robot.joint_info()) names.insert(info.name);
   for (const OffChainJoint& leader : robot.off_chain()) names.insert(leader.name);
+  // With off-chain leaders the chain hangs from base_link by a fixed joint to "chain_base",
+  // named to sort after every leader's name: urdfdom and Pinocchio meet a link's children
+  // in the byte order of their joint names, and Pinocchio refuses a follower met before its
+  // leader. An extension of the greatest name sorts after all of them.
+  std::string chain_mount;
+  if (!robot.off_chain().empty()) {
+    for (const OffChainJoint& leader : robot.off_chain()) chain_mount = std::max(chain_mount, leader.name);
+    chain_mount += "_chain";
+    while (names.count(chain_mount)) chain_mount += "_";
+    names.insert(chain_mount);
+  }
   std::string tool_joint = "tool0_fixed";
   for (int k = 1; names.count(tool_joint); ++k) tool_joint = "tool0_fixed_" + std::to_string(k);
   // The chain's fixed transforms, recovered from the joint frames at q = 0.
@@ -644,6 +658,11 @@ inline std::string to_urdf(const Robot& robot) {
     out << "  </joint>\n";
   }
   std::string parent = "base_link";
+  if (!chain_mount.empty()) {
+    out << "  <link name=\"chain_base\"/>\n  <joint name=\"" << escape(chain_mount)
+        << "\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n";
+    parent = "chain_base";
+  }
   Eigen::Matrix4d T_w_parent = Eigen::Matrix4d::Identity();
   for (int i = 0; i < robot.chain_size(); ++i) {
     const JointInfo& info = robot.joint_info()[i];

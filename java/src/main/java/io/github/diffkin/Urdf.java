@@ -2,6 +2,7 @@ package io.github.diffkin;
 
 import java.io.IOException;
 import java.io.StringReader;
+import java.nio.charset.StandardCharsets;
 import java.util.ArrayDeque;
 import java.util.ArrayList;
 import java.util.Arrays;
@@ -500,7 +501,8 @@ final class Urdf {
      * The robot as URDF text (spec/CONVENTIONS.md, section 8): links {@code base_link}, one
      * link per chain joint (its joint frame) and {@code tool0}, and each off-chain leader as a
      * joint about z from {@code base_link} to a link {@code off_chain1}, {@code off_chain2}, ...,
-     * which its followers' {@code <mimic>} names; revolute joints with a finite limit as
+     * which its followers' {@code <mimic>} names, the chain then hanging from {@code base_link}
+     * by a fixed joint to a link {@code chain_base} (see {@link #chainMount}); revolute joints with a finite limit as
      * {@code revolute}, others as {@code continuous} unless a mimic couples them to a joint of
      * another kind; prismatic joints with their limits, {@link #NO_LIMIT} standing for a side
      * without one. The fixed joint to {@code tool0} is named apart from every joint. Every revolute or
@@ -518,6 +520,7 @@ final class Urdf {
         Set<String> names = new HashSet<>();
         info.forEach(j -> names.add(j.name()));
         robot.offChain().forEach(j -> names.add(j.name()));
+        String chainMount = chainMount(robot, names);
         String toolJoint = "tool0_fixed";
         for (int k = 1; names.contains(toolJoint); k++) {
             toolJoint = "tool0_fixed_" + k;
@@ -526,6 +529,11 @@ final class Urdf {
                 .append(escape(robot.name().isEmpty() ? "robot" : robot.name())).append("\">\n")
                 .append("  <link name=\"base_link\"/>\n");
         String parent = "base_link";
+        if (chainMount != null) {
+            out.append("  <link name=\"chain_base\"/>\n  <joint name=\"").append(escape(chainMount))
+                    .append("\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n");
+            parent = "chain_base";
+        }
         double[] T_parent_w = SE3.identity(new double[16]);
         double[] origin = new double[16];
         for (int i = 0; i < robot.chainSize(); i++) {
@@ -563,6 +571,32 @@ final class Urdf {
             out.append("  </joint>\n");
         }
         return out.append("</robot>\n").toString();
+    }
+
+    /**
+     * The name of the fixed joint from {@code base_link} to {@code chain_base} that the chain
+     * hangs from when the robot has off-chain leaders (else null), added to {@code names}: the
+     * greatest leader name in the byte order of UTF-8 and {@code _chain}, so that it sorts after
+     * every leader. urdfdom and Pinocchio meet a link's children in that order of their joint
+     * names, and Pinocchio refuses a follower met before its leader.
+     */
+    private static String chainMount(Robot robot, Set<String> names) {
+        if (robot.offChain().isEmpty()) {
+            return null;
+        }
+        byte[] greatest = new byte[0];
+        for (OffChainJoint j : robot.offChain()) {
+            byte[] name = j.name().getBytes(StandardCharsets.UTF_8);
+            if (Arrays.compareUnsigned(name, greatest) > 0) {
+                greatest = name;
+            }
+        }
+        String mount = new String(greatest, StandardCharsets.UTF_8) + "_chain";
+        while (names.contains(mount)) {
+            mount += "_";
+        }
+        names.add(mount);
+        return mount;
     }
 
     /**

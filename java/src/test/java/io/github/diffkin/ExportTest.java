@@ -228,6 +228,11 @@ class ExportTest {
                 + "    <child link=\"off_chain2\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n"
                 + "    <limit lower=\"-1e9\" upper=\"1e9\" effort=\"1e9\" velocity=\"1e9\"/>"), urdf);
         assertTrue(urdf.contains("<mimic joint=\"a&amp;b&lt;c&gt;\" multiplier=\"0.5\" offset=\"0.1\"/>"), urdf);
+        assertTrue(urdf.contains("<joint name=\"q&quot;uote&apos; &lt;&amp;&gt;_chain\" type=\"fixed\">\n"
+                + "    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n"), "named after the greatest leader: " + urdf);
+        assertTrue(urdf.contains("<parent link=\"chain_base\"/>\n    <child link=\"link1\"/>"), urdf);
+        assertFalse(ModelLoader.toUrdf(Robot.fromDh(List.of(DHJoint.revolute(0.3, 0, 0, 0)), DHConvention.STANDARD, null, null))
+                .contains("chain_base"), "only with off-chain leaders");
         assertTrue(urdf.contains("<mimic joint=\"q&quot;uote&apos; &lt;&amp;&gt;\" multiplier=\"-1\" offset=\"0.01\"/>"), urdf);
         Robot back = ModelLoader.loadUrdf(urdf, "base_link", "tool0", "export.urdf");
         assertEquals(List.of(new OffChainJoint(turn, JointType.REVOLUTE, -1e9, 1e9),
