@@ -764,11 +764,17 @@ inline SingularityReport singularities(const Eigen::Ref<const Eigen::MatrixXd>& 
   Eigen::MatrixXd lost = svd.matrixU().rightCols(k - report.rank);
   detail::normalise_signs(lost);
   report.lost_directions = Matrix6Xd::Zero(6, k - report.rank);
-  for (int t = 0; t < k; ++t) report.lost_directions.row(row_of[t]) = lost.row(t);
   report.null_directions = svd.matrixV().rightCols(n - report.rank);
   detail::normalise_signs(report.null_directions);
-  for (int i = 0; i < n; ++i) {
-    if (report.null_directions.row(i).squaredNorm() > 1e-12) report.joints_involved.push_back(i);
+  // Rows of a matrix without columns are not taken: its data pointer is null, and a row's
+  // offset from it is undefined behaviour (UndefinedBehaviorSanitizer reports it).
+  if (k > report.rank) {
+    for (int t = 0; t < k; ++t) report.lost_directions.row(row_of[t]) = lost.row(t);
+  }
+  if (n > report.rank) {
+    for (int i = 0; i < n; ++i) {
+      if (report.null_directions.row(i).squaredNorm() > 1e-12) report.joints_involved.push_back(i);
+    }
   }
   return report;
 }
