@@ -89,16 +89,21 @@ test-octave:
 	python3 matlab/tools/check_functions.py matlab
 
 # The C++ suite again with Clang and LLVM's libc++ (GoogleTest built from Debian's sources
-# for them), every SIMD level as with GCC.
+# for them) under AddressSanitizer and UndefinedBehaviorSanitizer, every SIMD level as with
+# GCC: a memory error, a leak or undefined behaviour fails it. The two files that compile the
+# kernel's levels at -O0 (DIFFKIN_KERNEL_TEST_OPTIONS), the others at -O1.
+SANITIZERS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 test-cpp-clang:
 	scripts/setup clang
-	cmake -S cpp -B build/cpp-clang -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
-	  -DCMAKE_CXX_FLAGS=-stdlib=libc++ -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
+	cmake -S cpp -B build/cpp-clang -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -gline-tables-only -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
+	  "-DCMAKE_CXX_FLAGS=-stdlib=libc++ $(SANITIZERS)" "-DCMAKE_EXE_LINKER_FLAGS=$(SANITIZERS)" -DDIFFKIN_KERNEL_TEST_OPTIONS=-O0 \
+	  -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
 	cmake --build build/cpp-clang
-	cd build/cpp-clang && ctest --output-on-failure
+	cd build/cpp-clang && ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure
 
-# The thread pool and batches from several threads at once (diffkin_thread_tests: test_batch.cpp
-# and test_concurrency.cpp) under ThreadSanitizer, at every SIMD level; a data race fails it.
+# The thread pool and batches from several threads at once (diffkin_thread_tests: test_batch.cpp,
+# test_kernel.cpp and test_concurrency.cpp) under ThreadSanitizer, at every SIMD level; a data race fails it.
 test-cpp-tsan:
 	scripts/setup clang
 	cmake -S cpp -B build/cpp-tsan -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \

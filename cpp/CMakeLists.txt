@@ -102,22 +102,35 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_link_frames.cpp
     tests/test_long_chain.cpp
     tests/test_hardening.cpp
-    tests/test_concurrency.cpp)
+    tests/test_concurrency.cpp
+    tests/test_kernel.cpp)
   # The thread pool and batches from several threads at once, alone: the program that
   # make test-cpp-tsan builds with ThreadSanitizer (not built by default).
   add_executable(diffkin_thread_tests EXCLUDE_FROM_ALL
     tests/main.cpp
     tests/test_batch.cpp
-    tests/test_concurrency.cpp)
+    tests/test_concurrency.cpp
+    tests/test_kernel.cpp)
   foreach(program diffkin_tests diffkin_thread_tests)
     target_link_libraries(${program} PRIVATE diffkin GTest::gtest pthread)
     target_compile_options(${program} PRIVATE -Wall -Wextra -Wpedantic)
-    # The kernel's levels compiled once, in test_batch.cpp (kernel/levels.hpp), not in every file.
+    # The kernel's levels compiled once, in test_kernel.cpp (kernel/levels.hpp), not in every file.
     target_compile_definitions(${program} PRIVATE DIFFKIN_SEPARATE_KERNEL
       DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
       DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
   endforeach()
-  set_source_files_properties(tests/test_batch.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
+  set_source_files_properties(tests/test_kernel.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
+  # The test files that compile the kernel's levels (test_kernel.cpp; test_no_allocation.cpp,
+  # which includes the library as a header-only user does; direct_path.cpp) may take options
+  # of their own: make test-cpp-clang gives -O0, since Clang's AddressSanitizer at -O1 takes
+  # over ten minutes on the kernel.
+  set(DIFFKIN_KERNEL_TEST_OPTIONS "" CACHE STRING
+    "Compiler options for the test files that compile the kernel's levels (tests/test_kernel.cpp, tests/test_no_allocation.cpp, tests/direct_path.cpp), after the others")
+  if(DIFFKIN_KERNEL_TEST_OPTIONS)
+    separate_arguments(kernel_test_options UNIX_COMMAND "${DIFFKIN_KERNEL_TEST_OPTIONS}")
+    set_source_files_properties(tests/test_kernel.cpp tests/test_no_allocation.cpp tests/direct_path.cpp
+                                PROPERTIES COMPILE_OPTIONS "${kernel_test_options}")
+  endif()
   add_executable(diffkin_alloc_test tests/main.cpp tests/test_no_allocation.cpp)
   target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest)
   target_compile_definitions(diffkin_alloc_test PRIVATE
