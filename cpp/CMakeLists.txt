@@ -119,11 +119,12 @@ if(DIFFKIN_BUILD_TESTS)
       DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
       DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
   endforeach()
-  set_source_files_properties(tests/test_kernel.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
-  # The test files that compile the kernel's levels (test_kernel.cpp; test_no_allocation.cpp,
-  # which includes the library as a header-only user does; direct_path.cpp) may take options
-  # of their own: make test-cpp-clang gives -O0, since Clang's AddressSanitizer at -O1 takes
-  # over ten minutes on the kernel.
+  # The no-allocation test compiles the kernel's levels in its own file (its main.cpp, shared
+  # with diffkin_tests, does not).
+  set_source_files_properties(tests/test_kernel.cpp tests/test_no_allocation.cpp PROPERTIES COMPILE_DEFINITIONS DIFFKIN_KERNEL_IMPLEMENTATION)
+  # The test files that compile the kernel's levels (test_kernel.cpp, test_no_allocation.cpp,
+  # direct_path.cpp) may take options of their own: make test-cpp-clang gives -O0, since
+  # Clang's AddressSanitizer at -O1 takes over ten minutes on the kernel.
   set(DIFFKIN_KERNEL_TEST_OPTIONS "" CACHE STRING
     "Compiler options for the test files that compile the kernel's levels (tests/test_kernel.cpp, tests/test_no_allocation.cpp, tests/direct_path.cpp), after the others")
   if(DIFFKIN_KERNEL_TEST_OPTIONS)
@@ -133,7 +134,7 @@ if(DIFFKIN_BUILD_TESTS)
   endif()
   add_executable(diffkin_alloc_test tests/main.cpp tests/test_no_allocation.cpp)
   target_link_libraries(diffkin_alloc_test PRIVATE diffkin GTest::gtest)
-  target_compile_definitions(diffkin_alloc_test PRIVATE
+  target_compile_definitions(diffkin_alloc_test PRIVATE DIFFKIN_SEPARATE_KERNEL
     DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
   include(GoogleTest)
   # Every test once per SIMD level (DIFFKIN_SIMD), one build for all of them; a level the
