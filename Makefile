@@ -181,7 +181,8 @@ bench-symbolic:
 bench:
 	scripts/setup bench
 	scripts/setup octave
-	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
+	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) \
+	  -DMUJOCO_DIR=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/mujoco) >/dev/null
 	cmake --build build/bench
 	cd java && mvn -q -B -f bench/pom.xml package
 	scripts/setup bench-ik
@@ -197,11 +198,12 @@ bench-ik:
 	cmake --build build/bench-ik
 	.venv-peers/bin/python bench/report.py --ik build/bench-ik/ik_bench --ik-only
 
-# Every link's Jacobian and fk_jacobian against Pinocchio (C++ and Python); rewrites the
-# frames section of docs/performance.md (bench/report.py keeps it).
+# Every link's Jacobian against Pinocchio and MuJoCo, and fk_jacobian against Pinocchio (C++ and
+# Python); rewrites the frames section of docs/performance.md (bench/report.py keeps it).
 bench-frames:
 	scripts/setup bench
-	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) >/dev/null
+	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) \
+	  -DMUJOCO_DIR=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/mujoco) >/dev/null
 	cmake --build build/bench --target diffkin_bench
 	.venv-peers/bin/python bench/frames.py --cpp build/bench/diffkin_bench --page
 

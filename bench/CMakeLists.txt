@@ -1,5 +1,6 @@
 # The C++ benchmark: diffkin, Pinocchio (the C++ library of the PyPI libpinocchio wheel, in
-# .venv-peers) and KDL (Debian's liborocos-kdl-dev) in one Google Benchmark binary.
+# .venv-peers), MuJoCo (the library and headers of the PyPI mujoco-core wheel, in .venv-peers)
+# and KDL (Debian's liborocos-kdl-dev) in one Google Benchmark binary.
 cmake_minimum_required(VERSION 3.16)
 project(diffkin_bench LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -7,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(PEERS_PREFIX "" CACHE PATH "the cmeel.prefix folder of the peers' virtual environment")
+set(MUJOCO_DIR "" CACHE PATH "the mujoco package folder of the peers' virtual environment")
 
 find_package(benchmark REQUIRED)
 find_package(orocos_kdl REQUIRED)
@@ -26,6 +28,15 @@ target_link_libraries(pinocchio_peer PUBLIC benchmark::benchmark PRIVATE Eigen3:
   ${PEERS_PREFIX}/lib/liburdfdom_model.so)
 target_compile_options(pinocchio_peer PRIVATE -O3)
 
+file(GLOB MUJOCO_LIBRARY ${MUJOCO_DIR}/libmujoco.so.*)
+if(NOT MUJOCO_LIBRARY OR NOT EXISTS ${MUJOCO_DIR}/include/mujoco/mujoco.h)
+  message(FATAL_ERROR "MuJoCo's library and headers are not under MUJOCO_DIR (${MUJOCO_DIR}): scripts/setup bench installs them")
+endif()
+add_library(mujoco_peer STATIC cpp/mujoco_peer.cpp)
+target_include_directories(mujoco_peer SYSTEM PRIVATE ${MUJOCO_DIR}/include)
+target_link_libraries(mujoco_peer PUBLIC benchmark::benchmark PRIVATE ${MUJOCO_LIBRARY})
+target_compile_options(mujoco_peer PRIVATE -O3)
+
 add_library(kdl_peer STATIC cpp/kdl_peer.cpp)
 target_include_directories(kdl_peer SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kdl_peer PUBLIC benchmark::benchmark PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
@@ -42,9 +53,9 @@ foreach(variant diffkin_bench diffkin_bench_native)
   target_include_directories(${variant} SYSTEM PRIVATE ${PEERS_PREFIX}/include)
   target_compile_definitions(${variant} PRIVATE DIFFKIN_SPEC_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../spec"
     DIFFKIN_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../models")
-  target_link_libraries(${variant} PRIVATE pinocchio_peer kdl_peer benchmark::benchmark Eigen3::Eigen
+  target_link_libraries(${variant} PRIVATE pinocchio_peer mujoco_peer kdl_peer benchmark::benchmark Eigen3::Eigen
     nlohmann_json::nlohmann_json ${PEERS_PREFIX}/lib/libtinyxml2.so pthread)
-  set_target_properties(${variant} PROPERTIES BUILD_RPATH ${PEERS_PREFIX}/lib)
+  set_target_properties(${variant} PROPERTIES BUILD_RPATH "${PEERS_PREFIX}/lib;${MUJOCO_DIR}")
 endforeach()
 target_compile_options(diffkin_bench PRIVATE -O3)
 target_compile_options(diffkin_bench_native PRIVATE -O3 -march=native)

@@ -1,9 +1,10 @@
-"""Every link's Jacobian, and the pose with the Jacobian, against Pinocchio in one run.
+"""Every link's Jacobian, and the pose with the Jacobian, against Pinocchio and MuJoCo in one run.
 
     .venv-peers/bin/python bench/frames.py --cpp build/bench/diffkin_bench [--page]
 
 C++: `Robot::jacobians` of every link frame against Pinocchio's `computeJointJacobians` and
-`getFrameJacobian` of each link (the `links/` benchmarks of diffkin_bench, which check both
+`getFrameJacobian` of each link, and against MuJoCo's `mj_kinematics`, `mj_comPos` and
+`mj_jacSite` of each link (the `links/` benchmarks of diffkin_bench, which check all three
 against each other to 1e-12 first), on the UR5, the Panda and random chains of 6 to 100
 joints. Python: `robot.fk_jacobian(q)` against Pinocchio's `computeFrameJacobian`, one call
 each, and `robot.jacobians(q)` against Pinocchio's calls for every link. With --page, writes
@@ -83,17 +84,22 @@ def run_python() -> dict[str, dict[str, float]]:
 def section(cpp: dict[str, float], python: dict[str, dict[str, float]], load: float) -> str:
     lines = [BEGIN, "", "## Every link's Jacobian, and the pose with the Jacobian", "",
              f"`make bench-frames` ({datetime.date.today().isoformat()}, {python_bench_processor()}, one thread, "
-             f"load average {load:.2f} at the start). Pinocchio is the C++ library of its PyPI wheel, and "
-             "`diffkin_bench` checks that its Jacobians and diffkin's agree to 1e-12 before it times them.",
+             f"load average {load:.2f} at the start). Pinocchio and MuJoCo are the C++ libraries of their PyPI "
+             "wheels, and `diffkin_bench` checks that their Jacobians and diffkin's agree to 1e-12 before it times "
+             "them.",
              "", "Every link frame's hybrid Jacobian (C++): diffkin's `Robot::jacobians` with `link_frames()` against "
              "Pinocchio's `computeJointJacobians`, `updateFramePlacements` and `getFrameJacobian(LOCAL_WORLD_ALIGNED)` of "
-             "each link. The target is a ratio of at most 0.5.", "",
-             "| robot | joints | diffkin (ns) | Pinocchio (ns) | diffkin / Pinocchio |", "|---|---|---|---|---|"]
+             "each link, and against MuJoCo's `mj_kinematics`, `mj_comPos` and `mj_jacSite` of a site at each link's "
+             "origin (the chain written as MJCF, a body a joint). The target is a ratio to Pinocchio of at most 0.5.",
+             "", "| robot | joints | diffkin (ns) | Pinocchio (ns) | MuJoCo (ns) | diffkin / Pinocchio | "
+             "diffkin / MuJoCo |", "|---|---|---|---|---|---|---|"]
     for model in MODELS:
-        ours, theirs = cpp.get(f"links/hybrid/{model}/diffkin"), cpp.get(f"links/hybrid/{model}/pinocchio")
+        ours, pinocchio = cpp.get(f"links/hybrid/{model}/diffkin"), cpp.get(f"links/hybrid/{model}/pinocchio")
+        mujoco = cpp.get(f"links/hybrid/{model}/mujoco")
         joints = {"ur5": 6, "panda": 7}.get(model, model.removeprefix("chain"))
-        if ours and theirs:
-            lines.append(f"| {model} | {joints} | {ours:.0f} | {theirs:.0f} | {ours / theirs:.2f} |")
+        if ours and pinocchio and mujoco:
+            lines.append(f"| {model} | {joints} | {ours:.0f} | {pinocchio:.0f} | {mujoco:.0f} | {ours / pinocchio:.2f} | "
+                         f"{ours / mujoco:.2f} |")
     lines += ["", "From Python, one call each (microseconds): the pose with the hybrid Jacobian "
               "(`robot.fk_jacobian(q)`; the target is at most 0.4 of Pinocchio's `computeFrameJacobian`, which "
               "gives both), and every link's Jacobian (`robot.jacobians(q)`; Pinocchio: `computeJointJacobians`, "

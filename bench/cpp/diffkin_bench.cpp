@@ -1,6 +1,6 @@
 // diffkin against Pinocchio and KDL in one run: FK plus the hybrid or space Jacobian of the
 // UR5 and Panda URDFs, chains of 6 to 100 joints, and batches at every SIMD level this
-// processor runs. Every peer's answer is checked against diffkin's before anything is timed.
+// processor runs; every link's Jacobian against Pinocchio and MuJoCo. Every peer's answer is checked against diffkin's before anything is timed.
 #include <benchmark/benchmark.h>
 
 #include <diffkin/io.hpp>
@@ -43,6 +43,12 @@ bench::Chain plain_chain(const diffkin::Robot& robot) {
     previous = G[i];
   }
   chain.F_end = rows(diffkin::se3::inverse(previous) * G.back());
+  diffkin::Workspace ws(robot);
+  const std::vector<Eigen::Matrix4d> links = robot.frames(Eigen::VectorXd::Zero(robot.dof()), ws);
+  for (int i = 0; i < robot.chain_size(); ++i) {
+    const Eigen::Vector3d origin = (diffkin::se3::inverse(G[i]) * links[i + 1]).block<3, 1>(0, 3);
+    chain.link_origin.push_back({origin[0], origin[1], origin[2]});
+  }
   return chain;
 }
 
@@ -92,8 +98,9 @@ struct Level {
   }
 };
 
-/// diffkin's Jacobians of every link against Pinocchio's, to 1e-12, before either is timed.
-void check_links(const Model& model) {
+/// diffkin's Jacobians of every link against a peer's, to 1e-12, before either is timed.
+void check_links(const Model& model, const char* peer_name,
+                 std::vector<double> (*peer_links)(const std::string&, const std::vector<double>&)) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   diffkin::Workspace ws(model.robot);
@@ -105,11 +112,12 @@ void check_links(const Model& model) {
     for (double& x : q) x = angle(rng);
     model.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, frames, J.data(), nullptr,
                           diffkin::Order::VW);
-    const std::vector<double> peer = bench::pinocchio_links(model.name, q);
+    const std::vector<double> peer = peer_links(model.name, q);
     double error = peer.size() == J.size() ? 0.0 : INFINITY;
     for (std::size_t k = 0; k < J.size() && k < peer.size(); ++k) error = std::max(error, std::abs(J[k] - peer[k]));
     if (!(error < 1e-12)) {
-      std::cerr << "diffkin_bench: Pinocchio's link Jacobians and diffkin's differ by " << error << " on " << model.name << "\n";
+      std::cerr << "diffkin_bench: " << peer_name << "'s link Jacobians and diffkin's differ by " << error << " on "
+                << model.name << "\n";
       std::exit(1);
     }
   }
@@ -232,8 +240,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   for (const Model& model : models()) names.push_back(model.name);
   bench::register_pinocchio_links(names);
+  std::vector<std::pair<std::string, bench::Chain>> mujoco_chains;
+  for (const Model& model : models()) mujoco_chains.emplace_back(model.name, plain_chain(model.robot));
+  bench::register_mujoco_links(mujoco_chains);
   for (const Model& model : models()) {
-    check_links(model);
+    check_links(model, "Pinocchio", bench::pinocchio_links);
+    check_links(model, "MuJoCo", bench::mujoco_links);
     const diffkin::Robot* robot_links = &model.robot;
     benchmark::RegisterBenchmark(("links/hybrid/" + model.name + "/diffkin").c_str(),
                                  [robot_links](benchmark::State& s) { links(s, robot_links); });
@@ -302,7 +314,7 @@ int main(int argc, char** argv) {
       })->Arg(32768)->Arg(262144)->UseRealTime();
     }
   }
-  std::cerr << "diffkin_bench: Pinocchio and KDL agree with diffkin to 1e-12 on every model\n";
+  std::cerr << "diffkin_bench: Pinocchio, KDL and MuJoCo agree with diffkin to 1e-12 on every model\n";
   benchmark::AddCustomContext("stream_threshold_bytes", std::to_string(diffkin::kernel::stream_threshold()));
   benchmark::AddCustomContext("simd_levels", diffkin::kernel::level_list(diffkin::simd_levels()));
   benchmark::AddCustomContext("simd_dispatch", DIFFKIN_SIMD_DISPATCH ? "on" : "off");

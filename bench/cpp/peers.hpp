@@ -13,6 +13,9 @@ namespace bench {
 struct Chain {
   std::vector<std::array<double, 12>> F;
   std::array<double, 12> F_end;
+  /// Where link i's frame has its origin, in joint frame i's coordinates after the joint's
+  /// motion (a URDF's link frame need not sit on its joint frame); empty: on the joint frame.
+  std::vector<std::array<double, 3>> link_origin;
 };
 
 /// Outputs of one evaluation: T row-major 4x4, J row-major 6 x n in order (v, omega).
@@ -30,6 +33,11 @@ Result pinocchio_hybrid(const std::string& model, const std::vector<double>& q);
 /// computeJointJacobians and getFrameJacobian of each link; registers their benchmarks.
 void register_pinocchio_links(const std::vector<std::string>& models);
 std::vector<double> pinocchio_links(const std::string& model, const std::vector<double>& q);
+
+/// The same from MuJoCo (mj_kinematics, mj_comPos and mj_jacSite of each link) on the given
+/// chains, written as MJCF; registers their benchmarks.
+void register_mujoco_links(const std::vector<std::pair<std::string, Chain>>& chains);
+std::vector<double> mujoco_links(const std::string& model, const std::vector<double>& q);
 
 void register_kdl(const std::vector<std::pair<std::string, Chain>>& chains);
 Result kdl_hybrid(const std::string& model, const std::vector<double>& q);
