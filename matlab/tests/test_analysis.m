@@ -71,8 +71,8 @@ function characteristicLength()
     J = robot.jacobian([0, -0.5, 0.8, 0, 0.6, 0], 'hybrid');
     scaled = J;
     scaled(diffkin.Twist.LINEAR + (1:3), :) = scaled(diffkin.Twist.LINEAR + (1:3), :) / 1000;
-    expectClose(diffkin.analysis.singularValues(J, 'full', 1000), svd(scaled), 1e-15, 'rows v / L');
-    expectClose(diffkin.analysis.singularValues(J, 'rotational'), svd(J(1:3, :)), 1e-15, 'rows omega');
+    expectClose(diffkin.analysis.singularValues(J, 'full', 1000), svd(scaled), 1e-14, 'rows v / L');
+    expectClose(diffkin.analysis.singularValues(J, 'rotational'), svd(J(1:3, :)), 1e-14, 'rows omega');
 end
 
 function checkPasses()

@@ -167,7 +167,9 @@ function so3Helpers()
         expectClose(diffkin.so3.exp(diffkin.so3.log(R)), R, 1e-12, 'exp(log R)');
         expectTrue(norm(diffkin.so3.log(R)) <= pi + 1e-12, '|log R| <= pi');
         expectClose(diffkin.so3.vee(diffkin.so3.hat(w)), w, 0, 'vee(hat(w))');
-        expectClose(diffkin.so3.hat(w) * [1; 2; 3], cross(w, [1; 2; 3]), 1e-15, 'hat(w) x = w x x');
+        % A matrix product and cross() may round apart by an ulp or two of |w| |x| (BLAS with FMA).
+        x = [1; 2; 3];
+        expectClose(diffkin.so3.hat(w) * x, cross(w, x), 8 * eps * norm(w) * norm(x), 'hat(w) x = w x x');
     end
     axis = [2; -1; 2] / 3;
     for t = [1e-9, 1e-5, pi - 1e-7]
