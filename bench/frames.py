@@ -70,8 +70,10 @@ def run_python() -> dict[str, dict[str, float]]:
         python_bench.check(name, "Pinocchio", pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED), J)
         python_bench.check(name, "Pinocchio", data.oMf[frame].homogeneous, T)
         python_bench.check(name, "Pinocchio", np.array(pinocchio_links()), robot.jacobians(q, "hybrid", "vw"))
+        out = (np.empty((4, 4)), np.empty((6, robot.dof)))
         results[name] = {
             "diffkin fk_jacobian": python_bench.per_call(lambda: robot.fk_jacobian(q, "hybrid")),
+            "diffkin fk_jacobian out": python_bench.per_call(lambda: robot.fk_jacobian(q, "hybrid", out=out)),
             "diffkin jacobian": python_bench.per_call(lambda: robot.jacobian(q, "hybrid")),
             "pinocchio computeFrameJacobian": python_bench.per_call(
                 lambda: pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)),
@@ -101,15 +103,18 @@ def section(cpp: dict[str, float], python: dict[str, dict[str, float]], load: fl
             lines.append(f"| {model} | {joints} | {ours:.0f} | {pinocchio:.0f} | {mujoco:.0f} | {ours / pinocchio:.2f} | "
                          f"{ours / mujoco:.2f} |")
     lines += ["", "From Python, one call each (microseconds): the pose with the hybrid Jacobian "
-              "(`robot.fk_jacobian(q)`; the target is at most 0.4 of Pinocchio's `computeFrameJacobian`, which "
-              "gives both), and every link's Jacobian (`robot.jacobians(q)`; Pinocchio: `computeJointJacobians`, "
-              "`updateFramePlacements` and a `getFrameJacobian` per link).", "",
-              "| robot | `fk_jacobian` | `jacobian` | Pinocchio `computeFrameJacobian` | ratio | `jacobians` | "
-              "Pinocchio, every link | ratio |", "|---|---|---|---|---|---|---|---|"]
+              "(`robot.fk_jacobian(q)`, and with `out=(T, J)` given, which creates no arrays; the target is at most "
+              "0.4 of Pinocchio's `computeFrameJacobian`, which gives both), and every link's Jacobian "
+              "(`robot.jacobians(q)`; Pinocchio: `computeJointJacobians`, `updateFramePlacements` and a "
+              "`getFrameJacobian` per link).", "",
+              "| robot | `fk_jacobian` | with `out=` | `jacobian` | Pinocchio `computeFrameJacobian` | ratio | "
+              "ratio with `out=` | `jacobians` | Pinocchio, every link | ratio |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for name, t in python.items():
-        lines.append(f"| {name} | {t['diffkin fk_jacobian'] * 1e6:.2f} | {t['diffkin jacobian'] * 1e6:.2f} | "
-                     f"{t['pinocchio computeFrameJacobian'] * 1e6:.2f} | "
-                     f"{t['diffkin fk_jacobian'] / t['pinocchio computeFrameJacobian']:.2f} | "
+        pinocchio = t['pinocchio computeFrameJacobian']
+        lines.append(f"| {name} | {t['diffkin fk_jacobian'] * 1e6:.2f} | {t['diffkin fk_jacobian out'] * 1e6:.2f} | "
+                     f"{t['diffkin jacobian'] * 1e6:.2f} | {pinocchio * 1e6:.2f} | "
+                     f"{t['diffkin fk_jacobian'] / pinocchio:.2f} | {t['diffkin fk_jacobian out'] / pinocchio:.2f} | "
                      f"{t['diffkin jacobians'] * 1e6:.2f} | {t['pinocchio every link'] * 1e6:.2f} | "
                      f"{t['diffkin jacobians'] / t['pinocchio every link']:.2f} |")
     lines += ["", END]

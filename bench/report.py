@@ -262,7 +262,7 @@ def batch_section(cpp: dict, native: dict[str, tuple[float, float]] | None) -> l
         mark = "" if target is None else (" ✓" if time / reference <= target else " ✗")
         return f"{ns(time)} ({time / reference:.3f}{mark})"
 
-    lines = ["## C++, batches", "",
+    lines = ["### Batches", "",
              "`Robot::jacobian_batch`: FK and the Jacobians of N configurations, SIMD across configurations and "
              "threads across the cores of a kept pool (`ThreadPool`). One build carries every SIMD level of the "
              "kernel and runs the best one the processor has (spec/CONVENTIONS.md §14); each level is measured "
@@ -350,12 +350,18 @@ def processor() -> str:
     return platform.processor() or "unknown processor"
 
 
-CPP_FIRST = "## C++, one configuration: FK plus the Jacobian"
+# The C++ sections come one block per processor, each between these markers, so that a run on
+# another processor (an AVX2-only one, an AVX-512 one) adds its own block and keeps the others.
+CPP_BEGIN, CPP_END = "<!-- cpp: {} -->", "<!-- end cpp: {} -->"
+PLOTS = ["![time per joint against the number of joints](img/performance-dof.png)", "",
+         "![time per configuration against the batch size](img/performance-batch.png)"]
 
 
-def cpp_sections(cpp: dict, native: dict[str, tuple[float, float]] | None) -> list[str]:
-    """The page's C++ sections: one configuration, chains of 6 to 100 joints, batches."""
-    lines = [CPP_FIRST, "",
+def cpp_block(cpp: dict, native: dict[str, tuple[float, float]] | None, note: str) -> list[str]:
+    """This processor's C++ block: one configuration, chains of 6 to 100 joints, batches."""
+    name = processor()
+    lines = [CPP_BEGIN.format(name), f"## C++ on {name} ({', '.join(cpp['simd_levels'])})", "", note, "",
+             "### One configuration: FK plus the Jacobian", "",
              "The UR5 and Franka Panda from example-robot-data's URDFs (the Panda's finger joints locked in "
              "Pinocchio's model). diffkin's `jacobian()` computes the end-effector pose with the Jacobian; "
              "Pinocchio's `computeFrameJacobian` and KDL's `ChainFkSolverPos_recursive` + `ChainJntToJacSolver` "
@@ -368,35 +374,58 @@ def cpp_sections(cpp: dict, native: dict[str, tuple[float, float]] | None) -> li
             lines.append(f"| {robot} | {frame} | {ns(d)} | {ns(p)} | {ns(k) if frame == 'hybrid' else 'n/a'} | {ratio(d, p)} |")
         d, p = cpp.get(f"cpu:single/fk/{robot}/diffkin"), cpp.get(f"cpu:single/fk/{robot}/pinocchio")
         lines.append(f"| {robot} | FK only | {ns(d)} | {ns(p)} | | {ratio(d, p)} |")
-    lines += ["", "## C++, chains of 6 to 100 joints", "",
+    lines += ["", "### Chains of 6 to 100 joints", "",
               "Seeded random chains of revolute joints (the same chain for every library). The time per joint "
               "stays about constant: the cost is linear in the number of joints.", "",
               "| joints | diffkin | per joint | Pinocchio | KDL | diffkin / Pinocchio |", "|---|---|---|---|---|---|"]
     for n in (6, 12, 25, 50, 100):
         d, p, k = (cpp.get(f"cpu:single/hybrid/chain{n}/{peer}") for peer in ("diffkin", "pinocchio", "kdl"))
         lines.append(f"| {n} | {ns(d)} | {d / n:.1f} ns | {ns(p)} | {ns(k)} | {ratio(d, p)} |")
-    lines += ["", "![time per joint against the number of joints](img/performance-dof.png)", "",
-              ] + batch_section(cpp, native)
+    lines += [""] + batch_section(cpp, native) + ["", CPP_END.format(name)]
     return lines
 
 
-def with_cpp_sections(page_text: str, lines: list[str], note: str) -> str:
-    """The page with its C++ sections (up to the batch plot before ## Python) replaced, and
-    `note` saying where they come from."""
-    start, end = page_text.index(CPP_FIRST + "\n"), page_text.index("![time per configuration against the batch size]")
-    return page_text[:start] + "\n".join(lines[:2] + [note, ""] + lines[2:]) + "\n\n" + page_text[end:]
+def cpp_blocks(page_text: str) -> list[tuple[str, str]]:
+    """The page's C++ blocks in order, as (processor, text with its markers)."""
+    blocks, at = [], 0
+    head = CPP_BEGIN.split("{}")[0]
+    while (start := page_text.find(head, at)) >= 0:
+        name = page_text[start + len(head):page_text.index(" -->", start)]
+        end = page_text.index(CPP_END.format(name), start) + len(CPP_END.format(name))
+        blocks.append((name, page_text[start:end]))
+        at = end
+    return blocks
 
 
-def page(cpp: dict, python_results: dict, java: dict[str, float] | None, command: str,
+def with_cpp_block(page_text: str, block: list[str]) -> str:
+    """The page with this processor's C++ block put in place of its earlier one, or after the
+    other processors' blocks; the others stay as they are."""
+    name, text = processor(), "\n".join(block)
+    blocks = cpp_blocks(page_text)
+    if not blocks:
+        raise SystemExit("report.py: docs/performance.md has no C++ block to put this run beside")
+    for other, old in blocks:
+        if other == name:
+            return page_text.replace(old, text)
+    last = blocks[-1][1]
+    return page_text.replace(last, last + "\n\n" + text)
+
+
+def page(cpp: dict, python_results: dict, java: dict[str, float] | None, command: str, old_page: str,
          octave: dict | None = None, native: dict[str, tuple[float, float]] | None = None) -> str:
+    """The whole page from a run of every benchmark, keeping the C++ blocks of other processors
+    from `old_page`."""
     lines = ["# Performance", "",
              "Measured side by side with the peers, in one run on one machine; the ratio is diffkin's time over "
              "Pinocchio's (smaller is faster). These are 2-core machines shared with other work, so absolute "
              "times drift between runs; the ratios, taken in the same process, are what to compare.", "",
              f"- Machine: {machine()}", f"- Versions: {versions(python_results)}",
              f"- Date: {datetime.date.today().isoformat()}", f"- Command: `{command}` (`make bench`)", ""]
-    lines += cpp_sections(cpp, native)
-    lines += ["", "![time per configuration against the batch size](img/performance-batch.png)", "",
+    note = (f"From `make bench` ({datetime.date.today().isoformat()}), the run named at the top of the page, "
+            "which also drew the plots below.")
+    kept = [text for name, text in cpp_blocks(old_page) if name != processor()]
+    lines += ["\n\n".join(kept + ["\n".join(cpp_block(cpp, native, note))]), ""] + PLOTS
+    lines += ["",
               "## Python", "",
               "`robot.jacobian(q, \"hybrid\")` against Pinocchio's `computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)`, "
               "roboticstoolbox's `ETS.jacob0` and modern_robotics' `FKinSpace` + `JacobianSpace`, one configuration "
@@ -576,12 +605,13 @@ def cpp_only(binary: str | None, from_json: str | None) -> int:
         cpp = run_cpp(binary)
         native_binary = pathlib.Path(binary).with_name("diffkin_bench_native")
         native = run_native(binary, str(native_binary), cpp["simd_levels"][-1]) if native_binary.exists() else None
-    note = (f"The C++ sections come from a run of their own (`python bench/report.py --cpp-only`, "
-            f"{datetime.date.today().isoformat()}, {processor()}, load average {load:.2f}); the "
-            "plots and the other sections from the run named at the top of the page.")
+    note = (f"From a run of the C++ benchmarks alone (`python bench/report.py --cpp-only`, "
+            f"{datetime.date.today().isoformat()}, load average {load:.2f} at the start); the plots and the "
+            "other sections come from the run named at the top of the page.")
+    block = cpp_block(cpp, native, note)
     page_text = (DOCS / "performance.md").read_text()
-    (DOCS / "performance.md").write_text(with_cpp_sections(page_text, cpp_sections(cpp, native), note))
-    print("\n".join(cpp_sections(cpp, native)))
+    (DOCS / "performance.md").write_text(with_cpp_block(page_text, block))
+    print("\n".join(block))
     return 0
 
 
@@ -620,7 +650,9 @@ def main() -> int:
     octave = run_octave()
     plots(cpp, python_results)
     ik = ik_section(run_ik(args.ik)) if args.ik else kept_ik_section()
-    text = page(cpp, python_results, java, command, octave, native) + symbolic_section() + sweep_section() + frames_section()
+    old_page = (DOCS / "performance.md").read_text() if (DOCS / "performance.md").exists() else ""
+    text = (page(cpp, python_results, java, command, old_page, octave, native) + symbolic_section() + sweep_section()
+            + frames_section())
     if ik:
         text = with_ik_section(text, ik)
     (DOCS / "performance.md").write_text(text)

@@ -56,11 +56,18 @@ struct LinkStep {
 /// frame's rows are contiguous; and each link's pose, links[0] the base.
 struct LinkBuffers {
   explicit LinkBuffers(int chain_size)
-      : n(chain_size), w(3 * chain_size), v(3 * chain_size), links(chain_size + 1), frame_J(6 * chain_size) {}
+      : n(chain_size), w(3 * chain_size), v(3 * chain_size), links(chain_size + 1), frame_J(6 * chain_size),
+        joint(chain_size) {
+    for (int i = 0; i < chain_size; ++i) joint[i] = i;
+  }
   int n;
   std::vector<double> w, v;
   std::vector<Rigid> links;
   std::vector<double> frame_J;  // one frame's columns per chain joint (w, v), for followers
+  // joint[i] = i, read from memory in frame_jacobian's test of which columns move the frame:
+  // a test of the loop counter itself lets GCC split the loop and write the zeros with six
+  // calls to memset, which cost more than the columns on short chains.
+  std::vector<int> joint;
 };
 
 /// Walks the chain for joint values `value` (one per chain joint; sin and cos of each, read for
@@ -121,46 +128,51 @@ inline void frame_pose(const Rigid& T_w_link, const Rigid& X, Rigid& T_w_f) {
   }
 }
 
+/// Runs of zeros longer than this are written by memset, shorter ones with the columns.
+constexpr int kLongZeros = 16;
+
 /// Writes the row-major 6 x n Jacobian J of frame f (pose T_w_f) on link k: the columns of the
 /// chain joints i < k (0-based; joint i moves links i + 1 and after), zeros after. Without
-/// followers (dof = chain size).
+/// followers (dof = chain size). One pass over the columns writes all six rows, the zeros
+/// included.
 inline void frame_jacobian(const LinkBuffers& b, int k, const Rigid& T_w_f, Frame frame, Order order, double* J) {
   const int n = b.n;
   const int row_w = order == Order::WV ? ANGULAR : LINEAR;
   const int row_v = order == Order::WV ? LINEAR : ANGULAR;
   const double *wx = b.w.data(), *wy = wx + n, *wz = wy + n;
   const double *vx = b.v.data(), *vy = vx + n, *vz = vy + n;
-  double* Jw[3] = {J + row_w * n, J + (row_w + 1) * n, J + (row_w + 2) * n};
-  double* Jv[3] = {J + row_v * n, J + (row_v + 1) * n, J + (row_v + 2) * n};
+  double *Wx = J + row_w * n, *Wy = Wx + n, *Wz = Wy + n;
+  double *Vx = J + row_v * n, *Vy = Vx + n, *Vz = Vy + n;
   const double px = T_w_f.p[0], py = T_w_f.p[1], pz = T_w_f.p[2];
-  if (frame == Frame::Space) {
-    for (int c = 0; c < 3; ++c) {
-      std::copy(b.w.data() + c * n, b.w.data() + c * n + k, Jw[c]);
-      std::copy(b.v.data() + c * n, b.v.data() + c * n + k, Jv[c]);
+  const double* R = T_w_f.R;
+  // The zeros after column k in the same pass, unless they are long enough to be worth a
+  // memset a row.
+  const int end = n - k > kLongZeros ? k : n;
+  const int* joint = b.joint.data();
+  for (int i = 0; i < end; ++i) {
+    const bool moves = joint[i] < k;
+    const double w0 = wx[i], w1 = wy[i], w2 = wz[i];
+    double v0 = vx[i], v1 = vy[i], v2 = vz[i];
+    if (frame != Frame::Space) {  // v + w x p: the velocity of the point at p
+      v0 += w1 * pz - w2 * py;
+      v1 += w2 * px - w0 * pz;
+      v2 += w0 * py - w1 * px;
     }
-  } else if (frame == Frame::Hybrid) {
-    for (int c = 0; c < 3; ++c) std::copy(b.w.data() + c * n, b.w.data() + c * n + k, Jw[c]);
-    double *Jx = Jv[0], *Jy = Jv[1], *Jz = Jv[2];
-    for (int i = 0; i < k; ++i) {  // v + w x p: the velocity of the point at p
-      Jx[i] = vx[i] + (wy[i] * pz - wz[i] * py);
-      Jy[i] = vy[i] + (wz[i] * px - wx[i] * pz);
-      Jz[i] = vz[i] + (wx[i] * py - wy[i] * px);
-    }
-  } else {
-    const double* R = T_w_f.R;  // R^T x: row r of the result is column r of R
-    double *Wx = Jw[0], *Wy = Jw[1], *Wz = Jw[2], *Vx = Jv[0], *Vy = Jv[1], *Vz = Jv[2];
-    for (int i = 0; i < k; ++i) {
-      const double w0 = wx[i], w1 = wy[i], w2 = wz[i];
-      const double v0 = vx[i] + (w1 * pz - w2 * py), v1 = vy[i] + (w2 * px - w0 * pz), v2 = vz[i] + (w0 * py - w1 * px);
-      Wx[i] = R[0] * w0 + R[3] * w1 + R[6] * w2;
-      Wy[i] = R[1] * w0 + R[4] * w1 + R[7] * w2;
-      Wz[i] = R[2] * w0 + R[5] * w1 + R[8] * w2;
-      Vx[i] = R[0] * v0 + R[3] * v1 + R[6] * v2;
-      Vy[i] = R[1] * v0 + R[4] * v1 + R[7] * v2;
-      Vz[i] = R[2] * v0 + R[5] * v1 + R[8] * v2;
+    if (frame == Frame::Body) {  // R^T x: row r of the result is column r of R
+      Wx[i] = moves ? R[0] * w0 + R[3] * w1 + R[6] * w2 : 0.0;
+      Wy[i] = moves ? R[1] * w0 + R[4] * w1 + R[7] * w2 : 0.0;
+      Wz[i] = moves ? R[2] * w0 + R[5] * w1 + R[8] * w2 : 0.0;
+      Vx[i] = moves ? R[0] * v0 + R[3] * v1 + R[6] * v2 : 0.0;
+      Vy[i] = moves ? R[1] * v0 + R[4] * v1 + R[7] * v2 : 0.0;
+      Vz[i] = moves ? R[2] * v0 + R[5] * v1 + R[8] * v2 : 0.0;
+    } else {
+      Wx[i] = moves ? w0 : 0.0, Wy[i] = moves ? w1 : 0.0, Wz[i] = moves ? w2 : 0.0;
+      Vx[i] = moves ? v0 : 0.0, Vy[i] = moves ? v1 : 0.0, Vz[i] = moves ? v2 : 0.0;
     }
   }
-  for (int r = 0; r < 6; ++r) std::fill(J + r * n + k, J + (r + 1) * n, 0.0);
+  if (end < n) {
+    for (int r = 0; r < 6; ++r) std::fill(J + r * n + k, J + (r + 1) * n, 0.0);
+  }
 }
 
 /// The same for a chain with followers: joint i's column, scaled by multiplier[i], goes to
