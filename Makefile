@@ -90,7 +90,7 @@ test-octave:
 
 # The C++ suite again with Clang and LLVM's libc++ (GoogleTest built from Debian's sources
 # for them) under AddressSanitizer and UndefinedBehaviorSanitizer, every SIMD level as with
-# GCC: a memory error, a leak or undefined behaviour fails it. The two files that compile the
+# GCC: a memory error, a leak or undefined behaviour fails it. The three files that compile the
 # kernel's levels at -O0 (DIFFKIN_KERNEL_TEST_OPTIONS), the others at -O1.
 SANITIZERS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 test-cpp-clang:
@@ -178,11 +178,14 @@ bench-symbolic:
 
 # Benchmarks (not part of test): diffkin against Pinocchio, KDL, roboticstoolbox and
 # modern_robotics in one run; writes docs/performance.md and its plots.
+# The C++ benchmark's build, against the peers in .venv-peers (scripts/setup bench).
+BENCH_CONFIGURE = cmake -S bench -B build/bench -G Ninja \
+  -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) \
+  -DMUJOCO_DIR=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/mujoco) >/dev/null
 bench:
 	scripts/setup bench
 	scripts/setup octave
-	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) \
-	  -DMUJOCO_DIR=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/mujoco) >/dev/null
+	$(BENCH_CONFIGURE)
 	cmake --build build/bench
 	cd java && mvn -q -B -f bench/pom.xml package
 	scripts/setup bench-ik
@@ -202,8 +205,7 @@ bench-ik:
 # Python); rewrites the frames section of docs/performance.md (bench/report.py keeps it).
 bench-frames:
 	scripts/setup bench
-	cmake -S bench -B build/bench -G Ninja -DPEERS_PREFIX=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/cmeel.prefix) \
-	  -DMUJOCO_DIR=$(CURDIR)/$(wildcard .venv-peers/lib/python3*/site-packages/mujoco) >/dev/null
+	$(BENCH_CONFIGURE)
 	cmake --build build/bench --target diffkin_bench
 	.venv-peers/bin/python bench/frames.py --cpp build/bench/diffkin_bench --page
 

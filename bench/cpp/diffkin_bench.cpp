@@ -1,6 +1,7 @@
 // diffkin against Pinocchio and KDL in one run: FK plus the hybrid or space Jacobian of the
 // UR5 and Panda URDFs, chains of 6 to 100 joints, and batches at every SIMD level this
-// processor runs; every link's Jacobian against Pinocchio and MuJoCo. Every peer's answer is checked against diffkin's before anything is timed.
+// processor runs; every link's Jacobian against Pinocchio and MuJoCo. Every peer's answer is
+// checked against diffkin's before anything is timed.
 #include <benchmark/benchmark.h>
 
 #include <diffkin/io.hpp>
@@ -232,17 +233,15 @@ int main(int argc, char** argv) {
   for (const Model& model : models()) {
     if (model.name.rfind("chain", 0) == 0) chains.emplace_back(model.name, plain_chain(model.robot));
   }
-  std::vector<std::pair<std::string, bench::Chain>> kdl_chains = chains;
-  kdl_chains.emplace_back("ur5", plain_chain(models()[0].robot));
-  kdl_chains.emplace_back("panda", plain_chain(models()[1].robot));
+  std::vector<std::pair<std::string, bench::Chain>> peer_chains = chains;
+  peer_chains.emplace_back("ur5", plain_chain(models()[0].robot));
+  peer_chains.emplace_back("panda", plain_chain(models()[1].robot));
   bench::register_pinocchio(urdf_dir, chains);
-  bench::register_kdl(kdl_chains);
+  bench::register_kdl(peer_chains);
   std::vector<std::string> names;
   for (const Model& model : models()) names.push_back(model.name);
   bench::register_pinocchio_links(names);
-  std::vector<std::pair<std::string, bench::Chain>> mujoco_chains;
-  for (const Model& model : models()) mujoco_chains.emplace_back(model.name, plain_chain(model.robot));
-  bench::register_mujoco_links(mujoco_chains);
+  bench::register_mujoco_links(peer_chains);
   for (const Model& model : models()) {
     check_links(model, "Pinocchio", bench::pinocchio_links);
     check_links(model, "MuJoCo", bench::mujoco_links);
