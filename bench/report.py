@@ -306,9 +306,10 @@ def batch_section(cpp: dict, native: dict[str, tuple[float, float]] | None) -> l
                 over = f"{wall / floor:.2f}" + ((" ✓" if wall / floor <= TARGET_FLOOR else " ✗") if N == 262144 else "")
             lines.append(f"| {label} | {N} | {ns(one)} | {ns(wall)} | {ns(floor) if floor else ''} | {over} |")
     lines += ["", "\"J and T\" writes the Jacobians and the poses (`jacobian_batch(Q, N, frame, J, T)`), \"J only\" "
-              "the Jacobians, as Python's `robot.jacobian(Q)` does. Results of more than a quarter of the L3 cache "
-              f"({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; UR5: 416 bytes a configuration with T, 288 "
-              "without) are written with non-temporal stores, whole cache lines at a time.", "",
+              "the Jacobians, as Python's `robot.jacobian(Q)` does. Results of more than a quarter of the L3 cache, "
+              f"at most 8 MiB ({cpp['stream_threshold_bytes'] / 2**20:.0f} MiB here; `DIFFKIN_STREAM_BYTES` sets "
+              "another; UR5: 416 bytes a configuration with T, 288 without), are written with non-temporal stores, "
+              "whole cache lines at a time.", "",
               f"Two threads against one (`{best}`, wall time): the efficiency is the one-thread time over twice the "
               "two-thread time (1 is perfect)."]
     if cores >= 2:

@@ -17,7 +17,8 @@ LEVELS = ["scalar", "sse2", "avx2", "avx512"]
 
 
 def run_python(code: str, **env: str) -> subprocess.CompletedProcess:
-    environment = {k: v for k, v in os.environ.items() if k not in ("DIFFKIN_SIMD", "DIFFKIN_THREADS")}
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("DIFFKIN_SIMD", "DIFFKIN_THREADS", "DIFFKIN_STREAM_BYTES")}
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=environment | env, timeout=60)
 
 
@@ -117,3 +118,39 @@ def test_the_environment_variable_sets_the_threads() -> None:
                       "except diffkin.DiffkinError as e:\n    print(e.code, e)\n", DIFFKIN_THREADS="all")
     assert done.stdout.startswith('out_of_range DIFFKIN_THREADS: expected a whole number of threads from 1 to 1024, '
                                   'got "all"'), done.stdout + done.stderr
+
+
+STREAMED = """
+import diffkin, numpy
+for name in ("ur5", "panda", "puma560"):
+    robot = diffkin.load(name)
+    Q = numpy.random.default_rng(7).uniform(-3, 3, (4 * 16 + 3, robot.dof))  # packs at every level, and a rest
+    for frame in ("space", "body", "hybrid"):
+        T, J = robot.fk_jacobian(Q, frame)
+        Jonly = robot.jacobian(Q, frame)
+        for k, q in enumerate(Q):
+            Tk, Jk = robot.fk_jacobian(q, frame)
+            assert numpy.abs(T[k] - Tk).max() <= 1e-12 and numpy.abs(J[k] - Jk).max() <= 1e-12, (name, frame, k)
+            assert numpy.abs(Jonly[k] - Jk).max() <= 1e-12, (name, frame, k)
+print("streamed", diffkin.simd())
+"""
+
+
+@pytest.mark.parametrize("level", LEVELS)
+def test_streamed_results_equal_the_single_path(level: str) -> None:
+    """DIFFKIN_STREAM_BYTES=0 streams every batch: the non-temporal stores, their staging and
+    the rest of a batch give the single path's results (1e-12) at every level."""
+    if level not in dk.simd_levels():
+        pytest.skip(f"this processor has no {level}")
+    done = run_python(STREAMED, DIFFKIN_SIMD=level, DIFFKIN_STREAM_BYTES="0")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["streamed", level]
+
+
+@pytest.mark.parametrize("text", ["8M", "-1", "+5", " 5", "\t5", "1e6", "99999999999999999999999"])
+def test_a_stream_threshold_it_cannot_read_is_an_error(text: str) -> None:
+    done = run_python("import diffkin, numpy\n"
+                      "try:\n    diffkin.load('ur5').jacobian(numpy.zeros((40, 6)))\n"
+                      "except diffkin.DiffkinError as e:\n    print(e.code, e)\n", DIFFKIN_STREAM_BYTES=text)
+    assert done.stdout.strip() == f'out_of_range DIFFKIN_STREAM_BYTES: expected a whole number of bytes, got "{text}"', \
+        done.stdout + done.stderr

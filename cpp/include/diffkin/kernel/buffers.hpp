@@ -4,13 +4,16 @@
 #pragma once
 
 #include <algorithm>
+#include <cerrno>
 #include <cstddef>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <new>
 #include <string>
 #include <vector>
 
+#include "../error.hpp"
 #include "../types.hpp"
 #include "chain.hpp"
 
@@ -76,14 +79,28 @@ struct BatchBuffers {
   Rows stage;          // the pack's results as they go to memory, where they are streamed
 };
 
-/// The size of a batch's results beyond which they are written with non-temporal stores: a
-/// quarter of the level-3 cache of CPU 0 as Linux gives it (8 MB where it does not). Below
-/// it the results stay in the caches for the caller. Beyond it the caches cannot hold them,
-/// and the transposes' stores, which jump between configurations, wait on memory line by
-/// line (on the benchmark machine, 32 MB of L3: 23 ns a UR5 configuration at 6.8 MB of
-/// results, 55 at 27 MB, 30 streamed).
+/// The size of a batch's results beyond which they are written with non-temporal stores:
+/// DIFFKIN_STREAM_BYTES where set, else a quarter of the level-3 cache of CPU 0 as Linux gives
+/// it, at most 8 MiB (8 MiB where Linux does not say). Below it the results stay in the caches
+/// for the caller. Beyond it the caches cannot hold them, and the transposes' stores, which
+/// jump between configurations, wait on memory line by line (an AMD EPYC with 32 MB of L3:
+/// 23 ns a UR5 configuration at 6.8 MB of results, 55 at 27 MB, 30 streamed). The cap is
+/// there because virtual machines report the host's cache, or more (480 MiB on an Intel Xeon
+/// whose results of 75 MB took 78 ns a configuration unstreamed). Throws Error(out_of_range)
+/// while DIFFKIN_STREAM_BYTES is not a whole number of bytes.
 inline std::size_t stream_threshold() {
   static const std::size_t bytes = [] {
+    if (const char* text = std::getenv("DIFFKIN_STREAM_BYTES"); text && *text) {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long value = std::strtoull(text, &end, 10);
+      if (text[0] < '0' || text[0] > '9' || *end != '\0' || errno == ERANGE) {
+        throw Error(errc::out_of_range,
+                    std::string("DIFFKIN_STREAM_BYTES: expected a whole number of bytes, got \"") + text + "\"");
+      }
+      return std::size_t(value);
+    }
+    constexpr std::size_t kCap = std::size_t(8) << 20;
     std::ifstream file("/sys/devices/system/cpu/cpu0/cache/index3/size");
     std::size_t size = 0;
     std::string unit;
@@ -91,7 +108,7 @@ inline std::size_t stream_threshold() {
       file >> unit;  // "32768K"
       size *= unit == "K" ? 1024 : unit == "M" ? 1024 * 1024 : 1;
     }
-    return size > 0 ? size / 4 : std::size_t(8) << 20;
+    return size > 0 ? std::min(size / 4, kCap) : kCap;
   }();
   return bytes;
 }
