@@ -49,7 +49,10 @@ PEER_MAPPING = {
     "J_LOCAL_WORLD_ALIGNED; the columns are those of the chain's independent joints",
     "rtb": "roboticstoolbox: URDF robots: Robot.URDF, fkine, jacob0 and jacobe with start = the "
     "base link, end = the frame's link and tool = its point or X (a mimic robot: the chain "
-    "with every joint independent, then J = J_chain E, spec/CONVENTIONS.md section 6.5); DH "
+    "with every joint independent, then J = J_chain E, spec/CONVENTIONS.md section 6.5), and "
+    "for a link above the base link, which rtb does not reach from it, the closed form: T the "
+    "fixed origins of the file from the base link up (inverted) and down, times the point or "
+    "X, and J = 0; DH "
     "robots: a DHRobot of the model's first k rows with the model's base and tool = X "
     "(k = 0: T = base X and J = 0). J_hybrid = jacob0, J_body = jacobe, J_space = J_hybrid "
     "shifted to the world origin, [[I, 0], [[p], I]] J_hybrid, each reordered vw -> wv; the "
@@ -95,9 +98,10 @@ def frame_offset(spec):
 def urdf_structure(path, base, tip):
     """The link names of a URDF between base and tip (spec/CONVENTIONS.md section 6.7: the
     base link and the child link of every moving joint from base to tip), the names of those
-    joints, and its named frames {name: index of the link it hangs from}, in the file's
-    order: every other link that hangs from a chain link through fixed joints only. Read
-    with ElementTree, independently of both peers."""
+    joints, and its named frames {name: index of the link it is on}, in the file's order:
+    every other link that hangs from a chain link through fixed joints only, and every link
+    that the base link hangs from through fixed joints only, with what hangs from those.
+    Read with ElementTree, independently of both peers."""
     root = ET.parse(path).getroot()
     joints = {joint.find("child").get("link"): joint for joint in root.findall("joint")}
     chain, link = [], tip
@@ -117,9 +121,48 @@ def urdf_structure(path, base, tip):
                     and child not in link_names and child not in hanging):
                 hanging[child] = k
                 queue.append((child, k))
+    for name in above_base(path, base):
+        hanging[name] = 0
     order = [link.get("name") for link in root.findall("link")]
     named = {name: hanging[name] for name in sorted(hanging, key=order.index)}
     return link_names, [joint.get("name") for joint in moving], named
+
+
+def above_base(path, base):
+    """{name: T_base_link} of every link rigidly attached to the base link from above: the
+    links it hangs from through fixed joints, and the links that hang from those through
+    fixed joints (the closed form: products of the fixed origins, inverted on the way up)."""
+    root = ET.parse(path).getroot()
+    joints = root.findall("joint")
+    parent_joint = {joint.find("child").get("link"): joint for joint in joints}
+    out, below, T_base_below = {}, base, np.eye(4)
+    while below in parent_joint and parent_joint[below].get("type") == "fixed":
+        joint = parent_joint[below]
+        T_base_parent = T_base_below @ np.linalg.inv(origin(joint))
+        parent = joint.find("parent").get("link")
+        out[parent] = T_base_parent
+        queue = [(parent, T_base_parent)]
+        while queue:
+            link, T_base_link = queue.pop(0)
+            for child_joint in joints:
+                child = child_joint.find("child").get("link")
+                if (child_joint.find("parent").get("link") == link and child_joint.get("type") == "fixed"
+                        and child != below and child not in out):
+                    out[child] = T_base_link @ origin(child_joint)
+                    queue.append((child, out[child]))
+        below, T_base_below = parent, T_base_parent
+    return out
+
+
+def origin(joint):
+    """A URDF joint's <origin xyz rpy> as T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)."""
+    element = joint.find("origin")
+    xyz = [float(x) for x in (element.get("xyz", "0 0 0") if element is not None else "0 0 0").split()]
+    roll, pitch, yaw = [float(x) for x in (element.get("rpy", "0 0 0") if element is not None else "0 0 0").split()]
+    T = np.eye(4)
+    T[:3, :3] = SE3.Rz(yaw).R @ SE3.Ry(pitch).R @ SE3.Rx(roll).R
+    T[:3, 3] = xyz
+    return T
 
 
 def frame_link(spec, link_names):
@@ -253,12 +296,16 @@ def rtb_urdf_frames_peer(path, base, specs, link_names, chain_size):
     joints being the first chain_size joints of rtb's model of the file."""
     robot = rtb.Robot.URDF(str(path))
     ends = [(frame_link(spec, link_names), SE3(frame_offset(spec), check=True)) for spec in specs]
+    above = above_base(path, base)  # rtb walks down from start only: these are in closed form
 
     def evaluate(q):
         q_full = np.zeros(robot.n)
         q_full[:len(q)] = q
         frames = []
         for end, tool in ends:
+            if end in above:
+                frames.append(rtb_values(above[end] @ tool.A, np.zeros((6, 0)), np.zeros((6, 0)), chain_size))
+                continue
             options = {"end": end, "start": base, "tool": tool}
             frames.append(rtb_values(robot.fkine(q_full, **options).A,
                                      robot.jacob0(q_full, **options),

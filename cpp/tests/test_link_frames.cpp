@@ -167,6 +167,55 @@ TEST(LinkFrames, UrdfLinkNamesAndNamedFrames) {
   expect_near(tip.T[0], fk(robot, q), 1e-12, "panda_link8 pose");
 }
 
+/// Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), spec/CONVENTIONS.md §6.4.
+Eigen::Isometry3d urdf_origin(const Eigen::Vector3d& xyz, double roll, double pitch, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = xyz;
+  return T;
+}
+
+TEST(LinkFrames, LinksAboveTheBaseAreNamedFramesOnIt) {
+  // base_link hangs from pedestal and world through fixed joints; camera hangs from world.
+  const Robot robot = urdf::from_urdf(R"(<robot name="mounted">
+    <link name="world"/><link name="pedestal"/><link name="camera"/><link name="base_link"/>
+    <link name="link1"/><link name="flange"/>
+    <joint name="world_pedestal" type="fixed"><parent link="world"/><child link="pedestal"/>
+      <origin xyz="0.5 -0.2 0.1" rpy="0.1 0.2 0.3"/></joint>
+    <joint name="pedestal_base" type="fixed"><parent link="pedestal"/><child link="base_link"/>
+      <origin xyz="0 0 0.8" rpy="0 0 1.2"/></joint>
+    <joint name="world_camera" type="fixed"><parent link="world"/><child link="camera"/>
+      <origin xyz="1.5 0 2" rpy="3.0 0.4 0"/></joint>
+    <joint name="j1" type="revolute"><parent link="base_link"/><child link="link1"/>
+      <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="link1_flange" type="fixed"><parent link="link1"/><child link="flange"/>
+      <origin xyz="0 0 0.4"/></joint></robot>)",
+                                      "base_link", "flange");
+  const Eigen::Isometry3d world_pedestal = urdf_origin({0.5, -0.2, 0.1}, 0.1, 0.2, 0.3);
+  const Eigen::Isometry3d pedestal_base = urdf_origin({0, 0, 0.8}, 0, 0, 1.2);
+  const Eigen::Isometry3d world_camera = urdf_origin({1.5, 0, 2}, 3.0, 0.4, 0);
+  const std::vector<std::pair<std::string, Eigen::Isometry3d>> expected{
+      {"pedestal", pedestal_base.inverse()},
+      {"world", (world_pedestal * pedestal_base).inverse()},
+      {"camera", (world_pedestal * pedestal_base).inverse() * world_camera}};
+  ASSERT_EQ(robot.named_frames().size(), 4u);
+  EXPECT_EQ(robot.named_frames()[0].name, "flange");
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 0.7);
+  for (std::size_t f = 0; f < expected.size(); ++f) {
+    const NamedFrame& named = robot.named_frames()[f + 1];
+    EXPECT_EQ(named.name, expected[f].first);
+    EXPECT_EQ(named.link, 0) << named.name;
+    expect_near(named.T_link_frame.matrix(), expected[f].second.matrix(), 1e-12, named.name);
+    for (Frame frame : {Frame::Space, Frame::Body, Frame::Hybrid}) {
+      const FrameResults at = jacobians(robot, q, frame, {robot.frame(named.name)});
+      expect_near(at.T[0], expected[f].second.matrix(), 1e-12, named.name + " pose");
+      EXPECT_TRUE(at.J[0].isZero(0.0)) << named.name << ": rigid with the base, moved by no joint";
+    }
+  }
+}
+
 TEST(LinkFrames, FollowersCountOnlyBeforeTheFrame) {
   // mimic_arm: j3 follows j2 (-1.5 q2 + 0.2); links 2 (before j3) and 3, 4 (after it).
   const Robot robot = load((kSpec / "vectors/urdf/mimic_arm.urdf").string());

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <limits>
 #include <map>
 #include <set>
@@ -391,31 +392,57 @@ class Reader {
       ++k;
     }
     if (links.empty()) fail(errc::empty_chain, "the chain has no moving joint");
-    // Link names: the base link and each moving joint's child. Named frames: the other links
-    // that hang from these through fixed joints alone (spec/CONVENTIONS.md §6.7).
+    // Link names: the base link and each moving joint's child.
     std::vector<std::string> link_names{base};
     for (const UrdfJoint* j : chain) {
       if (index.count(j->name)) link_names.push_back(j->child);
     }
+    return Robot::from_chain(links, pending)
+        .with_joint_info(info, off_chain)
+        .with_frames(link_names, named_frames(joints, link_names));
+  }
+
+  /// The other links rigidly attached to a chain link through fixed joints alone
+  /// (spec/CONVENTIONS.md §6.7): those that hang from it, and for the base link also the
+  /// links it hangs from and what hangs from those. By link, then breadth first, joints in
+  /// name order; above the base, each link up, then what hangs from it.
+  static std::vector<NamedFrame> named_frames(const std::map<std::string, UrdfJoint>& joints,
+                                              const std::vector<std::string>& link_names) {
     std::multimap<std::string, const UrdfJoint*> fixed_children;  // parent link -> its fixed joints
+    std::map<std::string, const UrdfJoint*> parent_joint;          // child link -> its joint
     for (const auto& [name, j] : joints) {
       if (j.type == "fixed") fixed_children.emplace(j.parent, &j);
+      parent_joint.emplace(j.child, &j);
     }
     std::vector<NamedFrame> named;
-    for (int k = 0; k < static_cast<int>(link_names.size()); ++k) {
-      std::vector<std::pair<std::string, Eigen::Isometry3d>> frontier{{link_names[k], Eigen::Isometry3d::Identity()}};
+    // Every link below `from` (at T_link_from on link k) through fixed joints, but `skip`.
+    const auto hang = [&](int k, const std::string& from, const Eigen::Isometry3d& T_link_from, const std::string& skip) {
+      std::deque<std::pair<std::string, Eigen::Isometry3d>> frontier{{from, T_link_from}};
       while (!frontier.empty()) {
-        const auto [parent, T_link_parent] = frontier.back();
-        frontier.pop_back();
+        const auto [parent, T_link_parent] = frontier.front();
+        frontier.pop_front();
         const auto [first, last] = fixed_children.equal_range(parent);
         for (auto it = first; it != last; ++it) {
+          if (it->second->child == skip) continue;
           const Eigen::Isometry3d T_link_child = T_link_parent * it->second->origin;
           named.push_back({it->second->child, k, T_link_child});
           frontier.emplace_back(it->second->child, T_link_child);
         }
       }
+    };
+    for (int k = 0; k < static_cast<int>(link_names.size()); ++k) hang(k, link_names[k], Eigen::Isometry3d::Identity(), "");
+    std::string below = link_names[0];
+    Eigen::Isometry3d T_base_below = Eigen::Isometry3d::Identity();
+    for (auto up = parent_joint.find(below); up != parent_joint.end() && up->second->type == "fixed";
+         up = parent_joint.find(below)) {
+      const UrdfJoint& joint = *up->second;
+      const Eigen::Isometry3d T_base_parent = T_base_below * joint.origin.inverse();
+      named.push_back({joint.parent, 0, T_base_parent});
+      hang(0, joint.parent, T_base_parent, below);
+      below = joint.parent;
+      T_base_below = T_base_parent;
     }
-    return Robot::from_chain(links, pending).with_joint_info(info, off_chain).with_frames(link_names, named);
+    return named;
   }
 
   std::string source_;

@@ -98,9 +98,11 @@ final class Urdf {
     }
 
     /**
-     * The links that hang from a chain link (or the base link) through fixed joints only
+     * The other links rigidly attached to a chain link through fixed joints only
      * (spec/CONVENTIONS.md, section 6.7), each with the product of the fixed origins from that
-     * link: by link, then breadth first, joints in name order.
+     * link: those that hang from it, and for the base link also the links it hangs from and what
+     * hangs from those. By link, then breadth first, joints in name order; above the base, each
+     * link up, then what hangs from it.
      */
     private List<NamedFrame> namedFrames(Tree tree, List<String> links) {
         Map<String, List<Joint>> fixedBelow = new HashMap<>();
@@ -112,23 +114,42 @@ final class Urdf {
         Set<String> chainLinks = new HashSet<>(links);
         List<NamedFrame> frames = new ArrayList<>();
         for (int k = 0; k < links.size(); k++) {
-            Deque<NamedFrame> todo = new ArrayDeque<>();
-            todo.add(new NamedFrame(links.get(k), k, SE3.identity(new double[16])));
-            while (!todo.isEmpty()) {
-                NamedFrame above = todo.poll();
-                for (Joint j : fixedBelow.getOrDefault(above.name(), List.of())) {
-                    if (chainLinks.contains(j.child())) {
-                        continue;
-                    }
-                    double[] T = SE3.multiply(above.transform(), j.origin(), new double[16]);
-                    Check.rigid(T, source + ": frame " + Names.quote(j.child()));
-                    NamedFrame frame = new NamedFrame(j.child(), k, T);
-                    frames.add(frame);
-                    todo.add(frame);
-                }
-            }
+            hang(new NamedFrame(links.get(k), k, SE3.identity(new double[16])), null, fixedBelow, chainLinks, frames);
+        }
+        String below = links.get(0);
+        double[] belowInBase = SE3.identity(new double[16]);
+        for (String up = tree.parentJoint().get(below); up != null && tree.joints().get(up).type().equals("fixed");
+                up = tree.parentJoint().get(below)) {
+            Joint j = tree.joints().get(up);
+            double[] T = SE3.multiply(belowInBase, SE3.inverse(j.origin(), new double[16]), new double[16]);
+            Check.rigid(T, source + ": frame " + Names.quote(j.parent()));
+            NamedFrame parent = new NamedFrame(j.parent(), 0, T);
+            frames.add(parent);
+            hang(parent, below, fixedBelow, chainLinks, frames);
+            below = j.parent();
+            belowInBase = T;
         }
         return frames;
+    }
+
+    /** Adds every link below {@code from} through fixed joints, but {@code skip}, breadth first. */
+    private void hang(NamedFrame from, String skip, Map<String, List<Joint>> fixedBelow, Set<String> chainLinks,
+            List<NamedFrame> frames) {
+        Deque<NamedFrame> todo = new ArrayDeque<>();
+        todo.add(from);
+        while (!todo.isEmpty()) {
+            NamedFrame above = todo.poll();
+            for (Joint j : fixedBelow.getOrDefault(above.name(), List.of())) {
+                if (chainLinks.contains(j.child()) || j.child().equals(skip)) {
+                    continue;
+                }
+                double[] T = SE3.multiply(above.transform(), j.origin(), new double[16]);
+                Check.rigid(T, source + ": frame " + Names.quote(j.child()));
+                NamedFrame frame = new NamedFrame(j.child(), from.link(), T);
+                frames.add(frame);
+                todo.add(frame);
+            }
+        }
     }
 
     /** The {@code <link>} and {@code <joint>} children of {@code <robot>}, checked to form a forest. */

@@ -107,6 +107,27 @@ class FramesTest {
     }
 
     @Test
+    void linksAboveTheBaseAreNamedFramesOnIt() {
+        Robot r = ModelLoader.loadUrdf(BRANCHED, "base", "tcp", "branched.urdf");
+        assertEquals(List.of("base", "l1", "l2"), r.linkNames());
+        List<NamedFrame> frames = r.namedFrames();
+        assertEquals(List.of("camera", "flange", "tcp", "world"), frames.stream().map(NamedFrame::name).toList(),
+                "world, which base hangs from, follows the links below the chain");
+        assertEquals(List.of(1, 2, 2, 0), frames.stream().map(NamedFrame::link).toList());
+        double[] worldInBase = SE3.inverse(origin(0.1, 0, 0.2, 0, 0, 0.5), new double[16]);
+        Fixtures.assertClose(worldInBase, r.frame("world").T_link_frame(), 4, TOL, "world: the mount inverted");
+        double[] q = {0.4, -0.9};
+        Workspace ws = r.newWorkspace();
+        for (Frame frame : FRAMES) {
+            double[] J = new double[6 * r.dof()];
+            double[] T = new double[16];
+            r.jacobians(q, frame, Order.WV, List.of(r.frame("world")), ws, J, T);
+            Fixtures.assertClose(worldInBase, T, 4, TOL, "world's pose");
+            assertTrue(Arrays.stream(J).allMatch(x -> x == 0.0), frame + ": world is rigid with the base");
+        }
+    }
+
+    @Test
     void pandaAndUr5NamedFrames() {
         Robot panda = panda();
         assertEquals(List.of("panda_link8", "panda_hand", "panda_hand_tcp"),
@@ -118,8 +139,9 @@ class FramesTest {
         Fixtures.assertClose(SE3.multiply(hand, origin(0, 0, 0.1034, 0, 0, 0), new double[16]),
                 panda.frame("panda_hand_tcp").T_link_frame(), 4, TOL, "panda_hand_tcp");
         Robot ur5 = ur5();
-        assertEquals(List.of("base", "ee_link", "tool0"), ur5.namedFrames().stream().map(NamedFrame::name).toList());
-        assertEquals(List.of(0, 6, 6), ur5.namedFrames().stream().map(NamedFrame::link).toList());
+        assertEquals(List.of("base", "ee_link", "tool0", "world"),
+                ur5.namedFrames().stream().map(NamedFrame::name).toList(), "base_link hangs from world");
+        assertEquals(List.of(0, 6, 6, 0), ur5.namedFrames().stream().map(NamedFrame::link).toList());
         // A chain that runs through fixed joints: the fixed links on it are named frames too.
         Robot toHand = ModelLoader.load(URDFS.resolve("panda.urdf"), "panda_link0", "panda_hand");
         assertEquals(panda.linkNames(), toHand.linkNames());
