@@ -158,11 +158,12 @@ extras:
 
 # Generated code (docs/symbolic.md) for one robot of each form in C, C++, Java, Octave and
 # the Wolfram Language, each run in its own toolchain against spec/vectors, and the Wolfram
-# Language package's conformance in Mathics3. test-symbolic runs every vector robot.
+# Language package's conformance in Mathics3 (two cases of each frames group: Mathics3
+# takes some 3 s a case). test-symbolic runs every vector robot and every frames case.
 test-codegen:
 	scripts/setup symbolic
 	$(PYTHON) spec/codegen/check.py
-	python3 spec/conformance/check.py wolfram
+	python3 spec/conformance/check.py wolfram --frame-cases 2
 
 test-symbolic:
 	scripts/setup symbolic

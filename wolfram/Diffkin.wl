@@ -21,7 +21,7 @@ BeginPackage["Diffkin`"];
 
 DiffkinRobot::usage = "DiffkinRobot[model] is the robot of a model association with the fields of \
 a diffkin model file (spec/CONVENTIONS.md section 8): \"dh\" (\"convention\", \"joints\") or \"poe\" \
-(\"form\", \"screws\", \"M\", \"joints\"), and optionally \"angle_unit\", \"base\", \"tool\", each \
+(\"form\", \"screws\", \"M\", \"joints\", and, for DiffkinFrames, \"link_frames\"), and optionally \"angle_unit\", \"base\", \"tool\", each \
 joint's \"name\" and \"mimic\", and the off-chain leaders \"off_chain\" of \"dh\" or \"poe\" (section 6.5). \
 It is a Failure for a model of another shape, and with code \"bad_mimic\" for a mimic whose leader is neither \
 an independent joint of the chain nor an off-chain leader.";
@@ -29,7 +29,15 @@ DiffkinFK::usage = "DiffkinFK[robot, q] is the end-effector pose T_w_e(q) = base
 DiffkinJacobian::usage = "DiffkinJacobian[robot, q, frame] is the 6 x n Jacobian in frame \"space\", \
 \"body\" or \"hybrid\", rows (omega, v).";
 DiffkinKinematics::usage = "DiffkinKinematics[robot, q] is <|\"T\" -> T, \"J_space\" -> Js, \"J_body\" -> Jb, \
-\"J_hybrid\" -> Jh|>, or a Failure with code \"q_shape\" or \"non_finite\" for q that is not n finite numbers, \"out_of_range\" for a value beyond 1e100.";
+\"J_hybrid\" -> Jh|>; DiffkinKinematics[robot, q, frames] adds \"frames\" -> DiffkinFrames[robot, q, frames] from \
+the same walk. Either is a Failure with code \"q_shape\" or \"non_finite\" for q that is not n finite numbers, \"out_of_range\" for a value beyond 1e100.";
+DiffkinFrames::usage = "DiffkinFrames[robot, q, frames] is, for each frame {k, X} of the list frames (a frame \
+fixed on link k, k = 0 the base, k = 1, ..., chain size the link after chain joint k, X its pose T_link_frame in \
+the link's frame; spec/CONVENTIONS.md section 6.7), <|\"T\" -> T_w_f, \"J_space\" -> ..., \"J_body\" -> ..., \
+\"J_hybrid\" -> ...|>: the joints after link k contribute nothing. A DH robot's link frames are its DH frames; a \
+PoE robot has link frames where its model gives \"link_frames\" (the pose of every link 1, ..., chain size at \
+q = 0). A Failure for q as in DiffkinKinematics, with code \"out_of_range\" for k outside 0 ... chain size, \
+\"wrong_shape\" for an X that is not 4 x 4 and \"missing_field\" for a link of a PoE robot without link frames.";
 DiffkinSpaceJacobianByProducts::usage = "DiffkinSpaceJacobianByProducts[robot, q] is J_space from \
 [V_s] = T' T^-1 with every dT/dq_k multiplied out by the product rule: the lesson's route taken \
 literally, slower than DiffkinJacobian, which factors it.";
@@ -142,7 +150,7 @@ DiffkinRobot[model_Association /; !has[model, "factors"]] := If[Length[Intersect
         "nor one of its off-chain leaders"],
       robotOf[model, scale, variables, joints]]]];
 
-robotOf[model_, scale_, variables_, joints_] := Module[{factors, motions, x, n, base, tool},
+robotOf[model_, scale_, variables_, joints_] := Module[{factors, motions, dmotions, x, n, base, tool, r},
   base = get[model, "base", IdentityMatrix[4]];
   tool = get[model, "tool", IdentityMatrix[4]];
   If[has[model, "dh"],
@@ -156,12 +164,27 @@ robotOf[model_, scale_, variables_, joints_] := Module[{factors, motions, x, n, 
   (* Functions of the joint value: unlike expressions in x they are not evaluated again
      each time the robot is read, which costs Mathics3 more than the kinematics. The
      twist of each motion, A' A^-1 = e^([S] x) [S] e^(-[S] x) C^-1 ... for a motion
-     C e^([S] x) C', is the same at every x; it is taken at x = 0. *)
-  DiffkinRobot[<|"variables" -> variables, "joints" -> joints,
+     C e^([S] x) C', is the same at every x; it is taken at x = 0, where A' and A are numbers
+     (a product of the symbolic matrices would cost Mathics3 seconds). *)
+  dmotions = D[motions, x];
+  r = <|"variables" -> variables, "joints" -> joints, "base" -> base,
     "factors" -> Select[factors, # =!= IdentityMatrix[4] &],
     "motions" -> (Function[Evaluate[x], Evaluate[#]] & /@ motions),
-    "dmotions" -> (Function[Evaluate[x], Evaluate[#]] & /@ D[motions, x]),
-    "twists" -> (DiffkinVee[(D[#, x] . DiffkinRigidInverse[#]) /. x -> 0] & /@ motions)|>]];
+    "dmotions" -> (Function[Evaluate[x], Evaluate[#]] & /@ dmotions),
+    "twists" -> MapThread[DiffkinVee[(#2 /. x -> 0) . DiffkinRigidInverse[#1 /. x -> 0]] &, {motions, dmotions}]|>;
+  Which[has[model, "dh"], DiffkinRobot[Append[r, "links" -> ConstantArray["identity", Length[motions]]]],
+    !has[model["poe"], "link_frames"], DiffkinRobot[Append[r, "links" -> None]],
+    Dimensions[model["poe"]["link_frames"]] != {Length[motions], 4, 4},
+      fail["wrong_shape", "poe.link_frames: expected " <> ToString[Length[motions]] <> " poses of 4 x 4, got " <>
+        ToString[Short[model["poe"]["link_frames"]], InputForm]],
+    True, DiffkinRobot[Append[r, "links" -> linkOffsets[r, model["poe"]["link_frames"]]]]]];
+
+(* A DH robot's link k is the frame after joint k's factor (spec/CONVENTIONS.md section 6.6).
+   A PoE robot's link k moves with that frame too, at a fixed offset: the inverse of the
+   frame at q = 0 times the link's given pose at q = 0. *)
+linkOffsets[r_, poses_] := Module[{after},
+  after = walk[r["factors"], r["motions"], jointValues[r["joints"], ConstantArray[0, Length[r["variables"]]]]][[3]];
+  Table[DiffkinRigidInverse[after[[k]]] . poses[[k]], {k, Length[poses]}]];
 
 DiffkinDof[DiffkinRobot[r_Association]] := Length[r["variables"]];
 
@@ -170,12 +193,13 @@ DiffkinVariableNames[DiffkinRobot[r_Association]] := r["variables"];
 (* Each chain joint's value at q: m q[[k]] + c. *)
 jointValues[joints_, q_] := (#[[2]] q[[#[[1]]]] + #[[3]]) & /@ joints;
 
-(* The product of the factors at q, and the product of those before each chain joint's. *)
-walk[factors_, motions_, values_] := Module[{P = IdentityMatrix[4], before = {}},
+(* The product of the factors at q, the products of those before each chain joint's, and
+   of those up to it, its own included. *)
+walk[factors_, motions_, values_] := Module[{P = IdentityMatrix[4], before = {}, after = {}},
   Do[If[MatchQ[f, {"joint", _}],
-      AppendTo[before, P]; P = P . motions[[f[[2]]]][values[[f[[2]]]]],
+      AppendTo[before, P]; P = P . motions[[f[[2]]]][values[[f[[2]]]]]; AppendTo[after, P],
       P = P . f], {f, factors}];
-  {P, before}];
+  {P, before, after}];
 
 (* [V_s] = T' T^-1 = sum over the chain joints of (F_1 ... F_{s-1}) (F_s' F_s^-1)
    (F_1 ... F_{s-1})^-1 qdot: with P the product before joint i's factor, its column is
@@ -183,19 +207,36 @@ walk[factors_, motions_, values_] := Module[{P = IdentityMatrix[4], before = {}}
    its multiplier, adds to its leader's (spec/CONVENTIONS.md section 6.5). The hybrid
    column is (omega, v + omega x p) and the body one (R^T omega, R^T (v + omega x p)):
    Jh = [[I, 0], [-[p], I]] Js and Jb = [[R^T, 0], [0, R^T]] Jh (section 4). *)
-kinematics[r_, q_] := Module[{joints = r["joints"], twists = r["twists"], T, before, R, Rt, p, w, v, k, columns},
-  {T, before} = walk[r["factors"], r["motions"], jointValues[joints, q]];
-  R = T[[1 ;; 3, 1 ;; 3]]; Rt = Transpose[R]; p = T[[1 ;; 3, 4]];
-  columns = Table[ConstantArray[0, 6], {Length[r["variables"]]}];
-  Do[
-    w = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 1 ;; 3]];
-    v = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 4 ;; 6]] + Cross[before[[i, 1 ;; 3, 4]], w];
-    k = joints[[i, 1]];
-    columns[[k]] += joints[[i, 2]] Join[w, v],
-    {i, Length[joints]}];
-  <|"T" -> T, "J_space" -> Transpose[columns],
-    "J_hybrid" -> Transpose[Join[#[[1 ;; 3]], #[[4 ;; 6]] + Cross[#[[1 ;; 3]], p]] & /@ columns],
-    "J_body" -> Transpose[Join[Rt . #[[1 ;; 3]], Rt . (#[[4 ;; 6]] + Cross[#[[1 ;; 3]], p])] & /@ columns]|>];
+spaceColumns[twists_, before_] := Table[Module[{w = before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 1 ;; 3]]},
+    Join[w, before[[i, 1 ;; 3, 1 ;; 3]] . twists[[i, 4 ;; 6]] + Cross[before[[i, 1 ;; 3, 4]], w]]], {i, Length[before]}];
+
+(* The columns of the joint variables from chain joints 1 ... k, for k = 0 ... the chain's
+   size: a follower's, times its multiplier, added to its leader's. *)
+variableColumns[joints_, chainColumns_, dof_] := FoldList[
+  ReplacePart[#1, joints[[#2, 1]] -> #1[[joints[[#2, 1]]]] + joints[[#2, 2]] chainColumns[[#2]]] &,
+  Table[ConstantArray[0, 6], {dof}], Range[Length[joints]]];
+
+(* The three Jacobians of a frame at pose T from its space columns: the hybrid v + omega x p
+   is v - [p] omega, the body ones R^T omega and R^T v; whole 3 x n blocks at once, since each
+   operation, not its size, costs Mathics3 the time. *)
+jacobians[T_, columns_] := Module[{Js = Transpose[columns], Rt = Transpose[T[[1 ;; 3, 1 ;; 3]]], W, V},
+  W = Js[[1 ;; 3]];
+  V = Js[[4 ;; 6]] - DiffkinHat[T[[1 ;; 3, 4]]] . W;
+  <|"T" -> T, "J_space" -> Js, "J_hybrid" -> Join[W, V], "J_body" -> Join[Rt . W, Rt . V]|>];
+
+(* The end effector's kinematics, and those of the frames {k, X} on links (section 6.7): a
+   frame's pose is link k's times X, and only the chain joints up to k move it. One walk for
+   all; the robot is bound to a local symbol once, since Mathics3 evaluates a rule's
+   argument again wherever the rule's body names it. *)
+kinematics[robot_, q_, frames_] := Module[{r = robot, T, before, after, columns, ee, pose},
+  {T, before, after} = walk[r["factors"], r["motions"], jointValues[r["joints"], q]];
+  columns = variableColumns[r["joints"], spaceColumns[r["twists"], before], Length[r["variables"]]];
+  ee = jacobians[T, Last[columns]];
+  If[frames === {}, ee, Append[ee, "frames" -> Table[
+    pose = Which[f[[1]] == 0, r["base"], r["links"][[f[[1]]]] === "identity", after[[f[[1]]]],
+      True, after[[f[[1]]]] . r["links"][[f[[1]]]]];
+    jacobians[If[f[[2]] === "identity", pose, pose . f[[2]]], columns[[f[[1]] + 1]]],
+    {f, frames}]]]];
 
 (* The same J_space with T' multiplied out: dT/dq_k = F_1 ... F_s' ... F_m for each chain
    joint driven by q_k (the product rule), then vee(dT/dq_k T^-1). *)
@@ -220,8 +261,34 @@ checkedQ[robot_, q_] := Which[
     fail["out_of_range", "q: expected joint values of magnitude at most 1e100, got " <> ToString[q, InputForm]],
   True, True];
 
-DiffkinKinematics[robot : DiffkinRobot[r_Association], q_] := With[{ok = checkedQ[robot, q]},
-  If[ok === True, kinematics[r, q], ok]];
+DiffkinKinematics[robot_DiffkinRobot, q_] := DiffkinKinematics[robot, q, {}];
+
+(* The first frame of a list that DiffkinFrames cannot take, as a Failure, or True. *)
+framesCheckedQ[r_, frames_] := Module[{size = Length[r["joints"]], problem = True},
+  Do[If[problem === True, problem = Which[
+      !ListQ[f] || Length[f] != 2 || !IntegerQ[f[[1]]],
+        fail["wrong_shape", "frames: expected {k, X} pairs, got " <> ToString[Short[f], InputForm]],
+      f[[1]] < 0 || f[[1]] > size,
+        fail["out_of_range", "frames: link " <> ToString[f[[1]]] <> " is not in 0 ... " <> ToString[size]],
+      f[[2]] =!= "identity" && Dimensions[f[[2]]] != {4, 4},
+        fail["wrong_shape", "frames: X of link " <> ToString[f[[1]]] <> ": expected 4 x 4, got " <>
+          ToString[Short[f[[2]]], InputForm]],
+      f[[1]] > 0 && r["links"] === None,
+        fail["missing_field", "frames: link " <> ToString[f[[1]]] <> ": a PoE model gives link frames only with " <>
+          "poe.link_frames"],
+      True, True]], {f, frames}];
+  problem];
+
+DiffkinKinematics[robot_DiffkinRobot, q_, frames_List] := Module[{rob = robot, ok},
+  ok = checkedQ[rob, q];
+  If[ok === True, ok = framesCheckedQ[rob[[1]], frames]];
+  If[ok === True, kinematics[rob[[1]], q, frames], ok]];
+
+DiffkinKinematics[other_, q_, frames_] := fail["wrong_type", "expected a DiffkinRobot and a list of frames, got " <>
+  ToString[Short[other], InputForm]];
+
+DiffkinFrames[robot_, q_, frames_] := With[{k = DiffkinKinematics[robot, q, frames]},
+  If[AssociationQ[k], get[k, "frames", {}], k]];
 
 DiffkinKinematics[other_, q_] := fail["wrong_type", "expected a DiffkinRobot, got " <> ToString[Short[other], InputForm]];
 

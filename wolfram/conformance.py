@@ -8,7 +8,13 @@ Models are read by diffkin's loader, which answers a bad model with its error an
 as every runner does; a URDF robot goes to the package as the loader's PoE export (with
 poe.off_chain for a follower's leader off the chain). The package gets the model object
 itself (DH rows or PoE screws, angle unit, base, tool, mimics, off-chain leaders) and q as
-they came, and checks q itself (q_shape, non_finite). Mathics3 runs the program as `mathics -q -f FILE` and exits 0 even after a syntax error, so every line it
+they came, and checks q itself (q_shape, non_finite). Frames on links (spec/CONVENTIONS.md
+§6.7) are read by the loader too, which resolves a link's name and a named frame to the
+link's index k and T_link_frame: the package gets {k, X}, X = T_link_frame times the point's
+or X's transform, and computes the frames from the chain. A PoE robot's link frames are no
+part of its screws: the package gets them as poe.link_frames, the loader's frames(q) at
+q = 0 (a URDF's link frames, a PoE model's joint frames), and DH robots none, since the DH
+frames are their link frames. Mathics3 runs the program as `mathics -q -f FILE` and exits 0 even after a syntax error, so every line it
 prints must be an answer: anything else fails the requests it could belong to.
 """
 
@@ -24,7 +30,8 @@ import tempfile
 from typing import Any
 
 import diffkin as dk
-from diffkin.conformance import read_request
+import numpy as np
+from diffkin.conformance import read_frames, read_request
 
 PACKAGE = pathlib.Path(__file__).resolve().with_name("Diffkin.wl")
 MATHICS = pathlib.Path(sys.executable).with_name("mathics")
@@ -65,26 +72,57 @@ def from_wolfram(text: str) -> Any:
     return json.loads(_NUMBER.sub(number, text.replace("{", "[").replace("}", "]")))
 
 
+def frames_on_links(robot: dk.Robot, specs: object) -> list[tuple[int, Any]]:
+    """The request's frames as (k, X) for the package: the index of the link each is on and
+    T_link_frame times the point's or X's transform ("identity" for a link frame itself).
+    Raises what diffkin's own frames would for a bad frame."""
+    links, offsets = read_frames(specs)
+    robot.jacobians(np.zeros(robot.dof), "space", links=links, offsets=offsets)  # diffkin's checks and errors
+    named = {frame["name"]: frame for frame in robot.named_frames}
+    out = []
+    for link, offset in zip(links, offsets):
+        if isinstance(link, int):
+            k, T_link_frame = link, None
+        elif link in robot.link_names:
+            k, T_link_frame = robot.link_names.index(link), None
+        else:
+            k, T_link_frame = robot.link_names.index(named[link]["link"]), np.asarray(named[link]["T_link_frame"])
+        if isinstance(offset, list) and len(offset) == 3:
+            step = np.eye(4)
+            step[:3, 3] = offset
+        else:
+            step = None if offset is None else np.asarray(offset, dtype=float)
+        X = T_link_frame if step is None else step if T_link_frame is None else T_link_frame @ step
+        out.append((k, "identity" if X is None else X.tolist()))
+    return out
+
+
 def prepared(request_text: str) -> tuple[str | None, tuple[dict, int] | None]:
-    """The request as Wolfram Language arguments (model, qs), or its answer where diffkin's
-    loader already rejects it."""
+    """The request as Wolfram Language arguments (model, qs, frames), or its answer where
+    diffkin's loader already rejects it."""
     try:
         request, robot, qs = read_request(request_text)
         model = request["model"]
         if "urdf" in model:
             model = dk.to_model(robot)
+        frames = frames_on_links(robot, request["frames"]) if "frames" in request else []
+        if frames and "poe" in model:
+            link_frames = robot.frames(np.zeros(robot.dof))[1:]
+            model = dict(model, poe=dict(model["poe"], link_frames=[T.tolist() for T in link_frames]))
     except dk.DiffkinError as e:
         return None, ({"error": {"code": e.code, "message": str(e)}}, 1)
-    return f"{wolfram(model)}, {wolfram(qs)}", None
+    return f"{wolfram(model)}, {wolfram(qs)}, {wolfram([list(frame) for frame in frames])}", None
 
 
 PROGRAM = """Get["{package}"];
-answer[model_, qs_] := Module[{{robot = DiffkinRobot[model], results, failed}},
-  results = If[Head[robot] === Failure, {{robot}}, DiffkinKinematics[robot, #] & /@ qs];
+quantities[k_] := {{k["T"], k["J_space"], k["J_body"], k["J_hybrid"]}};
+answer[model_, qs_, frames_] := Module[{{robot = DiffkinRobot[model], results, failed}},
+  results = If[Head[robot] === Failure, {{robot}}, DiffkinKinematics[robot, #, frames] & /@ qs];
   failed = Select[results, Head[#] === Failure &];
   If[failed =!= {{}},
     "ERROR " <> failed[[1, 1]] <> " " <> failed[[1, 2]]["MessageTemplate"],
-    "RESULT " <> ToString[N[{{#["T"], #["J_space"], #["J_body"], #["J_hybrid"]}} & /@ results], InputForm]]];
+    "RESULT " <> ToString[N[If[frames === {{}}, quantities /@ results,
+      Append[quantities[#], quantities /@ #["frames"]] & /@ results]], InputForm]]];
 """
 # Mathics3's Check takes Print's output for a message, so the answer is printed outside it.
 
@@ -111,7 +149,11 @@ def respond_all(request_texts: list[str]) -> list[tuple[dict, int]]:
             if kind in ("RESULT", "ERROR", "MESSAGE") and index.isdigit() and int(index) < len(answers):
                 k = int(index)
                 if kind == "RESULT":
-                    results = [dict(zip(QUANTITIES, values)) for values in from_wolfram(payload)]
+                    results = []
+                    for values in from_wolfram(payload):
+                        results.append(dict(zip(QUANTITIES, values)))
+                        if len(values) > len(QUANTITIES):  # the frames on links
+                            results[-1]["frames"] = [dict(zip(QUANTITIES, frame)) for frame in values[len(QUANTITIES)]]
                     answers[k] = ({"results": results}, 0)
                 elif kind == "ERROR":
                     code, _, message = payload.partition(" ")

@@ -388,6 +388,61 @@ def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
     assert np.abs(hybrid - [[-0.6384, -0.1589], [1.6616, 0.7841]]).max() <= 1e-4
 
 
+def test_the_wolfram_package_gives_frames_on_links(tmp_path: pathlib.Path) -> None:
+    """DiffkinFrames (spec/CONVENTIONS.md §6.7) of the planar 2R, from its DH rows and from its
+    PoE screws with poe.link_frames, against the closed forms: link 1, a point on link 2 and
+    the base; and its Failures."""
+    sys.path.insert(0, str(REPO / "wolfram"))
+    import conformance as wl
+
+    planar = json.loads((MODELS / "planar2r.json").read_text())
+    shift = lambda x: [[1, 0, 0, x], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]  # noqa: E731
+    poe = {"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]], "M": shift(1.8)}}
+    linked = {"poe": dict(poe["poe"], link_frames=[shift(1.0), shift(1.8)])}
+    q = [0.5, -0.3]
+    frames = [[1, "identity"], [2, shift(0.1)], [0, "identity"]]
+    program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']
+    for name, model in (("dh", planar), ("poe", linked)):
+        program += [f"robot = DiffkinRobot[{wl.wolfram(model)}];",
+                    f'Print["{name} ", ToString[N[{{#["T"], #["J_hybrid"], #["J_body"]}} & /@ '
+                    f'DiffkinFrames[robot, {wl.wolfram(q)}, {wl.wolfram(frames)}]], InputForm]];']
+    failing = [(planar, [[3, "identity"]]), (planar, [[1, [[1, 0], [0, 1]]]]), (poe, [[1, "identity"]])]
+    for model, bad in failing:
+        program += [f"f = DiffkinFrames[DiffkinRobot[{wl.wolfram(model)}], {wl.wolfram(q)}, {wl.wolfram(bad)}];",
+                    'Print["bad ", f[[1]], " ", f[[2]]["MessageTemplate"]];']
+    (tmp_path / "frames.wl").write_text("\n".join(program) + "\n")
+    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "frames.wl"],
+                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    lines = run.stdout.splitlines()
+    assert len(lines) == 5, run.stdout + run.stderr  # anything else is a message
+    c1, s1, c12, s12 = np.cos(0.5), np.sin(0.5), np.cos(0.2), np.sin(0.2)
+    o1, tip = np.array([c1, s1, 0]), np.array([c1 + 0.9 * c12, s1 + 0.9 * s12, 0])
+    z = np.array([0, 0, 1.0])
+
+    def hybrid(*origins):  # the columns (z, z x (p - o_j)) of the joints before the frame, zero after
+        columns = [np.concatenate([z, np.cross(z, origins[0] - o)]) for o in origins[1:]]
+        return np.column_stack(columns + [np.zeros(6)] * (2 - len(columns)))
+
+    def rot(angle, origin):
+        T = np.eye(4)
+        T[:2, :2] = [[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]
+        T[:3, 3] = origin
+        return T
+
+    expected = [(rot(0.5, o1), hybrid(o1, np.zeros(3))), (rot(0.2, tip), hybrid(tip, np.zeros(3), o1)),
+                (np.eye(4), np.zeros((6, 2)))]
+    for line in lines[:2]:
+        got = wl.from_wolfram(line.split(" ", 1)[1])
+        for (T, J_hybrid, J_body), (T_expected, J_expected) in zip(got, expected, strict=True):
+            R = T_expected[:3, :3]
+            np.testing.assert_allclose(T, T_expected, atol=1e-12, err_msg=line[:3])
+            np.testing.assert_allclose(J_hybrid, J_expected, atol=1e-12, err_msg=line[:3])
+            np.testing.assert_allclose(J_body, np.kron(np.eye(2), R.T) @ J_expected, atol=1e-12, err_msg=line[:3])
+    assert lines[2].startswith("bad out_of_range frames: link 3 is not in 0 ... 2"), lines[2]
+    assert lines[3].startswith("bad wrong_shape frames: X of link 1: expected 4 x 4"), lines[3]
+    assert lines[4].startswith("bad missing_field frames: link 1: a PoE model gives link frames only with"), lines[4]
+
+
 def test_the_wolfram_package_reads_off_chain_leaders(tmp_path: pathlib.Path) -> None:
     """wolfram/Diffkin.wl orders the variables as spec/CONVENTIONS.md §6.5 says (an off-chain
     leader at its first follower's place) and sums the followers' columns, for dh.off_chain

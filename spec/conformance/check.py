@@ -1,12 +1,13 @@
 """Checks an implementation's conformance runner against spec/vectors.
 
-    python3 spec/conformance/check.py LANG [--only PART[,PART...]]
+    python3 spec/conformance/check.py LANG [--only PART[,PART...]] [--frame-cases N]
 
 Sends every group of every vector file, every case of spec/vectors/invalid, every raw
 request of spec/vectors/requests and every group of spec/vectors/frames (with its
 "frames", spec/CONVENTIONS.md §6.7) to `spec/conformance/run LANG` and compares the answers
 with the stored peer values, error codes and plain requests' answers. --only limits the
-check to some of these parts: vectors, invalid, requests, frames. A
+check to some of these parts: vectors, invalid, requests, frames; --frame-cases N sends only
+the first N cases of each frames group (a sample, for a slow runner in make test). A
 runner in LINE_MODE (one whose start is slow) gets all requests in one process,
 `spec/conformance/run LANG --lines` (spec/CONVENTIONS.md §11). Standard library only;
 prints 'N passed, N failed' and exits non-zero on any failure.
@@ -27,11 +28,6 @@ RUN = SPEC / "conformance" / "run"
 QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
 LINE_MODE: set[str] = {"octave", "wolfram"}
 """The languages whose runners take every request in one process (`run LANG --lines`)."""
-WITHOUT_FRAMES: dict[str, str] = {
-    "wolfram": "the Wolfram Language package (wolfram/Diffkin.wl) has no frames on links yet",
-}
-"""The languages whose runners do not yet answer "frames" (spec/CONVENTIONS.md §11), and why:
-their frames part is reported as not run, never as passed."""
 
 
 def run(lang: str, request_text: str) -> tuple[dict, int]:
@@ -200,16 +196,17 @@ def frame_shape_error(results: list, frame_count: int) -> str | None:
     return None
 
 
-def check_frames(lang: str) -> tuple[list[str], int, int]:
-    """Sends every group of spec/vectors/frames with its "frames" and compares each case's
-    frames with the stored values. Returns the failure messages, the number of failed
-    cases (a group that fails as a whole fails all its cases, in one message) and the
-    number of cases."""
+def check_frames(lang: str, cases_per_group: int | None = None) -> tuple[list[str], int, int]:
+    """Sends every group of spec/vectors/frames with its "frames" (and its first
+    cases_per_group cases, or all) and compares each case's frames with the stored values.
+    Returns the failure messages, the number of failed cases (a group that fails as a whole
+    fails all its cases, in one message) and the number of cases."""
     failures, failed, count = [], 0, 0
     groups, requests = [], []
     for path in sorted((SPEC / "vectors" / "frames").glob("*.json")):
         data = json.loads(path.read_text())
         for group in data["groups"]:
+            group = dict(group, cases=group["cases"][:cases_per_group])
             groups.append((path, data["tolerance"]["abs"], group))
             requests.append(json.dumps({"model": request_model(path, group["model"]),
                                         "q": [c["q"] for c in group["cases"]],
@@ -252,7 +249,11 @@ def main() -> int:
     parser.add_argument("lang", help="the implementation: python, cpp, java, octave, wolfram")
     parser.add_argument("--only", metavar="PART[,PART...]", default=",".join(PARTS),
                         help="check only these parts: " + ", ".join(PARTS) + " (default: all)")
+    parser.add_argument("--frame-cases", type=int, metavar="N",
+                        help="send only the first N cases of each frames group (default: all)")
     args = parser.parse_args()
+    if args.frame_cases is not None and args.frame_cases < 1:
+        parser.error(f"--frame-cases: expected a whole number of cases from 1, got {args.frame_cases}")
     parts = [part for part in args.only.split(",") if part]
     unknown = [part for part in parts if part not in PARTS]
     if unknown or not parts:
@@ -267,10 +268,8 @@ def main() -> int:
     if "requests" in parts:
         request_failures, request_count = check_requests(args.lang)
         failures, failed, total = failures + request_failures, failed + len(request_failures), total + request_count
-    if "frames" in parts and args.lang in WITHOUT_FRAMES:
-        print(f"frames: not run for {args.lang}: {WITHOUT_FRAMES[args.lang]}")
-    elif "frames" in parts:
-        frame_failures, frame_failed, frame_count = check_frames(args.lang)
+    if "frames" in parts:
+        frame_failures, frame_failed, frame_count = check_frames(args.lang, args.frame_cases)
         failures, failed, total = failures + frame_failures, failed + frame_failed, total + frame_count
     for failure in failures:
         print(f"FAIL {failure}")
