@@ -179,20 +179,7 @@ Eigen::Isometry3d urdf_origin(const Eigen::Vector3d& xyz, double roll, double pi
 
 TEST(LinkFrames, LinksAboveTheBaseAreNamedFramesOnIt) {
   // base_link hangs from pedestal and world through fixed joints; camera hangs from world.
-  const Robot robot = urdf::from_urdf(R"(<robot name="mounted">
-    <link name="world"/><link name="pedestal"/><link name="camera"/><link name="base_link"/>
-    <link name="link1"/><link name="flange"/>
-    <joint name="world_pedestal" type="fixed"><parent link="world"/><child link="pedestal"/>
-      <origin xyz="0.5 -0.2 0.1" rpy="0.1 0.2 0.3"/></joint>
-    <joint name="pedestal_base" type="fixed"><parent link="pedestal"/><child link="base_link"/>
-      <origin xyz="0 0 0.8" rpy="0 0 1.2"/></joint>
-    <joint name="world_camera" type="fixed"><parent link="world"/><child link="camera"/>
-      <origin xyz="1.5 0 2" rpy="3.0 0.4 0"/></joint>
-    <joint name="j1" type="revolute"><parent link="base_link"/><child link="link1"/>
-      <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-    <joint name="link1_flange" type="fixed"><parent link="link1"/><child link="flange"/>
-      <origin xyz="0 0 0.4"/></joint></robot>)",
-                                      "base_link", "flange");
+  const Robot robot = load((kSpec / "vectors/urdf/mounted_arm.urdf").string(), "base_link", "flange");
   const Eigen::Isometry3d world_pedestal = urdf_origin({0.5, -0.2, 0.1}, 0.1, 0.2, 0.3);
   const Eigen::Isometry3d pedestal_base = urdf_origin({0, 0, 0.8}, 0, 0, 1.2);
   const Eigen::Isometry3d world_camera = urdf_origin({1.5, 0, 2}, 3.0, 0.4, 0);

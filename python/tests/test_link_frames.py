@@ -112,23 +112,6 @@ def test_urdf_links_and_named_frames() -> None:
     assert copy.link_names == robot.link_names and [f["name"] for f in copy.named_frames] == list(named)
 
 
-MOUNTED_URDF = """<robot name="mounted">
-  <link name="world"/><link name="pedestal"/><link name="camera"/><link name="base_link"/>
-  <link name="link1"/><link name="flange"/>
-  <joint name="world_pedestal" type="fixed"><parent link="world"/><child link="pedestal"/>
-    <origin xyz="0.5 -0.2 0.1" rpy="0.1 0.2 0.3"/></joint>
-  <joint name="pedestal_base" type="fixed"><parent link="pedestal"/><child link="base_link"/>
-    <origin xyz="0 0 0.8" rpy="0 0 1.2"/></joint>
-  <joint name="world_camera" type="fixed"><parent link="world"/><child link="camera"/>
-    <origin xyz="1.5 0 2" rpy="3.0 0.4 0"/></joint>
-  <joint name="j1" type="revolute"><parent link="base_link"/><child link="link1"/>
-    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="link1_flange" type="fixed"><parent link="link1"/><child link="flange"/>
-    <origin xyz="0 0 0.4"/></joint>
-</robot>
-"""
-"""A one-joint arm on a pedestal in a world with a camera: base_link hangs from pedestal and
-world through fixed joints, and camera hangs from world."""
 
 
 def urdf_origin(xyz, rpy) -> np.ndarray:
@@ -143,7 +126,7 @@ def urdf_origin(xyz, rpy) -> np.ndarray:
 
 
 def test_links_above_the_base_are_named_frames_on_it() -> None:
-    robot = dk.load_urdf(MOUNTED_URDF, base="base_link", tip="flange")
+    robot = dk.load(URDF / "mounted_arm.urdf", base="base_link", tip="flange")
     assert robot.link_names == ["base_link", "link1"]
     assert [(f["name"], f["link"]) for f in robot.named_frames] == [
         ("flange", "link1"), ("pedestal", "base_link"), ("world", "base_link"), ("camera", "base_link")]
@@ -162,7 +145,7 @@ def test_links_above_the_base_are_named_frames_on_it() -> None:
         np.testing.assert_allclose(T, np.array(list(expected.values())), atol=1e-12)
         assert not J.any(), frame  # rigid with the base: no joint moves them
     # From the world, the arm's pose is the one of the fixed origins down to it.
-    from_world = dk.load_urdf(MOUNTED_URDF, base="world", tip="flange")
+    from_world = dk.load(URDF / "mounted_arm.urdf", base="world", tip="flange")
     np.testing.assert_allclose(np.linalg.inv(named["world"]) @ robot.fk(q), from_world.fk(q), atol=1e-12)
     assert "world" not in {f["name"] for f in from_world.named_frames}
 
