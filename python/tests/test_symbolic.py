@@ -361,6 +361,17 @@ def test_the_codegen_and_derive_commands(tmp_path: pathlib.Path) -> None:
     assert run.returncode == 2 and "NAME=PATH" in run.stderr
 
 
+def mathics_lines(folder: pathlib.Path, program: list[str], count: int) -> list[str]:
+    """The lines Mathics3 prints running program, which must be count lines: anything else
+    is a message."""
+    (folder / "program.wl").write_text("\n".join(program) + "\n")
+    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "program.wl"],
+                         capture_output=True, text=True, timeout=600, cwd=folder)
+    lines = run.stdout.splitlines()
+    assert len(lines) == count, run.stdout + run.stderr
+    return lines
+
+
 def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
     """wolfram/Diffkin.wl: J_space factored (Ad of each joint's twist) equals J_space with
     every dT/dq_k T^-1 multiplied out, for a DH arm with a prismatic joint and a PoE arm
@@ -378,11 +389,7 @@ def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
     planar = json.loads((MODELS / "planar2r.json").read_text())
     program += [f"planar = DiffkinRobot[{wl.wolfram(planar)}];",
                 'Print["hybrid ", ToString[N[DiffkinJacobian[planar, {0.5`, -0.3`}, "hybrid"][[4 ;; 5]]], InputForm]];']
-    (tmp_path / "routes.wl").write_text("\n".join(program) + "\n")
-    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "routes.wl"],
-                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
-    lines = run.stdout.splitlines()
-    assert len(lines) == 3, run.stdout + run.stderr  # anything else is a message
+    lines = mathics_lines(tmp_path, program, 3)
     assert all(wl.from_wolfram(line.split(" ", 1)[1]) <= 1e-12 for line in lines[:2]), lines
     hybrid = np.array(wl.from_wolfram(lines[2].split(" ", 1)[1]))
     assert np.abs(hybrid - [[-0.6384, -0.1589], [1.6616, 0.7841]]).max() <= 1e-4
@@ -410,11 +417,7 @@ def test_the_wolfram_package_gives_frames_on_links(tmp_path: pathlib.Path) -> No
     for model, bad in failing:
         program += [f"f = DiffkinFrames[DiffkinRobot[{wl.wolfram(model)}], {wl.wolfram(q)}, {wl.wolfram(bad)}];",
                     'Print["bad ", f[[1]], " ", f[[2]]["MessageTemplate"]];']
-    (tmp_path / "frames.wl").write_text("\n".join(program) + "\n")
-    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "frames.wl"],
-                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
-    lines = run.stdout.splitlines()
-    assert len(lines) == 5, run.stdout + run.stderr  # anything else is a message
+    lines = mathics_lines(tmp_path, program, 5)
     c1, s1, c12, s12 = np.cos(0.5), np.sin(0.5), np.cos(0.2), np.sin(0.2)
     o1, tip = np.array([c1, s1, 0]), np.array([c1 + 0.9 * c12, s1 + 0.9 * s12, 0])
     z = np.array([0, 0, 1.0])
@@ -459,11 +462,7 @@ def test_the_wolfram_package_reads_off_chain_leaders(tmp_path: pathlib.Path) -> 
                     f'DiffkinJacobian[robot, {wl.wolfram(q)}, "hybrid"]}}], InputForm]];']
     missing = {"dh": {**OFF_CHAIN_DH["dh"], "off_chain": []}}
     program += [f"bad = DiffkinRobot[{wl.wolfram(missing)}];", 'Print["bad ", bad[[1]], " ", bad[[2]]["MessageTemplate"]];']
-    (tmp_path / "off_chain.wl").write_text("\n".join(program) + "\n")
-    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "off_chain.wl"],
-                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
-    lines = run.stdout.splitlines()
-    assert len(lines) == 5, run.stdout + run.stderr  # anything else is a message
+    lines = mathics_lines(tmp_path, program, 5)
     for k, form in enumerate(("dh", "poe")):
         assert lines[2 * k] == f'{form} {{"finger", "a"}}'
         T, J = wl.from_wolfram(lines[2 * k + 1].split(" ", 1)[1])
