@@ -44,3 +44,17 @@ def each_simd_level(request: pytest.FixtureRequest):
     dk.set_simd(request.param)
     yield request.param
     dk.set_simd(before)
+
+
+def rot(axis: str, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    R = {"x": [[1, 0, 0], [0, c, -s], [0, s, c]], "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]], "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}[axis]
+    return np.array(R)
+
+
+def transform(xyz=(0, 0, 0), rpy=(0, 0, 0)) -> np.ndarray:
+    """A URDF <origin xyz rpy>: Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), spec/CONVENTIONS.md §6.4."""
+    T = np.eye(4)
+    T[:3, :3] = rot("z", rpy[2]) @ rot("y", rpy[1]) @ rot("x", rpy[0])
+    T[:3, 3] = xyz
+    return T

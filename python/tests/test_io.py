@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import diffkin as dk
-from conftest import MODELS, SPEC, finite_difference
+from conftest import MODELS, SPEC, finite_difference, transform
 
 URDF = SPEC / "vectors" / "urdf"
 
@@ -28,19 +28,6 @@ def chain_urdf(extra_follower: str = "") -> str:
     <origin xyz="0 0.2 0.1"/><axis xyz="-1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>{mimic}</joint>
   <joint name="flange" type="fixed"><parent link="l3"/><child link="tip"/><origin xyz="0 0 0.15" rpy="0 0 1.0"/></joint>
 </robot>"""
-
-
-def rot(axis: str, angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    R = {"x": [[1, 0, 0], [0, c, -s], [0, s, c]], "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]], "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}[axis]
-    return np.array(R)
-
-
-def transform(xyz=(0, 0, 0), rpy=(0, 0, 0)) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = rot("z", rpy[2]) @ rot("y", rpy[1]) @ rot("x", rpy[0])
-    T[:3, 3] = xyz
-    return T
 
 
 def turn(axis, angle: float) -> np.ndarray:

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import diffkin as dk
-from conftest import SPEC, finite_difference_of
+from conftest import SPEC, finite_difference_of, transform
 
 URDF = SPEC / "vectors" / "urdf"
 X_ON_LINK = np.array([[0.0, -1.0, 0.0, 0.05], [1.0, 0.0, 0.0, -0.1], [0.0, 0.0, 1.0, 0.2], [0, 0, 0, 1.0]])
@@ -114,25 +114,14 @@ def test_urdf_links_and_named_frames() -> None:
 
 
 
-def urdf_origin(xyz, rpy) -> np.ndarray:
-    """Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), spec/CONVENTIONS.md §6.4, written out."""
-    (roll, pitch, yaw), T = rpy, np.eye(4)
-    cr, sr, cp, sp, cy, sy = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
-    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    Rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    T[:3, :3], T[:3, 3] = Rz @ Ry @ Rx, xyz
-    return T
-
-
 def test_links_above_the_base_are_named_frames_on_it() -> None:
     robot = dk.load(URDF / "mounted_arm.urdf", base="base_link", tip="flange")
     assert robot.link_names == ["base_link", "link1"]
     assert [(f["name"], f["link"]) for f in robot.named_frames] == [
         ("flange", "link1"), ("pedestal", "base_link"), ("world", "base_link"), ("camera", "base_link")]
-    world_pedestal = urdf_origin([0.5, -0.2, 0.1], [0.1, 0.2, 0.3])
-    pedestal_base = urdf_origin([0, 0, 0.8], [0, 0, 1.2])
-    world_camera = urdf_origin([1.5, 0, 2], [3.0, 0.4, 0])
+    world_pedestal = transform([0.5, -0.2, 0.1], [0.1, 0.2, 0.3])
+    pedestal_base = transform([0, 0, 0.8], [0, 0, 1.2])
+    world_camera = transform([1.5, 0, 2], [3.0, 0.4, 0])
     expected = {"pedestal": np.linalg.inv(pedestal_base),
                 "world": np.linalg.inv(world_pedestal @ pedestal_base),
                 "camera": np.linalg.inv(world_pedestal @ pedestal_base) @ world_camera}
