@@ -26,8 +26,6 @@ import tempfile
 import threading
 import time
 
-import numpy as np
-
 import diffkin as dk
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -53,7 +51,7 @@ class PeakMemory:
     """The peak resident memory of this process while the block runs, sampled every 20 ms
     (VmHWM keeps the peak since the start of the process, not of one sweep)."""
 
-    def __enter__(self) -> "PeakMemory":
+    def __enter__(self) -> PeakMemory:
         self.base = self.peak = rss_bytes()
         self.running = True
         self.thread = threading.Thread(target=self._watch, daemon=True)
@@ -82,8 +80,13 @@ def in_process(robot: dk.Robot, count: int, folder: pathlib.Path) -> dict[str, f
         seconds = time.perf_counter() - start
     size = sum(f.stat().st_size for f in store.rglob("*") if f.is_file())
     shutil.rmtree(store)
-    return {"seconds": seconds, "threads": dk.threads(), "peak_rss": memory.peak, "rss_before": memory.base,
-            "store_bytes": size}
+    return {
+        "seconds": seconds,
+        "threads": dk.threads(),
+        "peak_rss": memory.peak,
+        "rss_before": memory.base,
+        "store_bytes": size,
+    }
 
 
 def worker_status(field: str) -> int:
@@ -94,8 +97,12 @@ def on_cluster(robot: dk.Robot, count: int, folder: pathlib.Path) -> dict[str, f
     import distributed
 
     store = folder / "dask.zarr"
-    with distributed.LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(
+            n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         client.wait_for_workers(WORKERS)
         # Untimed: each worker imports diffkin, zarr and scipy once, at its first chunk.
         dk.sweep(robot, "sobol:4096", QUANTITIES, store=folder / "warm.zarr", client=client, progress=False, threads=1)
@@ -107,21 +114,38 @@ def on_cluster(robot: dk.Robot, count: int, folder: pathlib.Path) -> dict[str, f
             seconds = time.perf_counter() - start
         worker_peak = client.run(worker_status, "VmHWM")
     shutil.rmtree(store)
-    return {"seconds": seconds, "workers": WORKERS, "threads": WORKERS, "peak_rss": memory.peak,
-            "rss_before": memory.base, "worker_rss_before": max(worker_before.values()),
-            "worker_peak": max(worker_peak.values())}
+    return {
+        "seconds": seconds,
+        "workers": WORKERS,
+        "threads": WORKERS,
+        "peak_rss": memory.peak,
+        "rss_before": memory.base,
+        "worker_rss_before": max(worker_before.values()),
+        "worker_peak": max(worker_peak.values()),
+    }
 
 
 def chunk_here(robot: dk.Robot) -> float:
     """Seconds of one 65536-configuration chunk on one batch thread, evaluated and not
     written (the kernel alone): the floor under either way of running."""
     from diffkin import sweeps
+
     dk.set_threads(1)
     try:
         samples = sweeps.samples_of("sobol:65536", robot)
-        plan = sweeps.Plan(robot, samples, ("position", "yoshikawa"), "yoshikawa",
-                           dk.analysis._rows_mask("translational"), 1.0, "hybrid",
-                           dk.analysis.SINGULAR_TOLERANCE, sweeps.CHUNK, 0.02, None)
+        plan = sweeps.Plan(
+            robot,
+            samples,
+            ("position", "yoshikawa"),
+            "yoshikawa",
+            dk.analysis._rows_mask("translational"),
+            1.0,
+            "hybrid",
+            dk.analysis.SINGULAR_TOLERANCE,
+            sweeps.CHUNK,
+            0.02,
+            None,
+        )
         best = float("inf")
         for _ in range(3):
             start = time.perf_counter()
@@ -142,62 +166,76 @@ def rate(count: int, seconds: float, used: int) -> float:
 
 def section(results: dict) -> str:
     rows = results["sizes"]
-    lines = [BEGIN, "## Sweeps: in-process and on Dask", "",
-             f"Measured on {results['machine']}, {results['date']} (`make bench-sweep`, bench/sweep.py): the "
-             f"Panda's Sobol' samples, `--quantities {QUANTITIES}` into a Zarr store on the local disk, in-process on "
-             f"{results['cores']} threads, then on a fresh LocalCluster of {WORKERS} worker processes (one Dask thread "
-             f"and one batch thread each), one after the other in one run. Per core: configurations a second divided "
-             f"by the threads that ran. This machine is shared: take the ratios, not the absolute figures.", "",
-             "| configurations | in-process | per core | 2 workers | per core | Dask / in-process per core "
-             "| client memory (peak RSS) | worker memory (peak RSS) | store |",
-             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        BEGIN,
+        "## Sweeps: in-process and on Dask",
+        "",
+        f"Measured on {results['machine']}, {results['date']} (`make bench-sweep`, bench/sweep.py): the "
+        f"Panda's Sobol' samples, `--quantities {QUANTITIES}` into a Zarr store on the local disk, in-process on "
+        f"{results['cores']} threads, then on a fresh LocalCluster of {WORKERS} worker processes (one Dask thread "
+        f"and one batch thread each), one after the other in one run. Per core: configurations a second divided "
+        f"by the threads that ran. This machine is shared: take the ratios, not the absolute figures.",
+        "",
+        "| configurations | in-process | per core | 2 workers | per core | Dask / in-process per core "
+        "| client memory (peak RSS) | worker memory (peak RSS) | store |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
     for row in rows:
         here, there, n = row["in_process"], row["cluster"], row["count"]
         per_here = rate(n, here["seconds"], here["threads"])
         per_there = rate(n, there["seconds"], there["threads"])
-        lines.append(f"| {n:.0e} | {here['seconds']:.1f} s | {per_here / 1e3:.0f} k/s | {there['seconds']:.1f} s | "
-                     f"{per_there / 1e3:.0f} k/s | {per_there / per_here:.2f} | "
-                     f"{mib(here['peak_rss'])} in-process, {mib(there['peak_rss'])} on Dask | "
-                     f"{mib(there['worker_peak'])} | {mib(here['store_bytes'])} |")
+        lines.append(
+            f"| {n:.0e} | {here['seconds']:.1f} s | {per_here / 1e3:.0f} k/s | {there['seconds']:.1f} s | "
+            f"{per_there / 1e3:.0f} k/s | {per_there / per_here:.2f} | "
+            f"{mib(here['peak_rss'])} in-process, {mib(there['peak_rss'])} on Dask | "
+            f"{mib(there['worker_peak'])} | {mib(here['store_bytes'])} |"
+        )
     kernel = results["chunk_seconds"]
     largest = rows[-1]
     n = largest["count"]
     per_here = rate(n, largest["in_process"]["seconds"], largest["in_process"]["threads"])
     per_there = rate(n, largest["cluster"]["seconds"], largest["cluster"]["threads"])
     per_kernel = 65536 / kernel
-    lines += ["", f"The kernel alone (one chunk of 65536 evaluated on one thread, nothing written): "
-                  f"{per_kernel / 1e3:.0f} k configurations a second. At {n:.0e} configurations, per core, the "
-                  f"in-process sweep ran at {per_here / per_kernel:.2f} of it and the two workers at "
-                  f"{per_there / per_kernel:.2f} (both write and compress the store; the rest is other users' load). "
-                  f"Dask on top adds the scheduling, the plan and the partial reductions between processes: the "
-                  f"two workers ran at {per_there / per_here:.2f} times the in-process rate a core, "
-                  f"{'so its overhead does not show beside' if per_there >= per_here else 'its overhead and'} "
-                  f"this machine's noise (a load average of {results.get('load', 'several times its cores')} during the "
-                  f"run). Memory: the client's peak stays flat from the first size to "
-                  f"the last (one process for every size in turn; a window of futures and the reduction tree, never "
-                  f"the results), and so does each worker's (a fresh cluster for each size; a chunk at a time).", ""]
+    lines += [
+        "",
+        f"The kernel alone (one chunk of 65536 evaluated on one thread, nothing written): "
+        f"{per_kernel / 1e3:.0f} k configurations a second. At {n:.0e} configurations, per core, the "
+        f"in-process sweep ran at {per_here / per_kernel:.2f} of it and the two workers at "
+        f"{per_there / per_kernel:.2f} (both write and compress the store; the rest is other users' load). "
+        f"Dask on top adds the scheduling, the plan and the partial reductions between processes: the "
+        f"two workers ran at {per_there / per_here:.2f} times the in-process rate a core, "
+        f"{'so its overhead does not show beside' if per_there >= per_here else 'its overhead and'} "
+        f"this machine's noise (a load average of {results.get('load', 'several times its cores')} during the "
+        f"run). Memory: the client's peak stays flat from the first size to "
+        f"the last (one process for every size in turn; a window of futures and the reduction tree, never "
+        f"the results), and so does each worker's (a fresh cluster for each size; a chunk at a time).",
+        "",
+    ]
     seconds = TARGET / (MACHINES * CORES_EACH * per_there)
     tasks = {chunk: TARGET / chunk / seconds for chunk in (2**16, 2**20)}
     dof = 7  # the Panda
     in_flight = 8 * dof + 8 * 16 + 8 * 6 * dof + 8 * 3 + 32  # q, T, J, sigma, the results
-    lines += [f"Projection for {TARGET:.0e} configurations on {MACHINES} machines of {CORES_EACH} cores, at the "
-              f"two-worker rate per core measured here ({per_there / 1e3:.0f} k/s, Dask's overhead included): "
-              f"{seconds / 60:.1f} minutes of computing. With the default chunk of 65536 that is "
-              f"{TARGET / 2**16:,.0f} chunks, {tasks[2**16]:,.0f} tasks a second for the scheduler, which costs "
-              f"about a millisecond a task (Dask's best practices): too many for one. With `chunk=2**20` "
-              f"(`--chunk 1048576`): {TARGET / 2**20:,.0f} chunks, {tasks[2**20]:,.0f} a second, within it, and "
-              f"about {in_flight * 2**20 / 2**20:.0f} MiB in flight a chunk in a worker ({in_flight} bytes a "
-              f"configuration: q, T, J, the singular values, the results). The store: about "
-              f"{TARGET / n * largest['in_process']['store_bytes'] / 2**40:.1f} TiB at the compression measured "
-              f"here, on an object store or a parallel file system that every worker reaches; writing it at "
-              f"{TARGET / n * largest['in_process']['store_bytes'] / seconds / 2**30:.0f} GiB/s is then the "
-              f"bound, not the kernel.", END]
+    lines += [
+        f"Projection for {TARGET:.0e} configurations on {MACHINES} machines of {CORES_EACH} cores, at the "
+        f"two-worker rate per core measured here ({per_there / 1e3:.0f} k/s, Dask's overhead included): "
+        f"{seconds / 60:.1f} minutes of computing. With the default chunk of 65536 that is "
+        f"{TARGET / 2**16:,.0f} chunks, {tasks[2**16]:,.0f} tasks a second for the scheduler, which costs "
+        f"about a millisecond a task (Dask's best practices): too many for one. With `chunk=2**20` "
+        f"(`--chunk 1048576`): {TARGET / 2**20:,.0f} chunks, {tasks[2**20]:,.0f} a second, within it, and "
+        f"about {in_flight * 2**20 / 2**20:.0f} MiB in flight a chunk in a worker ({in_flight} bytes a "
+        f"configuration: q, T, J, the singular values, the results). The store: about "
+        f"{TARGET / n * largest['in_process']['store_bytes'] / 2**40:.1f} TiB at the compression measured "
+        f"here, on an object store or a parallel file system that every worker reaches; writing it at "
+        f"{TARGET / n * largest['in_process']['store_bytes'] / seconds / 2**30:.0f} GiB/s is then the "
+        f"bound, not the kernel.",
+        END,
+    ]
     return "\n".join(lines) + "\n"
 
 
 def with_section(page: str, text: str) -> str:
     if BEGIN in page and END in page:
-        return page[:page.index(BEGIN)] + text.rstrip("\n") + page[page.index(END) + len(END):]
+        return page[: page.index(BEGIN)] + text.rstrip("\n") + page[page.index(END) + len(END) :]
     return page.rstrip("\n") + "\n\n" + text
 
 
@@ -205,8 +243,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="1e6,1e7,1e8", help="comma-separated numbers of configurations")
     parser.add_argument("--page", action="store_true", help="put the section into docs/performance.md")
-    parser.add_argument("--from-json", metavar="FILE", help="write the section of a run's results (build/bench-sweep.json) "
-                                                            "without measuring again")
+    parser.add_argument(
+        "--from-json",
+        metavar="FILE",
+        help="write the section of a run's results (build/bench-sweep.json) without measuring again",
+    )
     args = parser.parse_args()
     if args.from_json:
         text = section(json.loads(pathlib.Path(args.from_json).read_text()))
@@ -216,16 +257,26 @@ def main() -> int:
         return 0
     robot = dk.load("panda")
     sizes = [int(float(s)) for s in args.sizes.split(",")]
-    results = {"machine": f"{platform.processor() or platform.machine()}, {cores()} cores",
-               "date": datetime.date.today().isoformat(), "cores": cores(), "sizes": []}
+    results = {
+        "machine": f"{platform.processor() or platform.machine()}, {cores()} cores",
+        "date": datetime.date.today().isoformat(),
+        "cores": cores(),
+        "sizes": [],
+    }
     results["chunk_seconds"] = chunk_here(robot)
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
         for count in sizes:
-            row = {"count": count, "in_process": in_process(robot, count, pathlib.Path(folder)),
-                   "cluster": on_cluster(robot, count, pathlib.Path(folder)), "load": os.getloadavg()[0]}
+            row = {
+                "count": count,
+                "in_process": in_process(robot, count, pathlib.Path(folder)),
+                "cluster": on_cluster(robot, count, pathlib.Path(folder)),
+                "load": os.getloadavg()[0],
+            }
             results["sizes"].append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
-    results["load"] = f"{min(r['load'] for r in results['sizes']):.0f} to {max(r['load'] for r in results['sizes']):.0f}"
+    results["load"] = (
+        f"{min(r['load'] for r in results['sizes']):.0f} to {max(r['load'] for r in results['sizes']):.0f}"
+    )
     text = section(results)
     SECTION.parent.mkdir(exist_ok=True)
     SECTION.write_text(text)

@@ -53,8 +53,9 @@ def python_timings() -> list[list[str]]:
     rows = []
     for label, name in ROBOTS.items():
         derive = best_of(lambda: derive_all(name))
-        generation = {lang: best_of(lambda lang=lang: generate(ds.load(name), lang, "hybrid", name="arm"))
-                      for lang in LANGUAGES}
+        generation = {
+            lang: best_of(lambda lang=lang: generate(ds.load(name), lang, "hybrid", name="arm")) for lang in LANGUAGES
+        }
         rows.append([label, f"{derive * 1e3:.0f} ms", *(f"{generation[lang] * 1e3:.0f} ms" for lang in LANGUAGES)])
     return rows
 
@@ -68,13 +69,39 @@ def cpp_timings() -> dict[str, float]:
     (BUILD / "ur5_urdf.hpp").write_text(generate(urdf, "cpp", "hybrid", name="ur5_urdf"))
     binary = BUILD / "codegen_bench"
     # The flags of diffkin's own benchmark (bench/CMakeLists.txt): -O3 -march=native.
-    subprocess.run(["g++", "-std=c++17", "-O3", "-march=native", "-DNDEBUG", f"-I{ROOT / 'cpp' / 'include'}",
-                    "-I/usr/include/eigen3", f"-I{BUILD}", f"-DDIFFKIN_MODELS_DIR=\"{ROOT / 'models'}\"",
-                    f"-DDIFFKIN_SPEC_DIR=\"{ROOT / 'spec'}\"", str(ROOT / "bench" / "cpp" / "codegen_bench.cpp"),
-                    "-o", str(binary), "-lbenchmark", "-ltinyxml2", "-lpthread"], check=True)
-    done = subprocess.run([str(binary), "--benchmark_format=json", "--benchmark_repetitions=7",
-                           "--benchmark_enable_random_interleaving=true", "--benchmark_min_time=0.2"],
-                          check=True, capture_output=True, text=True)
+    subprocess.run(
+        [
+            "g++",
+            "-std=c++17",
+            "-O3",
+            "-march=native",
+            "-DNDEBUG",
+            f"-I{ROOT / 'cpp' / 'include'}",
+            "-I/usr/include/eigen3",
+            f"-I{BUILD}",
+            f'-DDIFFKIN_MODELS_DIR="{ROOT / "models"}"',
+            f'-DDIFFKIN_SPEC_DIR="{ROOT / "spec"}"',
+            str(ROOT / "bench" / "cpp" / "codegen_bench.cpp"),
+            "-o",
+            str(binary),
+            "-lbenchmark",
+            "-ltinyxml2",
+            "-lpthread",
+        ],
+        check=True,
+    )
+    done = subprocess.run(
+        [
+            str(binary),
+            "--benchmark_format=json",
+            "--benchmark_repetitions=7",
+            "--benchmark_enable_random_interleaving=true",
+            "--benchmark_min_time=0.2",
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     medians = {}
     for entry in json.loads(done.stdout)["benchmarks"]:
         if entry.get("aggregate_name") == "median":
@@ -84,19 +111,31 @@ def cpp_timings() -> dict[str, float]:
 
 def section(python_rows: list[list[str]], cpp: dict[str, float]) -> str:
     load = os.getloadavg()[0]
-    lines = [BEGIN, "## Symbolic Jacobians and generated code", "",
-             "`make bench-symbolic` (bench/symbolic.py, bench/cpp/codegen_bench.cpp); machine: "
-             f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, load average {load:.2f} at the end.",
-             "", "Derivation: `diffkin.symbolic.load` and T(q) with the three Jacobians as SymPy matrices. "
-             "Generation: `generate(..., frame=\"hybrid\")`, shared subexpressions (SymEngine's cse) and "
-             "printing, for each language. Best of 5 runs.", "",
-             "| robot | derivation | " + " | ".join(LANGUAGES) + " |", "|---|" + "---|" * (len(LANGUAGES) + 1)]
+    lines = [
+        BEGIN,
+        "## Symbolic Jacobians and generated code",
+        "",
+        "`make bench-symbolic` (bench/symbolic.py, bench/cpp/codegen_bench.cpp); machine: "
+        f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, load average {load:.2f} at the end.",
+        "",
+        "Derivation: `diffkin.symbolic.load` and T(q) with the three Jacobians as SymPy matrices. "
+        'Generation: `generate(..., frame="hybrid")`, shared subexpressions (SymEngine\'s cse) and '
+        "printing, for each language. Best of 5 runs.",
+        "",
+        "| robot | derivation | " + " | ".join(LANGUAGES) + " |",
+        "|---|" + "---|" * (len(LANGUAGES) + 1),
+    ]
     lines += ["| " + " | ".join(row) + " |" for row in python_rows]
-    lines += ["", "The hybrid Jacobian of the UR5 per call in C++: the header `diffkin codegen --lang cpp "
-              "--frame hybrid` writes, against diffkin's generic single path (`Robot::jacobian` with a kept "
-              "`Workspace`) in the same binary, medians of 7 interleaved repetitions; g++ -O3 -march=native. "
-              "Target: at most 0.6 of the generic path.", "",
-              "| model | generated | generic | generated / generic |", "|---|---|---|---|"]
+    lines += [
+        "",
+        "The hybrid Jacobian of the UR5 per call in C++: the header `diffkin codegen --lang cpp "
+        "--frame hybrid` writes, against diffkin's generic single path (`Robot::jacobian` with a kept "
+        "`Workspace`) in the same binary, medians of 7 interleaved repetitions; g++ -O3 -march=native. "
+        "Target: at most 0.6 of the generic path.",
+        "",
+        "| model | generated | generic | generated / generic |",
+        "|---|---|---|---|",
+    ]
     for model in ("ur5-dh", "ur5-urdf"):
         generated, generic = cpp[f"generated/{model}/hybrid"], cpp[f"generic/{model}/hybrid"]
         lines.append(f"| {model} | {generated:.0f} ns | {generic:.0f} ns | {generated / generic:.2f} |")
@@ -114,7 +153,7 @@ def main() -> int:
     if args.page:
         page = PAGE.read_text()
         if BEGIN in page:
-            page = page[:page.index(BEGIN)] + text + page[page.index(END) + len(END) + 1:]
+            page = page[: page.index(BEGIN)] + text + page[page.index(END) + len(END) + 1 :]
         else:
             page = page.rstrip("\n") + "\n\n" + text
         PAGE.write_text(page)

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import sys
 
+import diffkin as dk
 import numpy as np
 
-import diffkin as dk
 
 def main(argv: list[str]) -> int:
     try:
@@ -31,8 +31,12 @@ def main(argv: list[str]) -> int:
         print(f"J_{frame} (rows omega_x omega_y omega_z v_x v_y v_z) =\n{J}\n")
     shift = np.eye(6)
     shift[3:, :3] = -dk.so3.hat(T[:3, 3])
-    checks = {"J_body = Ad(T^-1) J_space": np.abs(jacobians["body"] - dk.se3.adjoint(dk.se3.inverse(T)) @ jacobians["space"]).max(),
-              "J_hybrid = [[I, 0], [-[p], I]] J_space": np.abs(jacobians["hybrid"] - shift @ jacobians["space"]).max()}
+    checks = {
+        "J_body = Ad(T^-1) J_space": np.abs(
+            jacobians["body"] - dk.se3.adjoint(dk.se3.inverse(T)) @ jacobians["space"]
+        ).max(),
+        "J_hybrid = [[I, 0], [-[p], I]] J_space": np.abs(jacobians["hybrid"] - shift @ jacobians["space"]).max(),
+    }
     for relation, difference in checks.items():
         print(f"{relation}: max error {difference:.1e}")
     return 0

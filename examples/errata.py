@@ -3,9 +3,8 @@
 Planar 2R arm, l1 = 1, l2 = 0.8, q = (0.5, -0.3). Run: python examples/errata.py
 """
 
-import numpy as np
-
 import diffkin as dk
+import numpy as np
 
 q = np.array([0.5, -0.3])
 S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]])  # space screws, rows (omega, v)
@@ -34,9 +33,13 @@ assert np.allclose(dk.se3.adjoint(T_1) @ S[1], J_space[:, 1], atol=1e-15)
 # 2. Section 7's J_planar is rows (omega_z, v_x, v_y) of the hybrid Jacobian; Section 8's
 #    program prints Js, whose first column has v = 0.
 l1, l2 = 1.0, 0.8
-J_planar = np.array([[1, 1],
-                     [-l1 * np.sin(q[0]) - l2 * np.sin(q.sum()), -l2 * np.sin(q.sum())],
-                     [l1 * np.cos(q[0]) + l2 * np.cos(q.sum()), l2 * np.cos(q.sum())]])
+J_planar = np.array(
+    [
+        [1, 1],
+        [-l1 * np.sin(q[0]) - l2 * np.sin(q.sum()), -l2 * np.sin(q.sum())],
+        [l1 * np.cos(q[0]) + l2 * np.cos(q.sum()), l2 * np.cos(q.sum())],
+    ]
+)
 assert np.allclose(J_hybrid[planar], J_planar, atol=1e-15)
 assert np.allclose(J_space[3:, 0], 0.0)
 

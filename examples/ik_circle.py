@@ -15,9 +15,8 @@ from __future__ import annotations
 
 import pathlib
 
-import numpy as np
-
 import diffkin as dk
+import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 panda = dk.load(str(ROOT / "spec" / "vectors" / "urdf" / "panda.urdf"), base="panda_link0", tip="panda_link8")
@@ -47,8 +46,15 @@ def follow(secondary: str | None) -> tuple[np.ndarray, float]:
         p_desired, v_desired = circle(t)
         omega = gain * dk.so3.log(T_start[:3, :3] @ T[:3, :3].T)  # hold the hand's orientation
         v = v_desired + gain * (p_desired - T[:3, 3])
-        rates = dk.ik.joint_rates(panda, q, np.concatenate([omega, v]), "hybrid", secondary=secondary, gain=10.0,
-                                  velocity_limits=np.full(7, 2.0))
+        rates = dk.ik.joint_rates(
+            panda,
+            q,
+            np.concatenate([omega, v]),
+            "hybrid",
+            secondary=secondary,
+            gain=10.0,
+            velocity_limits=np.full(7, 2.0),
+        )
         q = q + dt * rates.qdot
         path.append(q.copy())
         worst = max(worst, float(np.linalg.norm(panda.fk(q)[:3, 3] - circle(t + dt)[0])))
@@ -67,14 +73,18 @@ def centring_cost(q: np.ndarray) -> float:
 
 plain, plain_error = follow(None)
 centred, centred_error = follow("centering")
-print(f"largest distance from the circle: {plain_error * 1e3:.3f} mm without the secondary task, "
-      f"{centred_error * 1e3:.3f} mm with joint centring")
+print(
+    f"largest distance from the circle: {plain_error * 1e3:.3f} mm without the secondary task, "
+    f"{centred_error * 1e3:.3f} mm with joint centring"
+)
 print(f"joint 3 at the end: {plain[-1, 2]:.3f} rad without, {centred[-1, 2]:.3f} rad with (limit {upper[2]:.4f})")
 print("smallest margin to a limit per joint (fraction of the range), without:", np.round(margin(plain), 3))
 print("                                                               with:   ", np.round(margin(centred), 3))
 
-print(f"centring cost: {centring_cost(q_start):.4f} at the start, {centring_cost(plain[-1]):.4f} at the end "
-      f"without, {centring_cost(centred[-1]):.4f} with")
+print(
+    f"centring cost: {centring_cost(q_start):.4f} at the start, {centring_cost(plain[-1]):.4f} at the end "
+    f"without, {centring_cost(centred[-1]):.4f} with"
+)
 
 assert plain_error < 1e-3 and centred_error < 1e-3  # the hand stays on the circle, within a millimetre
 assert np.all(centred >= lower) and np.all(centred <= upper)

@@ -10,10 +10,9 @@ Run: python examples/lesson_jacobians.py
 import json
 from importlib import resources
 
+import diffkin as dk
 import numpy as np
 from numpy.typing import NDArray
-
-import diffkin as dk
 
 # --8<-- [start:dh]
 MODEL_FILE = resources.files("diffkin") / "models" / "puma560.json"
@@ -26,10 +25,10 @@ def dh_frames(q: NDArray[np.float64]) -> NDArray[np.float64]:
     frames = [np.eye(4)]
     for (a, alpha, d, theta), q_i in zip(ROWS, q):
         ct, st, ca, sa = np.cos(theta + q_i), np.sin(theta + q_i), np.cos(alpha), np.sin(alpha)
-        frames.append(frames[-1] @ np.array([[ct, -st * ca, st * sa, a * ct],
-                                             [st, ct * ca, -ct * sa, a * st],
-                                             [0, sa, ca, d],
-                                             [0, 0, 0, 1]]))
+        frames.append(
+            frames[-1]
+            @ np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
+        )
     return np.array(frames)
 
 
@@ -38,7 +37,9 @@ def vee(X: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array([X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3]])
 
 
-def finite_differences(q: NDArray[np.float64], h: float = 1e-6) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+def finite_differences(
+    q: NDArray[np.float64], h: float = 1e-6
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Per joint, by central differences of dh_frames: V_s from Tdot T^-1, V_b from T^-1 Tdot, and pdot."""
     T = dh_frames(q)[-1]
     T_dots = [(dh_frames(q + h * e)[-1] - dh_frames(q - h * e)[-1]) / (2 * h) for e in np.eye(len(q))]
@@ -70,7 +71,7 @@ for xi, q_k in zip(S, q):
     T_k = T_k @ dk.se3.exp(xi * q_k)
 J_space = arm.jacobian(q, frame="space")
 assert np.allclose(J_space, np.array(columns).T, atol=1e-12)
-assert np.allclose(J_space, V_s, atol=1e-8)                        # [V_s] = Tdot T^-1
+assert np.allclose(J_space, V_s, atol=1e-8)  # [V_s] = Tdot T^-1
 assert np.allclose(puma.jacobian(q, frame="space"), J_space, atol=1e-12)  # the DH model, same robot
 # --8<-- [end:space]
 
@@ -86,7 +87,7 @@ for B_i, q_i in zip(B[::-1], q[::-1]):
     columns.append(dk.se3.adjoint(later) @ B_i)
     later = later @ dk.se3.exp(-B_i * q_i)
 assert np.allclose(J_body, np.array(columns[::-1]).T, atol=1e-12)
-assert np.allclose(J_body, V_b, atol=1e-8)                         # [V_b] = T^-1 Tdot
+assert np.allclose(J_body, V_b, atol=1e-8)  # [V_b] = T^-1 Tdot
 assert np.allclose(J_body, dk.se3.adjoint(np.linalg.inv(T)) @ J_space, atol=1e-12)  # Jb = Ad_{T^-1} Js
 # --8<-- [end:body]
 
@@ -97,7 +98,7 @@ z, o, p = frames[:-1, :3, 2], frames[:-1, :3, 3], frames[-1, :3, 3]
 J_dh = np.vstack([z.T, np.cross(z, p - o).T])
 J_hybrid = puma.jacobian(q, frame="hybrid")
 assert np.allclose(J_hybrid, J_dh, atol=1e-12)
-assert np.allclose(J_hybrid[3:], p_dot, atol=1e-8)                  # the velocity of the end-effector origin
+assert np.allclose(J_hybrid[3:], p_dot, atol=1e-8)  # the velocity of the end-effector origin
 # --8<-- [end:dh-jacobian]
 
 # --8<-- [start:relation]

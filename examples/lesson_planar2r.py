@@ -5,10 +5,9 @@ Section 8 prints a different matrix, the spatial Jacobian.
 l1 = 1, l2 = 0.8, q = (0.5, -0.3). Run: python examples/lesson_planar2r.py
 """
 
+import diffkin as dk
 import numpy as np
 from numpy.typing import NDArray
-
-import diffkin as dk
 
 # --8<-- [start:closed-form]
 l1, l2 = 1.0, 0.8
@@ -22,9 +21,13 @@ def p_planar(q1: float, q2: float) -> NDArray[np.float64]:
 
 def J_planar(q1: float, q2: float) -> NDArray[np.float64]:
     """Section 7: rows (omega_z, v_x, v_y), by differentiating p_planar by hand."""
-    return np.array([[1.0, 1.0],
-                     [-l1 * np.sin(q1) - l2 * np.sin(q1 + q2), -l2 * np.sin(q1 + q2)],
-                     [l1 * np.cos(q1) + l2 * np.cos(q1 + q2), l2 * np.cos(q1 + q2)]])
+    return np.array(
+        [
+            [1.0, 1.0],
+            [-l1 * np.sin(q1) - l2 * np.sin(q1 + q2), -l2 * np.sin(q1 + q2)],
+            [l1 * np.cos(q1) + l2 * np.cos(q1 + q2), l2 * np.cos(q1 + q2)],
+        ]
+    )
 
 
 arm = dk.Robot.from_dh([[l1, 0, 0, 0], [l2, 0, 0, 0]], convention="standard")  # rows (a, alpha, d, theta)
@@ -33,6 +36,7 @@ assert np.allclose(arm.fk(q)[:3, 3], p_planar(*q), atol=1e-15)
 J_hybrid = arm.jacobian(q, frame="hybrid")
 assert np.allclose(J_hybrid[planar], J_planar(*q), atol=1e-15)
 # --8<-- [end:closed-form]
+
 
 # --8<-- [start:section8]
 # Section 8's program, as the lesson prints it: its spatial_jacobian is the PoE formula.
@@ -45,7 +49,9 @@ def adjoint(T: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.block([[R, np.zeros((3, 3))], [skew3(p) @ R, R]])
 
 
-def exp_twist(xi: NDArray[np.float64], theta: float) -> NDArray[np.float64]:  # right for a unit omega only (docs/errata.md, item 4)
+def exp_twist(
+    xi: NDArray[np.float64], theta: float
+) -> NDArray[np.float64]:  # right for a unit omega only (docs/errata.md, item 4)
     w, v = xi[:3], xi[3:]
     w_hat = skew3(w)
     R = np.eye(3) + np.sin(theta) * w_hat + (1 - np.cos(theta)) * w_hat @ w_hat
@@ -64,12 +70,13 @@ def spatial_jacobian(xi_list: list[NDArray[np.float64]], q: NDArray[np.float64])
 xi_list = [np.array([0, 0, 1.0, 0, 0, 0]), np.array([0, 0, 1.0, 0, -l1, 0])]
 Js_lesson = spatial_jacobian(xi_list, q)
 J_space = arm.jacobian(q, frame="space")
-assert np.allclose(Js_lesson, J_space, atol=1e-15)               # it prints Js ...
-assert np.allclose(J_space[3:, 0], 0.0)                          # ... whose first column has v = 0,
-assert np.abs(J_space[planar] - J_planar(*q)).max() > 0.5        # ... which is not J_planar
+assert np.allclose(Js_lesson, J_space, atol=1e-15)  # it prints Js ...
+assert np.allclose(J_space[3:, 0], 0.0)  # ... whose first column has v = 0,
+assert np.abs(J_space[planar] - J_planar(*q)).max() > 0.5  # ... which is not J_planar
 p = arm.fk(q)[:3, 3]
-assert np.allclose(J_space[planar][1:] + np.outer([-p[1], p[0]], J_space[planar][0]), J_planar(*q)[1:],
-                   atol=1e-15)                                   # v + omega x p: moved to the end effector
+assert np.allclose(
+    J_space[planar][1:] + np.outer([-p[1], p[0]], J_space[planar][0]), J_planar(*q)[1:], atol=1e-15
+)  # v + omega x p: moved to the end effector
 # --8<-- [end:section8]
 
 # --8<-- [start:singular]

@@ -7,19 +7,22 @@ formulas are compared with central finite differences along a joint velocity qdo
 Run: python examples/lesson_problems.py
 """
 
+import diffkin as dk
 import numpy as np
 from numpy.typing import NDArray
-
-import diffkin as dk
 
 H = 1e-6
 """Step of the central finite differences."""
 
 # --8<-- [start:chain]
-S = np.array([[0, 0, 1, 0, 0, 0],            # revolute about z through the origin
-              [0, 1, 0, -0.4, 0, 0],         # revolute about y through (0, 0, 0.4): v = -omega x r
-              [0, 0, 0, 1, 0, 0],            # prismatic along x
-              [1, 0, 0, 0.05, 0.4, 0]])      # screw about x through (0.5, 0, 0.4), pitch 0.05 m/rad
+S = np.array(
+    [
+        [0, 0, 1, 0, 0, 0],  # revolute about z through the origin
+        [0, 1, 0, -0.4, 0, 0],  # revolute about y through (0, 0, 0.4): v = -omega x r
+        [0, 0, 0, 1, 0, 0],  # prismatic along x
+        [1, 0, 0, 0.05, 0.4, 0],
+    ]
+)  # screw about x through (0.5, 0, 0.4), pitch 0.05 m/rad
 M = np.array([[0, 0, 1, 0.7], [0, 1, 0, 0], [-1, 0, 0, 0.4], [0, 0, 0, 1.0]], dtype=np.float64)
 chain = dk.Robot.from_poe(S, M, form="space")
 q = np.array([0.4, -0.7, 0.25, 1.1])
@@ -54,7 +57,7 @@ def poe(q: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 T = poe(q)
-T_dot = (poe(q + H * q_dot) - poe(q - H * q_dot)) / (2 * H)   # d/dt T(q + t qdot) at t = 0
+T_dot = (poe(q + H * q_dot) - poe(q - H * q_dot)) / (2 * H)  # d/dt T(q + t qdot) at t = 0
 assert np.allclose(chain.fk(q), T, atol=1e-12)
 # --8<-- [end:chain]
 
@@ -83,8 +86,10 @@ assert np.allclose(J_body @ q_dot, vee(np.linalg.inv(T) @ T_dot), atol=1e-8)
 # joint 2 onto its axis at q, (z, -z x o_1(q)); shifted to p, that is the DH column z x (p - o_1).
 l1, l2 = 1.0, 0.8
 q_2r = np.array([0.5, -0.3])
-arm = dk.Robot.from_poe(np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -l1, 0]]),
-                        np.array([[1, 0, 0, l1 + l2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]))
+arm = dk.Robot.from_poe(
+    np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -l1, 0]]),
+    np.array([[1, 0, 0, l1 + l2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]),
+)
 xi2_home = np.array([0, 0, 1, 0, -l1, 0])
 z = np.array([0, 0, 1.0])
 o_1 = np.array([l1 * np.cos(q_2r[0]), l1 * np.sin(q_2r[0]), 0])
@@ -100,6 +105,7 @@ xi2_at_q = np.concatenate([z, -np.cross(z, o_1)])
 assert np.abs(dk.se3.adjoint(T_1) @ xi2_at_q - column).max() > 0.1
 # --8<-- [end:problem2]
 
+
 # --8<-- [start:problem3]
 # Problem 3: v = J_planar qdot is the derivative of p(q1, q2).
 def p_planar(q1: float, q2: float) -> NDArray[np.float64]:
@@ -108,9 +114,13 @@ def p_planar(q1: float, q2: float) -> NDArray[np.float64]:
 
 q_dot_2r = np.array([0.7, -1.1])
 p_dot = (p_planar(*(q_2r + H * q_dot_2r)) - p_planar(*(q_2r - H * q_dot_2r))) / (2 * H)
-J_planar = np.array([[1.0, 1.0],
-                     [-l1 * np.sin(q_2r[0]) - l2 * np.sin(q_2r.sum()), -l2 * np.sin(q_2r.sum())],
-                     [l1 * np.cos(q_2r[0]) + l2 * np.cos(q_2r.sum()), l2 * np.cos(q_2r.sum())]])
+J_planar = np.array(
+    [
+        [1.0, 1.0],
+        [-l1 * np.sin(q_2r[0]) - l2 * np.sin(q_2r.sum()), -l2 * np.sin(q_2r.sum())],
+        [l1 * np.cos(q_2r[0]) + l2 * np.cos(q_2r.sum()), l2 * np.cos(q_2r.sum())],
+    ]
+)
 assert np.allclose(J_planar[1:] @ q_dot_2r, p_dot, atol=1e-9)
 assert np.allclose(arm.jacobian(q_2r, "hybrid")[[dk.ANGULAR + 2, dk.LINEAR, dk.LINEAR + 1]], J_planar, atol=1e-15)
 # --8<-- [end:problem3]

@@ -5,10 +5,9 @@ equal. Run: python examples/processes.py"""
 import multiprocessing
 import pickle
 
+import diffkin as dk
 import numpy as np
 from numpy.typing import NDArray
-
-import diffkin as dk
 
 
 def jacobians(robot: dk.Robot, Q: NDArray[np.float64]) -> NDArray[np.float64]:

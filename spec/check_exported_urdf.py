@@ -36,7 +36,7 @@ def pinocchio_pose(pin, model, data, variables, q, tip):
             raise ValueError(f"joint {name!r} is not a joint of Pinocchio's model")
         joint = model.joints[model.getJointId(name)]
         if joint.nq == 2:
-            q_full[joint.idx_q:joint.idx_q + 2] = (np.cos(value), np.sin(value))
+            q_full[joint.idx_q : joint.idx_q + 2] = (np.cos(value), np.sin(value))
         elif joint.nq == 1:
             q_full[joint.idx_q] = value
         else:
@@ -75,13 +75,17 @@ def main(folders):
     if not folders:
         sys.exit(__doc__)
     if shutil.which("check_urdf") is None:
-        print("check_exported_urdf.py: check_urdf not found (Debian's liburdfdom-tools; scripts/setup export)",
-              file=sys.stderr)
+        print(
+            "check_exported_urdf.py: check_urdf not found (Debian's liburdfdom-tools; scripts/setup export)",
+            file=sys.stderr,
+        )
         return 2
     try:
         import pinocchio as pin
     except ImportError:
-        print("check_exported_urdf.py: Pinocchio not importable (scripts/setup export makes .venv-pin)", file=sys.stderr)
+        print(
+            "check_exported_urdf.py: Pinocchio not importable (scripts/setup export makes .venv-pin)", file=sys.stderr
+        )
         return 2
     failed, count = [], 0
     for folder in folders:

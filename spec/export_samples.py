@@ -16,9 +16,8 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
-
 import diffkin as dk
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "spec" / "vectors"
@@ -40,8 +39,9 @@ def samples():
 def configurations(robot, rng):
     """q = 0 and three random q, revolute joints in [-pi, pi), prismatic ones in [-0.5, 0.5) m."""
     prismatic = np.array([kind == "prismatic" for kind in robot.joint_types])
-    draws = [np.where(prismatic, rng.uniform(-0.5, 0.5, robot.dof), rng.uniform(-np.pi, np.pi, robot.dof))
-             for _ in range(3)]
+    draws = [
+        np.where(prismatic, rng.uniform(-0.5, 0.5, robot.dof), rng.uniform(-np.pi, np.pi, robot.dof)) for _ in range(3)
+    ]
     return [np.zeros(robot.dof)] + draws
 
 
@@ -60,7 +60,9 @@ def main(folder):
             continue
         again = dk.load_urdf(text, tip="tool0", source=f"{label}.urdf")
         if again.joint_names != robot.joint_names:
-            sys.exit(f"{label}: the exported URDF reads back with variables {again.joint_names}, not {robot.joint_names}")
+            sys.exit(
+                f"{label}: the exported URDF reads back with variables {again.joint_names}, not {robot.joint_names}"
+            )
         cases = []
         for q in configurations(robot, rng):
             T = robot.fk(q)
@@ -69,8 +71,9 @@ def main(folder):
                 sys.exit(f"{label}: the exported URDF reads back {difference:.3e} away at q = {q.tolist()}")
             cases.append({"q": q.tolist(), "T": T.tolist()})
         (out / f"{label}.urdf").write_text(text, encoding="utf-8")
-        (out / f"{label}.json").write_text(json.dumps({"tip": "tool0", "variables": robot.joint_names, "cases": cases}),
-                                           encoding="utf-8")
+        (out / f"{label}.json").write_text(
+            json.dumps({"tip": "tool0", "variables": robot.joint_names, "cases": cases}), encoding="utf-8"
+        )
         written += 1
     print(f"export_samples.py: {written} URDFs written to {out}, {refused} robots with screw joints refused")
 

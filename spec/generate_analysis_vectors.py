@@ -63,9 +63,9 @@ UNSAFE_MARGIN = 1e-4
 UR5 = {
     "name": "UR5",
     "source": "Universal Robots UR5 (CB series), standard DH: d1 = 0.089159, a2 = -0.425, a3 = -0.39225, "
-              "d4 = 0.10915, d5 = 0.09465, d6 = 0.0823 m, alpha = (pi/2, 0, 0, pi/2, -pi/2, 0). "
-              "roboticstoolbox's rtb.models.DH.UR5() uses d1 = 0.089459; spec/generate_analysis_vectors.py "
-              "checks this model against it with d1 replaced.",
+    "d4 = 0.10915, d5 = 0.09465, d6 = 0.0823 m, alpha = (pi/2, 0, 0, pi/2, -pi/2, 0). "
+    "roboticstoolbox's rtb.models.DH.UR5() uses d1 = 0.089459; spec/generate_analysis_vectors.py "
+    "checks this model against it with d1 replaced.",
     "angle_unit": "rad",
     "dh": {
         "convention": "standard",
@@ -86,20 +86,20 @@ UPRIGHT_BASE = [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0
 
 FLAG_NOTES = {
     "random": "q drawn from a seeded uniform distribution: revolute joints in [-pi, pi), prismatic joints in "
-              "[0.3, 1.3) m; qdot (J-dot cases) uniform in [-1, 1)",
+    "[0.3, 1.3) m; qdot (J-dot cases) uniform in [-1, 1)",
     "zero": "the home configuration q = 0",
     "singular": "a singular configuration: the 6-row Jacobian has rank below min(6, n) (its smallest singular "
-                "value is below 1e-9 times the largest), or for the planar 2R the rows (v_x, v_y) lose rank",
+    "value is below 1e-9 times the largest), or for the planar 2R the rows (v_x, v_y) lose rank",
     "wrist_singular": "a wrist singularity (q5 = 0: the axes of joints 4 and 6 align)",
     "elbow_singular": "an elbow singularity (UR5 q3 = 0: the arm is stretched)",
     "shoulder_singular": "a shoulder singularity (UR5: a2 c2 + a3 c23 + d5 s234 = 0, the wrist point on the "
-                         "plane of the axes of joints 1 and 2; det J = -a2 a3 s3 s5 (a2 c2 + a3 c23 + d5 s234))",
+    "plane of the axes of joints 1 and 2; det J = -a2 a3 s3 s5 (a2 c2 + a3 c23 + d5 s234))",
     "base_tool": "non-identity base and tool transforms",
     "prismatic": "the robot has a prismatic joint",
     "modified_dh": "modified (Craig) DH parameters",
     "representation_singular": "the orientation representations named in expected_error are singular at this "
-                               "q (pitch = +-pi/2 for rpy and zyx): every implementation must raise the error code "
-                               "given there instead of returning a value",
+    "q (pitch = +-pi/2 for rpy and zyx): every implementation must raise the error code "
+    "given there instead of returning a value",
 }
 
 
@@ -110,8 +110,9 @@ class VectorError(Exception):
 def close(case_id, quantity, a, b, tolerance, names):
     difference = gv.max_abs_difference(a, b)
     if not difference <= tolerance:
-        raise VectorError(f"{case_id}: {quantity}: {names[0]} and {names[1]} differ by {difference:.3e} "
-                          f"(tolerance {tolerance})")
+        raise VectorError(
+            f"{case_id}: {quantity}: {names[0]} and {names[1]} differ by {difference:.3e} (tolerance {tolerance})"
+        )
 
 
 # ----------------------------------------------------------------------------------------
@@ -120,11 +121,15 @@ def close(case_id, quantity, a, b, tolerance, names):
 
 def kinematic_model(model):
     """The model object with only its kinematics: no joint names, limits or mimics."""
-    kept = {key: copy.deepcopy(model[key]) for key in ("name", "source", "angle_unit", "dh", "poe", "base", "tool")
-            if key in model}
+    kept = {
+        key: copy.deepcopy(model[key])
+        for key in ("name", "source", "angle_unit", "dh", "poe", "base", "tool")
+        if key in model
+    }
     if "dh" in kept:
-        kept["dh"]["joints"] = [{key: joint[key] for key in ("type", "a", "alpha", "d", "theta")}
-                                for joint in kept["dh"]["joints"]]
+        kept["dh"]["joints"] = [
+            {key: joint[key] for key in ("type", "a", "alpha", "d", "theta")} for joint in kept["dh"]["joints"]
+        ]
     return kept
 
 
@@ -134,8 +139,12 @@ def check_ur5():
     builtin.links[0].d = UR5["dh"]["joints"][0]["d"]
     peer = gv.rtb_peer(UR5)
     rng = np.random.default_rng(5)
-    gv.check_fk("UR5 (inline) vs rtb.models.DH.UR5() with d1 = 0.089159", lambda q: builtin.fkine(q).A,
-                lambda q: peer(q)["T"], [gv.random_q(rng, ["revolute"] * 6) for _ in range(5)])
+    gv.check_fk(
+        "UR5 (inline) vs rtb.models.DH.UR5() with d1 = 0.089159",
+        lambda q: builtin.fkine(q).A,
+        lambda q: peer(q)["T"],
+        [gv.random_q(rng, ["revolute"] * 6) for _ in range(5)],
+    )
 
 
 def ur5_shoulder_singular_q():
@@ -173,7 +182,9 @@ class Robot:
 
     def pin_jacobian_dot(self, q, qdot, reference):
         data = self.pin.createData()
-        pin.computeJointJacobiansTimeVariation(self.pin, data, np.asarray(q, dtype=float), np.asarray(qdot, dtype=float))
+        pin.computeJointJacobiansTimeVariation(
+            self.pin, data, np.asarray(q, dtype=float), np.asarray(qdot, dtype=float)
+        )
         pin.updateFramePlacements(self.pin, data)
         return gv.vw_to_wv(pin.getFrameJacobianTimeVariation(self.pin, data, self.frame, reference))
 
@@ -185,27 +196,33 @@ class Robot:
         pin.computeJointKinematicHessians(self.pin_hessian, data, q_ext)
         raw = np.array(pin.getJointKinematicHessian(self.pin_hessian, data, self.ee_joint, reference))
         m = self.n + 1
-        tensor = raw.ravel(order="C").reshape((6, m, m), order="F")[:, :self.n, :self.n]  # H(r, i, k)
+        tensor = raw.ravel(order="C").reshape((6, m, m), order="F")[:, : self.n, : self.n]  # H(r, i, k)
         return np.stack([gv.vw_to_wv(tensor[:, :, k]) for k in range(self.n)])
 
     def fd_jacobian_dot(self, q, qdot, reference):
         q, qdot = np.asarray(q, dtype=float), np.asarray(qdot, dtype=float)
-        return (self.pin_jacobian(q + FD_STEP * qdot, reference)
-                - self.pin_jacobian(q - FD_STEP * qdot, reference)) / (2 * FD_STEP)
+        return (self.pin_jacobian(q + FD_STEP * qdot, reference) - self.pin_jacobian(q - FD_STEP * qdot, reference)) / (
+            2 * FD_STEP
+        )
 
     def fd_hessian(self, q, reference):
         q = np.asarray(q, dtype=float)
         steps = np.eye(self.n) * FD_STEP
-        return np.stack([(self.pin_jacobian(q + e, reference) - self.pin_jacobian(q - e, reference)) / (2 * FD_STEP)
-                         for e in steps])
+        return np.stack(
+            [(self.pin_jacobian(q + e, reference) - self.pin_jacobian(q - e, reference)) / (2 * FD_STEP) for e in steps]
+        )
 
 
 FRAMES = {"space": pin.WORLD, "body": pin.LOCAL, "hybrid": pin.LOCAL_WORLD_ALIGNED}
 
 
 def case(q, comment, flags, qdot=None):
-    return {"q": [float(x) for x in q], "comment": comment, "flags": list(flags),
-            "qdot": None if qdot is None else [float(x) for x in qdot]}
+    return {
+        "q": [float(x) for x in q],
+        "comment": comment,
+        "flags": list(flags),
+        "qdot": None if qdot is None else [float(x) for x in qdot],
+    }
 
 
 def random_cases(seed, types, count, with_qdot=False):
@@ -221,33 +238,72 @@ def random_cases(seed, types, count, with_qdot=False):
 def robots():
     """The robots of every file, with a comment, flags and their known singular q."""
     puma = gv.load_model("puma560")
-    mounted = dict(puma, name="PUMA 560, tilted base and angled tool",
-                   source=puma["source"] + " Base and tool chosen for these vectors (spec/generate_vectors.py).",
-                   base=gv.TILTED_BASE, tool=gv.ANGLED_TOOL)
+    mounted = dict(
+        puma,
+        name="PUMA 560, tilted base and angled tool",
+        source=puma["source"] + " Base and tool chosen for these vectors (spec/generate_vectors.py).",
+        base=gv.TILTED_BASE,
+        tool=gv.ANGLED_TOOL,
+    )
     wrist = [0.4, -0.9, 0.6, 1.1, 0.0, -0.5]
     return [
-        {"key": "planar2r", "model": gv.load_model("planar2r"), "comment": "models/planar2r.json (a1 = 1 m, a2 = 0.8 m)",
-         "flags": [], "singular": [case([0.7, 0.0], "q2 = 0, the arm stretched out: the radial direction is lost",
-                                        ["singular"])],
-         "rows": [LINEAR, LINEAR + 1], "seed": 21},
-        {"key": "puma560", "model": puma, "comment": "models/puma560.json (standard DH)", "flags": [],
-         "singular": [case(wrist, "q5 = 0: the axes of joints 4 and 6 align", ["singular", "wrist_singular"])],
-         "seed": 560},
-        {"key": "puma560_mounted", "model": mounted, "comment": "models/puma560.json with a tilted base and an angled "
-         "tool", "flags": ["base_tool"], "singular": [], "seed": 561},
-        {"key": "panda", "model": gv.load_model("panda"), "comment": "models/panda.json (modified DH, flange as tool)",
-         "flags": ["modified_dh"], "singular": [], "seed": 7},
-        {"key": "stanford", "model": gv.load_model("stanford"), "comment": "models/stanford.json (prismatic joint 3)",
-         "flags": ["prismatic"], "singular": [], "seed": 1969},
-        {"key": "ur5", "model": UR5, "comment": "UR5 (standard DH, defined in spec/generate_analysis_vectors.py)",
-         "flags": [],
-         "singular": [
-             case([0.3, -1.1, 1.4, -0.6, 0.0, 0.8], "wrist singularity: q5 = 0", ["singular", "wrist_singular"]),
-             case([0.3, -1.1, 0.0, -0.6, 0.9, 0.8], "elbow singularity: q3 = 0", ["singular", "elbow_singular"]),
-             case(ur5_shoulder_singular_q(), "shoulder singularity: a2 c2 + a3 c23 + d5 s234 = 0",
-                  ["singular", "shoulder_singular"]),
-         ],
-         "seed": 5},
+        {
+            "key": "planar2r",
+            "model": gv.load_model("planar2r"),
+            "comment": "models/planar2r.json (a1 = 1 m, a2 = 0.8 m)",
+            "flags": [],
+            "singular": [case([0.7, 0.0], "q2 = 0, the arm stretched out: the radial direction is lost", ["singular"])],
+            "rows": [LINEAR, LINEAR + 1],
+            "seed": 21,
+        },
+        {
+            "key": "puma560",
+            "model": puma,
+            "comment": "models/puma560.json (standard DH)",
+            "flags": [],
+            "singular": [case(wrist, "q5 = 0: the axes of joints 4 and 6 align", ["singular", "wrist_singular"])],
+            "seed": 560,
+        },
+        {
+            "key": "puma560_mounted",
+            "model": mounted,
+            "comment": "models/puma560.json with a tilted base and an angled tool",
+            "flags": ["base_tool"],
+            "singular": [],
+            "seed": 561,
+        },
+        {
+            "key": "panda",
+            "model": gv.load_model("panda"),
+            "comment": "models/panda.json (modified DH, flange as tool)",
+            "flags": ["modified_dh"],
+            "singular": [],
+            "seed": 7,
+        },
+        {
+            "key": "stanford",
+            "model": gv.load_model("stanford"),
+            "comment": "models/stanford.json (prismatic joint 3)",
+            "flags": ["prismatic"],
+            "singular": [],
+            "seed": 1969,
+        },
+        {
+            "key": "ur5",
+            "model": UR5,
+            "comment": "UR5 (standard DH, defined in spec/generate_analysis_vectors.py)",
+            "flags": [],
+            "singular": [
+                case([0.3, -1.1, 1.4, -0.6, 0.0, 0.8], "wrist singularity: q5 = 0", ["singular", "wrist_singular"]),
+                case([0.3, -1.1, 0.0, -0.6, 0.9, 0.8], "elbow singularity: q3 = 0", ["singular", "elbow_singular"]),
+                case(
+                    ur5_shoulder_singular_q(),
+                    "shoulder singularity: a2 c2 + a3 c23 + d5 s234 = 0",
+                    ["singular", "shoulder_singular"],
+                ),
+            ],
+            "seed": 5,
+        },
     ]
 
 
@@ -284,7 +340,7 @@ def hessian_cases(robot, spec, case_id):
 def numpy_measures(A):
     """The five measures of a task Jacobian A with k <= n, from its singular values."""
     s = np.linalg.svd(A, compute_uv=False)
-    lam = s ** 2
+    lam = s**2
     return s, {
         "yoshikawa": float(np.prod(s)),
         "condition": float(s[0] / s[-1]) if s[-1] > 0 else math.inf,
@@ -329,13 +385,27 @@ def manipulability_cases(robot, spec, case_id, key_rows):
             tolerance = SQRT_DET_TOLERANCE if singular and name == "yoshikawa" else TOLERANCE
             close(case_id, f"{part} {name}", values[name], float(value), tolerance, ("np", "rtb"))
         if not singular:
-            close(case_id, f"{part} condition", values["condition"], 1.0 / float(peer["inverse_condition"]),
-                  TOLERANCE * values["condition"] ** 2, ("np", "1/rtb invcondition"))
-        entry = {"part": part, "length": length, "singular_values": s.tolist(),
-                 "measures": values,
-                 "agreed_by": {"yoshikawa": ["np", "rtb"], "inverse_condition": ["np", "rtb"],
-                               "min_singular_value": ["np", "rtb"], "condition": ["np"] if singular else ["np", "rtb"],
-                               "isotropy": ["np"]}}
+            close(
+                case_id,
+                f"{part} condition",
+                values["condition"],
+                1.0 / float(peer["inverse_condition"]),
+                TOLERANCE * values["condition"] ** 2,
+                ("np", "1/rtb invcondition"),
+            )
+        entry = {
+            "part": part,
+            "length": length,
+            "singular_values": s.tolist(),
+            "measures": values,
+            "agreed_by": {
+                "yoshikawa": ["np", "rtb"],
+                "inverse_condition": ["np", "rtb"],
+                "min_singular_value": ["np", "rtb"],
+                "condition": ["np"] if singular else ["np", "rtb"],
+                "isotropy": ["np"],
+            },
+        }
         if length is None and not singular:
             gradient = yoshikawa_gradient_np(robot, q, rows)
             rtb_gradient = robot.rtb.jacobm(q, axes=axes).ravel()
@@ -382,7 +452,7 @@ def exp_rate_map(R):
     phi = trlog(R, twist=True)
     t = np.linalg.norm(phi)
     W = gv.skew(phi)
-    k = 1.0 / 12.0 if t < 1e-6 else 1.0 / t ** 2 - (1 + math.cos(t)) / (2 * t * math.sin(t))
+    k = 1.0 / 12.0 if t < 1e-6 else 1.0 / t**2 - (1 + math.cos(t)) / (2 * t * math.sin(t))
     return np.eye(3) - W / 2 + k * W @ W
 
 
@@ -427,8 +497,14 @@ def analytic_cases(robot, spec, case_id):
                 phi = vw[3:] if representation != "zyx" else vw[3:][::-1]
                 value, source = np.vstack([phi, vw[:3]]), "rtb"
                 if representation == "exp":
-                    close(case_id, key, value, np.vstack([exp_rate_map(T[:3, :3]) @ J[:3], J[3:]]), TOLERANCE,
-                          ("rtb", "np"))
+                    close(
+                        case_id,
+                        key,
+                        value,
+                        np.vstack([exp_rate_map(T[:3, :3]) @ J[:3], J[3:]]),
+                        TOLERANCE,
+                        ("rtb", "np"),
+                    )
         columns = []
         for i in range(robot.n):
             e = np.zeros(robot.n)
@@ -448,15 +524,30 @@ def analytic_cases(robot, spec, case_id):
 
 def analytic_extra_groups():
     """The planar 2R stood up by Rx(pi/2), where rpy and zyx are singular at q1 + q2 = pi/2."""
-    model = dict(gv.load_model("planar2r"), name="planar 2R, base Rx(pi/2)",
-                 source="models/planar2r.json on the base Rx(pi/2), chosen for these vectors: the joint axes are "
-                        "the world -y axis and the pitch of the end effector is -(q1 + q2).",
-                 base=UPRIGHT_BASE)
-    cases = [case([0.3, math.pi / 2 - 0.3], "q1 + q2 = pi/2: pitch = -pi/2, gimbal lock of rpy and zyx",
-                  ["representation_singular"]),
-             case([0.2, 0.5], "q1 + q2 = 0.7: no representation singular", [])]
-    return [{"key": "planar2r_upright", "model": model, "comment": "the planar 2R in the world x-z plane",
-             "flags": ["base_tool"], "cases": cases}]
+    model = dict(
+        gv.load_model("planar2r"),
+        name="planar 2R, base Rx(pi/2)",
+        source="models/planar2r.json on the base Rx(pi/2), chosen for these vectors: the joint axes are "
+        "the world -y axis and the pitch of the end effector is -(q1 + q2).",
+        base=UPRIGHT_BASE,
+    )
+    cases = [
+        case(
+            [0.3, math.pi / 2 - 0.3],
+            "q1 + q2 = pi/2: pitch = -pi/2, gimbal lock of rpy and zyx",
+            ["representation_singular"],
+        ),
+        case([0.2, 0.5], "q1 + q2 = 0.7: no representation singular", []),
+    ]
+    return [
+        {
+            "key": "planar2r_upright",
+            "model": model,
+            "comment": "the planar 2R in the world x-z plane",
+            "flags": ["base_tool"],
+            "cases": cases,
+        }
+    ]
 
 
 def build(stem, description, quantity_notes, make_case, with_qdot=False, extra_groups=()):
@@ -468,10 +559,18 @@ def build(stem, description, quantity_notes, make_case, with_qdot=False, extra_g
             specs = spec["cases"]
         else:
             specs = random_cases(spec["seed"], robot.types, 3, with_qdot)
-            specs.append(case(np.zeros(robot.n), "home configuration q = 0", ["zero"],
-                              np.linspace(-0.8, 0.9, robot.n) if with_qdot else None))
-            specs += [dict(s, qdot=(np.linspace(0.7, -0.6, robot.n).tolist() if with_qdot else None))
-                      for s in spec["singular"]]
+            specs.append(
+                case(
+                    np.zeros(robot.n),
+                    "home configuration q = 0",
+                    ["zero"],
+                    np.linspace(-0.8, 0.9, robot.n) if with_qdot else None,
+                )
+            )
+            specs += [
+                dict(s, qdot=(np.linspace(0.7, -0.6, robot.n).tolist() if with_qdot else None))
+                for s in spec["singular"]
+            ]
         entries = []
         for s in specs:
             count += 1
@@ -489,8 +588,12 @@ def build(stem, description, quantity_notes, make_case, with_qdot=False, extra_g
             entries.append(entry)
         groups.append({"model": kinematic_model(spec["model"]), "comment": spec["comment"], "cases": entries})
     flags = {flag for g in groups for c in g["cases"] for flag in c["flags"]}
-    peers = {"pin": importlib.metadata.version("pin"), "rtb": importlib.metadata.version("roboticstoolbox-python"),
-             "spatialmath": importlib.metadata.version("spatialmath-python"), "np": np.__version__}
+    peers = {
+        "pin": importlib.metadata.version("pin"),
+        "rtb": importlib.metadata.version("roboticstoolbox-python"),
+        "spatialmath": importlib.metadata.version("spatialmath-python"),
+        "np": np.__version__,
+    }
     return {
         "schema": SCHEMA,
         "generator": "spec/generate_analysis_vectors.py",
@@ -503,8 +606,8 @@ def build(stem, description, quantity_notes, make_case, with_qdot=False, extra_g
             "q": "radians for revolute joints, metres for prismatic joints",
             **quantity_notes,
             "agreed_by": "the sources whose values agreed: pin (Pinocchio), rtb (roboticstoolbox), np (numpy closed "
-                         "forms on Pinocchio's Jacobian), fd (central differences, step 1e-6, of the peer's own "
-                         "Jacobian or orientation coordinates; checked to 1e-6, the others to 1e-9)",
+            "forms on Pinocchio's Jacobian), fd (central differences, step 1e-6, of the peer's own "
+            "Jacobian or orientation coordinates; checked to 1e-6, the others to 1e-9)",
         },
         "tolerance": {"abs": TOLERANCE},
         "notes": {flag: note for flag, note in FLAG_NOTES.items() if flag in flags},
@@ -521,40 +624,65 @@ def jacobian_dot_file():
     def make(robot, s, case_id, spec):
         values, agreed = jacobian_dot_cases(robot, s, case_id)
         return {**to_lists(values), "agreed_by": agreed}
-    return build("jacobian_dot", "The time derivative of the three Jacobians, dJ/dt at (q, qdot).",
-                 {"Jdot_space": "d/dt J_space, 6 x n", "Jdot_body": "d/dt J_body, 6 x n",
-                  "Jdot_hybrid": "d/dt J_hybrid, 6 x n (units of J per second)"}, make, with_qdot=True)
+
+    return build(
+        "jacobian_dot",
+        "The time derivative of the three Jacobians, dJ/dt at (q, qdot).",
+        {
+            "Jdot_space": "d/dt J_space, 6 x n",
+            "Jdot_body": "d/dt J_body, 6 x n",
+            "Jdot_hybrid": "d/dt J_hybrid, 6 x n (units of J per second)",
+        },
+        make,
+        with_qdot=True,
+    )
 
 
 def hessian_file():
     def make(robot, s, case_id, spec):
         values, agreed = hessian_cases(robot, s, case_id)
         return {**to_lists(values), "agreed_by": agreed}
-    return build("hessian", "The kinematic Hessian of the three Jacobians.",
-                 {"H_space": "n x 6 x n: H[k] = dJ_space/dq_k, so H[k][r][i] = d(J[r][i])/dq_k",
-                  "H_body": "n x 6 x n, H[k] = dJ_body/dq_k", "H_hybrid": "n x 6 x n, H[k] = dJ_hybrid/dq_k"}, make)
+
+    return build(
+        "hessian",
+        "The kinematic Hessian of the three Jacobians.",
+        {
+            "H_space": "n x 6 x n: H[k] = dJ_space/dq_k, so H[k][r][i] = d(J[r][i])/dq_k",
+            "H_body": "n x 6 x n, H[k] = dJ_body/dq_k",
+            "H_hybrid": "n x 6 x n, H[k] = dJ_hybrid/dq_k",
+        },
+        make,
+    )
 
 
 def manipulability_file():
     def make(robot, s, case_id, spec):
         result = manipulability_cases(robot, s, case_id, spec.get("rows"))
-        return {"J_hybrid": result["J_hybrid"].tolist(), "rank": result["rank"], "tasks": result["tasks"],
-                "agreed_by": {"J_hybrid": ["pin", "rtb"], "rank": ["np"]}}
+        return {
+            "J_hybrid": result["J_hybrid"].tolist(),
+            "rank": result["rank"],
+            "tasks": result["tasks"],
+            "agreed_by": {"J_hybrid": ["pin", "rtb"], "rank": ["np"]},
+        }
+
     return build(
         "manipulability",
         "Manipulability measures of the hybrid Jacobian's task rows, their singular values and the gradient of "
         "Yoshikawa's measure, with the rank of the full Jacobian.",
-        {"J_hybrid": "the hybrid Jacobian at q (Pinocchio LOCAL_WORLD_ALIGNED), 6 x n",
-         "tasks": "part: translational (rows v), rotational (rows omega), full, or a list of rows (order wv); "
-                  "length: the characteristic length (m) dividing the linear rows, null for none; "
-                  "singular_values: of the task Jacobian, descending (a singular task: the smallest below 1e-9 "
-                  "times the largest; there roboticstoolbox's sqrt(|det(J J^T)|) agrees only to 1e-7); measures: yoshikawa sqrt(det(A A^T)), "
-                  "condition s_1/s_k, inverse_condition s_k/s_1, min_singular_value s_k, "
-                  "isotropy (prod s_i^2)^(1/k) / mean(s_i^2), with condition (infinite) and isotropy (zero, "
-                  "but (s_k)^(2/k) turns rounding into 1e-6) null where the task is singular; yoshikawa_gradient: d yoshikawa / dq (not at "
-                  "singular q). Tasks with more rows than joints are not included.",
-         "rank": "the number of singular values of the 6-row J_hybrid above 1e-9 s_1"},
-        make)
+        {
+            "J_hybrid": "the hybrid Jacobian at q (Pinocchio LOCAL_WORLD_ALIGNED), 6 x n",
+            "tasks": "part: translational (rows v), rotational (rows omega), full, or a list of rows (order wv); "
+            "length: the characteristic length (m) dividing the linear rows, null for none; "
+            "singular_values: of the task Jacobian, descending (a singular task: the smallest below 1e-9 "
+            "times the largest; there roboticstoolbox's sqrt(|det(J J^T)|) agrees only to 1e-7); measures: yoshikawa sqrt(det(A A^T)), "
+            "condition s_1/s_k, inverse_condition s_k/s_1, min_singular_value s_k, "
+            "isotropy (prod s_i^2)^(1/k) / mean(s_i^2), with condition (infinite) and isotropy (zero, "
+            "but (s_k)^(2/k) turns rounding into 1e-6) null where the task is singular; yoshikawa_gradient: d yoshikawa / dq (not at "
+            "singular q). Tasks with more rows than joints are not included.",
+            "rank": "the number of singular values of the 6-row J_hybrid above 1e-9 s_1",
+        },
+        make,
+    )
 
 
 def analytic_file():
@@ -567,15 +695,20 @@ def analytic_file():
             entry["expected_error"] = errors
             entry["add_flags"] = ["representation_singular"]
         return entry
+
     return build(
         "analytic_jacobian",
         "Analytic Jacobians d(phi, p)/dq for rpy, zyx, exponential coordinates and unit quaternions.",
-        {"J_rpy": "(6, n), rows (roll, pitch, yaw rates, pdot) with R = Rz(yaw) Ry(pitch) Rx(roll)",
-         "J_zyx": "(6, n), rows (alpha, beta, gamma rates, pdot) with R = Rz(alpha) Ry(beta) Rx(gamma)",
-         "J_exp": "(6, n), rows (d log R / dt, pdot), |log R| in [0, pi]",
-         "J_quat": "(7, n), rows (qw, qx, qy, qz rates, pdot), the quaternion with w >= 0",
-         "expected_error": "representation -> error code, where that representation is singular"},
-        make, extra_groups=analytic_extra_groups())
+        {
+            "J_rpy": "(6, n), rows (roll, pitch, yaw rates, pdot) with R = Rz(yaw) Ry(pitch) Rx(roll)",
+            "J_zyx": "(6, n), rows (alpha, beta, gamma rates, pdot) with R = Rz(alpha) Ry(beta) Rx(gamma)",
+            "J_exp": "(6, n), rows (d log R / dt, pdot), |log R| in [0, pi]",
+            "J_quat": "(7, n), rows (qw, qx, qy, qz rates, pdot), the quaternion with w >= 0",
+            "expected_error": "representation -> error code, where that representation is singular",
+        },
+        make,
+        extra_groups=analytic_extra_groups(),
+    )
 
 
 FILES = {

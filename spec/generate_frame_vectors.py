@@ -24,12 +24,11 @@ import json
 import sys
 import xml.etree.ElementTree as ET
 
+import generate_vectors as gv
 import numpy as np
 import pinocchio as pin
 import roboticstoolbox as rtb
 from spatialmath import SE3
-
-import generate_vectors as gv
 
 FRAMES = gv.VECTORS / "frames"
 TOLERANCE = gv.TOLERANCE
@@ -59,12 +58,11 @@ PEER_MAPPING = {
     "columns of joints after link k are 0",
 }
 
-FLAG_NOTES = {
-    key: gv.FLAG_NOTES[key]
-    for key in ("random", "zero", "modified_dh", "prismatic", "base_tool", "mimic")
-}
-FLAG_NOTES["urdf"] = ("a URDF model, imported between two links; its path is relative to the "
-                      "vector file, and its world frame is the base link")
+FLAG_NOTES = {key: gv.FLAG_NOTES[key] for key in ("random", "zero", "modified_dh", "prismatic", "base_tool", "mimic")}
+FLAG_NOTES["urdf"] = (
+    "a URDF model, imported between two links; its path is relative to the "
+    "vector file, and its world frame is the base link"
+)
 
 # Points and transforms on links, chosen for these vectors. X_ON_LINK's rotation has exact
 # decimal entries and is not symmetric, so a transposed rotation cannot pass unnoticed.
@@ -117,8 +115,12 @@ def urdf_structure(path, base, tip):
         parent, k = queue.pop(0)
         for joint in root.findall("joint"):
             child = joint.find("child").get("link")
-            if (joint.find("parent").get("link") == parent and joint.get("type") == "fixed"
-                    and child not in link_names and child not in hanging):
+            if (
+                joint.find("parent").get("link") == parent
+                and joint.get("type") == "fixed"
+                and child not in link_names
+                and child not in hanging
+            ):
                 hanging[child] = k
                 queue.append((child, k))
     for name in above_base(path, base):
@@ -146,8 +148,12 @@ def above_base(path, base):
             link, T_base_link = queue.pop(0)
             for child_joint in joints:
                 child = child_joint.find("child").get("link")
-                if (child_joint.find("parent").get("link") == link and child_joint.get("type") == "fixed"
-                        and child != below and child not in out):
+                if (
+                    child_joint.find("parent").get("link") == link
+                    and child_joint.get("type") == "fixed"
+                    and child != below
+                    and child not in out
+                ):
                     out[child] = T_base_link @ origin(child_joint)
                     queue.append((child, out[child]))
         below, T_base_below = parent, T_base_parent
@@ -184,8 +190,10 @@ def pin_frames_peer(robot, placements, joint_names, base_frame=None):
     """Pinocchio's T and Jacobians (order wv) of frames given as (parent joint, placement),
     as a function of q (the values of joint_names, every other joint at its neutral value);
     relative to frame base_frame of the model when given."""
-    ids = [robot.addFrame(pin.Frame(f"frame{k}", joint, placement, pin.FrameType.OP_FRAME))
-           for k, (joint, placement) in enumerate(placements)]
+    ids = [
+        robot.addFrame(pin.Frame(f"frame{k}", joint, placement, pin.FrameType.OP_FRAME))
+        for k, (joint, placement) in enumerate(placements)
+    ]
     data = robot.createData()
     joints = [robot.joints[robot.getJointId(name)] for name in joint_names]
     q_index, columns = [joint.idx_q for joint in joints], [joint.idx_v for joint in joints]
@@ -205,12 +213,14 @@ def pin_frames_peer(robot, placements, joint_names, base_frame=None):
             def jacobian(reference):
                 return pin.getFrameJacobian(robot, data, frame, reference)[:, columns]
 
-            frames.append({
-                "T": (T_w_base.inverse() * data.oMf[frame]).homogeneous.copy(),
-                "J_space": gv.vw_to_wv(Ad_base_w @ jacobian(pin.WORLD)),
-                "J_body": gv.vw_to_wv(jacobian(pin.LOCAL)),
-                "J_hybrid": gv.vw_to_wv(rotate @ jacobian(pin.LOCAL_WORLD_ALIGNED)),
-            })
+            frames.append(
+                {
+                    "T": (T_w_base.inverse() * data.oMf[frame]).homogeneous.copy(),
+                    "J_space": gv.vw_to_wv(Ad_base_w @ jacobian(pin.WORLD)),
+                    "J_body": gv.vw_to_wv(jacobian(pin.LOCAL)),
+                    "J_hybrid": gv.vw_to_wv(rotate @ jacobian(pin.LOCAL_WORLD_ALIGNED)),
+                }
+            )
         return frames
 
     return evaluate
@@ -260,8 +270,12 @@ def pad_columns(J, count):
 def rtb_values(T, hybrid, body, count):
     """T and the three Jacobians (order wv) from rtb's T, jacob0 and jacobe (order vw)."""
     hybrid = pad_columns(gv.vw_to_wv(hybrid), count)
-    return {"T": T, "J_space": gv.shift_reference_point(hybrid, -T[:3, 3]),
-            "J_body": pad_columns(gv.vw_to_wv(body), count), "J_hybrid": hybrid}
+    return {
+        "T": T,
+        "J_space": gv.shift_reference_point(hybrid, -T[:3, 3]),
+        "J_body": pad_columns(gv.vw_to_wv(body), count),
+        "J_hybrid": hybrid,
+    }
 
 
 def rtb_dh_frames_peer(model, specs):
@@ -272,8 +286,7 @@ def rtb_dh_frames_peer(model, specs):
     robots = []
     for spec in specs:
         k = link_names.index(frame_link(spec, link_names))
-        prefix = dict(model, dh=dict(model["dh"], joints=model["dh"]["joints"][:k]),
-                      tool=frame_offset(spec).tolist())
+        prefix = dict(model, dh=dict(model["dh"], joints=model["dh"]["joints"][:k]), tool=frame_offset(spec).tolist())
         robots.append((k, gv.rtb_robot(prefix) if k > 0 else prefix))
 
     def evaluate(q):
@@ -284,8 +297,7 @@ def rtb_dh_frames_peer(model, specs):
                 T = gv.transform(robot, "base") @ gv.transform(robot, "tool")
                 frames.append(rtb_values(T, np.zeros((6, 0)), np.zeros((6, 0)), n))
             else:
-                frames.append(rtb_values(robot.fkine(q[:k]).A, robot.jacob0(q[:k]),
-                                         robot.jacobe(q[:k]), n))
+                frames.append(rtb_values(robot.fkine(q[:k]).A, robot.jacob0(q[:k]), robot.jacobe(q[:k]), n))
         return frames
 
     return evaluate
@@ -300,16 +312,21 @@ def rtb_urdf_frames_peer(path, base, specs, link_names, chain_size):
 
     def evaluate(q):
         q_full = np.zeros(robot.n)
-        q_full[:len(q)] = q
+        q_full[: len(q)] = q
         frames = []
         for end, tool in ends:
             if end in above:
                 frames.append(rtb_values(above[end] @ tool.A, np.zeros((6, 0)), np.zeros((6, 0)), chain_size))
                 continue
             options = {"end": end, "start": base, "tool": tool}
-            frames.append(rtb_values(robot.fkine(q_full, **options).A,
-                                     robot.jacob0(q_full, **options),
-                                     robot.jacobe(q_full, **options), chain_size))
+            frames.append(
+                rtb_values(
+                    robot.fkine(q_full, **options).A,
+                    robot.jacob0(q_full, **options),
+                    robot.jacobe(q_full, **options),
+                    chain_size,
+                )
+            )
         return frames
 
     return evaluate
@@ -320,8 +337,10 @@ def chain_rule_frames_peer(full, E, c):
     independent: q_chain = E q + c, T the same, J = J_chain E."""
 
     def evaluate(q):
-        return [{key: value if key == "T" else value @ E for key, value in frame.items()}
-                for frame in full(E @ np.asarray(q, dtype=float) + c)]
+        return [
+            {key: value if key == "T" else value @ E for key, value in frame.items()}
+            for frame in full(E @ np.asarray(q, dtype=float) + c)
+        ]
 
     return evaluate
 
@@ -340,17 +359,17 @@ def evaluate_case(case_id, peers, q):
     agreed, after checking that rtb agrees with the numbers to be stored. Records the largest
     differences seen in LARGEST."""
     reference, other = peers["pin"](q), peers["rtb"](q)
-    stored = [{quantity: rounded(frame[quantity]) for quantity in QUANTITIES}
-              for frame in reference]
+    stored = [{quantity: rounded(frame[quantity]) for quantity in QUANTITIES} for frame in reference]
     for index, (a, b, c) in enumerate(zip(reference, other, stored, strict=True)):
         for quantity in QUANTITIES:
-            LARGEST["pin_rtb"] = max(LARGEST["pin_rtb"],
-                                     gv.max_abs_difference(a[quantity], b[quantity]))
+            LARGEST["pin_rtb"] = max(LARGEST["pin_rtb"], gv.max_abs_difference(a[quantity], b[quantity]))
             difference = gv.max_abs_difference(c[quantity], b[quantity])
             LARGEST["stored_rtb"] = max(LARGEST["stored_rtb"], difference)
             if not difference <= TOLERANCE:
-                raise VectorError(f"{case_id}: frame {index}: {quantity}: pin (as stored) and rtb "
-                                  f"differ by {difference:.3e} (tolerance {TOLERANCE})")
+                raise VectorError(
+                    f"{case_id}: frame {index}: {quantity}: pin (as stored) and rtb "
+                    f"differ by {difference:.3e} (tolerance {TOLERANCE})"
+                )
     return stored, {quantity: ["pin", "rtb"] for quantity in QUANTITIES}
 
 
@@ -366,8 +385,10 @@ def check_end_effector(case_id, frames, index, end_effector, q):
     for quantity in QUANTITIES:
         difference = gv.max_abs_difference(frames[index][quantity], expected[quantity])
         if not difference <= TOLERANCE:
-            raise VectorError(f"{case_id}: frame {index} (the end effector): {quantity} differs "
-                              f"from spec/generate_vectors.py's peer by {difference:.3e}")
+            raise VectorError(
+                f"{case_id}: frame {index} (the end effector): {quantity} differs "
+                f"from spec/generate_vectors.py's peer by {difference:.3e}"
+            )
 
 
 def check_zero_columns(case_id, frames, group_spec):
@@ -381,8 +402,9 @@ def check_zero_columns(case_id, frames, group_spec):
             if min(chain_joints) > k:
                 for quantity in QUANTITIES[1:]:
                     if np.any(frame[quantity][:, column]):
-                        raise VectorError(f"{case_id}: frame {index} on link {k}: {quantity} "
-                                          f"column {column} is not zero")
+                        raise VectorError(
+                            f"{case_id}: frame {index} on link {k}: {quantity} column {column} is not zero"
+                        )
 
 
 # ----------------------------------------------------------------------------------------
@@ -392,7 +414,8 @@ def check_zero_columns(case_id, frames, group_spec):
 def cases(seed, types):
     """RANDOM_CASES seeded random q and q = 0."""
     return gv.random_cases(seed, types, RANDOM_CASES) + [
-        gv.case(np.zeros(len(types)), "home configuration q = 0", ["zero"])]
+        gv.case(np.zeros(len(types)), "home configuration q = 0", ["zero"])
+    ]
 
 
 def group(model, comment, frames, peers, case_specs, flags, end_effector, links, chain_columns):
@@ -400,9 +423,17 @@ def group(model, comment, frames, peers, case_specs, flags, end_effector, links,
     index of the frame that is the end effector with the end-effector peer of
     spec/generate_vectors.py to check it against, {name: k} for its links and named frames
     and, per independent joint, the chain joints (1-based) that it moves."""
-    return {"model": model, "comment": comment, "frames": frames, "peers": peers,
-            "cases": case_specs, "flags": list(flags), "end_effector": end_effector,
-            "links": links, "chain_columns": chain_columns}
+    return {
+        "model": model,
+        "comment": comment,
+        "frames": frames,
+        "peers": peers,
+        "cases": case_specs,
+        "flags": list(flags),
+        "end_effector": end_effector,
+        "links": links,
+        "chain_columns": chain_columns,
+    }
 
 
 def dh_links(n, names=()):
@@ -416,18 +447,29 @@ def dh_group(model, comment, seed, frames, end_effector, flags=()):
     is its end effector."""
     n = len(model["dh"]["joints"])
     peers = {"pin": pin_dh_frames_peer(model, frames), "rtb": rtb_dh_frames_peer(model, frames)}
-    return group(model, comment, frames, peers, cases(seed, gv.joint_types(model)), flags,
-                 (end_effector, gv.pin_peer(model)),
-                 link_indices(["base"] + [f"link{i}" for i in range(1, n + 1)]),
-                 [[i] for i in range(1, n + 1)])
+    return group(
+        model,
+        comment,
+        frames,
+        peers,
+        cases(seed, gv.joint_types(model)),
+        flags,
+        (end_effector, gv.pin_peer(model)),
+        link_indices(["base"] + [f"link{i}" for i in range(1, n + 1)]),
+        [[i] for i in range(1, n + 1)],
+    )
 
 
 def dh_file():
     """The DH models of spec/vectors/puma560.json, stanford.json and panda.json."""
     puma = gv.load_model("puma560")
-    mounted = dict(puma, name="PUMA 560, tilted base and angled tool",
-                   source=puma["source"] + " Base and tool chosen for these vectors.",
-                   base=gv.TILTED_BASE, tool=gv.ANGLED_TOOL)
+    mounted = dict(
+        puma,
+        name="PUMA 560, tilted base and angled tool",
+        source=puma["source"] + " Base and tool chosen for these vectors.",
+        base=gv.TILTED_BASE,
+        tool=gv.ANGLED_TOOL,
+    )
     panda = gv.load_model("panda")
     return (
         "Frames on the links of the DH robots of spec/vectors/puma560.json, stanford.json and "
@@ -436,22 +478,49 @@ def dh_file():
         "link (its end effector). Links are given by index, and link 3 of the PUMA 560 by "
         "its name, link3.",
         [
-            dh_group(puma, "models/puma560.json (standard DH): links 0 to 6, link 3 by name; "
-                     "frame 6 is the end effector.", 560, dh_links(6, names=("link3",)), 6),
-            dh_group(mounted, "models/puma560.json on the tilted base and with the angled tool "
-                     "of spec/vectors/puma560.json: link 0 (the base transform), link 3, a "
-                     "point on link 2, X on link 4 and the tool on link 6 (frame 4, the end "
-                     "effector).", 561,
-                     [{"link": 0}, {"link": 3}, {"link": 2, "point": POINT_A},
-                      {"link": 4, "X": X_ON_LINK}, {"link": 6, "X": gv.ANGLED_TOOL}], 4,
-                     flags=["base_tool"]),
-            dh_group(gv.load_model("stanford"), "models/stanford.json (standard DH, joint 3 "
-                     "prismatic): links 0 to 6 and a point on link 3, the link the prismatic "
-                     "joint moves; frame 6 is the end effector.", 1969,
-                     dh_links(6) + [{"link": 3, "point": POINT_B}], 6, flags=["prismatic"]),
-            dh_group(panda, "models/panda.json (modified DH): links 0 to 7 and the flange, the "
-                     "model's tool on link 7 (frame 8, the end effector).", 7,
-                     dh_links(7) + [{"link": 7, "X": panda["tool"]}], 8, flags=["modified_dh"]),
+            dh_group(
+                puma,
+                "models/puma560.json (standard DH): links 0 to 6, link 3 by name; frame 6 is the end effector.",
+                560,
+                dh_links(6, names=("link3",)),
+                6,
+            ),
+            dh_group(
+                mounted,
+                "models/puma560.json on the tilted base and with the angled tool "
+                "of spec/vectors/puma560.json: link 0 (the base transform), link 3, a "
+                "point on link 2, X on link 4 and the tool on link 6 (frame 4, the end "
+                "effector).",
+                561,
+                [
+                    {"link": 0},
+                    {"link": 3},
+                    {"link": 2, "point": POINT_A},
+                    {"link": 4, "X": X_ON_LINK},
+                    {"link": 6, "X": gv.ANGLED_TOOL},
+                ],
+                4,
+                flags=["base_tool"],
+            ),
+            dh_group(
+                gv.load_model("stanford"),
+                "models/stanford.json (standard DH, joint 3 "
+                "prismatic): links 0 to 6 and a point on link 3, the link the prismatic "
+                "joint moves; frame 6 is the end effector.",
+                1969,
+                dh_links(6) + [{"link": 3, "point": POINT_B}],
+                6,
+                flags=["prismatic"],
+            ),
+            dh_group(
+                panda,
+                "models/panda.json (modified DH): links 0 to 7 and the flange, the "
+                "model's tool on link 7 (frame 8, the end effector).",
+                7,
+                dh_links(7) + [{"link": 7, "X": panda["tool"]}],
+                8,
+                flags=["modified_dh"],
+            ),
         ],
     )
 
@@ -468,8 +537,7 @@ def urdf_model(stem):
     """The model object of spec/vectors/urdf.json for stem, its path made relative to
     spec/vectors/frames."""
     vectors = json.loads((gv.VECTORS / "urdf.json").read_text(encoding="utf-8"))
-    model = next(g["model"] for g in vectors["groups"]
-                 if g["model"]["urdf"]["path"] == f"urdf/{stem}.urdf")
+    model = next(g["model"] for g in vectors["groups"] if g["model"]["urdf"]["path"] == f"urdf/{stem}.urdf")
     return dict(model, urdf=dict(model["urdf"], path=f"../urdf/{stem}.urdf"))
 
 
@@ -483,24 +551,36 @@ def urdf_file():
         link_names, joint_names, named = urdf_structure(path, base, tip)
         frames = [{"link": 0 if base_by_index else base}]
         frames += [{"link": name} for name in link_names[1:] + list(named)]
-        frames += [{"link": pointed[0], "point": POINT_A}, {"link": pointed[1], "point": POINT_B},
-                   {"link": x_index, "X": X_ON_LINK}]
+        frames += [
+            {"link": pointed[0], "point": POINT_A},
+            {"link": pointed[1], "point": POINT_B},
+            {"link": x_index, "X": X_ON_LINK},
+        ]
         n = len(joint_names)
-        peers = {"pin": pin_urdf_frames_peer(path, base, frames, link_names, joint_names),
-                 "rtb": rtb_urdf_frames_peer(path, base, frames, link_names, n)}
+        peers = {
+            "pin": pin_urdf_frames_peer(path, base, frames, link_names, joint_names),
+            "rtb": rtb_urdf_frames_peer(path, base, frames, link_names, n),
+        }
         end_effector = len(link_names) + list(named).index(tip)
         hanging = ", ".join(f"{name} (on link {k})" for name, k in named.items())
-        groups.append(group(
-            model,
-            f"spec/vectors/urdf/{stem}.urdf between {base} and {tip}, as in "
-            f"spec/vectors/urdf.json: the links {', '.join(link_names)} (link 0, the base "
-            f"link, is the world frame; given {'by index' if base_by_index else 'by name'}), "
-            f"the named frames {hanging}, points on {pointed[0]} and {pointed[1]}, and X on "
-            f"link {x_index} ({link_names[x_index]}, by index); frame {end_effector} ({tip}) "
-            f"is the end effector.",
-            frames, peers, cases(seed, ["revolute"] * n), ["urdf"],
-            (end_effector, gv.pin_urdf_peer(path, base, tip, joint_names)),
-            link_indices(link_names, named), [[i] for i in range(1, n + 1)]))
+        groups.append(
+            group(
+                model,
+                f"spec/vectors/urdf/{stem}.urdf between {base} and {tip}, as in "
+                f"spec/vectors/urdf.json: the links {', '.join(link_names)} (link 0, the base "
+                f"link, is the world frame; given {'by index' if base_by_index else 'by name'}), "
+                f"the named frames {hanging}, points on {pointed[0]} and {pointed[1]}, and X on "
+                f"link {x_index} ({link_names[x_index]}, by index); frame {end_effector} ({tip}) "
+                f"is the end effector.",
+                frames,
+                peers,
+                cases(seed, ["revolute"] * n),
+                ["urdf"],
+                (end_effector, gv.pin_urdf_peer(path, base, tip, joint_names)),
+                link_indices(link_names, named),
+                [[i] for i in range(1, n + 1)],
+            )
+        )
     return (
         "Frames of the URDF Panda and UR5 of spec/vectors/urdf.json (example-robot-data): every "
         "link of the chain (by name; the Panda's base link by index, 0) and every named frame, "
@@ -520,28 +600,39 @@ def mimic_file():
     E = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.5, 0.0], [0.0, 0.0, 1.0]])
     c = np.array([0.0, 0.0, 0.2, 0.0])
     frames = [{"link": name} for name in link_names + list(named)]
-    frames += [{"link": "link2", "point": POINT_A}, {"link": 3, "point": POINT_B},
-               {"link": "link4", "X": X_ON_LINK}]
-    model = {"name": "mimic arm (URDF)",
-             "source": "Written by spec/generate_vectors.py (MIMIC_URDF).",
-             "urdf": {"path": "../urdf/mimic_arm.urdf", "base": "base_link", "tip": "tool0"}}
-    peers = {"pin": pin_urdf_frames_peer(path, "base_link", frames, link_names, independent,
-                                         mimic=True),
-             "rtb": chain_rule_frames_peer(rtb_urdf_frames_peer(
-                 path, "base_link", frames, link_names, len(joint_names)), E, c)}
+    frames += [{"link": "link2", "point": POINT_A}, {"link": 3, "point": POINT_B}, {"link": "link4", "X": X_ON_LINK}]
+    model = {
+        "name": "mimic arm (URDF)",
+        "source": "Written by spec/generate_vectors.py (MIMIC_URDF).",
+        "urdf": {"path": "../urdf/mimic_arm.urdf", "base": "base_link", "tip": "tool0"},
+    }
+    peers = {
+        "pin": pin_urdf_frames_peer(path, "base_link", frames, link_names, independent, mimic=True),
+        "rtb": chain_rule_frames_peer(
+            rtb_urdf_frames_peer(path, "base_link", frames, link_names, len(joint_names)), E, c
+        ),
+    }
     end_effector = len(link_names) + list(named).index("tool0")
     return (
         "Frames of the mimic arm of spec/vectors/joints.json (spec/vectors/urdf/mimic_arm.urdf), "
         "whose joint j3 (chain joint 3, which moves link3) follows j2 with multiplier -1.5 and "
         "offset 0.2; q = (j1, j2, j4). On base_link, link1 and link2, before the follower, the "
         "column of j2 is j2's alone; on link3, link4 and tool0 it also holds -1.5 times j3's.",
-        [group(model, f"The links {', '.join(link_names)}, the named frame tool0 (on link 4; "
-               f"frame {end_effector}, the end effector), a point on link2 (before the "
-               f"follower), a point on link 3 (by index, after it) and X on link4.",
-               frames, peers, cases(340, ["revolute", "revolute", "prismatic"]),
-               ["mimic", "prismatic", "urdf"], (end_effector, gv.pin_urdf_peer(
-                   path, "base_link", "tool0", independent, mimic=True)),
-               link_indices(link_names, named), [[1], [2, 3], [4]])],
+        [
+            group(
+                model,
+                f"The links {', '.join(link_names)}, the named frame tool0 (on link 4; "
+                f"frame {end_effector}, the end effector), a point on link2 (before the "
+                f"follower), a point on link 3 (by index, after it) and X on link4.",
+                frames,
+                peers,
+                cases(340, ["revolute", "revolute", "prismatic"]),
+                ["mimic", "prismatic", "urdf"],
+                (end_effector, gv.pin_urdf_peer(path, "base_link", "tool0", independent, mimic=True)),
+                link_indices(link_names, named),
+                [[1], [2, 3], [4]],
+            )
+        ],
     )
 
 
@@ -560,13 +651,12 @@ def conventions():
         "matrices": "nested lists of rows (row-major)",
         "q": "radians for revolute joints, metres for prismatic joints",
         "frames": "a group's frames, as a conformance request names them (section 11): link "
-                  "a link name, a named frame or an index into link_names, with an optional "
-                  "point [3] or X (4x4) after it; each case holds one entry per frame, in order",
+        "a link name, a named frame or an index into link_names, with an optional "
+        "point [3] or X (4x4) after it; each case holds one entry per frame, in order",
         "T": "T_w_f(q) = frames(q)[k] * T_link_frame (section 6.7)",
         "J_space": "[V_s] = Tdot_w_f T_w_f^-1: omega and the velocity of the body point at the "
-                   "world origin, world coordinates",
-        "J_body": "[V_b] = T_w_f^-1 Tdot_w_f: omega and the velocity of the frame's origin, "
-                  "frame coordinates",
+        "world origin, world coordinates",
+        "J_body": "[V_b] = T_w_f^-1 Tdot_w_f: omega and the velocity of the frame's origin, frame coordinates",
         "J_hybrid": "omega and the velocity of the frame's origin, world coordinates",
         "peers": PEER_MAPPING,
     }
@@ -578,11 +668,14 @@ def build_case(case_id, spec, group_spec):
     index, end_effector = group_spec["end_effector"]
     check_end_effector(case_id, frames, index, end_effector, spec["q"])
     check_zero_columns(case_id, frames, group_spec)
-    return {"id": case_id, "comment": spec["comment"], "flags": spec["flags"] + group_spec["flags"],
-            "q": spec["q"],
-            "frames": [{quantity: frame[quantity].tolist() for quantity in QUANTITIES}
-                       for frame in frames],
-            "agreed_by": agreed_by}
+    return {
+        "id": case_id,
+        "comment": spec["comment"],
+        "flags": spec["flags"] + group_spec["flags"],
+        "q": spec["q"],
+        "frames": [{quantity: frame[quantity].tolist() for quantity in QUANTITIES} for frame in frames],
+        "agreed_by": agreed_by,
+    }
 
 
 def build_file(stem, description, group_specs):
@@ -593,14 +686,22 @@ def build_file(stem, description, group_specs):
         for spec in group_spec["cases"]:
             count += 1
             entries.append(build_case(f"frames-{stem}-{count}", spec, group_spec))
-        groups.append({"model": group_spec["model"], "comment": group_spec["comment"],
-                       "frames": group_spec["frames"], "cases": entries})
+        groups.append(
+            {
+                "model": group_spec["model"],
+                "comment": group_spec["comment"],
+                "frames": group_spec["frames"],
+                "cases": entries,
+            }
+        )
     flags = {flag for g in groups for entry in g["cases"] for flag in entry["flags"]}
     return {
         "schema": "diffkin-frame-vectors/1",
         "generator": "spec/generate_frame_vectors.py",
-        "peers": {"pin": importlib.metadata.version("pin"),
-                  "rtb": importlib.metadata.version("roboticstoolbox-python")},
+        "peers": {
+            "pin": importlib.metadata.version("pin"),
+            "rtb": importlib.metadata.version("roboticstoolbox-python"),
+        },
         "description": description,
         "conventions": conventions(),
         "tolerance": {"abs": TOLERANCE},
@@ -612,8 +713,7 @@ def build_file(stem, description, group_specs):
 
 def is_matrix(value):
     """True for a non-empty list of flat lists (a matrix, or a frame's point list)."""
-    return (isinstance(value, list) and bool(value)
-            and all(isinstance(row, list) and gv.is_flat(row) for row in value))
+    return isinstance(value, list) and bool(value) and all(isinstance(row, list) and gv.is_flat(row) for row in value)
 
 
 def to_json(value, indent=0):
@@ -622,8 +722,7 @@ def to_json(value, indent=0):
     if gv.is_flat(value) or is_matrix(value):
         return json.dumps(value, ensure_ascii=False, allow_nan=False)
     if isinstance(value, dict):
-        items = [f"{inner}{json.dumps(key)}: {to_json(item, indent + 1)}"
-                 for key, item in value.items()]
+        items = [f"{inner}{json.dumps(key)}: {to_json(item, indent + 1)}" for key, item in value.items()]
         return "{\n" + ",\n".join(items) + "\n" + pad + "}"
     items = [inner + to_json(item, indent + 1) for item in value]
     return "[\n" + ",\n".join(items) + "\n" + pad + "]"
@@ -640,11 +739,15 @@ def main():
         path = FRAMES / f"{stem}.json"
         path.write_text(to_json(content) + "\n", encoding="utf-8")
         frames = sum(len(g["frames"]) for g in content["groups"])
-        print(f"{path.relative_to(gv.ROOT)}: {len(content['groups'])} groups, "
-              f"{content['number_of_cases']} cases, {frames} frames, "
-              f"{path.stat().st_size} bytes")
-    print(f"largest difference between pin and rtb: {LARGEST['pin_rtb']:.3e}; between the "
-          f"stored numbers and rtb: {LARGEST['stored_rtb']:.3e}")
+        print(
+            f"{path.relative_to(gv.ROOT)}: {len(content['groups'])} groups, "
+            f"{content['number_of_cases']} cases, {frames} frames, "
+            f"{path.stat().st_size} bytes"
+        )
+    print(
+        f"largest difference between pin and rtb: {LARGEST['pin_rtb']:.3e}; between the "
+        f"stored numbers and rtb: {LARGEST['stored_rtb']:.3e}"
+    )
 
 
 if __name__ == "__main__":

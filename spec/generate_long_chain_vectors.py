@@ -88,13 +88,15 @@ def main():
                         walked = walked * A
                     if largest_difference(T, walked) > mpmath.mpf("1e-30"):
                         sys.exit(f"{joints} joints, q = {q}: the binary power and the product disagree")
-            cases.append({
-                "id": f"modified-dh-{joints}-q{q:g}",
-                "comment": f"{joints} identical modified DH rows at q_i = {q:g} for every joint",
-                "generate": {"kind": "modified_dh_chain", "joints": joints, "row": ROW},
-                "q": {"rule": "constant", "value": q},
-                "T": [[float(T[r, c]) for c in range(4)] for r in range(4)],
-            })
+            cases.append(
+                {
+                    "id": f"modified-dh-{joints}-q{q:g}",
+                    "comment": f"{joints} identical modified DH rows at q_i = {q:g} for every joint",
+                    "generate": {"kind": "modified_dh_chain", "joints": joints, "row": ROW},
+                    "q": {"rule": "constant", "value": q},
+                    "T": [[float(T[r, c]) for c in range(4)] for r in range(4)],
+                }
+            )
     document = {
         "schema": "diffkin-long-chain/1",
         "generator": "spec/generate_long_chain_vectors.py",
@@ -102,8 +104,10 @@ def main():
         "description": "The exact pose of chains of 1 000 to 100 000 identical modified DH rows "
         "(A^N in mpmath at 40 digits, rounded to doubles), for the accuracy of long chains: "
         "T within T_abs of the stored pose, its rotation rigid to rigid.",
-        "conventions": {"dh": "modified: A = Rx(alpha) Tx(a) Rz(theta + q) Tz(d) (CONVENTIONS.md 6.2)",
-                        "T": "row-major 4x4, metres"},
+        "conventions": {
+            "dh": "modified: A = Rx(alpha) Tx(a) Rz(theta + q) Tz(d) (CONVENTIONS.md 6.2)",
+            "T": "row-major 4x4, metres",
+        },
         "tolerance": TOLERANCE,
         "number_of_cases": len(cases),
         "cases": cases,

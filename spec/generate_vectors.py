@@ -77,9 +77,9 @@ FLAG_NOTES = {
     "base_tool": "non-identity base and tool transforms",
     "urdf": "a URDF model, imported between two links; its path is relative to the vector file",
     "mimic": "the robot has mimic joints: followers whose value is multiplier * leader + offset, "
-             "not entries of q (spec/CONVENTIONS.md section 6.5)",
+    "not entries of q (spec/CONVENTIONS.md section 6.5)",
     "off_chain": "a follower's leader is off the chain (another branch of the URDF): an entry of "
-                 "q that moves the chain only through its followers (spec/CONVENTIONS.md section 6.5)",
+    "q that moves the chain only through its followers (spec/CONVENTIONS.md section 6.5)",
 }
 
 BOOK_SCREWS = [
@@ -176,10 +176,7 @@ def transform(model, key):
 def dh_joints(model):
     """The DH joints with alpha and theta converted to radians."""
     scale = math.pi / 180.0 if model.get("angle_unit", "rad") == "deg" else 1.0
-    return [
-        dict(joint, alpha=joint["alpha"] * scale, theta=joint["theta"] * scale)
-        for joint in model["dh"]["joints"]
-    ]
+    return [dict(joint, alpha=joint["alpha"] * scale, theta=joint["theta"] * scale) for joint in model["dh"]["joints"]]
 
 
 def joint_types(model):
@@ -278,8 +275,9 @@ def mimic_pin_model(robot, model):
         if "mimic" in row:
             mimic = row["mimic"]
             offset = mimic.get("offset", 0.0) * (angle_scale(model) if types[i] != "prismatic" else 1.0)
-            robot = pin.transformJointIntoMimic(robot, names.index(mimic["joint"]) + 1, i + 1,
-                                                mimic.get("multiplier", 1.0), offset)
+            robot = pin.transformJointIntoMimic(
+                robot, names.index(mimic["joint"]) + 1, i + 1, mimic.get("multiplier", 1.0), offset
+            )
     return robot
 
 
@@ -294,7 +292,8 @@ def mimic_map(model):
     rows = model["dh"]["joints"] if "dh" in model else model["poe"].get("joints", [])
     types = joint_types(model)
     names = [row.get("name", f"joint{i + 1}") for i, row in enumerate(rows)] or [
-        f"joint{i + 1}" for i in range(len(types))]
+        f"joint{i + 1}" for i in range(len(types))
+    ]
     independent = [name for name, row in zip(names, rows or [{}] * len(names)) if "mimic" not in row]
     E, c = np.zeros((len(names), len(independent))), np.zeros(len(names))
     for i, row in enumerate(rows or [{}] * len(names)):
@@ -355,14 +354,13 @@ def rtb_robot(model):
     links = []
     for joint in dh_joints(model):
         if joint["type"] == "prismatic":
-            link = prismatic(theta=joint["theta"], a=joint["a"], alpha=joint["alpha"],
-                             offset=joint["d"])
+            link = prismatic(theta=joint["theta"], a=joint["a"], alpha=joint["alpha"], offset=joint["d"])
         else:
-            link = revolute(d=joint["d"], a=joint["a"], alpha=joint["alpha"],
-                            offset=joint["theta"])
+            link = revolute(d=joint["d"], a=joint["a"], alpha=joint["alpha"], offset=joint["theta"])
         links.append(link)
-    return rtb.DHRobot(links, name=model.get("name", ""),
-                       base=SE3(transform(model, "base")), tool=SE3(transform(model, "tool")))
+    return rtb.DHRobot(
+        links, name=model.get("name", ""), base=SE3(transform(model, "base")), tool=SE3(transform(model, "tool"))
+    )
 
 
 def rtb_peer(model):
@@ -452,12 +450,12 @@ def check_model_files():
         qs = [random_q(rng, joint_types(model)) for _ in range(5)]
         label = f"models/{name}.json vs rtb.models.DH.{type(builtin).__name__}()"
         for peer_name, peer in (("rtb", rtb_peer(model)), ("pin", pin_peer(model))):
-            check_fk(f"{label}, {peer_name}", lambda q: builtin.fkine(q).A,
-                     lambda q: peer(q)["T"], qs)
+            check_fk(f"{label}, {peer_name}", lambda q: builtin.fkine(q).A, lambda q: peer(q)["T"], qs)
     panda = pin_peer(load_model("panda"))
     qs = [random_q(rng, ["revolute"] * 7) for _ in range(5)]
-    check_fk("models/panda.json (pin) vs panda_link8 of example-robot-data", urdf_panda_flange(),
-             lambda q: panda(q)["T"], qs)
+    check_fk(
+        "models/panda.json (pin) vs panda_link8 of example-robot-data", urdf_panda_flange(), lambda q: panda(q)["T"], qs
+    )
 
 
 def example_robot_data_urdf(name, folder):
@@ -485,23 +483,20 @@ def urdf_panda_flange():
 
 def random_q(rng, types):
     """One q drawn as FLAG_NOTES["random"] says."""
-    return np.array([
-        rng.uniform(*PRISMATIC_RANGE) if kind == "prismatic" else rng.uniform(-math.pi, math.pi)
-        for kind in types
-    ])
+    return np.array(
+        [rng.uniform(*PRISMATIC_RANGE) if kind == "prismatic" else rng.uniform(-math.pi, math.pi) for kind in types]
+    )
 
 
 def case(q, comment, flags, printed=None):
     """A case specification: q, its comment and flags, and values printed in a book."""
-    return {"q": [float(x) for x in q], "comment": comment, "flags": list(flags),
-            "printed": printed or {}}
+    return {"q": [float(x) for x in q], "comment": comment, "flags": list(flags), "printed": printed or {}}
 
 
 def random_cases(seed, types, count):
     """count cases with seeded random q."""
     rng = np.random.default_rng(seed)
-    return [case(random_q(rng, types), f"random q (seed {seed}, draw {k + 1})", ["random"])
-            for k in range(count)]
+    return [case(random_q(rng, types), f"random q (seed {seed}, draw {k + 1})", ["random"]) for k in range(count)]
 
 
 def standard_cases(seed, types, singular, small_angle_is_singular=False):
@@ -511,11 +506,15 @@ def standard_cases(seed, types, singular, small_angle_is_singular=False):
     theta_pi = random_q(rng, types)
     theta_pi[0] = math.pi
     small_angle = ["small_angle"] + (["singular"] if small_angle_is_singular else [])
-    return random_cases(seed, types, 5) + [
-        case(np.zeros(len(types)), "home configuration q = 0", ["zero", "singular"]),
-        case(np.full(len(types), 1e-7), "every joint at 1e-7", small_angle),
-        case(theta_pi, "q1 = pi, the other joints random", ["theta_pi"]),
-    ] + singular
+    return (
+        random_cases(seed, types, 5)
+        + [
+            case(np.zeros(len(types)), "home configuration q = 0", ["zero", "singular"]),
+            case(np.full(len(types), 1e-7), "every joint at 1e-7", small_angle),
+            case(theta_pi, "q1 = pi, the other joints random", ["theta_pi"]),
+        ]
+        + singular
+    )
 
 
 # ----------------------------------------------------------------------------------------
@@ -538,8 +537,9 @@ def evaluate_case(case_id, peers, spec):
                 continue
             difference = max_abs_difference(reference[quantity], result[quantity])
             if difference > TOLERANCE:
-                raise VectorError(f"{case_id}: {quantity}: pin and {name} differ by "
-                                  f"{difference:.3e} (tolerance {TOLERANCE})")
+                raise VectorError(
+                    f"{case_id}: {quantity}: pin and {name} differ by {difference:.3e} (tolerance {TOLERANCE})"
+                )
             agreed_by[quantity].append(name)
         if len(agreed_by[quantity]) < 2:
             raise VectorError(f"{case_id}: {quantity}: no second peer answered")
@@ -551,8 +551,7 @@ def check_singularity(case_id, spec, values, rows):
     J = values["J_hybrid"][rows]
     smallest = np.linalg.svd(J, compute_uv=False)[-1]
     if ("singular" in spec["flags"]) != (smallest <= SINGULAR_VALUE_ZERO):
-        raise VectorError(f"{case_id}: smallest singular value {smallest:.3e} does not "
-                          f"match flags {spec['flags']}")
+        raise VectorError(f"{case_id}: smallest singular value {smallest:.3e} does not match flags {spec['flags']}")
 
 
 def check_printed(case_id, spec, values):
@@ -560,8 +559,7 @@ def check_printed(case_id, spec, values):
     for quantity, printed in spec["printed"].items():
         difference = max_abs_difference(values[quantity], printed)
         if difference > BOOK_PRINT_TOLERANCE:
-            raise VectorError(f"{case_id}: {quantity} differs from the book's printed "
-                              f"value by {difference:.3e}")
+            raise VectorError(f"{case_id}: {quantity} differs from the book's printed value by {difference:.3e}")
 
 
 def build_case(case_id, spec, group_spec):
@@ -569,8 +567,7 @@ def build_case(case_id, spec, group_spec):
     values, agreed_by = evaluate_case(case_id, group_spec["peers"], spec)
     check_singularity(case_id, spec, values, group_spec["singular_rows"])
     check_printed(case_id, spec, values)
-    entry = {"id": case_id, "comment": spec["comment"],
-             "flags": spec["flags"] + group_spec["flags"], "q": spec["q"]}
+    entry = {"id": case_id, "comment": spec["comment"], "flags": spec["flags"] + group_spec["flags"], "q": spec["q"]}
     entry.update({quantity: values[quantity].tolist() for quantity in QUANTITIES})
     entry["agreed_by"] = agreed_by
     return entry
@@ -583,14 +580,19 @@ def build_case(case_id, spec, group_spec):
 def group(model, comment, peers, cases, flags=(), singular_rows=ALL_ROWS):
     """A group specification: a model, the peers that evaluate it, its cases, the flags
     of all its cases, and the rows of J_hybrid whose rank defines "singular"."""
-    return {"model": model, "comment": comment, "peers": peers, "cases": cases,
-            "flags": list(flags), "singular_rows": singular_rows}
+    return {
+        "model": model,
+        "comment": comment,
+        "peers": peers,
+        "cases": cases,
+        "flags": list(flags),
+        "singular_rows": singular_rows,
+    }
 
 
 def dh_group(model, comment, cases, **options):
     """A group of a DH model, evaluated by Pinocchio and roboticstoolbox."""
-    return group(model, comment, {"pin": pin_peer(model), "rtb": rtb_peer(model)}, cases,
-                 **options)
+    return group(model, comment, {"pin": pin_peer(model), "rtb": rtb_peer(model)}, cases, **options)
 
 
 def poe_group(model, comment, cases, extra_peers=None, **options):
@@ -605,17 +607,17 @@ def planar2r_file():
     poe_model = {
         "name": "planar 2R (PoE, space form)",
         "source": "The lesson's planar 2R arm in space-form PoE: S1 = (0,0,1,0,0,0), "
-                  "S2 = (0,0,1,0,-1,0), M = translation (1.8, 0, 0); the same arm as "
-                  "models/planar2r.json.",
-        "poe": {"form": "space",
-                "screws": [[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0, -1.0, 0.0]],
-                "M": [[1.0, 0.0, 0.0, 1.8], [0.0, 1.0, 0.0, 0.0],
-                      [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]},
+        "S2 = (0,0,1,0,-1,0), M = translation (1.8, 0, 0); the same arm as "
+        "models/planar2r.json.",
+        "poe": {
+            "form": "space",
+            "screws": [[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0, -1.0, 0.0]],
+            "M": [[1.0, 0.0, 0.0, 1.8], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
+        },
     }
     cases = [
         case([0.5, -0.3], "the lesson's configuration", ["lesson"]),
-        case([0.0, 0.0], "home configuration q = 0, arm stretched out along x",
-             ["zero", "singular"]),
+        case([0.0, 0.0], "home configuration q = 0, arm stretched out along x", ["zero", "singular"]),
         case([0.7, 0.0], "q2 = 0, arm stretched out", ["singular"]),
         case([-1.2, math.pi], "q2 = pi, arm folded back", ["singular"]),
         case([1e-7, 1e-7], "both joints at 1e-7", ["small_angle"]),
@@ -627,11 +629,15 @@ def planar2r_file():
         "DH model models/planar2r.json and by a space-form PoE model. Both groups hold the "
         "same q and, being the same arm, the same values.",
         [
-            dh_group(dh_model, "models/planar2r.json (standard DH).", cases,
-                     singular_rows=position_rows),
-            poe_group(poe_model, "Space-form PoE model of the same arm. Peers: pin, mr, "
-                      "and rtb evaluating models/planar2r.json (the same arm).", cases,
-                      extra_peers={"rtb": rtb_peer(dh_model)}, singular_rows=position_rows),
+            dh_group(dh_model, "models/planar2r.json (standard DH).", cases, singular_rows=position_rows),
+            poe_group(
+                poe_model,
+                "Space-form PoE model of the same arm. Peers: pin, mr, "
+                "and rtb evaluating models/planar2r.json (the same arm).",
+                cases,
+                extra_peers={"rtb": rtb_peer(dh_model)},
+                singular_rows=position_rows,
+            ),
         ],
     )
 
@@ -639,28 +645,37 @@ def planar2r_file():
 def modern_robotics_file():
     """The Modern Robotics JacobianSpace and JacobianBody examples, with pitched screws."""
     groups = []
-    for form, seed, printed in (("space", 7, BOOK_JACOBIAN_SPACE),
-                                ("body", 8, BOOK_JACOBIAN_BODY)):
+    for form, seed, printed in (("space", 7, BOOK_JACOBIAN_SPACE), ("body", 8, BOOK_JACOBIAN_BODY)):
         example = f"Jacobian{form.capitalize()}"
         quantity = f"J_{form}"
         model = {
             "name": f"Modern Robotics {example} example",
             "source": f"K. M. Lynch and F. C. Park, Modern Robotics (2017): the screw list "
-                      f"and thetalist of the {example} example (modern_robotics 1.1.1), as "
-                      f"{form}-form screws. M is not from the book; it was chosen for these "
-                      f"vectors.",
+            f"and thetalist of the {example} example (modern_robotics 1.1.1), as "
+            f"{form}-form screws. M is not from the book; it was chosen for these "
+            f"vectors.",
             "poe": {"form": form, "screws": BOOK_SCREWS, "M": BOOK_M},
         }
-        cases = [case(BOOK_THETA, f"the book's thetalist; {quantity} is the book's output",
-                      ["book"], printed={quantity: printed})]
+        cases = [
+            case(
+                BOOK_THETA,
+                f"the book's thetalist; {quantity} is the book's output",
+                ["book"],
+                printed={quantity: printed},
+            )
+        ]
         cases += random_cases(seed, ["revolute"] * 4, 5)
-        groups.append(poe_group(
-            model,
-            f"The book's {example} example: its screw list as {form}-form screws. The book "
-            f"gives no M; this group uses a rigid M of our choice (rotation rows "
-            f"(0.36, 0.48, -0.8), (-0.8, 0.6, 0), (0.48, 0.64, 0.6), translation "
-            f"(1, 2, 0.5)), which changes T and the other Jacobians but not {quantity}.",
-            cases, flags=["pitch"]))
+        groups.append(
+            poe_group(
+                model,
+                f"The book's {example} example: its screw list as {form}-form screws. The book "
+                f"gives no M; this group uses a rigid M of our choice (rotation rows "
+                f"(0.36, 0.48, -0.8), (-0.8, 0.6, 0), (0.48, 0.64, 0.6), translation "
+                f"(1, 2, 0.5)), which changes T and the other Jacobians but not {quantity}.",
+                cases,
+                flags=["pitch"],
+            )
+        )
     return (
         "The Jacobian examples of Modern Robotics (Lynch and Park): four screw joints with "
         "pitch, once in space form and once in body form, at the book's thetalist and at "
@@ -671,17 +686,22 @@ def modern_robotics_file():
 
 def wrist_singular_case():
     """The wrist singularity of a 6R arm with a spherical wrist: q5 = 0."""
-    return case([0.4, -0.9, 0.6, 1.1, 0.0, -0.5],
-                "wrist singularity: q5 = 0 aligns the axes of joints 4 and 6", ["singular"])
+    return case(
+        [0.4, -0.9, 0.6, 1.1, 0.0, -0.5], "wrist singularity: q5 = 0 aligns the axes of joints 4 and 6", ["singular"]
+    )
 
 
 def puma560_file():
     """The PUMA 560, as models/puma560.json and again with a base and a tool."""
     model = load_model("puma560")
     types = joint_types(model)
-    mounted = dict(model, name="PUMA 560, tilted base and angled tool",
-                   source=model["source"] + " Base and tool chosen for these vectors.",
-                   base=TILTED_BASE, tool=ANGLED_TOOL)
+    mounted = dict(
+        model,
+        name="PUMA 560, tilted base and angled tool",
+        source=model["source"] + " Base and tool chosen for these vectors.",
+        base=TILTED_BASE,
+        tool=ANGLED_TOOL,
+    )
     mounted_cases = random_cases(561, types, 3) + [
         case(np.zeros(6), "home configuration q = 0", ["zero", "singular"]),
         wrist_singular_case(),
@@ -690,10 +710,10 @@ def puma560_file():
         "The PUMA 560 (standard DH, angles in degrees in the model file), as "
         "models/puma560.json and mounted on a tilted base with an angled tool.",
         [
-            dh_group(model, "models/puma560.json.",
-                     standard_cases(560, types, [wrist_singular_case()])),
-            dh_group(mounted, "models/puma560.json with a non-identity base and tool.",
-                     mounted_cases, flags=["base_tool"]),
+            dh_group(model, "models/puma560.json.", standard_cases(560, types, [wrist_singular_case()])),
+            dh_group(
+                mounted, "models/puma560.json with a non-identity base and tool.", mounted_cases, flags=["base_tool"]
+            ),
         ],
     )
 
@@ -701,12 +721,19 @@ def puma560_file():
 def panda_file():
     """The Franka Emika Panda (modified DH, flange as the tool)."""
     model = load_model("panda")
-    singular = case([0.3, 0.0, -0.4, 0.0, 0.5, 1.2, -0.7],
-                    "q2 = q4 = 0: the axes of joints 1, 3 and 5 coincide", ["singular"])
+    singular = case(
+        [0.3, 0.0, -0.4, 0.0, 0.5, 1.2, -0.7], "q2 = q4 = 0: the axes of joints 1, 3 and 5 coincide", ["singular"]
+    )
     return (
         "The Franka Emika Panda (modified DH), models/panda.json, end effector at the flange.",
-        [dh_group(model, "models/panda.json (modified DH; tool = flange, Tz(0.107 m)).",
-                  standard_cases(7, joint_types(model), [singular]), flags=["modified_dh"])],
+        [
+            dh_group(
+                model,
+                "models/panda.json (modified DH; tool = flange, Tz(0.107 m)).",
+                standard_cases(7, joint_types(model), [singular]),
+                flags=["modified_dh"],
+            )
+        ],
     )
 
 
@@ -717,10 +744,14 @@ def stanford_file():
         "The Stanford arm (standard DH, prismatic joint 3), models/stanford.json. With "
         "q3 = 0 the wrist centre lies on the axis of joint 2 and the arm is singular, so "
         "q = 0 is singular, and so (to 1e-9) is the small-angle case with q3 = 1e-7 m.",
-        [dh_group(model, "models/stanford.json (joint 3 prismatic, q3 in metres).",
-                  standard_cases(1969, joint_types(model), [wrist_singular_case()],
-                                 small_angle_is_singular=True),
-                  flags=["prismatic"])],
+        [
+            dh_group(
+                model,
+                "models/stanford.json (joint 3 prismatic, q3 in metres).",
+                standard_cases(1969, joint_types(model), [wrist_singular_case()], small_angle_is_singular=True),
+                flags=["prismatic"],
+            )
+        ],
     )
 
 
@@ -830,24 +861,34 @@ def urdf_file():
     for stem, (name, folder, base, tip, dof, small_angle_singular) in URDF_ROBOTS.items():
         copy = VECTORS / "urdf" / f"{stem}.urdf"
         kinematic_copy(example_robot_data_urdf(name, folder), copy)
-        joints = [j.get("name") for j in ET.parse(copy).getroot().findall("joint")
-                  if j.get("type") in ("revolute", "continuous", "prismatic")][:dof]
-        model = {"name": f"{stem} (URDF)",
-                 "source": f"{name} of example-robot-data "
-                           f"{importlib.metadata.version('example-robot-data')}, copied "
-                           f"without its visual and collision elements",
-                 "urdf": {"path": f"urdf/{stem}.urdf", "base": base, "tip": tip}}
+        joints = [
+            j.get("name")
+            for j in ET.parse(copy).getroot().findall("joint")
+            if j.get("type") in ("revolute", "continuous", "prismatic")
+        ][:dof]
+        model = {
+            "name": f"{stem} (URDF)",
+            "source": f"{name} of example-robot-data "
+            f"{importlib.metadata.version('example-robot-data')}, copied "
+            f"without its visual and collision elements",
+            "urdf": {"path": f"urdf/{stem}.urdf", "base": base, "tip": tip},
+        }
         peers = {"pin": pin_urdf_peer(copy, base, tip, joints), "rtb": rtb_urdf_peer(copy, base, tip)}
         original = pin_urdf_peer(example_robot_data_urdf(name, folder), base, tip, joints)
-        cases = standard_cases(5000 + dof, ["revolute"] * dof, [],
-                               small_angle_is_singular=small_angle_singular)
+        cases = standard_cases(5000 + dof, ["revolute"] * dof, [], small_angle_is_singular=small_angle_singular)
         for spec in cases:
             difference = max_abs_difference(original(spec["q"])["T"], peers["pin"](spec["q"])["T"])
             if difference > TOLERANCE:
                 raise VectorError(f"{stem}: the kinematic copy moves the tip by {difference:.3e}")
-        groups.append(group(model, f"{name}, the chain from {base} to {tip}; the model's "
-                                   f"path is relative to spec/vectors.", peers, cases,
-                            flags=["urdf"]))
+        groups.append(
+            group(
+                model,
+                f"{name}, the chain from {base} to {tip}; the model's path is relative to spec/vectors.",
+                peers,
+                cases,
+                flags=["urdf"],
+            )
+        )
     return (
         "URDF import: the UR5 and Franka Panda URDFs of example-robot-data, taken between "
         "two links. Values are relative to the base link.",
@@ -861,42 +902,72 @@ def urdf_file():
 POE_SPACE_JOINTS = {
     "name": "PoE space form: revolute, prismatic and screw joints",
     "source": "Chosen for these vectors: a revolute joint about z through the origin, a slide along "
-              "(0.6, 0, 0.8), a screw joint about y through (0.2, 0, 0.5) with pitch 0.05 m/rad, a "
-              "revolute joint about x through (0, 0.1, 0.7) and a slide along y; M, base and tool "
-              "are the rigid transforms of the other vector files.",
-    "poe": {"form": "space",
-            "screws": [[0.0, 0.0, 1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.6, 0.0, 0.8],
-                       [0.0, 1.0, 0.0, -0.5, 0.05, 0.2], [1.0, 0.0, 0.0, 0.0, 0.7, -0.1],
-                       [0.0, 0.0, 0.0, 0.0, 1.0, 0.0]],
-            "M": BOOK_M},
+    "(0.6, 0, 0.8), a screw joint about y through (0.2, 0, 0.5) with pitch 0.05 m/rad, a "
+    "revolute joint about x through (0, 0.1, 0.7) and a slide along y; M, base and tool "
+    "are the rigid transforms of the other vector files.",
+    "poe": {
+        "form": "space",
+        "screws": [
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.6, 0.0, 0.8],
+            [0.0, 1.0, 0.0, -0.5, 0.05, 0.2],
+            [1.0, 0.0, 0.0, 0.0, 0.7, -0.1],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        ],
+        "M": BOOK_M,
+    },
     "base": TILTED_BASE,
     "tool": ANGLED_TOOL,
 }
 POE_BODY_JOINTS = {
     "name": "PoE body form: revolute, prismatic and screw joints",
     "source": "Chosen for these vectors: body-form screws of a revolute joint, a slide along "
-              "(0, 0.8, 0.6), a screw joint about (0.6, 0.8, 0) with pitch 0.06 m/rad and a "
-              "revolute joint, in the end-effector frame at home.",
-    "poe": {"form": "body",
-            "screws": [[0.0, 0.0, 1.0, 0.2, -0.3, 0.0], [0.0, 0.0, 0.0, 0.0, 0.8, 0.6],
-                       [0.6, 0.8, 0.0, 0.1, 0.0, 0.3], [0.0, 1.0, 0.0, 0.0, 0.0, 0.4]],
-            "M": [[0.6, 0.0, 0.8, 0.3], [0.0, 1.0, 0.0, 0.0], [-0.8, 0.0, 0.6, 1.1], [0.0, 0.0, 0.0, 1.0]]},
+    "(0, 0.8, 0.6), a screw joint about (0.6, 0.8, 0) with pitch 0.06 m/rad and a "
+    "revolute joint, in the end-effector frame at home.",
+    "poe": {
+        "form": "body",
+        "screws": [
+            [0.0, 0.0, 1.0, 0.2, -0.3, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.8, 0.6],
+            [0.6, 0.8, 0.0, 0.1, 0.0, 0.3],
+            [0.0, 1.0, 0.0, 0.0, 0.0, 0.4],
+        ],
+        "M": [[0.6, 0.0, 0.8, 0.3], [0.0, 1.0, 0.0, 0.0], [-0.8, 0.0, 0.6, 1.1], [0.0, 0.0, 0.0, 1.0]],
+    },
 }
 DH_MIMIC = {
     "name": "DH standard with mimic joints",
     "source": "Chosen for these vectors: six standard DH rows, angles in degrees; the elbow follows the "
-              "shoulder (multiplier -1.5, offset 20 deg) and the second slide the first (multiplier "
-              "0.5, offset 0.05 m), so q has four entries.",
+    "shoulder (multiplier -1.5, offset 20 deg) and the second slide the first (multiplier "
+    "0.5, offset 0.05 m), so q has four entries.",
     "angle_unit": "deg",
-    "dh": {"convention": "standard", "joints": [
-        {"type": "revolute", "a": 0.0, "alpha": 90.0, "d": 0.4, "theta": 0.0, "name": "turn"},
-        {"type": "revolute", "a": 0.5, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "shoulder"},
-        {"type": "revolute", "a": 0.4, "alpha": 0.0, "d": 0.0, "theta": 10.0, "name": "elbow",
-         "mimic": {"joint": "shoulder", "multiplier": -1.5, "offset": 20.0}},
-        {"type": "prismatic", "a": 0.0, "alpha": -90.0, "d": 0.1, "theta": 0.0, "name": "slide"},
-        {"type": "revolute", "a": 0.05, "alpha": 90.0, "d": 0.2, "theta": 0.0, "name": "wrist"},
-        {"type": "prismatic", "a": 0.0, "alpha": 0.0, "d": 0.0, "theta": 30.0, "name": "finger",
-         "mimic": {"joint": "slide", "multiplier": 0.5, "offset": 0.05}}]},
+    "dh": {
+        "convention": "standard",
+        "joints": [
+            {"type": "revolute", "a": 0.0, "alpha": 90.0, "d": 0.4, "theta": 0.0, "name": "turn"},
+            {"type": "revolute", "a": 0.5, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "shoulder"},
+            {
+                "type": "revolute",
+                "a": 0.4,
+                "alpha": 0.0,
+                "d": 0.0,
+                "theta": 10.0,
+                "name": "elbow",
+                "mimic": {"joint": "shoulder", "multiplier": -1.5, "offset": 20.0},
+            },
+            {"type": "prismatic", "a": 0.0, "alpha": -90.0, "d": 0.1, "theta": 0.0, "name": "slide"},
+            {"type": "revolute", "a": 0.05, "alpha": 90.0, "d": 0.2, "theta": 0.0, "name": "wrist"},
+            {
+                "type": "prismatic",
+                "a": 0.0,
+                "alpha": 0.0,
+                "d": 0.0,
+                "theta": 30.0,
+                "name": "finger",
+                "mimic": {"joint": "slide", "multiplier": 0.5, "offset": 0.05},
+            },
+        ],
+    },
     "tool": ANGLED_TOOL,
 }
 MIMIC_URDF = """<?xml version="1.0"?>
@@ -940,16 +1011,41 @@ MIMIC_URDF = """<?xml version="1.0"?>
 DH_MIMIC_BEFORE_PRISMATIC = {
     "name": "DH modified with a follower before a prismatic joint",
     "source": "Written for spec/vectors: chain joint 2 follows joint 1, so the prismatic joint "
-              "is chain joint 3 and the second entry of q (spec/CONVENTIONS.md section 6.5).",
+    "is chain joint 3 and the second entry of q (spec/CONVENTIONS.md section 6.5).",
     "angle_unit": "deg",
-    "dh": {"convention": "modified", "joints": [
-        {"type": "revolute", "a": 0.0, "alpha": 0.0, "d": 0.4, "theta": 0.0, "name": "turn",
-         "limits": [-170.0, 170.0]},
-        {"type": "revolute", "a": 0.3, "alpha": -90.0, "d": 0.0, "theta": 15.0, "name": "coupled",
-         "mimic": {"joint": "turn", "multiplier": 0.5, "offset": 10.0}},
-        {"type": "prismatic", "a": 0.2, "alpha": 90.0, "d": 0.1, "theta": 30.0, "name": "slide",
-         "limits": [0.0, 0.8]},
-        {"type": "revolute", "a": 0.1, "alpha": -90.0, "d": 0.05, "theta": 0.0, "name": "wrist"}]},
+    "dh": {
+        "convention": "modified",
+        "joints": [
+            {
+                "type": "revolute",
+                "a": 0.0,
+                "alpha": 0.0,
+                "d": 0.4,
+                "theta": 0.0,
+                "name": "turn",
+                "limits": [-170.0, 170.0],
+            },
+            {
+                "type": "revolute",
+                "a": 0.3,
+                "alpha": -90.0,
+                "d": 0.0,
+                "theta": 15.0,
+                "name": "coupled",
+                "mimic": {"joint": "turn", "multiplier": 0.5, "offset": 10.0},
+            },
+            {
+                "type": "prismatic",
+                "a": 0.2,
+                "alpha": 90.0,
+                "d": 0.1,
+                "theta": 30.0,
+                "name": "slide",
+                "limits": [0.0, 0.8],
+            },
+            {"type": "revolute", "a": 0.1, "alpha": -90.0, "d": 0.05, "theta": 0.0, "name": "wrist"},
+        ],
+    },
     "tool": [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.12], [0.0, 0.0, 0.0, 1.0]],
 }
 """q = (turn, slide, wrist): the chain's joint types are (revolute, revolute, prismatic,
@@ -1007,35 +1103,52 @@ def off_chain_groups():
         joints, variables, E, c, types = urdf_chain_variables(copy, base, tip)
         chain = [joint.get("name") for joint in joints]
         off_chain = [v for v in variables if v not in chain]
-        model = {"name": f"{stem} (URDF), {base} to {tip}",
-                 "source": f"{name} of example-robot-data "
-                           f"{importlib.metadata.version('example-robot-data')}, copied "
-                           f"without its visual and collision elements",
-                 "urdf": {"path": f"urdf/{stem}.urdf", "base": base, "tip": tip}}
-        peers = {"pin": pin_urdf_peer(copy, base, tip, variables, mimic=True),
-                 "rtb": chain_rule_peer(rtb_urdf_chain_peer(copy, base, tip,
-                                                            [joint.find("child").get("link") for joint in joints]),
-                                        E, c)}
+        model = {
+            "name": f"{stem} (URDF), {base} to {tip}",
+            "source": f"{name} of example-robot-data "
+            f"{importlib.metadata.version('example-robot-data')}, copied "
+            f"without its visual and collision elements",
+            "urdf": {"path": f"urdf/{stem}.urdf", "base": base, "tip": tip},
+        }
+        peers = {
+            "pin": pin_urdf_peer(copy, base, tip, variables, mimic=True),
+            "rtb": chain_rule_peer(
+                rtb_urdf_chain_peer(copy, base, tip, [joint.find("child").get("link") for joint in joints]), E, c
+            ),
+        }
         followers = [chain[i] for i in range(len(chain)) if chain[i] not in variables]
         home = np.zeros(len(variables))
         home_rank = np.linalg.svd(peers["pin"](home)["J_hybrid"], compute_uv=False)[-1]
         cases = random_cases(seed, types, 6) + [
-            case(home, "home configuration q = 0",
-                 ["zero"] + (["singular"] if home_rank <= SINGULAR_VALUE_ZERO else []))]
-        groups.append(group(model, f"{name}, the chain from {base} to {tip}: "
-                                   f"{', '.join(followers)} {'follows' if len(followers) == 1 else 'follow'} "
-                                   f"{', '.join(off_chain)}, "
-                                   f"which is off the chain; q = ({', '.join(variables)}).",
-                            peers, cases, flags=["mimic", "off_chain", "urdf"]))
+            case(
+                home, "home configuration q = 0", ["zero"] + (["singular"] if home_rank <= SINGULAR_VALUE_ZERO else [])
+            )
+        ]
+        groups.append(
+            group(
+                model,
+                f"{name}, the chain from {base} to {tip}: "
+                f"{', '.join(followers)} {'follows' if len(followers) == 1 else 'follow'} "
+                f"{', '.join(off_chain)}, "
+                f"which is off the chain; q = ({', '.join(variables)}).",
+                peers,
+                cases,
+                flags=["mimic", "off_chain", "urdf"],
+            )
+        )
     return groups
 
 
 def joint_cases(seed, types, small_angle=True):
     """Random q, q = 0 and (unless modern_robotics is the second peer, which declines it)
     every joint at 1e-7, for robots that are not singular there."""
-    return random_cases(seed, types, 6) + [
-        case(np.zeros(len(types)), "home configuration q = 0", ["zero"]),
-    ] + ([case(np.full(len(types), 1e-7), "every joint at 1e-7", ["small_angle"])] if small_angle else [])
+    return (
+        random_cases(seed, types, 6)
+        + [
+            case(np.zeros(len(types)), "home configuration q = 0", ["zero"]),
+        ]
+        + ([case(np.full(len(types), 1e-7), "every joint at 1e-7", ["small_angle"])] if small_angle else [])
+    )
 
 
 def joints_file():
@@ -1047,10 +1160,15 @@ def joints_file():
     urdf_path.write_text(MIMIC_URDF, encoding="utf-8")
     urdf_E = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.5, 0.0], [0.0, 0.0, 1.0]])
     urdf_c = np.array([0.0, 0.0, 0.2, 0.0])
-    urdf_model = {"name": "mimic arm (URDF)", "source": "Written by spec/generate_vectors.py (MIMIC_URDF).",
-                  "urdf": {"path": "urdf/mimic_arm.urdf", "base": "base_link", "tip": "tool0"}}
-    urdf_peers = {"pin": pin_urdf_peer(urdf_path, "base_link", "tool0", ["j1", "j2", "j4"], mimic=True),
-                  "rtb": chain_rule_peer(rtb_urdf_peer(urdf_path, "base_link", "tool0"), urdf_E, urdf_c)}
+    urdf_model = {
+        "name": "mimic arm (URDF)",
+        "source": "Written by spec/generate_vectors.py (MIMIC_URDF).",
+        "urdf": {"path": "urdf/mimic_arm.urdf", "base": "base_link", "tip": "tool0"},
+    }
+    urdf_peers = {
+        "pin": pin_urdf_peer(urdf_path, "base_link", "tool0", ["j1", "j2", "j4"], mimic=True),
+        "rtb": chain_rule_peer(rtb_urdf_peer(urdf_path, "base_link", "tool0"), urdf_E, urdf_c),
+    }
     urdf_types = ["revolute", "revolute", "prismatic"]
     return (
         "Joints beyond the revolute: PoE robots with prismatic and screw joints, in space form "
@@ -1059,21 +1177,44 @@ def joints_file():
         "on the chain with every joint independent, by the chain rule J = J_chain E of "
         "spec/CONVENTIONS.md section 6.5).",
         [
-            poe_group(POE_SPACE_JOINTS, "Space-form PoE with a base and a tool.",
-                      joint_cases(31, joint_types(POE_SPACE_JOINTS), small_angle=False), flags=["pitch", "prismatic", "base_tool"]),
-            poe_group(POE_BODY_JOINTS, "Body-form PoE.", joint_cases(32, joint_types(POE_BODY_JOINTS), small_angle=False),
-                      flags=["pitch", "prismatic"]),
-            group(DH_MIMIC, "Standard DH with two followers; q = (turn, shoulder, slide, wrist).",
-                  {"pin": pin_peer(DH_MIMIC), "rtb": chain_rule_peer(rtb_peer(DH_MIMIC), dh_E, dh_c)},
-                  joint_cases(33, dh_types), flags=["mimic", "prismatic", "base_tool"]),
-            group(urdf_model, "A URDF whose joint j3 follows j2; q = (j1, j2, j4).", urdf_peers,
-                  joint_cases(34, urdf_types), flags=["mimic", "prismatic", "urdf"]),
-            group(DH_MIMIC_BEFORE_PRISMATIC, "Modified DH whose follower comes before its prismatic "
-                  "joint; q = (turn, slide, wrist).",
-                  {"pin": pin_peer(DH_MIMIC_BEFORE_PRISMATIC),
-                   "rtb": chain_rule_peer(rtb_peer(DH_MIMIC_BEFORE_PRISMATIC), *mimic_map(DH_MIMIC_BEFORE_PRISMATIC))},
-                  joint_cases(35, ["revolute", "prismatic", "revolute"]), flags=["mimic", "prismatic", "base_tool"]),
-        ] + off_chain_groups(),
+            poe_group(
+                POE_SPACE_JOINTS,
+                "Space-form PoE with a base and a tool.",
+                joint_cases(31, joint_types(POE_SPACE_JOINTS), small_angle=False),
+                flags=["pitch", "prismatic", "base_tool"],
+            ),
+            poe_group(
+                POE_BODY_JOINTS,
+                "Body-form PoE.",
+                joint_cases(32, joint_types(POE_BODY_JOINTS), small_angle=False),
+                flags=["pitch", "prismatic"],
+            ),
+            group(
+                DH_MIMIC,
+                "Standard DH with two followers; q = (turn, shoulder, slide, wrist).",
+                {"pin": pin_peer(DH_MIMIC), "rtb": chain_rule_peer(rtb_peer(DH_MIMIC), dh_E, dh_c)},
+                joint_cases(33, dh_types),
+                flags=["mimic", "prismatic", "base_tool"],
+            ),
+            group(
+                urdf_model,
+                "A URDF whose joint j3 follows j2; q = (j1, j2, j4).",
+                urdf_peers,
+                joint_cases(34, urdf_types),
+                flags=["mimic", "prismatic", "urdf"],
+            ),
+            group(
+                DH_MIMIC_BEFORE_PRISMATIC,
+                "Modified DH whose follower comes before its prismatic joint; q = (turn, slide, wrist).",
+                {
+                    "pin": pin_peer(DH_MIMIC_BEFORE_PRISMATIC),
+                    "rtb": chain_rule_peer(rtb_peer(DH_MIMIC_BEFORE_PRISMATIC), *mimic_map(DH_MIMIC_BEFORE_PRISMATIC)),
+                },
+                joint_cases(35, ["revolute", "prismatic", "revolute"]),
+                flags=["mimic", "prismatic", "base_tool"],
+            ),
+        ]
+        + off_chain_groups(),
     )
 
 
@@ -1101,10 +1242,8 @@ def conventions(peer_names):
         "matrices": "nested lists of rows (row-major)",
         "q": "radians for revolute and screw joints, metres for prismatic joints",
         "T": "T_w_e(q) = base * T_chain(q) * tool",
-        "J_space": "[V_s] = Tdot T^-1: omega and the velocity of the body point at the "
-                   "world origin, world coordinates",
-        "J_body": "[V_b] = T^-1 Tdot: omega and the velocity of the end-effector origin, "
-                  "end-effector coordinates",
+        "J_space": "[V_s] = Tdot T^-1: omega and the velocity of the body point at the world origin, world coordinates",
+        "J_body": "[V_b] = T^-1 Tdot: omega and the velocity of the end-effector origin, end-effector coordinates",
         "J_hybrid": "omega and pdot (velocity of the end-effector origin), world coordinates",
         "peers": {name: PEER_MAPPING[name] for name in peer_names},
     }
@@ -1118,12 +1257,10 @@ def build_file(stem, description, group_specs):
         for spec in group_spec["cases"]:
             count += 1
             cases.append(build_case(f"{stem}-{count}", spec, group_spec))
-        groups.append({"model": group_spec["model"], "comment": group_spec["comment"],
-                       "cases": cases})
+        groups.append({"model": group_spec["model"], "comment": group_spec["comment"], "cases": cases})
     all_cases = [entry for g in groups for entry in g["cases"]]
     flags = {flag for entry in all_cases for flag in entry["flags"]}
-    peers = sorted({name for entry in all_cases for names in entry["agreed_by"].values()
-                    for name in names})
+    peers = sorted({name for entry in all_cases for names in entry["agreed_by"].values() for name in names})
     return {
         "schema": "diffkin-vectors/1",
         "generator": "spec/generate_vectors.py",
@@ -1157,8 +1294,7 @@ def to_json(value, indent=0):
     if is_flat(value):
         return json.dumps(value, ensure_ascii=False, allow_nan=False)
     if isinstance(value, dict):
-        items = [f"{inner}{json.dumps(key)}: {to_json(item, indent + 1)}"
-                 for key, item in value.items()]
+        items = [f"{inner}{json.dumps(key)}: {to_json(item, indent + 1)}" for key, item in value.items()]
         return "{\n" + ",\n".join(items) + "\n" + pad + "}"
     items = [inner + to_json(item, indent + 1) for item in value]
     return "[\n" + ",\n".join(items) + "\n" + pad + "]"

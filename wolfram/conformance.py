@@ -66,9 +66,11 @@ _NUMBER = re.compile(r"(-?\d+(?:\.\d*)?)(?:\*\^(-?\d+))?")
 
 def from_wolfram(text: str) -> Any:
     """Nested lists of numbers in InputForm ({0., 1.5*^-17}) as Python lists of floats."""
+
     def number(match: re.Match[str]) -> str:
         mantissa, exponent = match.groups()
         return repr(float(mantissa + (f"e{exponent}" if exponent else "")))
+
     return json.loads(_NUMBER.sub(number, text.replace("{", "[").replace("}", "]")))
 
 
@@ -135,7 +137,7 @@ def respond_all(request_texts: list[str]) -> list[tuple[dict, int]]:
         arguments, answer = prepared(text)
         answers.append(answer)
         if arguments is not None:
-            calls.append(f"Print[\"#{k} \", Check[answer[{arguments}], \"MESSAGE\"]];")
+            calls.append(f'Print["#{k} ", Check[answer[{arguments}], "MESSAGE"]];')
     if calls:
         with tempfile.TemporaryDirectory() as folder:
             program = pathlib.Path(folder) / "requests.wl"
@@ -164,8 +166,15 @@ def respond_all(request_texts: list[str]) -> list[tuple[dict, int]]:
                 stray.append(line)
         for k, answer in enumerate(answers):
             if answer is None:
-                answers[k] = ({"error": {"code": "wolfram_failed", "message": "Mathics3 printed no answer: "
-                                         + "; ".join(stray + [done.stderr])[-2000:]}}, 1)
+                answers[k] = (
+                    {
+                        "error": {
+                            "code": "wolfram_failed",
+                            "message": "Mathics3 printed no answer: " + "; ".join(stray + [done.stderr])[-2000:],
+                        }
+                    },
+                    1,
+                )
         if stray:
             print("\n".join(stray), file=sys.stderr)
     return [a for a in answers if a is not None]
@@ -177,7 +186,7 @@ def main() -> int:
         for response, status in respond_all(texts):
             print(json.dumps({"status": status, "response": response}))
         return 0
-    (response, status), = respond_all([sys.stdin.read()])
+    ((response, status),) = respond_all([sys.stdin.read()])
     print(json.dumps(response))
     return status
 

@@ -22,11 +22,11 @@ import pathlib
 import sys
 import tempfile
 import time
-from typing import Any, Callable
-
-import numpy as np
+from collections.abc import Callable
+from typing import Any
 
 import diffkin as dk
+import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 URDF = ROOT / "spec" / "vectors" / "urdf"
@@ -45,9 +45,11 @@ def robots() -> dict[str, dk.Robot]:
     iiwa = dk.to_model(dk.load("iiwa14"))
     for joint, limit in zip(iiwa["poe"]["joints"], np.deg2rad(KUKA_LIMITS_DEG)):
         joint["limits"] = [-float(limit), float(limit)]
-    return {"ur5": dk.load(str(URDF / "ur5.urdf"), base="base_link", tip="tool0"),
-            "panda": dk.load(str(URDF / "panda.urdf"), base="panda_link0", tip="panda_link8"),
-            "iiwa14": dk.load_model(iiwa)}
+    return {
+        "ur5": dk.load(str(URDF / "ur5.urdf"), base="base_link", tip="tool0"),
+        "panda": dk.load(str(URDF / "panda.urdf"), base="panda_link0", tip="panda_link8"),
+        "iiwa14": dk.load_model(iiwa),
+    }
 
 
 def write_targets(path: str, count: int) -> None:
@@ -56,9 +58,17 @@ def write_targets(path: str, count: int) -> None:
     for name, robot in robots().items():
         lower, upper = robot.limits[:, 0], robot.limits[:, 1]
         Q = rng.uniform(lower, upper, (count, robot.dof))
-        entries.append({"name": name, "model": dk.to_model(robot), "targets": robot.fk(Q).reshape(count, 16).tolist(),
-                        "starts": {"random": rng.uniform(lower, upper).tolist(),
-                                   "nominal": dk.ik.nominal_configuration(robot).tolist()}})
+        entries.append(
+            {
+                "name": name,
+                "model": dk.to_model(robot),
+                "targets": robot.fk(Q).reshape(count, 16).tolist(),
+                "starts": {
+                    "random": rng.uniform(lower, upper).tolist(),
+                    "nominal": dk.ik.nominal_configuration(robot).tolist(),
+                },
+            }
+        )
     pathlib.Path(path).write_text(json.dumps({"seed": SEED, "count": count, "robots": entries}))
 
 
@@ -77,8 +87,11 @@ class Judge:
         cosine = np.clip((np.trace(T[:3, :3].T @ T_target[:3, :3]) - 1) / 2, -1, 1)
         # arccos loses digits near 0: the angle from the skew part there.
         R = T[:3, :3].T @ T_target[:3, :3]
-        angle = np.arcsin(min(1.0, np.linalg.norm([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / 2)) \
-            if cosine > 0.5 else np.arccos(cosine)
+        angle = (
+            np.arcsin(min(1.0, np.linalg.norm([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / 2))
+            if cosine > 0.5
+            else np.arccos(cosine)
+        )
         reached = position <= POSITION_TOLERANCE and angle <= ROTATION_TOLERANCE
         box = self.robot.limits
         inside = bool(np.all(q >= box[:, 0] - LIMIT_SLACK) and np.all(q <= box[:, 1] + LIMIT_SLACK))
@@ -88,13 +101,23 @@ class Judge:
 def summary(solver: str, seconds: list[float], wall: float, reached: int, success: int, **extra: Any) -> dict[str, Any]:
     t = np.sort(np.array(seconds))
     N = len(t)
-    return {"solver": solver, "targets": N, "reached": reached, "success": success, "mean_s": float(t.mean()),
-            "median_s": float(t[N // 2]), "p99_s": float(t[min(N - 1, int(0.99 * N))]), "max_s": float(t[-1]),
-            "wall_mean_s": wall / N, **extra}
+    return {
+        "solver": solver,
+        "targets": N,
+        "reached": reached,
+        "success": success,
+        "mean_s": float(t.mean()),
+        "median_s": float(t[N // 2]),
+        "p99_s": float(t[min(N - 1, int(0.99 * N))]),
+        "max_s": float(t[-1]),
+        "wall_mean_s": wall / N,
+        **extra,
+    }
 
 
-def timed(name: str, targets: np.ndarray, judge: Judge, solve: Callable[[int, np.ndarray], np.ndarray | None],
-          **extra: Any) -> dict[str, Any]:
+def timed(
+    name: str, targets: np.ndarray, judge: Judge, solve: Callable[[int, np.ndarray], np.ndarray | None], **extra: Any
+) -> dict[str, Any]:
     seconds, wall, reached, success = [], 0.0, 0, 0
     for i, T in enumerate(targets):
         start_wall, start = time.perf_counter(), time.process_time()
@@ -175,19 +198,27 @@ def run(targets_path: str, results_path: str, only: list[str] | None = None) -> 
             with tempfile.TemporaryDirectory() as folder:
                 urdf = pathlib.Path(folder) / f"{name}.urdf"
                 dk.save(robot, str(urdf))
-                tracik = pytracik.TRAC_IK("base_link", "tool0", urdf.read_text(), TRACIK_TIMEOUT, 1e-6,
-                                          pytracik.SolveType.Speed)
-            assert np.max(np.abs(pytracik.fk(tracik, probe) - robot.fk(probe))) < 1e-9, f"TRAC-IK's chain of {name} differs"
+                tracik = pytracik.TRAC_IK(
+                    "base_link", "tool0", urdf.read_text(), TRACIK_TIMEOUT, 1e-6, pytracik.SolveType.Speed
+                )
+            assert np.max(np.abs(pytracik.fk(tracik, probe) - robot.fk(probe))) < 1e-9, (
+                f"TRAC-IK's chain of {name} differs"
+            )
         for start_name in ("random", "nominal"):
             q0 = np.array(entry["starts"][start_name])
             solvers = []
-            solvers.append(timed("diffkin (Python)", targets, judge,
-                                 lambda i, T: dk.ik.solve(robot, T, q0, seed=i).q))
+            solvers.append(timed("diffkin (Python)", targets, judge, lambda i, T: dk.ik.solve(robot, T, q0, seed=i).q))
             # E = e^T e / 2 below 1e-12: |e| below 1.4e-6, the 1e-6 of the others' tolerances.
-            solvers.append(timed("roboticstoolbox ikine_LM", targets, judge,
-                                 lambda i, T: ets.ikine_LM(T, q0=q0, tol=1e-12, seed=i).q))
-            solvers.append(timed("roboticstoolbox ik_LM", targets, judge,
-                                 lambda i, T: np.asarray(ets.ik_LM(T, q0=q0, tol=1e-12)[0])))
+            solvers.append(
+                timed(
+                    "roboticstoolbox ikine_LM", targets, judge, lambda i, T: ets.ikine_LM(T, q0=q0, tol=1e-12, seed=i).q
+                )
+            )
+            solvers.append(
+                timed(
+                    "roboticstoolbox ik_LM", targets, judge, lambda i, T: np.asarray(ets.ik_LM(T, q0=q0, tol=1e-12)[0])
+                )
+            )
             if tracik is not None:
                 quaternions = [quaternion_xyzw(T[:3, :3]) for T in targets]
 

@@ -18,9 +18,8 @@ import sys
 import timeit
 import warnings
 
-import numpy as np
-
 import diffkin as dk
+import numpy as np
 
 URDF = pathlib.Path(__file__).resolve().parents[2] / "spec" / "vectors" / "urdf"
 ROBOTS = {"ur5": ("ur5.urdf", "base_link", "tool0"), "panda": ("panda.urdf", "panda_link0", "panda_link8")}
@@ -115,8 +114,9 @@ def main() -> None:
             Q = rng.uniform(-np.pi, np.pi, (N, robot.dof))
             batch[f"diffkin/{N}"] = per_call(lambda Q=Q: robot.jacobian(Q, "hybrid"), budget=0.3, repeats=5) / N
             out = np.empty((N, 6, robot.dof))
-            batch[f"diffkin-out/{N}"] = per_call(lambda Q=Q, out=out: robot.jacobian(Q, "hybrid", out=out), budget=0.3,
-                                                 repeats=5) / N
+            batch[f"diffkin-out/{N}"] = (
+                per_call(lambda Q=Q, out=out: robot.jacobian(Q, "hybrid", out=out), budget=0.3, repeats=5) / N
+            )
         try:
             pk_jacobian = pytorch_kinematics_peer(URDF / file, tip)
             Q = rng.uniform(-np.pi, np.pi, (1000, robot.dof))

@@ -13,6 +13,7 @@ file per seed.
 Standard library only. Paths in the seeds are relative to the repository root, where the
 fuzzers run.
 """
+
 import argparse
 import hashlib
 import json

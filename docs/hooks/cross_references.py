@@ -18,15 +18,23 @@ import griffe
 
 ROLE = re.compile(r":(?P<role>func|meth|class|mod|attr|data|exc|obj):`(?P<target>~?[\w.]+)`")
 CALLABLE_ROLES = ("func", "meth")
-KINDS = {"func": {griffe.Kind.FUNCTION}, "meth": {griffe.Kind.FUNCTION}, "class": {griffe.Kind.CLASS},
-         "exc": {griffe.Kind.CLASS}, "mod": {griffe.Kind.MODULE}, "attr": {griffe.Kind.ATTRIBUTE},
-         "data": {griffe.Kind.ATTRIBUTE}, "obj": set(griffe.Kind)}
+KINDS = {
+    "func": {griffe.Kind.FUNCTION},
+    "meth": {griffe.Kind.FUNCTION},
+    "class": {griffe.Kind.CLASS},
+    "exc": {griffe.Kind.CLASS},
+    "mod": {griffe.Kind.MODULE},
+    "attr": {griffe.Kind.ATTRIBUTE},
+    "data": {griffe.Kind.ATTRIBUTE},
+    "obj": set(griffe.Kind),
+}
 """The kinds of object that each role may name: ``:func:`equivalent``` in a class with a
 field ``equivalent`` still names the function."""
 
 
-def _resolve(obj: griffe.Object | griffe.Alias, role: str, target: str,
-             collection: griffe.ModulesCollection) -> str | None:
+def _resolve(
+    obj: griffe.Object | griffe.Alias, role: str, target: str, collection: griffe.ModulesCollection
+) -> str | None:
     """The canonical path of the object of kind ``role`` that ``target`` names where ``obj``
     is documented, or None."""
     scopes: list[str] = []
@@ -67,5 +75,7 @@ class CrossReferences(griffe.Extension):
                 continue
             seen.add(id(obj))
             if obj.docstring is not None and ":" in obj.docstring.value:
-                obj.docstring.value = ROLE.sub(lambda m: _link(m, obj, loader.modules_collection), obj.docstring.value)
+                obj.docstring.value = ROLE.sub(
+                    lambda m, obj=obj: _link(m, obj, loader.modules_collection), obj.docstring.value
+                )
             stack.extend(obj.members.values())

@@ -28,21 +28,21 @@ import subprocess
 import sys
 import textwrap
 
+import diffkin as dk
 import matplotlib.pyplot as plt
 import numpy as np
+from diffkin import plots
 from mkdocs.config.defaults import MkDocsConfig
 from mkdocs.exceptions import PluginError
 from mkdocs.structure.files import File, Files
 from mkdocs.structure.pages import Page
 
-import diffkin as dk
-from diffkin import plots
-
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
 SECTION = re.compile(r'^<!-- section (?P<path>\S+) "(?P<heading>#+ [^"]+)" -->$', re.MULTILINE)
-BETWEEN = re.compile(r'^<!-- between (?P<path>\S+) "(?P<start>[^"]+)" "(?P<end>[^"]+)" (?P<lang>\w+) -->$',
-                     re.MULTILINE)
+BETWEEN = re.compile(
+    r'^<!-- between (?P<path>\S+) "(?P<start>[^"]+)" "(?P<end>[^"]+)" (?P<lang>\w+) -->$', re.MULTILINE
+)
 RUN = re.compile(r"^<!-- run (?P<command>diffkin .+?) -->$", re.MULTILINE)
 LINK = re.compile(r"\]\((?P<target>\.\./[^)#\s]+)\)")
 SOURCE = "source"
@@ -62,8 +62,7 @@ def _section(match: re.Match[str], page: Page) -> str:
     if heading not in lines:
         raise PluginError(f"{page.file.src_uri}: no heading {heading!r} in {match['path']}")
     start, level = lines.index(heading), len(heading) - len(heading.lstrip("#"))
-    end = next((k for k in range(start + 1, len(lines))
-                if re.match(rf"^#{{1,{level}}} ", lines[k])), len(lines))
+    end = next((k for k in range(start + 1, len(lines)) if re.match(rf"^#{{1,{level}}} ", lines[k])), len(lines))
     return "\n".join(lines[start:end]).strip() + "\n"
 
 
@@ -73,7 +72,7 @@ def _between(match: re.Match[str], page: Page) -> str:
     stripped = [line.strip() for line in lines]
     if match["start"] not in stripped or match["end"] not in stripped:
         raise PluginError(f"{page.file.src_uri}: no lines {match['start']!r} ... {match['end']!r} in {match['path']}")
-    body = lines[stripped.index(match["start"]) + 1:stripped.index(match["end"])]
+    body = lines[stripped.index(match["start"]) + 1 : stripped.index(match["end"])]
     return f"```{match['lang']}\n{textwrap.dedent(chr(10).join(body))}\n```\n"
 
 
@@ -156,8 +155,11 @@ def _planar2r_heat_map() -> object:
     return plots.plot_manipulability_map(arm, Q, dk.manipulability(arm, Q), label="yoshikawa")
 
 
-PICTURES = {"img/planar2r.svg": _planar2r_arm, "img/puma560.svg": _puma_arm,
-            "img/planar2r-manipulability.png": _planar2r_heat_map}
+PICTURES = {
+    "img/planar2r.svg": _planar2r_arm,
+    "img/puma560.svg": _puma_arm,
+    "img/planar2r-manipulability.png": _planar2r_heat_map,
+}
 """The pictures of the pages, by their path in the site, and what draws each."""
 
 
@@ -169,8 +171,11 @@ def on_files(files: Files, config: MkDocsConfig) -> Files:
         figure.savefig(buffer, format=pathlib.Path(path).suffix[1:])
         plt.close(figure)
         files.append(File.generated(config, path, content=buffer.getvalue()))
-    linked = {_repository_file(page.src_uri, match["target"])
-              for page in files.documentation_pages() for match in LINK.finditer(page.content_string)}
+    linked = {
+        _repository_file(page.src_uri, match["target"])
+        for page in files.documentation_pages()
+        for match in LINK.finditer(page.content_string)
+    }
     for path in sorted(linked - {None}):
         files.append(File.generated(config, f"{SOURCE}/{path}", content=(REPO / path).read_bytes()))
     return files

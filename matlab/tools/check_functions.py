@@ -18,15 +18,54 @@ import re
 import sys
 
 MISSING_IN_OCTAVE = {
-    "arguments", "string", "strings", "contains", "pagemtimes", "pagetranspose", "import", "xmlread",
-    "isStringScalar", "convertStringsToChars", "convertCharsToStrings", "compose", "extractAfter",
-    "extractBefore", "extractBetween", "erase", "strip", "split", "join", "newStr", "strlength",
-    "matches", "readstruct", "writestruct",
+    "arguments",
+    "string",
+    "strings",
+    "contains",
+    "pagemtimes",
+    "pagetranspose",
+    "import",
+    "xmlread",
+    "isStringScalar",
+    "convertStringsToChars",
+    "convertCharsToStrings",
+    "compose",
+    "extractAfter",
+    "extractBefore",
+    "extractBetween",
+    "erase",
+    "strip",
+    "split",
+    "join",
+    "newStr",
+    "strlength",
+    "matches",
+    "readstruct",
+    "writestruct",
 }
 MISSING_IN_MATLAB = {
-    "printf", "puts", "fputs", "fdisp", "fflush", "columns", "rows", "rindex", "ostrsplit", "print_usage",
-    "nthargout", "isargout", "merge", "ifelse", "endfunction", "endif", "endfor", "endwhile", "stdin", "stdout",
-    "stderr", "unwind_protect",
+    "printf",
+    "puts",
+    "fputs",
+    "fdisp",
+    "fflush",
+    "columns",
+    "rows",
+    "rindex",
+    "ostrsplit",
+    "print_usage",
+    "nthargout",
+    "isargout",
+    "merge",
+    "ifelse",
+    "endfunction",
+    "endif",
+    "endfor",
+    "endwhile",
+    "stdin",
+    "stdout",
+    "stderr",
+    "unwind_protect",
 }
 OCTAVE_ONLY = {"tools/diffkin_conformance.m"}
 WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -39,7 +78,7 @@ def code_of(line: str) -> str:
     while k < len(line):
         c = line[k]
         if quote:
-            if c == quote and line[k + 1:k + 2] == quote:
+            if c == quote and line[k + 1 : k + 2] == quote:
                 k += 2
                 continue
             if c == quote:

@@ -12,7 +12,7 @@ import io
 import os
 import pathlib
 import tempfile
-from typing import Iterator
+from collections.abc import Iterator
 
 import numpy as np
 from PIL import Image
@@ -20,8 +20,15 @@ from playwright.sync_api import BrowserContext, Page, sync_playwright
 
 CHROMIUM = os.environ.get("DIFFKIN_CHROMIUM", "/usr/bin/chromium")
 """The browser: Debian's chromium package (scripts/setup browser), or $DIFFKIN_CHROMIUM."""
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"]
+FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 VIEWPORT = {"width": 1400, "height": 860}
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PANDA_READY = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)
@@ -34,11 +41,13 @@ SCENE_SIZE = (640, 480)
 def chromium() -> Iterator[BrowserContext]:
     """A headless Chromium with a fresh profile, closed afterwards."""
     if not os.access(CHROMIUM, os.X_OK):
-        raise RuntimeError(f"{CHROMIUM}: no such browser; scripts/setup browser installs Debian's chromium "
-                           "(or set DIFFKIN_CHROMIUM)")
+        raise RuntimeError(
+            f"{CHROMIUM}: no such browser; scripts/setup browser installs Debian's chromium (or set DIFFKIN_CHROMIUM)"
+        )
     with sync_playwright() as playwright, tempfile.TemporaryDirectory(prefix="diffkin-chromium-") as profile:
         context = playwright.chromium.launch_persistent_context(
-            profile, executable_path=CHROMIUM, headless=True, args=FLAGS, viewport=VIEWPORT)
+            profile, executable_path=CHROMIUM, headless=True, args=FLAGS, viewport=VIEWPORT
+        )
         try:
             yield context
         finally:
@@ -76,8 +85,9 @@ def row_labels(page: Page, table_id: str) -> list[str]:
 def scene_picture(page: Page, path: pathlib.Path | None = None) -> bytes:
     """A screenshot of the 3-D scene alone, SCENE_SIZE pixels, without its text labels."""
     width, height = SCENE_SIZE
-    page.add_style_tag(content=f"#scene {{ flex: none; width: {width}px; height: {height}px; }} "
-                               ".label3d { visibility: hidden; }")
+    page.add_style_tag(
+        content=f"#scene {{ flex: none; width: {width}px; height: {height}px; }} .label3d {{ visibility: hidden; }}"
+    )
     page.wait_for_function(f"document.querySelector('#scene canvas').width === {width}")
     page.evaluate("() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)))")
     return page.locator("#scene").screenshot(path=path)

@@ -4,12 +4,11 @@ failed request or request to another address than the viewer's."""
 
 from __future__ import annotations
 
-import sys
 import pathlib
-
-import pytest
+import sys
 
 import diffkin as dk
+import pytest
 from diffkin import viewer as dk_viewer
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))

@@ -12,12 +12,20 @@ import platform
 import statistics
 import urllib.parse
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
-from browser import (PANDA_READY, REPO, open_viewer, picture_difference, row_labels, scene_picture, table,
-                     wait_for_address, wait_for_draw)
+from browser import (
+    PANDA_READY,
+    REPO,
+    open_viewer,
+    picture_difference,
+    row_labels,
+    scene_picture,
+    table,
+    wait_for_address,
+    wait_for_draw,
+)
 from diffkin.viewer import api
 
 PANDA = dk.load("panda")
@@ -36,8 +44,9 @@ def page_q(page) -> np.ndarray:
 
 
 def slider_q(page) -> np.ndarray:
-    return np.array(page.evaluate("() => [...document.querySelectorAll('#joints input[type=range]')]"
-                                  ".map((s) => Number(s.value))"))
+    return np.array(
+        page.evaluate("() => [...document.querySelectorAll('#joints input[type=range]')].map((s) => Number(s.value))")
+    )
 
 
 def assert_tables_are_diffkins(page, robot: dk.Robot, order: str = "wv") -> np.ndarray:
@@ -104,7 +113,7 @@ def test_ellipsoid_follows_the_slider(page, viewer):
     """The drawn velocity ellipsoid is {J_v qdot : |qdot| <= 1} scaled: M M^T = scale^2 J_v J_v^T."""
     open_viewer(page, viewer.url)
     shape_before, center_before, scale = ellipsoid_shape(page, "velocity")
-    J_v = PANDA.jacobian(PANDA_READY, "hybrid")[dk.LINEAR:dk.LINEAR + 3]
+    J_v = PANDA.jacobian(PANDA_READY, "hybrid")[dk.LINEAR : dk.LINEAR + 3]
     np.testing.assert_allclose(shape_before, scale**2 * J_v @ J_v.T, rtol=1e-9, atol=1e-12)
     draws = page.evaluate("window.diffkinViewer.draws")
     page.locator("input[type=range][data-joint='3']").focus()
@@ -112,7 +121,7 @@ def test_ellipsoid_follows_the_slider(page, viewer):
     wait_for_draw(page, draws)
     q = page_q(page)
     shape_after, center_after, _ = ellipsoid_shape(page, "velocity")
-    J_v = PANDA.jacobian(q, "hybrid")[dk.LINEAR:dk.LINEAR + 3]
+    J_v = PANDA.jacobian(q, "hybrid")[dk.LINEAR : dk.LINEAR + 3]
     np.testing.assert_allclose(shape_after, scale**2 * J_v @ J_v.T, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(center_after, PANDA.fk(q)[:3, 3], atol=1e-12)
     assert np.abs(shape_after - shape_before).max() > 1e-3 * np.abs(shape_before).max()
@@ -204,8 +213,9 @@ def test_switching_robots(page, viewer):
     page.locator("#robot-select").select_option("ur5")
     wait_for_draw(page, draws)
     ur5 = dk.load("ur5")
-    ranges = page.evaluate("() => [...document.querySelectorAll('#joints input[type=range]')]"
-                           ".map((s) => [Number(s.min), Number(s.max)])")
+    ranges = page.evaluate(
+        "() => [...document.querySelectorAll('#joints input[type=range]')].map((s) => [Number(s.min), Number(s.max)])"
+    )
     np.testing.assert_array_equal(ranges, ur5.limits)
     assert "robot=ur5" in wait_for_address(page)
     assert_tables_are_diffkins(page, ur5)
@@ -254,21 +264,38 @@ def test_slider_to_redrawn_numbers_latency(page, viewer):
     records = page.evaluate("window.diffkinViewer.latencies")[-LATENCY_MOVES:]
     assert_tables_are_diffkins(page, PANDA)
     parts = ("total", "queued", "fetch", "server", "draw", "paint")
-    summary = {part: {"median": statistics.median(r[part] for r in records),
-                      "p90": float(np.percentile([r[part] for r in records], 90)),
-                      "max": max(r[part] for r in records)} for part in parts}
-    report = {"robot": PANDA.name, "dof": PANDA.dof, "moves": len(records), "limit_ms": LATENCY_LIMIT_MS,
-              "milliseconds": summary, "browser": page.context.browser.version if page.context.browser else None,
-              "webgl": page.evaluate("""() => { const gl = document.createElement('canvas').getContext('webgl2');
+    summary = {
+        part: {
+            "median": statistics.median(r[part] for r in records),
+            "p90": float(np.percentile([r[part] for r in records], 90)),
+            "max": max(r[part] for r in records),
+        }
+        for part in parts
+    }
+    report = {
+        "robot": PANDA.name,
+        "dof": PANDA.dof,
+        "moves": len(records),
+        "limit_ms": LATENCY_LIMIT_MS,
+        "milliseconds": summary,
+        "browser": page.context.browser.version if page.context.browser else None,
+        "webgl": page.evaluate("""() => { const gl = document.createElement('canvas').getContext('webgl2');
                   const info = gl.getExtension('WEBGL_debug_renderer_info');
                   return gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER); }"""),
-              "cpus": os.cpu_count(), "load_average": os.getloadavg(), "machine": platform.machine()}
+        "cpus": os.cpu_count(),
+        "load_average": os.getloadavg(),
+        "machine": platform.machine(),
+    }
     LATENCY_REPORT.parent.mkdir(parents=True, exist_ok=True)
     LATENCY_REPORT.write_text(json.dumps(report, indent=2) + "\n")
-    print("\nslider move to redrawn numbers, ms:",
-          ", ".join(f"{part} {s['median']:.1f} (p90 {s['p90']:.1f})" for part, s in summary.items()))
+    print(
+        "\nslider move to redrawn numbers, ms:",
+        ", ".join(f"{part} {s['median']:.1f} (p90 {s['p90']:.1f})" for part, s in summary.items()),
+    )
     # Measured and reported, not asserted: a timed test fails on a machine busy with other work,
     # which says nothing of the page (docs/viewer.md gives the figures with their load).
     met = summary["total"]["median"] < LATENCY_LIMIT_MS
-    print(f"target {LATENCY_LIMIT_MS:.0f} ms {'met' if met else 'not met'} at load average "
-          f"{report['load_average'][0]:.1f} on {report['cpus']} cores; see {LATENCY_REPORT}")
+    print(
+        f"target {LATENCY_LIMIT_MS:.0f} ms {'met' if met else 'not met'} at load average "
+        f"{report['load_average'][0]:.1f} on {report['cpus']} cores; see {LATENCY_REPORT}"
+    )

@@ -18,22 +18,31 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
-from ._errors import DiffkinError
 from . import _core
+from ._errors import DiffkinError
 
 _core._register_error_type(DiffkinError)
 
+from . import analysis, ik, se3, so3, sweeps  # noqa: E402
 from ._core import Robot  # noqa: E402
 from ._io import load, load_json, load_model, load_urdf, models, save, to_model, to_urdf, validate_model  # noqa: E402
 from ._runtime import set_simd, set_threads, simd, simd_levels, threads  # noqa: E402
-from . import se3, so3  # noqa: E402
-from . import analysis  # noqa: E402
 from ._types import Frame, Order  # noqa: E402
-from .analysis import (CheckReport, Ellipsoid, EquivalenceReport, SingularityReport,  # noqa: E402
-                       analytic_jacobian, check, ellipsoid, equivalent, hessian, jacobian_dot,
-                       manipulability, manipulability_gradient, singularities)
-from . import ik  # noqa: E402
-from . import sweeps  # noqa: E402
+from .analysis import (  # noqa: E402
+    CheckReport,
+    Ellipsoid,
+    EquivalenceReport,
+    SingularityReport,  # noqa: E402
+    analytic_jacobian,
+    check,
+    ellipsoid,
+    equivalent,
+    hessian,
+    jacobian_dot,
+    manipulability,
+    manipulability_gradient,
+    singularities,
+)
 from .sweeps import open_sweep, sweep  # noqa: E402
 
 ANGULAR = 0
@@ -42,18 +51,53 @@ LINEAR = 3
 """Row offset of the linear half (v) of a twist in order "wv"."""
 
 __version__ = "0.1.0"
-__all__ = ["ANGULAR", "LINEAR", "DiffkinError", "Frame", "Order", "Robot", "load", "load_json", "load_model", "load_urdf",
-           "models", "save", "se3", "set_simd", "set_threads", "simd", "simd_levels", "so3", "threads", "to_model",
-           "to_urdf", "validate_model"]
-__all__ += ["CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analysis", "analytic_jacobian",
-            "check", "ellipsoid", "equivalent", "hessian", "jacobian_dot", "manipulability", "manipulability_gradient",
-            "singularities"]
+__all__ = [
+    "ANGULAR",
+    "LINEAR",
+    "DiffkinError",
+    "Frame",
+    "Order",
+    "Robot",
+    "load",
+    "load_json",
+    "load_model",
+    "load_urdf",
+    "models",
+    "save",
+    "se3",
+    "set_simd",
+    "set_threads",
+    "simd",
+    "simd_levels",
+    "so3",
+    "threads",
+    "to_model",
+    "to_urdf",
+    "validate_model",
+]
+__all__ += [
+    "CheckReport",
+    "Ellipsoid",
+    "EquivalenceReport",
+    "SingularityReport",
+    "analysis",
+    "analytic_jacobian",
+    "check",
+    "ellipsoid",
+    "equivalent",
+    "hessian",
+    "jacobian_dot",
+    "manipulability",
+    "manipulability_gradient",
+    "singularities",
+]
 __all__ += ["ik", "view"]
 __all__ += ["open_sweep", "sweep", "sweeps"]
 
 if TYPE_CHECKING:
-    from . import plots
+    from . import plots  # noqa: F401 (the name for type checkers; __getattr__ loads it)
 else:
+
     def __getattr__(name: str) -> object:
         """``dk.plots``, ``dk.view`` and ``dk.viewer``, imported on first use: the pictures need
         matplotlib (``diffkin[plot]``), and the viewer's server stays out of ``import diffkin``.

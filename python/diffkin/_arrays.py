@@ -20,22 +20,27 @@ def _holds_non_number(value: Any, depth: int = 3) -> bool:
     return any(_holds_non_number(item, depth - 1) for item in value)
 
 
-def float_array(value: Any, name: str, expected: str = "an array of numbers",
-                code: str = "wrong_type") -> NDArray[np.float64]:
+def float_array(
+    value: Any, name: str, expected: str = "an array of numbers", code: str = "wrong_type"
+) -> NDArray[np.float64]:
     """``value`` as a C-contiguous native float64 array of any shape, or DiffkinError naming
     ``name``: ``code`` for what is not an array, wrong_type for booleans, strings, complex
     numbers, objects or masked entries (which are refused, not converted)."""
     if isinstance(value, np.ma.MaskedArray) and np.ma.is_masked(value):
         raise DiffkinError("wrong_type", f"{name}: expected {expected}, got a masked array with masked entries")
     if _holds_non_number(value):
-        raise DiffkinError("wrong_type", f"{name}: expected {expected}, got a {type(value).__name__} holding a bool or a string")
+        raise DiffkinError(
+            "wrong_type", f"{name}: expected {expected}, got a {type(value).__name__} holding a bool or a string"
+        )
     try:
         natural = np.asarray(value.data if isinstance(value, np.ma.MaskedArray) else value)
     except (TypeError, ValueError):
         raise DiffkinError(code, f"{name}: expected {expected}, got {type(value).__name__}") from None
     if natural.dtype.kind not in "iuf":
-        raise DiffkinError("wrong_type", f"{name}: expected {expected} (real numbers), got {type(value).__name__} "
-                                         f"of dtype {natural.dtype}")
+        raise DiffkinError(
+            "wrong_type",
+            f"{name}: expected {expected} (real numbers), got {type(value).__name__} of dtype {natural.dtype}",
+        )
     return np.ascontiguousarray(natural, dtype=np.float64)
 
 

@@ -5,7 +5,7 @@ extra to install (``pip install 'diffkin[cli]'``) and exit status 1."""
 from __future__ import annotations
 
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 from ._extras import EXTRAS
 

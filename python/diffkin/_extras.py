@@ -3,8 +3,11 @@
 
 from __future__ import annotations
 
-EXTRAS = {"plot": ("matplotlib",), "cli": ("click", "rich"),
-          "sweep": ("dask", "distributed", "zarr", "scipy", "pyarrow", "rich")}
+EXTRAS = {
+    "plot": ("matplotlib",),
+    "cli": ("click", "rich"),
+    "sweep": ("dask", "distributed", "zarr", "scipy", "pyarrow", "rich"),
+}
 """The packages that each extra installs."""
 
 

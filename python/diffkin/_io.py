@@ -10,7 +10,8 @@ import os
 import pathlib
 import re
 import stat
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import jsonschema
 
@@ -18,8 +19,12 @@ from ._core import Robot
 from ._errors import DiffkinError
 
 _PACKAGE = pathlib.Path(__file__).resolve().parent
-_ENUM_CODES = {"convention": "unknown_convention", "type": "unknown_joint_type", "form": "unknown_form",
-               "angle_unit": "unknown_angle_unit"}
+_ENUM_CODES = {
+    "convention": "unknown_convention",
+    "type": "unknown_joint_type",
+    "form": "unknown_form",
+    "angle_unit": "unknown_angle_unit",
+}
 # At equal depth, report what the C++ and Java readers report first.
 _PRIORITY = {"additionalProperties": 0, "required": 1, "oneOf": 3}
 # The limits of spec/CONVENTIONS.md §8.1.
@@ -126,8 +131,9 @@ def parse_strict(text: str, source: str) -> Any:
             seen: set[str] = set()
             for key, _ in pairs:
                 if key in seen:
-                    raise DiffkinError("json_syntax", f"{source}: not well-formed JSON: the key {key!r} is given twice "
-                                                      "in one object")
+                    raise DiffkinError(
+                        "json_syntax", f"{source}: not well-formed JSON: the key {key!r} is given twice in one object"
+                    )
                 seen.add(key)
         return obj
 
@@ -139,9 +145,13 @@ def parse_strict(text: str, source: str) -> Any:
     try:
         value = json.loads(text, parse_constant=reject, parse_int=integer, object_pairs_hook=unique)
     except json.JSONDecodeError as e:
-        raise DiffkinError("json_syntax", f"{source}: not well-formed JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
+        raise DiffkinError(
+            "json_syntax", f"{source}: not well-formed JSON at line {e.lineno}, column {e.colno}: {e.msg}"
+        ) from None
     except RecursionError:
-        raise DiffkinError("json_syntax", f"{source}: not well-formed JSON: nested deeper than {MAX_DEPTH} levels") from None
+        raise DiffkinError(
+            "json_syntax", f"{source}: not well-formed JSON: nested deeper than {MAX_DEPTH} levels"
+        ) from None
     _check_depth_and_strings(value, source, "json_syntax")
     return value
 
@@ -162,8 +172,11 @@ def _check_depth_and_strings(value: Any, source: str, code: str) -> None:
             children = node
         else:
             if isinstance(node, str) and _SURROGATE.search(node):
-                raise DiffkinError(code, f"{source}: a string holds a lone surrogate "
-                                         f"({node.encode('ascii', 'backslashreplace').decode('ascii')!r})")
+                raise DiffkinError(
+                    code,
+                    f"{source}: a string holds a lone surrogate "
+                    f"({node.encode('ascii', 'backslashreplace').decode('ascii')!r})",
+                )
             continue
         if depth > MAX_DEPTH:
             raise DiffkinError(code, f"{source}: nested deeper than {MAX_DEPTH} levels")
@@ -176,8 +189,15 @@ def _read(path: pathlib.Path, kind: str = "json") -> str:
     try:
         info = path.stat()
         if not stat.S_ISREG(info.st_mode):
-            what = "a directory" if stat.S_ISDIR(info.st_mode) else "a FIFO" if stat.S_ISFIFO(info.st_mode) \
-                else "a device" if stat.S_ISCHR(info.st_mode) or stat.S_ISBLK(info.st_mode) else "not a regular file"
+            what = (
+                "a directory"
+                if stat.S_ISDIR(info.st_mode)
+                else "a FIFO"
+                if stat.S_ISFIFO(info.st_mode)
+                else "a device"
+                if stat.S_ISCHR(info.st_mode) or stat.S_ISBLK(info.st_mode)
+                else "not a regular file"
+            )
             raise DiffkinError("io_error", f"{path}: expected a regular file, got {what}")
         if info.st_size > MAX_FILE_BYTES:
             raise DiffkinError("io_error", f"{path}: expected a file of at most 64 MiB, got {info.st_size} bytes")
@@ -205,12 +225,15 @@ def load(path_or_name: str | os.PathLike[str], base: str | None = None, tip: str
             message starting with the path.
     """
     if not isinstance(path_or_name, (str, os.PathLike)):
-        raise DiffkinError("wrong_type", f"path_or_name: expected a path or a model name, got {type(path_or_name).__name__}")
+        raise DiffkinError(
+            "wrong_type", f"path_or_name: expected a path or a model name, got {type(path_or_name).__name__}"
+        )
     path = pathlib.Path(path_or_name)
     if not path.exists() and path.suffix == "" and path.parent == pathlib.Path("."):
         if str(path_or_name) not in models():
-            raise DiffkinError("io_error", f"{path_or_name}: no such file or built-in model; built-in models: "
-                                           + ", ".join(models()))
+            raise DiffkinError(
+                "io_error", f"{path_or_name}: no such file or built-in model; built-in models: " + ", ".join(models())
+            )
         path = _models_dir() / f"{path_or_name}.json"
     if path.suffix in (".urdf", ".xml"):
         return load_urdf(_read(path, "urdf"), base, tip, str(path))

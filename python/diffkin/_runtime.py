@@ -51,4 +51,3 @@ def set_threads(n: int) -> None:
     if not 1 <= n <= 1024:
         raise DiffkinError("out_of_range", f"threads: expected 1 to 1024, got {n}")
     _core._set_threads(n)
-

@@ -59,7 +59,7 @@ class _RowsGiven(sw.Samples):
     def rows(self, start: int, stop: int) -> NDArray[np.float64]:
         if self.given is None or start < self.first or stop > self.first + len(self.given):
             raise DiffkinError("out_of_range", f"samples: rows {start} to {stop} did not come with the chunk")
-        return self.given[start - self.first:stop - self.first]
+        return self.given[start - self.first : stop - self.first]
 
     def at(self, indices: Any) -> NDArray[np.float64]:
         raise DiffkinError("out_of_range", "samples: a user's rows are on the client")
@@ -85,8 +85,9 @@ def _set_threads(threads: dict[str, int], default: int) -> None:
         _runtime.set_threads(wanted)
 
 
-def _chunk_task(plan: sw.Plan, index: int, threads: dict[str, int], default: int,
-                rows: NDArray[np.float64] | None = None) -> dict[str, Any]:
+def _chunk_task(
+    plan: sw.Plan, index: int, threads: dict[str, int], default: int, rows: NDArray[np.float64] | None = None
+) -> dict[str, Any]:
     """One chunk on a worker: evaluated, written to the store; returns its partial reductions."""
     _set_threads(threads, default)
     if rows is not None:
@@ -125,8 +126,9 @@ class _Known(sw.Samples):
 
 def _stat_indices(root: dict[str, Any]) -> list[int]:
     """The sample indices that the stats of the root name."""
-    return sorted({i for name, p in root.items() if name.startswith("stats:") for i in (p.index_min, p.index_max)
-                   if i >= 0})
+    return sorted(
+        {i for name, p in root.items() if name.startswith("stats:") for i in (p.index_min, p.index_max) if i >= 0}
+    )
 
 
 def worker_threads(client: Any, threads: int | None) -> tuple[dict[str, int], int]:
@@ -150,25 +152,29 @@ def worker_threads(client: Any, threads: int | None) -> tuple[dict[str, int], in
 def _workers(client: Any) -> dict[str, Any]:
     """Every worker of the cluster (scheduler_info lists only the first few unless asked)."""
     import inspect
+
     if "n_workers" in inspect.signature(client.scheduler_info).parameters:
         return dict(client.scheduler_info(n_workers=-1)["workers"])
     return dict(client.scheduler_info()["workers"])
 
 
-def run(plan: sw.Plan, client: Any, split_every: int, bar: Any, threads: int | None,
-        retries: int) -> tuple[dict[str, Any], int]:
+def run(
+    plan: sw.Plan, client: Any, split_every: int, bar: Any, threads: int | None, retries: int
+) -> tuple[dict[str, Any], int]:
     """Runs ``plan`` on ``client``'s cluster; returns the reductions' summary and the number of workers."""
     distributed = _distributed()
     if not _workers(client):
         try:
             client.wait_for_workers(1, timeout=60)
         except (TimeoutError, OSError) as error:
-            raise DiffkinError("no_workers", f"client: the cluster at {client.scheduler.address} has no workers "
-                                             f"({error})") from None
+            raise DiffkinError(
+                "no_workers", f"client: the cluster at {client.scheduler.address} has no workers ({error})"
+            ) from None
     shares, default = worker_threads(client, threads)
     token = uuid.uuid4().hex[:12]
-    given = plan.samples if isinstance(plan.samples, sw.UserArray) and isinstance(plan.samples.array, np.ndarray) \
-        else None
+    given = (
+        plan.samples if isinstance(plan.samples, sw.UserArray) and isinstance(plan.samples.array, np.ndarray) else None
+    )
     worker_plan = plan if given is None else replace(plan, samples=_RowsGiven(plan.samples.count, plan.samples.dof))
     plan_future = client.submit(_plan, worker_plan, key=f"diffkin-plan-{token}", pure=False)
     nthreads = sum(client.nthreads().values()) or 1
@@ -176,8 +182,9 @@ def run(plan: sw.Plan, client: Any, split_every: int, bar: Any, threads: int | N
     serial = iter(range(1, 1 << 62))
 
     def combine(*children: Any) -> Any:
-        return client.submit(sw.combine_partials, *children, key=f"diffkin-combine-{token}-{next(serial)}",
-                             pure=False, retries=retries)
+        return client.submit(
+            sw.combine_partials, *children, key=f"diffkin-combine-{token}-{next(serial)}", pure=False, retries=retries
+        )
 
     tree = sw.TreeReducer(plan.chunks, split_every, combine) if plan.reductions else None
     running = distributed.as_completed()
@@ -189,8 +196,17 @@ def run(plan: sw.Plan, client: Any, split_every: int, bar: Any, threads: int | N
         i = submitted
         start, stop = plan.bounds(i)
         rows = None if given is None else np.ascontiguousarray(given.array[start:stop], dtype=np.float64)
-        future = client.submit(_chunk_task, plan_future, i, shares, default, rows, key=f"diffkin-chunk-{token}-{i}",
-                               pure=False, retries=retries)
+        future = client.submit(
+            _chunk_task,
+            plan_future,
+            i,
+            shares,
+            default,
+            rows,
+            key=f"diffkin-chunk-{token}-{i}",
+            pure=False,
+            retries=retries,
+        )
         index_of[future.key] = i
         running.add(future)
         if tree is not None:
@@ -214,8 +230,15 @@ def run(plan: sw.Plan, client: Any, split_every: int, bar: Any, threads: int | N
             if given is not None:
                 indices = client.submit(_stat_indices, tree.root, key=f"diffkin-indices-{token}", pure=False).result()
                 q_rows = {i: given.array[i].tolist() for i in indices}
-            summary = client.submit(_reductions_task, plan_future, tree.root, q_rows, key=f"diffkin-reduce-{token}",
-                                    pure=False, retries=retries).result()
+            summary = client.submit(
+                _reductions_task,
+                plan_future,
+                tree.root,
+                q_rows,
+                key=f"diffkin-reduce-{token}",
+                pure=False,
+                retries=retries,
+            ).result()
     except BaseException:
         client.cancel(list(running.futures) + ([tree.root] if tree is not None and tree.root is not None else []))
         raise

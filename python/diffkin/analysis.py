@@ -18,8 +18,9 @@ metre/radian trap: docs/analysis.md. Conventions (twist order "wv", frames): spe
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,9 +32,23 @@ from ._errors import DiffkinError
 from ._types import EllipsoidKind, Frame, Measure, Order, Part, Representation
 
 __all__ = [
-    "CheckEntry", "CheckReport", "Ellipsoid", "EquivalenceReport", "SingularityReport", "analytic_jacobian", "check",
-    "ellipsoid", "equivalent", "finite_difference", "hessian", "jacobian_dot", "manipulability",
-    "manipulability_gradient", "orientation", "representation_margin", "singularities",
+    "CheckEntry",
+    "CheckReport",
+    "Ellipsoid",
+    "EquivalenceReport",
+    "SingularityReport",
+    "analytic_jacobian",
+    "check",
+    "ellipsoid",
+    "equivalent",
+    "finite_difference",
+    "hessian",
+    "jacobian_dot",
+    "manipulability",
+    "manipulability_gradient",
+    "orientation",
+    "representation_margin",
+    "singularities",
 ]
 
 PARTS = {"translational": (3, 4, 5), "rotational": (0, 1, 2), "full": (0, 1, 2, 3, 4, 5)}
@@ -44,7 +59,6 @@ SINGULAR_TOLERANCE = 1e-9
 """Relative tolerance on singular values below which a direction counts as lost."""
 REPRESENTATION_TOLERANCE = 1e-9
 """Distance to a representation singularity (|cos pitch|, pi - |phi|) that raises."""
-
 
 
 # ----------------------------------------------------------------------------------------
@@ -79,8 +93,11 @@ def _rows_mask(part: Part) -> int:
     """The bit mask of the rows of a part: a name, or a sequence of row indices (order wv)."""
     if isinstance(part, str):
         if part not in PARTS:
-            raise DiffkinError("unknown_part", f"part: expected \"translational\", \"rotational\", \"full\" or a "
-                                               f"sequence of rows 0..5 (order wv), got \"{part}\"")
+            raise DiffkinError(
+                "unknown_part",
+                f'part: expected "translational", "rotational", "full" or a '
+                f'sequence of rows 0..5 (order wv), got "{part}"',
+            )
         rows: Sequence[int] = PARTS[part]
     else:
         try:
@@ -89,8 +106,11 @@ def _rows_mask(part: Part) -> int:
         except (TypeError, ValueError):
             valid = False
         if not valid:
-            raise DiffkinError("unknown_part", f"part: expected \"translational\", \"rotational\", \"full\" or a "
-                                               f"non-empty sequence of rows 0..5 (order wv), got {part!r}")
+            raise DiffkinError(
+                "unknown_part",
+                f'part: expected "translational", "rotational", "full" or a '
+                f"non-empty sequence of rows 0..5 (order wv), got {part!r}",
+            )
     return sum(1 << r for r in set(rows))
 
 
@@ -154,7 +174,9 @@ def _random_q(robot: Robot, seed: int) -> NDArray[np.float64]:
 # J-dot, Hessian, finite differences
 
 
-def jacobian_dot(robot: Robot, q: ArrayLike, qdot: ArrayLike, frame: Frame = "space", order: Order = "wv") -> NDArray[np.float64]:
+def jacobian_dot(
+    robot: Robot, q: ArrayLike, qdot: ArrayLike, frame: Frame = "space", order: Order = "wv"
+) -> NDArray[np.float64]:
     """dJ/dt at (q, qdot) in ``frame``, (6, n), in closed form; batches (N, n) give (N, 6, n).
 
     space: dJs_i/dt = ad(sum_{k<i} Js_k qdot_k) Js_i; body: dJb_i/dt = ad(Jb_i) sum_{k>i} Jb_k qdot_k;
@@ -189,8 +211,9 @@ def hessian(robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "
     return _core.analysis_hessian(robot, _joint_array(q, robot.dof, "q"), frame, order)
 
 
-def finite_difference(robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "wv",
-                      steps: ArrayLike | None = None) -> NDArray[np.float64]:
+def finite_difference(
+    robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "wv", steps: ArrayLike | None = None
+) -> NDArray[np.float64]:
     """Central differences of FK on SE(3), (6, n): the reference of :func:`check`.
 
     space: log(T(q + h e_i) T(q - h e_i)^-1) / 2h; body: log(T(q - h e_i)^-1 T(q + h e_i)) / 2h;
@@ -218,9 +241,17 @@ def _task_jacobians(robot_or_J: Any, q: Any, frame: Frame) -> tuple[NDArray[np.f
     return _jacobians(robot_or_J), None
 
 
-def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure: Measure = "yoshikawa",
-                   part: Part = "translational", length: float | None = None, frame: Frame = "hybrid", *,
-                   link: str | int | None = None, offset: ArrayLike | None = None) -> Any:
+def manipulability(
+    robot: Robot | ArrayLike,
+    q: ArrayLike | None = None,
+    measure: Measure = "yoshikawa",
+    part: Part = "translational",
+    length: float | None = None,
+    frame: Frame = "hybrid",
+    *,
+    link: str | int | None = None,
+    offset: ArrayLike | None = None,
+) -> Any:
     """A manipulability measure of the task rows of the Jacobian at q: a float, or (N,) for a batch.
 
     ``robot`` may also be a (6, n) or (N, 6, n) Jacobian (order wv), without q.
@@ -262,8 +293,14 @@ def manipulability(robot: Robot | ArrayLike, q: ArrayLike | None = None, measure
     return _core.analysis_measure_of_jacobians(J, measure, mask, scale)
 
 
-def manipulability_gradient(robot: Robot, q: ArrayLike, measure: Measure = "yoshikawa", part: Part = "translational",
-                            length: float | None = None, frame: Frame = "hybrid") -> NDArray[np.float64]:
+def manipulability_gradient(
+    robot: Robot,
+    q: ArrayLike,
+    measure: Measure = "yoshikawa",
+    part: Part = "translational",
+    length: float | None = None,
+    frame: Frame = "hybrid",
+) -> NDArray[np.float64]:
     """d(measure)/dq, (n,) (or (N, n) for a batch), of :func:`manipulability`, from the Hessian:
     d(s_i)/dq_j = u_i^T (dA/dq_j) v_i (docs/analysis.md). roboticstoolbox's jacobm is the
     Yoshikawa case.
@@ -294,8 +331,14 @@ class Ellipsoid:
     singular_values: NDArray[np.float64]
 
 
-def ellipsoid(robot: Robot | ArrayLike, q: ArrayLike | None = None, kind: EllipsoidKind = "velocity",
-              part: Part = "translational", length: float | None = None, frame: Frame = "hybrid") -> Ellipsoid:
+def ellipsoid(
+    robot: Robot | ArrayLike,
+    q: ArrayLike | None = None,
+    kind: EllipsoidKind = "velocity",
+    part: Part = "translational",
+    length: float | None = None,
+    frame: Frame = "hybrid",
+) -> Ellipsoid:
     """The velocity (``kind="velocity"``) or force (``"force"``) ellipsoid of the task rows of
     the Jacobian at q: axes and half-lengths (Yoshikawa 1985). ``robot`` may be a (6, n)
     Jacobian instead; ``part``, ``length`` and ``frame`` as in :func:`manipulability`.
@@ -332,13 +375,20 @@ class SingularityReport:
     def __str__(self) -> str:
         values = ", ".join(f"{s:.3g}" for s in self.singular_values)
         state = "singular" if self.singular else "not singular"
-        return (f"{state}: rank {self.rank}, singular values ({values}); "
-                f"{self.lost_directions.shape[1]} lost task direction(s), {self.null_directions.shape[1]} null "
-                f"direction(s), joints involved {self.joints_involved}")
+        return (
+            f"{state}: rank {self.rank}, singular values ({values}); "
+            f"{self.lost_directions.shape[1]} lost task direction(s), {self.null_directions.shape[1]} null "
+            f"direction(s), joints involved {self.joints_involved}"
+        )
 
 
-def singularities(robot: Robot | ArrayLike, q: ArrayLike | None = None, tolerance: float = SINGULAR_TOLERANCE,
-                  part: Part = "full", frame: Frame = "hybrid") -> SingularityReport:
+def singularities(
+    robot: Robot | ArrayLike,
+    q: ArrayLike | None = None,
+    tolerance: float = SINGULAR_TOLERANCE,
+    part: Part = "full",
+    frame: Frame = "hybrid",
+) -> SingularityReport:
     """Singularity analysis at q: rank, singular values, lost task directions, null joint
     directions and the joints involved. ``part`` picks the task rows (all six by default; the
     rows ``[dk.LINEAR, dk.LINEAR + 1]`` for the position of a planar arm); ``robot`` may be a
@@ -351,8 +401,15 @@ def singularities(robot: Robot | ArrayLike, q: ArrayLike | None = None, toleranc
     if J.ndim != 2:
         raise DiffkinError("q_shape", "q: singularities takes one configuration, not a batch")
     r = _core.analysis_singularities(J, _rows_mask(part), _positive(tolerance, "tolerance"))
-    return SingularityReport(r["rank"], r["singular"], r["singular_values"], r["lost_directions"],
-                             r["null_directions"], list(r["joints_involved"]), float(tolerance))
+    return SingularityReport(
+        r["rank"],
+        r["singular"],
+        r["singular_values"],
+        r["lost_directions"],
+        r["null_directions"],
+        list(r["joints_involved"]),
+        float(tolerance),
+    )
 
 
 # ----------------------------------------------------------------------------------------
@@ -379,8 +436,13 @@ def representation_margin(R: ArrayLike, representation: Representation = "rpy") 
     return float(_core.analysis_representation_margin(_rotation(R), representation))
 
 
-def analytic_jacobian(robot: Robot, q: ArrayLike, representation: Representation = "rpy", order: Order = "wv",
-                      tolerance: float = REPRESENTATION_TOLERANCE) -> NDArray[np.float64]:
+def analytic_jacobian(
+    robot: Robot,
+    q: ArrayLike,
+    representation: Representation = "rpy",
+    order: Order = "wv",
+    tolerance: float = REPRESENTATION_TOLERANCE,
+) -> NDArray[np.float64]:
     """The analytic Jacobian d(phi, p)/dq at q: (6, n), or (7, n) for ``"quat"``; batches (N, n)
     give (N, ., n). Rows in ``order``: "wv" is (phi, p), "vw" is (p, phi) (roboticstoolbox's
     jacob0_analytical). phi = :func:`orientation` of the end-effector rotation; the phi rows
@@ -444,11 +506,21 @@ class CheckReport:
         return self.text
 
 
-def check(robot: Robot, q: ArrayLike | None = None, *, tolerance: float | None = None, seed: int = 0,
-          qdot: ArrayLike | None = None, jacobian: Callable[[NDArray[np.float64]], ArrayLike] | None = None,
-          jacobian_dot: Callable[[NDArray[np.float64], NDArray[np.float64]], ArrayLike] | None = None,
-          hessian: Callable[[NDArray[np.float64]], ArrayLike] | None = None, frame: Frame | None = None,
-          order: Order = "wv", link: str | int | None = None, offset: ArrayLike | None = None) -> CheckReport:
+def check(
+    robot: Robot,
+    q: ArrayLike | None = None,
+    *,
+    tolerance: float | None = None,
+    seed: int = 0,
+    qdot: ArrayLike | None = None,
+    jacobian: Callable[[NDArray[np.float64]], ArrayLike] | None = None,
+    jacobian_dot: Callable[[NDArray[np.float64], NDArray[np.float64]], ArrayLike] | None = None,
+    hessian: Callable[[NDArray[np.float64]], ArrayLike] | None = None,
+    frame: Frame | None = None,
+    order: Order = "wv",
+    link: str | int | None = None,
+    offset: ArrayLike | None = None,
+) -> CheckReport:
     """Verifies Jacobians against central differences of FK on SE(3), column by column.
 
     Without functions it checks diffkin's own Jacobians in the three frames against
@@ -489,12 +561,25 @@ def check(robot: Robot, q: ArrayLike | None = None, *, tolerance: float | None =
     if link is None and offset is not None:
         raise DiffkinError("wrong_type", "offset: given without link")
     on_link = robot._frame_on_link(link, offset) if link is not None else None
-    r = _core.analysis_check(robot, q, qdot, absolute, int(seed) % (1 << 64), jacobian, jacobian_dot, hessian, frame,
-                             order, on_link)
-    entries = tuple(CheckEntry(e["quantity"], e["frame"], e["order"], e["errors"], e["tolerances"], bool(e["passed"]))
-                    for e in r["entries"])
-    return CheckReport(bool(r["passed"]), r["q"], r["qdot"], r["steps"], float(r["jacobian_dot_step"]), tolerance,
-                       entries, [tuple(m) for m in r["matches"]], list(r["notes"]), r["text"])
+    r = _core.analysis_check(
+        robot, q, qdot, absolute, int(seed) % (1 << 64), jacobian, jacobian_dot, hessian, frame, order, on_link
+    )
+    entries = tuple(
+        CheckEntry(e["quantity"], e["frame"], e["order"], e["errors"], e["tolerances"], bool(e["passed"]))
+        for e in r["entries"]
+    )
+    return CheckReport(
+        bool(r["passed"]),
+        r["q"],
+        r["qdot"],
+        r["steps"],
+        float(r["jacobian_dot_step"]),
+        tolerance,
+        entries,
+        [tuple(m) for m in r["matches"]],
+        list(r["notes"]),
+        r["text"],
+    )
 
 
 # ----------------------------------------------------------------------------------------
@@ -523,8 +608,16 @@ class EquivalenceReport:
         return self.text
 
 
-def equivalent(a: Robot, b: Robot, samples: int = 100, *, base_offset: bool = False, tool_offset: bool = False,
-               seed: int = 0, tolerance: float = 1e-9) -> EquivalenceReport:
+def equivalent(
+    a: Robot,
+    b: Robot,
+    samples: int = 100,
+    *,
+    base_offset: bool = False,
+    tool_offset: bool = False,
+    seed: int = 0,
+    tolerance: float = 1e-9,
+) -> EquivalenceReport:
     """Whether ``a`` and ``b`` are the same robot: FK and the three Jacobians agree within
     ``tolerance`` at ``samples`` random configurations within the joint limits of ``a``
     (``a.limits`` where finite, else [-pi, pi] and [-1, 1] m).
@@ -545,8 +638,25 @@ def equivalent(a: Robot, b: Robot, samples: int = 100, *, base_offset: bool = Fa
     if count != samples or count < 1:
         raise DiffkinError("out_of_range", f"samples: expected an integer >= 1, got {samples!r}")
     limits = np.ascontiguousarray(sampling_limits(a))
-    r = _core.analysis_equivalent(a, b, count, bool(base_offset), bool(tool_offset), int(seed) % (1 << 64),
-                                  _positive(tolerance, "tolerance"), limits if a.dof == b.dof else None)
-    return EquivalenceReport(bool(r["equivalent"]), r["reason"], r["worst_q"], float(r["worst_error"]),
-                             dict(r["errors"]), r["base_offset"] if base_offset else None,
-                             r["tool_offset"] if tool_offset else None, count, float(tolerance), r["text"])
+    r = _core.analysis_equivalent(
+        a,
+        b,
+        count,
+        bool(base_offset),
+        bool(tool_offset),
+        int(seed) % (1 << 64),
+        _positive(tolerance, "tolerance"),
+        limits if a.dof == b.dof else None,
+    )
+    return EquivalenceReport(
+        bool(r["equivalent"]),
+        r["reason"],
+        r["worst_q"],
+        float(r["worst_error"]),
+        dict(r["errors"]),
+        r["base_offset"] if base_offset else None,
+        r["tool_offset"] if tool_offset else None,
+        count,
+        float(tolerance),
+        r["text"],
+    )

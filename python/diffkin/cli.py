@@ -21,7 +21,8 @@ import json
 import math
 import pathlib
 import sys
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,8 +41,10 @@ except ModuleNotFoundError as error:
 FAILED = 3
 """Exit status of a check that failed, of robots that are not equivalent, of an IK that did not converge."""
 
-TWIST_ROWS = {"wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
-              "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z")}
+TWIST_ROWS = {
+    "wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
+    "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z"),
+}
 """Row labels of a Jacobian in each order (spec/CONVENTIONS.md §2)."""
 
 
@@ -101,8 +104,9 @@ def finite_or_null(value: Any) -> Any:
     return value
 
 
-def emit(fmt: str, header: Sequence[str], rows: Sequence[Sequence[Any]], record: dict[str, Any],
-         title: str, precision: int) -> None:
+def emit(
+    fmt: str, header: Sequence[str], rows: Sequence[Sequence[Any]], record: dict[str, Any], title: str, precision: int
+) -> None:
     """Prints one result as an aligned table, a strict JSON object (``record``, numbers that
     are not finite as null) or CSV (``header`` and ``rows``)."""
     if fmt == "json":
@@ -141,10 +145,17 @@ def q_options(command: Callable[..., Any]) -> Callable[..., Any]:
 
 def output_options(command: Callable[..., Any]) -> Callable[..., Any]:
     """--format and --precision."""
-    command = click.option("--precision", type=click.IntRange(0, 17), default=4, show_default=True,
-                           help="Decimals in tables.")(command)
-    return click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
-                        show_default=True, help="Output format.")(command)
+    command = click.option(
+        "--precision", type=click.IntRange(0, 17), default=4, show_default=True, help="Decimals in tables."
+    )(command)
+    return click.option(
+        "--format",
+        "fmt",
+        type=click.Choice(["table", "json", "csv"]),
+        default="table",
+        show_default=True,
+        help="Output format.",
+    )(command)
 
 
 def picture_path(ctx: click.Context, param: click.Parameter, value: str | None) -> str | None:
@@ -168,35 +179,63 @@ def app() -> None:
 @robot_options
 @q_options
 @output_options
-def fk(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
-       fmt: str, precision: int) -> None:
+def fk(
+    robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, fmt: str, precision: int
+) -> None:
     """The end-effector pose T_w_e(q): columns x_e, y_e, z_e and the position p."""
     arm = dk.load(robot, base=base, tip=tip)
     q = joint_values(arm, q, deg)
     T_w_e = arm.fk(q)
     rows = [[label, *map(float, T_w_e[i])] for i, label in enumerate(("x", "y", "z", ""))]
-    emit(fmt, ["row", "x_e", "y_e", "z_e", "p"], rows, {"robot": arm.name, "q": q.tolist(), "T": T_w_e.tolist()},
-         f"T_w_e of {arm.name} at q = {_q_text(q, precision)}", precision)
+    emit(
+        fmt,
+        ["row", "x_e", "y_e", "z_e", "p"],
+        rows,
+        {"robot": arm.name, "q": q.tolist(), "T": T_w_e.tolist()},
+        f"T_w_e of {arm.name} at q = {_q_text(q, precision)}",
+        precision,
+    )
 
 
 @app.command()
 @robot_options
 @q_options
-@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="space", show_default=True,
-              help="space: [V_s] = Tdot T^-1; body: Ad(T^-1) Js; hybrid: the DH z x (o_n - o_j) form.")
-@click.option("--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True,
-              help="Rows (omega, v) or (v, omega).")
+@click.option(
+    "--frame",
+    type=click.Choice(["space", "body", "hybrid"]),
+    default="space",
+    show_default=True,
+    help="space: [V_s] = Tdot T^-1; body: Ad(T^-1) Js; hybrid: the DH z x (o_n - o_j) form.",
+)
+@click.option(
+    "--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True, help="Rows (omega, v) or (v, omega)."
+)
 @output_options
-def jacobian(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
-             frame: str, order: str, fmt: str, precision: int) -> None:
+def jacobian(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    q: NDArray[np.float64] | None,
+    deg: bool,
+    frame: str,
+    order: str,
+    fmt: str,
+    precision: int,
+) -> None:
     """The 6 x n geometric Jacobian in the space, body or hybrid frame (spec/CONVENTIONS.md §4)."""
     arm = dk.load(robot, base=base, tip=tip)
     q = joint_values(arm, q, deg)
     J = arm.jacobian(q, frame, order)
     rows = [[label, *map(float, J[i])] for i, label in enumerate(TWIST_ROWS[order])]
     record = {"robot": arm.name, "q": q.tolist(), "frame": frame, "order": order, f"J_{frame}": J.tolist()}
-    emit(fmt, ["row", *(f"q_{j + 1}" for j in range(arm.dof))], rows, record,
-         f"J_{frame} of {arm.name} at q = {_q_text(q, precision)}, order {order}", precision)
+    emit(
+        fmt,
+        ["row", *(f"q_{j + 1}" for j in range(arm.dof))],
+        rows,
+        record,
+        f"J_{frame} of {arm.name} at q = {_q_text(q, precision)}, order {order}",
+        precision,
+    )
 
 
 @app.command()
@@ -205,8 +244,17 @@ def jacobian(robot: str, base: str | None, tip: str | None, q: NDArray[np.float6
 @click.option("--tolerance", type=float, help="Largest accepted error of every entry (default: tied to each step).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random q when --q is not given.")
 @output_options
-def check(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
-          tolerance: float | None, seed: int, fmt: str, precision: int) -> None:
+def check(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    q: NDArray[np.float64] | None,
+    deg: bool,
+    tolerance: float | None,
+    seed: int,
+    fmt: str,
+    precision: int,
+) -> None:
     """Checks the Jacobians, J-dot and the Hessian against central finite differences of FK.
 
     Without --q the check runs at a random configuration within the joint limits. Exit
@@ -217,12 +265,27 @@ def check(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] 
     if fmt == "table":
         click.echo(str(report).rstrip())
     else:
-        rows = [[e.quantity, e.frame, e.order, c + 1, float(e.errors[c]), float(e.tolerances[c]), e.passed]
-                for e in report.entries for c in range(len(e.errors))]
-        record = {"robot": arm.name, "q": report.q.tolist(), "passed": report.passed,
-                  "entries": [{"quantity": e.quantity, "frame": e.frame, "order": e.order, "passed": e.passed,
-                               "errors": e.errors.tolist(), "tolerances": e.tolerances.tolist()}
-                              for e in report.entries]}
+        rows = [
+            [e.quantity, e.frame, e.order, c + 1, float(e.errors[c]), float(e.tolerances[c]), e.passed]
+            for e in report.entries
+            for c in range(len(e.errors))
+        ]
+        record = {
+            "robot": arm.name,
+            "q": report.q.tolist(),
+            "passed": report.passed,
+            "entries": [
+                {
+                    "quantity": e.quantity,
+                    "frame": e.frame,
+                    "order": e.order,
+                    "passed": e.passed,
+                    "errors": e.errors.tolist(),
+                    "tolerances": e.tolerances.tolist(),
+                }
+                for e in report.entries
+            ],
+        }
         emit(fmt, ["quantity", "frame", "order", "column", "error", "tolerance", "passed"], rows, record, "", precision)
     if not report.passed:
         click.get_current_context().exit(FAILED)
@@ -231,29 +294,57 @@ def check(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] 
 @app.command()
 @click.argument("robot_a")
 @click.argument("robot_b")
-@click.option("--samples", type=click.IntRange(1), default=100, show_default=True, help="Random configurations compared.")
+@click.option(
+    "--samples", type=click.IntRange(1), default=100, show_default=True, help="Random configurations compared."
+)
 @click.option("--base-offset", is_flag=True, help="Allow a constant transform before the chain.")
 @click.option("--tool-offset", is_flag=True, help="Allow a constant transform after the chain.")
 @click.option("--tolerance", type=float, default=1e-9, show_default=True, help="Largest accepted difference.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random configurations.")
 @output_options
-def equivalent(robot_a: str, robot_b: str, samples: int, base_offset: bool, tool_offset: bool, tolerance: float,
-               seed: int, fmt: str, precision: int) -> None:
+def equivalent(
+    robot_a: str,
+    robot_b: str,
+    samples: int,
+    base_offset: bool,
+    tool_offset: bool,
+    tolerance: float,
+    seed: int,
+    fmt: str,
+    precision: int,
+) -> None:
     """Whether two robots have the same FK and Jacobians. Exit status 3 when they differ.
 
     Each of ROBOT_A and ROBOT_B is a built-in name, a model file or a URDF (between its
     root and its only leaf). See diffkin.equivalent.
     """
-    report = dk.equivalent(dk.load(robot_a), dk.load(robot_b), samples, base_offset=base_offset,
-                           tool_offset=tool_offset, seed=seed, tolerance=tolerance)
+    report = dk.equivalent(
+        dk.load(robot_a),
+        dk.load(robot_b),
+        samples,
+        base_offset=base_offset,
+        tool_offset=tool_offset,
+        seed=seed,
+        tolerance=tolerance,
+    )
     if fmt == "table":
         click.echo(str(report).rstrip())
     else:
-        record = {"equivalent": report.equivalent, "reason": report.reason, "errors": report.errors,
-                  "worst_error": report.worst_error,
-                  "worst_q": None if report.worst_q is None else report.worst_q.tolist()}
-        emit(fmt, ["quantity", "max_difference"], [[name, float(error)] for name, error in report.errors.items()],
-             record, "", precision)
+        record = {
+            "equivalent": report.equivalent,
+            "reason": report.reason,
+            "errors": report.errors,
+            "worst_error": report.worst_error,
+            "worst_q": None if report.worst_q is None else report.worst_q.tolist(),
+        }
+        emit(
+            fmt,
+            ["quantity", "max_difference"],
+            [[name, float(error)] for name, error in report.errors.items()],
+            record,
+            "",
+            precision,
+        )
     if not report.equivalent:
         click.get_current_context().exit(FAILED)
 
@@ -279,21 +370,43 @@ JOINT_LETTERS = {"revolute": "R", "prismatic": "P", "screw": "H"}
 def models(fmt: str, precision: int) -> None:
     """The built-in robots, usable as ROBOT by name."""
     robots = {name: dk.load(name) for name in dk.models()}
-    rows = [[name, arm.name, arm.dof, "".join(JOINT_LETTERS[kind] for kind in arm.variable_types)]
-            for name, arm in robots.items()]
-    record = {"models": [{"name": name, "robot": arm.name, "dof": arm.dof, "joints": arm.variable_types}
-                         for name, arm in robots.items()]}
-    emit(fmt, ["name", "robot", "dof", "joints"], rows, record,
-         "Built-in robots (joints: R revolute, P prismatic, H screw)", precision)
+    rows = [
+        [name, arm.name, arm.dof, "".join(JOINT_LETTERS[kind] for kind in arm.variable_types)]
+        for name, arm in robots.items()
+    ]
+    record = {
+        "models": [
+            {"name": name, "robot": arm.name, "dof": arm.dof, "joints": arm.variable_types}
+            for name, arm in robots.items()
+        ]
+    }
+    emit(
+        fmt,
+        ["name", "robot", "dof", "joints"],
+        rows,
+        record,
+        "Built-in robots (joints: R revolute, P prismatic, H screw)",
+        precision,
+    )
 
 
 def measure_options(command: Callable[..., Any]) -> Callable[..., Any]:
     """--measure and --part of a manipulability."""
-    command = click.option("--part", type=click.Choice(list(dk.analysis.PARTS)), default="translational",
-                           show_default=True, help="The rows of the Jacobian measured.")(command)
-    return click.option("--measure", type=click.Choice(dk.analysis.MEASURES), default="yoshikawa", show_default=True,
-                        help="yoshikawa: sqrt det(A A^T); condition: s_max / s_min; inverse_condition: "
-                             "s_min / s_max; min_singular_value: s_min; isotropy (see diffkin.manipulability).")(command)
+    command = click.option(
+        "--part",
+        type=click.Choice(list(dk.analysis.PARTS)),
+        default="translational",
+        show_default=True,
+        help="The rows of the Jacobian measured.",
+    )(command)
+    return click.option(
+        "--measure",
+        type=click.Choice(dk.analysis.MEASURES),
+        default="yoshikawa",
+        show_default=True,
+        help="yoshikawa: sqrt det(A A^T); condition: s_max / s_min; inverse_condition: "
+        "s_min / s_max; min_singular_value: s_min; isotropy (see diffkin.manipulability).",
+    )(command)
 
 
 @app.command()
@@ -301,29 +414,62 @@ def measure_options(command: Callable[..., Any]) -> Callable[..., Any]:
 @q_options
 @measure_options
 @click.option("--length", type=float, help="For --part full: a characteristic length (m) that divides the linear rows.")
-@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,
-              help="The Jacobian measured.")
+@click.option(
+    "--frame",
+    type=click.Choice(["space", "body", "hybrid"]),
+    default="hybrid",
+    show_default=True,
+    help="The Jacobian measured.",
+)
 @output_options
-def manipulability(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool,
-                   measure: str, part: str, length: float | None, frame: str, fmt: str, precision: int) -> None:
+def manipulability(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    q: NDArray[np.float64] | None,
+    deg: bool,
+    measure: str,
+    part: str,
+    length: float | None,
+    frame: str,
+    fmt: str,
+    precision: int,
+) -> None:
     """A manipulability measure of the Jacobian at q."""
     arm = dk.load(robot, base=base, tip=tip)
     q = joint_values(arm, q, deg)
     value = float(dk.manipulability(arm, q, measure=measure, part=part, length=length, frame=frame))
     record = {"robot": arm.name, "q": q.tolist(), "measure": measure, "part": part, "frame": frame, "value": value}
-    emit(fmt, ["measure", "part", "frame", "value"], [[measure, part, frame, value]], record,
-         f"Manipulability of {arm.name} at q = {_q_text(q, precision)}", precision)
+    emit(
+        fmt,
+        ["measure", "part", "frame", "value"],
+        [[measure, part, frame, value]],
+        record,
+        f"Manipulability of {arm.name} at q = {_q_text(q, precision)}",
+        precision,
+    )
 
 
 @app.command()
 @robot_options
 @q_options
 @click.option("-o", "--output", required=True, callback=picture_path, help="The picture, .png or .svg.")
-@click.option("--ellipsoid", is_flag=True,
-              help="Add the velocity manipulability ellipsoid at the end effector (an ellipse for planar arms).")
+@click.option(
+    "--ellipsoid",
+    is_flag=True,
+    help="Add the velocity manipulability ellipsoid at the end effector (an ellipse for planar arms).",
+)
 @click.option("--screws", is_flag=True, help="Add the columns of the space Jacobian drawn as screw axes.")
-def plot(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, output: str,
-         ellipsoid: bool, screws: bool) -> None:
+def plot(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    q: NDArray[np.float64] | None,
+    deg: bool,
+    output: str,
+    ellipsoid: bool,
+    screws: bool,
+) -> None:
     """Draws the arm at q: links, joint axes and frames; planar arms in their plane."""
     from . import plots
 
@@ -357,8 +503,16 @@ class JointList(click.ParamType):
         return joints
 
 
-def sweep_samples(arm: dk.Robot, samples: str, joints: tuple[int, ...], limits: tuple[float, float] | None,
-                  steps: int, q_fixed: NDArray[np.float64], deg: bool, seed: int) -> Any:
+def sweep_samples(
+    arm: dk.Robot,
+    samples: str,
+    joints: tuple[int, ...],
+    limits: tuple[float, float] | None,
+    steps: int,
+    q_fixed: NDArray[np.float64],
+    deg: bool,
+    seed: int,
+) -> Any:
     """What --samples, --joints, --range, --steps, --q and --seed ask for."""
     kind, _, count = samples.partition(":")
     if kind.lower() != "grid":
@@ -370,8 +524,10 @@ def sweep_samples(arm: dk.Robot, samples: str, joints: tuple[int, ...], limits: 
     per_joint = int(float(count)) if count else steps
     swept = [j - 1 for j in joints]
     if limits:
-        values = {j: np.linspace(*(np.deg2rad(limits) if deg and arm.variable_types[j] != "prismatic" else limits),
-                                 per_joint) for j in swept}
+        values = {
+            j: np.linspace(*(np.deg2rad(limits) if deg and arm.variable_types[j] != "prismatic" else limits), per_joint)
+            for j in swept
+        }
         return dk.sweeps.Grid(values, q=q_fixed)
     return dk.sweeps.Grid(swept, steps=per_joint, q=q_fixed)
 
@@ -387,12 +543,21 @@ def sweep_picture(result: Any, picture: str, space: str) -> None:
         grid = result.samples if isinstance(result.samples, dk.sweeps.Grid) else None
         measures = [m for m in dk.analysis.MEASURES if m in result]
         if grid is None or len(grid.shape) != 2 or not measures:
-            raise click.UsageError("--plot draws the voxels of a sweep (--quantities ...,voxels), or a measure over a "
-                                   "grid of two joints (--joints i,j); this sweep has neither")
+            raise click.UsageError(
+                "--plot draws the voxels of a sweep (--quantities ...,voxels), or a measure over a "
+                "grid of two joints (--joints i,j); this sweep has neither"
+            )
         measure = result.measure if result.measure in measures else measures[0]
         Q = np.asarray(result["q"][:]) if "q" in result else grid.rows(0, grid.count)
-        ax = plots.plot_manipulability_map(result.robot, Q, np.asarray(result[measure][:]), joints=grid._indices,
-                                           space=space, label=measure, log=measure == "condition")
+        ax = plots.plot_manipulability_map(
+            result.robot,
+            Q,
+            np.asarray(result[measure][:]),
+            joints=grid._indices,
+            space=space,
+            label=measure,
+            log=measure == "condition",
+        )
     ax.figure.savefig(picture)
 
 
@@ -401,42 +566,105 @@ def sweep_picture(result: Any, picture: str, space: str) -> None:
 @click.option("--base", metavar="LINK", help="URDF only: the base link.")
 @click.option("--tip", metavar="LINK", help="URDF only: the end-effector link.")
 @q_options
-@click.option("--samples", default="grid", show_default=True,
-              help="grid (over --joints, --steps values each), grid:N, uniform:N or sobol:N (N such as 1e8, within "
-                   "the joint limits, --seed), or a .npy file of (N, n) configurations.")
-@click.option("--joints", type=JointList(), default="1,2", show_default=True,
-              help="The joints of a grid, counted from 1, e.g. 1,2 or 2,3,5; the others are held at --q.")
-@click.option("--range", "limits", nargs=2, type=float,
-              help="LO HI of every joint of a grid, degrees with --deg (default: each joint's limits; where it has "
-                   "none, -pi pi, or -1 1 m for a prismatic joint).")
-@click.option("--steps", type=click.IntRange(1, 100000), default=60, show_default=True,
-              help="Grid values per joint.")
+@click.option(
+    "--samples",
+    default="grid",
+    show_default=True,
+    help="grid (over --joints, --steps values each), grid:N, uniform:N or sobol:N (N such as 1e8, within "
+    "the joint limits, --seed), or a .npy file of (N, n) configurations.",
+)
+@click.option(
+    "--joints",
+    type=JointList(),
+    default="1,2",
+    show_default=True,
+    help="The joints of a grid, counted from 1, e.g. 1,2 or 2,3,5; the others are held at --q.",
+)
+@click.option(
+    "--range",
+    "limits",
+    nargs=2,
+    type=float,
+    help="LO HI of every joint of a grid, degrees with --deg (default: each joint's limits; where it has "
+    "none, -pi pi, or -1 1 m for a prismatic joint).",
+)
+@click.option("--steps", type=click.IntRange(1, 100000), default=60, show_default=True, help="Grid values per joint.")
 @click.option("--seed", type=click.IntRange(0), default=0, show_default=True, help="Seed of uniform and sobol samples.")
-@click.option("--quantities", default="q,position,manipulability", show_default=True,
-              help="Comma-separated: q, pose, position, J_space, J_body, J_hybrid (and J_..._vw), manipulability "
-                   "(the --measure), yoshikawa, condition, inverse_condition, min_singular_value, isotropy, singular, "
-                   "rank; the reductions voxels and stats (of --measure, or voxels:condition).")
+@click.option(
+    "--quantities",
+    default="q,position,manipulability",
+    show_default=True,
+    help="Comma-separated: q, pose, position, J_space, J_body, J_hybrid (and J_..._vw), manipulability "
+    "(the --measure), yoshikawa, condition, inverse_condition, min_singular_value, isotropy, singular, "
+    "rank; the reductions voxels and stats (of --measure, or voxels:condition).",
+)
 @measure_options
-@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,
-              help="The Jacobian measured.")
+@click.option(
+    "--frame",
+    type=click.Choice(["space", "body", "hybrid"]),
+    default="hybrid",
+    show_default=True,
+    help="The Jacobian measured.",
+)
 @click.option("--voxel-size", type=float, help="Edge of the voxels in m (default: about 1/40 of the arm's length).")
-@click.option("--chunk", type=click.IntRange(1), default=dk.sweeps.CHUNK, show_default=True,
-              help="Configurations a chunk: the unit of work and of writing.")
-@click.option("-o", "--output", default="-", show_default=True,
-              help="A Zarr store (.zarr), Parquet files (.parquet) or CSV (.csv; - for standard output).")
+@click.option(
+    "--chunk",
+    type=click.IntRange(1),
+    default=dk.sweeps.CHUNK,
+    show_default=True,
+    help="Configurations a chunk: the unit of work and of writing.",
+)
+@click.option(
+    "-o",
+    "--output",
+    default="-",
+    show_default=True,
+    help="A Zarr store (.zarr), Parquet files (.parquet) or CSV (.csv; - for standard output).",
+)
 @click.option("--overwrite", is_flag=True, help="Replace an existing store of a sweep.")
 @click.option("--scheduler", metavar="tcp://HOST:PORT", help="Run on the Dask cluster of this scheduler.")
 @click.option("--workers", type=click.IntRange(1), help="Run on a local Dask cluster of this many worker processes.")
-@click.option("--threads", type=click.IntRange(1), help="Batch threads in each Dask worker (default: its share of the cores).")
-@click.option("--plot", "picture", callback=picture_path,
-              help="A picture, .png or .svg: the workspace atlas of the voxels, or a heat map over two joints.")
-@click.option("--space", type=click.Choice(["auto", "joint", "workspace"]), default="auto", show_default=True,
-              help="A heat map over the two joint values or over the end-effector positions; auto: workspace for "
-                   "planar arms.")
-def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, samples: str,
-          joints: tuple[int, ...], limits: tuple[float, float] | None, steps: int, seed: int, quantities: str,
-          measure: str, part: str, frame: str, voxel_size: float | None, chunk: int, output: str, overwrite: bool,
-          scheduler: str | None, workers: int | None, threads: int | None, picture: str | None, space: str) -> None:
+@click.option(
+    "--threads", type=click.IntRange(1), help="Batch threads in each Dask worker (default: its share of the cores)."
+)
+@click.option(
+    "--plot",
+    "picture",
+    callback=picture_path,
+    help="A picture, .png or .svg: the workspace atlas of the voxels, or a heat map over two joints.",
+)
+@click.option(
+    "--space",
+    type=click.Choice(["auto", "joint", "workspace"]),
+    default="auto",
+    show_default=True,
+    help="A heat map over the two joint values or over the end-effector positions; auto: workspace for planar arms.",
+)
+def sweep(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    q: NDArray[np.float64] | None,
+    deg: bool,
+    samples: str,
+    joints: tuple[int, ...],
+    limits: tuple[float, float] | None,
+    steps: int,
+    seed: int,
+    quantities: str,
+    measure: str,
+    part: str,
+    frame: str,
+    voxel_size: float | None,
+    chunk: int,
+    output: str,
+    overwrite: bool,
+    scheduler: str | None,
+    workers: int | None,
+    threads: int | None,
+    picture: str | None,
+    space: str,
+) -> None:
     """Quantities at many configurations, in-process or on Dask, into a store (see diffkin.sweep).
 
     ROBOT is a robot, or a store written by diffkin sweep to draw with --plot. Without
@@ -457,9 +685,21 @@ def sweep(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] 
     arm = dk.load(robot, base=base, tip=tip)
     chosen = sweep_samples(arm, samples, joints, limits, steps, joint_values(arm, q, deg), deg, seed)
     with _dask_client(scheduler, workers) as client:
-        result = dk.sweep(arm, chosen, quantities, store=output, client=client, measure=measure, part=part,
-                          frame=frame, voxel_size=voxel_size, seed=seed, chunk=chunk, overwrite=overwrite,
-                          threads=threads)
+        result = dk.sweep(
+            arm,
+            chosen,
+            quantities,
+            store=output,
+            client=client,
+            measure=measure,
+            part=part,
+            frame=frame,
+            voxel_size=voxel_size,
+            seed=seed,
+            chunk=chunk,
+            overwrite=overwrite,
+            threads=threads,
+        )
     if picture:
         sweep_picture(result, picture, space)
 
@@ -480,8 +720,13 @@ class _dask_client:
         import logging
 
         if self.workers:
-            self.cluster = distributed.LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
-                                                    dashboard_address=None, silence_logs=logging.ERROR)
+            self.cluster = distributed.LocalCluster(
+                n_workers=self.workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
             self.client = distributed.Client(self.cluster)
         else:
             self.client = distributed.Client(self.scheduler, timeout="30s")
@@ -504,46 +749,85 @@ def pose_matrix(values: NDArray[np.float64], deg: bool) -> NDArray[np.float64]:
         T[: n // 4] = values.reshape(n // 4, 4)
         return T
     if n not in (3, 6, 7):
-        raise dk.DiffkinError("wrong_shape", f"--pose: expected 3, 6, 7, 12 or 16 numbers (x,y,z; x,y,z,roll,pitch,yaw; "
-                                             f"x,y,z,qw,qx,qy,qz; or T's rows), got {n}")
+        raise dk.DiffkinError(
+            "wrong_shape",
+            f"--pose: expected 3, 6, 7, 12 or 16 numbers (x,y,z; x,y,z,roll,pitch,yaw; "
+            f"x,y,z,qw,qx,qy,qz; or T's rows), got {n}",
+        )
     T[:3, 3] = values[:3]
     if n == 6:
         roll, pitch, yaw = np.deg2rad(values[3:]) if deg else values[3:]
-        T[:3, :3] = dk.so3.exp(np.array([0.0, 0.0, yaw])) @ dk.so3.exp(np.array([0.0, pitch, 0.0])) @ \
-            dk.so3.exp(np.array([roll, 0.0, 0.0]))
+        T[:3, :3] = (
+            dk.so3.exp(np.array([0.0, 0.0, yaw]))
+            @ dk.so3.exp(np.array([0.0, pitch, 0.0]))
+            @ dk.so3.exp(np.array([roll, 0.0, 0.0]))
+        )
     elif n == 7:
         w, x, y, z = values[3:]
         norm = float(np.sqrt(w * w + x * x + y * y + z * z))
         if abs(norm - 1.0) > 1e-9:
-            raise dk.DiffkinError("not_rigid", f"--pose: the quaternion (w, x, y, z) must be unit, got |q| = {norm:.17g}")
-        T[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+            raise dk.DiffkinError(
+                "not_rigid", f"--pose: the quaternion (w, x, y, z) must be unit, got |q| = {norm:.17g}"
+            )
+        T[:3, :3] = [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
     return T
 
 
 @app.command(name="ik")
 @robot_options
-@click.option("--pose", "pose", type=JointValues(), required=True,
-              help="The target: x,y,z (a position); x,y,z,roll,pitch,yaw; x,y,z,qw,qx,qy,qz; or the 12 or 16 "
-                   "entries of T_w_e row by row. Metres and radians (degrees with --deg).")
+@click.option(
+    "--pose",
+    "pose",
+    type=JointValues(),
+    required=True,
+    help="The target: x,y,z (a position); x,y,z,roll,pitch,yaw; x,y,z,qw,qx,qy,qz; or the 12 or 16 "
+    "entries of T_w_e row by row. Metres and radians (degrees with --deg).",
+)
 @click.option("--q0", type=JointValues(), help="The start (default: the middle of the joint limits).")
 @click.option("--deg", is_flag=True, help="Angles of --pose and --q0, and the q printed, in degrees.")
-@click.option("--rows", type=click.Choice(["full", "translational", "rotational"]),
-              help="The rows of the pose error to reach (default: translational for a position, else full).")
-@click.option("--frame", type=click.Choice(["body", "space", "hybrid"]),
-              help="The frame of the pose error (default: body; hybrid for a position; spec/CONVENTIONS.md §12).")
+@click.option(
+    "--rows",
+    type=click.Choice(["full", "translational", "rotational"]),
+    help="The rows of the pose error to reach (default: translational for a position, else full).",
+)
+@click.option(
+    "--frame",
+    type=click.Choice(["body", "space", "hybrid"]),
+    help="The frame of the pose error (default: body; hybrid for a position; spec/CONVENTIONS.md §12).",
+)
 @click.option("--tolerance", type=float, default=1e-6, show_default=True, help="Position tolerance (m).")
 @click.option("--rotation-tolerance", type=float, default=1e-6, show_default=True, help="Rotation tolerance (rad).")
-@click.option("--max-iterations", type=click.IntRange(1), default=100, show_default=True,
-              help="Steps of each attempt.")
-@click.option("--restarts", type=click.IntRange(0), default=100, show_default=True,
-              help="Random restarts within the joint limits.")
+@click.option("--max-iterations", type=click.IntRange(1), default=100, show_default=True, help="Steps of each attempt.")
+@click.option(
+    "--restarts",
+    type=click.IntRange(0),
+    default=100,
+    show_default=True,
+    help="Random restarts within the joint limits.",
+)
 @click.option("--seed", type=click.IntRange(0), default=0, show_default=True, help="Seed of the restarts.")
 @output_options
-def ik_command(robot: str, base: str | None, tip: str | None, pose: NDArray[np.float64], q0: NDArray[np.float64] | None,
-               deg: bool, rows: str | None, frame: str | None, tolerance: float, rotation_tolerance: float,
-               max_iterations: int, restarts: int, seed: int, fmt: str, precision: int) -> None:
+def ik_command(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    pose: NDArray[np.float64],
+    q0: NDArray[np.float64] | None,
+    deg: bool,
+    rows: str | None,
+    frame: str | None,
+    tolerance: float,
+    rotation_tolerance: float,
+    max_iterations: int,
+    restarts: int,
+    seed: int,
+    fmt: str,
+    precision: int,
+) -> None:
     """Inverse kinematics: joint values that reach the pose --pose (see diffkin.ik.solve).
 
     Levenberg-Marquardt on the pose error within the joint limits, with random restarts.
@@ -554,16 +838,40 @@ def ik_command(robot: str, base: str | None, tip: str | None, pose: NDArray[np.f
     if rows is None:
         rows = "translational" if len(pose) == 3 else "full"
     start = None if q0 is None else joint_values(arm, q0, deg)
-    result = dk.ik.solve(arm, T_target, start, rows=rows, frame=frame, position_tolerance=tolerance,
-                         rotation_tolerance=rotation_tolerance, max_iterations=max_iterations, max_restarts=restarts,
-                         seed=seed)
+    result = dk.ik.solve(
+        arm,
+        T_target,
+        start,
+        rows=rows,
+        frame=frame,
+        position_tolerance=tolerance,
+        rotation_tolerance=rotation_tolerance,
+        max_iterations=max_iterations,
+        max_restarts=restarts,
+        seed=seed,
+    )
     angular = np.array([kind != "prismatic" for kind in arm.variable_types])
     shown = np.where(angular, np.rad2deg(result.q), result.q) if deg else result.q
-    record = {"robot": arm.name, "target": T_target.tolist(), "rows": rows, "converged": result.converged,
-              "q": result.q.tolist(), "T": result.T.tolist(), "position_error": result.position_error,
-              "rotation_error": result.rotation_error, "iterations": result.iterations, "restart": result.restart}
-    emit(fmt, ["joint", "q"], [[name, float(x)] for name, x in zip(arm.variable_names, shown)], record,
-         f"IK of {arm.name}: {result}", precision)
+    record = {
+        "robot": arm.name,
+        "target": T_target.tolist(),
+        "rows": rows,
+        "converged": result.converged,
+        "q": result.q.tolist(),
+        "T": result.T.tolist(),
+        "position_error": result.position_error,
+        "rotation_error": result.rotation_error,
+        "iterations": result.iterations,
+        "restart": result.restart,
+    }
+    emit(
+        fmt,
+        ["joint", "q"],
+        [[name, float(x)] for name, x in zip(arm.variable_names, shown)],
+        record,
+        f"IK of {arm.name}: {result}",
+        precision,
+    )
     if not result.converged:
         click.get_current_context().exit(FAILED)
 
@@ -574,8 +882,9 @@ def _symbolic() -> Any:
         import diffkin.symbolic
         import diffkin.symbolic.codegen  # noqa: F401
     except ImportError as error:
-        raise click.ClickException(f"this command needs the extra diffkin[symbolic] "
-                                   f"(pip install 'diffkin[symbolic]'): {error}") from None
+        raise click.ClickException(
+            f"this command needs the extra diffkin[symbolic] (pip install 'diffkin[symbolic]'): {error}"
+        ) from None
     return diffkin.symbolic
 
 
@@ -592,9 +901,14 @@ def parameters_kept(ctx: click.Context, param: click.Parameter, value: Sequence[
 
 def keep_option(command: Callable[..., Any]) -> Callable[..., Any]:
     """--keep NAME=PATH."""
-    return click.option("--keep", multiple=True, metavar="NAME=PATH", callback=parameters_kept,
-                        help="Keep the model's number at PATH as the symbol NAME, e.g. l1=dh.joints[0].a or "
-                             "d1=urdf.joints[shoulder_pan_joint].origin.xyz[2] (repeatable).")(command)
+    return click.option(
+        "--keep",
+        multiple=True,
+        metavar="NAME=PATH",
+        callback=parameters_kept,
+        help="Keep the model's number at PATH as the symbol NAME, e.g. l1=dh.joints[0].a or "
+        "d1=urdf.joints[shoulder_pan_joint].origin.xyz[2] (repeatable).",
+    )(command)
 
 
 FRAME_HELP = "space: [V_s] = Tdot T^-1; body: Ad(T^-1) Js; hybrid: the DH z x (o_n - o_j) form."
@@ -603,11 +917,17 @@ FRAME_HELP = "space: [V_s] = Tdot T^-1; body: Ad(T^-1) Js; hybrid: the DH z x (o
 @app.command()
 @robot_options
 @q_options
-@click.option("--port", type=click.IntRange(0, 65535), default=0, show_default=True,
-              help="The port on 127.0.0.1; 0 for a free one.")
+@click.option(
+    "--port",
+    type=click.IntRange(0, 65535),
+    default=0,
+    show_default=True,
+    help="The port on 127.0.0.1; 0 for a free one.",
+)
 @click.option("--no-browser", is_flag=True, help="Do not open the page; only print its address.")
-def view(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, port: int,
-         no_browser: bool) -> None:
+def view(
+    robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] | None, deg: bool, port: int, no_browser: bool
+) -> None:
     """Serves the interactive viewer on 127.0.0.1 and opens it in the browser; Ctrl-C stops.
 
     The page shows the arm in 3-D with a slider per joint, the space, body and hybrid
@@ -618,25 +938,51 @@ def view(robot: str, base: str | None, tip: str | None, q: NDArray[np.float64] |
 
     arm = dk.load(robot, base=base, tip=tip)
     key = robot if robot in dk.models() else pathlib.Path(robot).stem
-    viewer.view(arm, None if q is None else joint_values(arm, q, deg), port=port, open_browser=not no_browser,
-                block=True, key=key)
+    viewer.view(
+        arm,
+        None if q is None else joint_values(arm, q, deg),
+        port=port,
+        open_browser=not no_browser,
+        block=True,
+        key=key,
+    )
     click.echo("diffkin view: stopped", err=True)
 
 
 @app.command()
 @robot_options
-@click.option("--lang", type=click.Choice(["c", "cpp", "java", "octave", "wolfram"]), required=True,
-              help="C99, C++17 with Eigen, Java, MATLAB/Octave or the Wolfram Language.")
-@click.option("--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True,
-              help=FRAME_HELP)
-@click.option("--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True,
-              help="Rows (omega, v) or (v, omega).")
+@click.option(
+    "--lang",
+    type=click.Choice(["c", "cpp", "java", "octave", "wolfram"]),
+    required=True,
+    help="C99, C++17 with Eigen, Java, MATLAB/Octave or the Wolfram Language.",
+)
+@click.option(
+    "--frame", type=click.Choice(["space", "body", "hybrid"]), default="hybrid", show_default=True, help=FRAME_HELP
+)
+@click.option(
+    "--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True, help="Rows (omega, v) or (v, omega)."
+)
 @click.option("--name", help="The functions' (Java: the class's) name; default: FILE's stem, else the robot's.")
 @keep_option
-@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True, allow_dash=True), default="-",
-              help="The file to write (default: standard output).")
-def codegen(robot: str, base: str | None, tip: str | None, lang: str, frame: str, order: str, name: str | None,
-            keep: dict[str, str], output: str) -> None:
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, writable=True, allow_dash=True),
+    default="-",
+    help="The file to write (default: standard output).",
+)
+def codegen(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    lang: str,
+    frame: str,
+    order: str,
+    name: str | None,
+    keep: dict[str, str],
+    output: str,
+) -> None:
     """Generated code for the pose T(q) and one Jacobian, with shared subexpressions.
 
     C writes ROBOT_fk and ROBOT_jacobian_FRAME; C++ a header with fk and jacobian_FRAME in
@@ -656,17 +1002,39 @@ def codegen(robot: str, base: str | None, tip: str | None, lang: str, frame: str
 
 @app.command()
 @robot_options
-@click.option("--frame", type=click.Choice(["space", "body", "hybrid", "all"]), default="all", show_default=True,
-              help="The Jacobian shown with T; all: the three of them.")
-@click.option("--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True,
-              help="Rows (omega, v) or (v, omega).")
+@click.option(
+    "--frame",
+    type=click.Choice(["space", "body", "hybrid", "all"]),
+    default="all",
+    show_default=True,
+    help="The Jacobian shown with T; all: the three of them.",
+)
+@click.option(
+    "--order", type=click.Choice(["wv", "vw"]), default="wv", show_default=True, help="Rows (omega, v) or (v, omega)."
+)
 @click.option("--latex", is_flag=True, help="LaTeX equations (bmatrix) instead of plain expressions.")
-@click.option("--simplify", is_flag=True, help="Gather sines and cosines of sums (SymPy's trigsimp; slow for 6 joints).")
+@click.option(
+    "--simplify", is_flag=True, help="Gather sines and cosines of sums (SymPy's trigsimp; slow for 6 joints)."
+)
 @keep_option
-@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True, allow_dash=True), default="-",
-              help="The file to write (default: standard output).")
-def derive(robot: str, base: str | None, tip: str | None, frame: str, order: str, latex: bool, simplify: bool,
-           keep: dict[str, str], output: str) -> None:
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, writable=True, allow_dash=True),
+    default="-",
+    help="The file to write (default: standard output).",
+)
+def derive(
+    robot: str,
+    base: str | None,
+    tip: str | None,
+    frame: str,
+    order: str,
+    latex: bool,
+    simplify: bool,
+    keep: dict[str, str],
+    output: str,
+) -> None:
     """The exact pose T(q) and Jacobians, as expressions or LaTeX (docs/symbolic.md)."""
     symbolic = _symbolic()
     arm = symbolic.load(robot, base=base, tip=tip, keep=keep)
@@ -680,8 +1048,12 @@ def derive(robot: str, base: str | None, tip: str | None, frame: str, order: str
         label = "T" if which is None else f"J_{which}"
         rows = TWIST_ROWS[order] if which is not None else ("x", "y", "z", "")
         lines = [f"{label}[{r + 1},{c + 1}] = {matrix[r, c]}" for r in range(matrix.rows) for c in range(matrix.cols)]
-        parts.append(f"# {label}(q) of {arm.name}, q = ({', '.join(map(str, arm.q))})"
-                     + (f", rows {', '.join(rows)}" if which is not None else "") + "\n" + "\n".join(lines))
+        parts.append(
+            f"# {label}(q) of {arm.name}, q = ({', '.join(map(str, arm.q))})"
+            + (f", rows {', '.join(rows)}" if which is not None else "")
+            + "\n"
+            + "\n".join(lines)
+        )
     with click.open_file(output, "w") as out:
         out.write("\n\n".join(parts) + "\n")
 

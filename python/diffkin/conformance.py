@@ -35,8 +35,19 @@ def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
 
 
 def _json_type(value: object) -> str:
-    return ("null" if value is None else "a boolean" if isinstance(value, bool) else "a string" if isinstance(value, str)
-            else "a number" if isinstance(value, (int, float)) else "a list" if isinstance(value, list) else "an object")
+    return (
+        "null"
+        if value is None
+        else "a boolean"
+        if isinstance(value, bool)
+        else "a string"
+        if isinstance(value, str)
+        else "a number"
+        if isinstance(value, (int, float))
+        else "a list"
+        if isinstance(value, list)
+        else "an object"
+    )
 
 
 def read_q(qs: object) -> list[list[float]]:
@@ -88,9 +99,14 @@ def read_frames(specs: object) -> tuple[list, list]:
         if key is not None:
             rows = [offset] if key == "point" else offset  # a point is one row of 3, X four rows of 4
             width, height = (3, 1) if key == "point" else (4, 4)
-            if not isinstance(rows, list) or len(rows) != height or any(
-                    not isinstance(row, list) or len(row) != width for row in rows):
-                raise dk.DiffkinError("wrong_shape", f"{where}.{key}: expected {'3' if key == 'point' else '4 x 4'} numbers")
+            if (
+                not isinstance(rows, list)
+                or len(rows) != height
+                or any(not isinstance(row, list) or len(row) != width for row in rows)
+            ):
+                raise dk.DiffkinError(
+                    "wrong_shape", f"{where}.{key}: expected {'3' if key == 'point' else '4 x 4'} numbers"
+                )
             if any(isinstance(x, bool) or not isinstance(x, (int, float)) for row in rows for x in row):
                 raise dk.DiffkinError("wrong_type", f"{where}.{key}: expected numbers")
         links.append(link)
@@ -105,17 +121,26 @@ def respond(request_text: str) -> tuple[dict, int]:
         frames = read_frames(request["frames"]) if "frames" in request else None
         results = []
         for q in qs:
-            result = {"T": robot.fk(q).tolist(),
-                      "J_space": robot.jacobian(q, "space").tolist(),
-                      "J_body": robot.jacobian(q, "body").tolist(),
-                      "J_hybrid": robot.jacobian(q, "hybrid").tolist()}
+            result = {
+                "T": robot.fk(q).tolist(),
+                "J_space": robot.jacobian(q, "space").tolist(),
+                "J_body": robot.jacobian(q, "body").tolist(),
+                "J_hybrid": robot.jacobian(q, "hybrid").tolist(),
+            }
             if frames is not None:
                 links, offsets = frames
                 T, J_space = robot.jacobians(q, "space", links=links, offsets=offsets, poses=True)
                 J_body = robot.jacobians(q, "body", links=links, offsets=offsets)
                 J_hybrid = robot.jacobians(q, "hybrid", links=links, offsets=offsets)
-                result["frames"] = [{"T": T[f].tolist(), "J_space": J_space[f].tolist(), "J_body": J_body[f].tolist(),
-                                     "J_hybrid": J_hybrid[f].tolist()} for f in range(len(links))]
+                result["frames"] = [
+                    {
+                        "T": T[f].tolist(),
+                        "J_space": J_space[f].tolist(),
+                        "J_body": J_body[f].tolist(),
+                        "J_hybrid": J_hybrid[f].tolist(),
+                    }
+                    for f in range(len(links))
+                ]
             results.append(result)
     except dk.DiffkinError as e:
         return {"error": {"code": e.code, "message": str(e)}}, 1

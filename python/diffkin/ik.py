@@ -18,8 +18,9 @@ examples: docs/ik.md; the pose error and its frames: spec/CONVENTIONS.md §12.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable, Union
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,7 +37,7 @@ FRAMES = ("space", "body", "hybrid")
 ANGULAR_ROWS = 0b000111
 """The bit mask of the angular rows (order wv)."""
 
-Secondary = Union[None, str, Callable[[NDArray[np.float64]], ArrayLike]]
+Secondary = None | str | Callable[[NDArray[np.float64]], ArrayLike]
 
 
 def _limits(limits: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
@@ -78,7 +79,7 @@ def _frame(frame: str | None, mask: int) -> str:
     if frame is None:  # a position alone is the position difference, in world axes
         return "body" if mask & ANGULAR_ROWS else "hybrid"
     if frame not in FRAMES:
-        raise DiffkinError("unknown_frame", f"frame: expected \"space\", \"body\" or \"hybrid\", got \"{frame}\"")
+        raise DiffkinError("unknown_frame", f'frame: expected "space", "body" or "hybrid", got "{frame}"')
     return frame
 
 
@@ -116,8 +117,10 @@ class IkResult:
         errors = f"position error {self.position_error:.3g} m, rotation error {self.rotation_error:.3g} rad"
         if self.converged:
             return f"converged in {self.iterations} iterations (attempt {self.restart}): {errors}"
-        return (f"did not converge in {self.iterations} iterations: the closest pose found (attempt "
-                f"{self.restart}) has {errors}")
+        return (
+            f"did not converge in {self.iterations} iterations: the closest pose found (attempt "
+            f"{self.restart}) has {errors}"
+        )
 
 
 @dataclass(frozen=True)
@@ -137,8 +140,15 @@ class IkBatchResult:
         return len(self.converged)
 
     def __getitem__(self, i: int) -> IkResult:
-        return IkResult(bool(self.converged[i]), self.q[i], self.T[i], float(self.position_error[i]),
-                        float(self.rotation_error[i]), int(self.iterations[i]), int(self.restart[i]))
+        return IkResult(
+            bool(self.converged[i]),
+            self.q[i],
+            self.T[i],
+            float(self.position_error[i]),
+            float(self.rotation_error[i]),
+            int(self.iterations[i]),
+            int(self.restart[i]),
+        )
 
     @property
     def success_rate(self) -> float:
@@ -153,11 +163,24 @@ def _targets(T_target: Any) -> NDArray[np.float64]:
     return T
 
 
-def solve(robot: Robot, T_target: ArrayLike, q0: ArrayLike | None = None, *, rows: Part = "full",
-          frame: str | None = None, position_tolerance: float = 1e-6, rotation_tolerance: float = 1e-6,
-          max_iterations: int = 100, max_restarts: int = 100, stall_iterations: int = 10, seed: int = 0,
-          limits: ArrayLike | None = None, damping: float = 1e-8, task_weights: ArrayLike | None = None,
-          threads: int = 0) -> IkResult | IkBatchResult:
+def solve(
+    robot: Robot,
+    T_target: ArrayLike,
+    q0: ArrayLike | None = None,
+    *,
+    rows: Part = "full",
+    frame: str | None = None,
+    position_tolerance: float = 1e-6,
+    rotation_tolerance: float = 1e-6,
+    max_iterations: int = 100,
+    max_restarts: int = 100,
+    stall_iterations: int = 10,
+    seed: int = 0,
+    limits: ArrayLike | None = None,
+    damping: float = 1e-8,
+    task_weights: ArrayLike | None = None,
+    threads: int = 0,
+) -> IkResult | IkBatchResult:
     """Inverse kinematics of the pose ``T_target`` (4, 4), or of N poses (N, 4, 4) at once.
 
     Levenberg-Marquardt on the pose error ``e`` (spec/CONVENTIONS.md §12): each step solves
@@ -215,16 +238,41 @@ def solve(robot: Robot, T_target: ArrayLike, q0: ArrayLike | None = None, *, row
     frame = _frame(frame, mask)
     _count(threads, "threads", 0)
     q, T_reached, converged, iterations, restart, position, rotation = _core.ik_solve(
-        robot, T, start, frame, mask, _positive(position_tolerance, "position_tolerance", unit=" in metres"),
+        robot,
+        T,
+        start,
+        frame,
+        mask,
+        _positive(position_tolerance, "position_tolerance", unit=" in metres"),
         _positive(rotation_tolerance, "rotation_tolerance", unit=" in radians"),
-        _count(max_iterations, "max_iterations", 1), _count(max_restarts, "max_restarts", 0),
-        _count(stall_iterations, "stall_iterations", 1), _count(seed, "seed", 0) % 2**64, limits_array,
-        _finite(damping, "damping"), _task_weights(task_weights), threads)
+        _count(max_iterations, "max_iterations", 1),
+        _count(max_restarts, "max_restarts", 0),
+        _count(stall_iterations, "stall_iterations", 1),
+        _count(seed, "seed", 0) % 2**64,
+        limits_array,
+        _finite(damping, "damping"),
+        _task_weights(task_weights),
+        threads,
+    )
     if T.ndim == 2:
-        return IkResult(bool(converged[0]), q, T_reached, float(position[0]), float(rotation[0]), int(iterations[0]),
-                        int(restart[0]))
-    return IkBatchResult(converged, q, T_reached, position, rotation, np.array(iterations, dtype=np.int64),
-                         np.array(restart, dtype=np.int64))
+        return IkResult(
+            bool(converged[0]),
+            q,
+            T_reached,
+            float(position[0]),
+            float(rotation[0]),
+            int(iterations[0]),
+            int(restart[0]),
+        )
+    return IkBatchResult(
+        converged,
+        q,
+        T_reached,
+        position,
+        rotation,
+        np.array(iterations, dtype=np.int64),
+        np.array(restart, dtype=np.int64),
+    )
 
 
 @dataclass(frozen=True)
@@ -244,12 +292,26 @@ class RateResult:
     scale: float
 
 
-def joint_rates(robot: Robot, q: ArrayLike, twist: ArrayLike, frame: str = "hybrid", order: str = "wv", *,
-                rows: Part = "full", max_damping: float = 0.05, singular_threshold: float = 0.05,
-                joint_weights: ArrayLike | None = None, task_weights: ArrayLike | None = None,
-                secondary: Secondary = None, gain: float = 1.0, limits: ArrayLike | None = None,
-                measure: str = "yoshikawa", measure_part: Part = "translational", length: float | None = None,
-                velocity_limits: ArrayLike | None = None) -> RateResult:
+def joint_rates(
+    robot: Robot,
+    q: ArrayLike,
+    twist: ArrayLike,
+    frame: str = "hybrid",
+    order: str = "wv",
+    *,
+    rows: Part = "full",
+    max_damping: float = 0.05,
+    singular_threshold: float = 0.05,
+    joint_weights: ArrayLike | None = None,
+    task_weights: ArrayLike | None = None,
+    secondary: Secondary = None,
+    gain: float = 1.0,
+    limits: ArrayLike | None = None,
+    measure: str = "yoshikawa",
+    measure_part: Part = "translational",
+    length: float | None = None,
+    velocity_limits: ArrayLike | None = None,
+) -> RateResult:
     """The joint rates that make ``twist`` at ``q``: resolved-rate motion by damped least squares.
 
     With ``J~ = W_x^1/2 J W_q^-1/2 = sum_i s_i u_i v_i^T`` (the selected rows, weighted) and
@@ -308,16 +370,33 @@ def joint_rates(robot: Robot, q: ArrayLike, twist: ArrayLike, frame: str = "hybr
     elif isinstance(secondary, str) and secondary in ("centering", "manipulability"):
         name = secondary
     else:
-        raise DiffkinError("unknown_secondary", f"secondary: expected \"centering\", \"manipulability\", a function "
-                                                f"or None, got {secondary!r}")
+        raise DiffkinError(
+            "unknown_secondary",
+            f'secondary: expected "centering", "manipulability", a function or None, got {secondary!r}',
+        )
     if name == "manipulability" and measure not in MEASURES:
-        raise DiffkinError("unknown_measure", f"measure: expected one of {', '.join(MEASURES)}, got \"{measure}\"")
+        raise DiffkinError("unknown_measure", f'measure: expected one of {", ".join(MEASURES)}, got "{measure}"')
     qdot, sigma_min, damping, rank, scale = _core.ik_joint_rates(
-        robot, q_array, V, frame, order, _rows_mask(rows), _finite(max_damping, "max_damping"),
-        _finite(singular_threshold, "singular_threshold"), _optional_vector(joint_weights, n, "joint_weights"),
-        _task_weights(task_weights), name, _finite(gain, "gain"), _limits(limits, n), measure,
-        _rows_mask(measure_part), _length(length), "hybrid", gradient,
-        _optional_vector(velocity_limits, n, "velocity_limits"))
+        robot,
+        q_array,
+        V,
+        frame,
+        order,
+        _rows_mask(rows),
+        _finite(max_damping, "max_damping"),
+        _finite(singular_threshold, "singular_threshold"),
+        _optional_vector(joint_weights, n, "joint_weights"),
+        _task_weights(task_weights),
+        name,
+        _finite(gain, "gain"),
+        _limits(limits, n),
+        measure,
+        _rows_mask(measure_part),
+        _length(length),
+        "hybrid",
+        gradient,
+        _optional_vector(velocity_limits, n, "velocity_limits"),
+    )
     return RateResult(qdot, float(sigma_min), float(damping), int(rank), float(scale))
 
 

@@ -17,7 +17,8 @@ matplotlib comes with the extra ``diffkin[plot]``; ``dk.plots`` imports this mod
 
 from __future__ import annotations
 
-from typing import Literal, Sequence
+from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -51,7 +52,7 @@ def is_planar(robot: dk.Robot) -> bool:
     joint slides in the xy plane (screw joints, with motion along z, are not planar).
     """
     J_space = robot.jacobian(np.zeros(robot.dof), "space")
-    omega, v = J_space[dk.ANGULAR:dk.ANGULAR + 3], J_space[dk.LINEAR:dk.LINEAR + 3]
+    omega, v = J_space[dk.ANGULAR : dk.ANGULAR + 3], J_space[dk.LINEAR : dk.LINEAR + 3]
     return bool(np.allclose(omega[:2], 0.0, atol=1e-9) and np.allclose(v[2], 0.0, atol=1e-9))
 
 
@@ -87,8 +88,12 @@ def _arrow(ax: Axes, origin: NDArray[np.float64], direction: NDArray[np.float64]
     if _is_3d(ax):
         ax.quiver(*origin, *direction, color=color, linewidth=1.5, arrow_length_ratio=0.2)
     elif np.linalg.norm(direction[:2]) > 1e-12:
-        ax.annotate("", xy=origin[:2] + direction[:2], xytext=origin[:2],
-                    arrowprops={"arrowstyle": "->", "color": color, "linewidth": 1.5})
+        ax.annotate(
+            "",
+            xy=origin[:2] + direction[:2],
+            xytext=origin[:2],
+            arrowprops={"arrowstyle": "->", "color": color, "linewidth": 1.5},
+        )
 
 
 def _label(ax: Axes, point: NDArray[np.float64], text: str, color: str, below: bool = False) -> None:
@@ -96,8 +101,9 @@ def _label(ax: Axes, point: NDArray[np.float64], text: str, color: str, below: b
     if _is_3d(ax):
         ax.text(*point, text, color=color, fontsize=9)
     else:
-        ax.annotate(text, point[:2], xytext=(8, -14 if below else 6), textcoords="offset points", color=color,
-                    fontsize=9)
+        ax.annotate(
+            text, point[:2], xytext=(8, -14 if below else 6), textcoords="offset points", color=color, fontsize=9
+        )
 
 
 def _equal_scale(ax: Axes) -> None:
@@ -135,7 +141,7 @@ def joint_axes(robot: dk.Robot, q: ArrayLike) -> list[tuple[NDArray[np.float64],
     origins, z_axes = frames_w[:, :3, 3], frames_w[:, :3, 2]
     axes = []
     for i in range(robot.dof):
-        omega, v = J_space[dk.ANGULAR:dk.ANGULAR + 3, i], J_space[dk.LINEAR:dk.LINEAR + 3, i]
+        omega, v = J_space[dk.ANGULAR : dk.ANGULAR + 3, i], J_space[dk.LINEAR : dk.LINEAR + 3, i]
         if np.linalg.norm(omega) > 1e-12:
             on_axis = np.cross(omega, v)  # the axis point nearest the world origin, |omega| = 1
             feet = on_axis + np.outer((origins - on_axis) @ omega, omega)
@@ -172,16 +178,29 @@ def plot_arm(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, all_frame
     frames_w = robot.frames(q)
     T_w_e = robot.fk(q)
     size = arm_size(robot, q)
-    _line(ax, np.vstack([frames_w[:, :3, 3], T_w_e[:3, 3]]), color=LINK_COLOR, linewidth=3,
-          solid_capstyle="round", zorder=2)
+    _line(
+        ax,
+        np.vstack([frames_w[:, :3, 3], T_w_e[:3, 3]]),
+        color=LINK_COLOR,
+        linewidth=3,
+        solid_capstyle="round",
+        zorder=2,
+    )
     for i, (point, direction) in enumerate(joint_axes(robot, q)):
         prismatic = robot.variable_types[i] == "prismatic"
         if _is_3d(ax) or prismatic:
             ends = [point - 0.12 * size * direction, point + 0.12 * size * direction]
             _line(ax, ends, color=AXIS_COLOR, linewidth=1.5, linestyle="--", zorder=3)
         else:
-            ax.plot(*point[:2], marker="o", markersize=10, markerfacecolor="white", markeredgecolor=AXIS_COLOR,
-                    markeredgewidth=2, zorder=4)
+            ax.plot(
+                *point[:2],
+                marker="o",
+                markersize=10,
+                markerfacecolor="white",
+                markeredgecolor=AXIS_COLOR,
+                markeredgewidth=2,
+                zorder=4,
+            )
         _label(ax, point, str(i + 1), AXIS_COLOR)
     shown = frames_w if all_frames else frames_w[:1]
     for k, T_w_f in enumerate(shown):
@@ -192,8 +211,15 @@ def plot_arm(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, all_frame
     return ax
 
 
-def plot_ellipsoid(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, kind: EllipsoidKind = "velocity",
-                   part: Literal["translational", "rotational"] = "translational", scale: float = 1.0) -> Axes:
+def plot_ellipsoid(
+    robot: dk.Robot,
+    q: ArrayLike,
+    ax: Axes | None = None,
+    *,
+    kind: EllipsoidKind = "velocity",
+    part: Literal["translational", "rotational"] = "translational",
+    scale: float = 1.0,
+) -> Axes:
     """Draws the manipulability ellipsoid at the end-effector origin; an ellipse for planar arms.
 
     The ellipsoid is ``{J qdot : |qdot| <= 1}`` for ``kind="velocity"``, with J the
@@ -214,7 +240,7 @@ def plot_ellipsoid(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None, *, kin
     lengths = np.asarray(ellipsoid.lengths, dtype=float)
     bounded = np.flatnonzero(np.isfinite(lengths))  # a force ellipsoid is unbounded where J is singular
     semi_axes = np.zeros((3, 3))  # columns
-    semi_axes[:, :len(bounded)] = np.asarray(ellipsoid.axes)[:, bounded] * (scale * lengths[bounded])
+    semi_axes[:, : len(bounded)] = np.asarray(ellipsoid.axes)[:, bounded] * (scale * lengths[bounded])
     if _is_3d(ax):
         u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 40), np.linspace(0, np.pi, 20))
         sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
@@ -243,7 +269,7 @@ def plot_screws(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None) -> Axes:
     size = arm_size(robot, q)
     for i, (point, direction) in enumerate(joint_axes(robot, q)):
         color = SCREW_COLORS[i % len(SCREW_COLORS)]
-        omega, v = J_space[dk.ANGULAR:dk.ANGULAR + 3, i], J_space[dk.LINEAR:dk.LINEAR + 3, i]
+        omega, v = J_space[dk.ANGULAR : dk.ANGULAR + 3, i], J_space[dk.LINEAR : dk.LINEAR + 3, i]
         pitch = float(omega @ v)
         text = f"S{i + 1}" + (f" (h = {pitch:.3g} m/rad)" if abs(pitch) > 1e-12 else "")
         tip = point + 0.3 * size * direction
@@ -254,8 +280,15 @@ def plot_screws(robot: dk.Robot, q: ArrayLike, ax: Axes | None = None) -> Axes:
             _arrow(ax, point, 0.15 * size * direction, color)
         else:
             tip = point
-            ax.plot(*point[:2], marker="o", markersize=16, markerfacecolor="none", markeredgecolor=color,
-                    markeredgewidth=1.5, zorder=6)
+            ax.plot(
+                *point[:2],
+                marker="o",
+                markersize=16,
+                markerfacecolor="none",
+                markeredgecolor=color,
+                markeredgewidth=1.5,
+                zorder=6,
+            )
             ax.plot(*point[:2], marker="." if direction[2] > 0 else "x", markersize=8, color=color, zorder=6)
         _label(ax, tip, text, color, below=True)
     _equal_scale(ax)
@@ -270,16 +303,23 @@ def joint_grid(q: ArrayLike, joints: Sequence[int], values: Sequence[ArrayLike])
     ``q_j = values[1][b]``.
     """
     i, j = joints
-    grid_i, grid_j = np.meshgrid(np.asarray(values[0], dtype=float), np.asarray(values[1], dtype=float),
-                                 indexing="ij")
+    grid_i, grid_j = np.meshgrid(np.asarray(values[0], dtype=float), np.asarray(values[1], dtype=float), indexing="ij")
     Q = np.tile(np.asarray(q, dtype=float), (grid_i.size, 1))
     Q[:, i], Q[:, j] = grid_i.ravel(), grid_j.ravel()
     return Q
 
 
-def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *, joints: Sequence[int] = (0, 1),
-                            space: str = "auto", label: str = "manipulability", log: bool = False,
-                            ax: Axes | None = None) -> Axes:
+def plot_manipulability_map(
+    robot: dk.Robot,
+    Q: ArrayLike,
+    values: ArrayLike,
+    *,
+    joints: Sequence[int] = (0, 1),
+    space: str = "auto",
+    label: str = "manipulability",
+    log: bool = False,
+    ax: Axes | None = None,
+) -> Axes:
     """A heat map of ``values`` (N,) at the configurations Q (N, n) of :func:`joint_grid`.
 
     Args:
@@ -299,8 +339,15 @@ def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *,
     if workspace:
         positions = robot.fk(Q[finite])[:, :3, 3]
         cells = int(np.clip(np.sqrt(len(Q)) / 2, 10, 60))  # about four configurations per cell
-        image = ax.hexbin(positions[:, 0], positions[:, 1], C=values[finite], gridsize=cells,
-                          reduce_C_function=np.mean, cmap="viridis", norm="log" if log else None)
+        image = ax.hexbin(
+            positions[:, 0],
+            positions[:, 1],
+            C=values[finite],
+            gridsize=cells,
+            reduce_C_function=np.mean,
+            cmap="viridis",
+            norm="log" if log else None,
+        )
         ax.set_aspect("equal")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
@@ -308,9 +355,14 @@ def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *,
     else:
         i, j = joints
         shape = (len(np.unique(Q[:, i])), len(np.unique(Q[:, j])))
-        image = ax.pcolormesh(Q[:, i].reshape(shape), Q[:, j].reshape(shape),
-                              np.ma.masked_where(~finite, values).reshape(shape), shading="auto", cmap="viridis",
-                              norm="log" if log else None)
+        image = ax.pcolormesh(
+            Q[:, i].reshape(shape),
+            Q[:, j].reshape(shape),
+            np.ma.masked_where(~finite, values).reshape(shape),
+            shading="auto",
+            cmap="viridis",
+            norm="log" if log else None,
+        )
         units = ["m" if kind == "prismatic" else "rad" for kind in robot.variable_types]
         ax.set_xlabel(f"q_{i + 1} [{units[i]}]")
         ax.set_ylabel(f"q_{j + 1} [{units[j]}]")
@@ -319,8 +371,9 @@ def plot_manipulability_map(robot: dk.Robot, Q: ArrayLike, values: ArrayLike, *,
     return ax
 
 
-def plot_workspace_atlas(voxels: "dk.sweeps.VoxelMap", robot: dk.Robot | None = None, *,
-                         fig: "plt.Figure | None" = None) -> Axes:
+def plot_workspace_atlas(
+    voxels: dk.sweeps.VoxelMap, robot: dk.Robot | None = None, *, fig: plt.Figure | None = None
+) -> Axes:
     """The workspace atlas of a sweep's voxels (:attr:`diffkin.sweeps.SweepResult.voxels`):
     the reached voxels in 3-D, cut open at y = 0 so that the inside shows, and the best
     measure seen from the side (over y) and from above (over z), each pixel the best voxel
@@ -335,6 +388,7 @@ def plot_workspace_atlas(voxels: "dk.sweeps.VoxelMap", robot: dk.Robot | None = 
     norm = None
     if voxels.measure == "condition" and finite.size:
         from matplotlib.colors import LogNorm
+
         norm = LogNorm(vmin=max(float(finite.min()), 1.0), vmax=float(finite.max()))
     lo = float(finite.min()) if finite.size else 0.0
     hi = float(finite.max()) if finite.size else 1.0
@@ -343,8 +397,20 @@ def plot_workspace_atlas(voxels: "dk.sweeps.VoxelMap", robot: dk.Robot | None = 
     centres = voxels.centers()
     values = best[voxels.count > 0]
     shown = centres[:, 1] <= 0.0  # the half at y <= 0: a cut through the base's xz plane
-    ax3d.scatter(centres[shown, 0], centres[shown, 1], centres[shown, 2], c=values[shown], cmap=cmap, norm=norm,
-                 vmin=None if norm else lo, vmax=None if norm else hi, s=4, marker="s", linewidths=0, alpha=0.9)
+    ax3d.scatter(
+        centres[shown, 0],
+        centres[shown, 1],
+        centres[shown, 2],
+        c=values[shown],
+        cmap=cmap,
+        norm=norm,
+        vmin=None if norm else lo,
+        vmax=None if norm else hi,
+        s=4,
+        marker="s",
+        linewidths=0,
+        alpha=0.9,
+    )
     ax3d.set_xlabel("x [m]")
     ax3d.set_ylabel("y [m]")
     ax3d.set_zlabel("z [m]")
@@ -355,9 +421,16 @@ def plot_workspace_atlas(voxels: "dk.sweeps.VoxelMap", robot: dk.Robot | None = 
     for column, (axis, (u, v)) in enumerate(((1, (0, 2)), (2, (0, 1))), start=2):
         ax = fig.add_subplot(1, 3, column)
         projected = better.reduce(best, axis=axis)  # NaN (no voxel) is skipped by fmax and fmin
-        image = ax.imshow(projected.T, origin="lower", cmap=cmap, norm=norm, vmin=None if norm else lo,
-                          vmax=None if norm else hi, interpolation="nearest",
-                          extent=(*extent_of[u], *extent_of[v]))
+        image = ax.imshow(
+            projected.T,
+            origin="lower",
+            cmap=cmap,
+            norm=norm,
+            vmin=None if norm else lo,
+            vmax=None if norm else hi,
+            interpolation="nearest",
+            extent=(*extent_of[u], *extent_of[v]),
+        )
         names = "xyz"
         ax.set_xlabel(f"{names[u]} [m]")
         ax.set_ylabel(f"{names[v]} [m]")
@@ -367,6 +440,8 @@ def plot_workspace_atlas(voxels: "dk.sweeps.VoxelMap", robot: dk.Robot | None = 
     if image is not None:
         fig.colorbar(image, ax=fig.axes[1:], label=label, shrink=0.9)
     name = robot.name if robot is not None else "the robot"
-    fig.suptitle(f"Workspace of {name}: {np.count_nonzero(voxels.count)} voxels of {voxels.size * 100:.3g} cm, "
-                 f"{voxels.volume:.3g} m^3 reached")
+    fig.suptitle(
+        f"Workspace of {name}: {np.count_nonzero(voxels.count)} voxels of {voxels.size * 100:.3g} cm, "
+        f"{voxels.volume:.3g} m^3 reached"
+    )
     return ax3d

@@ -24,11 +24,11 @@ import os
 import pathlib
 import pickle
 import shutil
-import sys
 import time
 import warnings
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, Callable, Iterable, Iterator, Mapping, Sequence, Union
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -40,10 +40,23 @@ from ._extras import missing_extra
 from .analysis import MEASURES, SINGULAR_TOLERANCE, _joint_array, _length, _positive, _rows_mask, sampling_limits
 
 if TYPE_CHECKING:
-    from .analysis import Frame, Order, Part
+    from .analysis import Frame, Part
 
-__all__ = ["CHUNK", "Grid", "QUANTITIES", "SPLIT_EVERY", "Samples", "Sobol", "Stats", "SweepResult", "Uniform",
-           "UserArray", "VoxelMap", "open_sweep", "sweep"]
+__all__ = [
+    "CHUNK",
+    "Grid",
+    "QUANTITIES",
+    "SPLIT_EVERY",
+    "Samples",
+    "Sobol",
+    "Stats",
+    "SweepResult",
+    "Uniform",
+    "UserArray",
+    "VoxelMap",
+    "open_sweep",
+    "sweep",
+]
 
 CHUNK = 65536
 """Configurations a chunk by default: 2^16, so that Sobol chunks start on a power of two."""
@@ -52,8 +65,13 @@ SPLIT_EVERY = 8
 FORMAT = "diffkin-sweep/1"
 """The format tag of a sweep's store (its attribute ``diffkin.format``)."""
 
-MEASURE_BETTER = {"yoshikawa": "max", "condition": "min", "inverse_condition": "max", "min_singular_value": "max",
-                  "isotropy": "max"}
+MEASURE_BETTER = {
+    "yoshikawa": "max",
+    "condition": "min",
+    "inverse_condition": "max",
+    "min_singular_value": "max",
+    "isotropy": "max",
+}
 """Which end of each manipulability measure is better: the condition number is best at 1."""
 
 FRAMES = ("space", "body", "hybrid")
@@ -85,7 +103,7 @@ class Samples:
 
     count: int
 
-    def bind(self, robot: Robot) -> "Samples":
+    def bind(self, robot: Robot) -> Samples:
         """These samples for ``robot``: its limits and dof filled in, checked. Raises DiffkinError."""
         raise NotImplementedError
 
@@ -161,16 +179,18 @@ class Grid(Samples):
         >>> dk.sweeps.Grid({1: 100, 3: np.linspace(-1, 1, 21)}, q=q0)
     """
 
-    joints: Union[Sequence[Union[int, str]], Mapping[Union[int, str], Any]]
+    joints: Sequence[int | str] | Mapping[int | str, Any]
     steps: int = 60
     q: Any = None
     _indices: tuple[int, ...] = field(default=(), repr=False)
     _values: tuple[NDArray[np.float64], ...] = field(default=(), repr=False)
     _q: Any = field(default=None, repr=False)
 
-    def bind(self, robot: Robot) -> "Grid":
+    def bind(self, robot: Robot) -> Grid:
         names = robot.variable_names
-        items = list(self.joints.items()) if isinstance(self.joints, Mapping) else [(j, self.steps) for j in self.joints]
+        items = (
+            list(self.joints.items()) if isinstance(self.joints, Mapping) else [(j, self.steps) for j in self.joints]
+        )
         if not items:
             raise DiffkinError("out_of_range", "Grid.joints: expected at least one joint")
         box = sampling_limits(robot)
@@ -178,14 +198,17 @@ class Grid(Samples):
         for joint, spec in items:
             if isinstance(joint, str):
                 if joint not in names:
-                    raise DiffkinError("not_in_chain", f"Grid.joints: {robot.name} has no joint {joint!r}; its joints: "
-                                                       f"{', '.join(names)}")
+                    raise DiffkinError(
+                        "not_in_chain",
+                        f"Grid.joints: {robot.name} has no joint {joint!r}; its joints: {', '.join(names)}",
+                    )
                 j = names.index(joint)
             elif isinstance(joint, (int, np.integer)) and not isinstance(joint, bool) and 0 <= joint < robot.dof:
                 j = int(joint)
             else:
-                raise DiffkinError("out_of_range", f"Grid.joints: expected joint indices 0..{robot.dof - 1} or names, "
-                                                   f"got {joint!r}")
+                raise DiffkinError(
+                    "out_of_range", f"Grid.joints: expected joint indices 0..{robot.dof - 1} or names, got {joint!r}"
+                )
             if j in indices:
                 raise DiffkinError("duplicate_name", f"Grid.joints: joint {j} ({names[j]}) is given twice")
             if isinstance(spec, (int, np.integer)) and not isinstance(spec, bool):
@@ -222,8 +245,12 @@ class Grid(Samples):
         return Q
 
     def spec(self) -> dict[str, Any]:
-        return {"kind": "grid", "joints": list(self._indices), "values": [v.tolist() for v in self._values],
-                "q": self._q.tolist()}
+        return {
+            "kind": "grid",
+            "joints": list(self._indices),
+            "values": [v.tolist() for v in self._values],
+            "q": self._q.tolist(),
+        }
 
 
 def _philox_uniform(key: NDArray[np.uint64], first: int, words: int) -> NDArray[np.float64]:
@@ -252,9 +279,13 @@ class Uniform(Samples):
     limits: Any = None
     _box: Any = field(default=None, repr=False)
 
-    def bind(self, robot: Robot) -> "Uniform":
-        return replace(self, count=_count(self.count, "Uniform.count"), seed=_seed(self.seed),
-                       _box=_box(robot, self.limits, "Uniform"))
+    def bind(self, robot: Robot) -> Uniform:
+        return replace(
+            self,
+            count=_count(self.count, "Uniform.count"),
+            seed=_seed(self.seed),
+            _box=_box(robot, self.limits, "Uniform"),
+        )
 
     @property
     def dof(self) -> int:
@@ -291,10 +322,11 @@ class Sobol(Samples):
     limits: Any = None
     _box: Any = field(default=None, repr=False)
 
-    def bind(self, robot: Robot) -> "Sobol":
+    def bind(self, robot: Robot) -> Sobol:
         _scipy_qmc()
-        return replace(self, count=_count(self.count, "Sobol.count"), seed=_seed(self.seed),
-                       _box=_box(robot, self.limits, "Sobol"))
+        return replace(
+            self, count=_count(self.count, "Sobol.count"), seed=_seed(self.seed), _box=_box(robot, self.limits, "Sobol")
+        )
 
     @property
     def dof(self) -> int:
@@ -337,7 +369,7 @@ class UserArray(Samples):
 
     array: Any
 
-    def bind(self, robot: Robot) -> "UserArray":
+    def bind(self, robot: Robot) -> UserArray:
         shape = getattr(self.array, "shape", None)
         if shape is None:
             array = _joint_array(self.array, robot.dof, "samples")
@@ -349,8 +381,11 @@ class UserArray(Samples):
         if isinstance(self.array, np.ndarray):
             bad = np.flatnonzero(~np.isfinite(np.asarray(self.array, dtype=float)).all(axis=1))
             if bad.size:
-                raise DiffkinError("non_finite", f"samples[{int(bad[0])}]: expected finite joint values, "
-                                                 f"got {np.asarray(self.array[bad[0]]).tolist()}")
+                raise DiffkinError(
+                    "non_finite",
+                    f"samples[{int(bad[0])}]: expected finite joint values, "
+                    f"got {np.asarray(self.array[bad[0]]).tolist()}",
+                )
         return self
 
     @property
@@ -365,13 +400,16 @@ class UserArray(Samples):
         Q = np.ascontiguousarray(self.array[start:stop], dtype=np.float64)
         bad = np.flatnonzero(~np.isfinite(Q).all(axis=1))
         if bad.size:
-            raise DiffkinError("non_finite", f"samples[{start + int(bad[0])}]: expected finite joint values, "
-                                             f"got {Q[bad[0]].tolist()}")
+            raise DiffkinError(
+                "non_finite", f"samples[{start + int(bad[0])}]: expected finite joint values, got {Q[bad[0]].tolist()}"
+            )
         return Q
 
     def at(self, indices: ArrayLike) -> NDArray[np.float64]:
         indices = np.asarray(indices, dtype=np.int64).reshape(-1)
-        return np.stack([self.rows(int(i), int(i) + 1)[0] for i in indices]) if len(indices) else np.empty((0, self.dof))
+        return (
+            np.stack([self.rows(int(i), int(i) + 1)[0] for i in indices]) if len(indices) else np.empty((0, self.dof))
+        )
 
     def spec(self) -> dict[str, Any]:
         return {"kind": "array", "count": self.count}
@@ -392,12 +430,18 @@ def samples_of(value: Any, robot: Robot, seed: int = 0, steps: int = 60) -> Samp
         if kind in ("uniform", "sobol") and count:
             sampler = Uniform if kind == "uniform" else Sobol
             return sampler(_count(count, f"samples {value!r}"), seed=seed).bind(robot)
-        raise DiffkinError("unknown_samples", f"samples: expected \"grid\", \"grid:N\", \"uniform:N\", \"sobol:N\" "
-                                              f"(N such as 1e6) or an (N, {robot.dof}) array, got {value!r}")
+        raise DiffkinError(
+            "unknown_samples",
+            f'samples: expected "grid", "grid:N", "uniform:N", "sobol:N" '
+            f"(N such as 1e6) or an (N, {robot.dof}) array, got {value!r}",
+        )
     if isinstance(value, (np.ndarray, list, tuple)) or hasattr(value, "shape"):
         return UserArray(value).bind(robot)
-    raise DiffkinError("unknown_samples", f"samples: expected a diffkin.sweeps.Samples, a string such as \"sobol:1e6\" "
-                                          f"or an (N, {robot.dof}) array, got {type(value).__name__}")
+    raise DiffkinError(
+        "unknown_samples",
+        f'samples: expected a diffkin.sweeps.Samples, a string such as "sobol:1e6" '
+        f"or an (N, {robot.dof}) array, got {type(value).__name__}",
+    )
 
 
 def samples_of_spec(spec: Mapping[str, Any], robot: Robot) -> Samples | None:
@@ -415,7 +459,7 @@ def samples_of_spec(spec: Mapping[str, Any], robot: Robot) -> Samples | None:
 # Quantities
 
 
-def _quantity_names(quantities: Union[str, Iterable[str]], measure: str) -> tuple[str, ...]:
+def _quantity_names(quantities: str | Iterable[str], measure: str) -> tuple[str, ...]:
     """The quantities asked for, checked and in the store's names: ``manipulability`` becomes
     the sweep's measure, ``voxels`` and ``stats`` become ``voxels:MEASURE`` and ``stats:MEASURE``."""
     if isinstance(quantities, str):
@@ -428,14 +472,20 @@ def _quantity_names(quantities: Union[str, Iterable[str]], measure: str) -> tupl
         if base in REDUCTIONS:
             of = measure if of in ("", "manipulability") else of
             if of not in MEASURES:
-                raise DiffkinError("unknown_quantity", f"quantities: {quantity!r}: {base} of a measure, expected one of "
-                                                       f"{', '.join(MEASURES)} or manipulability, got {of!r}")
+                raise DiffkinError(
+                    "unknown_quantity",
+                    f"quantities: {quantity!r}: {base} of a measure, expected one of "
+                    f"{', '.join(MEASURES)} or manipulability, got {of!r}",
+                )
             name = f"{base}:{of}"
         elif quantity in PER_CONFIGURATION:
             name = measure if quantity == "manipulability" else quantity
         else:
-            raise DiffkinError("unknown_quantity", f"quantities: unknown quantity {quantity!r}; expected any of "
-                                                   f"{', '.join(QUANTITIES)} (voxels and stats also as voxels:MEASURE)")
+            raise DiffkinError(
+                "unknown_quantity",
+                f"quantities: unknown quantity {quantity!r}; expected any of "
+                f"{', '.join(QUANTITIES)} (voxels and stats also as voxels:MEASURE)",
+            )
         if name not in names:
             names.append(name)
     if not names:
@@ -505,8 +555,9 @@ class VoxelPartial:
     best_index: NDArray[np.int64]
 
 
-def _reduce_voxels(ids: NDArray[np.int64], count: NDArray[np.int64], value: NDArray[np.float64],
-                   index: NDArray[np.int64], better: str) -> VoxelPartial:
+def _reduce_voxels(
+    ids: NDArray[np.int64], count: NDArray[np.int64], value: NDArray[np.float64], index: NDArray[np.int64], better: str
+) -> VoxelPartial:
     """Groups entries by voxel: counts summed, the best value kept (max or min, exact in any
     order) and, among entries with it, the smallest sample index: the same whatever order
     the entries come in."""
@@ -517,8 +568,12 @@ def _reduce_voxels(ids: NDArray[np.int64], count: NDArray[np.int64], value: NDAr
     best = extreme.reduceat(value, starts) if len(ids) else value
     group = np.cumsum(np.concatenate([[False], ids[1:] != ids[:-1]])) if len(ids) else index
     candidate = np.where(value == best[group], index, np.iinfo(np.int64).max)
-    return VoxelPartial(ids[starts], np.add.reduceat(count, starts) if len(ids) else count, best,
-                        np.minimum.reduceat(candidate, starts) if len(ids) else index)
+    return VoxelPartial(
+        ids[starts],
+        np.add.reduceat(count, starts) if len(ids) else count,
+        best,
+        np.minimum.reduceat(candidate, starts) if len(ids) else index,
+    )
 
 
 def voxel_ids(positions: NDArray[np.float64], size: float) -> NDArray[np.int64]:
@@ -526,8 +581,11 @@ def voxel_ids(positions: NDArray[np.float64], size: float) -> NDArray[np.int64]:
     hold each position (N, 3)."""
     cells = np.floor(positions / size)
     if cells.size and np.abs(cells).max() >= _VOXEL_OFFSET:
-        raise DiffkinError("out_of_range", f"voxel_size: {size} m makes more than 2^{VOXEL_BITS} voxels an axis "
-                                           f"(a position {np.abs(positions).max():.3g} m from the origin)")
+        raise DiffkinError(
+            "out_of_range",
+            f"voxel_size: {size} m makes more than 2^{VOXEL_BITS} voxels an axis "
+            f"(a position {np.abs(positions).max():.3g} m from the origin)",
+        )
     c = cells.astype(np.int64) + _VOXEL_OFFSET
     return (c[:, 0] << (2 * VOXEL_BITS)) | (c[:, 1] << VOXEL_BITS) | c[:, 2]
 
@@ -559,8 +617,15 @@ def _stats_of(values: NDArray[np.float64], start: int) -> StatsPartial:
         return StatsPartial(0, int(values.size), 0.0, math.inf, -math.inf, -1, -1)
     where = np.flatnonzero(finite)
     i_min, i_max = int(np.argmin(kept)), int(np.argmax(kept))
-    return StatsPartial(int(kept.size), int(values.size - kept.size), float(np.sum(kept)), float(kept[i_min]),
-                        float(kept[i_max]), start + int(where[i_min]), start + int(where[i_max]))
+    return StatsPartial(
+        int(kept.size),
+        int(values.size - kept.size),
+        float(np.sum(kept)),
+        float(kept[i_min]),
+        float(kept[i_max]),
+        start + int(where[i_min]),
+        start + int(where[i_max]),
+    )
 
 
 def _combine_stats(parts: Sequence[StatsPartial]) -> StatsPartial:
@@ -587,10 +652,13 @@ def combine_partials(*parts: dict[str, Any]) -> dict[str, Any]:
         children = [p[name] for p in parts]
         if name.startswith("voxels:"):
             better = MEASURE_BETTER[name.partition(":")[2]]
-            out[name] = _reduce_voxels(np.concatenate([c.ids for c in children]),
-                                       np.concatenate([c.count for c in children]),
-                                       np.concatenate([c.best for c in children]),
-                                       np.concatenate([c.best_index for c in children]), better)
+            out[name] = _reduce_voxels(
+                np.concatenate([c.ids for c in children]),
+                np.concatenate([c.count for c in children]),
+                np.concatenate([c.best for c in children]),
+                np.concatenate([c.best_index for c in children]),
+                better,
+            )
         else:
             out[name] = _combine_stats(children)
     return out
@@ -707,8 +775,13 @@ def evaluate_chunk(plan: Plan, index: int) -> tuple[dict[str, NDArray[Any]], dic
         kind, _, measure = name.partition(":")
         if kind == "voxels":
             ids = voxel_ids(T[:, :3, 3], plan.voxel_size)
-            partial[name] = _reduce_voxels(ids, np.ones(len(ids), np.int64), values[measure],
-                                           np.arange(start, stop, dtype=np.int64), MEASURE_BETTER[measure])
+            partial[name] = _reduce_voxels(
+                ids,
+                np.ones(len(ids), np.int64),
+                values[measure],
+                np.arange(start, stop, dtype=np.int64),
+                MEASURE_BETTER[measure],
+            )
         else:
             partial[name] = _stats_of(values[measure], start)
     return out, partial
@@ -763,8 +836,9 @@ def voxel_map(partial: VoxelPartial, measure: str, size: float) -> VoxelMap:
     cells = voxel_cells(partial.ids)
     if not len(cells):
         empty = np.zeros((0, 0, 0))
-        return VoxelMap(measure, MEASURE_BETTER[measure], size, np.zeros(3), empty.astype(np.int64), empty,
-                        empty.astype(np.int64))
+        return VoxelMap(
+            measure, MEASURE_BETTER[measure], size, np.zeros(3), empty.astype(np.int64), empty, empty.astype(np.int64)
+        )
     lo = cells.min(axis=0)
     shape = tuple(int(x) for x in cells.max(axis=0) - lo + 1)
     at = tuple((cells - lo).T)
@@ -799,19 +873,37 @@ class Stats:
     def to_json(self) -> dict[str, Any]:
         def number(x: float) -> float | None:
             return x if math.isfinite(x) else None
-        return {"measure": self.measure, "count": self.count, "nonfinite": self.nonfinite, "min": number(self.min),
-                "max": number(self.max), "mean": number(self.mean), "index_min": self.index_min,
-                "index_max": self.index_max, "q_min": None if self.q_min is None else self.q_min.tolist(),
-                "q_max": None if self.q_max is None else self.q_max.tolist()}
+
+        return {
+            "measure": self.measure,
+            "count": self.count,
+            "nonfinite": self.nonfinite,
+            "min": number(self.min),
+            "max": number(self.max),
+            "mean": number(self.mean),
+            "index_min": self.index_min,
+            "index_max": self.index_max,
+            "q_min": None if self.q_min is None else self.q_min.tolist(),
+            "q_max": None if self.q_max is None else self.q_max.tolist(),
+        }
 
     @staticmethod
-    def from_json(d: Mapping[str, Any]) -> "Stats":
+    def from_json(d: Mapping[str, Any]) -> Stats:
         def number(x: float | None, default: float) -> float:
             return default if x is None else float(x)
-        return Stats(d["measure"], int(d["count"]), int(d["nonfinite"]), number(d["min"], math.inf),
-                     number(d["max"], -math.inf), number(d["mean"], math.nan), int(d["index_min"]),
-                     int(d["index_max"]), None if d["q_min"] is None else np.array(d["q_min"]),
-                     None if d["q_max"] is None else np.array(d["q_max"]))
+
+        return Stats(
+            d["measure"],
+            int(d["count"]),
+            int(d["nonfinite"]),
+            number(d["min"], math.inf),
+            number(d["max"], -math.inf),
+            number(d["mean"], math.nan),
+            int(d["index_min"]),
+            int(d["index_max"]),
+            None if d["q_min"] is None else np.array(d["q_min"]),
+            None if d["q_max"] is None else np.array(d["q_max"]),
+        )
 
 
 def stats_of(partial: StatsPartial, measure: str, samples: Samples | None) -> Stats:
@@ -819,8 +911,18 @@ def stats_of(partial: StatsPartial, measure: str, samples: Samples | None) -> St
     q_min = q_max = None
     if partial.count and samples is not None:
         q_min, q_max = samples.at([partial.index_min, partial.index_max])
-    return Stats(measure, partial.count, partial.nonfinite, partial.min, partial.max, mean, partial.index_min,
-                 partial.index_max, q_min, q_max)
+    return Stats(
+        measure,
+        partial.count,
+        partial.nonfinite,
+        partial.min,
+        partial.max,
+        mean,
+        partial.index_min,
+        partial.index_max,
+        q_min,
+        q_max,
+    )
 
 
 class SweepResult:
@@ -834,10 +936,26 @@ class SweepResult:
     workers (Dask workers, 0 in-process).
     """
 
-    def __init__(self, *, robot: Robot, samples: Samples | None, count: int, quantities: Sequence[str], measure: str,
-                 rows: Sequence[int], frame: str, chunk: int, path: str | None, format: str,
-                 arrays: Mapping[str, Any], reductions: Mapping[str, Any], complete: bool = True,
-                 seconds: float = math.nan, workers: int = 0, attrs: Mapping[str, Any] | None = None) -> None:
+    def __init__(
+        self,
+        *,
+        robot: Robot,
+        samples: Samples | None,
+        count: int,
+        quantities: Sequence[str],
+        measure: str,
+        rows: Sequence[int],
+        frame: str,
+        chunk: int,
+        path: str | None,
+        format: str,
+        arrays: Mapping[str, Any],
+        reductions: Mapping[str, Any],
+        complete: bool = True,
+        seconds: float = math.nan,
+        workers: int = 0,
+        attrs: Mapping[str, Any] | None = None,
+    ) -> None:
         self.robot, self.samples, self.count, self.quantities = robot, samples, count, tuple(quantities)
         self.measure, self.rows, self.frame, self.chunk = measure, tuple(rows), frame, chunk
         self.path, self.format, self.complete, self.seconds, self.workers = path, format, complete, seconds, workers
@@ -872,8 +990,10 @@ class SweepResult:
 
     def __repr__(self) -> str:
         where = self.path or "memory"
-        return (f"SweepResult({self.robot.name}: {self.count} configurations, {', '.join(self.quantities)}; "
-                f"{self.format} {where}{'' if self.complete else ', incomplete'})")
+        return (
+            f"SweepResult({self.robot.name}: {self.count} configurations, {', '.join(self.quantities)}; "
+            f"{self.format} {where}{'' if self.complete else ', incomplete'})"
+        )
 
 
 # ----------------------------------------------------------------------------------------
@@ -902,18 +1022,24 @@ def _check_picklable(plan: Plan) -> None:
     as Dask falls back to."""
     try:
         pickle.dumps(plan.robot)
-    except Exception as first:  # noqa: BLE001: any failure to pickle is the user's error to report
+    except Exception as first:  # any failure to pickle is the user's error to report
         try:
             import cloudpickle
+
             cloudpickle.dumps(plan.robot)
         except Exception:  # noqa: BLE001
-            raise DiffkinError("not_picklable", f"robot: {plan.robot.name} ({type(plan.robot).__name__}) does not "
-                                                f"pickle, so it cannot go to the Dask workers: {first}") from None
+            raise DiffkinError(
+                "not_picklable",
+                f"robot: {plan.robot.name} ({type(plan.robot).__name__}) does not "
+                f"pickle, so it cannot go to the Dask workers: {first}",
+            ) from None
     try:
         pickle.dumps(plan.samples)
     except Exception as error:  # noqa: BLE001
-        raise DiffkinError("not_picklable", f"samples: {type(plan.samples).__name__} does not pickle, so it cannot go "
-                                            f"to the Dask workers: {error}") from None
+        raise DiffkinError(
+            "not_picklable",
+            f"samples: {type(plan.samples).__name__} does not pickle, so it cannot go to the Dask workers: {error}",
+        ) from None
 
 
 def _human(n: float) -> str:
@@ -947,9 +1073,12 @@ def _check_room(plan: Plan, path: str | None) -> None:
     if path is None:
         free = _available_memory()
         if free is not None and need > free:
-            raise DiffkinError("no_space", f"sweep: {plan.samples.count} configurations x {per} bytes = {_human(need)} "
-                                           f"of results do not fit in the {_human(free)} of free memory; give store= "
-                                           f"to write them to disk, or sweep fewer configurations or quantities")
+            raise DiffkinError(
+                "no_space",
+                f"sweep: {plan.samples.count} configurations x {per} bytes = {_human(need)} "
+                f"of results do not fit in the {_human(free)} of free memory; give store= "
+                f"to write them to disk, or sweep fewer configurations or quantities",
+            )
         return
     if "://" in path:
         return  # an object store: no free space to ask
@@ -958,31 +1087,47 @@ def _check_room(plan: Plan, path: str | None) -> None:
         parent = parent.parent
     free = shutil.disk_usage(parent).free
     if need > free:
-        raise DiffkinError("no_space", f"store {path}: {plan.samples.count} configurations x {per} bytes = "
-                                       f"{_human(need)} of results (before compression) do not fit in the "
-                                       f"{_human(free)} free on {parent}; sweep fewer configurations or quantities, "
-                                       f"or write elsewhere")
+        raise DiffkinError(
+            "no_space",
+            f"store {path}: {plan.samples.count} configurations x {per} bytes = "
+            f"{_human(need)} of results (before compression) do not fit in the "
+            f"{_human(free)} free on {parent}; sweep fewer configurations or quantities, "
+            f"or write elsewhere",
+        )
 
 
 class _Progress:
     """A progress bar on standard error (rich), or a user's callback(done, total)."""
 
-    def __init__(self, progress: Union[bool, None, Callable[[int, int], None]], total: int, title: str) -> None:
+    def __init__(self, progress: bool | None | Callable[[int, int], None], total: int, title: str) -> None:
         self.callback = progress if callable(progress) else None
         self.total, self.done, self.bar, self.task = total, 0, None, None
         if self.callback is None and progress is not False:
             try:
                 from rich.console import Console
-                from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
-                                           TimeRemainingColumn)
+                from rich.progress import (
+                    BarColumn,
+                    MofNCompleteColumn,
+                    Progress,
+                    TextColumn,
+                    TimeElapsedColumn,
+                    TimeRemainingColumn,
+                )
             except ModuleNotFoundError as error:
                 if progress:
                     raise missing_extra(error, "sweep", "the sweep's progress bar") from error
                 return
             console = Console(stderr=True)
             if progress or console.is_terminal:
-                self.bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                                    TimeElapsedColumn(), TimeRemainingColumn(), console=console, transient=True)
+                self.bar = Progress(
+                    TextColumn("{task.description}"),
+                    BarColumn(),
+                    MofNCompleteColumn(),
+                    TimeElapsedColumn(),
+                    TimeRemainingColumn(),
+                    console=console,
+                    transient=True,
+                )
                 self.bar.start()
                 self.task = self.bar.add_task(title, total=total)
 
@@ -998,13 +1143,27 @@ class _Progress:
             self.bar.stop()
 
 
-def sweep(robot: Robot, samples: Any = "grid", quantities: Union[str, Sequence[str]] = ("position", "manipulability"),
-          *, store: Union[str, os.PathLike[str], None] = None, client: Any = None, measure: str = "yoshikawa",
-          part: "Part" = "translational", length: float | None = None, frame: "Frame" = "hybrid",
-          singular_tolerance: float = SINGULAR_TOLERANCE, voxel_size: float | None = None, seed: int = 0,
-          chunk: int = CHUNK, split_every: int = SPLIT_EVERY, overwrite: bool = False,
-          progress: Union[bool, None, Callable[[int, int], None]] = None, threads: int | None = None,
-          retries: int = 3) -> SweepResult:
+def sweep(
+    robot: Robot,
+    samples: Any = "grid",
+    quantities: str | Sequence[str] = ("position", "manipulability"),
+    *,
+    store: str | os.PathLike[str] | None = None,
+    client: Any = None,
+    measure: str = "yoshikawa",
+    part: Part = "translational",
+    length: float | None = None,
+    frame: Frame = "hybrid",
+    singular_tolerance: float = SINGULAR_TOLERANCE,
+    voxel_size: float | None = None,
+    seed: int = 0,
+    chunk: int = CHUNK,
+    split_every: int = SPLIT_EVERY,
+    overwrite: bool = False,
+    progress: bool | None | Callable[[int, int], None] = None,
+    threads: int | None = None,
+    retries: int = 3,
+) -> SweepResult:
     """Evaluates ``quantities`` at many configurations of ``robot``, chunk by chunk.
 
     Args:
@@ -1060,24 +1219,30 @@ def sweep(robot: Robot, samples: Any = "grid", quantities: Union[str, Sequence[s
     measure = _measure_name(measure)
     names = _quantity_names(quantities, measure)
     if frame not in FRAMES:
-        raise DiffkinError("unknown_frame", f"frame: expected \"space\", \"body\" or \"hybrid\", got {frame!r}")
+        raise DiffkinError("unknown_frame", f'frame: expected "space", "body" or "hybrid", got {frame!r}')
     mask, scale = _rows_mask(part), _length(length)
     tolerance = _positive(singular_tolerance, "singular_tolerance")
     chunk = _count(chunk, "chunk")
     split_every = _count(split_every, "split_every")
     if split_every < 2:
         raise DiffkinError("out_of_range", f"split_every: expected at least 2, got {split_every}")
-    size = default_voxel_size(robot) if voxel_size is None else _positive(voxel_size, "voxel_size", "length", " in metres")
+    size = (
+        default_voxel_size(robot) if voxel_size is None else _positive(voxel_size, "voxel_size", "length", " in metres")
+    )
     bound = samples_of(samples, robot, seed=_seed(seed))
     path = None if store is None else os.fspath(store)
     from . import _sweep_store
+
     writer = _sweep_store.writer_for(path, names, client is not None)
     plan = Plan(robot, bound, names, measure, mask, scale, frame, tolerance, chunk, size, writer)
     _check_room(plan, path)
     if client is not None:
         if path is None:
-            raise DiffkinError("no_store", "store: a sweep on Dask writes its results to a store that every worker "
-                                           "reaches (store=\"sweep.zarr\"); they are never gathered on the client")
+            raise DiffkinError(
+                "no_store",
+                "store: a sweep on Dask writes its results to a store that every worker "
+                'reaches (store="sweep.zarr"); they are never gathered on the client',
+            )
         _check_picklable(plan)
     if threads is not None:
         threads = _count(threads, "threads")
@@ -1089,6 +1254,7 @@ def sweep(robot: Robot, samples: Any = "grid", quantities: Union[str, Sequence[s
             summary, workers = _run_here(plan, split_every, bar), 0
         else:
             from . import _sweep_dask
+
             summary, workers = _sweep_dask.run(plan, client, split_every, bar, threads, retries)
     finally:
         bar.close()
@@ -1110,7 +1276,7 @@ def _run_here(plan: Plan, split_every: int, bar: _Progress) -> dict[str, Any]:
     return plan.store.write_reductions(plan, tree.root) if tree is not None else {}
 
 
-def open_sweep(path: Union[str, os.PathLike[str]], *, incomplete: bool = False) -> SweepResult:
+def open_sweep(path: str | os.PathLike[str], *, incomplete: bool = False) -> SweepResult:
     """The sweep stored at ``path`` (a ``.zarr`` or ``.parquet`` directory written by
     :func:`sweep`), its arrays read as they are sliced.
 
@@ -1119,6 +1285,7 @@ def open_sweep(path: Union[str, os.PathLike[str]], *, incomplete: bool = False) 
             did not finish, unless ``incomplete``).
     """
     from . import _sweep_store
+
     return _sweep_store.open_store(os.fspath(path), incomplete)
 
 

@@ -11,6 +11,7 @@ a crash-* file. The diffkin package is instrumented for coverage (the C++ extens
 not: cpp/fuzz fuzzes the same readers there under libFuzzer). ``make test-fuzz`` runs each
 loader for a bounded time over the seeds of cpp/fuzz/seeds.py.
 """
+
 import json
 import math
 import sys

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import pathlib
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SPEC = REPO / "spec"
@@ -48,7 +47,11 @@ def each_simd_level(request: pytest.FixtureRequest):
 
 def rot(axis: str, angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
-    R = {"x": [[1, 0, 0], [0, c, -s], [0, s, c]], "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]], "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}[axis]
+    R = {
+        "x": [[1, 0, 0], [0, c, -s], [0, s, c]],
+        "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]],
+        "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]],
+    }[axis]
     return np.array(R)
 
 

@@ -6,13 +6,12 @@ from __future__ import annotations
 import json
 import math
 
+import diffkin as dk
 import numpy as np
 import pytest
+from conftest import MODELS, SPEC
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import diffkin as dk
-from conftest import MODELS, SPEC
 
 ANALYSIS = SPEC / "vectors" / "analysis"
 FRAMES = ("space", "body", "hybrid")
@@ -20,8 +19,14 @@ MEASURES = ("yoshikawa", "condition", "inverse_condition", "min_singular_value",
 REPRESENTATIONS = ("rpy", "zyx", "exp", "quat")
 XY = [dk.LINEAR, dk.LINEAR + 1]
 L1, L2 = 1.0, 0.8
-UR5_ROWS = [(0.0, math.pi / 2, 0.089159, 0.0), (-0.425, 0.0, 0.0, 0.0), (-0.39225, 0.0, 0.0, 0.0),
-            (0.0, math.pi / 2, 0.10915, 0.0), (0.0, -math.pi / 2, 0.09465, 0.0), (0.0, 0.0, 0.0823, 0.0)]
+UR5_ROWS = [
+    (0.0, math.pi / 2, 0.089159, 0.0),
+    (-0.425, 0.0, 0.0, 0.0),
+    (-0.39225, 0.0, 0.0, 0.0),
+    (0.0, math.pi / 2, 0.10915, 0.0),
+    (0.0, -math.pi / 2, 0.09465, 0.0),
+    (0.0, 0.0, 0.0823, 0.0),
+]
 UR5_A2, UR5_A3, UR5_D5 = -0.425, -0.39225, 0.09465
 
 
@@ -68,9 +73,16 @@ def random_robot(seed: int) -> dk.Robot:
 
     kind = seed % 3
     if kind < 2:
-        joints = [{"type": "prismatic" if rng.random() < 0.25 else "revolute", "a": rng.uniform(-0.5, 0.5),
-                   "alpha": rng.uniform(-3, 3), "d": rng.uniform(-0.5, 0.5), "theta": rng.uniform(-3, 3)}
-                  for _ in range(n)]
+        joints = [
+            {
+                "type": "prismatic" if rng.random() < 0.25 else "revolute",
+                "a": rng.uniform(-0.5, 0.5),
+                "alpha": rng.uniform(-3, 3),
+                "d": rng.uniform(-0.5, 0.5),
+                "theta": rng.uniform(-3, 3),
+            }
+            for _ in range(n)
+        ]
         return dk.Robot.from_dh(joints, convention="standard" if kind == 0 else "modified", base=pose(), tool=pose())
     screws = []
     for _ in range(n):
@@ -90,8 +102,9 @@ def random_q(robot: dk.Robot, rng: np.random.Generator) -> np.ndarray:
     return rng.uniform(-math.pi, math.pi, robot.dof)
 
 
-def fd_jacobian_derivative(robot: dk.Robot, q: np.ndarray, frame: str, direction: np.ndarray,
-                           h: float = 1e-6) -> np.ndarray:
+def fd_jacobian_derivative(
+    robot: dk.Robot, q: np.ndarray, frame: str, direction: np.ndarray, h: float = 1e-6
+) -> np.ndarray:
     return (robot.jacobian(q + h * direction, frame) - robot.jacobian(q - h * direction, frame)) / (2 * h)
 
 
@@ -122,10 +135,16 @@ def test_jacobian_dot_vectors(model: dict, case: dict, tol: float) -> None:
     robot = dk.load_model(model, source=case["id"])
     for frame in FRAMES:
         expected = np.array(case[f"Jdot_{frame}"])
-        np.testing.assert_allclose(dk.jacobian_dot(robot, case["q"], case["qdot"], frame), expected, rtol=0, atol=tol,
-                                   err_msg=frame)
-        np.testing.assert_allclose(dk.jacobian_dot(robot, case["q"], case["qdot"], frame, order="vw"), swap(expected),
-                                   rtol=0, atol=tol, err_msg=frame + " vw")
+        np.testing.assert_allclose(
+            dk.jacobian_dot(robot, case["q"], case["qdot"], frame), expected, rtol=0, atol=tol, err_msg=frame
+        )
+        np.testing.assert_allclose(
+            dk.jacobian_dot(robot, case["q"], case["qdot"], frame, order="vw"),
+            swap(expected),
+            rtol=0,
+            atol=tol,
+            err_msg=frame + " vw",
+        )
     assert len(case["agreed_by"]["Jdot_hybrid"]) >= 2
 
 
@@ -158,11 +177,13 @@ def test_manipulability_vectors(model: dict, case: dict, tol: float) -> None:
             else:
                 assert value == pytest.approx(expected, abs=tol), (measure, part, length)
         singular_values = dk.ellipsoid(robot, q, part=part, length=length).singular_values
-        np.testing.assert_allclose(singular_values[:len(task["singular_values"])], task["singular_values"], rtol=0,
-                                   atol=tol)
+        np.testing.assert_allclose(
+            singular_values[: len(task["singular_values"])], task["singular_values"], rtol=0, atol=tol
+        )
         if "yoshikawa_gradient" in task:
-            np.testing.assert_allclose(dk.manipulability_gradient(robot, q, "yoshikawa", part),
-                                       task["yoshikawa_gradient"], rtol=0, atol=tol)
+            np.testing.assert_allclose(
+                dk.manipulability_gradient(robot, q, "yoshikawa", part), task["yoshikawa_gradient"], rtol=0, atol=tol
+            )
 
 
 @pytest.mark.parametrize("model, case, tol", list(vector_cases("analytic_jacobian")))
@@ -176,12 +197,14 @@ def test_analytic_jacobian_vectors(model: dict, case: dict, tol: float) -> None:
             assert error.value.code == errors[representation]
             continue
         expected = np.array(case[f"J_{representation}"])
-        np.testing.assert_allclose(dk.analytic_jacobian(robot, case["q"], representation), expected, rtol=0, atol=tol,
-                                   err_msg=representation)
+        np.testing.assert_allclose(
+            dk.analytic_jacobian(robot, case["q"], representation), expected, rtol=0, atol=tol, err_msg=representation
+        )
         m = 4 if representation == "quat" else 3
         reordered = np.vstack([expected[m:], expected[:m]])
-        np.testing.assert_allclose(dk.analytic_jacobian(robot, case["q"], representation, order="vw"), reordered,
-                                   rtol=0, atol=tol)
+        np.testing.assert_allclose(
+            dk.analytic_jacobian(robot, case["q"], representation, order="vw"), reordered, rtol=0, atol=tol
+        )
 
 
 # ----------------------------------------------------------------------------------------
@@ -200,8 +223,13 @@ def test_jacobian_dot_and_hessian_match_finite_differences(seed: int) -> None:
         np.testing.assert_allclose(Jdot, fd_jacobian_derivative(robot, q, frame, qdot), rtol=0, atol=1e-6)
         np.testing.assert_allclose(Jdot, np.einsum("krc,k->rc", H, qdot), rtol=0, atol=1e-12)
         for k in range(robot.dof):
-            np.testing.assert_allclose(H[k], fd_jacobian_derivative(robot, q, frame, np.eye(robot.dof)[k]), rtol=0,
-                                       atol=1e-6, err_msg=f"{frame} H[{k}]")
+            np.testing.assert_allclose(
+                H[k],
+                fd_jacobian_derivative(robot, q, frame, np.eye(robot.dof)[k]),
+                rtol=0,
+                atol=1e-6,
+                err_msg=f"{frame} H[{k}]",
+            )
 
 
 @settings(max_examples=40, deadline=None)
@@ -232,8 +260,16 @@ def test_manipulability_gradients_match_finite_differences(seed: int, measure: s
         return
     h = 1e-6
     value = dk.manipulability(robot, q, measure, part, length)
-    fd = np.array([(dk.manipulability(robot, q + h * e, measure, part, length)
-                    - dk.manipulability(robot, q - h * e, measure, part, length)) / (2 * h) for e in np.eye(robot.dof)])
+    fd = np.array(
+        [
+            (
+                dk.manipulability(robot, q + h * e, measure, part, length)
+                - dk.manipulability(robot, q - h * e, measure, part, length)
+            )
+            / (2 * h)
+            for e in np.eye(robot.dof)
+        ]
+    )
     np.testing.assert_allclose(gradient, fd, rtol=1e-5, atol=1e-6 * max(1.0, abs(value)))
 
 
@@ -241,8 +277,9 @@ def test_gradient_of_the_planar_arm_is_the_closed_form() -> None:
     arm = dk.load(MODELS / "planar2r.json")
     q = np.array([0.4, 1.1])
     assert dk.manipulability(arm, q, "yoshikawa", XY) == pytest.approx(L1 * L2 * abs(math.sin(q[1])), abs=1e-15)
-    np.testing.assert_allclose(dk.manipulability_gradient(arm, q, "yoshikawa", XY),
-                               [0.0, L1 * L2 * math.cos(q[1])], atol=1e-14)
+    np.testing.assert_allclose(
+        dk.manipulability_gradient(arm, q, "yoshikawa", XY), [0.0, L1 * L2 * math.cos(q[1])], atol=1e-14
+    )
     # The translational rows include v_z = 0: the measure is that of the two directions it reaches.
     assert dk.manipulability(arm, q) == pytest.approx(L1 * L2 * abs(math.sin(q[1])), abs=1e-15)
 
@@ -273,8 +310,12 @@ def test_measures_are_their_closed_forms(seed: int) -> None:
             assert dk.manipulability(robot, q, "condition", part) >= 1e9
             assert dk.manipulability(robot, q, "isotropy", part) <= 1e-5
             continue
-        expected = {"yoshikawa": np.prod(s), "inverse_condition": s[-1] / s[0], "min_singular_value": s[-1],
-                    "isotropy": np.prod(s ** 2) ** (1 / len(s)) / np.mean(s ** 2)}
+        expected = {
+            "yoshikawa": np.prod(s),
+            "inverse_condition": s[-1] / s[0],
+            "min_singular_value": s[-1],
+            "isotropy": np.prod(s**2) ** (1 / len(s)) / np.mean(s**2),
+        }
         for measure, value in expected.items():
             assert dk.manipulability(robot, q, measure, part) == pytest.approx(value, rel=1e-9, abs=1e-12)
             assert dk.manipulability(J, measure=measure, part=part) == pytest.approx(value, rel=1e-9, abs=1e-12)
@@ -283,7 +324,8 @@ def test_measures_are_their_closed_forms(seed: int) -> None:
         if len(rows) <= robot.dof:
             gram = J[list(rows)] @ J[list(rows)].T
             assert dk.manipulability(robot, q, "yoshikawa", part) == pytest.approx(
-                math.sqrt(max(np.linalg.det(gram), 0.0)), abs=1e-7)
+                math.sqrt(max(np.linalg.det(gram), 0.0)), abs=1e-7
+            )
 
 
 def test_body_and_hybrid_measures_agree_and_space_does_not() -> None:
@@ -297,15 +339,29 @@ def test_body_and_hybrid_measures_agree_and_space_does_not() -> None:
 def test_the_characteristic_length_removes_the_unit_of_length() -> None:
     """Full-Jacobian measures change with the unit of length; with L in the same unit they do not."""
     puma = dk.load(MODELS / "puma560.json")
-    in_mm = dk.Robot.from_dh([[1000 * a, alpha, 1000 * d, theta] for a, alpha, d, theta in (
-        (0.0, math.pi / 2, 0.67183, 0.0), (0.4318, 0.0, 0.0, 0.0), (0.0203, -math.pi / 2, 0.15005, 0.0),
-        (0.0, math.pi / 2, 0.4318, 0.0), (0.0, -math.pi / 2, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0))])
+    in_mm = dk.Robot.from_dh(
+        [
+            [1000 * a, alpha, 1000 * d, theta]
+            for a, alpha, d, theta in (
+                (0.0, math.pi / 2, 0.67183, 0.0),
+                (0.4318, 0.0, 0.0, 0.0),
+                (0.0203, -math.pi / 2, 0.15005, 0.0),
+                (0.0, math.pi / 2, 0.4318, 0.0),
+                (0.0, -math.pi / 2, 0.0, 0.0),
+                (0.0, 0.0, 0.0, 0.0),
+            )
+        ]
+    )
     q = np.array([0.2, -0.6, 0.9, 0.3, 0.7, -0.4])
     for measure in MEASURES:
-        unscaled_m, unscaled_mm = dk.manipulability(puma, q, measure, "full"), dk.manipulability(in_mm, q, measure, "full")
+        unscaled_m, unscaled_mm = (
+            dk.manipulability(puma, q, measure, "full"),
+            dk.manipulability(in_mm, q, measure, "full"),
+        )
         assert unscaled_m != pytest.approx(unscaled_mm, rel=1e-3), measure
         assert dk.manipulability(puma, q, measure, "full", length=0.5) == pytest.approx(
-            dk.manipulability(in_mm, q, measure, "full", length=500.0), rel=1e-9), measure
+            dk.manipulability(in_mm, q, measure, "full", length=500.0), rel=1e-9
+        ), measure
 
 
 @settings(max_examples=30, deadline=None)
@@ -341,12 +397,17 @@ def test_batches_equal_single_calls() -> None:
     puma = dk.load(MODELS / "puma560.json")
     rng = np.random.default_rng(4)
     Q, Qdot = rng.uniform(-3, 3, (5, 6)), rng.uniform(-1, 1, (5, 6))
-    np.testing.assert_allclose(dk.manipulability(puma, Q, "isotropy"), [dk.manipulability(puma, q, "isotropy") for q in Q])
+    np.testing.assert_allclose(
+        dk.manipulability(puma, Q, "isotropy"), [dk.manipulability(puma, q, "isotropy") for q in Q]
+    )
     np.testing.assert_allclose(dk.manipulability(puma.jacobian(Q, "hybrid")), [dk.manipulability(puma, q) for q in Q])
-    np.testing.assert_allclose(dk.jacobian_dot(puma, Q, Qdot, "body"),
-                               [dk.jacobian_dot(puma, q, v, "body") for q, v in zip(Q, Qdot)])
+    np.testing.assert_allclose(
+        dk.jacobian_dot(puma, Q, Qdot, "body"), [dk.jacobian_dot(puma, q, v, "body") for q, v in zip(Q, Qdot)]
+    )
     np.testing.assert_allclose(dk.hessian(puma, Q, "hybrid"), [dk.hessian(puma, q, "hybrid") for q in Q])
-    np.testing.assert_allclose(dk.analytic_jacobian(puma, Q, "quat"), [dk.analytic_jacobian(puma, q, "quat") for q in Q])
+    np.testing.assert_allclose(
+        dk.analytic_jacobian(puma, Q, "quat"), [dk.analytic_jacobian(puma, q, "quat") for q in Q]
+    )
     np.testing.assert_allclose(dk.manipulability_gradient(puma, Q), [dk.manipulability_gradient(puma, q) for q in Q])
 
 
@@ -392,15 +453,23 @@ def ur5_shoulder_q() -> np.ndarray:
 
 def ur5_det(q: np.ndarray) -> float:
     """det J = -a2 a3 s3 s5 (a2 c2 + a3 c23 + d5 s234)."""
-    return -UR5_A2 * UR5_A3 * math.sin(q[2]) * math.sin(q[4]) * (
-        UR5_A2 * math.cos(q[1]) + UR5_A3 * math.cos(q[1] + q[2]) + UR5_D5 * math.sin(q[1] + q[2] + q[3]))
+    return (
+        -UR5_A2
+        * UR5_A3
+        * math.sin(q[2])
+        * math.sin(q[4])
+        * (UR5_A2 * math.cos(q[1]) + UR5_A3 * math.cos(q[1] + q[2]) + UR5_D5 * math.sin(q[1] + q[2] + q[3]))
+    )
 
 
-@pytest.mark.parametrize("name, q, joints", [
-    ("wrist", np.array([0.3, -1.1, 1.4, -0.6, 0.0, 0.8]), [1, 2, 3, 5]),
-    ("elbow", np.array([0.3, -1.1, 0.0, -0.6, 0.9, 0.8]), [1, 2, 3]),
-    ("shoulder", ur5_shoulder_q(), None),
-])
+@pytest.mark.parametrize(
+    "name, q, joints",
+    [
+        ("wrist", np.array([0.3, -1.1, 1.4, -0.6, 0.0, 0.8]), [1, 2, 3, 5]),
+        ("elbow", np.array([0.3, -1.1, 0.0, -0.6, 0.9, 0.8]), [1, 2, 3]),
+        ("shoulder", ur5_shoulder_q(), None),
+    ],
+)
 def test_ur5_singularities(name: str, q: np.ndarray, joints: list[int] | None) -> None:
     arm = ur5()
     assert ur5_det(q) == pytest.approx(0.0, abs=1e-15)
@@ -440,9 +509,13 @@ def test_orientation_coordinates_are_independent_closed_forms(yaw: float, pitch:
     phi = dk.analysis.orientation(R, "exp")
     np.testing.assert_allclose(dk.so3.exp(phi), R, atol=1e-12)
     w, x, y, z = dk.analysis.orientation(R, "quat")
-    quaternion_R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                             [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    quaternion_R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     np.testing.assert_allclose(quaternion_R, R, atol=1e-12)
     assert w >= 0
     assert dk.analysis.representation_margin(R, "zyx") == pytest.approx(math.cos(pitch), abs=1e-12)
@@ -520,8 +593,9 @@ def test_check_passes_on_random_robots(seed: int) -> None:
     robot = random_robot(seed)
     report = dk.check(robot, random_q(robot, np.random.default_rng(seed)), seed=seed)
     assert report.passed, str(report)
-    assert {(e.quantity, e.frame) for e in report.entries} == {(q, f) for q in ("jacobian", "jacobian_dot", "hessian")
-                                                               for f in FRAMES}
+    assert {(e.quantity, e.frame) for e in report.entries} == {
+        (q, f) for q in ("jacobian", "jacobian_dot", "hessian") for f in FRAMES
+    }
 
 
 def test_check_catches_a_space_jacobian_given_as_hybrid() -> None:
@@ -566,8 +640,9 @@ def test_check_catches_a_jacobian_dot_without_its_pdot_term() -> None:
         return shift @ dk.jacobian_dot(puma, x, v, "space")
 
     assert not dk.check(puma, q, qdot=qdot, jacobian_dot=incomplete, frame="hybrid").passed
-    assert dk.check(puma, q, qdot=qdot, jacobian_dot=lambda x, v: dk.jacobian_dot(puma, x, v, "hybrid"),
-                    frame="hybrid").passed
+    assert dk.check(
+        puma, q, qdot=qdot, jacobian_dot=lambda x, v: dk.jacobian_dot(puma, x, v, "hybrid"), frame="hybrid"
+    ).passed
     transposed = dk.check(puma, q, hessian=lambda x: dk.hessian(puma, x, "space").transpose(2, 1, 0), frame="space")
     assert not transposed.passed
     assert dk.check(puma, q, hessian=lambda x: dk.hessian(puma, x, "body"), frame="body").passed
@@ -627,7 +702,11 @@ def test_a_different_base_is_equivalent_with_base_offset() -> None:
 
 def test_base_and_tool_offsets_together() -> None:
     rng = np.random.default_rng(8)
-    for robot in (dk.load(MODELS / "puma560.json"), dk.load(MODELS / "planar2r.json"), dk.load(MODELS / "stanford.json")):
+    for robot in (
+        dk.load(MODELS / "puma560.json"),
+        dk.load(MODELS / "planar2r.json"),
+        dk.load(MODELS / "stanford.json"),
+    ):
         base, tool = np.eye(4), np.eye(4)
         base[:3, :3], tool[:3, :3] = dk.so3.exp(rng.normal(size=3)), dk.so3.exp(rng.normal(size=3))
         base[:3, 3], tool[:3, 3] = rng.normal(size=3), rng.normal(size=3) * 0.1
@@ -669,8 +748,11 @@ def test_bad_arguments_raise_stable_codes() -> None:
         (lambda: dk.check(puma, np.zeros(7)), "q_shape", "q"),
         (lambda: dk.equivalent(puma, puma, samples=0), "out_of_range", "samples"),
         (lambda: dk.equivalent(puma, "puma560"), "wrong_type", "b"),
-        (lambda: dk.manipulability_gradient(puma, [0.4, -0.9, 0.6, 1.1, 0.0, -0.5], part="full"),
-         "not_differentiable", "singular"),
+        (
+            lambda: dk.manipulability_gradient(puma, [0.4, -0.9, 0.6, 1.1, 0.0, -0.5], part="full"),
+            "not_differentiable",
+            "singular",
+        ),
     ]
     for call, code, where in cases:
         with pytest.raises(dk.DiffkinError, match=where) as error:

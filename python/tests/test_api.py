@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS
 
 
@@ -73,13 +72,16 @@ def test_out_receives_the_result_and_is_returned(puma: dk.Robot) -> None:
     np.testing.assert_array_equal(one_T, puma.fk(Q[5]))
 
 
-@pytest.mark.parametrize("out, code, message", [
-    (np.zeros((5, 6, 5)), "wrong_shape", r"out: expected shape \(5, 6, 6\), got \(5, 6, 5\)"),
-    (np.zeros((6, 6)), "wrong_shape", r"expected shape \(5, 6, 6\), got \(6, 6\)"),
-    (np.zeros((5, 6, 6), dtype=np.float32), "wrong_type", "float32"),
-    (np.zeros((6, 6, 5)).transpose(0, 2, 1), "wrong_type", "non-contiguous"),
-    ([[0.0] * 6] * 6, "wrong_type", "got list"),
-])
+@pytest.mark.parametrize(
+    "out, code, message",
+    [
+        (np.zeros((5, 6, 5)), "wrong_shape", r"out: expected shape \(5, 6, 6\), got \(5, 6, 5\)"),
+        (np.zeros((6, 6)), "wrong_shape", r"expected shape \(5, 6, 6\), got \(6, 6\)"),
+        (np.zeros((5, 6, 6), dtype=np.float32), "wrong_type", "float32"),
+        (np.zeros((6, 6, 5)).transpose(0, 2, 1), "wrong_type", "non-contiguous"),
+        ([[0.0] * 6] * 6, "wrong_type", "got list"),
+    ],
+)
 def test_bad_out(puma: dk.Robot, out, code: str, message: str) -> None:
     with pytest.raises(dk.DiffkinError, match=message) as error:
         puma.jacobian(np.zeros((5, 6)), out=out)
@@ -119,8 +121,8 @@ def _batch_in_child(Q: np.ndarray) -> np.ndarray:
 def test_order_vw_swaps_the_halves(puma: dk.Robot) -> None:
     q = np.linspace(-1, 1, 6)
     J_wv, J_vw = puma.jacobian(q, "hybrid", "wv"), puma.jacobian(q, "hybrid", "vw")
-    np.testing.assert_array_equal(J_vw[:3], J_wv[dk.LINEAR:dk.LINEAR + 3])
-    np.testing.assert_array_equal(J_vw[3:], J_wv[dk.ANGULAR:dk.ANGULAR + 3])
+    np.testing.assert_array_equal(J_vw[:3], J_wv[dk.LINEAR : dk.LINEAR + 3])
+    np.testing.assert_array_equal(J_vw[3:], J_wv[dk.ANGULAR : dk.ANGULAR + 3])
 
 
 def test_frames_are_the_dh_frames(puma: dk.Robot) -> None:
@@ -132,8 +134,14 @@ def test_frames_are_the_dh_frames(puma: dk.Robot) -> None:
     for i, row in enumerate(model["dh"]["joints"]):
         theta, alpha = np.radians(row["theta"]) + q[i], np.radians(row["alpha"])
         ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-        A = np.array([[ct, -st * ca, st * sa, row["a"] * ct], [st, ct * ca, -ct * sa, row["a"] * st],
-                      [0, sa, ca, row["d"]], [0, 0, 0, 1]])
+        A = np.array(
+            [
+                [ct, -st * ca, st * sa, row["a"] * ct],
+                [st, ct * ca, -ct * sa, row["a"] * st],
+                [0, sa, ca, row["d"]],
+                [0, 0, 0, 1],
+            ]
+        )
         T = T @ A
         np.testing.assert_allclose(frames[i + 1], T, atol=1e-14)
     np.testing.assert_allclose(puma.fk(q), T, atol=1e-14)

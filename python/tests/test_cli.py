@@ -14,10 +14,9 @@ import subprocess
 import sys
 from typing import Any
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS
 
 DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
@@ -41,6 +40,7 @@ def succeeds(*args: str) -> str:
 def strict_json(text: str) -> Any:
     """``text`` parsed as strict JSON (RFC 8259), as JSON.parse and jq read it: NaN,
     Infinity and -Infinity, which Python's json module reads by default, are refused."""
+
     def refuse(token: str) -> None:
         raise AssertionError(f"not JSON: the token {token} in {text[:200]!r}")
 
@@ -62,9 +62,13 @@ def p_closed_form(q1: float, q2: float) -> np.ndarray:
 
 def planar_closed_form(q1: float, q2: float) -> np.ndarray:
     """Section 7: J_planar, rows (omega_z, v_x, v_y)."""
-    return np.array([[1.0, 1.0],
-                     [-L1 * np.sin(q1) - L2 * np.sin(q1 + q2), -L2 * np.sin(q1 + q2)],
-                     [L1 * np.cos(q1) + L2 * np.cos(q1 + q2), L2 * np.cos(q1 + q2)]])
+    return np.array(
+        [
+            [1.0, 1.0],
+            [-L1 * np.sin(q1) - L2 * np.sin(q1 + q2), -L2 * np.sin(q1 + q2)],
+            [L1 * np.cos(q1) + L2 * np.cos(q1 + q2), L2 * np.cos(q1 + q2)],
+        ]
+    )
 
 
 def test_the_command_is_installed_with_the_package() -> None:
@@ -89,13 +93,15 @@ def test_fk_of_a_builtin_robot_is_the_closed_form() -> None:
 
 
 def test_q_in_degrees_is_converted_to_radians() -> None:
-    record = strict_json(succeeds("jacobian", "planar2r", "--q", "30 -20", "--deg", "--frame", "hybrid",
-                                 "--format", "json"))
+    record = strict_json(
+        succeeds("jacobian", "planar2r", "--q", "30 -20", "--deg", "--frame", "hybrid", "--format", "json")
+    )
     q = np.deg2rad([30.0, -20.0])
     np.testing.assert_allclose(record["q"], q, atol=1e-15)
     J_hybrid = np.array(record["J_hybrid"])
-    np.testing.assert_allclose(J_hybrid[[dk.ANGULAR + 2, dk.LINEAR + 0, dk.LINEAR + 1]], planar_closed_form(*q),
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        J_hybrid[[dk.ANGULAR + 2, dk.LINEAR + 0, dk.LINEAR + 1]], planar_closed_form(*q), atol=1e-15
+    )
 
 
 def test_degrees_leave_prismatic_joints_in_metres() -> None:
@@ -110,7 +116,9 @@ def test_degrees_follow_the_variables_not_the_chain_joints(tmp_path: pathlib.Pat
     # Chain joints turn, coupled (a follower), slide, wrist; q = (turn, slide, wrist): the
     # second entry of q is the prismatic slide although chain joint 2 is revolute.
     groups = json.loads((MODELS.parent / "spec" / "vectors" / "joints.json").read_text())["groups"]
-    model = next(g["model"] for g in groups if g["model"].get("name") == "DH modified with a follower before a prismatic joint")
+    model = next(
+        g["model"] for g in groups if g["model"].get("name") == "DH modified with a follower before a prismatic joint"
+    )
     path = tmp_path / "follower.json"
     path.write_text(json.dumps(model))
     in_degrees = strict_json(succeeds("fk", str(path), "--q", "30,0.5,20", "--deg", "--format", "json"))
@@ -124,8 +132,9 @@ def test_degrees_follow_the_variables_not_the_chain_joints(tmp_path: pathlib.Pat
 @pytest.mark.parametrize("frame", ["space", "body", "hybrid"])
 @pytest.mark.parametrize("order", ["wv", "vw"])
 def test_jacobian_json_is_the_library_call(frame: str, order: str) -> None:
-    record = strict_json(succeeds("jacobian", "puma560", "--q", PUMA_Q, "--frame", frame, "--order", order,
-                                 "--format", "json"))
+    record = strict_json(
+        succeeds("jacobian", "puma560", "--q", PUMA_Q, "--frame", frame, "--order", order, "--format", "json")
+    )
     puma = dk.load(MODELS / "puma560.json")
     q = np.array([float(x) for x in PUMA_Q.split(",")])
     assert (record["frame"], record["order"]) == (frame, order)
@@ -143,8 +152,11 @@ def test_jacobian_table_is_aligned_and_labelled() -> None:
 
 
 def test_jacobian_csv_has_a_header_and_full_precision() -> None:
-    rows = list(csv.reader(io.StringIO(succeeds("jacobian", "planar2r", "--q", "0.5,-0.3", "--frame", "hybrid",
-                                                "--format", "csv"))))
+    rows = list(
+        csv.reader(
+            io.StringIO(succeeds("jacobian", "planar2r", "--q", "0.5,-0.3", "--frame", "hybrid", "--format", "csv"))
+        )
+    )
     assert rows[0] == ["row", "q_1", "q_2"]
     by_label = {row[0]: [float(x) for x in row[1:]] for row in rows[1:]}
     np.testing.assert_allclose(by_label["v_y"], planar_closed_form(*Q)[2], atol=1e-15)
@@ -192,8 +204,9 @@ def test_urdf_with_base_and_tip(tmp_path: pathlib.Path) -> None:
   <joint name="e" type="fixed"><parent link="link2"/><child link="tool"/><origin xyz="0.8 0 0"/></joint>
 </robot>
 """)
-    record = strict_json(succeeds("fk", str(urdf), "--base", "base", "--tip", "tool", "--q", "0.5,-0.3",
-                                 "--format", "json"))
+    record = strict_json(
+        succeeds("fk", str(urdf), "--base", "base", "--tip", "tool", "--q", "0.5,-0.3", "--format", "json")
+    )
     np.testing.assert_allclose(np.array(record["T"])[:3, 3], p_closed_form(*Q), atol=1e-12)
 
 
@@ -207,8 +220,9 @@ def test_errors_are_one_line_and_exit_1(tmp_path: pathlib.Path) -> None:
     broken.write_text('{"name": "x", "dh": ')
     assert fails(1, "jacobian", str(broken)).startswith("diffkin: error [json_syntax]: ")
     unknown = tmp_path / "unknown.json"
-    unknown.write_text('{"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": 1, "alpah": 0, '
-                       '"d": 0, "theta": 0}]}}')
+    unknown.write_text(
+        '{"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": 1, "alpah": 0, "d": 0, "theta": 0}]}}'
+    )
     assert fails(1, "fk", str(unknown)).startswith("diffkin: error [unknown_field]: ")
     unwritable = fails(1, "plot", "planar2r", "-o", str(tmp_path / "no" / "such" / "arm.png"))
     assert unwritable.startswith("diffkin: error [io_error]: ") and unwritable.count("\n") == 1
@@ -257,8 +271,13 @@ def test_sweep_writes_the_csv_and_the_heat_map(tmp_path: pathlib.Path) -> None:
 
 
 def test_sweep_to_standard_output_over_chosen_joints_in_degrees() -> None:
-    rows = list(csv.reader(io.StringIO(succeeds("sweep", "puma560", "--joints", "2,3", "--steps", "3",
-                                                "--range", "-90", "90", "--deg"))))
+    rows = list(
+        csv.reader(
+            io.StringIO(
+                succeeds("sweep", "puma560", "--joints", "2,3", "--steps", "3", "--range", "-90", "90", "--deg")
+            )
+        )
+    )
     values = np.array(rows[1:], dtype=float)
     assert len(values) == 9
     np.testing.assert_allclose(sorted(set(values[:, 1])), np.deg2rad([-90, 0, 90]), atol=1e-15)
@@ -271,7 +290,9 @@ def test_check_passes_for_builtin_robots() -> None:
         assert "PASSED" in succeeds("check", robot)
     record = strict_json(succeeds("check", "puma560", "--q", PUMA_Q, "--format", "json"))
     assert record["passed"] and record["q"] == [float(x) for x in PUMA_Q.split(",")]
-    assert {(e["quantity"], e["frame"]) for e in record["entries"]} >= {("jacobian", f) for f in ("space", "body", "hybrid")}
+    assert {(e["quantity"], e["frame"]) for e in record["entries"]} >= {
+        ("jacobian", f) for f in ("space", "body", "hybrid")
+    }
 
 
 def test_a_failed_check_exits_3() -> None:
@@ -291,11 +312,13 @@ def test_equivalent_dh_and_its_poe_conversion(tmp_path: pathlib.Path) -> None:
 def test_json_is_strict_where_a_number_is_not_finite() -> None:
     """At q = 0 the planar arm is stretched out along x: its translational Jacobian is
     [[0, 0], [l1 + l2, l2]], of rank 1, so the condition number is infinite and JSON gets null."""
-    singular = strict_json(succeeds("manipulability", "planar2r", "--q", "0,0", "--measure", "condition",
-                                    "--format", "json"))
+    singular = strict_json(
+        succeeds("manipulability", "planar2r", "--q", "0,0", "--measure", "condition", "--format", "json")
+    )
     assert singular["value"] is None and singular["measure"] == "condition"
-    regular = strict_json(succeeds("manipulability", "planar2r", "--q", "0.5,-0.3", "--measure", "condition",
-                                   "--format", "json"))
+    regular = strict_json(
+        succeeds("manipulability", "planar2r", "--q", "0.5,-0.3", "--measure", "condition", "--format", "json")
+    )
     J_v = planar_closed_form(0.5, -0.3)[1:]
     assert regular["value"] == pytest.approx(np.linalg.cond(J_v), rel=1e-12)
     different = strict_json(diffkin("equivalent", "puma560", "planar2r", "--format", "json").stdout)

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import json
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS, SPEC
 
-CORPUS = [case for path in sorted((SPEC / "vectors" / "invalid").glob("*.json"))
-          for case in json.loads(path.read_text())["cases"]]
+CORPUS = [
+    case
+    for path in sorted((SPEC / "vectors" / "invalid").glob("*.json"))
+    for case in json.loads(path.read_text())["cases"]
+]
 
 
 def generated_model(spec: dict) -> dict:
@@ -60,8 +62,11 @@ def test_invalid_case(case: dict) -> None:
 
 def test_messages_name_the_file_and_field(tmp_path) -> None:
     path = tmp_path / "arm.json"
-    path.write_text(json.dumps({"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 0.5, 0, 0, 0]],
-                                        "M": np.eye(4).tolist()}}))
+    path.write_text(
+        json.dumps(
+            {"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 0.5, 0, 0, 0]], "M": np.eye(4).tolist()}}
+        )
+    )
     with pytest.raises(dk.DiffkinError, match=r"arm\.json: poe\.screws\[1\]: .*0\.5") as error:
         dk.load(path)
     assert error.value.code == "bad_screw_axis"
@@ -81,10 +86,17 @@ def test_missing_file() -> None:
     assert error.value.code == "io_error"
 
 
-@pytest.mark.parametrize("q, code", [
-    ([0.1] * 5, "q_shape"), (np.zeros((2, 3, 6)), "q_shape"), ([0.1, 0.2, np.nan, 0, 0, 0], "non_finite"),
-    ([0.1, 0.2, np.inf, 0, 0, 0], "non_finite"), (["a"] * 6, "wrong_type"), (np.zeros((4, 5)), "q_shape"),
-])
+@pytest.mark.parametrize(
+    "q, code",
+    [
+        ([0.1] * 5, "q_shape"),
+        (np.zeros((2, 3, 6)), "q_shape"),
+        ([0.1, 0.2, np.nan, 0, 0, 0], "non_finite"),
+        ([0.1, 0.2, np.inf, 0, 0, 0], "non_finite"),
+        (["a"] * 6, "wrong_type"),
+        (np.zeros((4, 5)), "q_shape"),
+    ],
+)
 def test_bad_q(q, code: str) -> None:
     robot = dk.load(MODELS / "puma560.json")
     for call in (robot.fk, robot.frames, lambda q: robot.jacobian(q, "body")):
@@ -108,18 +120,21 @@ def test_bad_frame_and_order(kwargs: dict, code: str) -> None:
     assert error.value.code == code
 
 
-@pytest.mark.parametrize("call, code", [
-    (lambda: dk.Robot.from_dh([[1, 0, 0, 0]], convention="craig"), "unknown_convention"),
-    (lambda: dk.Robot.from_dh([[1, 0, 0, np.nan]]), "non_finite"),
-    (lambda: dk.Robot.from_dh([[1, 0, 0, 0]], tool=np.eye(3)), "wrong_shape"),
-    (lambda: dk.Robot.from_poe([[0, 0, 1, 0, 0, 0]], np.eye(4), form="spatial"), "unknown_form"),
-    (lambda: dk.Robot.from_poe([[0, 0, 1, 0, 0, 0]], 2 * np.eye(4)), "not_rigid"),
-    (lambda: dk.Robot.from_poe(np.zeros((0, 6)), np.eye(4)), "empty_chain"),
-    (lambda: dk.so3.log(np.ones((3, 3))), "not_rigid"),
-    (lambda: dk.se3.exp([1, 2, 3]), "wrong_shape"),
-    (lambda: dk.se3.adjoint(np.full((4, 4), np.nan)), "non_finite"),
-    (lambda: dk.so3.hat("abc"), "wrong_type"),
-])
+@pytest.mark.parametrize(
+    "call, code",
+    [
+        (lambda: dk.Robot.from_dh([[1, 0, 0, 0]], convention="craig"), "unknown_convention"),
+        (lambda: dk.Robot.from_dh([[1, 0, 0, np.nan]]), "non_finite"),
+        (lambda: dk.Robot.from_dh([[1, 0, 0, 0]], tool=np.eye(3)), "wrong_shape"),
+        (lambda: dk.Robot.from_poe([[0, 0, 1, 0, 0, 0]], np.eye(4), form="spatial"), "unknown_form"),
+        (lambda: dk.Robot.from_poe([[0, 0, 1, 0, 0, 0]], 2 * np.eye(4)), "not_rigid"),
+        (lambda: dk.Robot.from_poe(np.zeros((0, 6)), np.eye(4)), "empty_chain"),
+        (lambda: dk.so3.log(np.ones((3, 3))), "not_rigid"),
+        (lambda: dk.se3.exp([1, 2, 3]), "wrong_shape"),
+        (lambda: dk.se3.adjoint(np.full((4, 4), np.nan)), "non_finite"),
+        (lambda: dk.so3.hat("abc"), "wrong_type"),
+    ],
+)
 def test_constructor_and_group_errors(call, code: str) -> None:
     with pytest.raises(dk.DiffkinError) as error:
         call()

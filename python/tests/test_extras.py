@@ -23,7 +23,9 @@ def run_without(packages: tuple[str, ...], code: str, cwd: pathlib.Path) -> subp
 
 
 def test_the_library_needs_no_extra(tmp_path: pathlib.Path) -> None:
-    run = run_without(EXTRA_PACKAGES, """
+    run = run_without(
+        EXTRA_PACKAGES,
+        """
         import numpy as np
         import diffkin as dk
 
@@ -36,13 +38,17 @@ def test_the_library_needs_no_extra(tmp_path: pathlib.Path) -> None:
         assert dk.equivalent(dk.load("puma.urdf"), robot, base_offset=True, tool_offset=True).equivalent
         print(sorted(name for name, module in sys.modules.items()
                      if module is not None and name.partition(".")[0] in ("matplotlib", "click", "rich")))
-        """, tmp_path)
+        """,
+        tmp_path,
+    )
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == "[]"
 
 
 def test_the_pictures_name_the_plot_extra(tmp_path: pathlib.Path) -> None:
-    run = run_without(("matplotlib",), """
+    run = run_without(
+        ("matplotlib",),
+        """
         import diffkin as dk
         for attempt in (lambda: dk.plots, lambda: __import__("diffkin.plots")):
             try:
@@ -51,7 +57,9 @@ def test_the_pictures_name_the_plot_extra(tmp_path: pathlib.Path) -> None:
                 print(error)
             else:
                 raise SystemExit("imported without matplotlib")
-        """, tmp_path)
+        """,
+        tmp_path,
+    )
     assert run.returncode == 0, run.stderr
     lines = run.stdout.splitlines()
     assert lines == ["diffkin.plots needs matplotlib, which is not installed: pip install 'diffkin[plot]'"] * 2
@@ -61,16 +69,23 @@ def test_the_command_names_the_cli_extra(tmp_path: pathlib.Path) -> None:
     for missing in (("click",), ("rich",)):
         run = run_without(missing, "from diffkin._command import main; sys.exit(main(['models']))", tmp_path)
         assert run.returncode == 1 and run.stdout == ""
-        assert run.stderr == (f"diffkin: error: the diffkin command needs {missing[0]}, which is not installed: "
-                              "pip install 'diffkin[cli]'\n")
+        assert run.stderr == (
+            f"diffkin: error: the diffkin command needs {missing[0]}, which is not installed: "
+            "pip install 'diffkin[cli]'\n"
+        )
 
 
 def test_the_command_without_matplotlib(tmp_path: pathlib.Path) -> None:
-    run = run_without(("matplotlib",), "from diffkin._command import main; sys.exit(main(['fk', 'planar2r']))",
-                      tmp_path)
+    run = run_without(
+        ("matplotlib",), "from diffkin._command import main; sys.exit(main(['fk', 'planar2r']))", tmp_path
+    )
     assert run.returncode == 0 and "T_w_e of planar 2R" in run.stdout, run.stderr
-    run = run_without(("matplotlib",), "from diffkin._command import main; "
-                                       "sys.exit(main(['plot', 'planar2r', '-o', 'arm.png']))", tmp_path)
+    run = run_without(
+        ("matplotlib",),
+        "from diffkin._command import main; sys.exit(main(['plot', 'planar2r', '-o', 'arm.png']))",
+        tmp_path,
+    )
     assert run.returncode == 1 and not (tmp_path / "arm.png").exists()
-    assert run.stderr == ("diffkin: error: diffkin.plots needs matplotlib, which is not installed: "
-                          "pip install 'diffkin[plot]'\n")
+    assert run.stderr == (
+        "diffkin: error: diffkin.plots needs matplotlib, which is not installed: pip install 'diffkin[plot]'\n"
+    )

@@ -12,10 +12,9 @@ import pathlib
 import subprocess
 import sys
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from diffkin import conformance
 
 UR5 = dk.load("ur5")
@@ -24,11 +23,24 @@ DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
 
 # A mimic follower (joint 2 follows joint 1) before a prismatic joint: q has 2 entries, the
 # chain 3 joints, and the second entry of q is the prismatic one.
-MIMIC_PRISMATIC = {"dh": {"convention": "standard", "joints": [
-    {"type": "revolute", "a": 0.4, "alpha": 0.0, "d": 0.1, "theta": 0.0, "name": "shoulder"},
-    {"type": "revolute", "a": 0.3, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "elbow",
-     "mimic": {"joint": "shoulder", "multiplier": 1.0, "offset": 0.0}},
-    {"type": "prismatic", "a": 0.0, "alpha": 0.0, "d": 0.05, "theta": 0.0, "name": "slide"}]}}
+MIMIC_PRISMATIC = {
+    "dh": {
+        "convention": "standard",
+        "joints": [
+            {"type": "revolute", "a": 0.4, "alpha": 0.0, "d": 0.1, "theta": 0.0, "name": "shoulder"},
+            {
+                "type": "revolute",
+                "a": 0.3,
+                "alpha": 0.0,
+                "d": 0.0,
+                "theta": 0.0,
+                "name": "elbow",
+                "mimic": {"joint": "shoulder", "multiplier": 1.0, "offset": 0.0},
+            },
+            {"type": "prismatic", "a": 0.0, "alpha": 0.0, "d": 0.05, "theta": 0.0, "name": "slide"},
+        ],
+    }
+}
 
 
 def planar_mimic_pose(theta: float, slide: float) -> np.ndarray:
@@ -49,15 +61,20 @@ def planar_mimic_pose(theta: float, slide: float) -> np.ndarray:
 def test_byte_swapped_q_reads_as_its_values(call: str) -> None:
     native = getattr(UR5, call)(Q)
     swapped = getattr(UR5, call)(Q.astype(">f8"))
-    for a, b in zip(native if isinstance(native, tuple) else [native], swapped if isinstance(swapped, tuple) else [swapped]):
+    for a, b in zip(
+        native if isinstance(native, tuple) else [native], swapped if isinstance(swapped, tuple) else [swapped]
+    ):
         np.testing.assert_allclose(b, a, rtol=0, atol=1e-15)
 
 
 def test_byte_swapped_batches_read_as_their_values() -> None:
     Q_batch = np.random.default_rng(4).uniform(-1, 1, (19, 6))
-    np.testing.assert_allclose(UR5.jacobian(Q_batch.astype(">f8"), "body"), UR5.jacobian(Q_batch, "body"), rtol=0, atol=1e-12)
-    np.testing.assert_allclose(UR5.fk(Q_batch.astype(">f4")), UR5.fk(Q_batch.astype(np.float32).astype(np.float64)),
-                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        UR5.jacobian(Q_batch.astype(">f8"), "body"), UR5.jacobian(Q_batch, "body"), rtol=0, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        UR5.fk(Q_batch.astype(">f4")), UR5.fk(Q_batch.astype(np.float32).astype(np.float64)), rtol=0, atol=1e-12
+    )
 
 
 def test_byte_swapped_out_is_refused() -> None:
@@ -66,12 +83,21 @@ def test_byte_swapped_out_is_refused() -> None:
     assert error.value.code == "wrong_type"
 
 
-@pytest.mark.parametrize("q, what", [
-    (["0.1"] * 6, "string"), ([True] * 6, "bool"), ([0.1, 0.2, 0.3, True, 0.5, 0.6], "bool"),
-    ([[0.1] * 6, [0.1, 0.2, "0.3", 0.4, 0.5, 0.6]], "string"), (np.array(["0.1"] * 6), "<U3"),
-    (np.ones(6, dtype=bool), "bool"), (Q + 0j, "complex"), ([None] * 6, "object"), (None, "NoneType"),
-    (np.ma.masked_array(Q, mask=[1, 0, 0, 0, 0, 0]), "masked"),
-])
+@pytest.mark.parametrize(
+    "q, what",
+    [
+        (["0.1"] * 6, "string"),
+        ([True] * 6, "bool"),
+        ([0.1, 0.2, 0.3, True, 0.5, 0.6], "bool"),
+        ([[0.1] * 6, [0.1, 0.2, "0.3", 0.4, 0.5, 0.6]], "string"),
+        (np.array(["0.1"] * 6), "<U3"),
+        (np.ones(6, dtype=bool), "bool"),
+        (Q + 0j, "complex"),
+        ([None] * 6, "object"),
+        (None, "NoneType"),
+        (np.ma.masked_array(Q, mask=[1, 0, 0, 0, 0, 0]), "masked"),
+    ],
+)
 @pytest.mark.parametrize("call", ["fk", "jacobian", "jacobians", "fk_jacobian"])
 def test_q_that_is_not_real_numbers_is_refused(call: str, q: object, what: str) -> None:
     with pytest.raises(dk.DiffkinError, match=what) as error:
@@ -79,10 +105,15 @@ def test_q_that_is_not_real_numbers_is_refused(call: str, q: object, what: str) 
     assert error.value.code == "wrong_type"
 
 
-@pytest.mark.parametrize("call", [
-    lambda q: dk.manipulability(UR5, q), lambda q: dk.check(UR5, q), lambda q: dk.analysis.hessian(UR5, q),
-    lambda q: dk.ik.joint_rates(UR5, q, np.ones(6)),
-])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda q: dk.manipulability(UR5, q),
+        lambda q: dk.check(UR5, q),
+        lambda q: dk.analysis.hessian(UR5, q),
+        lambda q: dk.ik.joint_rates(UR5, q, np.ones(6)),
+    ],
+)
 @pytest.mark.parametrize("q", [Q + 1e-3j, [True] * 6, np.ma.masked_array(Q, mask=[0, 1, 0, 0, 0, 0])])
 def test_analysis_refuses_what_the_kinematics_refuses(call, q: object) -> None:
     with pytest.raises(dk.DiffkinError) as error:
@@ -113,8 +144,14 @@ def test_joint_values_beyond_1e100_are_refused(q: list[float]) -> None:
 
 
 def test_a_pose_never_overflows_from_accepted_input() -> None:
-    slide = dk.load_model({"dh": {"convention": "standard", "joints": [
-        {"type": "prismatic", "a": 0.0, "alpha": 0.0, "d": 0.0, "theta": 0.0}] * 3}})
+    slide = dk.load_model(
+        {
+            "dh": {
+                "convention": "standard",
+                "joints": [{"type": "prismatic", "a": 0.0, "alpha": 0.0, "d": 0.0, "theta": 0.0}] * 3,
+            }
+        }
+    )
     T = slide.fk([1e100, 1e100, 1e100])
     assert np.all(np.isfinite(T)) and T[2, 3] == pytest.approx(3e100)
     with pytest.raises(dk.DiffkinError) as error:
@@ -148,17 +185,26 @@ def test_deeply_nested_lists_are_refused() -> None:
 
 def test_integers_beyond_the_double_range_are_non_finite() -> None:
     with pytest.raises(dk.DiffkinError) as error:
-        dk.Robot.from_dh([[10 ** 400, 0, 0, 0]])
+        dk.Robot.from_dh([[10**400, 0, 0, 0]])
     assert error.value.code == "non_finite"
-    model = {"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": 10 ** 5000, "alpha": 0, "d": 0, "theta": 0}]}}
+    model = {
+        "dh": {
+            "convention": "standard",
+            "joints": [{"type": "revolute", "a": 10**5000, "alpha": 0, "d": 0, "theta": 0}],
+        }
+    }
     with pytest.raises(dk.DiffkinError) as error:
         dk.load_model(model)
     assert error.value.code == "non_finite"
 
 
 def test_strings_with_lone_surrogates_are_refused() -> None:
-    model = {"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": 1, "alpha": 0, "d": 0, "theta": 0,
-                                                          "name": "j\ud800"}]}}
+    model = {
+        "dh": {
+            "convention": "standard",
+            "joints": [{"type": "revolute", "a": 1, "alpha": 0, "d": 0, "theta": 0, "name": "j\ud800"}],
+        }
+    }
     with pytest.raises(dk.DiffkinError) as error:
         dk.load_model(model)
     assert error.value.code in ("wrong_type", "json_syntax")
@@ -181,8 +227,10 @@ def test_none_is_a_wrong_type_not_a_type_error(call) -> None:
 def test_a_fifo_is_refused_without_reading(tmp_path: pathlib.Path) -> None:
     fifo = tmp_path / "robot.json"
     os.mkfifo(fifo)
-    program = ("import diffkin as dk, sys\n"
-               "try:\n    dk.load(sys.argv[1])\nexcept dk.DiffkinError as e:\n    print(e.code, e)\n")
+    program = (
+        "import diffkin as dk, sys\n"
+        "try:\n    dk.load(sys.argv[1])\nexcept dk.DiffkinError as e:\n    print(e.code, e)\n"
+    )
     done = subprocess.run([sys.executable, "-c", program, str(fifo)], capture_output=True, text=True, timeout=120)
     assert done.stdout.startswith("io_error") and "FIFO" in done.stdout, done.stdout + done.stderr
 
@@ -236,13 +284,27 @@ def test_an_error_in_a_worker_process_arrives_as_a_diffkin_error() -> None:
 # The conformance runner's request (§11)
 
 
-@pytest.mark.parametrize("q_text, code", [
-    ("[[true, 0, 0]]", "wrong_type"), ('[["0.1", 0, 0]]', "wrong_type"), ("[[null, 0, 0]]", "wrong_type"),
-    ("[[[0.1], [0], [0]]]", "q_shape"), ("[0.1, 0, 0]", "q_shape"), ("[[0.1, 0]]", "q_shape"), ('"0.1"', "q_shape"),
-])
+@pytest.mark.parametrize(
+    "q_text, code",
+    [
+        ("[[true, 0, 0]]", "wrong_type"),
+        ('[["0.1", 0, 0]]', "wrong_type"),
+        ("[[null, 0, 0]]", "wrong_type"),
+        ("[[[0.1], [0], [0]]]", "q_shape"),
+        ("[0.1, 0, 0]", "q_shape"),
+        ("[[0.1, 0]]", "q_shape"),
+        ('"0.1"', "q_shape"),
+    ],
+)
 def test_the_runner_reads_q_strictly(q_text: str, code: str) -> None:
-    model = json.dumps({"dh": {"convention": "standard", "joints": [
-        {"type": "revolute", "a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0}] * 3}})
+    model = json.dumps(
+        {
+            "dh": {
+                "convention": "standard",
+                "joints": [{"type": "revolute", "a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0}] * 3,
+            }
+        }
+    )
     response, status = conformance.respond('{"model": ' + model + ', "q": ' + q_text + "}")
     assert (status, response["error"]["code"]) == (1, code)
 
@@ -268,11 +330,16 @@ def test_per_variable_properties_follow_q_not_the_chain() -> None:
 def test_deg_converts_only_the_angular_entries_of_q(tmp_path: pathlib.Path) -> None:
     path = tmp_path / "mimic.json"
     path.write_text(json.dumps(MIMIC_PRISMATIC))
-    done = subprocess.run([str(DIFFKIN), "fk", str(path), "--q", "30,0.5", "--deg", "--format", "json"],
-                          capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [str(DIFFKIN), "fk", str(path), "--q", "30,0.5", "--deg", "--format", "json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
-    np.testing.assert_allclose(np.array(json.loads(done.stdout)["T"]), planar_mimic_pose(math.radians(30), 0.5),
-                               rtol=0, atol=1e-9)
+    np.testing.assert_allclose(
+        np.array(json.loads(done.stdout)["T"]), planar_mimic_pose(math.radians(30), 0.5), rtol=0, atol=1e-9
+    )
 
 
 @pytest.mark.parametrize("text", ["1,,2", "1,2,", ",1,2"])

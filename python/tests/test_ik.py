@@ -7,16 +7,16 @@ checked by finite differences of FK on the Panda and the iiwa 14.
 from __future__ import annotations
 
 import json
+import pathlib
 import subprocess
 import sys
-import pathlib
-
-import numpy as np
-import pytest
-from hypothesis import given, settings, strategies as st
 
 import diffkin as dk
+import numpy as np
+import pytest
 from conftest import SPEC
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
 URDF = SPEC / "vectors" / "urdf"
@@ -150,14 +150,17 @@ def test_an_unreachable_target_gives_the_closest_pose_and_no_nan(distance: float
         assert result.position_error < pose_errors(robot.fk(dk.ik.nominal_configuration(robot)), T_target)[0]
 
 
-@pytest.mark.parametrize("T, code", [
-    (np.diag([1.1, 1.0, 1.0, 1.0]), "not_rigid"),
-    (np.diag([1.0, 1.0, -1.0, 1.0]), "not_rigid"),
-    (np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0.5, 0, 0, 1]]), "not_rigid"),
-    (np.full((4, 4), np.nan), "non_finite"),
-    (np.eye(3), "wrong_shape"),
-    (np.eye(4)[None, None], "wrong_shape"),
-])
+@pytest.mark.parametrize(
+    "T, code",
+    [
+        (np.diag([1.1, 1.0, 1.0, 1.0]), "not_rigid"),
+        (np.diag([1.0, 1.0, -1.0, 1.0]), "not_rigid"),
+        (np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0.5, 0, 0, 1]]), "not_rigid"),
+        (np.full((4, 4), np.nan), "non_finite"),
+        (np.eye(3), "wrong_shape"),
+        (np.eye(4)[None, None], "wrong_shape"),
+    ],
+)
 def test_a_target_that_is_not_rigid_is_refused(T: np.ndarray, code: str) -> None:
     with pytest.raises(dk.DiffkinError) as error:
         dk.ik.solve(ROBOTS["ur5"](), T)
@@ -174,20 +177,23 @@ def test_a_bad_target_in_a_batch_is_named_by_its_index() -> None:
     assert error.value.code == "not_rigid"
 
 
-@pytest.mark.parametrize("kwargs, code", [
-    ({"q0": np.zeros(5)}, "q_shape"),
-    ({"q0": [np.nan] * 6}, "non_finite"),
-    ({"position_tolerance": 0.0}, "out_of_range"),
-    ({"rotation_tolerance": float("inf")}, "non_finite"),
-    ({"max_iterations": 0}, "out_of_range"),
-    ({"max_restarts": 1.5}, "wrong_type"),
-    ({"rows": []}, "unknown_part"),
-    ({"rows": "sideways"}, "unknown_part"),
-    ({"frame": "tool"}, "unknown_frame"),
-    ({"limits": np.zeros((6, 3))}, "wrong_shape"),
-    ({"limits": np.array([[1.0, 0.0]] * 6)}, "out_of_range"),
-    ({"task_weights": [1, 1, 1, 1, 1, 0]}, "out_of_range"),
-])
+@pytest.mark.parametrize(
+    "kwargs, code",
+    [
+        ({"q0": np.zeros(5)}, "q_shape"),
+        ({"q0": [np.nan] * 6}, "non_finite"),
+        ({"position_tolerance": 0.0}, "out_of_range"),
+        ({"rotation_tolerance": float("inf")}, "non_finite"),
+        ({"max_iterations": 0}, "out_of_range"),
+        ({"max_restarts": 1.5}, "wrong_type"),
+        ({"rows": []}, "unknown_part"),
+        ({"rows": "sideways"}, "unknown_part"),
+        ({"frame": "tool"}, "unknown_frame"),
+        ({"limits": np.zeros((6, 3))}, "wrong_shape"),
+        ({"limits": np.array([[1.0, 0.0]] * 6)}, "out_of_range"),
+        ({"task_weights": [1, 1, 1, 1, 1, 0]}, "out_of_range"),
+    ],
+)
 def test_bad_options_are_refused(kwargs: dict, code: str) -> None:
     with pytest.raises(dk.DiffkinError) as error:
         dk.ik.solve(ROBOTS["ur5"](), np.eye(4), **kwargs)
@@ -246,9 +252,11 @@ def test_the_secondary_task_stays_in_the_null_space(name: str, secondary: str) -
     robot = ROBOTS[name]()
     rng = np.random.default_rng(7)
     q_pose = within(robot, 1, rng)[0]
-    costs = {"centering": lambda q: centring_cost(robot, q),
-             "manipulability": lambda q: -dk.manipulability(robot, q),
-             "gradient": lambda q: 0.5 * float(np.sum((q - q_pose) ** 2))}
+    costs = {
+        "centering": lambda q: centring_cost(robot, q),
+        "manipulability": lambda q: -dk.manipulability(robot, q),
+        "gradient": lambda q: 0.5 * float(np.sum((q - q_pose) ** 2)),
+    }
     task = (lambda q: q - q_pose) if secondary == "gradient" else secondary
     for q in within(robot, 6, rng):
         V = 0.1 * rng.normal(size=6)
@@ -278,19 +286,22 @@ def test_velocity_limits_scale_every_rate_alike() -> None:
     np.testing.assert_allclose(limited.qdot, limited.scale * free, atol=1e-12)
 
 
-@pytest.mark.parametrize("kwargs, code", [
-    ({"twist": np.zeros(5)}, "wrong_shape"),
-    ({"twist": [np.nan] * 6}, "non_finite"),
-    ({"secondary": "elbow_up"}, "unknown_secondary"),
-    ({"secondary": lambda q: np.zeros(3)}, "wrong_shape"),
-    ({"secondary": lambda q: np.full(7, np.inf)}, "non_finite"),
-    ({"secondary": lambda q: "no"}, "wrong_type"),
-    ({"joint_weights": np.zeros(7)}, "out_of_range"),
-    ({"velocity_limits": np.ones(3)}, "wrong_shape"),
-    ({"frame": "tool"}, "unknown_frame"),
-    ({"order": "xy"}, "unknown_order"),
-    ({"secondary": "manipulability", "measure": "volume"}, "unknown_measure"),
-])
+@pytest.mark.parametrize(
+    "kwargs, code",
+    [
+        ({"twist": np.zeros(5)}, "wrong_shape"),
+        ({"twist": [np.nan] * 6}, "non_finite"),
+        ({"secondary": "elbow_up"}, "unknown_secondary"),
+        ({"secondary": lambda q: np.zeros(3)}, "wrong_shape"),
+        ({"secondary": lambda q: np.full(7, np.inf)}, "non_finite"),
+        ({"secondary": lambda q: "no"}, "wrong_type"),
+        ({"joint_weights": np.zeros(7)}, "out_of_range"),
+        ({"velocity_limits": np.ones(3)}, "wrong_shape"),
+        ({"frame": "tool"}, "unknown_frame"),
+        ({"order": "xy"}, "unknown_order"),
+        ({"secondary": "manipulability", "measure": "volume"}, "unknown_measure"),
+    ],
+)
 def test_bad_rate_input_is_refused(kwargs: dict, code: str) -> None:
     robot = ROBOTS["panda"]()
     arguments = {"twist": np.zeros(6), **kwargs}
@@ -348,11 +359,14 @@ def test_the_command_reports_an_unreachable_pose_with_status_3() -> None:
     assert not record["converged"] and np.isfinite(record["position_error"])
 
 
-@pytest.mark.parametrize("pose, code", [
-    ("1,0,0,0,0,1,0,0,0,0,2,0,0,0,0,1", "not_rigid"),
-    ("0.1,0.2,0.3,0.9,0,0,0", "not_rigid"),
-    ("1,2,3,4", "wrong_shape"),
-])
+@pytest.mark.parametrize(
+    "pose, code",
+    [
+        ("1,0,0,0,0,1,0,0,0,0,2,0,0,0,0,1", "not_rigid"),
+        ("0.1,0.2,0.3,0.9,0,0,0", "not_rigid"),
+        ("1,2,3,4", "wrong_shape"),
+    ],
+)
 def test_the_command_refuses_a_target_that_is_not_rigid(pose: str, code: str) -> None:
     run = diffkin("ik", "ur5", "--pose", pose)
     assert run.returncode == 1

@@ -6,10 +6,9 @@ from __future__ import annotations
 import json
 import pickle
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS, SPEC, finite_difference, transform
 
 URDF = SPEC / "vectors" / "urdf"
@@ -38,8 +37,15 @@ def turn(axis, angle: float) -> np.ndarray:
 def test_urdf_fk_is_the_product_of_its_origins_and_axes() -> None:
     robot = dk.load_urdf(chain_urdf())
     q = np.array([0.7, -0.4, 0.9])
-    expected = (transform((0, 0, 0.3), (0.1, 0.2, 0.3)) @ turn([0, 0, 1], q[0]) @ transform((0.4, 0, 0), (0, 0.5, 0))
-                @ turn([0, 1, 1], q[1]) @ transform((0, 0.2, 0.1)) @ turn([-1, 0, 0], q[2]) @ transform((0, 0, 0.15), (0, 0, 1.0)))
+    expected = (
+        transform((0, 0, 0.3), (0.1, 0.2, 0.3))
+        @ turn([0, 0, 1], q[0])
+        @ transform((0.4, 0, 0), (0, 0.5, 0))
+        @ turn([0, 1, 1], q[1])
+        @ transform((0, 0.2, 0.1))
+        @ turn([-1, 0, 0], q[2])
+        @ transform((0, 0, 0.15), (0, 0, 1.0))
+    )
     np.testing.assert_allclose(robot.fk(q), expected, atol=1e-14)
     assert robot.name == "three" and robot.joint_names == ["a", "b", "c"]
     np.testing.assert_allclose(robot.limits, [[-2, 2], [-np.inf, np.inf], [-1, 1]])
@@ -66,7 +72,7 @@ def test_urdf_base_and_tip_select_the_chain() -> None:
     assert ur5.dof == 6 and ur5.joint_names[0] == "shoulder_pan_joint"
     wrist = dk.load(URDF / "ur5.urdf", base="base_link", tip="wrist_1_link")
     assert wrist.dof == 4
-    with pytest.raises(dk.DiffkinError, match="descendants of \"wrist_1_link\": .*tool0") as error:
+    with pytest.raises(dk.DiffkinError, match='descendants of "wrist_1_link": .*tool0') as error:
         dk.load(URDF / "ur5.urdf", base="wrist_1_link", tip="shoulder_link")
     assert error.value.code == "not_in_chain"
     with pytest.raises(dk.DiffkinError, match="3 leaves: panda_hand_tcp, panda_leftfinger, panda_rightfinger"):
@@ -74,7 +80,7 @@ def test_urdf_base_and_tip_select_the_chain() -> None:
     # The right finger's leader is off the chain (an off-chain leader); one missing from the file is an error.
     assert dk.load(URDF / "panda.urdf", tip="panda_rightfinger").variable_names[-1] == "panda_finger_joint1"
     text = (URDF / "panda.urdf").read_text().replace('<mimic joint="panda_finger_joint1" />', '<mimic joint="gone" />')
-    with pytest.raises(dk.DiffkinError, match="mimics \"gone\", which is not in the URDF") as error:
+    with pytest.raises(dk.DiffkinError, match='mimics "gone", which is not in the URDF') as error:
         dk.load_urdf(text, tip="panda_rightfinger")
     assert error.value.code == "bad_mimic"
 
@@ -82,8 +88,14 @@ def test_urdf_base_and_tip_select_the_chain() -> None:
 def test_model_base_and_tool_apply_to_the_urdf_form() -> None:
     base, tool = transform((1, 2, 3), (0.1, 0, 0.4)), transform((0, 0, 0.2), (0, 0.3, 0))
     plain = dk.load(URDF / "ur5.urdf", base="base_link", tip="tool0")
-    mounted = dk.load_model({"urdf": {"path": "ur5.urdf", "base": "base_link", "tip": "tool0"},
-                             "base": base.tolist(), "tool": tool.tolist()}, base_dir=URDF)
+    mounted = dk.load_model(
+        {
+            "urdf": {"path": "ur5.urdf", "base": "base_link", "tip": "tool0"},
+            "base": base.tolist(),
+            "tool": tool.tolist(),
+        },
+        base_dir=URDF,
+    )
     q = np.linspace(-1, 1, 6)
     np.testing.assert_allclose(mounted.fk(q), base @ plain.fk(q) @ tool, atol=1e-14)
 
@@ -133,7 +145,9 @@ def test_dh_joint_fields() -> None:
     np.testing.assert_allclose(robot.limits, [[-np.pi / 2, np.pi / 2]])
     q1 = 0.4
     q2 = 0.5 * q1 + np.radians(10)
-    np.testing.assert_allclose(robot.fk([q1])[:2, 3], [np.cos(q1) + 0.8 * np.cos(q1 + q2), np.sin(q1) + 0.8 * np.sin(q1 + q2)], atol=1e-15)
+    np.testing.assert_allclose(
+        robot.fk([q1])[:2, 3], [np.cos(q1) + 0.8 * np.cos(q1 + q2), np.sin(q1) + 0.8 * np.sin(q1 + q2)], atol=1e-15
+    )
 
 
 def joints_group_model(name: str) -> dict:
@@ -156,10 +170,15 @@ def test_variables_and_chain_joints_are_indexed_apart() -> None:
     assert robot.chain_joint_names == ["turn", "coupled", "slide", "wrist"]
     assert robot.chain_joint_types == ["revolute", "revolute", "prismatic", "revolute"]
     assert robot.chain_joint_pitches == [0.0] * 4
-    assert (robot.joint_names, robot.joint_types, robot.pitches) == (robot.variable_names, robot.variable_types,
-                                                                     robot.variable_pitches)
+    assert (robot.joint_names, robot.joint_types, robot.pitches) == (
+        robot.variable_names,
+        robot.variable_types,
+        robot.variable_pitches,
+    )
     assert robot.off_chain == []
-    assert robot.mimics == [{"joint": "coupled", "leader": "turn", "multiplier": 0.5, "offset": pytest.approx(np.deg2rad(10))}]
+    assert robot.mimics == [
+        {"joint": "coupled", "leader": "turn", "multiplier": 0.5, "offset": pytest.approx(np.deg2rad(10))}
+    ]
     # angle_unit "deg" turns the revolute limits into radians; the slide's stay in metres.
     np.testing.assert_allclose(robot.limits[:2], [np.deg2rad([-170.0, 170.0]), [0.0, 0.8]], rtol=0, atol=1e-15)
     assert np.all(np.isinf(robot.limits[2]))
@@ -176,13 +195,17 @@ def test_off_chain_leader_of_the_panda_right_finger() -> None:
     assert robot.variable_names == [f"panda_joint{i}" for i in range(1, 8)] + ["panda_finger_joint1"]
     assert robot.chain_joint_names == [f"panda_joint{i}" for i in range(1, 8)] + ["panda_finger_joint2"]
     assert robot.variable_types[7] == "prismatic" and robot.chain_joint_types[7] == "prismatic"
-    assert robot.mimics == [{"joint": "panda_finger_joint2", "leader": "panda_finger_joint1", "multiplier": 1.0,
-                             "offset": 0.0}]
+    assert robot.mimics == [
+        {"joint": "panda_finger_joint2", "leader": "panda_finger_joint1", "multiplier": 1.0, "offset": 0.0}
+    ]
     np.testing.assert_array_equal(robot.limits[7], [0.0, 0.04])
     # The leader's column is its follower's chain column (multiplier 1): that of the same
     # chain with the follower made independent, and the finite differences of fk.
-    free = dk.load_urdf((URDF / "panda.urdf").read_text().replace('<mimic joint="panda_finger_joint1" />', ""),
-                        "panda_link0", "panda_rightfinger")
+    free = dk.load_urdf(
+        (URDF / "panda.urdf").read_text().replace('<mimic joint="panda_finger_joint1" />', ""),
+        "panda_link0",
+        "panda_rightfinger",
+    )
     assert free.variable_names[7] == "panda_finger_joint2" and not free.has_followers
     q = np.random.default_rng(15).uniform(-1, 1, 8)
     q[7] = 0.02
@@ -201,13 +224,32 @@ ODD = "a&b<c>\"d'"
 
 def off_chain_robot() -> dk.Robot:
     """Joint 'knuckle' follows the off-chain 'finger', 'slide' the off-chain thumb; odd names."""
-    joints = [{"type": "revolute", "a": 0.3, "alpha": 0.4, "d": 0.1, "theta": 0.2, "name": "shoulder", "limits": [-2, 2]},
-              {"type": "revolute", "a": 0.2, "alpha": -0.7, "d": 0.0, "theta": 0.5, "name": "knuckle",
-               "mimic": {"joint": "finger", "multiplier": -0.5, "offset": 0.25}},
-              {"type": "prismatic", "a": 0.1, "alpha": 1.1, "d": 0.2, "theta": -0.3, "name": "slide", "limits": [0, 0.3],
-               "mimic": {"joint": "thumb " + ODD, "multiplier": 2.0, "offset": 0.01}}]
-    off_chain = [{"name": "thumb " + ODD, "type": "prismatic", "limits": [0.0, 0.04]},
-                 {"name": "finger", "type": "revolute", "limits": [-0.5, 0.5]}]
+    joints = [
+        {"type": "revolute", "a": 0.3, "alpha": 0.4, "d": 0.1, "theta": 0.2, "name": "shoulder", "limits": [-2, 2]},
+        {
+            "type": "revolute",
+            "a": 0.2,
+            "alpha": -0.7,
+            "d": 0.0,
+            "theta": 0.5,
+            "name": "knuckle",
+            "mimic": {"joint": "finger", "multiplier": -0.5, "offset": 0.25},
+        },
+        {
+            "type": "prismatic",
+            "a": 0.1,
+            "alpha": 1.1,
+            "d": 0.2,
+            "theta": -0.3,
+            "name": "slide",
+            "limits": [0, 0.3],
+            "mimic": {"joint": "thumb " + ODD, "multiplier": 2.0, "offset": 0.01},
+        },
+    ]
+    off_chain = [
+        {"name": "thumb " + ODD, "type": "prismatic", "limits": [0.0, 0.04]},
+        {"name": "finger", "type": "revolute", "limits": [-0.5, 0.5]},
+    ]
     return dk.Robot.from_dh(joints, name="hand " + ODD, off_chain=off_chain)
 
 
@@ -216,8 +258,13 @@ def test_off_chain_leaders_take_their_first_followers_place() -> None:
     assert robot.variable_names == ["shoulder", "finger", "thumb " + ODD]
     assert robot.variable_types == ["revolute", "revolute", "prismatic"]
     assert [leader["name"] for leader in robot.off_chain] == ["finger", "thumb " + ODD]
-    free = dk.Robot.from_dh([[0.3, 0.4, 0.1, 0.2], [0.2, -0.7, 0.0, 0.5],
-                             {"type": "prismatic", "a": 0.1, "alpha": 1.1, "d": 0.2, "theta": -0.3}])
+    free = dk.Robot.from_dh(
+        [
+            [0.3, 0.4, 0.1, 0.2],
+            [0.2, -0.7, 0.0, 0.5],
+            {"type": "prismatic", "a": 0.1, "alpha": 1.1, "d": 0.2, "theta": -0.3},
+        ]
+    )
     q = np.array([0.4, -0.3, 0.02])
     q_chain = np.array([q[0], -0.5 * q[1] + 0.25, 2.0 * q[2] + 0.01])
     np.testing.assert_allclose(robot.fk(q), free.fk(q_chain), rtol=0, atol=1e-15)
@@ -228,14 +275,23 @@ def test_off_chain_leaders_take_their_first_followers_place() -> None:
 def test_off_chain_round_trips(tmp_path) -> None:
     robot = off_chain_robot()
     model = dk.to_model(robot)
-    assert model["poe"]["off_chain"] == [{"name": "finger", "type": "revolute", "limits": [-0.5, 0.5]},
-                                         {"name": "thumb " + ODD, "type": "prismatic", "limits": [0.0, 0.04]}]
+    assert model["poe"]["off_chain"] == [
+        {"name": "finger", "type": "revolute", "limits": [-0.5, 0.5]},
+        {"name": "thumb " + ODD, "type": "prismatic", "limits": [0.0, 0.04]},
+    ]
     assert "off_chain" not in dk.to_model(dk.load("ur5"))["poe"]
     dk.validate_model(model)
     dk.save(robot, tmp_path / "hand.urdf")
     from_urdf = dk.load(tmp_path / "hand.urdf", tip="tool0")
-    from_poe = dk.Robot.from_poe(robot.screws(), robot.home(), base=robot.base, tool=robot.tool, name=robot.name,
-                                 joints=model["poe"]["joints"], off_chain=model["poe"]["off_chain"])
+    from_poe = dk.Robot.from_poe(
+        robot.screws(),
+        robot.home(),
+        base=robot.base,
+        tool=robot.tool,
+        name=robot.name,
+        joints=model["poe"]["joints"],
+        off_chain=model["poe"]["off_chain"],
+    )
     q = np.array([-0.6, 0.2, 0.03])
     for again in (dk.load_model(model), from_urdf, from_poe, pickle.loads(pickle.dumps(robot))):
         assert again.off_chain == robot.off_chain

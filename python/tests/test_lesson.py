@@ -3,10 +3,9 @@ closed forms."""
 
 from __future__ import annotations
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS
 
 L1, L2 = 1.0, 0.8
@@ -15,9 +14,13 @@ Q = np.array([0.5, -0.3])
 
 def planar_closed_form(q1: float, q2: float) -> np.ndarray:
     """Section 7: rows (omega_z, v_x, v_y), differentiated by hand from p(q1, q2)."""
-    return np.array([[1.0, 1.0],
-                     [-L1 * np.sin(q1) - L2 * np.sin(q1 + q2), -L2 * np.sin(q1 + q2)],
-                     [L1 * np.cos(q1) + L2 * np.cos(q1 + q2), L2 * np.cos(q1 + q2)]])
+    return np.array(
+        [
+            [1.0, 1.0],
+            [-L1 * np.sin(q1) - L2 * np.sin(q1 + q2), -L2 * np.sin(q1 + q2)],
+            [L1 * np.cos(q1) + L2 * np.cos(q1 + q2), L2 * np.cos(q1 + q2)],
+        ]
+    )
 
 
 def planar_rows(J: np.ndarray) -> np.ndarray:
@@ -31,7 +34,9 @@ def arm() -> dk.Robot:
 
 @pytest.fixture
 def arm_poe() -> dk.Robot:
-    return dk.Robot.from_poe([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -L1, 0]], [[1, 0, 0, L1 + L2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    return dk.Robot.from_poe(
+        [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -L1, 0]], [[1, 0, 0, L1 + L2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+    )
 
 
 @pytest.mark.parametrize("q", [Q, np.zeros(2), np.array([np.pi, 0.2]), np.array([-2.0, 1.5])])

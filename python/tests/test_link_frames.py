@@ -7,10 +7,9 @@ from __future__ import annotations
 import json
 import pickle
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import SPEC, finite_difference_of, transform
 
 URDF = SPEC / "vectors" / "urdf"
@@ -58,8 +57,12 @@ def test_default_is_every_link_and_batches_equal_single_calls() -> None:
 
 
 def test_planar_point_in_closed_form() -> None:
-    robot = dk.Robot.from_dh([{"type": "revolute", "a": 1.0, "alpha": 0, "d": 0, "theta": 0},
-                              {"type": "revolute", "a": 1.5, "alpha": 0, "d": 0, "theta": 0}])
+    robot = dk.Robot.from_dh(
+        [
+            {"type": "revolute", "a": 1.0, "alpha": 0, "d": 0, "theta": 0},
+            {"type": "revolute", "a": 1.5, "alpha": 0, "d": 0, "theta": 0},
+        ]
+    )
     q1, q2, r = 0.4, -1.1, 0.3
     J = robot.jacobian([q1, q2], "hybrid", link="link1", offset=[r - 1.0, 0, 0])
     expected = np.zeros((6, 2))
@@ -106,25 +109,32 @@ def test_urdf_links_and_named_frames() -> None:
     q = np.random.default_rng(2).uniform(-2, 2, robot.dof)
     np.testing.assert_allclose(robot.jacobian(q, "body", link="panda_link8"), robot.jacobian(q, "body"), atol=1e-12)
     J_hand = robot.jacobian(q, "hybrid", link="panda_hand", offset=[0, 0, 0.1])
-    pose = lambda x: T_at(robot, x, "panda_hand", np.array([0, 0, 0.1]))
+
+    def pose(x: np.ndarray) -> np.ndarray:
+        return T_at(robot, x, "panda_hand", np.array([0, 0, 0.1]))
+
     np.testing.assert_allclose(J_hand, finite_difference_of(pose, q, "hybrid"), atol=1e-7)
     copy = pickle.loads(pickle.dumps(robot))
     assert copy.link_names == robot.link_names and [f["name"] for f in copy.named_frames] == list(named)
-
-
 
 
 def test_links_above_the_base_are_named_frames_on_it() -> None:
     robot = dk.load(URDF / "mounted_arm.urdf", base="base_link", tip="flange")
     assert robot.link_names == ["base_link", "link1"]
     assert [(f["name"], f["link"]) for f in robot.named_frames] == [
-        ("flange", "link1"), ("pedestal", "base_link"), ("world", "base_link"), ("camera", "base_link")]
+        ("flange", "link1"),
+        ("pedestal", "base_link"),
+        ("world", "base_link"),
+        ("camera", "base_link"),
+    ]
     world_pedestal = transform([0.5, -0.2, 0.1], [0.1, 0.2, 0.3])
     pedestal_base = transform([0, 0, 0.8], [0, 0, 1.2])
     world_camera = transform([1.5, 0, 2], [3.0, 0.4, 0])
-    expected = {"pedestal": np.linalg.inv(pedestal_base),
-                "world": np.linalg.inv(world_pedestal @ pedestal_base),
-                "camera": np.linalg.inv(world_pedestal @ pedestal_base) @ world_camera}
+    expected = {
+        "pedestal": np.linalg.inv(pedestal_base),
+        "world": np.linalg.inv(world_pedestal @ pedestal_base),
+        "camera": np.linalg.inv(world_pedestal @ pedestal_base) @ world_camera,
+    }
     named = {f["name"]: f["T_link_frame"] for f in robot.named_frames}
     for name, T_base_frame in expected.items():
         np.testing.assert_allclose(named[name], T_base_frame, atol=1e-12, err_msg=name)
@@ -148,7 +158,10 @@ def test_followers_count_only_before_the_frame() -> None:
     for frame in ("space", "body", "hybrid"):
         T, J = robot.jacobians(q, frame, links=links, offsets=offsets, poses=True)
         for f in range(len(links)):
-            pose = lambda x, f=f: T_at(robot, x, links[f], offsets[f])
+
+            def pose(x: np.ndarray, f: int = f) -> np.ndarray:
+                return T_at(robot, x, links[f], offsets[f])
+
             np.testing.assert_allclose(J[f], finite_difference_of(pose, q, frame), atol=1e-7, err_msg=f"frame {f}")
     np.testing.assert_allclose(robot.jacobian(q, "hybrid", link="tool0"), robot.jacobian(q, "hybrid"), atol=1e-12)
 
@@ -167,20 +180,23 @@ def T_at(robot: dk.Robot, q: np.ndarray, link, offset) -> np.ndarray:
     return robot.frames(q)[link] @ X
 
 
-@pytest.mark.parametrize("links, offsets, code", [
-    (["no_such_link"], None, "not_in_chain"),
-    ([7], None, "out_of_range"),
-    ([-1], None, "out_of_range"),
-    ([True], None, "wrong_type"),
-    ([1.5], None, "wrong_type"),
-    ("link1", None, "wrong_type"),
-    (["link1"], [[0, 0]], "wrong_shape"),
-    (["link1"], [np.eye(3)], "wrong_shape"),
-    (["link1"], [[0, np.nan, 0]], "non_finite"),
-    (["link1"], [np.diag([1.0, 2.0, 1.0, 1.0])], "not_rigid"),
-    (["link1"], [None, None], "wrong_shape"),
-    (None, [None], "wrong_type"),
-])
+@pytest.mark.parametrize(
+    "links, offsets, code",
+    [
+        (["no_such_link"], None, "not_in_chain"),
+        ([7], None, "out_of_range"),
+        ([-1], None, "out_of_range"),
+        ([True], None, "wrong_type"),
+        ([1.5], None, "wrong_type"),
+        ("link1", None, "wrong_type"),
+        (["link1"], [[0, 0]], "wrong_shape"),
+        (["link1"], [np.eye(3)], "wrong_shape"),
+        (["link1"], [[0, np.nan, 0]], "non_finite"),
+        (["link1"], [np.diag([1.0, 2.0, 1.0, 1.0])], "not_rigid"),
+        (["link1"], [None, None], "wrong_shape"),
+        (None, [None], "wrong_type"),
+    ],
+)
 def test_bad_frames_are_refused_with_their_codes(links, offsets, code: str) -> None:
     robot = dk.load("ur5")
     with pytest.raises(dk.DiffkinError) as error:
@@ -211,8 +227,10 @@ def test_frame_vectors_exist() -> None:
 def test_frame_vectors(tolerance: float, group: dict, directory) -> None:
     robot = dk.load_model(group["model"], base_dir=directory)
     links = [spec["link"] for spec in group["frames"]]
-    offsets = [np.array(spec.get("point", spec.get("X"))) if ("point" in spec or "X" in spec) else None
-               for spec in group["frames"]]
+    offsets = [
+        np.array(spec.get("point", spec.get("X"))) if ("point" in spec or "X" in spec) else None
+        for spec in group["frames"]
+    ]
     for case in group["cases"]:
         for frame in ("space", "body", "hybrid"):
             T, J = robot.jacobians(case["q"], frame, links=links, offsets=offsets, poses=True)
@@ -227,14 +245,16 @@ def test_manipulability_and_check_take_a_frame_on_a_link() -> None:
     J = robot.jacobian(q, "hybrid", link="panda_link5", offset=[0.0, 0.05, 0.1])
     singular_values = np.linalg.svd(J[3:], compute_uv=False)
     assert dk.manipulability(robot, q, link="panda_link5", offset=[0.0, 0.05, 0.1]) == pytest.approx(
-        np.prod(singular_values), rel=1e-12)
+        np.prod(singular_values), rel=1e-12
+    )
     report = dk.check(robot, q, link="panda_hand", offset=[0, 0, 0.1])
     assert report.passed and {e.quantity for e in report.entries} == {"jacobian"}
     # A Jacobian that is the end effector's, not the point's, fails the check of the point.
     wrong = dk.check(robot, q, link="panda_link4", jacobian=lambda x: robot.jacobian(x, "hybrid"), frame="hybrid")
     assert not wrong.passed
-    right = dk.check(robot, q, link="panda_link4", jacobian=lambda x: robot.jacobian(x, "hybrid", link="panda_link4"),
-                     frame="hybrid")
+    right = dk.check(
+        robot, q, link="panda_link4", jacobian=lambda x: robot.jacobian(x, "hybrid", link="panda_link4"), frame="hybrid"
+    )
     assert right.passed
     with pytest.raises(dk.DiffkinError) as error:
         dk.check(robot, q, offset=[0, 0, 0.1])

@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import json
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS
 
 BUILT_IN = ["iiwa14", "irb120", "panda", "planar2r", "planar3r", "puma560", "stanford", "ur10", "ur5"]
@@ -24,7 +23,9 @@ def test_each_model_loads_by_name_and_cites_its_source(name: str) -> None:
     robot = dk.load(name)
     model = json.loads((MODELS / f"{name}.json").read_text())
     assert len(model["source"]) > 40
-    np.testing.assert_array_equal(robot.jacobian(np.full(robot.dof, 0.3)), dk.load(MODELS / f"{name}.json").jacobian(np.full(robot.dof, 0.3)))
+    np.testing.assert_array_equal(
+        robot.jacobian(np.full(robot.dof, 0.3)), dk.load(MODELS / f"{name}.json").jacobian(np.full(robot.dof, 0.3))
+    )
 
 
 def test_unknown_name_lists_the_models() -> None:
@@ -39,8 +40,12 @@ def home_position(name: str) -> np.ndarray:
 
 def test_ur_home_positions() -> None:
     # Stretched out along -x: x = a2 + a3, y = -(d4 + d6), z = d1 - d5.
-    np.testing.assert_allclose(home_position("ur5"), [-0.425 - 0.39225, -(0.10915 + 0.0823), 0.089159 - 0.09465], atol=1e-15)
-    np.testing.assert_allclose(home_position("ur10"), [-0.612 - 0.5723, -(0.163941 + 0.0922), 0.1273 - 0.1157], atol=1e-15)
+    np.testing.assert_allclose(
+        home_position("ur5"), [-0.425 - 0.39225, -(0.10915 + 0.0823), 0.089159 - 0.09465], atol=1e-15
+    )
+    np.testing.assert_allclose(
+        home_position("ur10"), [-0.612 - 0.5723, -(0.163941 + 0.0922), 0.1273 - 0.1157], atol=1e-15
+    )
 
 
 def test_iiwa14_is_upright_at_home() -> None:
@@ -74,9 +79,14 @@ def test_limits_and_names_are_read_in_degrees() -> None:
 URDF = MODELS.parent / "spec" / "vectors" / "urdf"
 
 
-@pytest.mark.parametrize("name, urdf, base, tip", [("ur5", "ur5.urdf", "base_link", "tool0"),
-                                                    ("ur10", "ur10.urdf", "base_link", "tool0"),
-                                                    ("panda", "panda.urdf", "panda_link0", "panda_link8")])
+@pytest.mark.parametrize(
+    "name, urdf, base, tip",
+    [
+        ("ur5", "ur5.urdf", "base_link", "tool0"),
+        ("ur10", "ur10.urdf", "base_link", "tool0"),
+        ("panda", "panda.urdf", "panda_link0", "panda_link8"),
+    ],
+)
 def test_built_in_models_are_their_urdfs_up_to_base_and_tool(name: str, urdf: str, base: str, tip: str) -> None:
     """example-robot-data's URDF of the same robot: equal once a constant base and tool
     offset are allowed. The UR URDFs turn base_link half a turn about z and tool0 against

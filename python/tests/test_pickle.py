@@ -15,10 +15,9 @@ import pathlib
 import pickle
 import shutil
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import MODELS, SPEC
 
 VECTORS = SPEC / "vectors"
@@ -42,18 +41,26 @@ def robots() -> dict[str, dk.Robot]:
     return {
         "built-in DH": dk.load("puma560"),
         "built-in modified DH, degrees": dk.load("panda"),
-        "from_dh with base, tool and name": dk.Robot.from_dh([[0.3, 0.2, 0.1, 0.0], [0.5, -1.0, 0.0, 0.4]],
-                                                              convention="modified", base=base, tool=tool,
-                                                              name="two links"),
-        "from_poe, body form, screw joint": dk.Robot.from_poe([[0, 0, 1, 0, 0, 0.05], [0, 0, 0, 1, 0, 0]],
-                                                              np.eye(4), form="body", tool=tool),
+        "from_dh with base, tool and name": dk.Robot.from_dh(
+            [[0.3, 0.2, 0.1, 0.0], [0.5, -1.0, 0.0, 0.4]], convention="modified", base=base, tool=tool, name="two links"
+        ),
+        "from_poe, body form, screw joint": dk.Robot.from_poe(
+            [[0, 0, 1, 0, 0, 0.05], [0, 0, 0, 1, 0, 0]], np.eye(4), form="body", tool=tool
+        ),
         "URDF text with limits and a mimic": dk.load_urdf(MIMIC_URDF, source="gripper.urdf"),
         "URDF file between two links": dk.load(VECTORS / "urdf" / "ur5.urdf", base="base_link", tip="tool0"),
         "model naming a URDF, with base and tool": dk.load_model(
-            {"name": "moved ur10", "urdf": {"path": "urdf/ur10.urdf", "base": "base_link", "tip": "tool0"},
-             "base": base.tolist(), "tool": tool.tolist()}, base_dir=VECTORS),
-        "to_poe of a URDF robot": dk.load(VECTORS / "urdf" / "panda.urdf", base="panda_link0",
-                                          tip="panda_link8").to_poe("body"),
+            {
+                "name": "moved ur10",
+                "urdf": {"path": "urdf/ur10.urdf", "base": "base_link", "tip": "tool0"},
+                "base": base.tolist(),
+                "tool": tool.tolist(),
+            },
+            base_dir=VECTORS,
+        ),
+        "to_poe of a URDF robot": dk.load(
+            VECTORS / "urdf" / "panda.urdf", base="panda_link0", tip="panda_link8"
+        ).to_poe("body"),
     }
 
 
@@ -62,8 +69,15 @@ ROBOTS = robots()
 
 def same_everything(a: dk.Robot, b: dk.Robot) -> None:
     """Every property of a equals b's, and so do FK, the Jacobians and the frames."""
-    assert (a.name, a.dof, a.chain_size, a.joint_names, a.joint_types, a.pitches, a.mimics) == \
-           (b.name, b.dof, b.chain_size, b.joint_names, b.joint_types, b.pitches, b.mimics)
+    assert (a.name, a.dof, a.chain_size, a.joint_names, a.joint_types, a.pitches, a.mimics) == (
+        b.name,
+        b.dof,
+        b.chain_size,
+        b.joint_names,
+        b.joint_types,
+        b.pitches,
+        b.mimics,
+    )
     np.testing.assert_array_equal(a.limits, b.limits)
     np.testing.assert_array_equal(a.base, b.base)
     np.testing.assert_array_equal(a.tool, b.tool)
@@ -99,8 +113,10 @@ def vector_groups() -> list[tuple[str, dict, dict, float]]:
     groups = []
     for path in sorted(VECTORS.glob("*.json")):
         data = json.loads(path.read_text())
-        groups += [(f"{path.stem}:{k}", group["model"], group["cases"][0], data["tolerance"]["abs"])
-                   for k, group in enumerate(data["groups"])]
+        groups += [
+            (f"{path.stem}:{k}", group["model"], group["cases"][0], data["tolerance"]["abs"])
+            for k, group in enumerate(data["groups"])
+        ]
     return groups
 
 
@@ -161,8 +177,10 @@ def test_robots_go_to_spawned_and_forkserver_workers(method: str) -> None:
     chosen = ["built-in DH", "URDF text with limits and a mimic", "to_poe of a URDF robot"]
     context = multiprocessing.get_context(method)
     with concurrent.futures.ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
-        jobs = {name: pool.submit(evaluate, ROBOTS[name], np.random.default_rng(3).uniform(-1, 1, (64, ROBOTS[name].dof)))
-                for name in chosen}
+        jobs = {
+            name: pool.submit(evaluate, ROBOTS[name], np.random.default_rng(3).uniform(-1, 1, (64, ROBOTS[name].dof)))
+            for name in chosen
+        }
         for name, job in jobs.items():
             robot = ROBOTS[name]
             returned, T, J_hybrid = job.result(timeout=120)

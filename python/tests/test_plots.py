@@ -14,16 +14,15 @@ import pathlib
 import subprocess
 import sys
 import textwrap
-from typing import Iterator
+from collections.abc import Iterator
 
+import diffkin as dk
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from matplotlib.image import imread
-
-import diffkin as dk
-from diffkin import plots
 from conftest import MODELS
+from diffkin import plots
+from matplotlib.image import imread
 
 L1, L2 = 1.0, 0.8
 
@@ -120,10 +119,16 @@ def test_the_ellipse_of_the_planar_arm_has_the_singular_values(arm: dk.Robot, tm
     q = np.array([0.5, -0.3])
     ax = plots.plot_ellipsoid(arm, q)
     curve = ax.lines[0].get_xydata() - arm.fk(q)[:2, 3]
-    J_v = np.array([[-L1 * np.sin(q[0]) - L2 * np.sin(q.sum()), -L2 * np.sin(q.sum())],
-                    [L1 * np.cos(q[0]) + L2 * np.cos(q.sum()), L2 * np.cos(q.sum())]])
+    J_v = np.array(
+        [
+            [-L1 * np.sin(q[0]) - L2 * np.sin(q.sum()), -L2 * np.sin(q.sum())],
+            [L1 * np.cos(q[0]) + L2 * np.cos(q.sum()), L2 * np.cos(q.sum())],
+        ]
+    )
     U, sigma, _ = np.linalg.svd(J_v)
-    np.testing.assert_allclose(np.linalg.norm((curve @ U) / sigma, axis=1), 1.0, atol=1e-12)  # on {J_v qdot : |qdot| = 1}
+    np.testing.assert_allclose(
+        np.linalg.norm((curve @ U) / sigma, axis=1), 1.0, atol=1e-12
+    )  # on {J_v qdot : |qdot| = 1}
     np.testing.assert_allclose(np.linalg.norm(curve, axis=1).max(), sigma[0], atol=1e-12)
     ax.figure.savefig(tmp_path / "ellipse.svg")
     assert (tmp_path / "ellipse.svg").stat().st_size > 5000
@@ -133,8 +138,12 @@ def test_new_figures_belong_to_pyplot(arm: dk.Robot) -> None:
     """plt.show() shows the figures that pyplot manages: every plot made without ax."""
     q = np.array([0.5, -0.3])
     Q = plots.joint_grid(q, (0, 1), 2 * [np.linspace(-1.0, 1.0, 5)])
-    drawn = [plots.plot_arm(arm, q), plots.plot_ellipsoid(arm, q), plots.plot_screws(arm, q),
-             plots.plot_manipulability_map(arm, Q, np.ones(len(Q)))]
+    drawn = [
+        plots.plot_arm(arm, q),
+        plots.plot_ellipsoid(arm, q),
+        plots.plot_screws(arm, q),
+        plots.plot_manipulability_map(arm, Q, np.ones(len(Q))),
+    ]
     assert sorted(plt.get_fignums()) == sorted(ax.figure.number for ax in drawn)
     assert len(set(plt.get_fignums())) == 4
     assert plots.plot_screws(arm, q, ax=drawn[0]) is drawn[0] and len(plt.get_fignums()) == 4  # ax given: no new figure
@@ -167,8 +176,9 @@ def test_the_arm_appears_inline_in_jupyter(tmp_path: pathlib.Path) -> None:
         """)
     environment = {key: value for key, value in os.environ.items() if key != "MPLBACKEND"}
     environment["IPYTHONDIR"] = str(tmp_path / "ipython")
-    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=tmp_path,
-                         env=environment)
+    run = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=tmp_path, env=environment
+    )
     assert run.returncode == 0, run.stderr
     shown = json.loads((tmp_path / "shown.json").read_text())
     assert len(shown) == 1, run.stdout  # the cell's one figure, shown once
@@ -180,9 +190,18 @@ def test_the_arm_appears_inline_in_jupyter(tmp_path: pathlib.Path) -> None:
 
 
 def test_dk_plots_needs_no_import_of_its_own(tmp_path: pathlib.Path) -> None:
-    run = subprocess.run([sys.executable, "-c", "import sys, diffkin as dk\n"
-                                                "assert 'diffkin.plots' not in sys.modules and 'matplotlib' not in sys.modules\n"
-                                                "print(dk.plots.plot_arm.__name__, 'diffkin.plots' in sys.modules)"],
-                         capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import sys, diffkin as dk\n"
+            "assert 'diffkin.plots' not in sys.modules and 'matplotlib' not in sys.modules\n"
+            "print(dk.plots.plot_arm.__name__, 'diffkin.plots' in sys.modules)",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+    )
     assert run.returncode == 0, run.stderr
     assert run.stdout.split() == ["plot_arm", "True"]

@@ -3,12 +3,11 @@ PoE form, every Jacobian against finite differences of FK on SE(3), exp/log roun
 
 from __future__ import annotations
 
+import diffkin as dk
 import numpy as np
+from conftest import finite_difference
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import diffkin as dk
-from conftest import finite_difference
 
 angles = st.floats(-np.pi, np.pi)
 lengths = st.floats(-0.5, 0.5)
@@ -26,10 +25,22 @@ def rigid_transforms(draw) -> np.ndarray:
 @st.composite
 def dh_robots(draw) -> dk.Robot:
     n = draw(st.integers(1, 8))
-    joints = [{"type": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
-               "a": draw(lengths), "alpha": draw(angles), "d": draw(lengths), "theta": draw(angles)} for _ in range(n)]
-    return dk.Robot.from_dh(joints, convention=draw(st.sampled_from(["standard", "modified"])),
-                            base=draw(rigid_transforms()), tool=draw(rigid_transforms()))
+    joints = [
+        {
+            "type": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
+            "a": draw(lengths),
+            "alpha": draw(angles),
+            "d": draw(lengths),
+            "theta": draw(angles),
+        }
+        for _ in range(n)
+    ]
+    return dk.Robot.from_dh(
+        joints,
+        convention=draw(st.sampled_from(["standard", "modified"])),
+        base=draw(rigid_transforms()),
+        tool=draw(rigid_transforms()),
+    )
 
 
 @st.composite
@@ -50,8 +61,13 @@ def poe_robots(draw) -> dk.Robot:
             r = np.array(draw(st.lists(lengths, min_size=3, max_size=3)))
             pitch = draw(st.floats(-0.5, 0.5)) if kind == "screw" else 0.0
             screws.append(np.concatenate([w, -np.cross(w, r) + pitch * w]))
-    return dk.Robot.from_poe(screws, draw(rigid_transforms()), form=draw(st.sampled_from(["space", "body"])),
-                             base=draw(rigid_transforms()), tool=draw(rigid_transforms()))
+    return dk.Robot.from_poe(
+        screws,
+        draw(rigid_transforms()),
+        form=draw(st.sampled_from(["space", "body"])),
+        base=draw(rigid_transforms()),
+        tool=draw(rigid_transforms()),
+    )
 
 
 robots = st.one_of(dh_robots(), poe_robots())
@@ -107,8 +123,11 @@ def test_fk_is_the_product_of_exponentials(robot: dk.Robot, data) -> None:
 
 
 @settings(max_examples=200, deadline=None)
-@given(unit_vectors(), st.sampled_from([0.0, 1e-12, 1e-7, 1e-4, 0.0099, 1e-2, 0.3, 2.0, np.pi - 1e-7, np.pi]),
-       st.lists(st.floats(-2, 2), min_size=3, max_size=3))
+@given(
+    unit_vectors(),
+    st.sampled_from([0.0, 1e-12, 1e-7, 1e-4, 0.0099, 1e-2, 0.3, 2.0, np.pi - 1e-7, np.pi]),
+    st.lists(st.floats(-2, 2), min_size=3, max_size=3),
+)
 def test_exp_log_round_trips(axis: np.ndarray, angle: float, v: list) -> None:
     R = dk.so3.exp(axis * angle)
     w = dk.so3.log(R)

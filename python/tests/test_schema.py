@@ -7,13 +7,22 @@ import json
 
 import jsonschema
 import pytest
-
 from conftest import MODELS, SPEC
 
 SCHEMA = json.loads((SPEC / "model.schema.json").read_text())
 VALIDATOR = jsonschema.Draft202012Validator(SCHEMA)
-STRUCTURAL = {"wrong_type", "missing_field", "unknown_field", "model_form", "empty_chain", "unknown_convention",
-              "unknown_joint_type", "unknown_form", "unknown_angle_unit", "wrong_shape"}
+STRUCTURAL = {
+    "wrong_type",
+    "missing_field",
+    "unknown_field",
+    "model_form",
+    "empty_chain",
+    "unknown_convention",
+    "unknown_joint_type",
+    "unknown_form",
+    "unknown_angle_unit",
+    "wrong_shape",
+}
 
 
 def test_schema_is_valid() -> None:
@@ -32,11 +41,16 @@ def test_vector_models_validate() -> None:
 
 
 def test_structurally_invalid_models_are_rejected() -> None:
-    cases = [c for p in sorted((SPEC / "vectors" / "invalid").glob("*.json")) for c in json.loads(p.read_text())["cases"]]
+    cases = [
+        c for p in sorted((SPEC / "vectors" / "invalid").glob("*.json")) for c in json.loads(p.read_text())["cases"]
+    ]
     # poe.joints must be as long as poe.screws: a relation between two arrays, checked by the
     # loaders, not by the schema.
-    structural = [c for c in cases if c["expected_error"] in STRUCTURAL and isinstance(c.get("input"), dict)
-                  and c["id"] != "poe-joints-length"]
+    structural = [
+        c
+        for c in cases
+        if c["expected_error"] in STRUCTURAL and isinstance(c.get("input"), dict) and c["id"] != "poe-joints-length"
+    ]
     assert len(structural) >= 10
     for case in structural:
         assert not VALIDATOR.is_valid(case["input"]), case["id"]

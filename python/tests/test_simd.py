@@ -8,18 +8,20 @@ import os
 import subprocess
 import sys
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 
 LEVELS = ["scalar", "sse2", "avx2", "avx512"]
 
 
 def run_python(code: str, **env: str) -> subprocess.CompletedProcess:
-    environment = {k: v for k, v in os.environ.items()
-                   if k not in ("DIFFKIN_SIMD", "DIFFKIN_THREADS", "DIFFKIN_STREAM_BYTES")}
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=environment | env, timeout=60)
+    environment = {
+        k: v for k, v in os.environ.items() if k not in ("DIFFKIN_SIMD", "DIFFKIN_THREADS", "DIFFKIN_STREAM_BYTES")
+    }
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=environment | env, timeout=60
+    )
 
 
 def test_levels_are_listed_lowest_first_and_the_best_is_the_default() -> None:
@@ -38,9 +40,10 @@ def test_levels_are_listed_lowest_first_and_the_best_is_the_default() -> None:
 
 @pytest.mark.parametrize("level", LEVELS)
 def test_the_environment_variable_names_the_level(level: str) -> None:
-    done = run_python("import diffkin, numpy\n"
-                      "r = diffkin.load('ur5'); r.jacobian(numpy.zeros((40, 6)))\n"
-                      "print(diffkin.simd())", DIFFKIN_SIMD=level)
+    done = run_python(
+        "import diffkin, numpy\nr = diffkin.load('ur5'); r.jacobian(numpy.zeros((40, 6)))\nprint(diffkin.simd())",
+        DIFFKIN_SIMD=level,
+    )
     if level in dk.simd_levels():
         assert done.returncode == 0, done.stderr
         assert done.stdout.strip() == level
@@ -50,11 +53,15 @@ def test_the_environment_variable_names_the_level(level: str) -> None:
 
 
 def test_an_environment_variable_it_cannot_follow_is_an_error() -> None:
-    done = run_python("import diffkin\n"
-                      "try:\n    diffkin.load('ur5').fk([0.0] * 6)\n"
-                      "except diffkin.DiffkinError as e:\n    print(e.code, e)\n", DIFFKIN_SIMD="avx-512")
-    assert done.stdout.startswith("unknown_simd_level DIFFKIN_SIMD: expected one of scalar, sse2, avx2, avx512, "
-                                  'got "avx-512"'), done.stdout + done.stderr
+    done = run_python(
+        "import diffkin\n"
+        "try:\n    diffkin.load('ur5').fk([0.0] * 6)\n"
+        "except diffkin.DiffkinError as e:\n    print(e.code, e)\n",
+        DIFFKIN_SIMD="avx-512",
+    )
+    assert done.stdout.startswith(
+        'unknown_simd_level DIFFKIN_SIMD: expected one of scalar, sse2, avx2, avx512, got "avx-512"'
+    ), done.stdout + done.stderr
 
 
 def test_set_simd_refuses_unknown_and_unsupported_levels() -> None:
@@ -113,11 +120,13 @@ def test_threads_can_be_set() -> None:
 def test_the_environment_variable_sets_the_threads() -> None:
     done = run_python("import diffkin; print(diffkin.threads())", DIFFKIN_THREADS="3")
     assert done.stdout.strip() == "3", done.stderr
-    done = run_python("import diffkin\n"
-                      "try:\n    diffkin.threads()\n"
-                      "except diffkin.DiffkinError as e:\n    print(e.code, e)\n", DIFFKIN_THREADS="all")
-    assert done.stdout.startswith('out_of_range DIFFKIN_THREADS: expected a whole number of threads from 1 to 1024, '
-                                  'got "all"'), done.stdout + done.stderr
+    done = run_python(
+        "import diffkin\ntry:\n    diffkin.threads()\nexcept diffkin.DiffkinError as e:\n    print(e.code, e)\n",
+        DIFFKIN_THREADS="all",
+    )
+    assert done.stdout.startswith(
+        'out_of_range DIFFKIN_THREADS: expected a whole number of threads from 1 to 1024, got "all"'
+    ), done.stdout + done.stderr
 
 
 STREAMED = """
@@ -149,8 +158,12 @@ def test_streamed_results_equal_the_single_path(level: str) -> None:
 
 @pytest.mark.parametrize("text", ["8M", "-1", "+5", " 5", "\t5", "1e6", "99999999999999999999999"])
 def test_a_stream_threshold_it_cannot_read_is_an_error(text: str) -> None:
-    done = run_python("import diffkin, numpy\n"
-                      "try:\n    diffkin.load('ur5').jacobian(numpy.zeros((40, 6)))\n"
-                      "except diffkin.DiffkinError as e:\n    print(e.code, e)\n", DIFFKIN_STREAM_BYTES=text)
-    assert done.stdout.strip() == f'out_of_range DIFFKIN_STREAM_BYTES: expected a whole number of bytes, got "{text}"', \
-        done.stdout + done.stderr
+    done = run_python(
+        "import diffkin, numpy\n"
+        "try:\n    diffkin.load('ur5').jacobian(numpy.zeros((40, 6)))\n"
+        "except diffkin.DiffkinError as e:\n    print(e.code, e)\n",
+        DIFFKIN_STREAM_BYTES=text,
+    )
+    assert (
+        done.stdout.strip() == f'out_of_range DIFFKIN_STREAM_BYTES: expected a whole number of bytes, got "{text}"'
+    ), done.stdout + done.stderr

@@ -16,10 +16,9 @@ import subprocess
 import sys
 import tomllib
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from diffkin import sweeps
 
 distributed = pytest.importorskip("distributed")
@@ -39,8 +38,12 @@ def panda() -> dk.Robot:
 @pytest.fixture(scope="module")
 def client():
     """A LocalCluster of two worker processes of one thread each, as the issue asks."""
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as c:
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        ) as cluster,
+        distributed.Client(cluster) as c,
+    ):
         yield c
 
 
@@ -60,8 +63,13 @@ def assert_same_store(a: sweeps.SweepResult, b: sweeps.SweepResult) -> None:
             assert np.array_equal(getattr(a.voxels, field), getattr(b.voxels, field), equal_nan=True), field
     for measure, stats in a.stats.items():
         other = b.stats[measure]
-        assert (stats.count, stats.min, stats.max, stats.index_min, stats.index_max) == \
-            (other.count, other.min, other.max, other.index_min, other.index_max)
+        assert (stats.count, stats.min, stats.max, stats.index_min, stats.index_max) == (
+            other.count,
+            other.min,
+            other.max,
+            other.index_min,
+            other.index_max,
+        )
         assert other.mean == pytest.approx(stats.mean, rel=1e-15, abs=0)
 
 
@@ -72,8 +80,13 @@ def assert_same_store(a: sweeps.SweepResult, b: sweeps.SweepResult) -> None:
 def test_a_grid_of_the_planar_arm_gives_the_closed_forms() -> None:
     arm = dk.load("planar2r")
     q2 = np.linspace(-3.0, 3.0, 31)
-    result = dk.sweep(arm, sweeps.Grid({0: np.linspace(-1.0, 1.0, 11), 1: q2}), "q,position,yoshikawa,singular",
-                      chunk=64, progress=False)
+    result = dk.sweep(
+        arm,
+        sweeps.Grid({0: np.linspace(-1.0, 1.0, 11), 1: q2}),
+        "q,position,yoshikawa,singular",
+        chunk=64,
+        progress=False,
+    )
     Q = result["q"]
     assert Q.shape == (11 * 31, 2)
     np.testing.assert_array_equal(Q[:31, 1], q2)  # the last joint varies fastest
@@ -146,16 +159,28 @@ def test_quantities_equal_the_single_calls_and_numpys_svd(panda: dk.Robot) -> No
 def test_singularity_flags_at_the_pumas_wrist() -> None:
     puma = dk.load("puma560")
     q5 = np.array([0.0, 1e-3, 0.5])  # q5 = 0 aligns the wrist axes 4 and 6
-    result = dk.sweep(puma, sweeps.Grid({4: q5}, q=[0.1, -0.5, 0.8, 0.2, 0.0, 0.3]), "singular,rank,min_singular_value",
-                      part="full", length=1.0, progress=False)
+    result = dk.sweep(
+        puma,
+        sweeps.Grid({4: q5}, q=[0.1, -0.5, 0.8, 0.2, 0.0, 0.3]),
+        "singular,rank,min_singular_value",
+        part="full",
+        length=1.0,
+        progress=False,
+    )
     np.testing.assert_array_equal(result["singular"], [True, False, False])
     np.testing.assert_array_equal(result["rank"], [5, 6, 6])
     assert result["min_singular_value"][0] < 1e-12
 
 
 def test_voxels_and_stats_equal_numpys_grouping(panda: dk.Robot) -> None:
-    result = dk.sweep(panda, "sobol:20000", "position,yoshikawa,condition,voxels,voxels:condition,stats",
-                      voxel_size=0.05, chunk=4096, progress=False)
+    result = dk.sweep(
+        panda,
+        "sobol:20000",
+        "position,yoshikawa,condition,voxels,voxels:condition,stats",
+        voxel_size=0.05,
+        chunk=4096,
+        progress=False,
+    )
     P, m, c = result["position"], result["yoshikawa"], result["condition"]
     cells = np.floor(P / 0.05).astype(np.int64)
     unique, inverse, counts = np.unique(cells, axis=0, return_inverse=True, return_counts=True)
@@ -257,21 +282,29 @@ def test_bad_input_is_refused_before_any_work(panda: dk.Robot, tmp_path: pathlib
 # Dask
 
 
-def test_two_workers_sweep_a_million_configurations_as_in_process(panda: dk.Robot, tmp_path: pathlib.Path,
-                                                                   client) -> None:
+def test_two_workers_sweep_a_million_configurations_as_in_process(
+    panda: dk.Robot, tmp_path: pathlib.Path, client
+) -> None:
     names = "position,yoshikawa,singular,voxels,stats"
     here = dk.sweep(panda, "sobol:1e6", names, store=tmp_path / "here.zarr", progress=False)
     seen: list[int] = []
-    there = dk.sweep(panda, "sobol:1e6", names, store=tmp_path / "dask.zarr", client=client,
-                     progress=lambda done, total: seen.append(done))
+    there = dk.sweep(
+        panda,
+        "sobol:1e6",
+        names,
+        store=tmp_path / "dask.zarr",
+        client=client,
+        progress=lambda done, total: seen.append(done),
+    )
     assert there.workers == 2 and there.count == 10**6
-    assert seen[-1] == 10**6 and len(seen) == -(-10**6 // sweeps.CHUNK)  # the progress of every chunk
+    assert seen[-1] == 10**6 and len(seen) == -(-(10**6) // sweeps.CHUNK)  # the progress of every chunk
     assert_same_store(here, there)
     assert there.stats["yoshikawa"].mean == here.stats["yoshikawa"].mean  # the same tree: the same bits
 
 
-def test_a_worker_killed_mid_sweep_leaves_a_complete_identical_store(panda: dk.Robot, tmp_path: pathlib.Path,
-                                                                      client) -> None:
+def test_a_worker_killed_mid_sweep_leaves_a_complete_identical_store(
+    panda: dk.Robot, tmp_path: pathlib.Path, client
+) -> None:
     names = "position,yoshikawa,voxels,stats"
     here = dk.sweep(panda, "uniform:400000", names, chunk=8192, store=tmp_path / "here.zarr", progress=False)
     pids = client.run(os.getpid)
@@ -283,8 +316,9 @@ def test_a_worker_killed_mid_sweep_leaves_a_complete_identical_store(panda: dk.R
             os.kill(pids[victim], signal.SIGKILL)
             killed.append(done)
 
-    there = dk.sweep(panda, "uniform:400000", names, chunk=8192, store=tmp_path / "dask.zarr", client=client,
-                     progress=kill_once)
+    there = dk.sweep(
+        panda, "uniform:400000", names, chunk=8192, store=tmp_path / "dask.zarr", client=client, progress=kill_once
+    )
     assert killed and killed[0] < 400000
     assert victim not in client.run(os.getpid)  # the worker was lost (its nanny started another)
     assert there.complete and dk.open_sweep(tmp_path / "dask.zarr").complete
@@ -302,8 +336,20 @@ def diffkin(*args: str, cwd: pathlib.Path | None = None) -> subprocess.Completed
 
 def test_the_command_writes_a_store_on_a_local_cluster_and_draws_it(panda: dk.Robot, tmp_path: pathlib.Path) -> None:
     store, atlas = tmp_path / "panda.zarr", tmp_path / "atlas.png"
-    run = diffkin("sweep", "panda", "--samples", "sobol:16384", "--quantities", "position,manipulability,voxels",
-                  "--chunk", "4096", "-o", str(store), "--workers", "2")
+    run = diffkin(
+        "sweep",
+        "panda",
+        "--samples",
+        "sobol:16384",
+        "--quantities",
+        "position,manipulability,voxels",
+        "--chunk",
+        "4096",
+        "-o",
+        str(store),
+        "--workers",
+        "2",
+    )
     assert run.returncode == 0, run.stderr
     here = dk.sweep(panda, "sobol:16384", "position,manipulability,voxels", chunk=4096, progress=False)
     assert_same_store(here, dk.open_sweep(store))
@@ -322,14 +368,18 @@ def test_the_two_joint_heat_map_is_a_view_of_a_store(tmp_path: pathlib.Path) -> 
     assert heat.read_bytes().startswith(b"\x89PNG")
 
 
-@pytest.mark.parametrize("args, words", [
-    (("--quantities", "position,dexterity"), "unknown quantity 'dexterity'"),
-    (("--samples", "sobol:1e15", "--quantities", "J_hybrid"), "do not fit"),
-    (("--samples", "sobol:1e3", "--quantities", "voxels", "-o", "-"), "CSV"),
-    (("--scheduler", "tcp://127.0.0.1:1", "--workers", "2"), "not both"),
-])
-def test_the_command_refuses_bad_input_without_a_traceback(args: tuple[str, ...], words: str,
-                                                           tmp_path: pathlib.Path) -> None:
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--quantities", "position,dexterity"), "unknown quantity 'dexterity'"),
+        (("--samples", "sobol:1e15", "--quantities", "J_hybrid"), "do not fit"),
+        (("--samples", "sobol:1e3", "--quantities", "voxels", "-o", "-"), "CSV"),
+        (("--scheduler", "tcp://127.0.0.1:1", "--workers", "2"), "not both"),
+    ],
+)
+def test_the_command_refuses_bad_input_without_a_traceback(
+    args: tuple[str, ...], words: str, tmp_path: pathlib.Path
+) -> None:
     output = ("-o", str(tmp_path / "s.zarr")) if "-o" not in args else ()
     run = diffkin("sweep", "panda", *args, *output)
     assert run.returncode in (1, 2) and "Traceback" not in run.stderr
@@ -337,13 +387,16 @@ def test_the_command_refuses_bad_input_without_a_traceback(args: tuple[str, ...]
 
 
 def test_without_the_extra_the_error_names_it(tmp_path: pathlib.Path) -> None:
-    code = ("import sys\nsys.modules['distributed'] = None\nsys.modules['zarr'] = None\n"
-            "from diffkin._command import main\n"
-            "sys.exit(main(['sweep', 'planar2r', '--steps', '3', '-o', 's.zarr']))\n")
+    code = (
+        "import sys\nsys.modules['distributed'] = None\nsys.modules['zarr'] = None\n"
+        "from diffkin._command import main\n"
+        "sys.exit(main(['sweep', 'planar2r', '--steps', '3', '-o', 's.zarr']))\n"
+    )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert run.returncode == 1 and "Traceback" not in run.stderr
-    assert run.stderr == ("diffkin: error: a sweep's Zarr store needs zarr, which is not installed: "
-                          "pip install 'diffkin[sweep]'\n")
+    assert run.stderr == (
+        "diffkin: error: a sweep's Zarr store needs zarr, which is not installed: pip install 'diffkin[sweep]'\n"
+    )
 
 
 def test_the_extra_and_the_development_requirements_agree() -> None:

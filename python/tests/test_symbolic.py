@@ -17,17 +17,16 @@ import subprocess
 import sys
 import tomllib
 
+import diffkin as dk
+import diffkin.symbolic as ds
 import numpy as np
 import pytest
 import symengine as se
 import sympy as sp
-
-import diffkin as dk
-import diffkin.symbolic as ds
+from conftest import MODELS, REPO, SPEC
 from diffkin.symbolic import _exact
 from diffkin.symbolic._chain import read_chain
 from diffkin.symbolic.codegen import LANGUAGES, fold_constants, generate, wolfram_number
-from conftest import MODELS, REPO, SPEC
 
 VECTORS = sorted((SPEC / "vectors").glob("*.json"))
 DIFFKIN = pathlib.Path(sys.executable).with_name("diffkin")
@@ -40,9 +39,12 @@ SLOW_GROUPS = {"joints-6"}
 
 def groups() -> list:
     everything = os.environ.get("DIFFKIN_SYMBOLIC_ALL") == "1"
-    return [pytest.param(path, group, id=f"{path.stem}-{k}")
-            for path in VECTORS for k, group in enumerate(json.loads(path.read_text())["groups"])
-            if everything or f"{path.stem}-{k}" not in SLOW_GROUPS]
+    return [
+        pytest.param(path, group, id=f"{path.stem}-{k}")
+        for path in VECTORS
+        for k, group in enumerate(json.loads(path.read_text())["groups"])
+        if everything or f"{path.stem}-{k}" not in SLOW_GROUPS
+    ]
 
 
 @functools.cache
@@ -76,8 +78,19 @@ def space_jacobian_by_derivatives(arm: ds.SymbolicRobot) -> se.Lambdify:
     T = arm.expressions(None)
     R, p = T[:3, :3], T[:3, 3]
     R_t = R.T
-    T_inv = se.DenseMatrix(4, 4, [*(list(R_t[0, :]) + [-(R_t[0, :] * p)[0]]), *(list(R_t[1, :]) + [-(R_t[1, :] * p)[0]]),
-                                  *(list(R_t[2, :]) + [-(R_t[2, :] * p)[0]]), 0, 0, 0, 1])
+    T_inv = se.DenseMatrix(
+        4,
+        4,
+        [
+            *(list(R_t[0, :]) + [-(R_t[0, :] * p)[0]]),
+            *(list(R_t[1, :]) + [-(R_t[1, :] * p)[0]]),
+            *(list(R_t[2, :]) + [-(R_t[2, :] * p)[0]]),
+            0,
+            0,
+            0,
+            1,
+        ],
+    )
     entries = []
     for q in arm._derivation.q:
         X = T.diff(q) * T_inv
@@ -146,7 +159,11 @@ def test_angles_off_a_quarter_turn_stay_as_written() -> None:
 
 def test_unit_axes_stay_exact() -> None:
     root_half = float(np.sqrt(0.5))
-    assert _exact.unit([se.Integer(0), se.Rational(3, 5), se.Rational(4, 5)]) == [0, se.Rational(3, 5), se.Rational(4, 5)]
+    assert _exact.unit([se.Integer(0), se.Rational(3, 5), se.Rational(4, 5)]) == [
+        0,
+        se.Rational(3, 5),
+        se.Rational(4, 5),
+    ]
     assert _exact.unit([_exact.rational(root_half)] * 2 + [se.Integer(0)]) == [se.sqrt(2) / 2, se.sqrt(2) / 2, 0]
     assert _exact.unit([se.Integer(1), se.Integer(1), se.Integer(0)]) == [1 / se.sqrt(2), 1 / se.sqrt(2), 0]
 
@@ -160,8 +177,13 @@ def test_kept_parameters_give_the_lessons_planar_jacobian() -> None:
     arm = lesson_arm()
     l1, l2 = arm.parameters["l1"], arm.parameters["l2"]
     q1, q2 = arm.q
-    expected = sp.Matrix([[1, 1], [-l1 * sp.sin(q1) - l2 * sp.sin(q1 + q2), -l2 * sp.sin(q1 + q2)],
-                          [l1 * sp.cos(q1) + l2 * sp.cos(q1 + q2), l2 * sp.cos(q1 + q2)]])
+    expected = sp.Matrix(
+        [
+            [1, 1],
+            [-l1 * sp.sin(q1) - l2 * sp.sin(q1 + q2), -l2 * sp.sin(q1 + q2)],
+            [l1 * sp.cos(q1) + l2 * sp.cos(q1 + q2), l2 * sp.cos(q1 + q2)],
+        ]
+    )
     J = arm.jacobian("hybrid", simplify=True)
     assert J[[2, 3, 4], :] == expected
     assert (J[[0, 1, 5], :]).is_zero_matrix
@@ -175,17 +197,31 @@ def test_the_docs_show_what_derive_prints() -> None:
     page = (REPO / "docs" / "symbolic.md").read_text()
     blocks = re.findall(r"```latex\n(.*?)\n```", page, re.S)
     arm = lesson_arm()
-    assert blocks == [arm.latex(None, simplify=True), arm.latex("hybrid", simplify=True),
-                      arm.latex("space", simplify=True)]
+    assert blocks == [
+        arm.latex(None, simplify=True),
+        arm.latex("hybrid", simplify=True),
+        arm.latex("space", simplify=True),
+    ]
 
 
 def test_kept_parameters_of_poe_and_urdf_models() -> None:
-    poe = ds.load({"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1.0, 0]],
-                           "M": [[1, 0, 0, 1.8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}},
-                  keep={"L": "poe.M[0][3]"})
+    poe = ds.load(
+        {
+            "poe": {
+                "form": "space",
+                "screws": [[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1.0, 0]],
+                "M": [[1, 0, 0, 1.8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+            }
+        },
+        keep={"L": "poe.M[0][3]"},
+    )
     assert poe.fk()[0, 3].has(poe.parameters["L"])
-    ur5 = ds.load(SPEC / "vectors" / "urdf" / "ur5.urdf", base="base_link", tip="tool0",
-                  keep={"d1": "urdf.joints[shoulder_pan_joint].origin.xyz[2]"})
+    ur5 = ds.load(
+        SPEC / "vectors" / "urdf" / "ur5.urdf",
+        base="base_link",
+        tip="tool0",
+        keep={"d1": "urdf.joints[shoulder_pan_joint].origin.xyz[2]"},
+    )
     assert ur5.fk()[2, 3].has(ur5.parameters["d1"])
 
 
@@ -215,16 +251,37 @@ def test_bad_input_gets_the_loaders_codes() -> None:
 # before an independent joint, so that the variables are (finger, a). DH: a planar 2R arm whose
 # first joint follows finger as finger / 2 + 1/10. PoE: a slide along x that follows finger as
 # -finger + 1/100, a turn about z, then a slide along y that follows finger as 2 finger.
-OFF_CHAIN_DH = {"dh": {"convention": "standard", "joints": [
-    {"type": "revolute", "a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "b",
-     "mimic": {"joint": "finger", "multiplier": 0.5, "offset": 0.1}},
-    {"type": "revolute", "a": 0.8, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "a"}],
-    "off_chain": [{"name": "finger", "type": "revolute", "limits": [-1.0, 1.0]}]}}
-OFF_CHAIN_POE = {"poe": {"form": "space", "screws": [[0, 0, 0, 1, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 1, 0]],
-                         "M": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]],
-                         "joints": [{"name": "f1", "mimic": {"joint": "finger", "multiplier": -1.0, "offset": 0.01}},
-                                    {"name": "a"}, {"name": "f2", "mimic": {"joint": "finger", "multiplier": 2.0}}],
-                         "off_chain": [{"name": "finger", "type": "prismatic", "limits": [0.0, 0.04]}]}}
+OFF_CHAIN_DH = {
+    "dh": {
+        "convention": "standard",
+        "joints": [
+            {
+                "type": "revolute",
+                "a": 1.0,
+                "alpha": 0.0,
+                "d": 0.0,
+                "theta": 0.0,
+                "name": "b",
+                "mimic": {"joint": "finger", "multiplier": 0.5, "offset": 0.1},
+            },
+            {"type": "revolute", "a": 0.8, "alpha": 0.0, "d": 0.0, "theta": 0.0, "name": "a"},
+        ],
+        "off_chain": [{"name": "finger", "type": "revolute", "limits": [-1.0, 1.0]}],
+    }
+}
+OFF_CHAIN_POE = {
+    "poe": {
+        "form": "space",
+        "screws": [[0, 0, 0, 1, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 1, 0]],
+        "M": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]],
+        "joints": [
+            {"name": "f1", "mimic": {"joint": "finger", "multiplier": -1.0, "offset": 0.01}},
+            {"name": "a"},
+            {"name": "f2", "mimic": {"joint": "finger", "multiplier": 2.0}},
+        ],
+        "off_chain": [{"name": "finger", "type": "prismatic", "limits": [0.0, 0.04]}],
+    }
+}
 
 
 def off_chain_closed_form(form: str, q) -> tuple[np.ndarray, np.ndarray]:
@@ -233,13 +290,15 @@ def off_chain_closed_form(form: str, q) -> tuple[np.ndarray, np.ndarray]:
     if form == "dh":  # Rz(x) Tx(1) Rz(t) Tx(0.8), x = s / 2 + 1/10
         x = s / 2 + 0.1
         angle, p = x + t, [np.cos(x) + 0.8 * np.cos(x + t), np.sin(x) + 0.8 * np.sin(x + t), 0.0]
-        J = np.array([[0, 0], [0, 0], [0.5, 1], [-0.5 * p[1], -0.8 * np.sin(x + t)], [0.5 * p[0], 0.8 * np.cos(x + t)],
-                      [0, 0]])
+        J = np.array(
+            [[0, 0], [0, 0], [0.5, 1], [-0.5 * p[1], -0.8 * np.sin(x + t)], [0.5 * p[0], 0.8 * np.cos(x + t)], [0, 0]]
+        )
     else:  # Tx(x1) Rz(t) Ty(x3) Tz(0.5), x1 = 1/100 - s, x3 = 2 s
         x1, x3 = 0.01 - s, 2 * s
         angle, p = t, [x1 - x3 * np.sin(t), x3 * np.cos(t), 0.5]
-        J = np.array([[0, 0], [0, 0], [0, 1], [-1 - 2 * np.sin(t), -x3 * np.cos(t)], [2 * np.cos(t), -x3 * np.sin(t)],
-                      [0, 0]])
+        J = np.array(
+            [[0, 0], [0, 0], [0, 1], [-1 - 2 * np.sin(t), -x3 * np.cos(t)], [2 * np.cos(t), -x3 * np.sin(t)], [0, 0]]
+        )
     T = np.eye(4)
     T[:2, :2] = [[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]
     T[:3, 3] = p
@@ -265,13 +324,21 @@ def test_an_off_chain_leader_is_a_variable_at_its_first_followers_place(form: st
 def test_the_chain_reads_off_chain_leaders_of_a_urdf_in_the_variables_order() -> None:
     """The Panda's right finger: the seven arm joints, then panda_finger_joint1, which is off
     the chain (spec/CONVENTIONS.md §6.5); Tiago Pro's fingertip: two followers of one leader."""
-    panda = read_chain({"urdf": {"path": "panda.urdf", "base": "panda_link0", "tip": "panda_rightfinger"}}, "panda",
-                       str(SPEC / "vectors" / "urdf"), None)
+    panda = read_chain(
+        {"urdf": {"path": "panda.urdf", "base": "panda_link0", "tip": "panda_rightfinger"}},
+        "panda",
+        str(SPEC / "vectors" / "urdf"),
+        None,
+    )
     assert [v.name for v in panda.variables] == [f"panda_joint{k}" for k in range(1, 8)] + ["panda_finger_joint1"]
     assert panda.variables[-1].type == "prismatic" and panda.variables[-1].chain_index is None
     assert [j.leader for j in panda.joints][-1] == "panda_finger_joint1"
-    tiago = read_chain({"urdf": {"path": "tiago_pro.urdf", "base": "base_footprint",
-                                 "tip": "gripper_left_fingertip_left_link"}}, "tiago", str(SPEC / "vectors" / "urdf"), None)
+    tiago = read_chain(
+        {"urdf": {"path": "tiago_pro.urdf", "base": "base_footprint", "tip": "gripper_left_fingertip_left_link"}},
+        "tiago",
+        str(SPEC / "vectors" / "urdf"),
+        None,
+    )
     assert [v.name for v in tiago.variables][-1] == "gripper_left_finger_joint" and len(tiago.variables) == 9
     assert [j.leader for j in tiago.joints].count("gripper_left_finger_joint") == 2
 
@@ -301,7 +368,7 @@ def test_a_robot_made_in_code_derives_from_its_export() -> None:
 
 def test_constants_fold_into_correctly_rounded_doubles() -> None:
     x = se.Symbol("x")
-    folded = fold_constants(se.cos(se.Rational(3, 10)) * x + se.sqrt(2) + x ** 2 + se.Rational(17, 40))
+    folded = fold_constants(se.cos(se.Rational(3, 10)) * x + se.sqrt(2) + x**2 + se.Rational(17, 40))
     numbers = [float(a) for a in sp.sympify(folded).atoms(sp.Float)]
     assert np.cos(0.3) in numbers and np.sqrt(2) + 0.425 in numbers
     assert sp.sympify(folded).has(sp.Symbol("x") ** 2)
@@ -309,9 +376,17 @@ def test_constants_fold_into_correctly_rounded_doubles() -> None:
 
 def test_generated_numbers_are_never_integer_division_or_e_notation_in_wolfram() -> None:
     """Java's 1/20000 is 0 and the Wolfram Language reads 6.1e-17 as 6.1 E - 17."""
-    arm = ds.load({"dh": {"convention": "standard", "joints": [
-        {"type": "revolute", "a": 0.00005, "alpha": 0.3, "d": 0.0, "theta": 0.0},
-        {"type": "revolute", "a": 1e-17, "alpha": 0.0, "d": 0.0, "theta": 0.0}]}})
+    arm = ds.load(
+        {
+            "dh": {
+                "convention": "standard",
+                "joints": [
+                    {"type": "revolute", "a": 0.00005, "alpha": 0.3, "d": 0.0, "theta": 0.0},
+                    {"type": "revolute", "a": 1e-17, "alpha": 0.0, "d": 0.0, "theta": 0.0},
+                ],
+            }
+        }
+    )
     for lang in ("c", "cpp", "java", "octave"):
         text = generate(arm, lang, name="Arm")
         body = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith(("//", "%", "*", "/*")))
@@ -327,12 +402,19 @@ def test_generated_numbers_are_never_integer_division_or_e_notation_in_wolfram()
 @pytest.mark.parametrize("lang", LANGUAGES)
 def test_generated_code_names_its_parameters(lang: str) -> None:
     text = generate(lesson_arm(), lang, "hybrid", name="Planar")
-    assert {"c": "double l1, double l2", "cpp": "double l1, double l2", "java": "double l1, double l2",
-            "octave": "(q, l1, l2)", "wolfram": "l1_?NumericQ, l2_?NumericQ"}[lang] in text
+    assert {
+        "c": "double l1, double l2",
+        "cpp": "double l1, double l2",
+        "java": "double l1, double l2",
+        "octave": "(q, l1, l2)",
+        "wolfram": "l1_?NumericQ, l2_?NumericQ",
+    }[lang] in text
 
 
 def test_the_extra_is_in_the_development_requirements() -> None:
-    extra = tomllib.loads((REPO / "python" / "pyproject.toml").read_text())["project"]["optional-dependencies"]["symbolic"]
+    extra = tomllib.loads((REPO / "python" / "pyproject.toml").read_text())["project"]["optional-dependencies"][
+        "symbolic"
+    ]
     requirements = (REPO / "python" / "requirements-dev.txt").read_text().split()
     assert set(extra) <= set(requirements)
 
@@ -345,16 +427,30 @@ def test_the_codegen_and_derive_commands(tmp_path: pathlib.Path) -> None:
     run = run_diffkin("codegen", "planar2r", "--lang", "java", "-o", "Planar.java", cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert "public final class Planar {" in (tmp_path / "Planar.java").read_text()
-    run = run_diffkin("codegen", str(MODELS / "ur5.json"), "--lang", "octave", "--frame", "body", "-o", "ur5_body.m",
-                      cwd=tmp_path)
+    run = run_diffkin(
+        "codegen", str(MODELS / "ur5.json"), "--lang", "octave", "--frame", "body", "-o", "ur5_body.m", cwd=tmp_path
+    )
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "ur5_body.m").read_text().startswith("function [J_body, T] = ur5_body(q)")
-    run = run_diffkin("derive", "planar2r", "--latex", "--simplify", "--frame", "hybrid",
-                      "--keep", "l1=dh.joints[0].a", "--keep", "l2=dh.joints[1].a", cwd=tmp_path)
+    run = run_diffkin(
+        "derive",
+        "planar2r",
+        "--latex",
+        "--simplify",
+        "--frame",
+        "hybrid",
+        "--keep",
+        "l1=dh.joints[0].a",
+        "--keep",
+        "l2=dh.joints[1].a",
+        cwd=tmp_path,
+    )
     assert run.returncode == 0, run.stderr
     assert r"l_{1} \cos{\left(q_{1} \right)} + l_{2} \cos{\left(q_{1} + q_{2} \right)}" in run.stdout
-    for args, code in ((["derive", "planar2r", "--keep", "l9=dh.joints[4].a"], "[unknown_field]"),
-                       (["codegen", "missing.json", "--lang", "c"], "[io_error]")):
+    for args, code in (
+        (["derive", "planar2r", "--keep", "l9=dh.joints[4].a"], "[unknown_field]"),
+        (["codegen", "missing.json", "--lang", "c"], "[io_error]"),
+    ):
         run = run_diffkin(*args, cwd=tmp_path)
         assert run.returncode == 1 and code in run.stderr and "Traceback" not in run.stderr
     run = run_diffkin("derive", "planar2r", "--keep", "l1", cwd=tmp_path)
@@ -365,8 +461,13 @@ def mathics_lines(folder: pathlib.Path, program: list[str], count: int) -> list[
     """The lines Mathics3 prints running program, which must be count lines: anything else
     is a message."""
     (folder / "program.wl").write_text("\n".join(program) + "\n")
-    run = subprocess.run([str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "program.wl"],
-                         capture_output=True, text=True, timeout=600, cwd=folder)
+    run = subprocess.run(
+        [str(pathlib.Path(sys.executable).with_name("mathics")), "-q", "-f", "program.wl"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=folder,
+    )
     lines = run.stdout.splitlines()
     assert len(lines) == count, run.stdout + run.stderr
     return lines
@@ -383,12 +484,16 @@ def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
     book = json.loads((SPEC / "vectors" / "modern_robotics.json").read_text())["groups"][0]["model"]
     program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']
     for k, (model, q) in enumerate(((stanford, [0.3, -0.5, 0.7, 0.2, 0.9, -0.4]), (book, [0.2, 1.1, 0.1, 1.2]))):
-        program += [f"robot{k} = DiffkinRobot[{wl.wolfram(model)}];",
-                    f'Print["{k} ", ToString[N[Max[Abs[DiffkinSpaceJacobianByProducts[robot{k}, {wl.wolfram(q)}] - '
-                    f'DiffkinJacobian[robot{k}, {wl.wolfram(q)}, "space"]]]], InputForm]];']
+        program += [
+            f"robot{k} = DiffkinRobot[{wl.wolfram(model)}];",
+            f'Print["{k} ", ToString[N[Max[Abs[DiffkinSpaceJacobianByProducts[robot{k}, {wl.wolfram(q)}] - '
+            f'DiffkinJacobian[robot{k}, {wl.wolfram(q)}, "space"]]]], InputForm]];',
+        ]
     planar = json.loads((MODELS / "planar2r.json").read_text())
-    program += [f"planar = DiffkinRobot[{wl.wolfram(planar)}];",
-                'Print["hybrid ", ToString[N[DiffkinJacobian[planar, {0.5`, -0.3`}, "hybrid"][[4 ;; 5]]], InputForm]];']
+    program += [
+        f"planar = DiffkinRobot[{wl.wolfram(planar)}];",
+        'Print["hybrid ", ToString[N[DiffkinJacobian[planar, {0.5`, -0.3`}, "hybrid"][[4 ;; 5]]], InputForm]];',
+    ]
     lines = mathics_lines(tmp_path, program, 3)
     assert all(wl.from_wolfram(line.split(" ", 1)[1]) <= 1e-12 for line in lines[:2]), lines
     hybrid = np.array(wl.from_wolfram(lines[2].split(" ", 1)[1]))
@@ -410,13 +515,17 @@ def test_the_wolfram_package_gives_frames_on_links(tmp_path: pathlib.Path) -> No
     frames = [[1, "identity"], [2, shift(0.1)], [0, "identity"]]
     program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']
     for name, model in (("dh", planar), ("poe", linked)):
-        program += [f"robot = DiffkinRobot[{wl.wolfram(model)}];",
-                    f'Print["{name} ", ToString[N[{{#["T"], #["J_hybrid"], #["J_body"]}} & /@ '
-                    f'DiffkinFrames[robot, {wl.wolfram(q)}, {wl.wolfram(frames)}]], InputForm]];']
+        program += [
+            f"robot = DiffkinRobot[{wl.wolfram(model)}];",
+            f'Print["{name} ", ToString[N[{{#["T"], #["J_hybrid"], #["J_body"]}} & /@ '
+            f"DiffkinFrames[robot, {wl.wolfram(q)}, {wl.wolfram(frames)}]], InputForm]];",
+        ]
     failing = [(planar, [[3, "identity"]]), (planar, [[1, [[1, 0], [0, 1]]]]), (poe, [[1, "identity"]])]
     for model, bad in failing:
-        program += [f"f = DiffkinFrames[DiffkinRobot[{wl.wolfram(model)}], {wl.wolfram(q)}, {wl.wolfram(bad)}];",
-                    'Print["bad ", f[[1]], " ", f[[2]]["MessageTemplate"]];']
+        program += [
+            f"f = DiffkinFrames[DiffkinRobot[{wl.wolfram(model)}], {wl.wolfram(q)}, {wl.wolfram(bad)}];",
+            'Print["bad ", f[[1]], " ", f[[2]]["MessageTemplate"]];',
+        ]
     lines = mathics_lines(tmp_path, program, 5)
     c1, s1, c12, s12 = np.cos(0.5), np.sin(0.5), np.cos(0.2), np.sin(0.2)
     o1, tip = np.array([c1, s1, 0]), np.array([c1 + 0.9 * c12, s1 + 0.9 * s12, 0])
@@ -432,8 +541,11 @@ def test_the_wolfram_package_gives_frames_on_links(tmp_path: pathlib.Path) -> No
         T[:3, 3] = origin
         return T
 
-    expected = [(rot(0.5, o1), hybrid(o1, np.zeros(3))), (rot(0.2, tip), hybrid(tip, np.zeros(3), o1)),
-                (np.eye(4), np.zeros((6, 2)))]
+    expected = [
+        (rot(0.5, o1), hybrid(o1, np.zeros(3))),
+        (rot(0.2, tip), hybrid(tip, np.zeros(3), o1)),
+        (np.eye(4), np.zeros((6, 2))),
+    ]
     for line in lines[:2]:
         got = wl.from_wolfram(line.split(" ", 1)[1])
         for (T, J_hybrid, J_body), (T_expected, J_expected) in zip(got, expected, strict=True):
@@ -456,12 +568,17 @@ def test_the_wolfram_package_reads_off_chain_leaders(tmp_path: pathlib.Path) -> 
     q = [0.3, -0.7]
     program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']
     for form, model in (("dh", OFF_CHAIN_DH), ("poe", OFF_CHAIN_POE)):
-        program += [f"robot = DiffkinRobot[{wl.wolfram(model)}];",
-                    f'Print["{form} ", ToString[DiffkinVariableNames[robot], InputForm]];',
-                    f'Print["{form} ", ToString[N[{{DiffkinFK[robot, {wl.wolfram(q)}], '
-                    f'DiffkinJacobian[robot, {wl.wolfram(q)}, "hybrid"]}}], InputForm]];']
+        program += [
+            f"robot = DiffkinRobot[{wl.wolfram(model)}];",
+            f'Print["{form} ", ToString[DiffkinVariableNames[robot], InputForm]];',
+            f'Print["{form} ", ToString[N[{{DiffkinFK[robot, {wl.wolfram(q)}], '
+            f'DiffkinJacobian[robot, {wl.wolfram(q)}, "hybrid"]}}], InputForm]];',
+        ]
     missing = {"dh": {**OFF_CHAIN_DH["dh"], "off_chain": []}}
-    program += [f"bad = DiffkinRobot[{wl.wolfram(missing)}];", 'Print["bad ", bad[[1]], " ", bad[[2]]["MessageTemplate"]];']
+    program += [
+        f"bad = DiffkinRobot[{wl.wolfram(missing)}];",
+        'Print["bad ", bad[[1]], " ", bad[[2]]["MessageTemplate"]];',
+    ]
     lines = mathics_lines(tmp_path, program, 5)
     for k, form in enumerate(("dh", "poe")):
         assert lines[2 * k] == f'{form} {{"finger", "a"}}'

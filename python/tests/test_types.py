@@ -18,8 +18,13 @@ CACHE = REPO / "build" / "mypy-cache"
 def mypy(cwd: pathlib.Path, *paths: pathlib.Path) -> subprocess.CompletedProcess[str]:
     """``mypy --strict`` on ``paths``, run in ``cwd`` outside the checkout, so that it reads
     the installed package and its stubs as a user's project does."""
-    return subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(CACHE), "--no-error-summary",
-                           *map(str, paths)], capture_output=True, text=True, timeout=600, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(CACHE), "--no-error-summary", *map(str, paths)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=cwd,
+    )
 
 
 def test_the_stub_and_the_marker_are_installed() -> None:
@@ -37,10 +42,12 @@ def test_the_examples_and_the_typed_usage_pass_mypy_strict(tmp_path: pathlib.Pat
 
 def test_a_misspelt_frame_or_order_fails_the_type_check(tmp_path: pathlib.Path) -> None:
     wrong = tmp_path / "wrong.py"
-    wrong.write_text('import numpy as np\nimport diffkin as dk\n\nrobot = dk.load("ur5")\n'
-                     'J = robot.jacobian(np.zeros(6), frame="hybird")\n'
-                     'J = robot.jacobian(np.zeros(6), "space", order="wb")\n'
-                     'report = dk.check(robot, frame="sapce")\n')
+    wrong.write_text(
+        'import numpy as np\nimport diffkin as dk\n\nrobot = dk.load("ur5")\n'
+        'J = robot.jacobian(np.zeros(6), frame="hybird")\n'
+        'J = robot.jacobian(np.zeros(6), "space", order="wb")\n'
+        'report = dk.check(robot, frame="sapce")\n'
+    )
     run = mypy(tmp_path, wrong)
     assert run.returncode == 1
     errors = [line for line in run.stdout.splitlines() if ": error: " in line]
@@ -49,6 +56,7 @@ def test_a_misspelt_frame_or_order_fails_the_type_check(tmp_path: pathlib.Path) 
 
 
 def test_the_typed_usage_runs(tmp_path: pathlib.Path) -> None:
-    run = subprocess.run([sys.executable, str(TESTS / "typed_usage.py")], capture_output=True, text=True, timeout=120,
-                         cwd=tmp_path)
+    run = subprocess.run(
+        [sys.executable, str(TESTS / "typed_usage.py")], capture_output=True, text=True, timeout=120, cwd=tmp_path
+    )
     assert run.returncode == 0, run.stderr

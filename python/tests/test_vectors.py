@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import SPEC
 
 FILES = sorted((SPEC / "vectors").glob("*.json"))
@@ -41,7 +40,7 @@ def test_the_groups_include_off_chain_leaders_and_moved_variables() -> None:
             robot = dk.load_model(group["model"], source=path.name, base_dir=SPEC / "vectors")
             if robot.off_chain:
                 off_chain.append(robot.off_chain[0]["name"])
-            if robot.variable_names != robot.chain_joint_names[:robot.dof]:
+            if robot.variable_names != robot.chain_joint_names[: robot.dof]:
                 moved.append(robot.name)
     assert {"panda_finger_joint1", "gripper_left_finger_joint"} <= set(off_chain)
     assert len(moved) >= 4
@@ -56,5 +55,10 @@ def test_case(model: dict, case: dict, tol: float) -> None:
     for key, frame in (("J_space", "space"), ("J_body", "body"), ("J_hybrid", "hybrid")):
         expected = np.array(case[key])
         np.testing.assert_allclose(robot.jacobian(q, frame), expected, rtol=0, atol=tol, err_msg=key)
-        np.testing.assert_allclose(robot.jacobian(q, frame, order="vw"), np.vstack([expected[3:], expected[:3]]),
-                                   rtol=0, atol=tol, err_msg=key + " vw")
+        np.testing.assert_allclose(
+            robot.jacobian(q, frame, order="vw"),
+            np.vstack([expected[3:], expected[:3]]),
+            rtol=0,
+            atol=tol,
+            err_msg=key + " vw",
+        )

@@ -13,10 +13,9 @@ import sys
 import time
 import urllib.parse
 
+import diffkin as dk
 import numpy as np
 import pytest
-
-import diffkin as dk
 from diffkin import viewer
 from diffkin.viewer import api
 
@@ -26,6 +25,7 @@ L1, L2 = 1.0, 0.8
 
 def strict_json(text: str) -> object:
     """JSON that a browser's JSON.parse accepts: no NaN or Infinity tokens."""
+
     def reject(token: str) -> None:
         raise AssertionError(f"{token} is not JSON")
 
@@ -39,8 +39,9 @@ class Client:
         self.port = port
         self.connection = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
 
-    def request(self, method: str, path: str, params: dict[str, str] | None = None,
-                headers: dict[str, str] | None = None) -> tuple[int, dict[str, str], object]:
+    def request(
+        self, method: str, path: str, params: dict[str, str] | None = None, headers: dict[str, str] | None = None
+    ) -> tuple[int, dict[str, str], object]:
         url = path + ("?" + urllib.parse.urlencode(params) if params else "")
         self.connection.request(method, url, headers=headers or {})
         response = self.connection.getresponse()
@@ -99,7 +100,9 @@ def test_row_order_swaps_the_halves(client):
     q = "0.1,-0.4,0.9,0.3,-0.7,0.2"
     wv, vw = client.state(q=q, order="wv"), client.state(q=q, order="vw")
     for frame in ("J_space", "J_body", "J_hybrid"):
-        np.testing.assert_array_equal(np.array(vw[frame]), np.vstack([np.array(wv[frame])[3:], np.array(wv[frame])[:3]]))
+        np.testing.assert_array_equal(
+            np.array(vw[frame]), np.vstack([np.array(wv[frame])[3:], np.array(wv[frame])[:3]])
+        )
 
 
 def planar2r_position_jacobian(q1: float, q2: float) -> np.ndarray:
@@ -125,8 +128,11 @@ def test_planar_arm_in_closed_form(client):
     axes = np.array(velocity["axes"])
     np.testing.assert_allclose(axes[:2, :2] @ np.diag(np.square(s)) @ axes[:2, :2].T, J @ J.T, atol=1e-12)
     np.testing.assert_allclose(axes[:, 2], [0, 0, 1])
-    np.testing.assert_allclose(velocity["center"], [L1 * np.cos(q1) + L2 * np.cos(q1 + q2),
-                                                    L1 * np.sin(q1) + L2 * np.sin(q1 + q2), 0], atol=1e-12)
+    np.testing.assert_allclose(
+        velocity["center"],
+        [L1 * np.cos(q1) + L2 * np.cos(q1 + q2), L1 * np.sin(q1) + L2 * np.sin(q1 + q2), 0],
+        atol=1e-12,
+    )
     # Yoshikawa's measure of a 2R: |det J| = l1 l2 |sin q2|.
     assert state["manipulability"]["yoshikawa"] == pytest.approx(L1 * L2 * abs(np.sin(q2)), abs=1e-12)
     assert state["manipulability"]["condition"] == pytest.approx(s[0] / s[1], rel=1e-12)
@@ -137,7 +143,7 @@ def test_ellipsoid_is_the_translational_jacobians(client):
     """sum_i l_i^2 a_i a_i^T = J_v J_v^T for the velocity ellipsoid, (J_v J_v^T)^-1 for the force one."""
     robot, q = dk.load("puma560"), np.array([0.2, -0.6, 1.1, 0.4, 0.9, -0.3])
     state = client.state(q=q_text(q))
-    J_v = robot.jacobian(q, "hybrid")[dk.LINEAR:dk.LINEAR + 3]
+    J_v = robot.jacobian(q, "hybrid")[dk.LINEAR : dk.LINEAR + 3]
     for kind, expected in (("velocity", J_v @ J_v.T), ("force", np.linalg.inv(J_v @ J_v.T))):
         ellipsoid = state["ellipsoids"][kind]
         axes, lengths = np.array(ellipsoid["axes"]), np.array(ellipsoid["lengths"])
@@ -156,8 +162,9 @@ def test_screw_axes_are_the_space_jacobians_columns(client):
             assert screw["pitch"] is None
             np.testing.assert_allclose(J_space[:, i], np.concatenate([np.zeros(3), w]), atol=1e-12)
         else:
-            np.testing.assert_allclose(J_space[:, i], np.concatenate([w, np.cross(p, w) + screw["pitch"] * w]),
-                                       atol=1e-12)
+            np.testing.assert_allclose(
+                J_space[:, i], np.concatenate([w, np.cross(p, w) + screw["pitch"] * w]), atol=1e-12
+            )
 
 
 def test_singularity_warning_names_the_joints(client):
@@ -177,7 +184,7 @@ def test_singularity_warning_names_the_joints(client):
     stretched = client.state(robot="planar2r", q="0.4,0")["singularity"]
     assert stretched["near"] and stretched["rank"] == 1 and stretched["joints_involved"] == [0, 1]
     lost = np.array(stretched["lost_directions"][0])
-    np.testing.assert_allclose(np.abs(lost[dk.LINEAR:dk.LINEAR + 2]), np.abs([np.cos(0.4), np.sin(0.4)]), atol=1e-9)
+    np.testing.assert_allclose(np.abs(lost[dk.LINEAR : dk.LINEAR + 2]), np.abs([np.cos(0.4), np.sin(0.4)]), atol=1e-9)
 
 
 def test_infinite_values_are_null(client):
@@ -215,18 +222,21 @@ def test_page_and_bundle_are_served(client):
 # Bad input: a JSON error with a stable code
 
 
-@pytest.mark.parametrize("params, status, code, words", [
-    ({"q": "1,2"}, 400, "q_shape", "6 joints, got 2"),
-    ({"q": ""}, 400, "q_shape", "got 0"),
-    ({"q": "0,0,0,nan,0,0"}, 400, "non_finite", "q[3]"),
-    ({"q": "0,0,0,0,0,-Infinity"}, 400, "non_finite", "q[5]"),
-    ({"q": "0,0,0,0,1e400,0"}, 400, "non_finite", "overflows"),
-    ({"q": "0,0,0,0,0,abc"}, 400, "wrong_type", "'abc'"),
-    ({"q": "0,0,0,0,0,1_0"}, 400, "wrong_type", "q[5]"),
-    ({"robot": "nosuch"}, 404, "io_error", "puma560, "),
-    ({"order": "xy"}, 400, "unknown_order", "'xy'"),
-    ({"frame": "space"}, 400, "unknown_field", "'frame'"),
-])
+@pytest.mark.parametrize(
+    "params, status, code, words",
+    [
+        ({"q": "1,2"}, 400, "q_shape", "6 joints, got 2"),
+        ({"q": ""}, 400, "q_shape", "got 0"),
+        ({"q": "0,0,0,nan,0,0"}, 400, "non_finite", "q[3]"),
+        ({"q": "0,0,0,0,0,-Infinity"}, 400, "non_finite", "q[5]"),
+        ({"q": "0,0,0,0,1e400,0"}, 400, "non_finite", "overflows"),
+        ({"q": "0,0,0,0,0,abc"}, 400, "wrong_type", "'abc'"),
+        ({"q": "0,0,0,0,0,1_0"}, 400, "wrong_type", "q[5]"),
+        ({"robot": "nosuch"}, 404, "io_error", "puma560, "),
+        ({"order": "xy"}, 400, "unknown_order", "'xy'"),
+        ({"frame": "space"}, 400, "unknown_field", "'frame'"),
+    ],
+)
 def test_bad_state_requests(client, params, status, code, words):
     got_status, body = client.get("/api/state", **params)
     assert got_status == status
@@ -299,7 +309,10 @@ def test_view_in_the_background_and_inline():
         assert shown.url == f"http://127.0.0.1:{shown.port}/?robot=planar-2r&q=0.5,-0.3"
         assert Client(shown.port).state(robot="planar-2r", q="0.5,-0.3")["name"] == "planar 2R"
         html = shown._repr_html_()
-        assert html.startswith("<iframe ") and f'src="http://127.0.0.1:{shown.port}/?robot=planar-2r&amp;q=0.5,-0.3"' in html
+        assert (
+            html.startswith("<iframe ")
+            and f'src="http://127.0.0.1:{shown.port}/?robot=planar-2r&amp;q=0.5,-0.3"' in html
+        )
     finally:
         shown.stop()
     with pytest.raises(OSError):
@@ -314,9 +327,14 @@ def start_view(*args: str, env: dict[str, str] | None = None) -> tuple[subproces
     """Runs ``diffkin view ARGS`` and returns the process and the address it printed."""
     # Ctrl-C as a terminal sends it: a shell that starts a job in the background without job
     # control (CI's, nohup's) makes it ignore SIGINT, which its children would inherit.
-    process = subprocess.Popen([sys.executable, "-m", "diffkin", "view", *args], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, env={**os.environ, **(env or {})},
-                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    process = subprocess.Popen(
+        [sys.executable, "-m", "diffkin", "view", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, **(env or {})},
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     line = process.stdout.readline()
     assert line.startswith("diffkin view: "), (line, process.stderr.read() if process.poll() is not None else "")
     return process, line.split(" at ")[1].split()[0]
@@ -340,7 +358,7 @@ def test_command_serves_until_ctrl_c():
 def test_command_opens_the_browser(tmp_path):
     opened = tmp_path / "opened.txt"
     browser = tmp_path / "browser"
-    browser.write_text(f"#!/bin/sh\necho \"$1\" > {opened}\n")
+    browser.write_text(f'#!/bin/sh\necho "$1" > {opened}\n')
     browser.chmod(0o755)
     process, url = start_view("ur5", "--port", "0", env={"BROWSER": str(browser)})
     try:
@@ -368,28 +386,38 @@ def test_command_urdf_between_links(tmp_path):
         process.communicate(timeout=60)
 
 
-@pytest.mark.parametrize("args, code", [
-    (["nosuch"], "io_error"),
-    (["planar2r", "--q", "1,2,3"], "q_shape"),
-])
+@pytest.mark.parametrize(
+    "args, code",
+    [
+        (["nosuch"], "io_error"),
+        (["planar2r", "--q", "1,2,3"], "q_shape"),
+    ],
+)
 def test_command_errors(args, code):
-    result = subprocess.run([sys.executable, "-m", "diffkin", "view", *args, "--no-browser"], capture_output=True,
-                            text=True, timeout=60)
+    result = subprocess.run(
+        [sys.executable, "-m", "diffkin", "view", *args, "--no-browser"], capture_output=True, text=True, timeout=60
+    )
     assert result.returncode == 1
     assert result.stderr.startswith(f"diffkin: error [{code}]: ") and "Traceback" not in result.stderr
 
 
 def test_command_busy_port(served):
-    result = subprocess.run([sys.executable, "-m", "diffkin", "view", "planar2r", "--port", str(served.port),
-                             "--no-browser"], capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [sys.executable, "-m", "diffkin", "view", "planar2r", "--port", str(served.port), "--no-browser"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert result.returncode == 1
     assert f"diffkin: error [io_error]: 127.0.0.1:{served.port}: cannot serve there" in result.stderr
 
 
 def test_import_diffkin_leaves_the_viewer_out():
     """dk.view is imported on first use: import diffkin stays without http.server and matplotlib."""
-    code = ("import sys, diffkin as dk; assert 'diffkin.viewer' not in sys.modules, 'imported'; "
-            "assert 'matplotlib' not in sys.modules; from diffkin.viewer import view; assert dk.view is view")
+    code = (
+        "import sys, diffkin as dk; assert 'diffkin.viewer' not in sys.modules, 'imported'; "
+        "assert 'matplotlib' not in sys.modules; from diffkin.viewer import view; assert dk.view is view"
+    )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 

@@ -7,10 +7,9 @@ from __future__ import annotations
 import pickle
 from typing import Any, assert_type
 
+import diffkin as dk
 import numpy as np
 from numpy.typing import NDArray
-
-import diffkin as dk
 
 robot = dk.load("puma560")
 assert_type(robot, dk.Robot)

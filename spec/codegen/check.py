@@ -91,8 +91,13 @@ def java_class(job: Job) -> str:
 
 
 def file_name(job: Job, lang: str) -> str:
-    return {"c": f"{job.name}.c", "cpp": f"{job.name}.hpp", "java": f"{java_class(job)}.java",
-            "octave": f"{job.name}.m", "wolfram": f"{job.name}.wl"}[lang]
+    return {
+        "c": f"{job.name}.c",
+        "cpp": f"{job.name}.hpp",
+        "java": f"{java_class(job)}.java",
+        "octave": f"{job.name}.m",
+        "wolfram": f"{job.name}.wl",
+    }[lang]
 
 
 def function_name(job: Job, lang: str) -> str:
@@ -107,65 +112,95 @@ def harness_c(jobs_: list[Job]) -> str:
     lines = ["#include <stdio.h>"]
     for job in jobs_:
         n, extra = job.robot.dof, "".join(", double" for _ in job.parameters)
-        lines += [f"void {job.name}_fk(const double q[{n}]{extra}, double T[16]);",
-                  f"void {job.name}_jacobian_{job.frame}(const double q[{n}]{extra}, double J[{6 * n}]);"]
-    lines += ["static void print(const char* job, int k, const char* what, const double* x, int count) {",
-              "  printf(\"%s %d %s\", job, k, what);", "  for (int i = 0; i < count; ++i) printf(\" %.17g\", x[i]);",
-              "  printf(\"\\n\");", "}", "int main(void) {", "  double T[16], J[6 * 64];"]
+        lines += [
+            f"void {job.name}_fk(const double q[{n}]{extra}, double T[16]);",
+            f"void {job.name}_jacobian_{job.frame}(const double q[{n}]{extra}, double J[{6 * n}]);",
+        ]
+    lines += [
+        "static void print(const char* job, int k, const char* what, const double* x, int count) {",
+        '  printf("%s %d %s", job, k, what);',
+        '  for (int i = 0; i < count; ++i) printf(" %.17g", x[i]);',
+        '  printf("\\n");',
+        "}",
+        "int main(void) {",
+        "  double T[16], J[6 * 64];",
+    ]
     for job in jobs_:
         args = "".join(f", {v!r}" for v in job.parameters.values())
         for k, case in enumerate(job.cases):
-            lines += [f"  {{ const double q[] = {c_array(case['q'])};",
-                      f"    {job.name}_fk(q{args}, T); print(\"{job.name}\", {k}, \"T\", T, 16);",
-                      f"    {job.name}_jacobian_{job.frame}(q{args}, J); print(\"{job.name}\", {k}, \"J\", J, "
-                      f"{6 * job.robot.dof}); }}"]
+            lines += [
+                f"  {{ const double q[] = {c_array(case['q'])};",
+                f'    {job.name}_fk(q{args}, T); print("{job.name}", {k}, "T", T, 16);',
+                f'    {job.name}_jacobian_{job.frame}(q{args}, J); print("{job.name}", {k}, "J", J, '
+                f"{6 * job.robot.dof}); }}",
+            ]
     return "\n".join(lines + ["  return 0;", "}", ""])
 
 
 def harness_cpp(jobs_: list[Job]) -> str:
-    lines = ["#include <cstdio>", "#include <Eigen/Core>"] + [f"#include \"{job.name}.hpp\"" for job in jobs_]
-    lines += ["template <class M> void print(const char* job, int k, const char* what, const M& x) {",
-              "  std::printf(\"%s %d %s\", job, k, what);",
-              "  for (int r = 0; r < x.rows(); ++r) for (int c = 0; c < x.cols(); ++c) std::printf(\" %.17g\", x(r, c));",
-              "  std::printf(\"\\n\");", "}", "int main() {"]
+    lines = ["#include <cstdio>", "#include <Eigen/Core>"] + [f'#include "{job.name}.hpp"' for job in jobs_]
+    lines += [
+        "template <class M> void print(const char* job, int k, const char* what, const M& x) {",
+        '  std::printf("%s %d %s", job, k, what);',
+        '  for (int r = 0; r < x.rows(); ++r) for (int c = 0; c < x.cols(); ++c) std::printf(" %.17g", x(r, c));',
+        '  std::printf("\\n");',
+        "}",
+        "int main() {",
+    ]
     for job in jobs_:
         n = job.robot.dof
         args = "".join(f", {v!r}" for v in job.parameters.values())
         for k, case in enumerate(job.cases):
-            lines += [f"  {{ Eigen::Matrix<double, {n}, 1> q; q << {', '.join(repr(float(x)) for x in case['q'])};",
-                      "    Eigen::Matrix4d T;", f"    Eigen::Matrix<double, 6, {n}> J;",
-                      f"    {job.name}::fk(q{args}, T); print(\"{job.name}\", {k}, \"T\", T);",
-                      f"    {job.name}::jacobian_{job.frame}(q{args}, J); print(\"{job.name}\", {k}, \"J\", J); }}"]
+            lines += [
+                f"  {{ Eigen::Matrix<double, {n}, 1> q; q << {', '.join(repr(float(x)) for x in case['q'])};",
+                "    Eigen::Matrix4d T;",
+                f"    Eigen::Matrix<double, 6, {n}> J;",
+                f'    {job.name}::fk(q{args}, T); print("{job.name}", {k}, "T", T);',
+                f'    {job.name}::jacobian_{job.frame}(q{args}, J); print("{job.name}", {k}, "J", J); }}',
+            ]
     return "\n".join(lines + ["  return 0;", "}", ""])
 
 
 def harness_java(jobs_: list[Job]) -> str:
-    lines = ["public final class Harness {",
-             "  static void print(String job, int k, String what, double[] x) {",
-             "    StringBuilder out = new StringBuilder(job + \" \" + k + \" \" + what);",
-             "    for (double v : x) out.append(' ').append(Double.toString(v));",
-             "    System.out.println(out);", "  }", "  public static void main(String[] args) {"]
+    lines = [
+        "public final class Harness {",
+        "  static void print(String job, int k, String what, double[] x) {",
+        '    StringBuilder out = new StringBuilder(job + " " + k + " " + what);',
+        "    for (double v : x) out.append(' ').append(Double.toString(v));",
+        "    System.out.println(out);",
+        "  }",
+        "  public static void main(String[] args) {",
+    ]
     for job in jobs_:
         cls, n = java_class(job), job.robot.dof
         params = "".join(f", {v!r}" for v in job.parameters.values())
         method = "jacobian" + job.frame.capitalize()
         for k, case in enumerate(job.cases):
-            lines += [f"    {{ double[] q = {c_array(case['q'])}; double[] T = new double[16]; "
-                      f"double[] J = new double[{6 * n}];",
-                      f"      {cls}.fk(q{params}, T); print(\"{job.name}\", {k}, \"T\", T);",
-                      f"      {cls}.{method}(q{params}, J); print(\"{job.name}\", {k}, \"J\", J); }}"]
+            lines += [
+                f"    {{ double[] q = {c_array(case['q'])}; double[] T = new double[16]; "
+                f"double[] J = new double[{6 * n}];",
+                f'      {cls}.fk(q{params}, T); print("{job.name}", {k}, "T", T);',
+                f'      {cls}.{method}(q{params}, J); print("{job.name}", {k}, "J", J); }}',
+            ]
     return "\n".join(lines + ["  }", "}", ""])
 
 
 def harness_octave(jobs_: list[Job]) -> str:
-    lines = ["1;", "function show(job, k, what, x)",
-             "  printf('%s %d %s%s\\n', job, k, what, sprintf(' %.17g', x.'));", "end"]
+    lines = [
+        "1;",
+        "function show(job, k, what, x)",
+        "  printf('%s %d %s%s\\n', job, k, what, sprintf(' %.17g', x.'));",
+        "end",
+    ]
     for job in jobs_:
         params = "".join(f", {v!r}" for v in job.parameters.values())
         for k, case in enumerate(job.cases):
             q = "[" + ", ".join(repr(float(x)) for x in case["q"]) + "]"
-            lines += [f"[J, T] = {job.name}({q}{params});", f"show('{job.name}', {k}, 'T', T);",
-                      f"show('{job.name}', {k}, 'J', J);"]
+            lines += [
+                f"[J, T] = {job.name}({q}{params});",
+                f"show('{job.name}', {k}, 'T', T);",
+                f"show('{job.name}', {k}, 'J', J);",
+            ]
     return "\n".join(lines + [""])
 
 
@@ -182,8 +217,10 @@ def harness_wolfram(jobs_: list[Job], folder: pathlib.Path) -> str:
         lines.append(f'Get["{folder / file_name(job, "wolfram")}"];')
         for k, case in enumerate(job.cases):
             q = "{" + ", ".join(wolfram_number(x) for x in case["q"]) + "}"
-            lines += [f'show["{job.name}", {k}, "T", {base}FK[{q}{params}]];',
-                      f'show["{job.name}", {k}, "J", {base}Jacobian{job.frame.capitalize()}[{q}{params}]];']
+            lines += [
+                f'show["{job.name}", {k}, "T", {base}FK[{q}{params}]];',
+                f'show["{job.name}", {k}, "J", {base}Jacobian{job.frame.capitalize()}[{q}{params}]];',
+            ]
     return "\n".join(lines + [""])
 
 
@@ -207,12 +244,25 @@ def evaluate(lang: str, jobs_: list[Job], folder: pathlib.Path) -> str:
         return run([str(folder / "harness")], folder).stdout
     if lang == "cpp":
         (folder / "harness.cpp").write_text(harness_cpp(jobs_))
-        run(["g++", "-std=c++17", "-O1", "-Wall", "-Wextra", "-Werror", "-I", eigen, "-o", "harness", "harness.cpp"], folder)
+        run(
+            ["g++", "-std=c++17", "-O1", "-Wall", "-Wextra", "-Werror", "-I", eigen, "-o", "harness", "harness.cpp"],
+            folder,
+        )
         return run([str(folder / "harness")], folder).stdout
     if lang == "java":
         (folder / "Harness.java").write_text(harness_java(jobs_))
-        run(["javac", "-Xlint:all", "-Werror", "-d", "classes", "Harness.java",
-             *(file_name(job, "java") for job in jobs_)], folder)
+        run(
+            [
+                "javac",
+                "-Xlint:all",
+                "-Werror",
+                "-d",
+                "classes",
+                "Harness.java",
+                *(file_name(job, "java") for job in jobs_),
+            ],
+            folder,
+        )
         return run(["java", "-cp", "classes", "Harness"], folder).stdout
     if lang == "octave":
         (folder / "harness.m").write_text(harness_octave(jobs_))
@@ -248,12 +298,16 @@ def compare(lang: str, jobs_: list[Job], output: str) -> tuple[int, list[str]]:
         except ValueError:
             failures.append(f"{lang}: {job.name} {case['id']} {quantity}: unreadable {line[:300]}")
             continue
-        error = max((abs(a - b) for a, b in zip(got, expected)), default=0.0) if len(got) == len(expected) else float("inf")
+        error = (
+            max((abs(a - b) for a, b in zip(got, expected)), default=0.0) if len(got) == len(expected) else float("inf")
+        )
         if error <= TOLERANCE:
             passed += 1
         else:
-            failures.append(f"{lang}: {file_name(job, lang)} at {case['id']}: {quantity} differs from the vectors by "
-                            f"{error:.3g} ({len(got)} of {len(expected)} entries)")
+            failures.append(
+                f"{lang}: {file_name(job, lang)} at {case['id']}: {quantity} differs from the vectors by "
+                f"{error:.3g} ({len(got)} of {len(expected)} entries)"
+            )
     for job in jobs_:
         for k, case in enumerate(job.cases):
             for quantity in ("T", "J"):
@@ -279,16 +333,19 @@ def main() -> int:
         shutil.rmtree(folder, ignore_errors=True)
         folder.mkdir(parents=True)
         for job in all_jobs:
-            (folder / file_name(job, lang)).write_text(generate(job.robot, lang, job.frame, job.order,
-                                                                name=function_name(job, lang)))
+            (folder / file_name(job, lang)).write_text(
+                generate(job.robot, lang, job.frame, job.order, name=function_name(job, lang))
+            )
         try:
             passed, failures = compare(lang, all_jobs, evaluate(lang, all_jobs, folder))
         except (RuntimeError, subprocess.TimeoutExpired) as error:
             passed, failures = 0, [f"{lang}: {error}"]
         for failure in failures:
             print(f"FAIL {failure}")
-        print(f"codegen-{lang}: {passed} passed, {len(failures)} failed "
-              f"({len(all_jobs)} files, {time.perf_counter() - started:.0f} s so far)")
+        print(
+            f"codegen-{lang}: {passed} passed, {len(failures)} failed "
+            f"({len(all_jobs)} files, {time.perf_counter() - started:.0f} s so far)"
+        )
         status = status or (1 if failures or passed == 0 else 0)
     return status
 

@@ -51,7 +51,7 @@ def run_lines(lang: str, request_texts: list[str]) -> list[tuple[dict, int]]:
         except (json.JSONDecodeError, KeyError, TypeError):
             answers.append(({"unreadable": line[-500:]}, -1))
     missing = {"unreadable": done.stdout[-500:], "stderr": done.stderr[-2000:], "exit": done.returncode}
-    return (answers + [(missing, -1)] * len(request_texts))[:len(request_texts)]
+    return (answers + [(missing, -1)] * len(request_texts))[: len(request_texts)]
 
 
 def run_all(lang: str, request_texts: list[str]) -> list[tuple[dict, int]]:
@@ -135,11 +135,15 @@ def same_answers(where: str, odd: tuple[dict, int], plain: tuple[dict, int]) -> 
     """A failure unless both requests were answered (status 0) with results within 1e-12."""
     (odd_response, odd_status), (plain_response, plain_status) = odd, plain
     if odd_status != 0 or plain_status != 0:
-        return [f"{where}: expected an answer, got status {odd_status} ({describe(odd_response)}); "
-                f"the plain request: status {plain_status} ({describe(plain_response)})"]
+        return [
+            f"{where}: expected an answer, got status {odd_status} ({describe(odd_response)}); "
+            f"the plain request: status {plain_status} ({describe(plain_response)})"
+        ]
     pairs = list(zip(odd_response.get("results", []), plain_response.get("results", [])))
     if not pairs or len(pairs) != len(plain_response.get("results", [])):
-        return [f"{where}: expected {len(plain_response.get('results', []))} results, got {json.dumps(odd_response)[:200]}"]
+        return [
+            f"{where}: expected {len(plain_response.get('results', []))} results, got {json.dumps(odd_response)[:200]}"
+        ]
     worst = max(max_difference(a.get(key), b[key]) for a, b in pairs for key in QUANTITIES)
     return [] if worst <= 1e-12 else [f"{where}: differs from the plain request's answer by {worst}"]
 
@@ -208,9 +212,15 @@ def check_frames(lang: str, cases_per_group: int | None = None) -> tuple[list[st
         for group in data["groups"]:
             group = dict(group, cases=group["cases"][:cases_per_group])
             groups.append((path, data["tolerance"]["abs"], group))
-            requests.append(json.dumps({"model": request_model(path, group["model"]),
-                                        "q": [c["q"] for c in group["cases"]],
-                                        "frames": group["frames"]}))
+            requests.append(
+                json.dumps(
+                    {
+                        "model": request_model(path, group["model"]),
+                        "q": [c["q"] for c in group["cases"]],
+                        "frames": group["frames"],
+                    }
+                )
+            )
     for (path, tol, group), (response, status) in zip(groups, run_all(lang, requests)):
         cases = group["cases"]
         count += len(cases)
@@ -235,8 +245,9 @@ def check_frames(lang: str, cases_per_group: int | None = None) -> tuple[list[st
             if wrong:
                 failed += 1
                 more = f"; and {len(wrong) - 3} more frames" if len(wrong) > 3 else ""
-                failures.append(f"frames/{path.name}:{case['id']}: differs from the peers in "
-                                + "; ".join(wrong[:3]) + more)
+                failures.append(
+                    f"frames/{path.name}:{case['id']}: differs from the peers in " + "; ".join(wrong[:3]) + more
+                )
     return failures, failed, count
 
 
@@ -244,13 +255,19 @@ PARTS = ("vectors", "invalid", "requests", "frames")
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("lang", help="the implementation: python, cpp, java, octave, wolfram")
-    parser.add_argument("--only", metavar="PART[,PART...]", default=",".join(PARTS),
-                        help="check only these parts: " + ", ".join(PARTS) + " (default: all)")
-    parser.add_argument("--frame-cases", type=int, metavar="N",
-                        help="send only the first N cases of each frames group (default: all)")
+    parser.add_argument(
+        "--only",
+        metavar="PART[,PART...]",
+        default=",".join(PARTS),
+        help="check only these parts: " + ", ".join(PARTS) + " (default: all)",
+    )
+    parser.add_argument(
+        "--frame-cases", type=int, metavar="N", help="send only the first N cases of each frames group (default: all)"
+    )
     args = parser.parse_args()
     if args.frame_cases is not None and args.frame_cases < 1:
         parser.error(f"--frame-cases: expected a whole number of cases from 1, got {args.frame_cases}")

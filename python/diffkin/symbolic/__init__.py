@@ -15,15 +15,16 @@ is in :mod:`diffkin.symbolic.codegen`.
 from __future__ import annotations
 
 import functools
-import json
 import os
 import pathlib
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import symengine as se
 import sympy as sp
 
 import diffkin as dk
+
 from .._errors import DiffkinError
 from .._io import _models_dir, parse_strict
 from ._chain import Chain, Derivation, derive, read_chain
@@ -61,8 +62,10 @@ class SymbolicRobot:
         self.joint_types: list[str] = self.variable_types
         """The types of the entries of q: variable_types, by another name."""
         if len(self.q) != robot.dof or self.variable_names != robot.variable_names:
-            raise AssertionError(f"{self.name}: the symbolic chain has joint variables {self.variable_names}, "
-                                 f"diffkin's loader {robot.variable_names}")
+            raise AssertionError(
+                f"{self.name}: the symbolic chain has joint variables {self.variable_names}, "
+                f"diffkin's loader {robot.variable_names}"
+            )
 
     @property
     def dof(self) -> int:
@@ -76,7 +79,7 @@ class SymbolicRobot:
         _check(frame, order)
         return _ordered(self._jacobian_wv(frame), order)
 
-    @functools.cache
+    @functools.cache  # noqa: B019 (a derivation lives as long as its robot's cache entry)
     def _jacobian_wv(self, frame: str) -> se.DenseMatrix:
         return self._derivation.jacobian(frame)
 
@@ -131,8 +134,13 @@ def _check(frame: str, order: str) -> None:
         raise DiffkinError("unknown_order", f"order: expected wv or vw, got {order!r}")
 
 
-def load(robot: str | os.PathLike[str] | Mapping[str, Any] | dk.Robot, base: str | None = None,
-         tip: str | None = None, keep: Mapping[str, str] | None = None, base_dir: str | os.PathLike[str] = "") -> SymbolicRobot:
+def load(
+    robot: str | os.PathLike[str] | Mapping[str, Any] | dk.Robot,
+    base: str | None = None,
+    tip: str | None = None,
+    keep: Mapping[str, str] | None = None,
+    base_dir: str | os.PathLike[str] = "",
+) -> SymbolicRobot:
     """The symbolic kinematics of a robot: a model file, a URDF (between links ``base`` and
     ``tip``), a built-in model's name, a model object (a dict; relative URDF paths against
     ``base_dir``), or a :class:`diffkin.Robot`.
@@ -160,8 +168,9 @@ def _model_of(robot: Any, base: str | None, tip: str | None, base_dir: Any) -> t
     path = pathlib.Path(robot)
     if not path.exists() and path.suffix == "" and path.parent == pathlib.Path("."):
         if str(robot) not in dk.models():
-            raise DiffkinError("io_error", f"{robot}: no such file or built-in model; built-in models: "
-                                           + ", ".join(dk.models()))
+            raise DiffkinError(
+                "io_error", f"{robot}: no such file or built-in model; built-in models: " + ", ".join(dk.models())
+            )
         path = _models_dir() / f"{robot}.json"
     if path.suffix in (".urdf", ".xml"):
         urdf = {"path": path.name, **({"base": base} if base else {}), **({"tip": tip} if tip else {})}

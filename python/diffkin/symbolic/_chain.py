@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import pathlib
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import symengine as se
 
@@ -128,8 +129,9 @@ def _merge(factors: list[Any]) -> list[Any]:
     return out
 
 
-def _joint_info(rows: Sequence[Mapping[str, Any]], types: list[str], path: str, numbers: Numbers,
-                degrees: bool) -> list[Joint]:
+def _joint_info(
+    rows: Sequence[Mapping[str, Any]], types: list[str], path: str, numbers: Numbers, degrees: bool
+) -> list[Joint]:
     """Names and mimics of the chain joints from their model objects (DH rows, poe.joints)."""
     names = [str(row.get("name", f"joint{i + 1}")) for i, row in enumerate(rows)]
     joints = []
@@ -143,8 +145,15 @@ def _joint_info(rows: Sequence[Mapping[str, Any]], types: list[str], path: str, 
         scaled = numbers.number(offset, f"{at}.offset")
         if degrees and kind != "prismatic":
             scaled = scaled * se.pi / 180
-        joints.append(Joint(names[i], kind, str(mimic["joint"]), numbers.number(mimic.get("multiplier", 1), f"{at}.multiplier"),
-                            scaled))
+        joints.append(
+            Joint(
+                names[i],
+                kind,
+                str(mimic["joint"]),
+                numbers.number(mimic.get("multiplier", 1), f"{at}.multiplier"),
+                scaled,
+            )
+        )
     return joints
 
 
@@ -167,20 +176,25 @@ def _off_chain(form: Mapping[str, Any], path: str, source: str) -> list[Variable
             raise DiffkinError("wrong_type", f"{where}: expected an object, got {type(entry).__name__}")
         unknown = sorted(set(entry) - {"name", "type", "limits"})
         if unknown:
-            raise DiffkinError("unknown_field", f"{where}.{unknown[0]}: unknown field; an off-chain leader has "
-                                                f"name, type and limits")
+            raise DiffkinError(
+                "unknown_field", f"{where}.{unknown[0]}: unknown field; an off-chain leader has name, type and limits"
+            )
         for key in ("name", "type"):
             if key not in entry:
                 raise DiffkinError("missing_field", f"{where}.{key}: missing; an off-chain leader has a {key}")
             if not isinstance(entry[key], str):
                 raise DiffkinError("wrong_type", f"{where}.{key}: expected a string, got {entry[key]!r}")
         if entry["type"] not in ("revolute", "prismatic"):
-            raise DiffkinError("unknown_joint_type", f"{where}.type: expected \"revolute\" or \"prismatic\", "
-                                                     f"got {entry['type']!r}")
+            raise DiffkinError(
+                "unknown_joint_type", f'{where}.type: expected "revolute" or "prismatic", got {entry["type"]!r}'
+            )
         limits = entry.get("limits")
         if limits is not None:
-            if not isinstance(limits, list) or len(limits) != 2 or not all(
-                    isinstance(x, (int, float)) and not isinstance(x, bool) for x in limits):
+            if (
+                not isinstance(limits, list)
+                or len(limits) != 2
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in limits)
+            ):
                 raise DiffkinError("wrong_type", f"{where}.limits: expected [lower, upper], got {limits!r}")
             if limits[0] > limits[1]:
                 raise DiffkinError("bad_limits", f"{where}.limits: expected lower <= upper, got {limits!r}")
@@ -210,7 +224,11 @@ def _dh(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list
             factors += link[::-1] + turn + [motion] + shift
         else:  # Rz(theta) Tz(d) Tx(a) Rx(alpha)
             factors += turn + [motion] + shift + link
-    return factors, _joint_info(rows, types, "dh.joints", numbers, degrees), _off_chain(model["dh"], "dh", numbers.source)
+    return (
+        factors,
+        _joint_info(rows, types, "dh.joints", numbers, degrees),
+        _off_chain(model["dh"], "dh", numbers.source),
+    )
 
 
 def _poe(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[list[Any], list[Joint], list[Variable]]:
@@ -238,12 +256,15 @@ def _poe(model: Mapping[str, Any], numbers: Numbers, degrees: bool) -> tuple[lis
     return factors, _joint_info(joints, types, "poe.joints", numbers, degrees), _off_chain(poe, "poe", numbers.source)
 
 
-def _urdf_vector(element: ET.Element | None, attribute: str, default: str, path: str, numbers: Numbers,
-                 angles: bool = False) -> list[se.Basic]:
+def _urdf_vector(
+    element: ET.Element | None, attribute: str, default: str, path: str, numbers: Numbers, angles: bool = False
+) -> list[se.Basic]:
     text = element.get(attribute, default) if element is not None else default
     tokens = text.split()
-    return [numbers.angle(t, f"{path}[{k}]", False) if angles else numbers.number(t, f"{path}[{k}]")
-            for k, t in enumerate(tokens)]
+    return [
+        numbers.angle(t, f"{path}[{k}]", False) if angles else numbers.number(t, f"{path}[{k}]")
+        for k, t in enumerate(tokens)
+    ]
 
 
 def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[list[Any], list[Joint], list[Variable]]:
@@ -293,15 +314,21 @@ def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[lis
         if mimic is None:
             infos.append(Joint(name, joint_type))
         else:
-            infos.append(Joint(name, joint_type, mimic.get("joint"),
-                               numbers.number(mimic.get("multiplier", "1"), f"{at}.mimic.multiplier"),
-                               numbers.number(mimic.get("offset", "0"), f"{at}.mimic.offset")))
+            infos.append(
+                Joint(
+                    name,
+                    joint_type,
+                    mimic.get("joint"),
+                    numbers.number(mimic.get("multiplier", "1"), f"{at}.mimic.multiplier"),
+                    numbers.number(mimic.get("offset", "0"), f"{at}.mimic.offset"),
+                )
+            )
     moving = {info.name for info in infos}
     off_chain: dict[str, Variable] = {}
     for info in infos:
         if info.leader is None or info.leader in moving or info.leader in off_chain:
             continue
-        where = f"{numbers.source}: urdf.joints[{info.name}].mimic: \"{info.name}\" mimics \"{info.leader}\""
+        where = f'{numbers.source}: urdf.joints[{info.name}].mimic: "{info.name}" mimics "{info.leader}"'
         leader = joints.get(info.leader)
         if leader is None:
             raise DiffkinError("bad_mimic", f"{where}, which is not in the URDF")
@@ -309,11 +336,15 @@ def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[lis
             raise DiffkinError("bad_mimic", f"{where}, a fixed joint of the chain, which does not move")
         kind = leader.get("type")
         if kind not in ("revolute", "continuous", "prismatic"):
-            raise DiffkinError("bad_mimic", f"{where}, which is off the chain and of type \"{kind}\"; an off-chain "
-                                            f"leader is revolute, continuous or prismatic")
+            raise DiffkinError(
+                "bad_mimic",
+                f'{where}, which is off the chain and of type "{kind}"; an off-chain '
+                f"leader is revolute, continuous or prismatic",
+            )
         if leader.find("mimic") is not None:
-            raise DiffkinError("bad_mimic", f"{where}, which is off the chain and itself follows "
-                                            f"\"{leader.find('mimic').get('joint')}\"")
+            raise DiffkinError(
+                "bad_mimic", f'{where}, which is off the chain and itself follows "{leader.find("mimic").get("joint")}"'
+            )
         off_chain[info.leader] = Variable(info.leader, "prismatic" if kind == "prismatic" else "revolute")
     return factors, infos, list(off_chain.values())
 
@@ -340,8 +371,10 @@ def _variables(joints: Sequence[Joint], off_chain: Sequence[Variable], path: str
     leaders: dict[str, Variable] = {}
     for j, leader in enumerate(off_chain):
         if leader.name in chain or leader.name in leaders:
-            raise DiffkinError("duplicate_name", f"{source}: {path}.off_chain[{j}].name: the name \"{leader.name}\" "
-                                                 f"is already used by another joint")
+            raise DiffkinError(
+                "duplicate_name",
+                f'{source}: {path}.off_chain[{j}].name: the name "{leader.name}" is already used by another joint',
+            )
         leaders[leader.name] = leader
     variables: list[Variable] = []
     placed: set[str] = set()
@@ -349,7 +382,7 @@ def _variables(joints: Sequence[Joint], off_chain: Sequence[Variable], path: str
         if joint.leader is None:
             variables.append(Variable(joint.name, joint.type, i))
             continue
-        where = f"{source}: chain joint {i} (\"{joint.name}\") mimics \"{joint.leader}\""
+        where = f'{source}: chain joint {i} ("{joint.name}") mimics "{joint.leader}"'
         if joint.leader in leaders:
             if joint.leader not in placed:
                 placed.add(joint.leader)
@@ -359,11 +392,13 @@ def _variables(joints: Sequence[Joint], off_chain: Sequence[Variable], path: str
         elif joint.leader not in chain:
             raise DiffkinError("bad_mimic", f"{where}: no joint of the chain or off it has that name")
         elif chain[joint.leader].leader is not None:
-            raise DiffkinError("bad_mimic", f"{where}, which itself follows \"{chain[joint.leader].leader}\"")
+            raise DiffkinError("bad_mimic", f'{where}, which itself follows "{chain[joint.leader].leader}"')
     for j, leader in enumerate(off_chain):
         if leader.name not in placed:
-            raise DiffkinError("bad_mimic", f"{source}: {path}.off_chain[{j}]: the off-chain leader \"{leader.name}\" "
-                                            f"leads no chain joint")
+            raise DiffkinError(
+                "bad_mimic",
+                f'{source}: {path}.off_chain[{j}]: the off-chain leader "{leader.name}" leads no chain joint',
+            )
     return variables
 
 
@@ -433,8 +468,14 @@ class Derivation:
         if frame == "body":
             R_t = self.T[:3, :3].T
             w, v = R_t * J[:3, :], R_t * J[3:, :]
-            J = se.DenseMatrix(6, len(self.q), [*(w[i, j] for i in range(3) for j in range(w.cols)),
-                                                 *(v[i, j] for i in range(3) for j in range(v.cols))])
+            J = se.DenseMatrix(
+                6,
+                len(self.q),
+                [
+                    *(w[i, j] for i in range(3) for j in range(w.cols)),
+                    *(v[i, j] for i in range(3) for j in range(v.cols)),
+                ],
+            )
         return J
 
 

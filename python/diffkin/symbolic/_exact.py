@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import symengine as se
 import sympy as sp
@@ -61,8 +62,11 @@ class Numbers:
         self._by_path: dict[str, str] = {}
         for name, path in (keep or {}).items():
             if not isinstance(name, str) or not _IDENTIFIER.match(name) or name[0] == "q" and name[1:].isdigit():
-                raise DiffkinError("wrong_type", f"keep: {name!r}: a parameter's name must be a letter followed by "
-                                                 f"letters or digits, and not q1, q2, ... (the joint variables)")
+                raise DiffkinError(
+                    "wrong_type",
+                    f"keep: {name!r}: a parameter's name must be a letter followed by "
+                    f"letters or digits, and not q1, q2, ... (the joint variables)",
+                )
             if path in self._by_path:
                 raise DiffkinError("duplicate_name", f"keep: {path} is kept twice, as {self._by_path[path]} and {name}")
             self._by_path[str(path)] = name
@@ -72,8 +76,9 @@ class Numbers:
         """Raises unknown_field for a kept path that names no number of the model."""
         for path, name in self._by_path.items():
             if path not in self._used:
-                raise DiffkinError("unknown_field", f"{self.source}: keep {name}={path}: the model has no number "
-                                                    f"at {path}")
+                raise DiffkinError(
+                    "unknown_field", f"{self.source}: keep {name}={path}: the model has no number at {path}"
+                )
 
     def _kept(self, path: str) -> se.Symbol | None:
         name = self._by_path.get(path)

@@ -15,7 +15,8 @@ import sys
 import threading
 import urllib.parse
 import webbrowser
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -73,8 +74,15 @@ class Viewer:
             q; io_error when the port cannot be served or the page is not built.
     """
 
-    def __init__(self, robot: dk.Robot, q: ArrayLike | None = None, *, key: str | None = None, port: int = 0,
-                 log: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        robot: dk.Robot,
+        q: ArrayLike | None = None,
+        *,
+        key: str | None = None,
+        port: int = 0,
+        log: Callable[[str], None] | None = None,
+    ) -> None:
         if not isinstance(robot, dk.Robot):
             raise dk.DiffkinError("wrong_type", f"view: robot: expected a diffkin.Robot, got {type(robot).__name__}")
         missing = page_missing()
@@ -86,17 +94,21 @@ class Viewer:
         try:
             self._server = ViewerServer(api.Robots(self.key, robot), port, log)
         except OSError as error:
-            raise dk.DiffkinError("io_error", f"127.0.0.1:{port}: cannot serve there: {error.strerror or error}"
-                                              + (" (choose another port, or 0 for a free one)" if port else "")) from None
+            raise dk.DiffkinError(
+                "io_error",
+                f"127.0.0.1:{port}: cannot serve there: {error.strerror or error}"
+                + (" (choose another port, or 0 for a free one)" if port else ""),
+            ) from None
         self.port = self._server.port
         self.url = page_url(self.port, self.key, self.q)
         self._thread: threading.Thread | None = None
 
-    def start(self) -> "Viewer":
+    def start(self) -> Viewer:
         """Serves in a background thread (a daemon: it ends with the interpreter) and returns."""
         if self._thread is None:
-            self._thread = threading.Thread(target=self._server.serve_forever, name=f"diffkin-view-{self.port}",
-                                            daemon=True)
+            self._thread = threading.Thread(
+                target=self._server.serve_forever, name=f"diffkin-view-{self.port}", daemon=True
+            )
             self._thread.start()
         return self
 
@@ -121,7 +133,7 @@ class Viewer:
         """Opens the page in the web browser (Python's webbrowser, which honours $BROWSER)."""
         return webbrowser.open(self.url)
 
-    def __enter__(self) -> "Viewer":
+    def __enter__(self) -> Viewer:
         return self.start()
 
     def __exit__(self, *exc: Any) -> None:
@@ -132,8 +144,10 @@ class Viewer:
 
     def _repr_html_(self) -> str:
         """The page in a frame, for Jupyter (the browser showing the notebook must reach 127.0.0.1)."""
-        return (f'<iframe src="{html.escape(self.url)}" title="diffkin viewer: {html.escape(self.robot.name)}" '
-                f'width="100%" height="720" style="border: 1px solid #ddd; border-radius: 4px"></iframe>')
+        return (
+            f'<iframe src="{html.escape(self.url)}" title="diffkin viewer: {html.escape(self.robot.name)}" '
+            f'width="100%" height="720" style="border: 1px solid #ddd; border-radius: 4px"></iframe>'
+        )
 
 
 def _key_of(robot: dk.Robot) -> str:
@@ -142,8 +156,15 @@ def _key_of(robot: dk.Robot) -> str:
     return key or "robot"
 
 
-def view(robot: dk.Robot, q: ArrayLike | None = None, *, port: int = 0, open_browser: bool | None = None,
-         block: bool | None = None, key: str | None = None) -> Viewer:
+def view(
+    robot: dk.Robot,
+    q: ArrayLike | None = None,
+    *,
+    port: int = 0,
+    open_browser: bool | None = None,
+    block: bool | None = None,
+    key: str | None = None,
+) -> Viewer:
     """Shows the robot in the interactive viewer: serves its page on 127.0.0.1 and opens it.
 
     Args:

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,8 +33,10 @@ RANK_TOLERANCE = dk.analysis.SINGULAR_TOLERANCE
 """Relative tolerance of the numerical rank reported beside the warning."""
 MEASURES = dk.analysis.MEASURES
 FRAMES = ("space", "body", "hybrid")
-TWIST_ROWS = {"wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
-              "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z")}
+TWIST_ROWS = {
+    "wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
+    "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z"),
+}
 """Row labels of a twist in each order (spec/CONVENTIONS.md §2)."""
 
 _NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
@@ -105,7 +108,7 @@ def parse_order(text: str) -> str:
         DiffkinError: unknown_order.
     """
     if text not in TWIST_ROWS:
-        raise dk.DiffkinError("unknown_order", f"order: expected \"wv\" or \"vw\", got {text!r}")
+        raise dk.DiffkinError("unknown_order", f'order: expected "wv" or "vw", got {text!r}')
     return text
 
 
@@ -146,23 +149,38 @@ def robot_info(key: str, robot: dk.Robot) -> dict[str, Any]:
     """
     q = default_q(robot)
     ranges = dk.analysis.sampling_limits(robot)
-    joints = [{"name": name, "type": kind, "pitch": pitch, "limits": _floats(limits), "range": _floats(span)}
-              for name, kind, pitch, limits, span in zip(robot.variable_names, robot.variable_types, robot.variable_pitches,
-                                                         robot.limits, ranges)]
-    return {"robot": key, "name": robot.name, "dof": robot.dof, "chain_size": robot.chain_size,
-            "planar": plots.is_planar(robot), "joints": joints, "q": _floats(q),
-            "size": reach(robot), "measure_rows": measure_rows(robot),
-            "singularity_rows": singularity_rows(robot), "near_singular": NEAR_SINGULAR,
-            "version": dk.__version__}
+    joints = [
+        {"name": name, "type": kind, "pitch": pitch, "limits": _floats(limits), "range": _floats(span)}
+        for name, kind, pitch, limits, span in zip(
+            robot.variable_names, robot.variable_types, robot.variable_pitches, robot.limits, ranges
+        )
+    ]
+    return {
+        "robot": key,
+        "name": robot.name,
+        "dof": robot.dof,
+        "chain_size": robot.chain_size,
+        "planar": plots.is_planar(robot),
+        "joints": joints,
+        "q": _floats(q),
+        "size": reach(robot),
+        "measure_rows": measure_rows(robot),
+        "singularity_rows": singularity_rows(robot),
+        "near_singular": NEAR_SINGULAR,
+        "version": dk.__version__,
+    }
 
 
 def _reorder(twists: NDArray[np.float64], order: str) -> NDArray[np.float64]:
     """(6, k) twists in order wv, written in ``order``."""
-    return twists if order == "wv" else np.vstack([twists[dk.LINEAR:dk.LINEAR + 3], twists[dk.ANGULAR:dk.ANGULAR + 3]])
+    return (
+        twists if order == "wv" else np.vstack([twists[dk.LINEAR : dk.LINEAR + 3], twists[dk.ANGULAR : dk.ANGULAR + 3]])
+    )
 
 
-def _ellipsoid(robot: dk.Robot, q: NDArray[np.float64], kind: str, rows: list[int],
-               center: NDArray[np.float64]) -> dict[str, Any]:
+def _ellipsoid(
+    robot: dk.Robot, q: NDArray[np.float64], kind: str, rows: list[int], center: NDArray[np.float64]
+) -> dict[str, Any]:
     """An ellipsoid of the translational rows as world axes: axes[:, i] (3,) unit, lengths[i]."""
     ellipsoid = dk.ellipsoid(robot, q, kind=kind, part=rows)
     k = len(rows)
@@ -171,8 +189,12 @@ def _ellipsoid(robot: dk.Robot, q: NDArray[np.float64], kind: str, rows: list[in
     lengths[:k] = ellipsoid.lengths
     if k == 2:  # a planar arm's ellipse: its normal is world z, with no extent
         axes[2, 2] = 1.0
-    return {"center": _floats(center), "axes": _floats(axes), "lengths": _floats(lengths),
-            "singular_values": _floats(ellipsoid.singular_values)}
+    return {
+        "center": _floats(center),
+        "axes": _floats(axes),
+        "lengths": _floats(lengths),
+        "singular_values": _floats(ellipsoid.singular_values),
+    }
 
 
 def _screw_axes(robot: dk.Robot, q: NDArray[np.float64], J_space: NDArray[np.float64]) -> list[dict[str, Any]]:
@@ -180,10 +202,17 @@ def _screw_axes(robot: dk.Robot, q: NDArray[np.float64], J_space: NDArray[np.flo
     (:func:`diffkin.plots.joint_axes`), and its pitch omega . v (null for prismatic joints)."""
     axes = []
     for i, (point, direction) in enumerate(plots.joint_axes(robot, q)):
-        omega, v = J_space[dk.ANGULAR:dk.ANGULAR + 3, i], J_space[dk.LINEAR:dk.LINEAR + 3, i]
+        omega, v = J_space[dk.ANGULAR : dk.ANGULAR + 3, i], J_space[dk.LINEAR : dk.LINEAR + 3, i]
         prismatic = robot.variable_types[i] == "prismatic"
-        axes.append({"joint": robot.variable_names[i], "type": robot.variable_types[i], "point": _floats(point),
-                     "direction": _floats(direction), "pitch": None if prismatic else float(omega @ v)})
+        axes.append(
+            {
+                "joint": robot.variable_names[i],
+                "type": robot.variable_types[i],
+                "point": _floats(point),
+                "direction": _floats(direction),
+                "pitch": None if prismatic else float(omega @ v),
+            }
+        )
     return axes
 
 
@@ -214,19 +243,26 @@ def _singularity(robot: dk.Robot, q: NDArray[np.float64], J_hybrid: NDArray[np.f
     """
     rows = singularity_rows(robot)
     J_scaled = J_hybrid.copy()
-    J_scaled[dk.LINEAR:dk.LINEAR + 3] /= reach(robot)
+    J_scaled[dk.LINEAR : dk.LINEAR + 3] /= reach(robot)
     report = dk.singularities(J_scaled, tolerance=NEAR_SINGULAR, part=rows)
     s = np.asarray(report.singular_values)
     full_rank = min(len(rows), robot.dof)
-    motions = np.asarray(report.null_directions)[:, :full_rank - report.rank]
+    motions = np.asarray(report.null_directions)[:, : full_rank - report.rank]
     involved = [int(j) for j in np.flatnonzero(np.abs(motions).max(axis=1, initial=0.0) >= INVOLVED)]
-    return {"rows": rows, "length": reach(robot), "near": bool(report.singular),
-            "ratio": float(s[-1] / s[0]) if s[0] > 0 else 0.0, "threshold": NEAR_SINGULAR,
-            "rank": int(np.count_nonzero(s > RANK_TOLERANCE * s[0])), "full_rank": full_rank,
-            "singular_values": _floats(s),
-            "lost_directions": _floats(_reorder(np.asarray(report.lost_directions), order).T),
-            "joint_motions": _floats(motions.T), "joints_involved": involved,
-            "joint_names_involved": [robot.variable_names[j] for j in involved]}
+    return {
+        "rows": rows,
+        "length": reach(robot),
+        "near": bool(report.singular),
+        "ratio": float(s[-1] / s[0]) if s[0] > 0 else 0.0,
+        "threshold": NEAR_SINGULAR,
+        "rank": int(np.count_nonzero(s > RANK_TOLERANCE * s[0])),
+        "full_rank": full_rank,
+        "singular_values": _floats(s),
+        "lost_directions": _floats(_reorder(np.asarray(report.lost_directions), order).T),
+        "joint_motions": _floats(motions.T),
+        "joints_involved": involved,
+        "joint_names_involved": [robot.variable_names[j] for j in involved],
+    }
 
 
 def state(key: str, robot: dk.Robot, q: NDArray[np.float64], order: str = "wv") -> dict[str, Any]:
@@ -242,14 +278,24 @@ def state(key: str, robot: dk.Robot, q: NDArray[np.float64], order: str = "wv") 
     T_w_e = robot.fk(q)
     J_space = robot.jacobian(q, "space")
     rows = measure_rows(robot)
-    record: dict[str, Any] = {"robot": key, "name": robot.name, "q": _floats(q), "order": order,
-                              "rows": list(TWIST_ROWS[order]), "T": _floats(T_w_e), "frames": _floats(robot.frames(q))}
+    record: dict[str, Any] = {
+        "robot": key,
+        "name": robot.name,
+        "q": _floats(q),
+        "order": order,
+        "rows": list(TWIST_ROWS[order]),
+        "T": _floats(T_w_e),
+        "frames": _floats(robot.frames(q)),
+    }
     for frame in FRAMES:
         record[f"J_{frame}"] = _floats(robot.jacobian(q, frame, order))
     record["screws"] = _screw_axes(robot, q, J_space)
     record["ellipsoids"] = {kind: _ellipsoid(robot, q, kind, rows, T_w_e[:3, 3]) for kind in ("velocity", "force")}
-    record["manipulability"] = {"rows": rows, "frame": "hybrid",
-                                **{m: _floats(dk.manipulability(robot, q, measure=m, part=rows)) for m in MEASURES}}
+    record["manipulability"] = {
+        "rows": rows,
+        "frame": "hybrid",
+        **{m: _floats(dk.manipulability(robot, q, measure=m, part=rows)) for m in MEASURES},
+    }
     record["singularity"] = _singularity(robot, q, robot.jacobian(q, "hybrid"), order)
     return record
 

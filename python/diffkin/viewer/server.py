@@ -18,7 +18,8 @@ import sys
 import threading
 import time
 import urllib.parse
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import diffkin as dk
 
@@ -35,9 +36,17 @@ FILES = {
 }
 """Every file served, by URL path."""
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "[::1]")
-HTTP_CODES = {400: "bad_request", 403: "forbidden_host", 404: "not_found", 405: "method_not_allowed",
-              414: "bad_request", 431: "bad_request", 500: "internal_error", 501: "method_not_allowed",
-              505: "bad_request"}
+HTTP_CODES = {
+    400: "bad_request",
+    403: "forbidden_host",
+    404: "not_found",
+    405: "method_not_allowed",
+    414: "bad_request",
+    431: "bad_request",
+    500: "internal_error",
+    501: "method_not_allowed",
+    505: "bad_request",
+}
 """The error code of each HTTP error that is not about diffkin's input (spec/CONVENTIONS.md §13)."""
 STATUS_OF_CODE = {"io_error": 404}
 """HTTP status of a diffkin error code; 400 for the others."""
@@ -48,8 +57,10 @@ def page_missing() -> str | None:
     missing = [str(path) for path, _ in FILES.values() if not path.exists()]
     if not missing:
         return None
-    return (f"the viewer's page is not built ({', '.join(missing)} missing): run scripts/setup python in a "
-            "clone of diffkin, which bundles it with Node.js and npm (docs/viewer.md)")
+    return (
+        f"the viewer's page is not built ({', '.join(missing)} missing): run scripts/setup python in a "
+        "clone of diffkin, which bundles it with Node.js and npm (docs/viewer.md)"
+    )
 
 
 class ViewerServer(http.server.ThreadingHTTPServer):
@@ -109,8 +120,11 @@ class Handler(http.server.BaseHTTPRequestHandler):
     def do_GET(self) -> None:  # noqa: N802 (the name http.server calls)
         url = urllib.parse.urlsplit(self.path)
         if not self._host_allowed():
-            self.send_error(403, f"Host {self.headers.get('Host')!r}: this server answers only requests "
-                                 f"for 127.0.0.1:{self.server.port} or localhost:{self.server.port}")
+            self.send_error(
+                403,
+                f"Host {self.headers.get('Host')!r}: this server answers only requests "
+                f"for 127.0.0.1:{self.server.port} or localhost:{self.server.port}",
+            )
             return
         routes = {"/api/robots": self._robots, "/api/robot": self._robot, "/api/state": self._state}
         if url.path in routes:
@@ -118,8 +132,11 @@ class Handler(http.server.BaseHTTPRequestHandler):
         elif url.path in FILES:
             self._send_file(*FILES[url.path])
         else:
-            self.send_error(404, f"{url.path}: no such page or API call; the API is GET /api/robots, "
-                                 "/api/robot and /api/state (docs/viewer.md)")
+            self.send_error(
+                404,
+                f"{url.path}: no such page or API call; the API is GET /api/robots, "
+                "/api/robot and /api/state (docs/viewer.md)",
+            )
 
     def _refuse(self) -> None:
         self.close_connection = self.command == "HEAD"  # a HEAD answer has no body to keep the connection in step
@@ -147,8 +164,9 @@ class Handler(http.server.BaseHTTPRequestHandler):
         q = api.parse_q(values["q"], robot) if "q" in values else api.default_q(robot)
         return api.state(key, robot, q, api.parse_order(values.get("order", "wv")))
 
-    def _answer_api(self, path: str, answer: Callable[[dict[str, list[str]]], dict[str, Any]],
-                    query: dict[str, list[str]]) -> None:
+    def _answer_api(
+        self, path: str, answer: Callable[[dict[str, list[str]]], dict[str, Any]], query: dict[str, list[str]]
+    ) -> None:
         start = time.perf_counter()
         try:
             record = answer(query)
