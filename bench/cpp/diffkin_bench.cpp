@@ -68,7 +68,8 @@ diffkin::Robot random_chain(int n) {
   return diffkin::Robot::from_chain(joints, end);
 }
 
-void check_peer(const Model& model, const char* peer, bench::Result (*evaluate)(const std::string&, const std::vector<double>&)) {
+void check_peer(const Model& model, const char* peer,
+                bench::Result (*evaluate)(const std::string&, const std::vector<double>&)) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   diffkin::Workspace ws(model.robot);
@@ -77,7 +78,8 @@ void check_peer(const Model& model, const char* peer, bench::Result (*evaluate)(
   for (int trial = 0; trial < 20; ++trial) {
     std::vector<double> q(n);
     for (double& x : q) x = angle(rng);
-    model.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, J, diffkin::Order::VW);
+    model.robot.jacobian(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, J,
+                         diffkin::Order::VW);
     const Eigen::Matrix4d T = ws.end_effector();
     const bench::Result result = evaluate(model.name, q);
     double error = 0.0;
@@ -111,8 +113,8 @@ void check_links(const Model& model, const char* peer_name,
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<double> q(n);
     for (double& x : q) x = angle(rng);
-    model.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, frames, J.data(), nullptr,
-                          diffkin::Order::VW);
+    model.robot.jacobians(Eigen::Map<const Eigen::VectorXd>(q.data(), n), diffkin::Frame::Hybrid, ws, frames, J.data(),
+                          nullptr, diffkin::Order::VW);
     const std::vector<double> peer = peer_links(model.name, q);
     double error = peer.size() == J.size() ? 0.0 : INFINITY;
     for (std::size_t k = 0; k < J.size() && k < peer.size(); ++k) error = std::max(error, std::abs(J[k] - peer[k]));
@@ -137,7 +139,8 @@ void links(benchmark::State& state, const diffkin::Robot* robot) {
   }
 }
 
-void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, bool jacobian, const Level& level = {}) {
+void single(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame frame, bool jacobian,
+            const Level& level = {}) {
   level.use();
   diffkin::Workspace ws(*robot);
   const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(robot->dof(), 0.2, -0.6);
@@ -167,8 +170,8 @@ void batch(benchmark::State& state, const diffkin::Robot* robot, diffkin::Frame 
   std::vector<double> Q(N * n), J(N * 6 * n), T(N * 16);
   for (double& x : Q) x = angle(rng);
   for (auto _ : state) {
-    robot->jacobian_batch(Q.data(), N, frame, J.data(), jacobian_only ? nullptr : T.data(),
-                          diffkin::Order::WV, threads);
+    robot->jacobian_batch(Q.data(), N, frame, J.data(), jacobian_only ? nullptr : T.data(), diffkin::Order::WV,
+                          threads);
     benchmark::DoNotOptimize(J.data());
     benchmark::ClobberMemory();
   }
@@ -271,8 +274,9 @@ int main(int argc, char** argv) {
   const diffkin::Robot* panda = &models()[1].robot;
   for (const Level& level : levels) {
     // The single call at this level, for the batches of 1 to 3 below.
-    benchmark::RegisterBenchmark(("single/hybrid/ur5/diffkin/" + level.id).c_str(),
-                                 [ur5, level](benchmark::State& s) { single(s, ur5, diffkin::Frame::Hybrid, true, level); });
+    benchmark::RegisterBenchmark(("single/hybrid/ur5/diffkin/" + level.id).c_str(), [ur5, level](benchmark::State& s) {
+      single(s, ur5, diffkin::Frame::Hybrid, true, level);
+    });
     for (bool jacobian_only : {false, true}) {
       for (int threads : {1, 0}) {
         const std::string name = std::string(jacobian_only ? "batch/jacobian-only" : "batch/hybrid") + "/ur5/diffkin/" +
@@ -286,31 +290,44 @@ int main(int argc, char** argv) {
     }
     // The Panda, and the other cases of the targets (UR5 space; Panda hybrid and space), one thread.
     for (bool jacobian_only : {false, true}) {
-      for (const auto& [robot_index, frame] : {std::pair{0, diffkin::Frame::Space}, std::pair{1, diffkin::Frame::Hybrid},
-                                               std::pair{1, diffkin::Frame::Space}}) {
+      for (const auto& [robot_index, frame] :
+           {std::pair{0, diffkin::Frame::Space}, std::pair{1, diffkin::Frame::Hybrid},
+            std::pair{1, diffkin::Frame::Space}}) {
         if (jacobian_only && frame == diffkin::Frame::Space) continue;
         const Model& model = models()[robot_index];
         const diffkin::Robot* robot = &model.robot;
-        const std::string name = std::string("batch/") + (jacobian_only ? "jacobian-only" : frame == diffkin::Frame::Space ? "space" : "hybrid") +
+        const std::string name = std::string("batch/") +
+                                 (jacobian_only                    ? "jacobian-only"
+                                  : frame == diffkin::Frame::Space ? "space"
+                                                                   : "hybrid") +
                                  "/" + model.name + "/diffkin/" + level.id + "/threads:1";
-        benchmark::RegisterBenchmark(name.c_str(), [robot, frame, jacobian_only, level](benchmark::State& s) {
-          batch(s, robot, frame, 1, jacobian_only, level);
-        })->Arg(512)->Arg(4096)->Arg(32768)->UseRealTime();
+        benchmark::RegisterBenchmark(name.c_str(),
+                                     [robot, frame, jacobian_only, level](benchmark::State& s) {
+                                       batch(s, robot, frame, 1, jacobian_only, level);
+                                     })
+            ->Arg(512)
+            ->Arg(4096)
+            ->Arg(32768)
+            ->UseRealTime();
       }
     }
     // The Panda's reference for the Python batches: Jacobians only, all cores.
-    benchmark::RegisterBenchmark(("batch/jacobian-only/panda/diffkin/" + level.id + "/threads:all").c_str(),
-                                 [panda, level](benchmark::State& s) { batch(s, panda, diffkin::Frame::Hybrid, 0, true, level); })
-        ->Arg(32768)->UseRealTime();
+    benchmark::RegisterBenchmark(
+        ("batch/jacobian-only/panda/diffkin/" + level.id + "/threads:all").c_str(),
+        [panda, level](benchmark::State& s) { batch(s, panda, diffkin::Frame::Hybrid, 0, true, level); })
+        ->Arg(32768)
+        ->UseRealTime();
   }
   // The floor under the UR5 batches past the caches: 416 bytes a configuration (J and T),
   // 288 (J only).
   for (const auto& [label, bytes] : {std::pair{"hybrid", 416}, std::pair{"jacobian-only", 288}}) {
     for (int threads : {1, 0}) {
       const std::string name = std::string("memory/") + label + "/ur5/threads:" + (threads ? "1" : "all");
-      benchmark::RegisterBenchmark(name.c_str(), [bytes = bytes, threads](benchmark::State& s) {
-        memory_floor(s, bytes, threads);
-      })->Arg(32768)->Arg(262144)->UseRealTime();
+      benchmark::RegisterBenchmark(name.c_str(),
+                                   [bytes = bytes, threads](benchmark::State& s) { memory_floor(s, bytes, threads); })
+          ->Arg(32768)
+          ->Arg(262144)
+          ->UseRealTime();
     }
   }
   std::cerr << "diffkin_bench: Pinocchio, KDL and MuJoCo agree with diffkin to 1e-12 on every model\n";

@@ -27,7 +27,8 @@ std::map<std::string, Peer>& peers() {
 }
 
 KDL::Frame frame(const std::array<double, 12>& F) {
-  return KDL::Frame(KDL::Rotation(F[0], F[1], F[2], F[4], F[5], F[6], F[8], F[9], F[10]), KDL::Vector(F[3], F[7], F[11]));
+  return KDL::Frame(KDL::Rotation(F[0], F[1], F[2], F[4], F[5], F[6], F[8], F[9], F[10]),
+                    KDL::Vector(F[3], F[7], F[11]));
 }
 
 /// ChainJntToJacSolver's reference point is the tip and its axes the base's: the hybrid Jacobian.
@@ -49,7 +50,8 @@ void register_kdl(const std::vector<std::pair<std::string, Chain>>& chains) {
     Peer& peer = peers()[name];
     peer.chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), frame(chain.F[0])));
     for (std::size_t i = 0; i < chain.F.size(); ++i) {
-      peer.chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), i + 1 < chain.F.size() ? frame(chain.F[i + 1]) : frame(chain.F_end)));
+      peer.chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
+                                         i + 1 < chain.F.size() ? frame(chain.F[i + 1]) : frame(chain.F_end)));
     }
     peer.fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(peer.chain);
     peer.jac = std::make_unique<KDL::ChainJntToJacSolver>(peer.chain);

@@ -44,7 +44,8 @@ std::string mjcf(const Chain& chain) {
         << "\" xyaxes=\"" << number(F[0]) << " " << number(F[4]) << " " << number(F[8]) << " " << number(F[1]) << " "
         << number(F[5]) << " " << number(F[9]) << "\">\n";
     xml << "<joint name=\"j" << i + 1 << "\" type=\"hinge\" axis=\"0 0 1\"/>\n";
-    const std::array<double, 3> origin = i < chain.link_origin.size() ? chain.link_origin[i] : std::array<double, 3>{0, 0, 0};
+    const std::array<double, 3> origin =
+        i < chain.link_origin.size() ? chain.link_origin[i] : std::array<double, 3>{0, 0, 0};
     xml << "<site name=\"s" << i + 1 << "\" pos=\"" << number(origin[0]) << " " << number(origin[1]) << " "
         << number(origin[2]) << "\"/>\n";
     xml << "<inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"0.01 0.01 0.01\"/>\n";
@@ -61,8 +62,8 @@ void all_links(Peer& peer, const double* q) {
   mju_copy(d->qpos, q, m->nq);
   mj_kinematics(m, d);
   mj_comPos(m, d);
-  for (int s = 0; s < m->nsite; ++s) mj_jacSite(m, d, peer.J_links.data() + 6 * m->nv * s,
-                                                peer.J_links.data() + 6 * m->nv * s + 3 * m->nv, s);
+  for (int s = 0; s < m->nsite; ++s)
+    mj_jacSite(m, d, peer.J_links.data() + 6 * m->nv * s, peer.J_links.data() + 6 * m->nv * s + 3 * m->nv, s);
 }
 
 }  // namespace
@@ -84,7 +85,8 @@ void register_mujoco_links(const std::vector<std::pair<std::string, Chain>>& cha
     Peer* p = &peer;
     benchmark::RegisterBenchmark(("links/hybrid/" + name + "/mujoco").c_str(), [p](benchmark::State& s) {
       std::vector<double> q(std::size_t(p->model->nq));
-      for (std::size_t k = 0; k < q.size(); ++k) q[k] = 0.2 - 0.8 * double(k) / double(std::max<std::size_t>(q.size() - 1, 1));
+      for (std::size_t k = 0; k < q.size(); ++k)
+        q[k] = 0.2 - 0.8 * double(k) / double(std::max<std::size_t>(q.size() - 1, 1));
       for (auto _ : s) {
         all_links(*p, q.data());
         benchmark::DoNotOptimize(p->J_links.data());

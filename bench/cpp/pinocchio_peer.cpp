@@ -77,7 +77,8 @@ void find_links(Peer& peer) {
       }
     }
     if (found == 0) {  // a chain built joint by joint: add a frame on the joint
-      found = peer.model.addFrame(pinocchio::Frame("link" + std::to_string(j), j, pinocchio::SE3::Identity(), pinocchio::OP_FRAME));
+      found = peer.model.addFrame(
+          pinocchio::Frame("link" + std::to_string(j), j, pinocchio::SE3::Identity(), pinocchio::OP_FRAME));
       peer.data = std::make_unique<pinocchio::Data>(peer.model);
     }
     peer.links.push_back(found);
@@ -112,8 +113,10 @@ void run(benchmark::State& state, Peer* peer, pinocchio::ReferenceFrame frame, b
 }  // namespace
 
 void register_pinocchio(const std::string& urdf_dir, const std::vector<std::pair<std::string, Chain>>& chains) {
-  add("ur5", urdf_model(urdf_dir + "/ur5.urdf", {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
-                                                 "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}), "tool0");
+  add("ur5",
+      urdf_model(urdf_dir + "/ur5.urdf", {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                                          "wrist_2_joint", "wrist_3_joint"}),
+      "tool0");
   std::vector<std::string> arm;
   for (int i = 1; i <= 7; ++i) arm.push_back("panda_joint" + std::to_string(i));
   add("panda", urdf_model(urdf_dir + "/panda.urdf", arm), "panda_link8");
@@ -150,7 +153,8 @@ std::vector<double> pinocchio_links(const std::string& name, const std::vector<d
   const std::size_t n = std::size_t(peer.model.nv);
   std::vector<double> out(peer.links.size() * 6 * n);
   for (std::size_t k = 0; k < peer.links.size(); ++k) {
-    Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(out.data() + k * 6 * n, 6, n) = peer.J_links[k];
+    Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(out.data() + k * 6 * n, 6, n) =
+        peer.J_links[k];
   }
   return out;
 }
@@ -160,7 +164,8 @@ Result pinocchio_hybrid(const std::string& name, const std::vector<double>& q_in
   const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(q_in.data(), q_in.size());
   pinocchio::computeFrameJacobian(peer.model, *peer.data, q, peer.tip, pinocchio::LOCAL_WORLD_ALIGNED, peer.J);
   Result result;
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(result.T.data()) = peer.data->oMf[peer.tip].toHomogeneousMatrix();
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(result.T.data()) =
+      peer.data->oMf[peer.tip].toHomogeneousMatrix();
   result.J.resize(6 * peer.model.nv);
   Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(result.J.data(), 6, peer.model.nv) = peer.J;
   return result;

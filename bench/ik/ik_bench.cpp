@@ -62,7 +62,8 @@ struct Judge {
     const Eigen::Matrix4d T = robot.fk(q, ws);
     const double position = (T.topRightCorner<3, 1>() - T_target.topRightCorner<3, 1>()).norm();
     const double rotation =
-        Eigen::AngleAxisd(Eigen::Matrix3d(T.topLeftCorner<3, 3>().transpose() * T_target.topLeftCorner<3, 3>())).angle();
+        Eigen::AngleAxisd(Eigen::Matrix3d(T.topLeftCorner<3, 3>().transpose() * T_target.topLeftCorner<3, 3>()))
+            .angle();
     if (!(position <= kPositionTolerance && rotation <= kRotationTolerance)) return;
     ++outcome.reached;
     const bool inside = ((q - lower).array() >= -kLimitSlack).all() && ((upper - q).array() >= -kLimitSlack).all();
@@ -89,7 +90,8 @@ nlohmann::json summary(const std::string& solver, const Outcome& outcome) {
 
 /// The robot's canonical chain as plain numbers (every joint revolute, as in the three robots
 /// benchmarked), with its limits.
-bench::RevoluteChain plain_chain(const diffkin::Robot& robot, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+bench::RevoluteChain plain_chain(const diffkin::Robot& robot, const Eigen::VectorXd& lower,
+                                 const Eigen::VectorXd& upper) {
   const std::vector<Eigen::Matrix4d> G = robot.chain_frames_home();
   bench::RevoluteChain chain;
   const auto rows = [](const Eigen::Matrix4d& F) {
@@ -182,12 +184,12 @@ int main(int argc, char** argv) {
       solvers.push_back(row);
       diffkin::ik::IkOptions once = options;
       once.max_restarts = 0;
-      solvers.push_back(summary("diffkin, no restarts", run(targets, judge, [&](std::size_t i, const Eigen::Matrix4d& T,
-                                                                                 Eigen::VectorXd& q) {
-        once.seed = i;
-        diffkin::ik::solve(robot, T, q0, once, ws, result);
-        q = result.q;
-      })));
+      solvers.push_back(summary("diffkin, no restarts",
+                                run(targets, judge, [&](std::size_t i, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
+                                  once.seed = i;
+                                  diffkin::ik::solve(robot, T, q0, once, ws, result);
+                                  q = result.q;
+                                })));
       {  // the batch over all cores: its CPU time and wall time shared out over the targets
         std::vector<diffkin::ik::IkResult> batch(targets.size());
         const auto wall = Clock::now();
@@ -207,12 +209,14 @@ int main(int argc, char** argv) {
         for (int k = 0; k < 16; ++k) out[k] = T(k / 4, k % 4);
         return out;
       };
-      solvers.push_back(summary("KDL LMA", run(targets, judge, [&](std::size_t, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
-        kdl.lma(q0.data(), row_major(T).data(), q.data());
-      })));
-      solvers.push_back(summary("KDL NR_JL", run(targets, judge, [&](std::size_t, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
-        kdl.nr_jl(q0.data(), row_major(T).data(), q.data());
-      })));
+      solvers.push_back(
+          summary("KDL LMA", run(targets, judge, [&](std::size_t, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
+                    kdl.lma(q0.data(), row_major(T).data(), q.data());
+                  })));
+      solvers.push_back(
+          summary("KDL NR_JL", run(targets, judge, [&](std::size_t, const Eigen::Matrix4d& T, Eigen::VectorXd& q) {
+                    kdl.nr_jl(q0.data(), row_major(T).data(), q.data());
+                  })));
       results.push_back({{"robot", name}, {"start", start_name}, {"solvers", solvers}});
       std::cerr << "ik_bench: " << name << " from the " << start_name << " start done\n";
     }

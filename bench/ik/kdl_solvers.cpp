@@ -11,17 +11,20 @@ namespace bench {
 namespace {
 
 KDL::Frame frame(const std::array<double, 12>& F) {
-  return KDL::Frame(KDL::Rotation(F[0], F[1], F[2], F[4], F[5], F[6], F[8], F[9], F[10]), KDL::Vector(F[3], F[7], F[11]));
+  return KDL::Frame(KDL::Rotation(F[0], F[1], F[2], F[4], F[5], F[6], F[8], F[9], F[10]),
+                    KDL::Vector(F[3], F[7], F[11]));
 }
 
 KDL::Frame frame_of_matrix(const double* T) {
-  return KDL::Frame(KDL::Rotation(T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]), KDL::Vector(T[3], T[7], T[11]));
+  return KDL::Frame(KDL::Rotation(T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]),
+                    KDL::Vector(T[3], T[7], T[11]));
 }
 
 KDL::Chain chain_of(const RevoluteChain& plain) {
   KDL::Chain chain;
   chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), frame(plain.F[0])));
-  for (std::size_t i = 1; i < plain.F.size(); ++i) chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), frame(plain.F[i])));
+  for (std::size_t i = 1; i < plain.F.size(); ++i)
+    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), frame(plain.F[i])));
   return chain;
 }
 
@@ -65,8 +68,12 @@ struct KdlSolvers::State {
 KdlSolvers::KdlSolvers(const RevoluteChain& chain) : state_(std::make_unique<State>(chain)) {}
 KdlSolvers::~KdlSolvers() = default;
 
-int KdlSolvers::lma(const double* q0, const double* T, double* q_out) { return state_->solve(state_->lma, q0, T, q_out); }
-int KdlSolvers::nr_jl(const double* q0, const double* T, double* q_out) { return state_->solve(state_->nr_jl, q0, T, q_out); }
+int KdlSolvers::lma(const double* q0, const double* T, double* q_out) {
+  return state_->solve(state_->lma, q0, T, q_out);
+}
+int KdlSolvers::nr_jl(const double* q0, const double* T, double* q_out) {
+  return state_->solve(state_->nr_jl, q0, T, q_out);
+}
 
 void KdlSolvers::fk(const double* q, double* T_out) {
   const unsigned n = state_->chain.getNrOfJoints();

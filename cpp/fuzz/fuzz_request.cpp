@@ -34,7 +34,8 @@ std::vector<diffkin::FrameOnLink> frames_of(const diffkin::Robot& robot, const j
   for (const json& spec : specs) {
     if (!spec.is_object()) throw Error(errc::wrong_type, "frames[]: expected an object");
     for (const auto& item : spec.items()) {
-      if (item.key() != "link" && item.key() != "point" && item.key() != "X") throw Error(errc::unknown_field, "frames[]: unknown field");
+      if (item.key() != "link" && item.key() != "point" && item.key() != "X")
+        throw Error(errc::unknown_field, "frames[]: unknown field");
     }
     if (!spec.contains("link")) throw Error(errc::missing_field, "frames[].link: missing");
     if (spec.contains("point") && spec.contains("X")) throw Error(errc::wrong_type, "frames[]: point and X");
@@ -63,7 +64,8 @@ void respond(const std::string& text) {
   const json request = diffkin::io_detail::parse(text, "<stdin>");
   if (!request.is_object()) throw Error(errc::wrong_type, "<stdin>: expected a request object");
   for (const auto& item : request.items()) {
-    if (item.key() != "model" && item.key() != "q" && item.key() != "frames") throw Error(errc::unknown_field, "<stdin>: unknown field");
+    if (item.key() != "model" && item.key() != "q" && item.key() != "frames")
+      throw Error(errc::unknown_field, "<stdin>: unknown field");
   }
   for (const char* key : {"model", "q"}) {
     if (!request.contains(key)) throw Error(errc::missing_field, std::string("<stdin>: ") + key + ": missing");
@@ -91,8 +93,10 @@ void respond(const std::string& text) {
       diffkin_fuzz::expect_finite(J, "jacobian");
       if (!frames.empty()) {
         robot.jacobians(q, frame, ws, frames, frame_J.data(), frame_T.data());
-        diffkin_fuzz::expect_finite(Eigen::Map<const Eigen::VectorXd>(frame_J.data(), Eigen::Index(frame_J.size())), "jacobians");
-        diffkin_fuzz::expect_finite(Eigen::Map<const Eigen::VectorXd>(frame_T.data(), Eigen::Index(frame_T.size())), "jacobians poses");
+        diffkin_fuzz::expect_finite(Eigen::Map<const Eigen::VectorXd>(frame_J.data(), Eigen::Index(frame_J.size())),
+                                    "jacobians");
+        diffkin_fuzz::expect_finite(Eigen::Map<const Eigen::VectorXd>(frame_T.data(), Eigen::Index(frame_T.size())),
+                                    "jacobians poses");
       }
     }
   }

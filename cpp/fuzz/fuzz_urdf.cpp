@@ -11,7 +11,8 @@ namespace {
 /// (the text need not be XML).
 std::vector<std::string> link_names(const std::string& text, std::size_t count) {
   std::vector<std::string> names;
-  for (std::size_t at = text.find("<link"); at != std::string::npos && names.size() < count; at = text.find("<link", at + 1)) {
+  for (std::size_t at = text.find("<link"); at != std::string::npos && names.size() < count;
+       at = text.find("<link", at + 1)) {
     const std::size_t end = text.find('>', at);
     const std::size_t name = text.find("name=", at);
     if (name == std::string::npos || (end != std::string::npos && name > end) || name + 6 > text.size()) continue;

@@ -9,8 +9,7 @@ namespace diffkin::test {
 
 std::size_t direct_path_levels() { return simd_levels().size(); }
 
-void direct_path_batch(const Robot& robot, const double* Q, std::size_t N, double* J_hybrid,
-                       double* T_base_tip) {
+void direct_path_batch(const Robot& robot, const double* Q, std::size_t N, double* J_hybrid, double* T_base_tip) {
   robot.jacobian_batch(Q, N, Frame::Hybrid, J_hybrid, T_base_tip);
 }
 

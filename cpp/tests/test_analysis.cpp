@@ -128,8 +128,7 @@ TEST(AnalysisVectors, JacobianDot) {
     for (Frame frame : kFrames) {
       const MatrixXd expected = matrix_from_json(c.at(std::string("Jdot_") + frame_name(frame)));
       expect_near(an::jacobian_dot(robot, q, qdot, frame), expected, tol, id + " " + frame_name(frame));
-      expect_near(an::jacobian_dot(robot, q, qdot, frame, Order::VW), jacobian::swap_halves(expected), tol,
-                  id + " vw");
+      expect_near(an::jacobian_dot(robot, q, qdot, frame, Order::VW), jacobian::swap_halves(expected), tol, id + " vw");
     }
   });
 }
@@ -199,24 +198,24 @@ TEST(AnalysisVectors, Manipulability) {
 }
 
 TEST(AnalysisVectors, AnalyticJacobian) {
-  for_each_case("analytic_jacobian", [](const Robot& robot, const nlohmann::json& c, double tol,
-                                        const std::string& id) {
-    const VectorXd q = vector_from_json(c.at("q"));
-    for (an::Representation representation : kRepresentations) {
-      const std::string name = an::to_string(representation);
-      if (c.contains("expected_error") && c.at("expected_error").contains(name)) {
-        expect_error([&] { an::analytic_jacobian(robot, q, representation); },
-                     c.at("expected_error").at(name).get<std::string>(), "q = [");
-        continue;
-      }
-      const MatrixXd expected = matrix_from_json(c.at("J_" + name));
-      expect_near(an::analytic_jacobian(robot, q, representation), expected, tol, id + " " + name);
-      const int m = an::coordinate_count(representation);
-      MatrixXd vw(m + 3, robot.dof());
-      vw << expected.bottomRows(3), expected.topRows(m);
-      expect_near(an::analytic_jacobian(robot, q, representation, Order::VW), vw, tol, id + " vw");
-    }
-  });
+  for_each_case("analytic_jacobian",
+                [](const Robot& robot, const nlohmann::json& c, double tol, const std::string& id) {
+                  const VectorXd q = vector_from_json(c.at("q"));
+                  for (an::Representation representation : kRepresentations) {
+                    const std::string name = an::to_string(representation);
+                    if (c.contains("expected_error") && c.at("expected_error").contains(name)) {
+                      expect_error([&] { an::analytic_jacobian(robot, q, representation); },
+                                   c.at("expected_error").at(name).get<std::string>(), "q = [");
+                      continue;
+                    }
+                    const MatrixXd expected = matrix_from_json(c.at("J_" + name));
+                    expect_near(an::analytic_jacobian(robot, q, representation), expected, tol, id + " " + name);
+                    const int m = an::coordinate_count(representation);
+                    MatrixXd vw(m + 3, robot.dof());
+                    vw << expected.bottomRows(3), expected.topRows(m);
+                    expect_near(an::analytic_jacobian(robot, q, representation, Order::VW), vw, tol, id + " vw");
+                  }
+                });
 }
 
 // ----------------------------------------------------------------------------------------
@@ -268,7 +267,9 @@ TEST(Analysis, ManipulabilityGradientsMatchFiniteDifferences) {
           VectorXd qp = q, qm = q;
           qp[j] += h;
           qm[j] -= h;
-          const double fd = (an::manipulability(robot, qp, measure, task, ws) - an::manipulability(robot, qm, measure, task, ws)) / (2 * h);
+          const double fd =
+              (an::manipulability(robot, qp, measure, task, ws) - an::manipulability(robot, qm, measure, task, ws)) /
+              (2 * h);
           EXPECT_NEAR(gradient[j], fd, 1e-5 * std::max(1.0, std::abs(value)) + 1e-5 * std::abs(fd))
               << an::to_string(measure) << " " << an::to_string(part) << " joint " << j;
         }
@@ -298,9 +299,10 @@ TEST(Analysis, Planar2RAtQ2ZeroLosesTheRadialDirection) {
   EXPECT_NEAR(std::abs(report.null_directions.col(0).dot(null)), 1.0, 1e-12);
   EXPECT_EQ(report.joints_involved, (std::vector<int>{0, 1}));
   EXPECT_FALSE(an::singularities(arm, Eigen::Vector2d(q1, 0.4), an::Task(xy)).singular);
-  EXPECT_NEAR(an::measure(test::jacobian(arm, Eigen::Vector2d(q1, 0.4), Frame::Hybrid)(std::vector<int>{3, 4}, Eigen::all),
-                          an::Measure::Yoshikawa),
-              l1 * l2 * std::sin(0.4), 1e-15);
+  EXPECT_NEAR(
+      an::measure(test::jacobian(arm, Eigen::Vector2d(q1, 0.4), Frame::Hybrid)(std::vector<int>{3, 4}, Eigen::all),
+                  an::Measure::Yoshikawa),
+      l1 * l2 * std::sin(0.4), 1e-15);
 }
 
 TEST(Analysis, PumaWristSingularity) {
@@ -332,8 +334,7 @@ TEST(Analysis, Ur5WristElbowAndShoulderSingularities) {
   wrist << 0.3, -1.1, 1.4, -0.6, 0.0, 0.8;
   elbow << 0.3, -1.1, 0.0, -0.6, 0.9, 0.8;
   shoulder << 0.4, q2, q3, std::asin(-c / d5) - q2 - q3, 0.9, -0.7;
-  const std::pair<VectorXd, std::vector<int>> cases[] = {
-      {wrist, {1, 2, 3, 5}}, {elbow, {1, 2, 3}}, {shoulder, {}}};
+  const std::pair<VectorXd, std::vector<int>> cases[] = {{wrist, {1, 2, 3, 5}}, {elbow, {1, 2, 3}}, {shoulder, {}}};
   for (const auto& [q, joints] : cases) {
     EXPECT_NEAR(det(q), 0.0, 1e-15);
     const an::SingularityReport report = an::singularities(arm, q);
@@ -401,7 +402,8 @@ TEST(Analysis, AnalyticJacobiansMatchFiniteDifferencesOfTheRepresentation) {
           for (int c = 0; c < 3; ++c) phi_m[c] = phi_p[c] - std::remainder(phi_p[c] - phi_m[c], 2 * M_PI);
         }
         if (representation == an::Representation::Quaternion && phi_p.dot(phi_m) < 0) phi_m = -phi_m;
-        expect_near(J_a.col(i).head(m), (phi_p - phi_m) / (2 * h), 2e-5, std::string("phi ") + an::to_string(representation));
+        expect_near(J_a.col(i).head(m), (phi_p - phi_m) / (2 * h), 2e-5,
+                    std::string("phi ") + an::to_string(representation));
         expect_near(J_a.col(i).tail(3), (Tp - Tm).topRightCorner<3, 1>() / (2 * h), 1e-6, "p");
       }
     }
@@ -421,8 +423,9 @@ TEST(Analysis, RepresentationSingularitiesAreErrors) {
     }
     EXPECT_TRUE(an::analytic_jacobian(pitch, VectorXd::Constant(1, angle), an::Representation::Quaternion).allFinite());
   }
-  expect_error([&] { an::analytic_jacobian(yaw, VectorXd::Constant(1, M_PI), an::Representation::ExponentialCoordinates); },
-               diffkin::errc::representation_singular, "not unique");
+  expect_error(
+      [&] { an::analytic_jacobian(yaw, VectorXd::Constant(1, M_PI), an::Representation::ExponentialCoordinates); },
+      diffkin::errc::representation_singular, "not unique");
   EXPECT_EQ(an::representation_margin(Eigen::Matrix3d::Identity(), an::Representation::Quaternion),
             std::numeric_limits<double>::infinity());
   const MatrixXd near = an::analytic_jacobian(pitch, VectorXd::Constant(1, M_PI / 2 - 1e-6), an::Representation::ZYX);
@@ -523,14 +526,17 @@ TEST(Analysis, BadInputRaisesStableCodes) {
   const VectorXd q = VectorXd::Zero(6);
   an::AnalysisWorkspace ws(puma);
   Matrix6Xd out(6, 6), small(6, 5);
-  expect_error([&] { an::jacobian_dot(puma, q, VectorXd::Zero(5), Frame::Space, ws, out); }, diffkin::errc::q_shape, "qdot");
-  expect_error([&] { an::jacobian_dot(puma, VectorXd::Zero(5), q, Frame::Space, ws, out); }, diffkin::errc::q_shape, "q:");
+  expect_error([&] { an::jacobian_dot(puma, q, VectorXd::Zero(5), Frame::Space, ws, out); }, diffkin::errc::q_shape,
+               "qdot");
+  expect_error([&] { an::jacobian_dot(puma, VectorXd::Zero(5), q, Frame::Space, ws, out); }, diffkin::errc::q_shape,
+               "q:");
   expect_error([&] { an::jacobian_dot(puma, q, q, Frame::Space, ws, small); }, diffkin::errc::wrong_shape, "output");
   VectorXd bad = q;
   bad[3] = std::numeric_limits<double>::quiet_NaN();
   expect_error([&] { an::hessian(puma, bad, Frame::Body, ws, ws.H); }, diffkin::errc::non_finite, "q[3]");
-  expect_error([&] { an::manipulability(jacobian(puma, q, Frame::Hybrid), an::Measure::Yoshikawa, an::Part::Full, -1.0); },
-               diffkin::errc::out_of_range, "length");
+  expect_error(
+      [&] { an::manipulability(jacobian(puma, q, Frame::Hybrid), an::Measure::Yoshikawa, an::Part::Full, -1.0); },
+      diffkin::errc::out_of_range, "length");
   expect_error([&] { an::manipulability(puma, q, an::Measure::Yoshikawa, an::Task(an::Rows()), ws); },
                diffkin::errc::unknown_part, "part");
   VectorXd wrist(6);
@@ -548,7 +554,8 @@ TEST(Analysis, BadInputRaisesStableCodes) {
 
 TEST(Analysis, AllocationFree) {
   std::mt19937 rng(46);
-  for (const Robot& robot : {random_dh_robot(rng, 6, DHConvention::Standard), random_poe_robot(rng, 7, PoeForm::Body)}) {
+  for (const Robot& robot :
+       {random_dh_robot(rng, 6, DHConvention::Standard), random_poe_robot(rng, 7, PoeForm::Body)}) {
     const int n = robot.dof();
     an::AnalysisWorkspace ws(robot);
     Workspace kin(robot);

@@ -25,7 +25,8 @@ void expect_batch_equals_single(const Robot& robot, std::size_t N, int threads) 
       robot.jacobian_batch(Q.data(), N, frame, J.data(), T.data(), order, threads);
       for (std::size_t k = 0; k < N; ++k) {
         const Eigen::Map<const Eigen::VectorXd> q(Q.data() + k * n, n);
-        const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_k(J.data() + 6 * n * k, 6, n);
+        const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_k(J.data() + 6 * n * k, 6,
+                                                                                              n);
         const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> T_k(T.data() + 16 * k);
         const Matrix6Xd J_single = jacobian(robot, q, frame, order);
         const Eigen::Matrix4d T_single = fk(robot, q);
@@ -51,7 +52,8 @@ TEST(Batch, EqualsTheSinglePath) {
                                      random_dh_robot(rng, 7, DHConvention::Modified),
                                      random_poe_robot(rng, 9, PoeForm::Space), load("stanford")};
   for (const Robot& robot : robots) {
-    for (std::size_t N : {1, 3, 7, 8, 9, 19, 33}) expect_batch_equals_single(robot, N, 1);  // 19, 33: two packs and more, and a rest, at every level
+    for (std::size_t N : {1, 3, 7, 8, 9, 19, 33})
+      expect_batch_equals_single(robot, N, 1);  // 19, 33: two packs and more, and a rest, at every level
     expect_batch_equals_single(robot, 1500, 2);
   }
 }
@@ -81,17 +83,24 @@ TEST(Batch, AwkwardAxes) {
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ(), x = Eigen::Vector3d::UnitX();
   const Eigen::Vector3d tilted = Eigen::Vector3d(1e-6, 0.0, 1.0).normalized();
   const Eigen::Vector3d rounded = Eigen::AngleAxisd(1e-17, x) * z;
-  const Robot robot = axes_robot(
-      {{0, 0, 0}, {0.4, 0, 0.1}, {0.8, 0.1, 0.1}, {0.8, 0.1, 0.1}, {0.9, 0.1, 0.5}, {1.0, 0.3, 0.5}, {1.0, 0.3, 0.2}, {1.0, 0.5, 0.2}},
-      {z, z, rounded, rounded, tilted, x, Eigen::Vector3d(0, 1, 1).normalized(), z});
+  const Robot robot = axes_robot({{0, 0, 0},
+                                  {0.4, 0, 0.1},
+                                  {0.8, 0.1, 0.1},
+                                  {0.8, 0.1, 0.1},
+                                  {0.9, 0.1, 0.5},
+                                  {1.0, 0.3, 0.5},
+                                  {1.0, 0.3, 0.2},
+                                  {1.0, 0.5, 0.2}},
+                                 {z, z, rounded, rounded, tilted, x, Eigen::Vector3d(0, 1, 1).normalized(), z});
   for (std::size_t N : {8, 19}) expect_batch_equals_single(robot, N, 1);
   // Axes 3e-12 rad apart that meet 0.47 m away (found by jqwik in the Java walk, which takes
   // the same plan): the offset across the first axis, 1.5e-12 m, has no digits to give the
   // common normal a direction, and the moved frame must stay rigid all the same.
   std::mt19937 rng(53);
   for (int k = 0; k < 20; ++k) {
-    const Robot tilted = Robot::from_dh({{JointType::Revolute, 0, 0, 0, 0}, {JointType::Revolute, 0, -3.141487070479343e-12, -0.466965228385, 0}},
-                                        DHConvention::Modified, random_pose(rng), random_pose(rng));
+    const Robot tilted = Robot::from_dh(
+        {{JointType::Revolute, 0, 0, 0, 0}, {JointType::Revolute, 0, -3.141487070479343e-12, -0.466965228385, 0}},
+        DHConvention::Modified, random_pose(rng), random_pose(rng));
     expect_batch_equals_single(tilted, 8, 1);
   }
 }
@@ -111,9 +120,12 @@ TEST(Batch, PlansTheModifiedDhFormWhereItHolds) {
   // product.
   std::mt19937 rng(52);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), length(-0.5, 0.5);
-  std::vector<std::vector<std::array<double, 4>>> tables = {{{0, 0.089159, 0, M_PI / 2}, {0, 0, -0.425, 0},
-                                                            {0, 0, -0.39225, 0}, {0, 0.10915, 0, M_PI / 2},
-                                                            {0, 0.09465, 0, -M_PI / 2}, {0, 0.0823, 0, 0}}};
+  std::vector<std::vector<std::array<double, 4>>> tables = {{{0, 0.089159, 0, M_PI / 2},
+                                                             {0, 0, -0.425, 0},
+                                                             {0, 0, -0.39225, 0},
+                                                             {0, 0.10915, 0, M_PI / 2},
+                                                             {0, 0.09465, 0, -M_PI / 2},
+                                                             {0, 0.0823, 0, 0}}};
   for (int t = 0; t < 20; ++t) {
     tables.emplace_back();
     for (int i = 0; i < 7; ++i) tables.back().push_back({angle(rng), length(rng), length(rng), angle(rng)});
@@ -123,8 +135,10 @@ TEST(Batch, PlansTheModifiedDhFormWhereItHolds) {
     std::vector<Eigen::Matrix4d> F = {random_pose(rng)};
     for (std::size_t i = 0; i < table.size(); ++i) {
       const Eigen::Matrix4d A = dh_link(table[i][0], table[i][1], table[i][2], table[i][3]);
-      if (i + 1 < table.size()) F.push_back(A);
-      else chain.F_end = A;
+      if (i + 1 < table.size())
+        F.push_back(A);
+      else
+        chain.F_end = A;
       chain.kind.push_back(kernel::Chain::Revolute);
     }
     kernel::plan_batch_walk(chain, F);
@@ -150,7 +164,8 @@ TEST(Batch, PlansTheModifiedDhFormWhereItHolds) {
 }
 
 TEST(Batch, MimicJoints) {
-  const Robot robot = urdf::from_urdf(R"(<robot name="m"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+  const Robot robot =
+      urdf::from_urdf(R"(<robot name="m"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
     <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3" rpy="0.2 0 0"/><axis xyz="0 1 0"/>
       <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
     <joint name="j2" type="prismatic"><parent link="b"/><child link="c"/><origin xyz="0.3 0 0"/><axis xyz="1 0 0"/>
@@ -211,7 +226,11 @@ TEST(ThreadPool, RunsEveryTaskOnceAndRethrows) {
     pool.run(count, [&](std::size_t i) { ++ran[i]; });
     for (std::size_t i = 0; i < count; ++i) EXPECT_EQ(ran[i], 1) << "task " << i << " of " << count;
   }
-  EXPECT_THROW(pool.run(4, [](std::size_t i) { if (i == 2) throw Error(errc::wrong_shape, "task 2"); }), Error);
+  EXPECT_THROW(pool.run(4,
+                        [](std::size_t i) {
+                          if (i == 2) throw Error(errc::wrong_shape, "task 2");
+                        }),
+               Error);
   // Runs from several threads at once: one spreads over the pool, the others run alone.
   std::atomic<int> total{0};
   std::vector<std::thread> callers;
@@ -261,7 +280,8 @@ TEST(ThreadPool, WorkersStopSpinningWithinTheBound) {
   pool.run(4, [&](std::size_t) { ++ran; });
   EXPECT_EQ(ran, 4);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
-  while (!pool.idle() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (!pool.idle() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_TRUE(pool.idle());
   const auto cpu_ns = [] {
     timespec t;

@@ -42,7 +42,8 @@ TEST(Concurrency, OneRobotFromSeveralThreadsAtOnce) {
       for (std::size_t k = 0; k < N; k += 16) {
         const Eigen::Map<const Eigen::VectorXd> q(Q.data() + k * n, n);
         robot.jacobian(q, Frame::Body, ws, J);
-        const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_alone(alone.J.data() + 6 * n * k, 6, n);
+        const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_alone(
+            alone.J.data() + 6 * n * k, 6, n);
         worst[t] = std::max(worst[t], (J - Matrix6Xd(J_alone)).cwiseAbs().maxCoeff());
       }
     });

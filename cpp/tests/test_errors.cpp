@@ -29,7 +29,8 @@ TEST(Errors, JsonSyntax) {
   EXPECT_EQ(code_of(""), "json_syntax");
   EXPECT_EQ(code_of(dh_model(kJoint).substr(0, 30)), "json_syntax");
   EXPECT_EQ(code_of(dh_model(kJoint) + " x"), "json_syntax");
-  EXPECT_EQ(code_of(R"({"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": NaN}]}})"), "json_syntax");
+  EXPECT_EQ(code_of(R"({"dh": {"convention": "standard", "joints": [{"type": "revolute", "a": NaN}]}})"),
+            "json_syntax");
   try {
     load_json("{\n  \"dh\": ,\n}", "bad.json");
     FAIL();
@@ -54,9 +55,11 @@ TEST(Errors, StructureAndTypes) {
 
 TEST(Errors, Values) {
   EXPECT_EQ(code_of(dh_model(R"({"type": "revolute", "a": 1e999, "alpha": 0, "d": 0, "theta": 0})")), "non_finite");
-  EXPECT_EQ(code_of(dh_model(R"({"type": "spherical", "a": 1, "alpha": 0, "d": 0, "theta": 0})")), "unknown_joint_type");
+  EXPECT_EQ(code_of(dh_model(R"({"type": "spherical", "a": 1, "alpha": 0, "d": 0, "theta": 0})")),
+            "unknown_joint_type");
   EXPECT_EQ(code_of(R"({"dh": {"convention": "craig", "joints": [)" + kJoint + "]}}"), "unknown_convention");
-  EXPECT_EQ(code_of(R"({"poe": {"form": "spatial", "screws": [[0,0,1,0,0,0]], "M": )" + kIdentity + "}}"), "unknown_form");
+  EXPECT_EQ(code_of(R"({"poe": {"form": "spatial", "screws": [[0,0,1,0,0,0]], "M": )" + kIdentity + "}}"),
+            "unknown_form");
   EXPECT_EQ(code_of(dh_model(kJoint, R"(, "angle_unit": "grad")")), "unknown_angle_unit");
   EXPECT_EQ(code_of(poe_model("[0,0,2,0,0,0]")), "bad_screw_axis");
   EXPECT_EQ(code_of(poe_model("[0,0,0,0,0,0]")), "bad_prismatic_axis");
@@ -120,7 +123,8 @@ namespace {
 /// The model a corpus case's "generate" entry describes.
 nlohmann::json generated_model(const nlohmann::json& spec) {
   EXPECT_EQ(spec.at("kind"), "dh_chain");
-  const nlohmann::json row = {{"type", "revolute"}, {"a", spec.at("a")}, {"alpha", spec.at("alpha")}, {"d", 0.0}, {"theta", 0.0}};
+  const nlohmann::json row = {
+      {"type", "revolute"}, {"a", spec.at("a")}, {"alpha", spec.at("alpha")}, {"d", 0.0}, {"theta", 0.0}};
   return {{"dh", {{"convention", "standard"}, {"joints", nlohmann::json(spec.at("joints").get<std::size_t>(), row)}}}};
 }
 
@@ -128,7 +132,8 @@ nlohmann::json generated_model(const nlohmann::json& spec) {
 Robot robot_of(const nlohmann::json& c) {
   const std::string id = c.at("id").get<std::string>();
   const std::string source = id + ".json";
-  if (c.contains("urdf")) return urdf::from_urdf(c["urdf"].get<std::string>(), c.value("base", ""), c.value("tip", ""), id + ".urdf");
+  if (c.contains("urdf"))
+    return urdf::from_urdf(c["urdf"].get<std::string>(), c.value("base", ""), c.value("tip", ""), id + ".urdf");
   if (c.contains("generate")) return from_json(generated_model(c["generate"]), source);
   const nlohmann::json& input = c.at("input");
   return input.is_string() ? load_json(input.get<std::string>(), source) : from_json(input, source);

@@ -278,20 +278,22 @@ TEST(Hardening, JsonNestedDeeperThan64IsRefused) {
   };
   EXPECT_EQ(code_of_text(nested(64)), "wrong_type");
   EXPECT_EQ(code_of_text(nested(65)), "json_syntax");
-  EXPECT_NE(message_of_text(nested(65)).find("nested deeper than 64"), std::string::npos) << message_of_text(nested(65));
+  EXPECT_NE(message_of_text(nested(65)).find("nested deeper than 64"), std::string::npos)
+      << message_of_text(nested(65));
   EXPECT_EQ(code_of_text(std::string(100000, '[') + std::string(100000, ']')), "json_syntax");
   EXPECT_EQ(code_of_text(std::string(100000, '[')), "json_syntax");
 }
 
 TEST(Hardening, JsonTextMustBeUtf8AndMessagesQuoteNoRawBytes) {
   for (const std::string& bad : {std::string("\xff"), std::string("\xc3\x28"), std::string("\xed\xa0\x80"),
-                                std::string("\xf4\x90\x80\x80"), std::string("\xc0\xaf"), std::string("a\x01")}) {
+                                 std::string("\xf4\x90\x80\x80"), std::string("\xc0\xaf"), std::string("a\x01")}) {
     const std::string text = R"({"name": ")" + bad + R"(", )" + dh_model().substr(1);
     EXPECT_EQ(code_of_text(text), "json_syntax");
     EXPECT_TRUE(printable_ascii(message_of_text(text))) << message_of_text(text);
   }
   for (const char* escape : {"\\ud800", "\\udc00", "\\ud800\\u0041", "\\udbff\\ud800"}) {
-    EXPECT_EQ(code_of_text(R"({"name": ")" + std::string(escape) + R"(", )" + dh_model().substr(1)), "json_syntax") << escape;
+    EXPECT_EQ(code_of_text(R"({"name": ")" + std::string(escape) + R"(", )" + dh_model().substr(1)), "json_syntax")
+        << escape;
   }
   EXPECT_EQ(code_of_text(R"({"name": "\ud83e\udd16 \u00e9", )" + dh_model().substr(1)), "no error");
   // A name that came as valid UTF-8 is quoted with its bytes escaped.
@@ -351,7 +353,8 @@ TEST(Hardening, EnumerationsOfAnotherTypeAreWrongType) {
   EXPECT_EQ(code_of_text(with(R"("standard")", "2")), "wrong_type");
   EXPECT_EQ(code_of_text(with(R"("prismatic")", "null")), "wrong_type");
   EXPECT_EQ(code_of_text(dh_model(R"(, "angle_unit": ["deg"])")), "wrong_type");
-  EXPECT_EQ(code_of_text(R"({"poe": {"form": {}, "screws": [[0,0,1,0,0,0]], "M": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}})"),
+  EXPECT_EQ(code_of_text(
+                R"({"poe": {"form": {}, "screws": [[0,0,1,0,0,0]], "M": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}})"),
             "wrong_type");
   EXPECT_EQ(code_of_text(with(R"("standard")", R"("Standard")")), "unknown_convention");
 }
@@ -456,7 +459,8 @@ TEST(Hardening, DefaultTipOfALongChainWhoseNamesSortAgainstIt) {
   for (int i = 0; i <= n; ++i) text += "<link name=\"l" + padded(n - i) + "\"/>\n";
   for (int i = 0; i < n; ++i) {
     text += "<joint name=\"j" + padded(n - i) + "\" type=\"continuous\"><parent link=\"l" + padded(n - i) +
-            "\"/><child link=\"l" + padded(n - i - 1) + "\"/><origin xyz=\"0 0 0.001\"/><axis xyz=\"0 0 1\"/></joint>\n";
+            "\"/><child link=\"l" + padded(n - i - 1) +
+            "\"/><origin xyz=\"0 0 0.001\"/><axis xyz=\"0 0 1\"/></joint>\n";
   }
   text += "</robot>\n";
   const auto start = std::chrono::steady_clock::now();
@@ -482,7 +486,8 @@ TEST(Hardening, JointValuesBeyond1e100AreOutOfRange) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(single(Eigen::Vector3d(0.1, 0.2, 1e300)).rfind("out_of_range: q[2]: ", 0), 0u) << single(Eigen::Vector3d(0.1, 0.2, 1e300));
+  EXPECT_EQ(single(Eigen::Vector3d(0.1, 0.2, 1e300)).rfind("out_of_range: q[2]: ", 0), 0u)
+      << single(Eigen::Vector3d(0.1, 0.2, 1e300));
   EXPECT_EQ(single(Eigen::Vector3d(-2e100, 0, 0)).rfind("out_of_range: q[0]: ", 0), 0u);
   EXPECT_EQ(single(Eigen::Vector3d(std::nextafter(1e100, 2e100), 0, 0)).rfind("out_of_range", 0), 0u);
   EXPECT_EQ(single(Eigen::Vector3d(0, -std::numeric_limits<double>::max(), 0)).rfind("out_of_range: q[1]", 0), 0u);
@@ -497,7 +502,8 @@ TEST(Hardening, JointValuesBeyond1e100AreOutOfRange) {
     try {
       if (which == 0) robot.fk_batch(Q.data(), N, T.data());
       if (which == 1) robot.jacobian_batch(Q.data(), N, Frame::Body, J_out.data(), T.data());
-      if (which == 2) robot.jacobians_batch(Q.data(), N, Frame::Hybrid, robot.link_frames(), std::vector<double>(N * 3 * 18).data());
+      if (which == 2)
+        robot.jacobians_batch(Q.data(), N, Frame::Hybrid, robot.link_frames(), std::vector<double>(N * 3 * 18).data());
     } catch (const Error& e) {
       return std::string(e.code()) + ": " + e.what();
     }
@@ -506,7 +512,9 @@ TEST(Hardening, JointValuesBeyond1e100AreOutOfRange) {
   for (int which = 0; which < 3; ++which) {
     EXPECT_EQ(batch(which), "no error");
     Q[35 * 3 + 2] = -1e300;
-    EXPECT_EQ(batch(which).rfind("out_of_range: q[35][2]: expected a joint value of magnitude at most 1e100, got -1e+300", 0), 0u)
+    EXPECT_EQ(
+        batch(which).rfind("out_of_range: q[35][2]: expected a joint value of magnitude at most 1e100, got -1e+300", 0),
+        0u)
         << batch(which);
     Q[3 * 3 + 1] = INFINITY;
     EXPECT_EQ(batch(which).rfind("non_finite: q[3][1]: expected a finite joint value", 0), 0u) << batch(which);

@@ -167,7 +167,8 @@ TEST(Ik, ARowSubsetFreesTheRotationAboutTheToolAxis) {
   for (int trial = 0; trial < 30; ++trial) {
     Eigen::Matrix4d T_target = fk(robot, uniform_within(rng, limits_of(robot)));
     const double turn = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
-    T_target.topLeftCorner<3, 3>() = T_target.topLeftCorner<3, 3>() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_target.topLeftCorner<3, 3>() =
+        T_target.topLeftCorner<3, 3>() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const ik::IkResult result = ik::solve(robot, T_target, ik::nominal_configuration(robot), options);
     ASSERT_TRUE(result.converged);
     const Eigen::Matrix4d T = fk(robot, result.q);
@@ -336,7 +337,8 @@ TEST(Ik, BatchesOverThreadsEqualSingleSolves) {
   ik::solve_batch(robot, targets.data(), N, q0.data(), 1, options, one.data(), 1);
   ik::solve_batch(robot, targets.data(), N, q0.data(), 1, options, all.data(), 0);
   for (std::size_t i = 0; i < N; ++i) {
-    const Eigen::Matrix4d T_target = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(targets.data() + 16 * i);
+    const Eigen::Matrix4d T_target =
+        Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(targets.data() + 16 * i);
     ASSERT_TRUE(all[i].converged);
     EXPECT_LE(position_error(fk(robot, all[i].q), T_target), 1e-6);
     EXPECT_LE(rotation_angle(fk(robot, all[i].q), T_target), 1e-6);
@@ -477,7 +479,9 @@ TEST(JointRates, TheSecondaryTaskStaysInTheNullSpace) {
         ik::RateOptions both = primary;
         both.secondary = secondary;
         both.gain = 0.5;
-        both.gradient = [&](const Eigen::Ref<const VectorXd>& at, Eigen::Ref<VectorXd> gradient) { gradient = at - q_pose; };
+        both.gradient = [&](const Eigen::Ref<const VectorXd>& at, Eigen::Ref<VectorXd> gradient) {
+          gradient = at - q_pose;
+        };
         const Vector6d V = 0.1 * Vector6d::Random();
         const VectorXd qdot_task = ik::joint_rates(robot, q, V, primary);
         const VectorXd qdot = ik::joint_rates(robot, q, V, both);
@@ -502,7 +506,8 @@ TEST(JointRates, TheSecondaryTaskStaysInTheNullSpace) {
             break;
           case ik::Secondary::Manipulability:
             before = -analysis::manipulability(robot, q, analysis::Measure::Yoshikawa, analysis::Task(), measure_ws);
-            after = -analysis::manipulability(robot, q + step * qdot_null, analysis::Measure::Yoshikawa, analysis::Task(), measure_ws);
+            after = -analysis::manipulability(robot, q + step * qdot_null, analysis::Measure::Yoshikawa,
+                                              analysis::Task(), measure_ws);
             break;
           default:
             before = 0.5 * (q - q_pose).squaredNorm();

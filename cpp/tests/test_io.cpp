@@ -13,7 +13,8 @@ std::string three_joint_urdf(const std::string& mimic) {
       <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
     <joint name="b" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="0.4 0 0" rpy="0 0.5 0"/><axis xyz="0 1 1"/></joint>
     <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0 0.2 0.1"/><axis xyz="-1 0 0"/>
-      <limit lower="-1" upper="1" effort="1" velocity="1"/>)" + mimic + R"(</joint>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/>)" +
+         mimic + R"(</joint>
     <joint name="flange" type="fixed"><parent link="l3"/><child link="tip"/><origin xyz="0 0 0.15" rpy="0 0 1.0"/></joint></robot>)";
 }
 
@@ -210,8 +211,10 @@ TEST(Io, OffChainLeadersTakeTheirFirstFollowersPlace) {
   EXPECT_EQ(robot.joint_info()[1].mimic->leader, 3);
   EXPECT_EQ(robot.joint_info()[2].mimic->leader, 4);
   // q_chain = E q + c (spec/CONVENTIONS.md §6.5).
-  const Robot free = Robot::from_dh({{JointType::Revolute, 0.3, 0.4, 0.1, 0.2}, {JointType::Revolute, 0.2, -0.7, 0.0, 0.5},
-                                     {JointType::Prismatic, 0.1, 1.1, 0.2, -0.3}}, DHConvention::Standard);
+  const Robot free = Robot::from_dh({{JointType::Revolute, 0.3, 0.4, 0.1, 0.2},
+                                     {JointType::Revolute, 0.2, -0.7, 0.0, 0.5},
+                                     {JointType::Prismatic, 0.1, 1.1, 0.2, -0.3}},
+                                    DHConvention::Standard);
   const Eigen::Vector3d q(0.4, -0.3, 0.02);
   const Eigen::Vector3d q_chain(q[0], -0.5 * q[1] + 0.25, 2.0 * q[2] + 0.01);
   expect_near(fk(robot, q), fk(free, q_chain), 1e-15, "fk");
@@ -235,9 +238,11 @@ TEST(Io, OffChainLeadersRoundTrip) {
   EXPECT_NE(text.find("<child link=\"off_chain2\"/>"), std::string::npos) << text;
   // The chain hangs from a fixed joint named after the greatest leader name, which sorts
   // after both leaders (spec/CONVENTIONS.md §8).
-  EXPECT_NE(text.find("<joint name=\"thumb &amp; &lt;&quot;&apos;&gt;_chain\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n"
-                      "    <child link=\"chain_base\"/>\n  </joint>"),
-            std::string::npos)
+  EXPECT_NE(
+      text.find(
+          "<joint name=\"thumb &amp; &lt;&quot;&apos;&gt;_chain\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n"
+          "    <child link=\"chain_base\"/>\n  </joint>"),
+      std::string::npos)
       << text;
   EXPECT_NE(text.find("<parent link=\"chain_base\"/>\n    <child link=\"link1\"/>"), std::string::npos) << text;
   EXPECT_EQ(to_urdf(load("ur5")).find("chain_base"), std::string::npos);

@@ -18,7 +18,8 @@ void expect_line_stream_writes_every_double_once() {
   alignas(64) double src[64];
   for (int i = 0; i < 64; ++i) src[i] = i + 1.0;
   alignas(64) double memory[160];
-  const std::vector<std::vector<std::size_t>> runs = {{}, {0}, {3}, {8}, {5, 3}, {5, 13, 0, 8, 36}, {1, 1, 1, 1, 1, 1, 1, 1, 1}, {64, 7, 9}};
+  const std::vector<std::vector<std::size_t>> runs = {
+      {}, {0}, {3}, {8}, {5, 3}, {5, 13, 0, 8, 36}, {1, 1, 1, 1, 1, 1, 1, 1, 1}, {64, 7, 9}};
   for (int start = 0; start < 8; ++start) {
     for (const std::vector<std::size_t>& lengths : runs) {
       std::fill(std::begin(memory), std::end(memory), -1.0);
@@ -31,7 +32,8 @@ void expect_line_stream_writes_every_double_once() {
         at += length;
       }
       stream.finish();
-      for (int i = 0; i < 160; ++i) EXPECT_EQ(memory[i], expected[i]) << "start " << start << ", " << lengths.size() << " runs, at " << i;
+      for (int i = 0; i < 160; ++i)
+        EXPECT_EQ(memory[i], expected[i]) << "start " << start << ", " << lengths.size() << " runs, at " << i;
     }
   }
 }
@@ -39,17 +41,26 @@ void expect_line_stream_writes_every_double_once() {
 TEST(Kernel, LineStreamWritesEveryDoubleOnce) {
   // The LineStream of the level in use (each level's test run sets DIFFKIN_SIMD).
   switch (simd_level()) {
-    case SimdLevel::Scalar: expect_line_stream_writes_every_double_once<kernel::scalar::LineStream>(); break;
+    case SimdLevel::Scalar:
+      expect_line_stream_writes_every_double_once<kernel::scalar::LineStream>();
+      break;
 #if defined(DIFFKIN_KERNEL_HAS_SSE2)
-    case SimdLevel::SSE2: expect_line_stream_writes_every_double_once<kernel::sse2::LineStream>(); break;
+    case SimdLevel::SSE2:
+      expect_line_stream_writes_every_double_once<kernel::sse2::LineStream>();
+      break;
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX2)
-    case SimdLevel::AVX2: expect_line_stream_writes_every_double_once<kernel::avx2::LineStream>(); break;
+    case SimdLevel::AVX2:
+      expect_line_stream_writes_every_double_once<kernel::avx2::LineStream>();
+      break;
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX512)
-    case SimdLevel::AVX512: expect_line_stream_writes_every_double_once<kernel::avx512::LineStream>(); break;
+    case SimdLevel::AVX512:
+      expect_line_stream_writes_every_double_once<kernel::avx512::LineStream>();
+      break;
 #endif
-    default: FAIL() << "no LineStream for the level in use";
+    default:
+      FAIL() << "no LineStream for the level in use";
   }
 }
 

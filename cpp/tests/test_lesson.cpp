@@ -11,9 +11,11 @@ Robot planar2r() { return load(DIFFKIN_MODELS_DIR "/planar2r.json"); }
 
 Eigen::Matrix<double, 3, 2> planar_closed_form(double q1, double q2) {
   Eigen::Matrix<double, 3, 2> J;
+  // clang-format off: the matrix in rows, as on paper
   J << 1, 1,
       -l1 * std::sin(q1) - l2 * std::sin(q1 + q2), -l2 * std::sin(q1 + q2),
       l1 * std::cos(q1) + l2 * std::cos(q1 + q2), l2 * std::cos(q1 + q2);
+  // clang-format on
   return J;
 }
 

@@ -20,15 +20,16 @@ struct FrameResults {
   std::vector<Eigen::Matrix4d> T;
 };
 
-FrameResults jacobians(const Robot& robot, const Eigen::VectorXd& q, Frame frame, const std::vector<FrameOnLink>& frames,
-                       Order order = Order::WV) {
+FrameResults jacobians(const Robot& robot, const Eigen::VectorXd& q, Frame frame,
+                       const std::vector<FrameOnLink>& frames, Order order = Order::WV) {
   Workspace ws(robot);
   const int n = robot.dof();
   std::vector<double> J(frames.size() * 6 * n, std::nan("")), T(frames.size() * 16, std::nan(""));
   robot.jacobians(q, frame, ws, frames, J.data(), T.data(), order);
   FrameResults out;
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    out.J.push_back(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data() + f * 6 * n, 6, n));
+    out.J.push_back(
+        Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data() + f * 6 * n, 6, n));
     out.T.push_back(Eigen::Map<const RowMajor4>(T.data() + 16 * f));
   }
   return out;
@@ -90,8 +91,8 @@ TEST(LinkFrames, FiniteDifferencesOnRandomDhAndPoeRobots) {
 
 TEST(LinkFrames, PlanarPointsInClosedForm) {
   // Planar 2R, links 1 and 1.5 m: a point at distance r along link 1 and the tip of link 2.
-  const Robot robot = Robot::from_dh({{JointType::Revolute, 1.0, 0.0, 0.0, 0.0}, {JointType::Revolute, 1.5, 0.0, 0.0, 0.0}},
-                                     DHConvention::Standard);
+  const Robot robot = Robot::from_dh(
+      {{JointType::Revolute, 1.0, 0.0, 0.0, 0.0}, {JointType::Revolute, 1.5, 0.0, 0.0, 0.0}}, DHConvention::Standard);
   const double q1 = 0.4, q2 = -1.1, r = 0.3;
   // Standard DH: link 1's frame sits at the end of link 1; the point r along it is at -(1 - r) x.
   const std::vector<FrameOnLink> frames = {robot.point("link1", Eigen::Vector3d(r - 1.0, 0, 0)), robot.frame("link2")};
@@ -110,7 +111,8 @@ TEST(LinkFrames, RelationsOfSectionFourHoldForEveryFrame) {
   const Eigen::VectorXd q = random_q(rng, robot.dof());
   const std::vector<FrameOnLink> frames = frames_of(robot);
   const FrameResults space = jacobians(robot, q, Frame::Space, frames), body = jacobians(robot, q, Frame::Body, frames),
-                     hybrid = jacobians(robot, q, Frame::Hybrid, frames), vw = jacobians(robot, q, Frame::Hybrid, frames, Order::VW);
+                     hybrid = jacobians(robot, q, Frame::Hybrid, frames),
+                     vw = jacobians(robot, q, Frame::Hybrid, frames, Order::VW);
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Eigen::Matrix4d& T = space.T[f];
     expect_near(body.J[f], se3::adjoint(se3::inverse(T)) * space.J[f], 1e-12, "Jb = Ad(T^-1) Js");
@@ -134,7 +136,8 @@ TEST(LinkFrames, LinkKIsTheTipOfTheRobotCutAfterJointK) {
     const FrameResults all = jacobians(robot, q, frame, frames);
     for (int k = 1; k <= robot.chain_size(); ++k) {
       nlohmann::json cut = model;
-      cut["dh"]["joints"] = nlohmann::json(std::vector<nlohmann::json>(model["dh"]["joints"].begin(), model["dh"]["joints"].begin() + k));
+      cut["dh"]["joints"] =
+          nlohmann::json(std::vector<nlohmann::json>(model["dh"]["joints"].begin(), model["dh"]["joints"].begin() + k));
       cut.erase("tool");
       const Robot first = from_json(cut, "puma560 cut");
       Matrix6Xd expected = Matrix6Xd::Zero(6, robot.dof());
@@ -233,9 +236,11 @@ TEST(LinkFrames, BatchesEqualSingleEvaluations) {
   std::vector<double> J(N * count * 6 * n), T(N * count * 16);
   robot.jacobians_batch(Q.data(), N, Frame::Body, frames, J.data(), T.data(), Order::VW, 2);
   for (std::size_t k = 0; k < N; ++k) {
-    const FrameResults one = jacobians(robot, Eigen::Map<const Eigen::VectorXd>(Q.data() + k * n, n), Frame::Body, frames, Order::VW);
+    const FrameResults one =
+        jacobians(robot, Eigen::Map<const Eigen::VectorXd>(Q.data() + k * n, n), Frame::Body, frames, Order::VW);
     for (std::size_t f = 0; f < count; ++f) {
-      const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> Jk(J.data() + (k * count + f) * 6 * n, 6, n);
+      const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> Jk(
+          J.data() + (k * count + f) * 6 * n, 6, n);
       expect_near(Jk, one.J[f], 1e-12, "configuration " + std::to_string(k));
       expect_near(Eigen::Map<const RowMajor4>(T.data() + 16 * (k * count + f)), one.T[f], 1e-12, "pose");
     }
@@ -275,7 +280,8 @@ TEST(LinkFrames, BadFramesAreRefusedWithTheirCodes) {
   const std::vector<FrameOnLink> foreign = {panda.frame(7)};
   Workspace ws(robot);
   std::vector<double> J(6 * robot.dof());
-  EXPECT_EQ(code_of([&] { robot.jacobians(Eigen::VectorXd::Zero(6), Frame::Space, ws, foreign, J.data()); }), errc::out_of_range);
+  EXPECT_EQ(code_of([&] { robot.jacobians(Eigen::VectorXd::Zero(6), Frame::Space, ws, foreign, J.data()); }),
+            errc::out_of_range);
   try {
     robot.frame("no_such_link");
   } catch (const Error& e) {
@@ -299,14 +305,16 @@ TEST(LinkFrames, Vectors) {
       std::vector<FrameOnLink> frames;
       for (const nlohmann::json& spec : group["frames"]) {
         Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-        if (spec.contains("point")) X.translation() = matrix_from_json(nlohmann::json::array({spec["point"]})).transpose();
+        if (spec.contains("point"))
+          X.translation() = matrix_from_json(nlohmann::json::array({spec["point"]})).transpose();
         if (spec.contains("X")) X = Eigen::Isometry3d(Eigen::Matrix4d(matrix_from_json(spec["X"])));
         frames.push_back(spec["link"].is_string() ? robot.frame(spec["link"].get<std::string>(), X)
                                                   : robot.frame(spec["link"].get<int>(), X));
       }
       for (const nlohmann::json& c : group["cases"]) {
         const Eigen::VectorXd q = matrix_from_json(nlohmann::json::array({c["q"]})).transpose();
-        const std::pair<Frame, const char*> quantities[] = {{Frame::Space, "J_space"}, {Frame::Body, "J_body"}, {Frame::Hybrid, "J_hybrid"}};
+        const std::pair<Frame, const char*> quantities[] = {
+            {Frame::Space, "J_space"}, {Frame::Body, "J_body"}, {Frame::Hybrid, "J_hybrid"}};
         for (const auto& [frame, key] : quantities) {
           const FrameResults results = jacobians(robot, q, frame, frames);
           for (std::size_t f = 0; f < frames.size(); ++f) {

@@ -45,7 +45,8 @@ TEST(NoAllocation, FkAndJacobian) {
 
 TEST(NoAllocation, JacobiansOfEveryLinkAndAPoint) {
   std::mt19937 rng(31);
-  const std::vector<Robot> robots = {random_dh_robot(rng, 7, DHConvention::Modified), random_poe_robot(rng, 6, PoeForm::Space)};
+  const std::vector<Robot> robots = {random_dh_robot(rng, 7, DHConvention::Modified),
+                                     random_poe_robot(rng, 6, PoeForm::Space)};
   for (const Robot& robot : robots) {
     Workspace ws(robot);
     std::vector<FrameOnLink> frames = robot.link_frames();

@@ -89,7 +89,8 @@ TEST(Properties, DhFkIsTheProductOfRows) {
   for (DHConvention convention : {DHConvention::Standard, DHConvention::Modified}) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     std::vector<DHJoint> rows(5);
-    for (DHJoint& row : rows) row = {rng() % 3 == 0 ? JointType::Prismatic : JointType::Revolute, u(rng), u(rng), u(rng), u(rng)};
+    for (DHJoint& row : rows)
+      row = {rng() % 3 == 0 ? JointType::Prismatic : JointType::Revolute, u(rng), u(rng), u(rng), u(rng)};
     const Robot robot = Robot::from_dh(rows, convention);
     const Eigen::VectorXd q = random_q(rng, 5);
     Eigen::Matrix4d expected = Eigen::Matrix4d::Identity();

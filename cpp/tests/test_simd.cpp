@@ -46,8 +46,8 @@ TEST(Simd, TheEnvironmentOrTheBestLevelIsChosen) {
 TEST(Simd, EveryLevelGivesTheSameResultsToRounding) {
   const LevelGuard guard;
   std::mt19937 rng(60);
-  const std::vector<Robot> robots = {random_dh_robot(rng, 6, DHConvention::Standard), random_poe_robot(rng, 9, PoeForm::Body),
-                                     load("panda")};
+  const std::vector<Robot> robots = {random_dh_robot(rng, 6, DHConvention::Standard),
+                                     random_poe_robot(rng, 9, PoeForm::Body), load("panda")};
   for (const Robot& robot : robots) {
     const int n = robot.dof();
     const std::size_t N = 37;  // packs of every width, and a rest
@@ -62,11 +62,15 @@ TEST(Simd, EveryLevelGivesTheSameResultsToRounding) {
       ASSERT_EQ(simd_level(), level);
       std::vector<double> J(N * 6 * n), T(N * 16);
       robot.jacobian_batch(Q.data(), N, Frame::Body, J.data(), T.data(), Order::VW, 1);
-      for (std::size_t i = 0; i < J.size(); ++i) ASSERT_NEAR(J[i], J_scalar[i], 1e-12) << simd_level_id(level) << " J " << i;
-      for (std::size_t i = 0; i < T.size(); ++i) ASSERT_NEAR(T[i], T_scalar[i], 1e-12) << simd_level_id(level) << " T " << i;
+      for (std::size_t i = 0; i < J.size(); ++i)
+        ASSERT_NEAR(J[i], J_scalar[i], 1e-12) << simd_level_id(level) << " J " << i;
+      for (std::size_t i = 0; i < T.size(); ++i)
+        ASSERT_NEAR(T[i], T_scalar[i], 1e-12) << simd_level_id(level) << " T " << i;
       const Eigen::Map<const Eigen::VectorXd> q(Q.data() + 5 * n, n);
-      const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_5(J_scalar.data() + 30 * n, 6, n);
-      expect_near(jacobian(robot, q, Frame::Body, Order::VW), J_5, 1e-12, std::string("single path at ") + simd_level_id(level));
+      const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_5(J_scalar.data() + 30 * n, 6,
+                                                                                            n);
+      expect_near(jacobian(robot, q, Frame::Body, Order::VW), J_5, 1e-12,
+                  std::string("single path at ") + simd_level_id(level));
     }
   }
 }
@@ -79,7 +83,8 @@ TEST(Simd, UnknownAndUnsupportedLevelsAreRefused) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), errc::unknown_simd_level);
     EXPECT_NE(std::string(e.what()).find("DIFFKIN_SIMD: expected one of scalar, sse2, avx2, avx512, got \"avx-2\""),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   const std::vector<SimdLevel> levels = simd_levels();
   for (SimdLevel level : {SimdLevel::Scalar, SimdLevel::SSE2, SimdLevel::AVX2, SimdLevel::AVX512}) {
@@ -101,7 +106,8 @@ TEST(Simd, AnEnvironmentVariableItCannotFollowIsAnErrorAtFirstUse) {
   const Robot robot = load("ur5");
   Workspace ws(robot);
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-  for (const auto& [value, code] : {std::pair{"avx1024", errc::unknown_simd_level}, std::pair{"AVX2", errc::unknown_simd_level}}) {
+  for (const auto& [value, code] :
+       {std::pair{"avx1024", errc::unknown_simd_level}, std::pair{"AVX2", errc::unknown_simd_level}}) {
     setenv("DIFFKIN_SIMD", value, 1);
     kernel::chosen_level().store(nullptr);  // as at the first evaluation of a process
     try {
@@ -112,8 +118,10 @@ TEST(Simd, AnEnvironmentVariableItCannotFollowIsAnErrorAtFirstUse) {
       EXPECT_NE(std::string(e.what()).find("DIFFKIN_SIMD"), std::string::npos) << e.what();
     }
   }
-  if (before) setenv("DIFFKIN_SIMD", saved.c_str(), 1);
-  else unsetenv("DIFFKIN_SIMD");
+  if (before)
+    setenv("DIFFKIN_SIMD", saved.c_str(), 1);
+  else
+    unsetenv("DIFFKIN_SIMD");
   kernel::chosen_level().store(nullptr);
   EXPECT_NO_THROW(robot.fk(q, ws));
 }

@@ -63,8 +63,8 @@ TEST(Se3, LogRoundTrips) {
   for (double angle : {0.0, 1e-9, 1e-5, 1e-4, 0.0099, 1e-2, 0.7, 2.5, M_PI - 1e-8, M_PI}) {
     for (int k = 0; k < 20; ++k) {
       Vector6d V;
-      V << Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * angle,
-          normal(rng), normal(rng), normal(rng);
+      V << Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * angle, normal(rng), normal(rng),
+          normal(rng);
       const Eigen::Matrix4d T = se3::exp(V);
       const Vector6d V_back = se3::log(T);
       ASSERT_TRUE(V_back.allFinite());

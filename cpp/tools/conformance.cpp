@@ -12,15 +12,18 @@ using diffkin::io_detail::matrix_json;
 /// The numbers of a JSON array of `rows` x `cols` (cols 0: a flat list of `rows`), or Error.
 Eigen::MatrixXd numbers(const nlohmann::json& value, int rows, int cols, const std::string& where) {
   const std::string shape = cols ? std::to_string(rows) + " x " + std::to_string(cols) : std::to_string(rows);
-  if (!value.is_array() || value.size() != std::size_t(rows)) throw diffkin::Error(diffkin::errc::wrong_shape, where + ": expected " + shape + " numbers");
+  if (!value.is_array() || value.size() != std::size_t(rows))
+    throw diffkin::Error(diffkin::errc::wrong_shape, where + ": expected " + shape + " numbers");
   Eigen::MatrixXd out(rows, cols ? cols : 1);
   for (int r = 0; r < rows; ++r) {
     const nlohmann::json& row = cols ? value[r] : nlohmann::json::array({value[r]});
-    if (!row.is_array() || row.size() != std::size_t(cols ? cols : 1)) throw diffkin::Error(diffkin::errc::wrong_shape, where + ": expected " + shape + " numbers");
+    if (!row.is_array() || row.size() != std::size_t(cols ? cols : 1))
+      throw diffkin::Error(diffkin::errc::wrong_shape, where + ": expected " + shape + " numbers");
     for (int c = 0; c < (cols ? cols : 1); ++c) {
       if (!row[c].is_number()) throw diffkin::Error(diffkin::errc::wrong_type, where + ": expected numbers");
       out(r, c) = row[c].get<double>();
-      if (!std::isfinite(out(r, c))) throw diffkin::Error(diffkin::errc::non_finite, where + ": expected finite numbers");
+      if (!std::isfinite(out(r, c)))
+        throw diffkin::Error(diffkin::errc::non_finite, where + ": expected finite numbers");
     }
   }
   return out;
@@ -36,11 +39,14 @@ std::vector<diffkin::FrameOnLink> frames_of(const diffkin::Robot& robot, const n
     if (!spec.is_object()) throw diffkin::Error(diffkin::errc::wrong_type, where + ": expected an object");
     for (const auto& item : spec.items()) {
       if (item.key() != "link" && item.key() != "point" && item.key() != "X") {
-        throw diffkin::Error(diffkin::errc::unknown_field, where + "." + item.key() + ": unknown field (link, point, X)");
+        throw diffkin::Error(diffkin::errc::unknown_field,
+                             where + "." + item.key() + ": unknown field (link, point, X)");
       }
     }
-    if (!spec.contains("link")) throw diffkin::Error(diffkin::errc::missing_field, where + ".link: required field is missing");
-    if (spec.contains("point") && spec.contains("X")) throw diffkin::Error(diffkin::errc::wrong_type, where + ": expected point or X, not both");
+    if (!spec.contains("link"))
+      throw diffkin::Error(diffkin::errc::missing_field, where + ".link: required field is missing");
+    if (spec.contains("point") && spec.contains("X"))
+      throw diffkin::Error(diffkin::errc::wrong_type, where + ": expected point or X, not both");
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     if (spec.contains("point")) X.translation() = numbers(spec["point"], 3, 0, where + ".point");
     if (spec.contains("X")) {
@@ -54,8 +60,9 @@ std::vector<diffkin::FrameOnLink> frames_of(const diffkin::Robot& robot, const n
     } else if (link.is_number_integer()) {
       const long long index = link.get<long long>();
       if (index < 0 || index > robot.chain_size()) {
-        throw diffkin::Error(diffkin::errc::out_of_range, where + ".link: expected an index in 0.." + std::to_string(robot.chain_size()) +
-                                                              ", got " + std::to_string(index));
+        throw diffkin::Error(diffkin::errc::out_of_range, where + ".link: expected an index in 0.." +
+                                                              std::to_string(robot.chain_size()) + ", got " +
+                                                              std::to_string(index));
       }
       frames.push_back(robot.frame(static_cast<int>(index), X));
     } else {
@@ -68,16 +75,19 @@ std::vector<diffkin::FrameOnLink> frames_of(const diffkin::Robot& robot, const n
 nlohmann::json respond(const std::string& text) {
   const nlohmann::json request = diffkin::io_detail::parse(text, "<stdin>");
   if (!request.is_object()) {
-    throw diffkin::Error(diffkin::errc::wrong_type, std::string("<stdin>: expected a request object, got ") + request.type_name());
+    throw diffkin::Error(diffkin::errc::wrong_type,
+                         std::string("<stdin>: expected a request object, got ") + request.type_name());
   }
   for (const auto& item : request.items()) {
     if (item.key() != "model" && item.key() != "q" && item.key() != "frames") {
       throw diffkin::Error(diffkin::errc::unknown_field, diffkin::io_detail::printable("<stdin>: " + item.key()) +
-                                                              ": unknown field; expected one of: model, q, frames");
+                                                             ": unknown field; expected one of: model, q, frames");
     }
   }
   for (const char* key : {"model", "q"}) {
-    if (!request.contains(key)) throw diffkin::Error(diffkin::errc::missing_field, std::string("<stdin>: ") + key + ": required field is missing");
+    if (!request.contains(key))
+      throw diffkin::Error(diffkin::errc::missing_field,
+                           std::string("<stdin>: ") + key + ": required field is missing");
   }
   const diffkin::Robot robot = diffkin::from_json(request["model"], "<stdin> model");
   const nlohmann::json& qs = request["q"];
@@ -95,13 +105,16 @@ nlohmann::json respond(const std::string& text) {
     for (std::size_t j = 0; j < qs[k].size(); ++j) {
       const nlohmann::json& value = qs[k][j];
       const std::string at = where + "[" + std::to_string(j) + "]";
-      if (value.is_array()) throw diffkin::Error(diffkin::errc::q_shape, at + ": expected a joint value, got a list (q nested too deep)");
-      if (!value.is_number()) throw diffkin::Error(diffkin::errc::wrong_type, at + ": expected a number, got " + value.type_name());
+      if (value.is_array())
+        throw diffkin::Error(diffkin::errc::q_shape, at + ": expected a joint value, got a list (q nested too deep)");
+      if (!value.is_number())
+        throw diffkin::Error(diffkin::errc::wrong_type, at + ": expected a number, got " + value.type_name());
       q[j] = value.get<double>();
     }
     nlohmann::json result = {{"T", matrix_json(robot.fk(q, ws))}};
     for (const auto& [key, frame] : {std::pair<const char*, diffkin::Frame>{"J_space", diffkin::Frame::Space},
-                                     {"J_body", diffkin::Frame::Body}, {"J_hybrid", diffkin::Frame::Hybrid}}) {
+                                     {"J_body", diffkin::Frame::Body},
+                                     {"J_hybrid", diffkin::Frame::Hybrid}}) {
       robot.jacobian(q, frame, ws, J);
       result[key] = matrix_json(J);
     }
@@ -110,10 +123,12 @@ nlohmann::json respond(const std::string& text) {
       for (std::size_t f = 0; f < frames.size(); ++f) per_frame.push_back(nlohmann::json::object());
       using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
       for (const auto& [key, frame] : {std::pair<const char*, diffkin::Frame>{"J_space", diffkin::Frame::Space},
-                                       {"J_body", diffkin::Frame::Body}, {"J_hybrid", diffkin::Frame::Hybrid}}) {
+                                       {"J_body", diffkin::Frame::Body},
+                                       {"J_hybrid", diffkin::Frame::Hybrid}}) {
         robot.jacobians(q, frame, ws, frames, frame_J.data(), frame_T.data());
         for (std::size_t f = 0; f < frames.size(); ++f) {
-          per_frame[f][key] = matrix_json(Eigen::Map<const RowMajor>(frame_J.data() + f * 6 * robot.dof(), 6, robot.dof()));
+          per_frame[f][key] =
+              matrix_json(Eigen::Map<const RowMajor>(frame_J.data() + f * 6 * robot.dof(), 6, robot.dof()));
           per_frame[f]["T"] = matrix_json(Eigen::Map<const RowMajor>(frame_T.data() + 16 * f, 4, 4));
         }
       }
@@ -134,7 +149,8 @@ int main() {
   } catch (const diffkin::Error& e) {
     // Messages quote input with its odd bytes escaped; replace guards against any left.
     const std::string message = diffkin::io_detail::printable(e.what());
-    std::cout << nlohmann::json{{"error", {{"code", e.code()}, {"message", message}}}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+    std::cout << nlohmann::json{{"error", {{"code", e.code()}, {"message", message}}}}.dump(
+                     -1, ' ', false, nlohmann::json::error_handler_t::replace)
               << "\n";
     return 1;
   }

@@ -9,7 +9,7 @@ int main() {
   const double l1 = 1.0, l2 = 0.8, q1 = 0.5, q2 = -0.3;
   diffkin::Screws S(2, 6);
   S << 0, 0, 1, 0, 0, 0,    // joint 1 on the base z axis
-       0, 0, 1, 0, -l1, 0;  // joint 2 on the z axis through (l1, 0, 0): v = -omega x p
+      0, 0, 1, 0, -l1, 0;  // joint 2 on the z axis through (l1, 0, 0): v = -omega x p
   Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
   M(0, 3) = l1 + l2;
   const diffkin::Robot robot = diffkin::Robot::from_poe(S, M, diffkin::PoeForm::Space);
@@ -29,7 +29,8 @@ int main() {
 
   const double space_error = (J_space - J_space_expected).cwiseAbs().maxCoeff();
   const double hybrid_error = (J_hybrid - J_hybrid_expected).cwiseAbs().maxCoeff();
-  std::cout << "J_hybrid =\n" << J_hybrid << "\n\nlargest difference from the closed form: space "
-            << space_error << ", hybrid " << hybrid_error << "\n";
+  std::cout << "J_hybrid =\n"
+            << J_hybrid << "\n\nlargest difference from the closed form: space " << space_error << ", hybrid "
+            << hybrid_error << "\n";
   return space_error < 1e-12 && hybrid_error < 1e-12 ? 0 : 1;
 }

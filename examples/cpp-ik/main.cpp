@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
   V << 0.0, 0.0, 0.0, 0.0, 0.05, 0.0;  // 5 cm/s along y
   Eigen::VectorXd qdot(7);
   const diffkin::ik::RateReport report = diffkin::ik::joint_rates(panda, q, V, rates, ws, qdot);
-  std::cout << "qdot = " << qdot.transpose() << " (sigma_min " << report.sigma_min << ", damping "
-            << report.damping << ")\n";
+  std::cout << "qdot = " << qdot.transpose() << " (sigma_min " << report.sigma_min << ", damping " << report.damping
+            << ")\n";
   // end resolved rates
 
   diffkin::Workspace kinematics(panda);
@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
   diffkin::ik::IkResult result;
   diffkin::ik::solve(panda, T_target, diffkin::ik::nominal_configuration(panda), options, ws, result);
   std::cout << (result.converged ? "converged" : "did not converge") << " in " << result.iterations
-            << " iterations: position error " << result.position_error << " m, rotation error "
-            << result.rotation_error << " rad\n";
+            << " iterations: position error " << result.position_error << " m, rotation error " << result.rotation_error
+            << " rad\n";
 
   // N targets over all cores: T row-major (N, 4, 4), one start for all.
   std::vector<double> targets(16 * 100);

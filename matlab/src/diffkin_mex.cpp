@@ -142,7 +142,8 @@ Entry& entry(const mxArray* a) {
 std::uint64_t register_chain(const mxArray* chain, std::uint64_t wanted) {
   if (!mxIsStruct(chain)) fail("wrong_type", "chain: expected a struct");
   const mxArray* kind = mxGetField(chain, 0, "kind");
-  if (!kind || !mxIsDouble(kind) || mxGetNumberOfElements(kind) == 0) fail("wrong_shape", "chain.kind: expected joint kinds");
+  if (!kind || !mxIsDouble(kind) || mxGetNumberOfElements(kind) == 0)
+    fail("wrong_shape", "chain.kind: expected joint kinds");
   const std::size_t n = mxGetNumberOfElements(kind);
   const double* F = mxGetPr(member(chain, "F", 16 * (n + 1)));
   const double* L = mxGetPr(member(chain, "L", 16 * n));
@@ -165,7 +166,7 @@ std::uint64_t register_chain(const mxArray* chain, std::uint64_t wanted) {
   for (std::size_t i = 0; i < n; ++i) {
     joints[i].F = pose(F + 16 * i);
     joints[i].L = pose(L + 16 * i);
-    joints[i].type = kinds[i] == 1 ? diffkin::JointType::Prismatic
+    joints[i].type = kinds[i] == 1   ? diffkin::JointType::Prismatic
                      : kinds[i] == 2 ? diffkin::JointType::Screw
                                      : diffkin::JointType::Revolute;
     joints[i].pitch = pitch[i];
@@ -206,7 +207,8 @@ constexpr std::size_t kOne = static_cast<std::size_t>(-1);
 
 std::size_t configurations(const mxArray* q, const Entry& e) {
   const int dof = e.robot->dof();
-  if (!mxIsDouble(q) || mxIsComplex(q) || mxIsSparse(q)) fail("wrong_type", "q: expected real joint values, got " + describe(q));
+  if (!mxIsDouble(q) || mxIsComplex(q) || mxIsSparse(q))
+    fail("wrong_type", "q: expected real joint values, got " + describe(q));
   const std::size_t rows = mxGetM(q), cols = mxGetN(q);
   std::size_t N = kOne;
   if (mxGetNumberOfDimensions(q) == 2 && (rows == 1 || cols == 1) && rows * cols == static_cast<std::size_t>(dof)) {
@@ -226,8 +228,8 @@ std::size_t configurations(const mxArray* q, const Entry& e) {
     if (N == kOne) {
       msg << "q(" << joint + 1 << ") (joint " << joint + 1 << ", \"" << e.names[joint] << "\")";
     } else {
-      msg << "q(" << row + 1 << ", " << joint + 1 << ") (configuration " << row + 1 << ", joint " << joint + 1
-          << ", \"" << e.names[joint] << "\")";
+      msg << "q(" << row + 1 << ", " << joint + 1 << ") (configuration " << row + 1 << ", joint " << joint + 1 << ", \""
+          << e.names[joint] << "\")";
     }
     msg << ": expected a finite joint value, got " << (std::isnan(values[k]) ? "NaN" : values[k] > 0 ? "Inf" : "-Inf");
     fail("non_finite", msg.str());

@@ -18,8 +18,10 @@ dka::Measure measure_of(const std::string& name) {
     if (name == dka::to_string(m)) return m;
   }
   if (name == "min_singular") return dka::Measure::MinSingularValue;  // the CLI's name
-  raise(diffkin::errc::unknown_measure, "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
-                                    "\"min_singular_value\" or \"isotropy\", got \"" + name + "\"");
+  raise(diffkin::errc::unknown_measure,
+        "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
+        "\"min_singular_value\" or \"isotropy\", got \"" +
+            name + "\"");
 }
 
 dka::Representation representation_of(const std::string& name) {
@@ -54,7 +56,9 @@ Array vector_out(const Eigen::VectorXd& v) {
 /// The (6, n) or (N, 6, n) Jacobians given from Python, as a count and a pointer.
 size_t jacobian_count(const InArray& J, const char* what) {
   const bool ok = (J.ndim() == 2 || J.ndim() == 3) && J.shape(J.ndim() - 2) == 6 && J.shape(J.ndim() - 1) >= 1;
-  if (!ok) raise(diffkin::errc::wrong_shape, std::string(what) + ": expected shape (6, n) or (N, 6, n), got " + shape_string(J));
+  if (!ok)
+    raise(diffkin::errc::wrong_shape,
+          std::string(what) + ": expected shape (6, n) or (N, 6, n), got " + shape_string(J));
   return J.ndim() == 2 ? 1 : J.shape(0);
 }
 
@@ -108,7 +112,8 @@ nb::object jacobian_dot(const PyRobot& self, const InArray& q, const InArray& qd
   return nb::cast(out);
 }
 
-nb::object hessian(const PyRobot& self, const InArray& q, const std::string& frame_name, const std::string& order_name) {
+nb::object hessian(const PyRobot& self, const InArray& q, const std::string& frame_name,
+                   const std::string& order_name) {
   const diffkin::Frame frame = frame_of(frame_name);
   const diffkin::Order order = order_of(order_name);
   const size_t n = size_t(self.robot.dof());
@@ -150,9 +155,9 @@ nb::object measure_of_jacobians(const InArray& J, const std::string& measure_nam
   const size_t N = jacobian_count(J, "J");
   const size_t n = J.shape(J.ndim() - 1);
   auto one = [&](size_t k) {
-    return dka::manipulability(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(
-                                   J.data() + 6 * n * k, 6, n),
-                               measure, task);
+    return dka::manipulability(
+        Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data() + 6 * n * k, 6, n),
+        measure, task);
   };
   if (J.ndim() == 2) return nb::float_(one(0));
   Array out = new_array({N});
@@ -187,7 +192,8 @@ nb::object task_singular_values(const InArray& J, int mask, double length) {
       diffkin::Vector6d sigma;
       for (size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
         for (size_t i = b * block; i < std::min(N, (b + 1) * block); ++i) {
-          const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_i(J_all + 6 * n * i, 6, n);
+          const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> J_i(J_all + 6 * n * i, 6,
+                                                                                                n);
           if (!J_i.allFinite()) {
             raise(diffkin::errc::non_finite, "J[" + std::to_string(i) + "]: contains NaN or infinity");
           }
@@ -226,17 +232,17 @@ size_t single_jacobian(const InArray& J) {
 
 nb::tuple ellipsoid(const InArray& J, const std::string& kind, int mask, double length) {
   const size_t n = single_jacobian(J);
-  const dka::Ellipsoid e = dka::ellipsoid(
-      Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, n), kind_of(kind),
-      task_of(mask, length, "hybrid"));
+  const dka::Ellipsoid e =
+      dka::ellipsoid(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, n),
+                     kind_of(kind), task_of(mask, length, "hybrid"));
   return nb::make_tuple(matrix_out(e.axes), vector_out(e.lengths), vector_out(e.singular_values));
 }
 
 nb::dict singularities(const InArray& J, int mask, double tolerance) {
   const size_t n = single_jacobian(J);
-  const dka::SingularityReport r = dka::singularities(
-      Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, n),
-      task_of(mask, 1.0, "hybrid"), tolerance);
+  const dka::SingularityReport r =
+      dka::singularities(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, n),
+                         task_of(mask, 1.0, "hybrid"), tolerance);
   nb::dict out;
   out["rank"] = r.rank;
   out["singular"] = r.singular;
@@ -280,13 +286,15 @@ nb::dict check(const PyRobot& self, const InArray& q, nb::object qdot, double to
   if (!jacobian.is_none()) {
     options.jacobian = [jacobian, un](const Eigen::VectorXd& x) {
       const InArray J = user_array(jacobian(vector_out(x)), {6, un}, "jacobian(q)");
-      return dka::Matrix6Xd(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, un));
+      return dka::Matrix6Xd(
+          Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, un));
     };
   }
   if (!jacobian_dot_fn.is_none()) {
     options.jacobian_dot = [jacobian_dot_fn, un](const Eigen::VectorXd& x, const Eigen::VectorXd& v) {
       const InArray J = user_array(jacobian_dot_fn(vector_out(x), vector_out(v)), {6, un}, "jacobian_dot(q, qdot)");
-      return dka::Matrix6Xd(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, un));
+      return dka::Matrix6Xd(
+          Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data(), 6, un));
     };
   }
   if (!hessian_fn.is_none()) {
@@ -328,8 +336,8 @@ nb::dict check(const PyRobot& self, const InArray& q, nb::object qdot, double to
   return out;
 }
 
-nb::dict equivalent(const PyRobot& a, const PyRobot& b, int samples, bool base_offset, bool tool_offset,
-                    uint64_t seed, double tolerance, nb::object limits) {
+nb::dict equivalent(const PyRobot& a, const PyRobot& b, int samples, bool base_offset, bool tool_offset, uint64_t seed,
+                    double tolerance, nb::object limits) {
   dka::EquivalenceOptions options;
   options.samples = samples;
   options.base_offset = base_offset;
@@ -364,8 +372,8 @@ Array finite_difference(const PyRobot& self, const InArray& q, const std::string
     const InArray s = nb::cast<InArray>(steps);
     h = MapVector(s.data(), n);
   }
-  const dka::Matrix6Xd J = dka::finite_difference_jacobian(self.robot, MapVector(q.data(), n), frame_of(frame), h,
-                                                           order_of(order));
+  const dka::Matrix6Xd J =
+      dka::finite_difference_jacobian(self.robot, MapVector(q.data(), n), frame_of(frame), h, order_of(order));
   return matrix_out(J);
 }
 
@@ -382,17 +390,24 @@ void bind_analysis(nb::module_& m) {
   m.def("analysis_singularities", &singularities, "J"_a, "rows"_a, "tolerance"_a);
   m.def("analysis_analytic_jacobian", &analytic_jacobian, "robot"_a, "q"_a, "representation"_a, "order"_a,
         "tolerance"_a);
-  m.def("analysis_orientation", [](const InArray& R, const std::string& representation) {
-    return vector_out(dka::orientation_coordinates(rotation_of(R), representation_of(representation)));
-  }, "R"_a, "representation"_a);
-  m.def("analysis_representation_margin", [](const InArray& R, const std::string& representation) {
-    return dka::representation_margin(rotation_of(R), representation_of(representation));
-  }, "R"_a, "representation"_a);
+  m.def(
+      "analysis_orientation",
+      [](const InArray& R, const std::string& representation) {
+        return vector_out(dka::orientation_coordinates(rotation_of(R), representation_of(representation)));
+      },
+      "R"_a, "representation"_a);
+  m.def(
+      "analysis_representation_margin",
+      [](const InArray& R, const std::string& representation) {
+        return dka::representation_margin(rotation_of(R), representation_of(representation));
+      },
+      "R"_a, "representation"_a);
   m.def("analysis_check", &check, "robot"_a, "q"_a, "qdot"_a.none(), "tolerance"_a, "seed"_a, "jacobian"_a.none(),
         "jacobian_dot"_a.none(), "hessian"_a.none(), "frame"_a.none(), "order"_a, "on_link"_a.none());
   m.def("analysis_equivalent", &equivalent, "a"_a, "b"_a, "samples"_a, "base_offset"_a, "tool_offset"_a, "seed"_a,
         "tolerance"_a, "limits"_a.none());
   m.def("analysis_finite_difference", &finite_difference, "robot"_a, "q"_a, "frame"_a, "order"_a, "steps"_a.none());
-  m.def("analysis_default_steps", [](const PyRobot& self) { return vector_out(dka::default_steps(self.robot)); },
-        "robot"_a);
+  m.def(
+      "analysis_default_steps", [](const PyRobot& self) { return vector_out(dka::default_steps(self.robot)); },
+      "robot"_a);
 }

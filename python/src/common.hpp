@@ -87,7 +87,8 @@ inline std::string utf8_of(nb::handle str, const std::string& path) {
   const char* data = PyUnicode_AsUTF8AndSize(str.ptr(), &size);
   if (!data) {
     PyErr_Clear();
-    raise(diffkin::errc::wrong_type, path + ": expected a string of Unicode characters, got one holding a lone surrogate");
+    raise(diffkin::errc::wrong_type,
+          path + ": expected a string of Unicode characters, got one holding a lone surrogate");
   }
   return std::string(data, static_cast<size_t>(size));
 }
@@ -109,16 +110,19 @@ inline nlohmann::json to_json(nb::handle obj, const std::string& path, int depth
   }
   if (nb::isinstance<nb::float_>(obj)) return nb::cast<double>(obj);
   if (nb::isinstance<nb::str>(obj)) return utf8_of(obj, path);
-  const bool container = nb::isinstance<nb::dict>(obj) || nb::isinstance<nb::list>(obj) || nb::isinstance<nb::tuple>(obj);
+  const bool container =
+      nb::isinstance<nb::dict>(obj) || nb::isinstance<nb::list>(obj) || nb::isinstance<nb::tuple>(obj);
   if (container && depth > max_depth) {
     raise(diffkin::errc::wrong_type, (path.empty() ? std::string("model") : path) + ": expected at most " +
-                                         std::to_string(max_depth) + " levels of nesting (or a list that holds itself)");
+                                         std::to_string(max_depth) +
+                                         " levels of nesting (or a list that holds itself)");
   }
   if (nb::isinstance<nb::dict>(obj)) {
     nlohmann::json out = nlohmann::json::object();
     for (auto [key, value] : nb::borrow<nb::dict>(obj)) {
       if (!nb::isinstance<nb::str>(key)) {
-        raise(diffkin::errc::wrong_type, (path.empty() ? std::string("model") : path) + ": expected string keys, got a " +
+        raise(diffkin::errc::wrong_type, (path.empty() ? std::string("model") : path) +
+                                             ": expected string keys, got a " +
                                              std::string(nb::str(nb::type_name(key.type())).c_str()));
       }
       const std::string k = utf8_of(key, path);
@@ -126,7 +130,8 @@ inline nlohmann::json to_json(nb::handle obj, const std::string& path, int depth
     }
     return out;
   }
-  if (!container && nb::hasattr(obj, "tolist")) return to_json(obj.attr("tolist")(), path, depth);  // numpy arrays, scalars
+  if (!container && nb::hasattr(obj, "tolist"))
+    return to_json(obj.attr("tolist")(), path, depth);  // numpy arrays, scalars
   if (container) {
     nlohmann::json out = nlohmann::json::array();
     size_t i = 0;
@@ -140,7 +145,7 @@ inline nlohmann::json to_json(nb::handle obj, const std::string& path, int depth
 /// The model object of a DH robot given from Python (rows may be 4-number arrays), with its
 /// off-chain leaders unless off_chain is None.
 inline nlohmann::json dh_model(nb::handle joints, const std::string& convention, nb::handle base, nb::handle tool,
-                        const std::string& angle_unit, const std::string& name, nb::handle off_chain) {
+                               const std::string& angle_unit, const std::string& name, nb::handle off_chain) {
   nlohmann::json rows = to_json(joints, "dh.joints");
   if (rows.is_array()) {
     for (auto& row : rows) {
@@ -160,8 +165,9 @@ inline nlohmann::json dh_model(nb::handle joints, const std::string& convention,
 /// The model object of a PoE robot given from Python, with the names, limits and mimics of
 /// its joints and its off-chain leaders unless joints or off_chain is None.
 inline nlohmann::json poe_model(nb::handle screws, nb::handle M, const std::string& form, nb::handle base,
-                         nb::handle tool, const std::string& name, nb::handle joints, nb::handle off_chain) {
-  nlohmann::json model = {{"poe", {{"form", form}, {"screws", to_json(screws, "poe.screws")}, {"M", to_json(M, "poe.M")}}}};
+                                nb::handle tool, const std::string& name, nb::handle joints, nb::handle off_chain) {
+  nlohmann::json model = {
+      {"poe", {{"form", form}, {"screws", to_json(screws, "poe.screws")}, {"M", to_json(M, "poe.M")}}}};
   if (!joints.is_none()) model["poe"]["joints"] = to_json(joints, "poe.joints");
   if (!off_chain.is_none()) model["poe"]["off_chain"] = to_json(off_chain, "poe.off_chain");
   if (!name.empty()) model["name"] = name;
@@ -193,7 +199,8 @@ struct PyRobot {
 
 inline Array matrix_out(const Eigen::MatrixXd& M) {
   Array out = new_array({size_t(M.rows()), size_t(M.cols())});
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.data(), M.rows(), M.cols()) = M;
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.data(), M.rows(), M.cols()) =
+      M;
   return out;
 }
 

@@ -42,8 +42,11 @@ inline nlohmann::json model_description(const nlohmann::json& model, const std::
   const nlohmann::json identity = diffkin::io_detail::matrix_json(Eigen::Matrix4d::Identity());
   nlohmann::json then = {{"base", model.value("base", identity)}, {"tool", model.value("tool", identity)}};
   if (model.contains("name")) then["name"] = model["name"];
-  return {{"urdf", diffkin::io_detail::read_file(path)}, {"base", urdf.value("base", "")},
-          {"tip", urdf.value("tip", "")}, {"source", path}, {"then", then}};
+  return {{"urdf", diffkin::io_detail::read_file(path)},
+          {"base", urdf.value("base", "")},
+          {"tip", urdf.value("tip", "")},
+          {"source", path},
+          {"then", then}};
 }
 
 inline nlohmann::json urdf_description(const std::string& text, const std::string& base, const std::string& tip,
@@ -85,12 +88,12 @@ inline bool robot_equal(const diffkin::Robot& a, const diffkin::Robot& b) {
   }
   for (int i = 0; i < a.chain_size(); ++i) {
     const diffkin::JointInfo &x = a.joint_info()[i], &y = b.joint_info()[i];
-    const bool same_mimic = x.mimic.has_value() == y.mimic.has_value() &&
-                            (!x.mimic || (x.mimic->leader == y.mimic->leader && x.mimic->multiplier == y.mimic->multiplier &&
-                                          x.mimic->offset == y.mimic->offset));
+    const bool same_mimic =
+        x.mimic.has_value() == y.mimic.has_value() &&
+        (!x.mimic || (x.mimic->leader == y.mimic->leader && x.mimic->multiplier == y.mimic->multiplier &&
+                      x.mimic->offset == y.mimic->offset));
     if (a.chain_joint_type(i) != b.chain_joint_type(i) || a.chain_joint_pitch(i) != b.chain_joint_pitch(i) ||
-        x.name != y.name || x.lower != y.lower ||
-        x.upper != y.upper || !same_mimic) {
+        x.name != y.name || x.lower != y.lower || x.upper != y.upper || !same_mimic) {
       return false;
     }
   }

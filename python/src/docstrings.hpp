@@ -177,7 +177,8 @@ inline constexpr const char* home = "The home pose M of the PoE form, (4, 4): T(
 inline constexpr const char* to_poe = R"(The same robot described by PoE screws in ``form`` ("space" or "body"),
 with the same base and tool.)";
 
-inline constexpr const char* getstate = R"(The pickled state: ``("diffkin-robot/1", description)``, the description a JSON text
+inline constexpr const char* getstate =
+    R"(The pickled state: ``("diffkin-robot/1", description)``, the description a JSON text
 of what the robot was built from (a model object, or a URDF's text and links, and the
 steps after).)";
 

@@ -18,7 +18,8 @@ namespace {
 using MapVector = Eigen::Map<const Eigen::VectorXd>;
 
 dka::Rows rows_of(int mask, const char* what) {
-  if (mask < 1 || mask > 63) raise(diffkin::errc::unknown_part, std::string(what) + ": expected a non-empty set of rows 0..5");
+  if (mask < 1 || mask > 63)
+    raise(diffkin::errc::unknown_part, std::string(what) + ": expected a non-empty set of rows 0..5");
   return dka::Rows(static_cast<unsigned long>(mask));
 }
 
@@ -37,7 +38,8 @@ Eigen::VectorXd vector_of(nb::handle values, size_t size, const char* what) {
   if (values.is_none()) return Eigen::VectorXd();
   const InArray a = nb::cast<InArray>(values);
   if (a.ndim() != 1 || a.shape(0) != size) {
-    raise(diffkin::errc::wrong_shape, std::string(what) + ": expected shape (" + std::to_string(size) + ",), got " + shape_string(a));
+    raise(diffkin::errc::wrong_shape,
+          std::string(what) + ": expected shape (" + std::to_string(size) + ",), got " + shape_string(a));
   }
   return MapVector(a.data(), Eigen::Index(size));
 }
@@ -53,8 +55,10 @@ dka::Measure measure_of(const std::string& name) {
                          dka::Measure::MinSingularValue, dka::Measure::Isotropy}) {
     if (name == dka::to_string(m)) return m;
   }
-  raise(diffkin::errc::unknown_measure, "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
-                                        "\"min_singular_value\" or \"isotropy\", got \"" + name + "\"");
+  raise(diffkin::errc::unknown_measure,
+        "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
+        "\"min_singular_value\" or \"isotropy\", got \"" +
+            name + "\"");
 }
 
 /// Solves one target (T of shape (4, 4), q0 (n,)) or N (T (N, 4, 4), q0 (n,) or (N, n)).
@@ -62,8 +66,8 @@ dka::Measure measure_of(const std::string& name) {
 /// with a leading N for a batch.
 nb::tuple solve(const PyRobot& self, const InArray& T_in, const InArray& q0, const std::string& frame, int rows,
                 double position_tolerance, double rotation_tolerance, int max_iterations, int max_restarts,
-                int stall_iterations, std::uint64_t seed, nb::handle limits, double damping, const InArray& task_weights,
-                int threads) {
+                int stall_iterations, std::uint64_t seed, nb::handle limits, double damping,
+                const InArray& task_weights, int threads) {
   const int n = self.robot.dof();
   dki::IkOptions options;
   options.frame = frame_of(frame);
@@ -147,18 +151,19 @@ nb::tuple joint_rates(PyRobot& self, const InArray& q, const InArray& V, const s
       }
       const InArray g = nb::cast<InArray>(converted);
       if (g.ndim() != 1 || g.shape(0) != size_t(n)) {
-        raise(diffkin::errc::wrong_shape, "gradient: expected the function to return shape (" + std::to_string(n) +
-                                              ",), got " + shape_string(g));
+        raise(diffkin::errc::wrong_shape,
+              "gradient: expected the function to return shape (" + std::to_string(n) + ",), got " + shape_string(g));
       }
       out = MapVector(g.data(), n);
     };
   } else {
-    raise(diffkin::errc::unknown_secondary, "secondary: expected \"centering\", \"manipulability\", a function or None, got \"" +
-                                                secondary + "\"");
+    raise(diffkin::errc::unknown_secondary,
+          "secondary: expected \"centering\", \"manipulability\", a function or None, got \"" + secondary + "\"");
   }
   dki::IkWorkspace ws(self.robot);
   Eigen::VectorXd qdot(n);
-  const dki::RateReport report = dki::joint_rates(self.robot, MapVector(q.data(), n), MapVector(V.data(), 6), options, ws, qdot);
+  const dki::RateReport report =
+      dki::joint_rates(self.robot, MapVector(q.data(), n), MapVector(V.data(), 6), options, ws, qdot);
   return nb::make_tuple(vector_out(qdot), report.sigma_min, report.damping, report.rank, report.scale);
 }
 
@@ -166,13 +171,15 @@ nb::tuple joint_rates(PyRobot& self, const InArray& q, const InArray& V, const s
 
 void bind_ik(nb::module_& m) {
   m.def("ik_solve", &solve, "robot"_a, "T"_a, "q0"_a, "frame"_a, "rows"_a, "position_tolerance"_a,
-        "rotation_tolerance"_a, "max_iterations"_a, "max_restarts"_a, "stall_iterations"_a, "seed"_a,
-        "limits"_a.none(), "damping"_a, "task_weights"_a, "threads"_a);
+        "rotation_tolerance"_a, "max_iterations"_a, "max_restarts"_a, "stall_iterations"_a, "seed"_a, "limits"_a.none(),
+        "damping"_a, "task_weights"_a, "threads"_a);
   m.def("ik_joint_rates", &joint_rates, "robot"_a, "q"_a, "V"_a, "frame"_a, "order"_a, "rows"_a, "max_damping"_a,
-        "singular_threshold"_a, "joint_weights"_a.none(), "task_weights"_a, "secondary"_a, "gain"_a,
-        "limits"_a.none(), "measure"_a, "measure_rows"_a, "length"_a, "measure_frame"_a, "gradient"_a.none(),
-        "velocity_limits"_a.none());
-  m.def("ik_nominal", [](const PyRobot& self, nb::handle limits) {
-    return vector_out(dki::nominal_configuration(self.robot, limits_of(limits, self.robot.dof())));
-  }, "robot"_a, "limits"_a.none());
+        "singular_threshold"_a, "joint_weights"_a.none(), "task_weights"_a, "secondary"_a, "gain"_a, "limits"_a.none(),
+        "measure"_a, "measure_rows"_a, "length"_a, "measure_frame"_a, "gradient"_a.none(), "velocity_limits"_a.none());
+  m.def(
+      "ik_nominal",
+      [](const PyRobot& self, nb::handle limits) {
+        return vector_out(dki::nominal_configuration(self.robot, limits_of(limits, self.robot.dof())));
+      },
+      "robot"_a, "limits"_a.none());
 }

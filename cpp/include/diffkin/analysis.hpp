@@ -75,30 +75,42 @@ enum class EllipsoidKind { Velocity, Force };
 
 inline const char* to_string(Measure measure) {
   switch (measure) {
-    case Measure::Yoshikawa: return "yoshikawa";
-    case Measure::Condition: return "condition";
-    case Measure::InverseCondition: return "inverse_condition";
-    case Measure::MinSingularValue: return "min_singular_value";
-    case Measure::Isotropy: return "isotropy";
+    case Measure::Yoshikawa:
+      return "yoshikawa";
+    case Measure::Condition:
+      return "condition";
+    case Measure::InverseCondition:
+      return "inverse_condition";
+    case Measure::MinSingularValue:
+      return "min_singular_value";
+    case Measure::Isotropy:
+      return "isotropy";
   }
   return "?";
 }
 
 inline const char* to_string(Part part) {
   switch (part) {
-    case Part::Translational: return "translational";
-    case Part::Rotational: return "rotational";
-    case Part::Full: return "full";
+    case Part::Translational:
+      return "translational";
+    case Part::Rotational:
+      return "rotational";
+    case Part::Full:
+      return "full";
   }
   return "?";
 }
 
 inline const char* to_string(Representation representation) {
   switch (representation) {
-    case Representation::RPY: return "rpy";
-    case Representation::ZYX: return "zyx";
-    case Representation::ExponentialCoordinates: return "exp";
-    case Representation::Quaternion: return "quat";
+    case Representation::RPY:
+      return "rpy";
+    case Representation::ZYX:
+      return "zyx";
+    case Representation::ExponentialCoordinates:
+      return "exp";
+    case Representation::Quaternion:
+      return "quat";
   }
   return "?";
 }
@@ -221,9 +233,9 @@ inline void check_workspace(const Robot& robot, const AnalysisWorkspace& ws) {
 
 inline void check_independent(const AnalysisWorkspace& ws, const char* what) {
   if (!ws.independent()) {
-    throw Error(errc::mimic_unsupported,
-                std::string(what) + ": the robot has mimic (follower) joints; the closed form needs one "
-                "variable per chain joint");
+    throw Error(errc::mimic_unsupported, std::string(what) +
+                                             ": the robot has mimic (follower) joints; the closed form needs one "
+                                             "variable per chain joint");
   }
 }
 
@@ -437,8 +449,8 @@ void hessian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Fra
     const Eigen::Index last = Eigen::Index(n - 1) * n;
     robot.jacobian(q, Frame::Space, ws.kinematics, out.middleCols(last, n));
     const bool hybrid = frame == Frame::Hybrid;
-    const Eigen::Vector3d p = hybrid ? Eigen::Vector3d(robot.fk(q, ws.kinematics).topRightCorner<3, 1>())
-                                     : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d p =
+        hybrid ? Eigen::Vector3d(robot.fk(q, ws.kinematics).topRightCorner<3, 1>()) : Eigen::Vector3d::Zero();
     for (int k = 0; k + 1 < n; ++k) {
       const Vector6d Js_k = out.col(last + k);
       const Eigen::Vector3d v_k = Js_k.segment<3>(LINEAR) - p.cross(Js_k.segment<3>(ANGULAR));  // hybrid
@@ -446,7 +458,8 @@ void hessian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Fra
         const Vector6d Js_i = out.col(last + i);
         Vector6d d = k < i ? detail::ad_times(Js_k, Js_i) : Vector6d::Zero();
         if (hybrid) {
-          d.segment<3>(LINEAR) += -p.cross(d.segment<3>(ANGULAR)) + Eigen::Vector3d(Js_i.segment<3>(ANGULAR)).cross(v_k);
+          d.segment<3>(LINEAR) +=
+              -p.cross(d.segment<3>(ANGULAR)) + Eigen::Vector3d(Js_i.segment<3>(ANGULAR)).cross(v_k);
         }
         out.col(k * n + i) = d;
       }
@@ -518,8 +531,7 @@ inline double measure(const Eigen::Ref<const Eigen::MatrixXd>& A, Measure measur
 /// `measure` of the task rows of a 6 x n Jacobian J (order wv): Part (Translational by
 /// default) or explicit Rows, the linear rows divided by the characteristic length (m).
 /// Throws Error(wrong_shape, non_finite, out_of_range: length, unknown_part: no rows).
-inline double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J, Measure measure,
-                             const Task& task = Task()) {
+inline double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J, Measure measure, const Task& task = Task()) {
   detail::check_task(task);
   detail::check_shape(J.rows(), J.cols(), 6, J.cols(), "J");
   if (J.cols() < 1) throw Error(diffkin::errc::wrong_shape, "J: expected at least one column");
@@ -580,18 +592,18 @@ void manipulability_gradient(const Robot& robot, const Eigen::Ref<const Eigen::V
   if (smallest <= gap || largest == 0.0) {
     std::ostringstream msg;
     msg.precision(3);
-    msg << "manipulability_gradient: " << to_string(measure) << " is not differentiable at q = "
-        << detail::vector_string(q) << ": the smallest singular value " << smallest
+    msg << "manipulability_gradient: " << to_string(measure)
+        << " is not differentiable at q = " << detail::vector_string(q) << ": the smallest singular value " << smallest
         << " is zero (a singular configuration)";
     throw Error(errc::not_differentiable, msg.str());
   }
-  const bool extremes = measure == Measure::Condition || measure == Measure::InverseCondition ||
-                        measure == Measure::MinSingularValue;
+  const bool extremes =
+      measure == Measure::Condition || measure == Measure::InverseCondition || measure == Measure::MinSingularValue;
   if (extremes && k > 1 &&
       (sigma[k - 2] - smallest <= gap || (measure != Measure::MinSingularValue && largest - sigma[1] <= gap))) {
     std::ostringstream msg;
-    msg << "manipulability_gradient: " << to_string(measure) << " is not differentiable at q = "
-        << detail::vector_string(q) << ": its extreme singular value is repeated";
+    msg << "manipulability_gradient: " << to_string(measure)
+        << " is not differentiable at q = " << detail::vector_string(q) << ": its extreme singular value is repeated";
     throw Error(errc::not_differentiable, msg.str());
   }
   int row_of[6];
@@ -685,8 +697,8 @@ inline Ellipsoid ellipsoid(const Eigen::Ref<const Eigen::MatrixXd>& J, Ellipsoid
   e.lengths.resize(k);
   for (int i = 0; i < k; ++i) {
     e.lengths[i] = kind == EllipsoidKind::Velocity ? sigma[i]
-                   : sigma[i] == 0.0              ? std::numeric_limits<double>::infinity()
-                                                  : 1.0 / sigma[i];
+                   : sigma[i] == 0.0               ? std::numeric_limits<double>::infinity()
+                                                   : 1.0 / sigma[i];
   }
   return e;
 }
@@ -885,9 +897,11 @@ inline RateMap orientation_rate_map(const Eigen::Matrix3d& R, Representation rep
       const double pitch = phi[1];
       const double cy = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), tp = std::tan(pitch);
       Eigen::Matrix3d rpy;
+      // clang-format off: the matrix in rows, as on paper
       rpy << cy / cp, sy / cp, 0.0,
              -sy, cy, 0.0,
              cy * tp, sy * tp, 1.0;
+      // clang-format on
       E = representation == Representation::RPY ? rpy : Eigen::Matrix3d(rpy.colwise().reverse());
       break;
     }
@@ -902,10 +916,12 @@ inline RateMap orientation_rate_map(const Eigen::Matrix3d& R, Representation rep
     }
     case Representation::Quaternion: {
       const double qw = phi[0], qx = phi[1], qy = phi[2], qz = phi[3];
+      // clang-format off: the matrix in rows, as on paper
       E << -qx, -qy, -qz,
            qw, qz, -qy,
            -qz, qw, qx,
            qy, -qx, qw;
+      // clang-format on
       E *= 0.5;
       break;
     }
@@ -1058,12 +1074,14 @@ inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref
                                             const Eigen::Ref<const Eigen::VectorXd>& steps, Order order = Order::WV) {
   detail::check_joint_vector(q, robot.dof(), "q");
   Workspace ws(robot);
-  return detail::finite_difference_of([&](const Eigen::VectorXd& x) { return robot.fk(x, ws); }, q, frame, steps, order);
+  return detail::finite_difference_of([&](const Eigen::VectorXd& x) { return robot.fk(x, ws); }, q, frame, steps,
+                                      order);
 }
 
 /// The same for a frame on a link (spec/CONVENTIONS.md §6.7): of its pose frames(q)[link] T_link_frame.
-inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const FrameOnLink& on,
-                                            Frame frame, const Eigen::Ref<const Eigen::VectorXd>& steps, Order order = Order::WV) {
+inline Matrix6Xd finite_difference_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                            const FrameOnLink& on, Frame frame,
+                                            const Eigen::Ref<const Eigen::VectorXd>& steps, Order order = Order::WV) {
   detail::check_joint_vector(q, robot.dof(), "q");
   Workspace ws(robot);
   const Eigen::Matrix4d X = on.T_link_frame().matrix();
@@ -1203,7 +1221,8 @@ inline double step_tolerance(double h, bool curved, double scale) {
   return 100.0 * ((curved ? h * h : 0.0) + eps / h) * scale;
 }
 
-inline Eigen::VectorXd column_errors(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& reference, int n, bool blocks) {
+inline Eigen::VectorXd column_errors(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& reference, int n,
+                                     bool blocks) {
   Eigen::VectorXd errors(n);
   for (int c = 0; c < n; ++c) {
     errors[c] = blocks ? (actual.middleCols(Eigen::Index(c) * n, n) - reference.middleCols(Eigen::Index(c) * n, n))
@@ -1280,16 +1299,16 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
   report.jacobian_dot_step = qdot_max > 0.0 ? kRevoluteStep / qdot_max : kRevoluteStep;
   Eigen::VectorXd tol_columns(n), tol_dot(n);
   for (int k = 0; k < n; ++k) {
-    tol_columns[k] = options.tolerance > 0.0 ? options.tolerance
-                                             : detail::step_tolerance(report.steps[k], !sliding[k], scale);
-    tol_dot[k] = options.tolerance > 0.0
-                     ? options.tolerance
-                     : detail::step_tolerance(kRevoluteStep, true, scale) * std::max(1.0, qdot_max);
+    tol_columns[k] =
+        options.tolerance > 0.0 ? options.tolerance : detail::step_tolerance(report.steps[k], !sliding[k], scale);
+    tol_dot[k] = options.tolerance > 0.0 ? options.tolerance
+                                         : detail::step_tolerance(kRevoluteStep, true, scale) * std::max(1.0, qdot_max);
   }
   const Frame frames[] = {Frame::Space, Frame::Body, Frame::Hybrid};
   const bool user = options.jacobian || options.jacobian_dot || options.hessian;
   if (options.on_link && (options.jacobian_dot || options.hessian)) {
-    throw Error(diffkin::errc::wrong_type, "on_link: only a Jacobian can be checked on a frame on a link, not jacobian_dot or hessian");
+    throw Error(diffkin::errc::wrong_type,
+                "on_link: only a Jacobian can be checked on a frame on a link, not jacobian_dot or hessian");
   }
   const auto reference = [&](Frame frame, Order order) {  // central differences of the checked frame's pose
     return options.on_link ? finite_difference_jacobian(robot, q, *options.on_link, frame, report.steps, order)
@@ -1309,7 +1328,8 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
       } else {
         robot.jacobian(q, frame, ws, J, options.order);
       }
-      report.entries.push_back(detail::make_entry("jacobian", frame, options.order, J, reference(frame, options.order), tol_columns));
+      report.entries.push_back(
+          detail::make_entry("jacobian", frame, options.order, J, reference(frame, options.order), tol_columns));
     }
     if (options.on_link) {
       report.notes.push_back("checked the Jacobian of a frame on link " + std::to_string(options.on_link->link()) +
@@ -1326,9 +1346,9 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
       for (Frame frame : frames) {
         if (!wanted(frame)) continue;
         hessian(robot, q, frame, aws, aws.H, options.order);
-        report.entries.push_back(detail::make_entry(
-            "hessian", frame, options.order, aws.H,
-            finite_difference_hessian(robot, q, frame, report.steps, options.order), tol_columns));
+        report.entries.push_back(
+            detail::make_entry("hessian", frame, options.order, aws.H,
+                               finite_difference_hessian(robot, q, frame, report.steps, options.order), tol_columns));
       }
     } else {
       report.notes.push_back("jacobian_dot and hessian not checked: the robot has mimic joints");
@@ -1341,7 +1361,8 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
       for (Frame frame : frames) {
         for (Order order : {Order::WV, Order::VW}) {
           if (!identify && (frame != *options.frame || order != options.order)) continue;
-          report.entries.push_back(detail::make_entry("jacobian", frame, order, J, reference(frame, order), tol_columns));
+          report.entries.push_back(
+              detail::make_entry("jacobian", frame, order, J, reference(frame, order), tol_columns));
           if (report.entries.back().passed) report.matches.emplace_back(frame, order);
         }
       }
@@ -1352,17 +1373,17 @@ inline CheckReport check(const Robot& robot, const Eigen::Ref<const Eigen::Vecto
                   "or \"hybrid\")");
     }
     if (options.jacobian_dot) {
-      const Eigen::MatrixXd Jdot = detail::checked_user_matrix(options.jacobian_dot(q_copy, report.qdot), 6, n,
-                                                               "jacobian_dot(q, qdot)");
-      report.entries.push_back(detail::make_entry(
-          "jacobian_dot", *options.frame, options.order, Jdot,
-          finite_difference_jacobian_dot(robot, q, report.qdot, *options.frame, report.jacobian_dot_step,
-                                         options.order),
-          tol_dot));
+      const Eigen::MatrixXd Jdot =
+          detail::checked_user_matrix(options.jacobian_dot(q_copy, report.qdot), 6, n, "jacobian_dot(q, qdot)");
+      report.entries.push_back(
+          detail::make_entry("jacobian_dot", *options.frame, options.order, Jdot,
+                             finite_difference_jacobian_dot(robot, q, report.qdot, *options.frame,
+                                                            report.jacobian_dot_step, options.order),
+                             tol_dot));
     }
     if (options.hessian) {
-      const Eigen::MatrixXd H = detail::checked_user_matrix(options.hessian(q_copy), 6, Eigen::Index(n) * n,
-                                                            "hessian(q)");
+      const Eigen::MatrixXd H =
+          detail::checked_user_matrix(options.hessian(q_copy), 6, Eigen::Index(n) * n, "hessian(q)");
       report.entries.push_back(detail::make_entry(
           "hessian", *options.frame, options.order, H,
           finite_difference_hessian(robot, q, *options.frame, report.steps, options.order), tol_columns));
@@ -1446,8 +1467,8 @@ inline Eigen::Matrix4d pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) 
 /// about the axis when all joint directions are parallel), X from the first sample, both
 /// refined by Gauss-Newton on log(X T_a Y T_b^-1).
 inline void fit_both_offsets(const std::vector<Eigen::Matrix4d>& T_a, const std::vector<Eigen::Matrix4d>& T_b,
-                             const std::vector<Matrix6Xd>& Jb_a, const std::vector<Matrix6Xd>& Jb_b,
-                             Eigen::Matrix4d& X, Eigen::Matrix4d& Y) {
+                             const std::vector<Matrix6Xd>& Jb_a, const std::vector<Matrix6Xd>& Jb_b, Eigen::Matrix4d& X,
+                             Eigen::Matrix4d& Y) {
   std::vector<Eigen::Vector3d> from, to;
   for (std::size_t s = 0; s < Jb_a.size(); ++s) {
     for (Eigen::Index i = 0; i < Jb_a[s].cols(); ++i) {
@@ -1525,7 +1546,8 @@ inline void fit_both_offsets(const std::vector<Eigen::Matrix4d>& T_a, const std:
 /// X T_a Y, Ad_X Js_a, Ad_{Y^-1} Jb_a and the hybrid Jacobian of X T_a Y. Robots with a
 /// different number of joints are not equivalent (reason says why); no error.
 /// Throws Error(out_of_range: samples < 1 or tolerance <= 0; wrong_shape: limits).
-inline EquivalenceReport equivalent(const Robot& a, const Robot& b, const EquivalenceOptions& options = EquivalenceOptions()) {
+inline EquivalenceReport equivalent(const Robot& a, const Robot& b,
+                                    const EquivalenceOptions& options = EquivalenceOptions()) {
   if (options.samples < 1) {
     throw Error(errc::out_of_range, "samples: expected at least 1, got " + std::to_string(options.samples));
   }

@@ -55,8 +55,7 @@ inline constexpr const char* unsupported_simd_level = "unsupported_simd_level";
 /// expected and what came; code() is one of the strings in diffkin::errc.
 class Error : public std::invalid_argument {
  public:
-  Error(std::string code, const std::string& message)
-      : std::invalid_argument(message), code_(std::move(code)) {}
+  Error(std::string code, const std::string& message) : std::invalid_argument(message), code_(std::move(code)) {}
 
   /// The stable error code, e.g. "not_rigid".
   const std::string& code() const noexcept { return code_; }

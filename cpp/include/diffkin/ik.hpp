@@ -51,10 +51,14 @@ enum class Secondary { None, Centering, Manipulability, Gradient };
 
 inline const char* to_string(Secondary secondary) {
   switch (secondary) {
-    case Secondary::None: return "none";
-    case Secondary::Centering: return "centering";
-    case Secondary::Manipulability: return "manipulability";
-    case Secondary::Gradient: return "gradient";
+    case Secondary::None:
+      return "none";
+    case Secondary::Centering:
+      return "centering";
+    case Secondary::Manipulability:
+      return "manipulability";
+    case Secondary::Gradient:
+      return "gradient";
   }
   return "?";
 }
@@ -212,7 +216,8 @@ inline void check_positive_vector(const Eigen::VectorXd& x, int n, const char* w
 
 inline void check_task_weights(const Vector6d& w) {
   for (int r = 0; r < 6; ++r) {
-    if (!(std::isfinite(w[r]) && w[r] > 0.0)) check_number(w[r], ("task_weights[" + std::to_string(r) + "]").c_str(), true);
+    if (!(std::isfinite(w[r]) && w[r] > 0.0))
+      check_number(w[r], ("task_weights[" + std::to_string(r) + "]").c_str(), true);
   }
 }
 
@@ -292,10 +297,10 @@ inline Vector6d pose_error(const Vector6d& g, const Eigen::Matrix4d& T, const Ei
   if (frame == Frame::Hybrid) return g;
   const Eigen::Vector3d w = g.segment<3>(ANGULAR);
   const Eigen::Vector3d p_X =
-      frame == Frame::Body
-          ? Eigen::Vector3d(g.segment<3>(LINEAR))
-          : Eigen::Vector3d(T_target.topRightCorner<3, 1>() -
-                            T_target.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>());
+      frame == Frame::Body ? Eigen::Vector3d(g.segment<3>(LINEAR))
+                           : Eigen::Vector3d(T_target.topRightCorner<3, 1>() - T_target.topLeftCorner<3, 3>() *
+                                                                                   T.topLeftCorner<3, 3>().transpose() *
+                                                                                   T.topRightCorner<3, 1>());
   const double t2 = w.squaredNorm(), t = std::sqrt(t2);
   // V^-1 = I - [w]/2 + k [w]^2, k = (1 - (t/2) cot(t/2)) / t^2, as se3::log.
   const double k = t < 1e-2 ? 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0
@@ -322,7 +327,8 @@ inline double error_score(const Vector6d& e, const IkOptions& options) {
 }
 
 inline void check_ik_options(const IkOptions& options) {
-  if (options.rows.none()) throw Error(errc::unknown_part, "rows: expected at least one row of the pose error, got none");
+  if (options.rows.none())
+    throw Error(errc::unknown_part, "rows: expected at least one row of the pose error, got none");
   check_number(options.position_tolerance, "position_tolerance", true);
   check_number(options.rotation_tolerance, "rotation_tolerance", true);
   check_number(options.damping, "damping", false);
@@ -339,8 +345,9 @@ inline void check_ik_options(const IkOptions& options) {
 inline void check_target(const Eigen::Matrix4d& T_target, const std::string& what) { se3::check_rigid(T_target, what); }
 
 /// One solve after the checks: the limits are in ws, q0 has been read.
-inline void solve_checked(const Robot& robot, const Eigen::Matrix4d& T_target, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                          const IkOptions& options, std::uint64_t seed, IkWorkspace& ws, IkResult& result) {
+inline void solve_checked(const Robot& robot, const Eigen::Matrix4d& T_target,
+                          const Eigen::Ref<const Eigen::VectorXd>& q0, const IkOptions& options, std::uint64_t seed,
+                          IkWorkspace& ws, IkResult& result) {
   const int n = robot.dof();
   int rows_of[6];
   double root_weight[6];
@@ -365,7 +372,8 @@ inline void solve_checked(const Robot& robot, const Eigen::Matrix4d& T_target, c
   ws.best_q = ws.q = q0.cwiseMax(ws.lower).cwiseMin(ws.upper);
   for (int attempt = 0; attempt <= options.max_restarts && !result.converged; ++attempt) {
     if (attempt > 0) {
-      for (int j = 0; j < n; ++j) ws.q[j] = ws.draw_lower[j] + unit_uniform(rng) * (ws.draw_upper[j] - ws.draw_lower[j]);
+      for (int j = 0; j < n; ++j)
+        ws.q[j] = ws.draw_lower[j] + unit_uniform(rng) * (ws.draw_upper[j] - ws.draw_lower[j]);
     }
     double window_start = std::numeric_limits<double>::infinity();
     for (int iteration = 0;; ++iteration) {
@@ -451,8 +459,8 @@ RateReport joint_rates(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
   }
   if (!V.allFinite()) throw Error(errc::non_finite, "twist: contains NaN or infinity");
   if (qdot.size() != n) {
-    throw Error(errc::wrong_shape, "joint_rates output: expected " + std::to_string(n) + " entries, got " +
-                                       std::to_string(qdot.size()));
+    throw Error(errc::wrong_shape,
+                "joint_rates output: expected " + std::to_string(n) + " entries, got " + std::to_string(qdot.size()));
   }
   if (options.rows.none()) throw Error(errc::unknown_part, "rows: expected at least one row of the twist, got none");
   detail::check_number(options.max_damping, "max_damping", false);
@@ -510,7 +518,8 @@ RateReport joint_rates(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
         break;
       case Secondary::Manipulability:
         try {
-          analysis::manipulability_gradient(robot, q, options.measure, options.manipulability_task, ws.analysis, ws.gradient);
+          analysis::manipulability_gradient(robot, q, options.measure, options.manipulability_task, ws.analysis,
+                                            ws.gradient);
           if (options.measure != analysis::Measure::Condition) ws.gradient = -ws.gradient;  // ascend
         } catch (const Error& error) {
           if (error.code() != errc::not_differentiable) throw;
@@ -522,7 +531,8 @@ RateReport joint_rates(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
         options.gradient(q, ws.gradient);
         if (!ws.gradient.allFinite()) throw Error(errc::non_finite, "gradient: the function gave NaN or infinity");
         break;
-      case Secondary::None: break;
+      case Secondary::None:
+        break;
     }
     // z~ = -gain W^-1/2 grad h, then its part in the null space of J~.
     ws.gradient = -options.gain * ws.gradient.cwiseQuotient(ws.root_weights);
@@ -591,8 +601,8 @@ inline void solve(const Robot& robot, const Eigen::Matrix4d& T_w_target, const E
 }
 
 /// solve into a new result, with its own workspace.
-inline IkResult solve(const Robot& robot, const Eigen::Matrix4d& T_w_target, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                      const IkOptions& options = {}) {
+inline IkResult solve(const Robot& robot, const Eigen::Matrix4d& T_w_target,
+                      const Eigen::Ref<const Eigen::VectorXd>& q0, const IkOptions& options = {}) {
   IkWorkspace ws(robot);
   IkResult result;
   solve(robot, T_w_target, q0, options, ws, result);

@@ -39,7 +39,8 @@ class ModelReader {
 
   const json& field(const json& object, const std::string& path, const char* key) const {
     const auto it = object.find(key);
-    if (it == object.end()) fail(errc::missing_field, path.empty() ? key : path + "." + key, "required field is missing");
+    if (it == object.end())
+      fail(errc::missing_field, path.empty() ? key : path + "." + key, "required field is missing");
     return *it;
   }
 
@@ -105,8 +106,9 @@ class ModelReader {
     const Eigen::Matrix4d tool = model.contains("tool") ? matrix4(model["tool"], "tool") : Eigen::Matrix4d::Identity();
     const int forms = int(model.contains("dh")) + int(model.contains("poe")) + int(model.contains("urdf"));
     if (forms != 1) {
-      fail(errc::model_form, "model", std::string("gives ") + (forms == 0 ? "none" : "more than one") +
-                                          " of \"dh\", \"poe\" and \"urdf\"; expected exactly one");
+      fail(errc::model_form, "model",
+           std::string("gives ") + (forms == 0 ? "none" : "more than one") +
+               " of \"dh\", \"poe\" and \"urdf\"; expected exactly one");
     }
     try {
       Robot robot = model.contains("dh")    ? read_dh(model["dh"], angle_scale, base, tool)
@@ -185,7 +187,8 @@ class ModelReader {
       joint.name = string(field(list[j], at, "name"), at + ".name");
       joint.type = joint_type(list[j], at);
       if (list[j].contains("limits")) {
-        read_limits(list[j]["limits"], at, joint.type == JointType::Prismatic ? 1.0 : angle_scale, joint.lower, joint.upper);
+        read_limits(list[j]["limits"], at, joint.type == JointType::Prismatic ? 1.0 : angle_scale, joint.lower,
+                    joint.upper);
       }
       out.push_back(joint);
     }
@@ -195,8 +198,8 @@ class ModelReader {
   /// Names, limits and mimics from one object per chain joint (DH rows or poe.joints; null
   /// for none: default names, no limits, no mimics); a mimic's joint names a chain joint or
   /// one of `off_chain`, whose names are checked against the chain's first.
-  std::vector<JointInfo> read_joint_info(const json* rows, const std::string& path, const Robot& robot, double angle_scale,
-                                         const std::vector<OffChainJoint>& off_chain) const {
+  std::vector<JointInfo> read_joint_info(const json* rows, const std::string& path, const Robot& robot,
+                                         double angle_scale, const std::vector<OffChainJoint>& off_chain) const {
     const int n = robot.chain_size();
     std::vector<JointInfo> info(n);
     std::unordered_map<std::string, int> leaders;  // a name given in the model -> leader index (Mimic::leader)
@@ -213,8 +216,9 @@ class ModelReader {
     for (std::size_t j = 0; j < off_chain.size(); ++j) {
       const auto [it, fresh] = leaders.emplace(off_chain[j].name, n + static_cast<int>(j));
       if (!fresh) {
-        const std::string other = it->second < n ? path + "[" + std::to_string(it->second) + "]"
-                                                 : path.substr(0, path.find('.')) + ".off_chain[" + std::to_string(it->second - n) + "]";
+        const std::string other =
+            it->second < n ? path + "[" + std::to_string(it->second) + "]"
+                           : path.substr(0, path.find('.')) + ".off_chain[" + std::to_string(it->second - n) + "]";
         fail(errc::duplicate_name, path.substr(0, path.find('.')) + ".off_chain[" + std::to_string(j) + "].name",
              "the name \"" + off_chain[j].name + "\" is already used by " + other);
       }
@@ -228,9 +232,9 @@ class ModelReader {
       const auto it = leaders.find(leader);
       if (it == leaders.end()) fail(errc::bad_mimic, at + ".joint", "no joint is named \"" + leader + "\"");
       const double scale = robot.chain_joint_type(i) == JointType::Prismatic ? 1.0 : angle_scale;
-      info[i].mimic = Mimic{it->second,
-                            mimic.contains("multiplier") ? number(mimic["multiplier"], at + ".multiplier") : 1.0,
-                            mimic.contains("offset") ? scale * number(mimic["offset"], at + ".offset") : 0.0};
+      info[i].mimic =
+          Mimic{it->second, mimic.contains("multiplier") ? number(mimic["multiplier"], at + ".multiplier") : 1.0,
+                mimic.contains("offset") ? scale * number(mimic["offset"], at + ".offset") : 0.0};
     }
     return info;
   }
@@ -294,13 +298,26 @@ inline std::string read_file(const std::string& path) {
   if (error) throw Error(errc::io_error, where + ": cannot read the file (" + error.message() + ")");
   const char* kind = nullptr;
   switch (status.type()) {
-    case fs::file_type::regular: break;
-    case fs::file_type::directory: kind = "a directory"; break;
-    case fs::file_type::fifo: kind = "a FIFO"; break;
-    case fs::file_type::character: kind = "a character device"; break;
-    case fs::file_type::block: kind = "a block device"; break;
-    case fs::file_type::socket: kind = "a socket"; break;
-    default: kind = "not a regular file"; break;
+    case fs::file_type::regular:
+      break;
+    case fs::file_type::directory:
+      kind = "a directory";
+      break;
+    case fs::file_type::fifo:
+      kind = "a FIFO";
+      break;
+    case fs::file_type::character:
+      kind = "a character device";
+      break;
+    case fs::file_type::block:
+      kind = "a block device";
+      break;
+    case fs::file_type::socket:
+      kind = "a socket";
+      break;
+    default:
+      kind = "not a regular file";
+      break;
   }
   if (kind) throw Error(errc::io_error, where + ": expected a regular file, got " + kind);
   const std::uintmax_t size = fs::file_size(path, error);
@@ -357,8 +374,10 @@ class StrictJsonBuilder {
 
   bool parse_error(std::size_t, const std::string& token, const json::exception& e) {
     if (e.id == 406) {  // nlohmann's out_of_range.406: a number that overflows
-      const std::string shown = token.size() > 40 ? token.substr(0, 40) + "... (" + std::to_string(token.size()) + " characters)" : token;
-      throw Error(errc::non_finite, printable(source_ + ": expected a finite number, got " + shown + ", beyond the double range"));
+      const std::string shown =
+          token.size() > 40 ? token.substr(0, 40) + "... (" + std::to_string(token.size()) + " characters)" : token;
+      throw Error(errc::non_finite,
+                  printable(source_ + ": expected a finite number, got " + shown + ", beyond the double range"));
     }
     std::string reason = e.what();
     const auto at = reason.find("parse error");
@@ -517,12 +536,16 @@ inline nlohmann::json to_json(const Robot& robot) {
     add_limits(joint, info.name, info.lower, info.upper);
     if (info.mimic) {
       joint["mimic"] = {{"joint", robot.leader_name(*info.mimic)},
-                        {"multiplier", info.mimic->multiplier}, {"offset", info.mimic->offset}};
+                        {"multiplier", info.mimic->multiplier},
+                        {"offset", info.mimic->offset}};
     }
     joints.push_back(joint);
   }
-  nlohmann::json model = {{"poe", {{"form", "space"}, {"screws", io_detail::matrix_json(robot.screws(PoeForm::Space))},
-                                   {"M", io_detail::matrix_json(robot.home())}, {"joints", joints}}},
+  nlohmann::json model = {{"poe",
+                           {{"form", "space"},
+                            {"screws", io_detail::matrix_json(robot.screws(PoeForm::Space))},
+                            {"M", io_detail::matrix_json(robot.home())},
+                            {"joints", joints}}},
                           {"base", io_detail::matrix_json(robot.base())},
                           {"tool", io_detail::matrix_json(robot.tool())}};
   if (!robot.off_chain().empty()) {
@@ -563,11 +586,21 @@ inline std::string to_urdf(const Robot& robot) {
     std::string out;
     for (const char c : name) {
       switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        case '\'': out += "&apos;"; break;
+        case '&':
+          out += "&amp;";
+          break;
+        case '<':
+          out += "&lt;";
+          break;
+        case '>':
+          out += "&gt;";
+          break;
+        case '"':
+          out += "&quot;";
+          break;
+        case '\'':
+          out += "&apos;";
+          break;
         default:
           if (static_cast<unsigned char>(c) < 0x20) {  // kept through attribute-value normalisation
             out += "&#" + std::to_string(static_cast<unsigned char>(c)) + ";";
@@ -618,11 +651,12 @@ inline std::string to_urdf(const Robot& robot) {
   std::map<std::string, bool> unlimited_revolute;
   for (int i = 0; i < robot.chain_size(); ++i) {
     const JointInfo& info = robot.joint_info()[i];
-    unlimited_revolute[info.name] = robot.chain_joint_type(i) == JointType::Revolute && !std::isfinite(info.lower) &&
-                                    !std::isfinite(info.upper);
+    unlimited_revolute[info.name] =
+        robot.chain_joint_type(i) == JointType::Revolute && !std::isfinite(info.lower) && !std::isfinite(info.upper);
   }
   for (const OffChainJoint& leader : robot.off_chain()) {
-    unlimited_revolute[leader.name] = leader.type == JointType::Revolute && !std::isfinite(leader.lower) && !std::isfinite(leader.upper);
+    unlimited_revolute[leader.name] =
+        leader.type == JointType::Revolute && !std::isfinite(leader.lower) && !std::isfinite(leader.upper);
   }
   std::map<std::string, std::vector<std::string>> couplings;  // a leader, then its followers
   for (const JointInfo& info : robot.joint_info()) {
@@ -633,14 +667,16 @@ inline std::string to_urdf(const Robot& robot) {
   }
   std::set<std::string> held_limited;
   for (const auto& [leader, members] : couplings) {
-    if (std::all_of(members.begin(), members.end(), [&](const std::string& name) { return unlimited_revolute[name]; })) continue;
+    if (std::all_of(members.begin(), members.end(), [&](const std::string& name) { return unlimited_revolute[name]; }))
+      continue;
     for (const std::string& name : members) {
       if (unlimited_revolute[name]) held_limited.insert(name);
     }
   }
   // A moving joint's element up to its limits: type, parent, child, origin, axis z, limits.
-  const auto moving_joint = [&](const std::string& name, JointType type, double lower, double upper, const std::string& parent,
-                                const std::string& child, const Eigen::Matrix4d& T_parent_joint) {
+  const auto moving_joint = [&](const std::string& name, JointType type, double lower, double upper,
+                                const std::string& parent, const std::string& child,
+                                const Eigen::Matrix4d& T_parent_joint) {
     const bool limited = std::isfinite(lower) || std::isfinite(upper) || held_limited.count(name) > 0;
     const char* urdf_type = type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";
     out << "  <link name=\"" << child << "\"/>\n  <joint name=\"" << escape(name) << "\" type=\"" << urdf_type
@@ -668,8 +704,9 @@ inline std::string to_urdf(const Robot& robot) {
     const JointInfo& info = robot.joint_info()[i];
     const JointType type = robot.chain_joint_type(i);
     if (type == JointType::Screw) {
-      throw Error(errc::unsupported_joint, io_detail::printable("joint \"" + info.name + "\": a screw joint (pitch " +
-                                                               number(robot.chain_joint_pitch(i)) + " m/rad) has no URDF equivalent"));
+      throw Error(errc::unsupported_joint,
+                  io_detail::printable("joint \"" + info.name + "\": a screw joint (pitch " +
+                                       number(robot.chain_joint_pitch(i)) + " m/rad) has no URDF equivalent"));
     }
     const std::string child = "link" + std::to_string(i + 1);
     moving_joint(info.name, type, info.lower, info.upper, parent, child, se3::inverse(T_w_parent) * frames_home[i]);

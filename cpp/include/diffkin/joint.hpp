@@ -14,9 +14,12 @@ enum class JointType { Revolute, Prismatic, Screw };
 
 inline const char* to_string(JointType type) {
   switch (type) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Screw: return "screw";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Screw:
+      return "screw";
   }
   return "?";
 }
@@ -50,8 +53,8 @@ inline ScrewAxis classify_screw(const Vector6d& S, const std::string& what) {
   if (std::abs(w_norm - 1.0) > kUnitTolerance) {
     std::ostringstream msg;
     msg.precision(17);
-    msg << what << ": omega must be 0 (prismatic) or unit (revolute, screw), got |omega| = "
-        << w_norm << "; normalise the screw and scale its joint variable instead";
+    msg << what << ": omega must be 0 (prismatic) or unit (revolute, screw), got |omega| = " << w_norm
+        << "; normalise the screw and scale its joint variable instead";
     throw Error(errc::bad_screw_axis, msg.str());
   }
   const double pitch = w.dot(v);

@@ -158,8 +158,7 @@ class Robot {
         }
       }
       if (row.type == JointType::Screw) {
-        throw Error(errc::unknown_joint_type,
-                    where + ".type: a DH joint is revolute or prismatic, got screw");
+        throw Error(errc::unknown_joint_type, where + ".type: a DH joint is revolute or prismatic, got screw");
       }
       C[i] = dh::fixed_transform(row, convention);
     }
@@ -199,8 +198,7 @@ class Robot {
     const Eigen::Isometry3d T_b_M(M);
     Eigen::Isometry3d G_prev = Eigen::Isometry3d::Identity();  // world pose of the previous joint frame
     for (Eigen::Index i = 0; i < screws.rows(); ++i) {
-      const ScrewAxis axis = classify_screw(screws.row(i).transpose(),
-                                            "poe.screws[" + std::to_string(i) + "]");
+      const ScrewAxis axis = classify_screw(screws.row(i).transpose(), "poe.screws[" + std::to_string(i) + "]");
       // The axis in base coordinates: body screws are given in the home end-effector frame.
       const Eigen::Vector3d direction_b =
           form == PoeForm::Space ? axis.direction : Eigen::Vector3d(T_b_M.linear() * axis.direction);
@@ -259,7 +257,8 @@ class Robot {
     const int n = chain_size();
     const int m = static_cast<int>(off_chain.size());
     if (static_cast<int>(info.size()) != n) {
-      throw Error(errc::wrong_shape, "joints: expected " + std::to_string(n) + " entries, got " + std::to_string(info.size()));
+      throw Error(errc::wrong_shape,
+                  "joints: expected " + std::to_string(n) + " entries, got " + std::to_string(info.size()));
     }
     std::unordered_map<std::string, std::string> seen;  // name -> where it is used
     const auto check_limits = [](const std::string& where, double lower, double upper) {
@@ -289,7 +288,8 @@ class Robot {
       const std::string where = at + " (\"" + joint.name + "\")";
       check_name(joint.name, at);
       if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic) {
-        throw Error(errc::unknown_joint_type, where + ": expected a revolute or prismatic joint, got " + to_string(joint.type));
+        throw Error(errc::unknown_joint_type,
+                    where + ": expected a revolute or prismatic joint, got " + to_string(joint.type));
       }
       check_limits(where, joint.lower, joint.upper);
     }
@@ -302,7 +302,8 @@ class Robot {
       if (mimic.leader < 0 || mimic.leader >= n + m || mimic.leader == i) {
         throw Error(errc::bad_mimic, where + ": mimics joint index " + std::to_string(mimic.leader) +
                                          ", which is neither another joint of the chain (0.." + std::to_string(n - 1) +
-                                         ") nor an off-chain joint (" + std::to_string(n) + ".." + std::to_string(n + m - 1) + ")");
+                                         ") nor an off-chain joint (" + std::to_string(n) + ".." +
+                                         std::to_string(n + m - 1) + ")");
       }
       if (mimic.leader < n && info[mimic.leader].mimic) {
         throw Error(errc::bad_mimic, where + ": mimics joint " + std::to_string(mimic.leader) + " (\"" +
@@ -413,7 +414,8 @@ class Robot {
   }
   /// The name of a mimic's leader: a chain joint's or an off-chain joint's.
   const std::string& leader_name(const Mimic& mimic) const {
-    return mimic.leader < chain_size() ? joints_.at(mimic.leader).name : off_chain_.at(mimic.leader - chain_size()).name;
+    return mimic.leader < chain_size() ? joints_.at(mimic.leader).name
+                                       : off_chain_.at(mimic.leader - chain_size()).name;
   }
 
   /// The robot's name ("" when none was given).
@@ -445,7 +447,8 @@ class Robot {
     const auto add = [&seen](const std::string& name, const std::string& what) {
       if (name.empty()) throw Error(errc::wrong_shape, what + ": the name is empty");
       const auto [it, fresh] = seen.emplace(name, what);
-      if (!fresh) throw Error(errc::duplicate_name, what + ": the name \"" + name + "\" is already used by " + it->second);
+      if (!fresh)
+        throw Error(errc::duplicate_name, what + ": the name \"" + name + "\" is already used by " + it->second);
     };
     for (int i = 0; i <= n; ++i) add(link_names[i], "link " + std::to_string(i));
     for (std::size_t f = 0; f < named_frames.size(); ++f) {
@@ -453,7 +456,8 @@ class Robot {
       const std::string what = "named frame " + std::to_string(f) + " (\"" + named.name + "\")";
       add(named.name, what);
       if (named.link < 0 || named.link > n) {
-        throw Error(errc::out_of_range, what + ": link: expected 0.." + std::to_string(n) + ", got " + std::to_string(named.link));
+        throw Error(errc::out_of_range,
+                    what + ": link: expected 0.." + std::to_string(n) + ", got " + std::to_string(named.link));
       }
       se3::check_rigid(named.T_link_frame.matrix(), what + ": T_link_frame");
     }
@@ -467,7 +471,8 @@ class Robot {
   /// Throws Error(out_of_range, not_rigid, non_finite).
   FrameOnLink frame(int link, const Eigen::Isometry3d& T_link_frame = Eigen::Isometry3d::Identity()) const {
     if (link < 0 || link > chain_size()) {
-      throw Error(errc::out_of_range, "link: expected an index in 0.." + std::to_string(chain_size()) + ", got " + std::to_string(link));
+      throw Error(errc::out_of_range,
+                  "link: expected an index in 0.." + std::to_string(chain_size()) + ", got " + std::to_string(link));
     }
     se3::check_rigid(T_link_frame.matrix(), "frame on link " + std::to_string(link));
     return FrameOnLink(link, T_link_frame);
@@ -508,8 +513,9 @@ class Robot {
   /// §6.7), row-major (count, 6, dof) at J_out, and, unless null, their poses row-major
   /// (count, 4, 4) at T_out. Allocation-free. Throws Error(q_shape, non_finite, wrong_shape,
   /// out_of_range).
-  void jacobians(const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame, Workspace& ws, const std::vector<FrameOnLink>& frames,
-                 double* J_out, double* T_out = nullptr, Order order = Order::WV) const {
+  void jacobians(const Eigen::Ref<const Eigen::VectorXd>& q, Frame frame, Workspace& ws,
+                 const std::vector<FrameOnLink>& frames, double* J_out, double* T_out = nullptr,
+                 Order order = Order::WV) const {
     check_input(q, ws);
     check_frames(frames);
     jacobians_of(q.data(), frame, ws.buffers_, ws.links_, frames, J_out, T_out, order);
@@ -518,8 +524,8 @@ class Robot {
   /// The same for N configurations: Q row-major (N, dof), J_out row-major (N, count, 6, dof),
   /// T_out (N, count, 4, 4) unless null; `threads` threads (0: all of ThreadPool::shared()).
   /// Throws Error(non_finite, out_of_range) naming the configuration and joint.
-  void jacobians_batch(const double* Q, std::size_t N, Frame frame, const std::vector<FrameOnLink>& frames, double* J_out,
-                       double* T_out = nullptr, Order order = Order::WV, int threads = 0) const {
+  void jacobians_batch(const double* Q, std::size_t N, Frame frame, const std::vector<FrameOnLink>& frames,
+                       double* J_out, double* T_out = nullptr, Order order = Order::WV, int threads = 0) const {
     check_batch(Q, N);
     check_frames(frames);
     const std::size_t n = std::size_t(dof()), count = frames.size();
@@ -528,7 +534,8 @@ class Robot {
       if (!kept || kept->n != chain_size()) kept = std::make_unique<kernel::LinkBuffers>(chain_size());
       kernel::SingleBuffers& values = kept_single();
       for (std::size_t k = first; k < last; ++k) {
-        jacobians_of(Q + k * n, frame, values, *kept, frames, J_out + k * count * 6 * n, T_out ? T_out + k * count * 16 : nullptr, order);
+        jacobians_of(Q + k * n, frame, values, *kept, frames, J_out + k * count * 6 * n,
+                     T_out ? T_out + k * count * 16 : nullptr, order);
       }
     };
     ThreadPool& pool = ThreadPool::shared();
@@ -540,9 +547,13 @@ class Robot {
     }
     const std::size_t block = 16;
     std::atomic<std::size_t> next{0};
-    pool.run(workers, [&](std::size_t) {
-      for (std::size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) * block < N;) run(b * block, std::min(N, (b + 1) * block));
-    }, N >= 256 || pool.warm());
+    pool.run(
+        workers,
+        [&](std::size_t) {
+          for (std::size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) * block < N;)
+            run(b * block, std::min(N, (b + 1) * block));
+        },
+        N >= 256 || pool.warm());
   }
 
   /// The end-effector pose T_w_e(q) and the Jacobian in `frame` from one evaluation: J as in
@@ -723,8 +734,9 @@ class Robot {
   void check_frames(const std::vector<FrameOnLink>& frames) const {
     for (std::size_t f = 0; f < frames.size(); ++f) {
       if (frames[f].link_ > chain_size()) {
-        throw Error(errc::out_of_range, "frames[" + std::to_string(f) + "]: on link " + std::to_string(frames[f].link_) +
-                                            ", but this robot has links 0.." + std::to_string(chain_size()));
+        throw Error(errc::out_of_range, "frames[" + std::to_string(f) + "]: on link " +
+                                            std::to_string(frames[f].link_) + ", but this robot has links 0.." +
+                                            std::to_string(chain_size()));
       }
     }
   }
@@ -737,8 +749,10 @@ class Robot {
   /// in magnitude (out_of_range).
   [[noreturn]] static void refuse_value(double q, const std::string& where) {
     std::ostringstream msg;
-    msg << where << (std::isfinite(q) ? ": expected a joint value of magnitude at most 1e100, got "
-                                      : ": expected a finite joint value, got ") << q;
+    msg << where
+        << (std::isfinite(q) ? ": expected a joint value of magnitude at most 1e100, got "
+                             : ": expected a finite joint value, got ")
+        << q;
     throw Error(std::isfinite(q) ? errc::out_of_range : errc::non_finite, msg.str());
   }
 
@@ -829,7 +843,8 @@ class Robot {
 
   /// The batched FK and Jacobians: packs of the active level's lanes through its kernel, the
   /// rest through its single path, split over threads.
-  void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out, int threads) const {
+  void batch(const double* Q, std::size_t N, Frame frame, Order order, double* J_out, double* T_out,
+             int threads) const {
     const int n = dof();
     const kernel::Level& level = kernel::active();
     check_batch(Q, N);
@@ -853,7 +868,8 @@ class Robot {
       level.evaluate_batch(chain_, frame, job, first_pack, last_pack, *kept);
     };
     const auto rest = [&] {
-      for (std::size_t k = packs * lanes; k < N; ++k) evaluate_one(level, Q + k * n, k, frame, order, J_out, T_out, kept_single());
+      for (std::size_t k = packs * lanes; k < N; ++k)
+        evaluate_one(level, Q + k * n, k, frame, order, J_out, T_out, kept_single());
     };
     if (workers == 1) {
       run(0, packs);
@@ -868,12 +884,15 @@ class Robot {
     const std::size_t block = 128 / lanes;  // 128 configurations
     const std::size_t blocks = (packs + block - 1) / block;
     std::atomic<std::size_t> next_block{0};
-    pool.run(workers, [&](std::size_t task) {
-      for (std::size_t b; (b = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        run(b * block, std::min(packs, (b + 1) * block));
-      }
-      if (task == 0) rest();
-    }, wake);
+    pool.run(
+        workers,
+        [&](std::size_t task) {
+          for (std::size_t b; (b = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+            run(b * block, std::min(packs, (b + 1) * block));
+          }
+          if (task == 0) rest();
+        },
+        wake);
   }
 
   /// This thread's buffers for the single path of batches (made again for another chain length).

@@ -51,8 +51,7 @@ inline Eigen::Matrix4d exp(const Vector6d& V) {
   const Eigen::Matrix3d W = so3::hat(w);
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = so3::exp(w);
-  T.topRightCorner<3, 1>() =
-      (Eigen::Matrix3d::Identity() + b * W + c * W * W) * V.segment<3>(LINEAR);
+  T.topRightCorner<3, 1>() = (Eigen::Matrix3d::Identity() + b * W + c * W * W) * V.segment<3>(LINEAR);
   return T;
 }
 
@@ -68,8 +67,7 @@ inline Vector6d log(const Eigen::Matrix4d& T) {
   const Eigen::Matrix3d W = so3::hat(w);
   Vector6d V;
   V.segment<3>(ANGULAR) = w;
-  V.segment<3>(LINEAR) =
-      (Eigen::Matrix3d::Identity() - 0.5 * W + k * W * W) * T.topRightCorner<3, 1>();
+  V.segment<3>(LINEAR) = (Eigen::Matrix3d::Identity() - 0.5 * W + k * W * W) * T.topRightCorner<3, 1>();
   return V;
 }
 
@@ -98,8 +96,7 @@ inline void check_rigid(const Eigen::Matrix4d& T, const std::string& what) {
   const double row_err = (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff();
   if (row_err > kRigidTolerance) {
     std::ostringstream msg;
-    msg << what << ": not a rigid transform: expected last row 0 0 0 1, got "
-        << T.row(3);
+    msg << what << ": not a rigid transform: expected last row 0 0 0 1, got " << T.row(3);
     throw Error(errc::not_rigid, msg.str());
   }
   so3::check_rotation(T.topLeftCorner<3, 3>(), what);

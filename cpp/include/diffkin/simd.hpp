@@ -17,10 +17,14 @@ namespace diffkin {
 /// The id of a level: "scalar", "sse2", "avx2" or "avx512".
 inline const char* simd_level_id(SimdLevel level) {
   switch (level) {
-    case SimdLevel::Scalar: return "scalar";
-    case SimdLevel::SSE2: return "sse2";
-    case SimdLevel::AVX2: return "avx2";
-    case SimdLevel::AVX512: return "avx512";
+    case SimdLevel::Scalar:
+      return "scalar";
+    case SimdLevel::SSE2:
+      return "sse2";
+    case SimdLevel::AVX2:
+      return "avx2";
+    case SimdLevel::AVX512:
+      return "avx512";
   }
   return "scalar";
 }
@@ -41,8 +45,10 @@ inline bool processor_runs(SimdLevel level) {
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   switch (level) {
     case SimdLevel::Scalar:
-    case SimdLevel::SSE2: return true;
-    case SimdLevel::AVX2: return avx2;
+    case SimdLevel::SSE2:
+      return true;
+    case SimdLevel::AVX2:
+      return avx2;
     case SimdLevel::AVX512:
       return avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
              __builtin_cpu_supports("avx512vl");

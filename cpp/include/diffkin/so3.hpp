@@ -21,16 +21,16 @@ namespace so3 {
 /// [w]: the 3x3 skew matrix with hat(w) x = w × x.
 inline Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
   Eigen::Matrix3d W;
+  // clang-format off: the matrix in rows, as on paper
   W << 0.0, -w.z(), w.y(),
        w.z(), 0.0, -w.x(),
        -w.y(), w.x(), 0.0;
+  // clang-format on
   return W;
 }
 
 /// vee([w]) = w. Reads the lower triangle; the caller guarantees W is skew.
-inline Eigen::Vector3d vee(const Eigen::Matrix3d& W) {
-  return Eigen::Vector3d(W(2, 1), W(0, 2), W(1, 0));
-}
+inline Eigen::Vector3d vee(const Eigen::Matrix3d& W) { return Eigen::Vector3d(W(2, 1), W(0, 2), W(1, 0)); }
 
 /// e^{[w]}: rotation by |w| about w/|w| (Rodrigues), with a Taylor series below 1e-4 rad.
 inline Eigen::Matrix3d exp(const Eigen::Vector3d& w) {
@@ -64,8 +64,7 @@ inline Eigen::Vector3d log(const Eigen::Matrix3d& R) {
     return k * axis_sin;
   }
   // theta >= pi/2: (R + R^T)/2 - cos(theta) I = (1 - cos(theta)) axis axis^T.
-  const Eigen::Matrix3d B =
-      (0.5 * (R + R.transpose()) - c * Eigen::Matrix3d::Identity()) / (1.0 - c);
+  const Eigen::Matrix3d B = (0.5 * (R + R.transpose()) - c * Eigen::Matrix3d::Identity()) / (1.0 - c);
   Eigen::Index k;
   B.diagonal().maxCoeff(&k);
   Eigen::Vector3d axis = B.col(k) / std::sqrt(B(k, k));

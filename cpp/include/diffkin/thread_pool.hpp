@@ -66,7 +66,8 @@ class ThreadPool {
   /// their own calling thread. Throws Error(out_of_range) unless 1 <= threads <= kMaxThreads.
   void resize(std::size_t threads) {
     if (threads < 1 || threads > kMaxThreads) {
-      throw Error(errc::out_of_range, "threads: expected 1 to " + std::to_string(kMaxThreads) + ", got " + std::to_string(threads));
+      throw Error(errc::out_of_range,
+                  "threads: expected 1 to " + std::to_string(kMaxThreads) + ", got " + std::to_string(threads));
     }
     std::lock_guard<std::mutex> exclusive(run_mutex_);
     stop();
@@ -189,7 +190,9 @@ class ThreadPool {
   }
 
   /// The steady clock's time, in its ticks: what last_end_ holds.
-  static std::chrono::steady_clock::rep ticks_now() { return std::chrono::steady_clock::now().time_since_epoch().count(); }
+  static std::chrono::steady_clock::rep ticks_now() {
+    return std::chrono::steady_clock::now().time_since_epoch().count();
+  }
 
   /// Spins until done() or kSpin has passed, yielding the core to any other runnable thread.
   template <class Done>
@@ -247,7 +250,8 @@ class ThreadPool {
   std::mutex mutex_;      // guards what follows
   std::condition_variable wake_, done_;
   const std::function<void(std::size_t)>* task_ = nullptr;
-  std::atomic<std::size_t> generation_{0}, pending_{0};  // pending_: tasks workers run now; read while spinning, written under mutex_
+  std::atomic<std::size_t> generation_{0},
+      pending_{0};  // pending_: tasks workers run now; read while spinning, written under mutex_
   std::size_t count_ = 0, next_ = 0;
   std::exception_ptr error_;
   std::atomic<bool> stop_{false};
@@ -263,7 +267,9 @@ inline int threads() { return static_cast<int>(ThreadPool::shared().threads()); 
 /// Makes batches spread over n threads, the calling thread among them (the shared pool keeps
 /// n - 1 workers). Throws Error(out_of_range) unless 1 <= n <= ThreadPool::kMaxThreads.
 inline void set_threads(int n) {
-  if (n < 1) throw Error(errc::out_of_range, "threads: expected 1 to " + std::to_string(ThreadPool::kMaxThreads) + ", got " + std::to_string(n));
+  if (n < 1)
+    throw Error(errc::out_of_range,
+                "threads: expected 1 to " + std::to_string(ThreadPool::kMaxThreads) + ", got " + std::to_string(n));
   ThreadPool::shared().resize(std::size_t(n));
 }
 

@@ -58,7 +58,8 @@ inline bool parse_double(std::string_view token, double& value) {
   const bool negative = !token.empty() && token[0] == '-';
   if (!token.empty() && (token[0] == '+' || token[0] == '-')) ++i;
   std::string word;
-  for (std::size_t k = i; k < token.size() && word.size() < 9; ++k) word += char(std::tolower(static_cast<unsigned char>(token[k])));
+  for (std::size_t k = i; k < token.size() && word.size() < 9; ++k)
+    word += char(std::tolower(static_cast<unsigned char>(token[k])));
   if (i + word.size() == token.size() && (word == "inf" || word == "infinity" || word == "nan")) {
     value = word == "nan" ? std::numeric_limits<double>::quiet_NaN()
                           : (negative ? -1.0 : 1.0) * std::numeric_limits<double>::infinity();
@@ -89,7 +90,8 @@ inline bool parse_double(std::string_view token, double& value) {
     if (i < token.size() && (token[i] == '+' || token[i] == '-')) ++i;
     const std::size_t exponent_from = i;
     if (digits() == 0) return false;
-    for (std::size_t k = exponent_from; k < i; ++k) exponent = std::min(exponent * 10 + (token[k] - '0'), 1000000000000LL);
+    for (std::size_t k = exponent_from; k < i; ++k)
+      exponent = std::min(exponent * 10 + (token[k] - '0'), 1000000000000LL);
     if (exponent_negative) exponent = -exponent;
   }
   if (i != token.size()) return false;
@@ -153,12 +155,14 @@ class Reader {
       if (!io_detail::parse_double(all.substr(at, end - at), value)) {
         fail(errc::wrong_type, where + " " + attribute + ": expected numbers, got \"" + text + "\"");
       }
-      if (!std::isfinite(value)) fail(errc::non_finite, where + " " + attribute + ": expected finite numbers, got \"" + text + "\"");
+      if (!std::isfinite(value))
+        fail(errc::non_finite, where + " " + attribute + ": expected finite numbers, got \"" + text + "\"");
       values.push_back(value);
       at = end;
     }
     if (values.size() != count) {
-      fail(errc::wrong_shape, where + " " + attribute + ": expected " + std::to_string(count) + " numbers, got \"" + text + "\"");
+      fail(errc::wrong_shape,
+           where + " " + attribute + ": expected " + std::to_string(count) + " numbers, got \"" + text + "\"");
     }
     return values;
   }
@@ -168,7 +172,9 @@ class Reader {
   }
 
   std::string name(const tinyxml2::XMLElement* e, const std::string& where) const {
-    const char* text = e ? e->Attribute(e->Name() == std::string("parent") || e->Name() == std::string("child") ? "link" : "name") : nullptr;
+    const char* text =
+        e ? e->Attribute(e->Name() == std::string("parent") || e->Name() == std::string("child") ? "link" : "name")
+          : nullptr;
     if (!text || !*text) fail(errc::missing_field, where + ": the name is missing");
     return text;
   }
@@ -179,8 +185,10 @@ class Reader {
     const std::vector<double> rpy = numbers(e, "rpy", 3, {0, 0, 0}, where + " <origin>");
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation() << xyz[0], xyz[1], xyz[2];
-    T.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX())).toRotationMatrix();
+    T.linear() =
+        (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     return T;
   }
 
@@ -222,28 +230,33 @@ class Reader {
     if (!robot || std::string(robot->Name()) != "robot") fail(errc::missing_field, "expected a <robot> root element");
     std::set<std::string> links;
     for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
-      if (!links.insert(name(e, "<link>")).second) fail(errc::duplicate_name, "link \"" + name(e, "<link>") + "\" is defined twice");
+      if (!links.insert(name(e, "<link>")).second)
+        fail(errc::duplicate_name, "link \"" + name(e, "<link>") + "\" is defined twice");
     }
     std::map<std::string, UrdfJoint> joints;          // by name
     std::map<std::string, std::string> parent_joint;  // child link -> joint name
     for (const auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
       UrdfJoint j = joint(e);
       for (const std::string& link : {j.parent, j.child}) {
-        if (!links.count(link)) fail(errc::urdf_missing_link, "joint \"" + j.name + "\" names link \"" + link + "\", which is not defined");
+        if (!links.count(link))
+          fail(errc::urdf_missing_link, "joint \"" + j.name + "\" names link \"" + link + "\", which is not defined");
       }
       if (parent_joint.count(j.child)) {
-        fail(errc::urdf_two_parents, "link \"" + j.child + "\" has two parents, through joints \"" + parent_joint[j.child] +
-                                         "\" and \"" + j.name + "\"");
+        fail(errc::urdf_two_parents, "link \"" + j.child + "\" has two parents, through joints \"" +
+                                         parent_joint[j.child] + "\" and \"" + j.name + "\"");
       }
       parent_joint[j.child] = j.name;
       const std::string joint_name = j.name;
-      if (!joints.emplace(joint_name, std::move(j)).second) fail(errc::duplicate_name, "joint \"" + joint_name + "\" is defined twice");
+      if (!joints.emplace(joint_name, std::move(j)).second)
+        fail(errc::duplicate_name, "joint \"" + joint_name + "\" is defined twice");
     }
     check_acyclic(links, joints, parent_joint);
     if (base.empty()) base = root(links, parent_joint);
     if (tip.empty()) tip = only_leaf(links, joints, base);
     for (const auto& [role, link] : {std::pair<const char*, std::string>{"base", base}, {"tip", tip}}) {
-      if (!links.count(link)) fail(errc::not_in_chain, std::string(role) + " link \"" + link + "\" is not in the URDF; links: " + list(links));
+      if (!links.count(link))
+        fail(errc::not_in_chain,
+             std::string(role) + " link \"" + link + "\" is not in the URDF; links: " + list(links));
     }
     std::vector<const UrdfJoint*> chain;  // base to tip
     for (std::string link = tip; link != base;) {
@@ -275,7 +288,8 @@ class Reader {
       std::set<std::string> on_path;
       std::string link = start;
       while (!rooted.count(link)) {
-        if (!on_path.insert(link).second) fail(errc::urdf_cycle, "the links form a cycle through link \"" + link + "\"");
+        if (!on_path.insert(link).second)
+          fail(errc::urdf_cycle, "the links form a cycle through link \"" + link + "\"");
         path.push_back(link);
         const auto it = parent_joint.find(link);
         if (it == parent_joint.end()) break;
@@ -290,7 +304,9 @@ class Reader {
     for (const std::string& link : links) {
       if (!parent_joint.count(link)) roots.insert(link);
     }
-    if (roots.size() != 1) fail(errc::not_in_chain, "no base link given and the URDF has " + std::to_string(roots.size()) + " roots: " + list(roots));
+    if (roots.size() != 1)
+      fail(errc::not_in_chain,
+           "no base link given and the URDF has " + std::to_string(roots.size()) + " roots: " + list(roots));
     return *roots.begin();
   }
 
@@ -318,8 +334,9 @@ class Reader {
     for (const std::string& link : descendants(joints, base)) {
       if (!parents.count(link)) leaves.insert(link);
     }
-    if (leaves.size() != 1) fail(errc::not_in_chain, "no tip link given and the tree under \"" + base + "\" has " +
-                                                         std::to_string(leaves.size()) + " leaves: " + list(leaves));
+    if (leaves.size() != 1)
+      fail(errc::not_in_chain, "no tip link given and the tree under \"" + base + "\" has " +
+                                   std::to_string(leaves.size()) + " leaves: " + list(leaves));
     (void)links;
     return *leaves.begin();
   }
@@ -342,13 +359,16 @@ class Reader {
         continue;
       }
       if (j->type != "revolute" && j->type != "continuous" && j->type != "prismatic") {
-        fail(errc::unsupported_joint, where + ": type \"" + j->type + "\" is not a serial-manipulator joint (revolute, continuous, prismatic or fixed)");
+        fail(errc::unsupported_joint,
+             where + ": type \"" + j->type +
+                 "\" is not a serial-manipulator joint (revolute, continuous, prismatic or fixed)");
       }
       const double norm = j->axis.norm();
       if (norm <= kZeroTolerance) fail(errc::zero_axis, where + " <axis>: the axis is zero");
       Eigen::Isometry3d A = Eigen::Isometry3d::Identity();
       A.linear() = align_z(j->axis / norm);
-      links.push_back({pending * j->origin * A, A.inverse(), j->type == "prismatic" ? JointType::Prismatic : JointType::Revolute, 0.0});
+      links.push_back({pending * j->origin * A, A.inverse(),
+                       j->type == "prismatic" ? JointType::Prismatic : JointType::Revolute, 0.0});
       pending = A.inverse();
       info.push_back({j->name, j->lower, j->upper, std::nullopt});
       index[j->name] = static_cast<int>(links.size()) - 1;
@@ -372,7 +392,8 @@ class Reader {
           const auto found = joints.find(j->mimic_leader);
           if (found == joints.end()) fail(errc::bad_mimic, where + ", which is not in the URDF");
           const UrdfJoint& off = found->second;
-          if (off.type == "fixed" && std::any_of(chain.begin(), chain.end(), [&](const UrdfJoint* c) { return c == &off; })) {
+          if (off.type == "fixed" &&
+              std::any_of(chain.begin(), chain.end(), [&](const UrdfJoint* c) { return c == &off; })) {
             fail(errc::bad_mimic, where + ", a fixed joint of the chain, which does not move");
           }
           if (off.type != "revolute" && off.type != "continuous" && off.type != "prismatic") {
@@ -385,7 +406,8 @@ class Reader {
           }
           leader = n + static_cast<int>(off_chain.size());
           off_index[off.name] = leader;
-          off_chain.push_back({off.name, off.type == "prismatic" ? JointType::Prismatic : JointType::Revolute, off.lower, off.upper});
+          off_chain.push_back(
+              {off.name, off.type == "prismatic" ? JointType::Prismatic : JointType::Revolute, off.lower, off.upper});
         }
         info[k].mimic = Mimic{leader, j->mimic_multiplier, j->mimic_offset};
       }
@@ -416,7 +438,8 @@ class Reader {
     }
     std::vector<NamedFrame> named;
     // Every link below `from` (at T_link_from on link k) through fixed joints, but `skip`.
-    const auto hang = [&](int k, const std::string& from, const Eigen::Isometry3d& T_link_from, const std::string& skip) {
+    const auto hang = [&](int k, const std::string& from, const Eigen::Isometry3d& T_link_from,
+                          const std::string& skip) {
       std::deque<std::pair<std::string, Eigen::Isometry3d>> frontier{{from, T_link_from}};
       while (!frontier.empty()) {
         const auto [parent, T_link_parent] = frontier.front();
@@ -430,7 +453,8 @@ class Reader {
         }
       }
     };
-    for (int k = 0; k < static_cast<int>(link_names.size()); ++k) hang(k, link_names[k], Eigen::Isometry3d::Identity(), "");
+    for (int k = 0; k < static_cast<int>(link_names.size()); ++k)
+      hang(k, link_names[k], Eigen::Isometry3d::Identity(), "");
     std::string below = link_names[0];
     Eigen::Isometry3d T_base_below = Eigen::Isometry3d::Identity();
     for (auto up = parent_joint.find(below); up != parent_joint.end() && up->second->type == "fixed";
@@ -454,9 +478,9 @@ class Reader {
 /// root and the only leaf). Fixed joints fold into the neighbouring transforms; revolute,
 /// continuous and prismatic joints move about their (normalised) axes; <limit> and <mimic>
 /// are kept, a follower's leader off the chain becoming an off-chain leader of the robot
-/// (Robot::off_chain) with its type and limits. Throws Error (xml_syntax, urdf_cycle, urdf_two_parents, urdf_missing_link,
-/// duplicate_name, not_in_chain, unsupported_joint, zero_axis, bad_mimic, ...) naming the
-/// source and the joint or link.
+/// (Robot::off_chain) with its type and limits. Throws Error (xml_syntax, urdf_cycle, urdf_two_parents,
+/// urdf_missing_link, duplicate_name, not_in_chain, unsupported_joint, zero_axis, bad_mimic, ...) naming the source and
+/// the joint or link.
 inline Robot from_urdf(const std::string& text, const std::string& base = "", const std::string& tip = "",
                        const std::string& source = "<urdf>") {
   try {

@@ -30,8 +30,13 @@ inline int padded(int n) { return (n + kMaxLanes - 1) / kMaxLanes * kMaxLanes; }
 /// The buffers of one configuration's evaluation, per chain joint.
 struct SingleBuffers {
   explicit SingleBuffers(int chain_size)
-      : value(padded(chain_size), 0.0), angle(value.size(), 0.0), sin(value.size()), cos(value.size()),
-        axes(3 * chain_size), origins(3 * chain_size), columns(6 * chain_size) {}
+      : value(padded(chain_size), 0.0),
+        angle(value.size(), 0.0),
+        sin(value.size()),
+        cos(value.size()),
+        axes(3 * chain_size),
+        origins(3 * chain_size),
+        columns(6 * chain_size) {}
   int chain_size() const { return static_cast<int>(axes.size() / 3); }
   std::vector<double> value, angle, sin, cos;  // joint value, theta0 + value; padded with zeros
   std::vector<double> axes, origins;           // z and origin of joint frame i, world coordinates, 3 per joint
@@ -55,9 +60,16 @@ struct BatchJob {
 /// Sized for kMaxLanes lanes.
 struct BatchBuffers {
   BatchBuffers(int chain_size, int dof)
-      : chain_capacity(chain_size), dof_capacity(dof), value(packs(chain_size)), sin(packs(chain_size)),
-        cos(packs(chain_size)), axes(packs(3 * chain_size)), origins(packs(3 * chain_size)), q_rows(packs(padded(dof))),
-        jacobian_rows(packs(padded(6 * dof))), stage(packs(std::max(6 * dof, 16))) {}
+      : chain_capacity(chain_size),
+        dof_capacity(dof),
+        value(packs(chain_size)),
+        sin(packs(chain_size)),
+        cos(packs(chain_size)),
+        axes(packs(3 * chain_size)),
+        origins(packs(3 * chain_size)),
+        q_rows(packs(padded(dof))),
+        jacobian_rows(packs(padded(6 * dof))),
+        stage(packs(std::max(6 * dof, 16))) {}
 
   struct AlignedDelete {
     void operator()(double* p) const { ::operator delete[](p, std::align_val_t(64)); }

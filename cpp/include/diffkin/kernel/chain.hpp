@@ -160,11 +160,15 @@ inline void plan_batch_walk(Chain& chain, const std::vector<Eigen::Matrix4d>& F)
     if (i > 0 && link.general) steps |= BatchLink::kGeneral;
     if (i > 0 && !link.general) {
       if (link.a != 0.0) steps |= BatchLink::kSlideX;
-      if (link.cos_alpha == 0.0) steps |= link.sin_alpha > 0.0 ? BatchLink::kQuarterPlus : BatchLink::kQuarterMinus;
-      else if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0) steps |= BatchLink::kTurnX;
+      if (link.cos_alpha == 0.0)
+        steps |= link.sin_alpha > 0.0 ? BatchLink::kQuarterPlus : BatchLink::kQuarterMinus;
+      else if (link.cos_alpha != 1.0 || link.sin_alpha != 0.0)
+        steps |= BatchLink::kTurnX;
     }
-    if (kind != Chain::Prismatic) steps |= BatchLink::kTurnJoint;
-    else if (link.theta0 != 0.0) steps |= BatchLink::kTurnFixed;
+    if (kind != Chain::Prismatic)
+      steps |= BatchLink::kTurnJoint;
+    else if (link.theta0 != 0.0)
+      steps |= BatchLink::kTurnFixed;
     if (kind == Chain::Revolute && link.d0 != 0.0) steps |= BatchLink::kSlideFixed;
     if (kind == Chain::Prismatic) steps |= BatchLink::kSlideJoint;
     if (kind == Chain::Screw) steps |= BatchLink::kSlideScrew;

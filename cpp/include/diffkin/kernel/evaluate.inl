@@ -159,17 +159,26 @@ void evaluate_packs(const Chain& chain, const BatchJob& job, std::size_t first, 
 template <Frame kFrame>
 void evaluate_packs_of(const Chain& chain, const BatchJob& job, std::size_t first, std::size_t last, BatchBuffers& b) {
   const bool plain = !chain.has_mimic && chain.dof == chain.size();
-  if (plain && chain.size() == 6) evaluate_packs<kFrame, 6>(chain, job, first, last, b);
-  else if (plain && chain.size() == 7) evaluate_packs<kFrame, 7>(chain, job, first, last, b);
-  else evaluate_packs<kFrame, 0>(chain, job, first, last, b);
+  if (plain && chain.size() == 6)
+    evaluate_packs<kFrame, 6>(chain, job, first, last, b);
+  else if (plain && chain.size() == 7)
+    evaluate_packs<kFrame, 7>(chain, job, first, last, b);
+  else
+    evaluate_packs<kFrame, 0>(chain, job, first, last, b);
 }
 
 /// evaluate_packs in the given frame.
 inline void evaluate_batch(const Chain& chain, Frame frame, const BatchJob& job, std::size_t first, std::size_t last,
                            BatchBuffers& b) {
   switch (frame) {
-    case Frame::Space: evaluate_packs_of<Frame::Space>(chain, job, first, last, b); break;
-    case Frame::Body: evaluate_packs_of<Frame::Body>(chain, job, first, last, b); break;
-    case Frame::Hybrid: evaluate_packs_of<Frame::Hybrid>(chain, job, first, last, b); break;
+    case Frame::Space:
+      evaluate_packs_of<Frame::Space>(chain, job, first, last, b);
+      break;
+    case Frame::Body:
+      evaluate_packs_of<Frame::Body>(chain, job, first, last, b);
+      break;
+    case Frame::Hybrid:
+      evaluate_packs_of<Frame::Hybrid>(chain, job, first, last, b);
+      break;
   }
 }

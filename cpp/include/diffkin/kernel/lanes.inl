@@ -29,7 +29,9 @@ DIFFKIN_KERNEL_INLINE void transpose_tile(const __m512d in[8], __m512d out[8]) {
 }
 
 /// The mask of the first count lanes of a register (all of them from 8 on).
-inline __mmask8 first_lanes(std::ptrdiff_t count) { return static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1); }
+inline __mmask8 first_lanes(std::ptrdiff_t count) {
+  return static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1);
+}
 #elif DIFFKIN_KERNEL_ISA == 2
 /// out[l] = lane l of in[0..4): a register transpose of a 4 x 4 tile.
 DIFFKIN_KERNEL_INLINE void transpose_tile(const __m256d in[4], __m256d out[4]) {

@@ -183,28 +183,37 @@ const Level* compiled_level(SimdLevel id) {
 #else
 inline const Level* compiled_level(SimdLevel id) {
 #endif
-  static const Level scalar_level{SimdLevel::Scalar, 1, scalar::evaluate_one, scalar::evaluate_batch, scalar::sincos_padded, scalar::all_within};
+  static const Level scalar_level{
+      SimdLevel::Scalar, 1, scalar::evaluate_one, scalar::evaluate_batch, scalar::sincos_padded, scalar::all_within};
 #if defined(DIFFKIN_KERNEL_HAS_SSE2)
-  static const Level sse2_level{SimdLevel::SSE2, 2, sse2::evaluate_one, sse2::evaluate_batch, sse2::sincos_padded, sse2::all_within};
+  static const Level sse2_level{SimdLevel::SSE2, 2, sse2::evaluate_one, sse2::evaluate_batch, sse2::sincos_padded,
+                                sse2::all_within};
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX2)
-  static const Level avx2_level{SimdLevel::AVX2, 4, avx2::evaluate_one, avx2::evaluate_batch, avx2::sincos_padded, avx2::all_within};
+  static const Level avx2_level{SimdLevel::AVX2, 4, avx2::evaluate_one, avx2::evaluate_batch, avx2::sincos_padded,
+                                avx2::all_within};
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX512)
-  static const Level avx512_level{SimdLevel::AVX512, 8, avx512::evaluate_one, avx512::evaluate_batch, avx512::sincos_padded, avx512::all_within};
+  static const Level avx512_level{
+      SimdLevel::AVX512, 8, avx512::evaluate_one, avx512::evaluate_batch, avx512::sincos_padded, avx512::all_within};
 #endif
   switch (id) {
-    case SimdLevel::Scalar: return &scalar_level;
+    case SimdLevel::Scalar:
+      return &scalar_level;
 #if defined(DIFFKIN_KERNEL_HAS_SSE2)
-    case SimdLevel::SSE2: return &sse2_level;
+    case SimdLevel::SSE2:
+      return &sse2_level;
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX2)
-    case SimdLevel::AVX2: return &avx2_level;
+    case SimdLevel::AVX2:
+      return &avx2_level;
 #endif
 #if defined(DIFFKIN_KERNEL_HAS_AVX512)
-    case SimdLevel::AVX512: return &avx512_level;
+    case SimdLevel::AVX512:
+      return &avx512_level;
 #endif
-    default: return nullptr;
+    default:
+      return nullptr;
   }
 }
 #endif

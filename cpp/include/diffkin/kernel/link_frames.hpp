@@ -56,7 +56,11 @@ struct LinkStep {
 /// frame's rows are contiguous; and each link's pose, links[0] the base.
 struct LinkBuffers {
   explicit LinkBuffers(int chain_size)
-      : n(chain_size), w(3 * chain_size), v(3 * chain_size), links(chain_size + 1), frame_J(6 * chain_size),
+      : n(chain_size),
+        w(3 * chain_size),
+        v(3 * chain_size),
+        links(chain_size + 1),
+        frame_J(6 * chain_size),
         joint(chain_size) {
     for (int i = 0; i < chain_size; ++i) joint[i] = i;
   }
@@ -177,8 +181,8 @@ inline void frame_jacobian(const LinkBuffers& b, int k, const Rigid& T_w_f, Fram
 
 /// The same for a chain with followers: joint i's column, scaled by multiplier[i], goes to
 /// column variable[i] of the row-major 6 x dof J, for the joints i < k alone.
-inline void frame_jacobian_mimic(LinkBuffers& b, int k, const Rigid& T_w_f, Frame frame, Order order, const Chain& chain,
-                                 double* J) {
+inline void frame_jacobian_mimic(LinkBuffers& b, int k, const Rigid& T_w_f, Frame frame, Order order,
+                                 const Chain& chain, double* J) {
   const int n = b.n, dof = chain.dof;
   std::fill(J, J + 6 * dof, 0.0);
   if (k == 0) return;

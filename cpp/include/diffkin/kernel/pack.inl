@@ -86,8 +86,12 @@ DIFFKIN_KERNEL_INLINE Pack abs_of(const Pack& x) { return from_bits(bits_of(x) &
 
 #if DIFFKIN_KERNEL_ISA == 1
 DIFFKIN_KERNEL_INLINE Pack max_of(const Pack& a, const Pack& b) { return Pack(_mm_max_pd(a.v, b.v)); }
-inline bool any_above(const Pack& x, double bound) { return _mm_movemask_pd(_mm_cmpgt_pd(x.v, _mm_set1_pd(bound))) != 0; }
-inline bool all_at_most(const Pack& x, double bound) { return _mm_movemask_pd(_mm_cmple_pd(x.v, _mm_set1_pd(bound))) == 3; }
+inline bool any_above(const Pack& x, double bound) {
+  return _mm_movemask_pd(_mm_cmpgt_pd(x.v, _mm_set1_pd(bound))) != 0;
+}
+inline bool all_at_most(const Pack& x, double bound) {
+  return _mm_movemask_pd(_mm_cmple_pd(x.v, _mm_set1_pd(bound))) == 3;
+}
 #elif DIFFKIN_KERNEL_ISA == 2
 DIFFKIN_KERNEL_INLINE Pack max_of(const Pack& a, const Pack& b) { return Pack(_mm256_max_pd(a.v, b.v)); }
 inline bool any_above(const Pack& x, double bound) {
@@ -98,7 +102,9 @@ inline bool all_at_most(const Pack& x, double bound) {
 }
 #elif DIFFKIN_KERNEL_ISA == 3
 DIFFKIN_KERNEL_INLINE Pack max_of(const Pack& a, const Pack& b) { return Pack(_mm512_max_pd(a.v, b.v)); }
-inline bool any_above(const Pack& x, double bound) { return _mm512_cmp_pd_mask(x.v, _mm512_set1_pd(bound), _CMP_GT_OQ) != 0; }
+inline bool any_above(const Pack& x, double bound) {
+  return _mm512_cmp_pd_mask(x.v, _mm512_set1_pd(bound), _CMP_GT_OQ) != 0;
+}
 inline bool all_at_most(const Pack& x, double bound) {
   return _mm512_cmp_pd_mask(x.v, _mm512_set1_pd(bound), _CMP_LE_OQ) == 0xff;
 }

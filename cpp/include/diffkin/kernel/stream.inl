@@ -42,8 +42,10 @@ class LineStream {
   void write(const double* src, std::size_t count) {
     if (head_ > 0) {  // up to the first line boundary (all of it where next is not a double's multiple)
       const std::size_t take = std::min(count, head_);
-      if (take < 8) copy_few(src, take, next_);
-      else std::memcpy(next_, src, take * sizeof(double));
+      if (take < 8)
+        copy_few(src, take, next_);
+      else
+        std::memcpy(next_, src, take * sizeof(double));
       next_ += take, src += take, count -= take, head_ -= take;
     }
     if (count == 0) return;

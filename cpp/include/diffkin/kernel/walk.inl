@@ -33,7 +33,8 @@ DIFFKIN_KERNEL_INLINE void make_rigid(Pose<T>& A) {
   }
   T R[9];
   for (int col = 0; col < 3; ++col) {
-    for (int row = 0; row < 3; ++row) R[3 * col + row] = A.R[row] * M[3 * col] + A.R[3 + row] * M[3 * col + 1] + A.R[6 + row] * M[3 * col + 2];
+    for (int row = 0; row < 3; ++row)
+      R[3 * col + row] = A.R[row] * M[3 * col] + A.R[3 + row] * M[3 * col + 1] + A.R[6 + row] * M[3 * col + 2];
   }
   for (int k = 0; k < 9; ++k) A.R[k] = R[k];
 }
@@ -117,7 +118,8 @@ DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const 
     }
   }
   if (needs.p) {
-    for (int row = 0; row < 3; ++row) E.p[row] = A.p[row] + A.R[row] * F[12] + A.R[3 + row] * F[13] + A.R[6 + row] * F[14];
+    for (int row = 0; row < 3; ++row)
+      E.p[row] = A.p[row] + A.R[row] * F[12] + A.R[3 + row] * F[13] + A.R[6 + row] * F[14];
   }
   return E;
 }
@@ -125,7 +127,8 @@ DIFFKIN_KERNEL_INLINE Pose<T> forward(const Chain& chain, const T* value, const 
 /// Writes joint i's Jacobian column, angular half w and linear half v, from its axis z and
 /// origin o and the end-effector pose E (spec/CONVENTIONS.md §4).
 template <class T>
-DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, Frame frame, const T* z, const T* o, const Pose<T>& E, T* w, T* v) {
+DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, Frame frame, const T* z, const T* o, const Pose<T>& E,
+                                  T* w, T* v) {
   const unsigned steps = chain.batch_link[i].steps;  // the joint's kind, with the walk's other bits
   if (steps & BatchLink::kSlideJoint) {  // prismatic
     for (int k = 0; k < 3; ++k) {
@@ -158,7 +161,9 @@ DIFFKIN_KERNEL_INLINE void column(const Chain& chain, int i, Frame frame, const 
 
 #if DIFFKIN_KERNEL_ISA == 3
 /// Entry (row, col) of the top three rows of a pack's poses.
-DIFFKIN_KERNEL_INLINE Native pose_entry(const Pose<Pack>& E, int row, int col) { return col < 3 ? E.R[3 * col + row].v : E.p[row].v; }
+DIFFKIN_KERNEL_INLINE Native pose_entry(const Pose<Pack>& E, int row, int col) {
+  return col < 3 ? E.R[3 * col + row].v : E.p[row].v;
+}
 #endif
 
 /// Stores a pack's poses, row-major 4 x 4, lane after lane: lane l's at T + 16 l. With
@@ -166,16 +171,21 @@ DIFFKIN_KERNEL_INLINE Native pose_entry(const Pose<Pack>& E, int row, int col) {
 DIFFKIN_KERNEL_INLINE void store_poses(const Pose<Pack>& E, double* T) {
 #if DIFFKIN_KERNEL_ISA == 3
   {
-    const __m512d top[8] = {pose_entry(E, 0, 0), pose_entry(E, 0, 1), pose_entry(E, 0, 2), pose_entry(E, 0, 3), pose_entry(E, 1, 0), pose_entry(E, 1, 1), pose_entry(E, 1, 2), pose_entry(E, 1, 3)};
+    const __m512d top[8] = {pose_entry(E, 0, 0), pose_entry(E, 0, 1), pose_entry(E, 0, 2), pose_entry(E, 0, 3),
+                            pose_entry(E, 1, 0), pose_entry(E, 1, 1), pose_entry(E, 1, 2), pose_entry(E, 1, 3)};
     __m512d lane[8];
     transpose_tile(top, lane);  // rows 0 and 1
     for (int l = 0; l < 8; ++l) _mm512_storeu_pd(T + 16 * l, lane[l]);
     // Row 2, a 4 x 8 transpose: pairs of lanes (l, l + 2) in the two halves of a register.
-    const __m512d even_01 = _mm512_unpacklo_pd(pose_entry(E, 2, 0), pose_entry(E, 2, 1)), odd_01 = _mm512_unpackhi_pd(pose_entry(E, 2, 0), pose_entry(E, 2, 1));
-    const __m512d even_23 = _mm512_unpacklo_pd(pose_entry(E, 2, 2), pose_entry(E, 2, 3)), odd_23 = _mm512_unpackhi_pd(pose_entry(E, 2, 2), pose_entry(E, 2, 3));
-    const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
-    const __m512d pairs[4] = {_mm512_permutex2var_pd(even_01, first, even_23), _mm512_permutex2var_pd(odd_01, first, odd_23),
-                              _mm512_permutex2var_pd(even_01, second, even_23), _mm512_permutex2var_pd(odd_01, second, odd_23)};
+    const __m512d even_01 = _mm512_unpacklo_pd(pose_entry(E, 2, 0), pose_entry(E, 2, 1)),
+                  odd_01 = _mm512_unpackhi_pd(pose_entry(E, 2, 0), pose_entry(E, 2, 1));
+    const __m512d even_23 = _mm512_unpacklo_pd(pose_entry(E, 2, 2), pose_entry(E, 2, 3)),
+                  odd_23 = _mm512_unpackhi_pd(pose_entry(E, 2, 2), pose_entry(E, 2, 3));
+    const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11),
+                  second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const __m512d pairs[4] = {
+        _mm512_permutex2var_pd(even_01, first, even_23), _mm512_permutex2var_pd(odd_01, first, odd_23),
+        _mm512_permutex2var_pd(even_01, second, even_23), _mm512_permutex2var_pd(odd_01, second, odd_23)};
     for (int k = 0; k < 4; ++k) {  // pairs[k] holds lanes l and l + 2, l = 4 (k / 2) + k % 2
       const int l = 4 * (k / 2) + k % 2;
       _mm512_mask_storeu_pd(T + 16 * l + 8, 0x0f, pairs[k]);
