@@ -207,6 +207,25 @@
           </execution>
         </executions>
       </plugin>
+      <plugin>
+        <!-- The Java style (make lint runs spotless:check, make format spotless:apply):
+             palantir-java-format, four-space indents at 120 columns as the C++ and Python. -->
+        <groupId>com.diffplug.spotless</groupId>
+        <artifactId>spotless-maven-plugin</artifactId>
+        <version>3.11.0</version>
+        <configuration>
+          <java>
+            <includes>
+              <include>src/**/*.java</include>
+              <include>bench/src/**/*.java</include>
+            </includes>
+            <palantirJavaFormat>
+              <version>2.103.0</version>
+            </palantirJavaFormat>
+            <removeUnusedImports/>
+          </java>
+        </configuration>
+      </plugin>
     </plugins>
   </build>
 

@@ -25,8 +25,7 @@ public final class Analysis {
     /** Central-difference step of prismatic joints, metres (FK is affine in them). */
     public static final double PRISMATIC_STEP = 1e-3;
 
-    private Analysis() {
-    }
+    private Analysis() {}
 
     /**
      * Manipulability measures of a task matrix A with singular values
@@ -142,7 +141,8 @@ public final class Analysis {
      */
     public static double manipulability(double[] J, int n, Measure measure, Part part, double length) {
         if (measure == null) {
-            throw new DiffkinException("unknown_measure",
+            throw new DiffkinException(
+                    "unknown_measure",
                     "measure: expected yoshikawa, condition, inverse_condition, min_singular_value or isotropy, got null");
         }
         double[] sigma = taskSingularValues(J, n, part, length);
@@ -165,8 +165,10 @@ public final class Analysis {
             throw new DiffkinException("unknown_measure", "measure: expected a measure, got null");
         }
         if (A == null || k < 1 || k > 6 || n < 1 || A.length != k * n) {
-            throw new DiffkinException("wrong_shape", "A: expected a row-major k x n matrix with 1 <= k <= 6, got "
-                    + (A == null ? "null" : A.length + " numbers for " + k + " x " + n));
+            throw new DiffkinException(
+                    "wrong_shape",
+                    "A: expected a row-major k x n matrix with 1 <= k <= 6, got "
+                            + (A == null ? "null" : A.length + " numbers for " + k + " x " + n));
         }
         Check.finite(A, "A");
         double[][] W = new double[k][n];
@@ -197,8 +199,8 @@ public final class Analysis {
      * @throws DiffkinException the codes of {@link Robot#jacobian} and of
      *                          {@link #manipulability(double[], int, Measure, Part, double)}
      */
-    public static double manipulability(Robot robot, double[] q, Frame frame, Measure measure, Part part,
-                                        double length) {
+    public static double manipulability(
+            Robot robot, double[] q, Frame frame, Measure measure, Part part, double length) {
         int n = robot.dof();
         double[] J = robot.jacobian(q, frame, Order.WV, robot.newWorkspace(), new double[6 * n]);
         return manipulability(J, n, measure, part, length);
@@ -248,8 +250,10 @@ public final class Analysis {
             throw new DiffkinException("out_of_range", "length: expected a positive length in metres, got " + length);
         }
         if (J == null || n < 1 || J.length != 6 * n) {
-            throw new DiffkinException("wrong_shape", "J: expected a row-major 6 x " + n + " matrix ("
-                    + 6 * Math.max(n, 0) + " numbers), got " + (J == null ? "null" : J.length + " numbers"));
+            throw new DiffkinException(
+                    "wrong_shape",
+                    "J: expected a row-major 6 x " + n + " matrix (" + 6 * Math.max(n, 0) + " numbers), got "
+                            + (J == null ? "null" : J.length + " numbers"));
         }
         Check.finite(J, "J");
         int k = part.rows.length;
@@ -413,7 +417,7 @@ public final class Analysis {
             this.tolerances = tolerances;
             boolean ok = true;
             for (int c = 0; c < errors.length; c++) {
-                ok &= errors[c] <= tolerances[c];  // NaN fails
+                ok &= errors[c] <= tolerances[c]; // NaN fails
             }
             this.passed = ok;
         }
@@ -490,8 +494,8 @@ public final class Analysis {
             StringBuilder out = new StringBuilder("diffkin check: " + (passed ? "PASSED" : "FAILED") + " at q = "
                     + java.util.Arrays.toString(q) + "\n");
             for (CheckEntry e : entries) {
-                out.append(String.format(Locale.ROOT, "jacobian  %-7s %-3s %-5s", e.frame.id(), e.order.id(),
-                        e.passed ? "ok" : "FAIL"));
+                out.append(String.format(
+                        Locale.ROOT, "jacobian  %-7s %-3s %-5s", e.frame.id(), e.order.id(), e.passed ? "ok" : "FAIL"));
                 for (int c = 0; c < e.errors.length; c++) {
                     out.append(String.format(Locale.ROOT, "  %.1e/%.1e", e.errors[c], e.tolerances[c]));
                 }
@@ -534,8 +538,8 @@ public final class Analysis {
      * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range}
      *                          (tolerance &lt; 0), {@code wrong_shape} (the function's result)
      */
-    public static CheckReport check(Robot robot, double[] q, JacobianFunction jacobian, Frame frame, Order order,
-                                    double tolerance) {
+    public static CheckReport check(
+            Robot robot, double[] q, JacobianFunction jacobian, Frame frame, Order order, double tolerance) {
         int n = robot.dof();
         Check.q(q, n);
         if (!(tolerance >= 0) || !Double.isFinite(tolerance)) {
@@ -560,14 +564,18 @@ public final class Analysis {
         if (jacobian != null) {
             user = jacobian.jacobian(q.clone());
             if (user == null || user.length != 6 * n) {
-                throw new DiffkinException("wrong_shape", "jacobian(q): expected a row-major 6 x " + n + " matrix ("
-                        + 6 * n + " numbers), got " + (user == null ? "null" : user.length + " numbers"));
+                throw new DiffkinException(
+                        "wrong_shape",
+                        "jacobian(q): expected a row-major 6 x " + n + " matrix (" + 6 * n + " numbers), got "
+                                + (user == null ? "null" : user.length + " numbers"));
             }
         }
         for (Frame f : Frame.values()) {
             for (Order o : Order.values()) {
-                boolean wanted = identify || (jacobian == null ? o == Order.WV && (frame == null || f == frame)
-                        : f == frame && o == order);
+                boolean wanted = identify
+                        || (jacobian == null
+                                ? o == Order.WV && (frame == null || f == frame)
+                                : f == frame && o == order);
                 if (!wanted) {
                     continue;
                 }

@@ -9,8 +9,7 @@ final class Check {
     /** Norm at or below which a vector is zero. */
     static final double ZERO_TOL = 1e-12;
 
-    private Check() {
-    }
+    private Check() {}
 
     /** {@code wrong_shape} check of an array's length (an output buffer, a transform). */
     static void length(double[] a, int n, String name) {
@@ -18,8 +17,8 @@ final class Check {
             throw new DiffkinException("wrong_shape", name + ": expected double[" + n + "], got null");
         }
         if (a.length != n) {
-            throw new DiffkinException("wrong_shape",
-                    name + ": expected double[" + n + "], got double[" + a.length + "]");
+            throw new DiffkinException(
+                    "wrong_shape", name + ": expected double[" + n + "], got double[" + a.length + "]");
         }
     }
 
@@ -38,16 +37,16 @@ final class Check {
             throw new DiffkinException("q_shape", "q: expected " + dof + " joint values, got null");
         }
         if (q.length != dof) {
-            throw new DiffkinException("q_shape",
-                    "q: expected " + dof + " joint values, got " + q.length);
+            throw new DiffkinException("q_shape", "q: expected " + dof + " joint values, got " + q.length);
         }
         for (int i = 0; i < dof; i++) {
             if (!Double.isFinite(q[i])) {
-                throw new DiffkinException("non_finite",
-                        "q[" + i + "] (joint " + i + "): expected a finite number, got " + q[i]);
+                throw new DiffkinException(
+                        "non_finite", "q[" + i + "] (joint " + i + "): expected a finite number, got " + q[i]);
             }
             if (Math.abs(q[i]) > MAX_JOINT_VALUE) {
-                throw new DiffkinException("out_of_range",
+                throw new DiffkinException(
+                        "out_of_range",
                         "q[" + i + "] (joint " + i + "): expected a magnitude of at most 1e100, got " + q[i]);
             }
         }
@@ -57,8 +56,8 @@ final class Check {
     static void finite(double[] a, String where) {
         for (int i = 0; i < a.length; i++) {
             if (!Double.isFinite(a[i])) {
-                throw new DiffkinException("non_finite",
-                        where + ": expected finite numbers, got " + a[i] + " at index " + i);
+                throw new DiffkinException(
+                        "non_finite", where + ": expected finite numbers, got " + a[i] + " at index " + i);
             }
         }
     }
@@ -79,8 +78,8 @@ final class Check {
             throw new DiffkinException("wrong_shape", where + ": expected a 4x4 matrix, got null");
         }
         if (T.length != 16) {
-            throw new DiffkinException("wrong_shape",
-                    where + ": expected a 4x4 matrix (16 numbers), got " + T.length + " numbers");
+            throw new DiffkinException(
+                    "wrong_shape", where + ": expected a 4x4 matrix (16 numbers), got " + T.length + " numbers");
         }
         finite(T, where);
         double orth = 0;
@@ -90,15 +89,18 @@ final class Check {
                 orth = Math.max(orth, Math.abs(dot - (i == j ? 1 : 0)));
             }
         }
-        double lastRow = Math.max(Math.max(Math.abs(T[12]), Math.abs(T[13])),
-                Math.max(Math.abs(T[14]), Math.abs(T[15] - 1)));
-        double det = T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8])
+        double lastRow =
+                Math.max(Math.max(Math.abs(T[12]), Math.abs(T[13])), Math.max(Math.abs(T[14]), Math.abs(T[15] - 1)));
+        double det = T[0] * (T[5] * T[10] - T[6] * T[9])
+                - T[1] * (T[4] * T[10] - T[6] * T[8])
                 + T[2] * (T[4] * T[9] - T[5] * T[8]);
         if (orth > RIGID_TOL || det <= 0 || lastRow > RIGID_TOL) {
-            throw new DiffkinException("not_rigid", where
-                    + ": expected a rigid transform (max|R^T R - I| <= 1e-9, det R > 0, last row 0 0 0 1), got "
-                    + "max|R^T R - I| = " + orth + ", det R = " + det
-                    + ", last row deviation = " + lastRow);
+            throw new DiffkinException(
+                    "not_rigid",
+                    where
+                            + ": expected a rigid transform (max|R^T R - I| <= 1e-9, det R > 0, last row 0 0 0 1), got "
+                            + "max|R^T R - I| = " + orth + ", det R = " + det
+                            + ", last row deviation = " + lastRow);
         }
     }
 }

@@ -27,8 +27,7 @@ public final class Conformance {
     private static final String SOURCE = "request";
     private static final Set<String> FRAME_FIELDS = Set.of("link", "point", "X");
 
-    private Conformance() {
-    }
+    private Conformance() {}
 
     /** @param args none */
     public static void main(String[] args) throws IOException {
@@ -152,12 +151,12 @@ public final class Conformance {
             }
         }
         if (!link.isIntegralNumber()) {
-            throw where.error("wrong_type", "expected a link name or an integer link index, got "
-                    + ModelLoader.kind(link));
+            throw where.error(
+                    "wrong_type", "expected a link name or an integer link index, got " + ModelLoader.kind(link));
         }
         if (!link.canConvertToInt() || link.intValue() < 0 || link.intValue() > robot.chainSize()) {
-            throw where.error("out_of_range", "expected a link index in 0.." + robot.chainSize() + ", got "
-                    + link.asText());
+            throw where.error(
+                    "out_of_range", "expected a link index in 0.." + robot.chainSize() + ", got " + link.asText());
         }
         int k = link.intValue();
         return point != null ? robot.point(k, point) : X != null ? robot.frame(k, X) : robot.frame(k);
@@ -166,20 +165,25 @@ public final class Conformance {
     /** One row of {@code q}: {@code n} JSON numbers, each at most {@link Check#MAX_JOINT_VALUE} in magnitude. */
     private static double[] jointVector(JsonNode node, Where where, int n) {
         if (!node.isArray() || node.size() != n) {
-            throw where.error("q_shape", "expected " + n + " joint values, got "
-                    + (node.isArray() ? node.size() + " values" : ModelLoader.kind(node)));
+            throw where.error(
+                    "q_shape",
+                    "expected " + n + " joint values, got "
+                            + (node.isArray() ? node.size() + " values" : ModelLoader.kind(node)));
         }
         double[] q = new double[n];
         for (int i = 0; i < n; i++) {
             JsonNode value = node.get(i);
             if (value.isContainerNode()) {
-                throw where.index(i).error("q_shape", "expected a joint value, got " + ModelLoader.kind(value)
-                        + ": q is a list of lists of numbers");
+                throw where.index(i)
+                        .error(
+                                "q_shape",
+                                "expected a joint value, got " + ModelLoader.kind(value)
+                                        + ": q is a list of lists of numbers");
             }
             q[i] = ModelLoader.number(value, where.index(i));
             if (Math.abs(q[i]) > Check.MAX_JOINT_VALUE) {
-                throw where.index(i).error("out_of_range", "expected a magnitude of at most 1e100, got "
-                        + value.asText());
+                throw where.index(i)
+                        .error("out_of_range", "expected a magnitude of at most 1e100, got " + value.asText());
             }
         }
         return q;

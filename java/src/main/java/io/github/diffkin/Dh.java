@@ -4,8 +4,7 @@ import java.util.List;
 
 /** Compiles a DH table to the canonical chain (spec/CONVENTIONS.md, sections 6.2 and 6.3). */
 final class Dh {
-    private Dh() {
-    }
+    private Dh() {}
 
     /**
      * Link transform {@code C_i}: {@code Rz(theta) Tz(d) Tx(a) Rx(alpha)} (standard) or
@@ -16,23 +15,17 @@ final class Dh {
         double ca = Math.cos(j.alpha()), sa = Math.sin(j.alpha());
         double a = j.a(), d = j.d();
         double[] C = convention == DHConvention.STANDARD
-                ? new double[] {ct, -st * ca, st * sa, a * ct,
-                                st, ct * ca, -ct * sa, a * st,
-                                0, sa, ca, d,
-                                0, 0, 0, 1}
-                : new double[] {ct, -st, 0, a,
-                                st * ca, ct * ca, -sa, -d * sa,
-                                st * sa, ct * sa, ca, d * ca,
-                                0, 0, 0, 1};
+                ? new double[] {ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, d, 0, 0, 0, 1}
+                : new double[] {ct, -st, 0, a, st * ca, ct * ca, -sa, -d * sa, st * sa, ct * sa, ca, d * ca, 0, 0, 0, 1
+                };
         System.arraycopy(C, 0, out, off, 16);
     }
 
     /** Checks the table and builds the robot; {@code joints} sit at {@code where}. */
-    static Robot compile(List<DHJoint> joints, DHConvention convention, double[] base,
-                         double[] tool, Where where, Where root) {
+    static Robot compile(
+            List<DHJoint> joints, DHConvention convention, double[] base, double[] tool, Where where, Where root) {
         if (convention == null) {
-            throw where.at("convention").error("unknown_convention",
-                    "expected \"standard\" or \"modified\", got null");
+            throw where.at("convention").error("unknown_convention", "expected \"standard\" or \"modified\", got null");
         }
         if (joints == null || joints.isEmpty()) {
             throw where.at("joints").error("empty_chain", "expected at least one joint, got none");
@@ -67,9 +60,13 @@ final class Dh {
             throw wj.error("wrong_type", "expected a DH joint, got null");
         }
         if (j.type() != JointType.REVOLUTE && j.type() != JointType.PRISMATIC) {
-            throw wj.at("type").error("unknown_joint_type",
-                    "expected \"revolute\" or \"prismatic\", got "
-                            + (j.type() == null ? "null" : Names.quote(j.type().id())));
+            throw wj.at("type")
+                    .error(
+                            "unknown_joint_type",
+                            "expected \"revolute\" or \"prismatic\", got "
+                                    + (j.type() == null
+                                            ? "null"
+                                            : Names.quote(j.type().id())));
         }
         finite(j.a(), wj, "a");
         finite(j.alpha(), wj, "alpha");

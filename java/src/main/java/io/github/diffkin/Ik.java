@@ -13,8 +13,7 @@ package io.github.diffkin;
  * Resolved-rate motion ({@code joint_rates}) is in C++ and Python only.
  */
 public final class Ik {
-    private Ik() {
-    }
+    private Ik() {}
 
     /** What {@link #solve} does; the defaults are those of C++ and Python. */
     public static final class Options {
@@ -48,9 +47,14 @@ public final class Ik {
      * attempt {@code q} comes from (0: from {@code q0}). When {@code converged} is false,
      * {@code q} is the closest configuration found.
      */
-    public record Result(boolean converged, double[] q, double[] T, double positionError, double rotationError,
-                         int iterations, int restart) {
-    }
+    public record Result(
+            boolean converged,
+            double[] q,
+            double[] T,
+            double positionError,
+            double rotationError,
+            int iterations,
+            int restart) {}
 
     /**
      * Inverse kinematics of the pose {@code T_target} (row-major 4x4, rigid) from {@code q0}.
@@ -90,9 +94,9 @@ public final class Ik {
                 }
             }
             double windowStart = Double.POSITIVE_INFINITY;
-            for (int iteration = 0;; iteration++) {
+            for (int iteration = 0; ; iteration++) {
                 robot.jacobian(q, options.frame, ws, J);
-                System.arraycopy(ws.T, 0, T, 0, 16);  // the pose of that walk
+                System.arraycopy(ws.T, 0, T, 0, 16); // the pose of that walk
                 double score = score(geometricError(T, T_target, options.frame), options);
                 if (score < bestScore) {
                     bestScore = score;
@@ -163,7 +167,8 @@ public final class Ik {
         double[] q = new double[robot.dof()];
         for (int j = 0; j < q.length; j++) {
             double lower = box[0][j], upper = box[1][j];
-            q[j] = Double.isFinite(lower) && Double.isFinite(upper) ? 0.5 * (lower + upper)
+            q[j] = Double.isFinite(lower) && Double.isFinite(upper)
+                    ? 0.5 * (lower + upper)
                     : Math.min(Math.max(0, lower), upper);
         }
         return q;
@@ -190,11 +195,15 @@ public final class Ik {
             positive(options.taskWeights[r], "taskWeights[" + r + "]");
         }
         Check.finite(options.damping, "damping");
-        if (options.damping < 0 || options.maxIterations < 1 || options.maxRestarts < 0
+        if (options.damping < 0
+                || options.maxIterations < 1
+                || options.maxRestarts < 0
                 || options.stallIterations < 1) {
-            throw new DiffkinException("out_of_range", "expected damping >= 0, maxIterations >= 1, maxRestarts >= 0 and "
-                    + "stallIterations >= 1, got " + options.damping + ", " + options.maxIterations + ", "
-                    + options.maxRestarts + " and " + options.stallIterations);
+            throw new DiffkinException(
+                    "out_of_range",
+                    "expected damping >= 0, maxIterations >= 1, maxRestarts >= 0 and "
+                            + "stallIterations >= 1, got " + options.damping + ", " + options.maxIterations + ", "
+                            + options.maxRestarts + " and " + options.stallIterations);
         }
     }
 
@@ -226,11 +235,13 @@ public final class Ik {
                 throw new DiffkinException("non_finite", "limits[" + j + "]: contains NaN");
             }
             if (lower > upper) {
-                throw new DiffkinException("out_of_range",
+                throw new DiffkinException(
+                        "out_of_range",
                         "limits[" + j + "]: expected lower <= upper, got [" + lower + ", " + upper + "]");
             }
             double range = robot.variableType(j) == JointType.PRISMATIC ? 1 : Math.PI;
-            double drawLower = Double.isFinite(lower) ? lower : -range, drawUpper = Double.isFinite(upper) ? upper : range;
+            double drawLower = Double.isFinite(lower) ? lower : -range,
+                    drawUpper = Double.isFinite(upper) ? upper : range;
             if (!Double.isFinite(lower)) {
                 drawLower = Math.min(drawLower, drawUpper);
             }
@@ -311,7 +322,9 @@ public final class Ik {
                 linear += e[3 + r] * e[3 + r];
             }
         }
-        return Math.max(Math.sqrt(linear) / options.positionTolerance, Math.sqrt(angular) / options.rotationTolerance);  // inf past 1e154: never the best
+        return Math.max(
+                Math.sqrt(linear) / options.positionTolerance,
+                Math.sqrt(angular) / options.rotationTolerance); // inf past 1e154: never the best
     }
 
     /** Solves A x = b in place (b becomes x) for the symmetric positive definite k x k A. */

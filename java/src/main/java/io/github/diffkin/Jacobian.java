@@ -13,8 +13,7 @@ import java.util.List;
  * joint's space column is taken once and moved to each frame.
  */
 final class Jacobian {
-    private Jacobian() {
-    }
+    private Jacobian() {}
 
     /**
      * @param column the joint variable (output column) that drives each chain joint, or null
@@ -26,8 +25,18 @@ final class Jacobian {
      * @param o      world points on the axes, {@code 3 * types.length}
      * @param out    row-major 6 x cols
      */
-    static void fill(JointType[] types, double[] pitch, int[] column, double[] scale, int cols,
-                     double[] T_w_e, double[] z, double[] o, Frame frame, Order order, double[] out) {
+    static void fill(
+            JointType[] types,
+            double[] pitch,
+            int[] column,
+            double[] scale,
+            int cols,
+            double[] T_w_e,
+            double[] z,
+            double[] o,
+            Frame frame,
+            Order order,
+            double[] out) {
         int rw = order.angular() * cols, rv = order.linear() * cols;
         double px = T_w_e[3], py = T_w_e[7], pz = T_w_e[11];
         if (column != null) {
@@ -49,26 +58,40 @@ final class Jacobian {
                     vy = zz * dx - zx * dz + h * zy;
                     vz = zx * dy - zy * dx + h * zz;
                 }
-                wx = zx; wy = zy; wz = zz;
+                wx = zx;
+                wy = zy;
+                wz = zz;
             }
             if (frame == Frame.BODY) {
                 double bx = T_w_e[0] * wx + T_w_e[4] * wy + T_w_e[8] * wz;
                 double by = T_w_e[1] * wx + T_w_e[5] * wy + T_w_e[9] * wz;
                 double bz = T_w_e[2] * wx + T_w_e[6] * wy + T_w_e[10] * wz;
-                wx = bx; wy = by; wz = bz;
+                wx = bx;
+                wy = by;
+                wz = bz;
                 bx = T_w_e[0] * vx + T_w_e[4] * vy + T_w_e[8] * vz;
                 by = T_w_e[1] * vx + T_w_e[5] * vy + T_w_e[9] * vz;
                 bz = T_w_e[2] * vx + T_w_e[6] * vy + T_w_e[10] * vz;
-                vx = bx; vy = by; vz = bz;
+                vx = bx;
+                vy = by;
+                vz = bz;
             }
             if (column == null) {
-                out[rw + i] = wx; out[rw + cols + i] = wy; out[rw + 2 * cols + i] = wz;
-                out[rv + i] = vx; out[rv + cols + i] = vy; out[rv + 2 * cols + i] = vz;
+                out[rw + i] = wx;
+                out[rw + cols + i] = wy;
+                out[rw + 2 * cols + i] = wz;
+                out[rv + i] = vx;
+                out[rv + cols + i] = vy;
+                out[rv + 2 * cols + i] = vz;
             } else {
                 int c = column[i];
                 double m = scale[i];
-                out[rw + c] += m * wx; out[rw + cols + c] += m * wy; out[rw + 2 * cols + c] += m * wz;
-                out[rv + c] += m * vx; out[rv + cols + c] += m * vy; out[rv + 2 * cols + c] += m * vz;
+                out[rw + c] += m * wx;
+                out[rw + cols + c] += m * wy;
+                out[rw + 2 * cols + c] += m * wz;
+                out[rv + c] += m * vx;
+                out[rv + cols + c] += m * vy;
+                out[rv + 2 * cols + c] += m * vz;
             }
         }
     }
@@ -82,11 +105,17 @@ final class Jacobian {
             double zx = z[3 * i], zy = z[3 * i + 1], zz = z[3 * i + 2];
             int b = 6 * i;
             if (types[i] == JointType.PRISMATIC) {
-                space[b] = 0; space[b + 1] = 0; space[b + 2] = 0;
-                space[b + 3] = zx; space[b + 4] = zy; space[b + 5] = zz;
+                space[b] = 0;
+                space[b + 1] = 0;
+                space[b + 2] = 0;
+                space[b + 3] = zx;
+                space[b + 4] = zy;
+                space[b + 5] = zz;
             } else {
                 double h = pitch[i], ox = o[3 * i], oy = o[3 * i + 1], oz = o[3 * i + 2];
-                space[b] = zx; space[b + 1] = zy; space[b + 2] = zz;
+                space[b] = zx;
+                space[b + 1] = zy;
+                space[b + 2] = zz;
                 space[b + 3] = oy * zz - oz * zy + h * zx;
                 space[b + 4] = oz * zx - ox * zz + h * zy;
                 space[b + 5] = ox * zy - oy * zx + h * zz;
@@ -106,9 +135,18 @@ final class Jacobian {
      * @param outT   {@code frames.size()} row-major 4x4 poses, or null
      * @param T_w_f  scratch 4x4, used when {@code outT} is null
      */
-    static void frames(int[] column, double[] scale, int cols, double[] links, double[] space,
-                       List<FrameOnLink> frames, Frame frame, Order order, double[] outJ, double[] outT,
-                       double[] T_w_f) {
+    static void frames(
+            int[] column,
+            double[] scale,
+            int cols,
+            double[] links,
+            double[] space,
+            List<FrameOnLink> frames,
+            Frame frame,
+            Order order,
+            double[] outJ,
+            double[] outT,
+            double[] T_w_f) {
         int size = 6 * cols, rw = order.angular() * cols, rv = order.linear() * cols;
         boolean shift = frame != Frame.SPACE, turn = frame == Frame.BODY;
         for (int f = 0, count = frames.size(); f < count; f++) {
@@ -143,21 +181,31 @@ final class Jacobian {
                         double x = r00 * wx + r10 * wy + r20 * wz;
                         double y = r01 * wx + r11 * wy + r21 * wz;
                         wz = r02 * wx + r12 * wy + r22 * wz;
-                        wx = x; wy = y;
+                        wx = x;
+                        wy = y;
                         x = r00 * vx + r10 * vy + r20 * vz;
                         y = r01 * vx + r11 * vy + r21 * vz;
                         vz = r02 * vx + r12 * vy + r22 * vz;
-                        vx = x; vy = y;
+                        vx = x;
+                        vy = y;
                     }
                 }
                 if (column == null) {
-                    outJ[w0 + i] = wx; outJ[w0 + cols + i] = wy; outJ[w0 + 2 * cols + i] = wz;
-                    outJ[v0 + i] = vx; outJ[v0 + cols + i] = vy; outJ[v0 + 2 * cols + i] = vz;
+                    outJ[w0 + i] = wx;
+                    outJ[w0 + cols + i] = wy;
+                    outJ[w0 + 2 * cols + i] = wz;
+                    outJ[v0 + i] = vx;
+                    outJ[v0 + cols + i] = vy;
+                    outJ[v0 + 2 * cols + i] = vz;
                 } else {
                     int c = column[i];
                     double m = scale[i];
-                    outJ[w0 + c] += m * wx; outJ[w0 + cols + c] += m * wy; outJ[w0 + 2 * cols + c] += m * wz;
-                    outJ[v0 + c] += m * vx; outJ[v0 + cols + c] += m * vy; outJ[v0 + 2 * cols + c] += m * vz;
+                    outJ[w0 + c] += m * wx;
+                    outJ[w0 + cols + c] += m * wy;
+                    outJ[w0 + 2 * cols + c] += m * wz;
+                    outJ[v0 + c] += m * vx;
+                    outJ[v0 + cols + c] += m * vy;
+                    outJ[v0 + 2 * cols + c] += m * vz;
                 }
             }
         }
@@ -165,7 +213,17 @@ final class Jacobian {
 
     /** Whether a rigid transform is exactly the identity. */
     private static boolean isIdentity(double[] X) {
-        return X[0] == 1 && X[5] == 1 && X[10] == 1 && X[1] == 0 && X[2] == 0 && X[3] == 0 && X[4] == 0
-                && X[6] == 0 && X[7] == 0 && X[8] == 0 && X[9] == 0 && X[11] == 0;
+        return X[0] == 1
+                && X[5] == 1
+                && X[10] == 1
+                && X[1] == 0
+                && X[2] == 0
+                && X[3] == 0
+                && X[4] == 0
+                && X[6] == 0
+                && X[7] == 0
+                && X[8] == 0
+                && X[9] == 0
+                && X[11] == 0;
     }
 }

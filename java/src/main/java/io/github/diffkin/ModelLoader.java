@@ -93,8 +93,7 @@ public final class ModelLoader {
     /** Where the built-in models lie inside the jar, with their list {@code index}. */
     private static final String MODELS_RESOURCE = "/io/github/diffkin/models/";
 
-    private ModelLoader() {
-    }
+    private ModelLoader() {}
 
     /**
      * {@link #load(Path, String, String)} with the default links of a URDF.
@@ -177,8 +176,9 @@ public final class ModelLoader {
             URL resource = ModelLoader.class.getResource(MODELS_RESOURCE + pathOrName + ".json");
             return loadJson(resourceText(resource), resource.toString(), null);
         }
-        throw new DiffkinException("io_error", pathOrName
-                + ": no such file or built-in model; built-in models: " + String.join(", ", models()));
+        throw new DiffkinException(
+                "io_error",
+                pathOrName + ": no such file or built-in model; built-in models: " + String.join(", ", models()));
     }
 
     /**
@@ -263,14 +263,25 @@ public final class ModelLoader {
         if (dir.isEmpty()) {
             URL index = ModelLoader.class.getResource(MODELS_RESOURCE + "index");
             if (index == null) {
-                throw new DiffkinException("io_error", "the class path has no " + MODELS_RESOURCE.substring(1)
-                        + "index: diffkin's jar is incomplete; set " + MODELS_DIR_PROPERTY + " or " + MODELS_DIR_ENV);
+                throw new DiffkinException(
+                        "io_error",
+                        "the class path has no " + MODELS_RESOURCE.substring(1)
+                                + "index: diffkin's jar is incomplete; set " + MODELS_DIR_PROPERTY + " or "
+                                + MODELS_DIR_ENV);
             }
-            return resourceText(index).lines().map(String::strip).filter(name -> !name.isEmpty()).sorted().toList();
+            return resourceText(index)
+                    .lines()
+                    .map(String::strip)
+                    .filter(name -> !name.isEmpty())
+                    .sorted()
+                    .toList();
         }
         try (Stream<Path> files = Files.list(dir.get())) {
-            return files.map(file -> file.getFileName().toString()).filter(file -> file.endsWith(".json"))
-                    .map(file -> file.substring(0, file.length() - ".json".length())).sorted().toList();
+            return files.map(file -> file.getFileName().toString())
+                    .filter(file -> file.endsWith(".json"))
+                    .map(file -> file.substring(0, file.length() - ".json".length()))
+                    .sorted()
+                    .toList();
         } catch (IOException | UncheckedIOException e) {
             throw new DiffkinException("io_error", dir.get() + ": cannot list the built-in models: " + e);
         }
@@ -304,15 +315,22 @@ public final class ModelLoader {
             ObjectNode joint = joints.addObject().put("name", j.name());
             putLimits(joint, "joint " + Names.quote(j.name()), j.lower(), j.upper());
             if (j.mimic() != null) {
-                joint.putObject("mimic").put("joint", robot.leaderName(j.mimic()))
-                        .put("multiplier", j.mimic().multiplier()).put("offset", j.mimic().offset());
+                joint.putObject("mimic")
+                        .put("joint", robot.leaderName(j.mimic()))
+                        .put("multiplier", j.mimic().multiplier())
+                        .put("offset", j.mimic().offset());
             }
         }
         if (!robot.offChain().isEmpty()) {
             ArrayNode offChain = poe.putArray("off_chain");
             for (OffChainJoint j : robot.offChain()) {
-                putLimits(offChain.addObject().put("name", j.name()).put("type", j.type().id()),
-                        "off-chain leader " + Names.quote(j.name()), j.lower(), j.upper());
+                putLimits(
+                        offChain.addObject()
+                                .put("name", j.name())
+                                .put("type", j.type().id()),
+                        "off-chain leader " + Names.quote(j.name()),
+                        j.lower(),
+                        j.upper());
             }
         }
         putMatrix(model.putArray("base"), robot.base());
@@ -357,7 +375,8 @@ public final class ModelLoader {
         try (JsonParser p = TOKENS.createParser(body)) {
             JsonToken first = p.nextToken();
             if (first == null) {
-                throw new DiffkinException("json_syntax", Names.prefix(source) + "not well-formed JSON: the text is empty");
+                throw new DiffkinException(
+                        "json_syntax", Names.prefix(source) + "not well-formed JSON: the text is empty");
             }
             JsonNode node = value(p, first, 1, source);
             if (p.nextToken() != null) {
@@ -381,8 +400,10 @@ public final class ModelLoader {
                     String key = p.currentName();
                     requireUnicode(key, p, source);
                     if (object.has(key)) {
-                        throw syntax(source, p.currentTokenLocation(), "the key " + Names.quote(key)
-                                + " is given twice in one object");
+                        throw syntax(
+                                source,
+                                p.currentTokenLocation(),
+                                "the key " + Names.quote(key) + " is given twice in one object");
                     }
                     object.set(key, value(p, p.nextToken(), depth + 1, source));
                 }
@@ -444,8 +465,8 @@ public final class ModelLoader {
 
     private static void requireDepth(JsonParser p, int depth, String source) {
         if (depth > MAX_DEPTH) {
-            throw syntax(source, p.currentTokenLocation(), "arrays and objects nested deeper than "
-                    + MAX_DEPTH + " levels");
+            throw syntax(
+                    source, p.currentTokenLocation(), "arrays and objects nested deeper than " + MAX_DEPTH + " levels");
         }
     }
 
@@ -456,15 +477,19 @@ public final class ModelLoader {
             if (Character.isHighSurrogate(c) && i + 1 < s.length() && Character.isLowSurrogate(s.charAt(i + 1))) {
                 i++;
             } else if (Character.isSurrogate(c)) {
-                throw syntax(source, p.currentTokenLocation(), "the string " + Names.quote(s)
-                        + " holds a lone surrogate, which is not Unicode text");
+                throw syntax(
+                        source,
+                        p.currentTokenLocation(),
+                        "the string " + Names.quote(s) + " holds a lone surrogate, which is not Unicode text");
             }
         }
     }
 
     private static DiffkinException syntax(String source, JsonLocation at, String reason) {
-        String where = at == null || at.getLineNr() < 1 ? "" : " at line " + at.getLineNr() + ", column " + at.getColumnNr();
-        return new DiffkinException("json_syntax", Names.prefix(source) + "not well-formed JSON" + where + ": " + reason);
+        String where =
+                at == null || at.getLineNr() < 1 ? "" : " at line " + at.getLineNr() + ", column " + at.getColumnNr();
+        return new DiffkinException(
+                "json_syntax", Names.prefix(source) + "not well-formed JSON" + where + ": " + reason);
     }
 
     /** Jackson's reason, without its advice to relax the parser, its source, or raw characters. */
@@ -472,7 +497,8 @@ public final class ModelLoader {
         String message = e.getOriginalMessage();
         int advice = message.indexOf(": enable `");
         String reason = advice < 0 ? message : message.substring(0, advice);
-        return Names.ascii(reason.replace("[Source: REDACTED (`StreamReadFeature.INCLUDE_SOURCE_IN_LOCATION` disabled); ", "["));
+        return Names.ascii(
+                reason.replace("[Source: REDACTED (`StreamReadFeature.INCLUDE_SOURCE_IN_LOCATION` disabled); ", "["));
     }
 
     /**
@@ -483,8 +509,10 @@ public final class ModelLoader {
      * @throws DiffkinException {@code code}, naming the offset and the value of the first bad byte
      */
     static String utf8(byte[] bytes, String source, String code) {
-        CharsetDecoder decoder = StandardCharsets.UTF_8.newDecoder()
-                .onMalformedInput(CodingErrorAction.REPORT).onUnmappableCharacter(CodingErrorAction.REPORT);
+        CharsetDecoder decoder = StandardCharsets.UTF_8
+                .newDecoder()
+                .onMalformedInput(CodingErrorAction.REPORT)
+                .onUnmappableCharacter(CodingErrorAction.REPORT);
         ByteBuffer in = ByteBuffer.wrap(bytes);
         CharBuffer out = CharBuffer.allocate(bytes.length);
         CoderResult result = decoder.decode(in, out, true);
@@ -492,8 +520,10 @@ public final class ModelLoader {
             result = decoder.flush(out);
         }
         if (result.isError()) {
-            throw new DiffkinException(code, Names.prefix(source) + "not UTF-8 text: byte " + in.position()
-                    + " is 0x" + String.format("%02x", bytes[in.position()] & 0xff));
+            throw new DiffkinException(
+                    code,
+                    Names.prefix(source) + "not UTF-8 text: byte " + in.position() + " is 0x"
+                            + String.format("%02x", bytes[in.position()] & 0xff));
         }
         return out.flip().toString();
     }
@@ -507,35 +537,44 @@ public final class ModelLoader {
         JsonNode dh = model.get("dh"), poe = model.get("poe"), urdf = model.get("urdf");
         int forms = (dh == null ? 0 : 1) + (poe == null ? 0 : 1) + (urdf == null ? 0 : 1);
         if (forms != 1) {
-            throw where.error("model_form", "expected exactly one of \"dh\", \"poe\" and \"urdf\", got "
-                    + (forms == 0 ? "none" : forms + " of them"));
+            throw where.error(
+                    "model_form",
+                    "expected exactly one of \"dh\", \"poe\" and \"urdf\", got "
+                            + (forms == 0 ? "none" : forms + " of them"));
         }
         double[] base = optionalMatrix4(model, "base", where);
         double[] tool = optionalMatrix4(model, "tool", where);
-        Robot robot = dh != null ? dh(dh, where, angleScale, base, tool)
-                : poe != null ? poe(poe, where, angleScale, base, tool)
-                : urdf(urdf, where, baseDir, base, tool);
+        Robot robot = dh != null
+                ? dh(dh, where, angleScale, base, tool)
+                : poe != null ? poe(poe, where, angleScale, base, tool) : urdf(urdf, where, baseDir, base, tool);
         return model.has("name") ? robot.withName(model.get("name").textValue()) : robot;
     }
 
     private static Robot dh(JsonNode dh, Where where, double angleScale, double[] base, double[] tool) {
         Where at = where.at("dh");
         requireObject(dh, at, DH_FIELDS);
-        DHConvention convention = Names.choice(DHConvention.values(),
+        DHConvention convention = Names.choice(
+                DHConvention.values(),
                 text(field(dh, "convention", at), at.at("convention")),
-                "unknown_convention", at.at("convention"));
+                "unknown_convention",
+                at.at("convention"));
         JsonNode rows = field(dh, "joints", at);
         List<DHJoint> joints = joints(rows, at.at("joints"), angleScale);
         List<OffChainJoint> offChain = offChain(dh, at, angleScale);
-        return withJointFields(Dh.compile(joints, convention, base, tool, at, where), rows, at.at("joints"),
-                offChain, at.at("off_chain"), angleScale);
+        return withJointFields(
+                Dh.compile(joints, convention, base, tool, at, where),
+                rows,
+                at.at("joints"),
+                offChain,
+                at.at("off_chain"),
+                angleScale);
     }
 
     private static Robot poe(JsonNode poe, Where where, double angleScale, double[] base, double[] tool) {
         Where at = where.at("poe");
         requireObject(poe, at, POE_FIELDS);
-        PoeForm form = Names.choice(PoeForm.values(), text(field(poe, "form", at), at.at("form")),
-                "unknown_form", at.at("form"));
+        PoeForm form = Names.choice(
+                PoeForm.values(), text(field(poe, "form", at), at.at("form")), "unknown_form", at.at("form"));
         double[][] screws = screws(field(poe, "screws", at), at.at("screws"));
         double[] M = matrix4(field(poe, "M", at), at.at("M"));
         Robot robot = Poe.compile(screws, M, form, base, tool, at, where);
@@ -550,7 +589,8 @@ public final class ModelLoader {
         }
         requireArray(joints, wj);
         if (joints.size() != screws.length) {
-            throw wj.error("wrong_shape", "expected " + screws.length + " entries, one per screw, got " + joints.size());
+            throw wj.error(
+                    "wrong_shape", "expected " + screws.length + " entries, one per screw, got " + joints.size());
         }
         for (int i = 0; i < joints.size(); i++) {
             requireObject(joints.get(i), wj.index(i), POE_JOINT_FIELDS);
@@ -570,7 +610,8 @@ public final class ModelLoader {
         } catch (DiffkinException e) {
             throw at.at("path").error(e.code(), e.getMessage());
         }
-        return Urdf.read(text, link0, link1, Names.prefix(where.source()) + file).withBaseTool(base, tool);
+        return Urdf.read(text, link0, link1, Names.prefix(where.source()) + file)
+                .withBaseTool(base, tool);
     }
 
     /**
@@ -592,7 +633,8 @@ public final class ModelLoader {
             String name = text(field(j, "name", at), at.at("name"));
             JointType type = jointType(j, at);
             double scale = type == JointType.PRISMATIC ? 1 : angleScale;
-            double[] limits = j.has("limits") ? vector(j.get("limits"), at.at("limits"), 2)
+            double[] limits = j.has("limits")
+                    ? vector(j.get("limits"), at.at("limits"), 2)
                     : new double[] {Double.NEGATIVE_INFINITY, Double.POSITIVE_INFINITY};
             offChain.add(new OffChainJoint(name, type, scale * limits[0], scale * limits[1]));
         }
@@ -605,15 +647,21 @@ public final class ModelLoader {
      * (at {@code offChainWhere}); revolute limits and offsets in the file's angle unit. The
      * names are checked before a mimic's leader is looked up among them.
      */
-    private static Robot withJointFields(Robot robot, JsonNode rows, Where where, List<OffChainJoint> offChain,
-                                         Where offChainWhere, double angleScale) {
+    private static Robot withJointFields(
+            Robot robot,
+            JsonNode rows,
+            Where where,
+            List<OffChainJoint> offChain,
+            Where offChainWhere,
+            double angleScale) {
         JointInfo[] info = new JointInfo[rows.size()];
         for (int i = 0; i < info.length; i++) {
             JsonNode row = rows.get(i);
             Where at = where.index(i);
             double scale = robot.chainJointType(i) == JointType.PRISMATIC ? 1 : angleScale;
             String name = row.has("name") ? text(row.get("name"), at.at("name")) : null;
-            double[] limits = row.has("limits") ? vector(row.get("limits"), at.at("limits"), 2)
+            double[] limits = row.has("limits")
+                    ? vector(row.get("limits"), at.at("limits"), 2)
                     : new double[] {Double.NEGATIVE_INFINITY, Double.POSITIVE_INFINITY};
             info[i] = new JointInfo(name, scale * limits[0], scale * limits[1], null);
         }
@@ -633,15 +681,16 @@ public final class ModelLoader {
      * A mimic object; its leader is the chain joint named so in the file, or the off-chain
      * leader of that name.
      */
-    private static Mimic mimic(JsonNode node, Where at, JointInfo[] info, List<OffChainJoint> offChain,
-                               double scale) {
+    private static Mimic mimic(JsonNode node, Where at, JointInfo[] info, List<OffChainJoint> offChain, double scale) {
         requireObject(node, at, MIMIC_FIELDS);
         String leader = text(field(node, "joint", at), at.at("joint"));
         int chain = Arrays.stream(info).map(JointInfo::name).toList().indexOf(leader);
         int off = offChain.stream().map(OffChainJoint::name).toList().indexOf(leader);
         if (chain < 0 && off < 0) {
-            throw at.at("joint").error("bad_mimic", "no joint is named " + Names.quote(leader)
-                    + ", neither on the chain nor in off_chain");
+            throw at.at("joint")
+                    .error(
+                            "bad_mimic",
+                            "no joint is named " + Names.quote(leader) + ", neither on the chain nor in off_chain");
         }
         double multiplier = node.has("multiplier") ? number(node.get("multiplier"), at.at("multiplier")) : 1;
         double offset = node.has("offset") ? scale * number(node.get("offset"), at.at("offset")) : 0;
@@ -681,8 +730,8 @@ public final class ModelLoader {
     }
 
     private static DiffkinException tooLarge(Path path, String size) {
-        return new DiffkinException("io_error", path + ": expected a file of at most " + (MAX_FILE_BYTES >> 20)
-                + " MiB, got " + size);
+        return new DiffkinException(
+                "io_error", path + ": expected a file of at most " + (MAX_FILE_BYTES >> 20) + " MiB, got " + size);
     }
 
     /** What a path that is not a regular file is, for messages. */
@@ -692,11 +741,16 @@ public final class ModelLoader {
         }
         try {
             switch ((Integer) Files.getAttribute(path, "unix:mode") & 0170000) {
-                case 0010000: return "a FIFO";
-                case 0020000: return "a character device";
-                case 0060000: return "a block device";
-                case 0140000: return "a socket";
-                default: return "a special file";
+                case 0010000:
+                    return "a FIFO";
+                case 0020000:
+                    return "a character device";
+                case 0060000:
+                    return "a block device";
+                case 0140000:
+                    return "a socket";
+                default:
+                    return "a special file";
             }
         } catch (IOException | RuntimeException e) {
             return "a special file";
@@ -729,7 +783,9 @@ public final class ModelLoader {
     private static void putLimits(ObjectNode joint, String what, double lower, double upper) {
         if (Double.isFinite(lower) || Double.isFinite(upper)) {
             if (!Double.isFinite(lower) || !Double.isFinite(upper)) {
-                throw new DiffkinException("bad_limits", what + ": a model file holds two finite limits or none, got [" + lower + ", " + upper + "]");
+                throw new DiffkinException(
+                        "bad_limits",
+                        what + ": a model file holds two finite limits or none, got [" + lower + ", " + upper + "]");
             }
             joint.putArray("limits").add(lower).add(upper);
         }
@@ -759,7 +815,8 @@ public final class ModelLoader {
 
     /** The "type" field of a DH row or an off-chain leader: revolute or prismatic. */
     private static JointType jointType(JsonNode j, Where at) {
-        return Names.choice(DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")), "unknown_joint_type", at.at("type"));
+        return Names.choice(
+                DH_JOINT_TYPES, text(field(j, "type", at), at.at("type")), "unknown_joint_type", at.at("type"));
     }
 
     private static List<DHJoint> joints(JsonNode node, Where where, double angleScale) {
@@ -770,7 +827,8 @@ public final class ModelLoader {
             Where at = where.index(i);
             requireObject(j, at, JOINT_FIELDS);
             JointType type = jointType(j, at);
-            joints.add(new DHJoint(type,
+            joints.add(new DHJoint(
+                    type,
                     number(field(j, "a", at), at.at("a")),
                     number(field(j, "alpha", at), at.at("alpha")) * angleScale,
                     number(field(j, "d", at), at.at("d")),
@@ -827,9 +885,11 @@ public final class ModelLoader {
         double x = node.doubleValue();
         if (!Double.isFinite(x)) {
             String text = node.asText();
-            throw where.error("non_finite", "expected a finite number, got "
-                    + (text.length() > 40 ? text.substring(0, 20) + "... (" + text.length() + " digits)" : text)
-                    + ", which overflows a double");
+            throw where.error(
+                    "non_finite",
+                    "expected a finite number, got "
+                            + (text.length() > 40 ? text.substring(0, 20) + "... (" + text.length() + " digits)" : text)
+                            + ", which overflows a double");
         }
         return x;
     }
@@ -865,8 +925,10 @@ public final class ModelLoader {
         for (Iterator<String> names = node.fieldNames(); names.hasNext(); ) {
             String name = names.next();
             if (!allowed.contains(name)) {
-                throw where.error("unknown_field", "unknown field " + Names.quote(name)
-                        + "; expected only " + String.join(", ", allowed.stream().sorted().toList()));
+                throw where.error(
+                        "unknown_field",
+                        "unknown field " + Names.quote(name) + "; expected only "
+                                + String.join(", ", allowed.stream().sorted().toList()));
             }
         }
     }
@@ -880,13 +942,20 @@ public final class ModelLoader {
     /** The JSON type of a node, for messages. */
     static String kind(JsonNode node) {
         switch (node.getNodeType()) {
-            case ARRAY: return "an array";
-            case OBJECT: return "an object";
-            case STRING: return "a string " + Names.quote(node.textValue());
-            case NUMBER: return "a number " + node.asText();
-            case BOOLEAN: return "a boolean " + node.asText();
-            case NULL: return "null";
-            default: return node.getNodeType().toString().toLowerCase();
+            case ARRAY:
+                return "an array";
+            case OBJECT:
+                return "an object";
+            case STRING:
+                return "a string " + Names.quote(node.textValue());
+            case NUMBER:
+                return "a number " + node.asText();
+            case BOOLEAN:
+                return "a boolean " + node.asText();
+            case NULL:
+                return "null";
+            default:
+                return node.getNodeType().toString().toLowerCase();
         }
     }
 }

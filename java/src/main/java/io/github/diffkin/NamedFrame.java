@@ -23,8 +23,8 @@ public record NamedFrame(String name, int link, double[] T_link_frame) {
             throw new DiffkinException("wrong_type", "name: expected a frame name, got " + Names.quote(name));
         }
         if (link < 0) {
-            throw new DiffkinException("out_of_range", "frame " + Names.quote(name)
-                    + " link: expected a link index >= 0, got " + link);
+            throw new DiffkinException(
+                    "out_of_range", "frame " + Names.quote(name) + " link: expected a link index >= 0, got " + link);
         }
         Check.rigid(T_link_frame, "frame " + Names.quote(name) + " T_link_frame");
         T_link_frame = T_link_frame.clone();
@@ -48,7 +48,9 @@ public record NamedFrame(String name, int link, double[] T_link_frame) {
 
     @Override
     public boolean equals(Object other) {
-        return other instanceof NamedFrame f && f.name.equals(name) && f.link == link
+        return other instanceof NamedFrame f
+                && f.name.equals(name)
+                && f.link == link
                 && Arrays.equals(f.T_link_frame, T_link_frame);
     }
 

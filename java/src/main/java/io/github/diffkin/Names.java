@@ -7,8 +7,7 @@ final class Names {
         String id();
     }
 
-    private Names() {
-    }
+    private Names() {}
 
     /**
      * @return {@code s} in double quotes, or {@code null}, with double quotes, backslashes,
@@ -60,7 +59,8 @@ final class Names {
             if (values[i].id().equals(id)) {
                 return values[i];
             }
-            expected.append(i == 0 ? "" : i == values.length - 1 ? " or " : ", ").append(quote(values[i].id()));
+            expected.append(i == 0 ? "" : i == values.length - 1 ? " or " : ", ")
+                    .append(quote(values[i].id()));
         }
         throw new DiffkinException(code, where + ": expected " + expected + ", got " + quote(id));
     }

@@ -7,12 +7,11 @@ package io.github.diffkin;
  * {@code G_i = base H_i} is the world frame of axis {@code i} at home.
  */
 final class Poe {
-    private Poe() {
-    }
+    private Poe() {}
 
     /** Checks the description and builds the robot; screws and M sit at {@code where}. */
-    static Robot compile(double[][] screws, double[] M, PoeForm form, double[] base,
-                         double[] tool, Where where, Where root) {
+    static Robot compile(
+            double[][] screws, double[] M, PoeForm form, double[] base, double[] tool, Where where, Where root) {
         if (form == null) {
             throw where.at("form").error("unknown_form", "expected \"space\" or \"body\", got null");
         }
@@ -51,8 +50,10 @@ final class Poe {
 
     private static void checkShape(double[] s, Where ws) {
         if (s == null || s.length != 6) {
-            throw ws.error("wrong_shape", "expected a screw of 6 numbers (wx, wy, wz, vx, vy, vz), got "
-                    + (s == null ? "null" : s.length + " numbers"));
+            throw ws.error(
+                    "wrong_shape",
+                    "expected a screw of 6 numbers (wx, wy, wz, vx, vy, vz), got "
+                            + (s == null ? "null" : s.length + " numbers"));
         }
         Check.finite(s, ws.toString());
     }
@@ -71,8 +72,10 @@ final class Poe {
             return JointType.PRISMATIC;
         }
         if (Math.abs(nw - 1) > Check.UNIT_TOL) {
-            throw ws.error("bad_screw_axis", "expected |omega| = 1 (revolute or screw) or 0 (prismatic), got |omega| = "
-                    + nw + " (diffkin never normalises a screw)");
+            throw ws.error(
+                    "bad_screw_axis",
+                    "expected |omega| = 1 (revolute or screw) or 0 (prismatic), got |omega| = " + nw
+                            + " (diffkin never normalises a screw)");
         }
         double h = S[0] * S[3] + S[1] * S[4] + S[2] * S[5];
         return Math.abs(h) <= Check.ZERO_TOL ? JointType.REVOLUTE : JointType.SCREW;
@@ -90,11 +93,15 @@ final class Poe {
         double h = 0;
         if (type == JointType.PRISMATIC) {
             double nv = Math.sqrt(S[3] * S[3] + S[4] * S[4] + S[5] * S[5]);
-            z[0] = S[3] / nv; z[1] = S[4] / nv; z[2] = S[5] / nv;
+            z[0] = S[3] / nv;
+            z[1] = S[4] / nv;
+            z[2] = S[5] / nv;
         } else {
             double nw2 = S[0] * S[0] + S[1] * S[1] + S[2] * S[2];
             double nw = Math.sqrt(nw2);
-            z[0] = S[0] / nw; z[1] = S[1] / nw; z[2] = S[2] / nw;
+            z[0] = S[0] / nw;
+            z[1] = S[1] / nw;
+            z[2] = S[2] / nw;
             h = (S[0] * S[3] + S[1] * S[4] + S[2] * S[5]) / nw2;
             r[0] = (S[1] * S[5] - S[2] * S[4]) / nw2;
             r[1] = (S[2] * S[3] - S[0] * S[5]) / nw2;
@@ -125,6 +132,9 @@ final class Poe {
             H[4 * i + 2] = z[i];
             H[4 * i + 3] = origin[i];
         }
-        H[12] = 0; H[13] = 0; H[14] = 0; H[15] = 1;
+        H[12] = 0;
+        H[13] = 0;
+        H[14] = 0;
+        H[15] = 1;
     }
 }

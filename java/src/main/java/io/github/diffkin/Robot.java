@@ -52,15 +52,18 @@ public final class Robot {
     private final double[] F;
     /** The type and pitch of each chain joint. */
     private final JointType[] types;
+
     private final double[] pitch;
     /** {@code L_i} with {@code frames[i] = T_w_ji L_i} (standard DH: {@code C_i}); null when all are I. */
     private final double[] linkOffsets;
+
     private final double[] T_w_base;
     private final double[] T_ee_tool;
     /** Names, limits and mimics of the chain joints. */
     private final JointInfo[] joints;
     /** The off-chain leaders, in the order they were given. */
     private final OffChainJoint[] offChain;
+
     private final String name;
     /** The chain joint of each joint variable, -1 for an off-chain leader. */
     private final int[] variableChain;
@@ -70,6 +73,7 @@ public final class Robot {
     private final int[] column;
     /** With followers, chain joint value {@code i} is {@code multiplier[i] * q[column[i]] + offset[i]}. */
     private final double[] multiplier;
+
     private final double[] offset;
     /** The chain as the walk takes it. */
     private final WalkPlan plan;
@@ -81,11 +85,20 @@ public final class Robot {
     private List<FrameOnLink> linkFrames;
 
     /** A chain with default joint names, no limits and no followers. */
-    Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
-          double[] T_w_base, double[] T_ee_tool) {
-        this(F, types, pitch, linkOffsets, T_w_base, T_ee_tool,
-                IntStream.range(0, types.length).mapToObj(i -> JointInfo.unlimited(defaultName(i)))
-                        .toArray(JointInfo[]::new), new OffChainJoint[0], "", defaultLinkNames(types.length),
+    Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets, double[] T_w_base, double[] T_ee_tool) {
+        this(
+                F,
+                types,
+                pitch,
+                linkOffsets,
+                T_w_base,
+                T_ee_tool,
+                IntStream.range(0, types.length)
+                        .mapToObj(i -> JointInfo.unlimited(defaultName(i)))
+                        .toArray(JointInfo[]::new),
+                new OffChainJoint[0],
+                "",
+                defaultLinkNames(types.length),
                 new NamedFrame[0]);
     }
 
@@ -93,9 +106,18 @@ public final class Robot {
      * {@code joints} (one per chain joint, named) and {@code offChain} are checked; link names
      * and named frames are checked by {@link #withLinks}.
      */
-    private Robot(double[] F, JointType[] types, double[] pitch, double[] linkOffsets,
-                  double[] T_w_base, double[] T_ee_tool, JointInfo[] joints, OffChainJoint[] offChain, String name,
-                  String[] linkNames, NamedFrame[] namedFrames) {
+    private Robot(
+            double[] F,
+            JointType[] types,
+            double[] pitch,
+            double[] linkOffsets,
+            double[] T_w_base,
+            double[] T_ee_tool,
+            JointInfo[] joints,
+            OffChainJoint[] offChain,
+            String name,
+            String[] linkNames,
+            NamedFrame[] namedFrames) {
         this.n = types.length;
         this.F = F;
         this.types = types;
@@ -154,8 +176,7 @@ public final class Robot {
      *                          {@code unknown_convention}, {@code non_finite},
      *                          {@code wrong_shape}, {@code not_rigid}
      */
-    public static Robot fromDh(List<DHJoint> joints, DHConvention convention, double[] base,
-                               double[] tool) {
+    public static Robot fromDh(List<DHJoint> joints, DHConvention convention, double[] base, double[] tool) {
         return Dh.compile(joints, convention, base, tool, Where.root(null), Where.root(null));
     }
 
@@ -176,8 +197,7 @@ public final class Robot {
      *                          {@code bad_prismatic_axis}, {@code unknown_form},
      *                          {@code non_finite}, {@code wrong_shape}, {@code not_rigid}
      */
-    public static Robot fromPoe(double[][] screws, double[] M, PoeForm form, double[] base,
-                                double[] tool) {
+    public static Robot fromPoe(double[][] screws, double[] M, PoeForm form, double[] base, double[] tool) {
         return Poe.compile(screws, M, form, base, tool, Where.root(null), Where.root(null));
     }
 
@@ -232,19 +252,34 @@ public final class Robot {
             OffChainJoint j = offChain.get(l);
             String what = offChainError(offChainPrefix, l, j.name());
             if (j.type() != JointType.REVOLUTE && j.type() != JointType.PRISMATIC) {
-                throw new DiffkinException("unknown_joint_type", what + "type: expected revolute or prismatic, got "
-                        + (j.type() == null ? "null" : j.type().id()));
+                throw new DiffkinException(
+                        "unknown_joint_type",
+                        what + "type: expected revolute or prismatic, got "
+                                + (j.type() == null ? "null" : j.type().id()));
             }
             checkLimits(j.lower(), j.upper(), "bad_limits", what);
             final int leader = l;
-            if (info.stream().map(JointInfo::mimic).noneMatch(m -> m != null && m.leaderOffChain()
-                    && m.leader() == leader)) {
-                throw new DiffkinException("bad_mimic", what + "leads no chain joint; an off-chain leader is an "
-                        + "entry of q only through its followers");
+            if (info.stream()
+                    .map(JointInfo::mimic)
+                    .noneMatch(m -> m != null && m.leaderOffChain() && m.leader() == leader)) {
+                throw new DiffkinException(
+                        "bad_mimic",
+                        what + "leads no chain joint; an off-chain leader is an "
+                                + "entry of q only through its followers");
             }
         }
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, named,
-                offChain.toArray(OffChainJoint[]::new), name, linkNames, namedFrames);
+        return new Robot(
+                F,
+                types,
+                pitch,
+                linkOffsets,
+                T_w_base,
+                T_ee_tool,
+                named,
+                offChain.toArray(OffChainJoint[]::new),
+                name,
+                linkNames,
+                namedFrames);
     }
 
     /**
@@ -257,8 +292,9 @@ public final class Robot {
      */
     String[] checkNames(List<JointInfo> info, List<OffChainJoint> offChain, String prefix, String offChainPrefix) {
         if (info == null || info.size() != n) {
-            throw new DiffkinException("wrong_shape", prefix + "joints: expected " + n + " entries, got "
-                    + (info == null ? "null" : info.size()));
+            throw new DiffkinException(
+                    "wrong_shape",
+                    prefix + "joints: expected " + n + " entries, got " + (info == null ? "null" : info.size()));
         }
         if (offChain == null) {
             throw new DiffkinException("wrong_shape", offChainPrefix + "off-chain leaders: expected a list, got null");
@@ -271,8 +307,10 @@ public final class Robot {
         for (int l = 0; l < offChain.size(); l++) {
             OffChainJoint j = offChain.get(l);
             if (j == null || j.name() == null || j.name().isEmpty()) {
-                throw new DiffkinException("wrong_type", offChainPrefix + "off-chain leader " + l + ": expected "
-                        + (j == null ? "an OffChainJoint, got null" : "a name, got " + Names.quote(j.name())));
+                throw new DiffkinException(
+                        "wrong_type",
+                        offChainPrefix + "off-chain leader " + l + ": expected "
+                                + (j == null ? "an OffChainJoint, got null" : "a name, got " + Names.quote(j.name())));
             }
         }
         String[] ids = new String[n];
@@ -282,16 +320,17 @@ public final class Robot {
             ids[i] = given == null || given.isEmpty() ? defaultName(i) : given;
             String before = seen.putIfAbsent(ids[i], "joint " + i);
             if (before != null) {
-                throw new DiffkinException("duplicate_name", jointError(prefix, i, ids[i])
-                        + "the name is already used by " + before);
+                throw new DiffkinException(
+                        "duplicate_name", jointError(prefix, i, ids[i]) + "the name is already used by " + before);
             }
         }
         for (int l = 0; l < offChain.size(); l++) {
             String id = offChain.get(l).name();
             String before = seen.putIfAbsent(id, "off-chain leader " + l);
             if (before != null) {
-                throw new DiffkinException("duplicate_name", offChainError(offChainPrefix, l, id)
-                        + "the name is already used by " + before);
+                throw new DiffkinException(
+                        "duplicate_name",
+                        offChainError(offChainPrefix, l, id) + "the name is already used by " + before);
             }
         }
         return ids;
@@ -299,7 +338,8 @@ public final class Robot {
 
     private static void checkLimits(double lower, double upper, String code, String what) {
         if (Double.isNaN(lower) || Double.isNaN(upper) || lower > upper) {
-            throw new DiffkinException(code, what + "limits: expected lower <= upper, got [" + lower + ", " + upper + "]");
+            throw new DiffkinException(
+                    code, what + "limits: expected lower <= upper, got [" + lower + ", " + upper + "]");
         }
     }
 
@@ -310,19 +350,26 @@ public final class Robot {
         }
         if (m.leaderOffChain()) {
             if (m.leader() < 0 || m.leader() >= offChainCount) {
-                throw new DiffkinException("bad_mimic", jointError(prefix, i, id) + "mimics off-chain leader index "
-                        + m.leader() + ", which is not one of the robot's " + offChainCount + " off-chain leaders");
+                throw new DiffkinException(
+                        "bad_mimic",
+                        jointError(prefix, i, id) + "mimics off-chain leader index " + m.leader()
+                                + ", which is not one of the robot's " + offChainCount + " off-chain leaders");
             }
         } else if (m.leader() < 0 || m.leader() >= n || m.leader() == i) {
-            throw new DiffkinException("bad_mimic", jointError(prefix, i, id) + "mimics joint index " + m.leader()
-                    + ", which is not another joint of the chain");
+            throw new DiffkinException(
+                    "bad_mimic",
+                    jointError(prefix, i, id) + "mimics joint index " + m.leader()
+                            + ", which is not another joint of the chain");
         } else if (info.get(m.leader()).mimic() != null) {
-            throw new DiffkinException("bad_mimic", jointError(prefix, i, id) + "mimics joint " + m.leader()
-                    + ", which is itself a follower");
+            throw new DiffkinException(
+                    "bad_mimic",
+                    jointError(prefix, i, id) + "mimics joint " + m.leader() + ", which is itself a follower");
         }
         if (!Double.isFinite(m.multiplier()) || !Double.isFinite(m.offset())) {
-            throw new DiffkinException("non_finite", jointError(prefix, i, id)
-                    + "mimic multiplier and offset must be finite, got " + m.multiplier() + " and " + m.offset());
+            throw new DiffkinException(
+                    "non_finite",
+                    jointError(prefix, i, id) + "mimic multiplier and offset must be finite, got " + m.multiplier()
+                            + " and " + m.offset());
         }
     }
 
@@ -352,8 +399,18 @@ public final class Robot {
         double[] F2 = F.clone();
         SE3.multiply(B, 0, F, 0, F2, 0);
         SE3.multiply(F, 16 * n, T, 0, F2, 16 * n);
-        return new Robot(F2, types, pitch, linkOffsets, SE3.multiply(B, T_w_base, new double[16]),
-                SE3.multiply(T_ee_tool, T, new double[16]), joints, offChain, name, linkNames, namedFrames);
+        return new Robot(
+                F2,
+                types,
+                pitch,
+                linkOffsets,
+                SE3.multiply(B, T_w_base, new double[16]),
+                SE3.multiply(T_ee_tool, T, new double[16]),
+                joints,
+                offChain,
+                name,
+                linkNames,
+                namedFrames);
     }
 
     /**
@@ -361,8 +418,18 @@ public final class Robot {
      * @return the same robot with that name, joint information, link names and named frames
      */
     public Robot withName(String name) {
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, offChain,
-                name == null ? "" : name, linkNames, namedFrames);
+        return new Robot(
+                F,
+                types,
+                pitch,
+                linkOffsets,
+                T_w_base,
+                T_ee_tool,
+                joints,
+                offChain,
+                name == null ? "" : name,
+                linkNames,
+                namedFrames);
     }
 
     /** @return the robot's name, {@code ""} when none was given */
@@ -492,7 +559,8 @@ public final class Robot {
      *         variables in rad or m, infinite where unlimited
      */
     public double[][] variableLimits() {
-        return IntStream.range(0, dof()).mapToObj(k -> new double[] {variableLower(k), variableUpper(k)})
+        return IntStream.range(0, dof())
+                .mapToObj(k -> new double[] {variableLower(k), variableUpper(k)})
                 .toArray(double[][]::new);
     }
 
@@ -504,7 +572,8 @@ public final class Robot {
     /** {@code i}, checked to be a chain joint index. */
     private int chainJoint(int i) {
         if (i < 0 || i >= n) {
-            throw new DiffkinException("out_of_range", "chain joint: expected an index in 0.." + (n - 1) + ", got " + i);
+            throw new DiffkinException(
+                    "out_of_range", "chain joint: expected an index in 0.." + (n - 1) + ", got " + i);
         }
         return i;
     }
@@ -512,8 +581,9 @@ public final class Robot {
     /** {@code k}, checked to be a joint variable index. */
     private int variable(int k) {
         if (k < 0 || k >= variableChain.length) {
-            throw new DiffkinException("out_of_range", "joint variable: expected an index in 0.."
-                    + (variableChain.length - 1) + ", got " + k);
+            throw new DiffkinException(
+                    "out_of_range",
+                    "joint variable: expected an index in 0.." + (variableChain.length - 1) + ", got " + k);
         }
         return k;
     }
@@ -643,8 +713,14 @@ public final class Robot {
      *                          {@code 0..chainSize()}), {@code unknown_frame},
      *                          {@code unknown_order}
      */
-    public double[] jacobians(double[] q, Frame frame, Order order, List<FrameOnLink> frames, Workspace ws,
-                              double[] outJ, double[] outT) {
+    public double[] jacobians(
+            double[] q,
+            Frame frame,
+            Order order,
+            List<FrameOnLink> frames,
+            Workspace ws,
+            double[] outJ,
+            double[] outT) {
         requireFrameOrder(frame, order);
         if (frames == null) {
             throw new DiffkinException("wrong_shape", "frames: expected a list of frames on links, got null");
@@ -667,14 +743,25 @@ public final class Robot {
                 throw new DiffkinException("wrong_type", "frames[" + f + "]: expected a frame on a link, got null");
             }
             if (on.link() > n) {
-                throw new DiffkinException("out_of_range", "frames[" + f + "].link: expected a link index in 0.."
-                        + n + ", got " + on.link());
+                throw new DiffkinException(
+                        "out_of_range",
+                        "frames[" + f + "].link: expected a link index in 0.." + n + ", got " + on.link());
             }
             needed[on.link()] = true;
         }
         walk(q, ws, ws.links, needed);
         Jacobian.spaceColumns(types, pitch, ws.z, ws.o, ws.space);
-        Jacobian.frames(column, multiplier, variableChain.length, ws.links, ws.space, frames, frame, order, outJ, outT,
+        Jacobian.frames(
+                column,
+                multiplier,
+                variableChain.length,
+                ws.links,
+                ws.space,
+                frames,
+                frame,
+                order,
+                outJ,
+                outT,
                 ws.frame);
         return outJ;
     }
@@ -750,9 +837,12 @@ public final class Robot {
                 return f.frame();
             }
         }
-        throw new DiffkinException("not_in_chain", "frame " + Names.quote(name)
-                + ": expected a link name or a named frame of this robot; links: " + names(List.of(linkNames))
-                + "; named frames: " + names(namedFrames().stream().map(NamedFrame::name).toList()));
+        throw new DiffkinException(
+                "not_in_chain",
+                "frame " + Names.quote(name)
+                        + ": expected a link name or a named frame of this robot; links: " + names(List.of(linkNames))
+                        + "; named frames: "
+                        + names(namedFrames().stream().map(NamedFrame::name).toList()));
     }
 
     /**
@@ -861,30 +951,45 @@ public final class Robot {
      */
     Robot withLinks(List<String> names, List<NamedFrame> frames, String prefix) {
         if (names.size() != n + 1) {
-            throw new DiffkinException("wrong_shape", prefix + "link names: expected " + (n + 1) + " names, got "
-                    + names.size());
+            throw new DiffkinException(
+                    "wrong_shape", prefix + "link names: expected " + (n + 1) + " names, got " + names.size());
         }
         Map<String, String> seen = new HashMap<>();
         List<String> all = new ArrayList<>(names);
         frames.forEach(f -> all.add(f.name()));
         for (int i = 0; i < all.size(); i++) {
             String id = all.get(i);
-            String what = i <= n ? "link " + i : "named frame on link " + frames.get(i - n - 1).link();
+            String what = i <= n
+                    ? "link " + i
+                    : "named frame on link " + frames.get(i - n - 1).link();
             if (id == null || id.isEmpty()) {
                 throw new DiffkinException("wrong_type", prefix + what + ": expected a name, got " + Names.quote(id));
             }
             String before = seen.putIfAbsent(id, what);
             if (before != null) {
-                throw new DiffkinException("duplicate_name", prefix + what + " (" + Names.quote(id)
-                        + "): the name is already used by " + before);
+                throw new DiffkinException(
+                        "duplicate_name",
+                        prefix + what + " (" + Names.quote(id) + "): the name is already used by " + before);
             }
             if (i > n && frames.get(i - n - 1).link() > n) {
-                throw new DiffkinException("out_of_range", prefix + "named frame " + Names.quote(id)
-                        + ": expected a link index in 0.." + n + ", got " + frames.get(i - n - 1).link());
+                throw new DiffkinException(
+                        "out_of_range",
+                        prefix + "named frame " + Names.quote(id) + ": expected a link index in 0.." + n + ", got "
+                                + frames.get(i - n - 1).link());
             }
         }
-        return new Robot(F, types, pitch, linkOffsets, T_w_base, T_ee_tool, joints, offChain, name,
-                names.toArray(String[]::new), frames.toArray(NamedFrame[]::new));
+        return new Robot(
+                F,
+                types,
+                pitch,
+                linkOffsets,
+                T_w_base,
+                T_ee_tool,
+                joints,
+                offChain,
+                name,
+                names.toArray(String[]::new),
+                frames.toArray(NamedFrame[]::new));
     }
 
     /**
@@ -906,7 +1011,8 @@ public final class Robot {
         for (int i = 0; i < n; i++) {
             SE3.multiply(T_base_w, 0, frames, 16 * i, G, 0);
             double[] local = types[i] == JointType.PRISMATIC
-                    ? new double[] {0, 0, 0, 0, 0, 1} : new double[] {0, 0, 1, 0, 0, pitch[i]};
+                    ? new double[] {0, 0, 0, 0, 0, 1}
+                    : new double[] {0, 0, 1, 0, 0, pitch[i]};
             screws[i] = SE3.adjointTimes(G, local, new double[6]);
             if (form == PoeForm.BODY) {
                 SE3.adjointTimes(M_inv, screws[i], screws[i]);
@@ -958,7 +1064,8 @@ public final class Robot {
      * @return {@code fromPoe(screws(form), home(), form, base(), tool())} with this joint information
      */
     public Robot toPoe(PoeForm form) {
-        return fromPoe(screws(form), home(), form, T_w_base, T_ee_tool).withJointInfo(chainJointInfo(), offChain())
+        return fromPoe(screws(form), home(), form, T_w_base, T_ee_tool)
+                .withJointInfo(chainJointInfo(), offChain())
                 .withName(name);
     }
 
@@ -1016,7 +1123,7 @@ public final class Robot {
         double[] B = p.G;
         for (int i = 0; i <= n; i++) {
             int b = 16 * i;
-            if ((i & 1023) == 0 && i > 0) {  // R <- R (3 I - R^T R) / 2
+            if ((i & 1023) == 0 && i > 0) { // R <- R (3 I - R^T R) / 2
                 double m00 = 1.5 - 0.5 * (t00 * t00 + t10 * t10 + t20 * t20);
                 double m11 = 1.5 - 0.5 * (t01 * t01 + t11 * t11 + t21 * t21);
                 double m22 = 1.5 - 0.5 * (t02 * t02 + t12 * t12 + t22 * t22);
@@ -1024,14 +1131,24 @@ public final class Robot {
                 double m02 = -0.5 * (t00 * t02 + t10 * t12 + t20 * t22);
                 double m12 = -0.5 * (t01 * t02 + t11 * t12 + t21 * t22);
                 double x0 = t00, x1 = t01, x2 = t02;
-                t00 = x0 * m00 + x1 * m01 + x2 * m02; t01 = x0 * m01 + x1 * m11 + x2 * m12; t02 = x0 * m02 + x1 * m12 + x2 * m22;
-                x0 = t10; x1 = t11; x2 = t12;
-                t10 = x0 * m00 + x1 * m01 + x2 * m02; t11 = x0 * m01 + x1 * m11 + x2 * m12; t12 = x0 * m02 + x1 * m12 + x2 * m22;
-                x0 = t20; x1 = t21; x2 = t22;
-                t20 = x0 * m00 + x1 * m01 + x2 * m02; t21 = x0 * m01 + x1 * m11 + x2 * m12; t22 = x0 * m02 + x1 * m12 + x2 * m22;
+                t00 = x0 * m00 + x1 * m01 + x2 * m02;
+                t01 = x0 * m01 + x1 * m11 + x2 * m12;
+                t02 = x0 * m02 + x1 * m12 + x2 * m22;
+                x0 = t10;
+                x1 = t11;
+                x2 = t12;
+                t10 = x0 * m00 + x1 * m01 + x2 * m02;
+                t11 = x0 * m01 + x1 * m11 + x2 * m12;
+                t12 = x0 * m02 + x1 * m12 + x2 * m22;
+                x0 = t20;
+                x1 = t21;
+                x2 = t22;
+                t20 = x0 * m00 + x1 * m01 + x2 * m02;
+                t21 = x0 * m01 + x1 * m11 + x2 * m12;
+                t22 = x0 * m02 + x1 * m12 + x2 * m22;
             }
             if (i == n) {
-                B = F;  // the last step: F_{n+1}
+                B = F; // the last step: F_{n+1}
             }
             if (i == n || (i > 0 && p.general[i])) {
                 double b00 = B[b], b01 = B[b + 1], b02 = B[b + 2], b03 = B[b + 3];
@@ -1042,12 +1159,16 @@ public final class Robot {
                 t01 = a0 * b01 + a1 * b11 + a2 * b21;
                 t02 = a0 * b02 + a1 * b12 + a2 * b22;
                 t03 += a0 * b03 + a1 * b13 + a2 * b23;
-                a0 = t10; a1 = t11; a2 = t12;
+                a0 = t10;
+                a1 = t11;
+                a2 = t12;
                 t10 = a0 * b00 + a1 * b10 + a2 * b20;
                 t11 = a0 * b01 + a1 * b11 + a2 * b21;
                 t12 = a0 * b02 + a1 * b12 + a2 * b22;
                 t13 += a0 * b03 + a1 * b13 + a2 * b23;
-                a0 = t20; a1 = t21; a2 = t22;
+                a0 = t20;
+                a1 = t21;
+                a2 = t22;
                 t20 = a0 * b00 + a1 * b10 + a2 * b20;
                 t21 = a0 * b01 + a1 * b11 + a2 * b21;
                 t22 = a0 * b02 + a1 * b12 + a2 * b22;
@@ -1058,32 +1179,63 @@ public final class Robot {
             } else if (i > 0) {
                 double a = p.a[i], ca = p.cosAlpha[i], sa = p.sinAlpha[i], y, w;
                 if (a != 0) {
-                    t03 += a * t00; t13 += a * t10; t23 += a * t20;
+                    t03 += a * t00;
+                    t13 += a * t10;
+                    t23 += a * t20;
                 }
-                if (ca == 0) {  // a quarter turn: y' = sa z, z' = -sa y with sa = +-1
-                    y = t01; t01 = sa * t02; t02 = -sa * y;
-                    y = t11; t11 = sa * t12; t12 = -sa * y;
-                    y = t21; t21 = sa * t22; t22 = -sa * y;
+                if (ca == 0) { // a quarter turn: y' = sa z, z' = -sa y with sa = +-1
+                    y = t01;
+                    t01 = sa * t02;
+                    t02 = -sa * y;
+                    y = t11;
+                    t11 = sa * t12;
+                    t12 = -sa * y;
+                    y = t21;
+                    t21 = sa * t22;
+                    t22 = -sa * y;
                 } else if (ca != 1 || sa != 0) {
-                    y = t01; w = t02; t01 = ca * y + sa * w; t02 = ca * w - sa * y;
-                    y = t11; w = t12; t11 = ca * y + sa * w; t12 = ca * w - sa * y;
-                    y = t21; w = t22; t21 = ca * y + sa * w; t22 = ca * w - sa * y;
+                    y = t01;
+                    w = t02;
+                    t01 = ca * y + sa * w;
+                    t02 = ca * w - sa * y;
+                    y = t11;
+                    w = t12;
+                    t11 = ca * y + sa * w;
+                    t12 = ca * w - sa * y;
+                    y = t21;
+                    w = t22;
+                    t21 = ca * y + sa * w;
+                    t22 = ca * w - sa * y;
                 }
             }
-            z[3 * i] = t02; z[3 * i + 1] = t12; z[3 * i + 2] = t22;
-            o[3 * i] = t03; o[3 * i + 1] = t13; o[3 * i + 2] = t23;
+            z[3 * i] = t02;
+            z[3 * i + 1] = t12;
+            z[3 * i + 2] = t22;
+            o[3 * i] = t03;
+            o[3 * i + 1] = t13;
+            o[3 * i + 2] = t23;
             JointType type = types[i];
             boolean prismatic = type == JointType.PRISMATIC;
             double ci = prismatic ? p.cosTheta0[i] : c[i], si = prismatic ? p.sinTheta0[i] : s[i], x, y;
             if (!prismatic || p.theta0[i] != 0) {
-                x = t00; y = t01; t00 = ci * x + si * y; t01 = ci * y - si * x;
-                x = t10; y = t11; t10 = ci * x + si * y; t11 = ci * y - si * x;
-                x = t20; y = t21; t20 = ci * x + si * y; t21 = ci * y - si * x;
+                x = t00;
+                y = t01;
+                t00 = ci * x + si * y;
+                t01 = ci * y - si * x;
+                x = t10;
+                y = t11;
+                t10 = ci * x + si * y;
+                t11 = ci * y - si * x;
+                x = t20;
+                y = t21;
+                t20 = ci * x + si * y;
+                t21 = ci * y - si * x;
             }
-            double shift = p.d0[i] + (prismatic ? value[i]
-                    : type == JointType.SCREW ? pitch[i] * value[i] : 0);
+            double shift = p.d0[i] + (prismatic ? value[i] : type == JointType.SCREW ? pitch[i] * value[i] : 0);
             if (shift != 0) {
-                t03 += shift * t02; t13 += shift * t12; t23 += shift * t22;
+                t03 += shift * t02;
+                t13 += shift * t12;
+                t23 += shift * t22;
             }
             if (framesOut != null && (needed == null || needed[i + 1])) {
                 store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
@@ -1093,12 +1245,35 @@ public final class Robot {
         store(ws.T, t00, t01, t02, t03, t10, t11, t12, t13, t20, t21, t22, t23);
     }
 
-    private static void store(double[] T, double t00, double t01, double t02, double t03,
-                              double t10, double t11, double t12, double t13,
-                              double t20, double t21, double t22, double t23) {
-        T[0] = t00; T[1] = t01; T[2] = t02; T[3] = t03;
-        T[4] = t10; T[5] = t11; T[6] = t12; T[7] = t13;
-        T[8] = t20; T[9] = t21; T[10] = t22; T[11] = t23;
-        T[12] = 0; T[13] = 0; T[14] = 0; T[15] = 1;
+    private static void store(
+            double[] T,
+            double t00,
+            double t01,
+            double t02,
+            double t03,
+            double t10,
+            double t11,
+            double t12,
+            double t13,
+            double t20,
+            double t21,
+            double t22,
+            double t23) {
+        T[0] = t00;
+        T[1] = t01;
+        T[2] = t02;
+        T[3] = t03;
+        T[4] = t10;
+        T[5] = t11;
+        T[6] = t12;
+        T[7] = t13;
+        T[8] = t20;
+        T[9] = t21;
+        T[10] = t22;
+        T[11] = t23;
+        T[12] = 0;
+        T[13] = 0;
+        T[14] = 0;
+        T[15] = 1;
     }
 }

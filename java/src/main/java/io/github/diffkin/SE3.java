@@ -14,8 +14,7 @@ package io.github.diffkin;
  * but does throws {@link IllegalArgumentException}.
  */
 public final class SE3 {
-    private SE3() {
-    }
+    private SE3() {}
 
     /**
      * @param out {@code double[16]}
@@ -24,7 +23,10 @@ public final class SE3 {
     public static double[] identity(double[] out) {
         Check.length(out, 16, "out");
         java.util.Arrays.fill(out, 0);
-        out[0] = 1; out[5] = 1; out[10] = 1; out[15] = 1;
+        out[0] = 1;
+        out[5] = 1;
+        out[10] = 1;
+        out[15] = 1;
         return out;
     }
 
@@ -39,10 +41,22 @@ public final class SE3 {
         Check.length(V, 6, "V");
         Check.length(out, 16, "out");
         double wx = V[0], wy = V[1], wz = V[2], vx = V[3], vy = V[4], vz = V[5];
-        out[0] = 0; out[1] = -wz; out[2] = wy; out[3] = vx;
-        out[4] = wz; out[5] = 0; out[6] = -wx; out[7] = vy;
-        out[8] = -wy; out[9] = wx; out[10] = 0; out[11] = vz;
-        out[12] = 0; out[13] = 0; out[14] = 0; out[15] = 0;
+        out[0] = 0;
+        out[1] = -wz;
+        out[2] = wy;
+        out[3] = vx;
+        out[4] = wz;
+        out[5] = 0;
+        out[6] = -wx;
+        out[7] = vy;
+        out[8] = -wy;
+        out[9] = wx;
+        out[10] = 0;
+        out[11] = vz;
+        out[12] = 0;
+        out[13] = 0;
+        out[14] = 0;
+        out[15] = 0;
         return out;
     }
 
@@ -58,7 +72,12 @@ public final class SE3 {
         Check.length(out, 6, "out");
         double wx = 0.5 * (X[9] - X[6]), wy = 0.5 * (X[2] - X[8]), wz = 0.5 * (X[4] - X[1]);
         double vx = X[3], vy = X[7], vz = X[11];
-        out[0] = wx; out[1] = wy; out[2] = wz; out[3] = vx; out[4] = vy; out[5] = vz;
+        out[0] = wx;
+        out[1] = wy;
+        out[2] = wz;
+        out[3] = vx;
+        out[4] = vy;
+        out[5] = vz;
         return out;
     }
 
@@ -91,7 +110,10 @@ public final class SE3 {
         out[3] = vx + b * cx + c * ccx;
         out[7] = vy + b * cy + c * ccy;
         out[11] = vz + b * cz + c * ccz;
-        out[12] = 0; out[13] = 0; out[14] = 0; out[15] = 1;
+        out[12] = 0;
+        out[13] = 0;
+        out[14] = 0;
+        out[15] = 1;
         return out;
     }
 
@@ -134,13 +156,22 @@ public final class SE3 {
         Check.length(out, 16, "out");
         double r00 = T[0], r01 = T[1], r02 = T[2], r10 = T[4], r11 = T[5], r12 = T[6];
         double r20 = T[8], r21 = T[9], r22 = T[10], px = T[3], py = T[7], pz = T[11];
-        out[0] = r00; out[1] = r10; out[2] = r20;
-        out[4] = r01; out[5] = r11; out[6] = r21;
-        out[8] = r02; out[9] = r12; out[10] = r22;
+        out[0] = r00;
+        out[1] = r10;
+        out[2] = r20;
+        out[4] = r01;
+        out[5] = r11;
+        out[6] = r21;
+        out[8] = r02;
+        out[9] = r12;
+        out[10] = r22;
         out[3] = -(r00 * px + r10 * py + r20 * pz);
         out[7] = -(r01 * px + r11 * py + r21 * pz);
         out[11] = -(r02 * px + r12 * py + r22 * pz);
-        out[12] = 0; out[13] = 0; out[14] = 0; out[15] = 1;
+        out[12] = 0;
+        out[13] = 0;
+        out[14] = 0;
+        out[15] = 1;
         return out;
     }
 
@@ -180,7 +211,10 @@ public final class SE3 {
             out[oo + r + 2] = a0 * b02 + a1 * b12 + a2 * b22;
             out[oo + r + 3] = a0 * b03 + a1 * b13 + a2 * b23 + a3;
         }
-        out[oo + 12] = 0; out[oo + 13] = 0; out[oo + 14] = 0; out[oo + 15] = 1;
+        out[oo + 12] = 0;
+        out[oo + 13] = 0;
+        out[oo + 14] = 0;
+        out[oo + 15] = 1;
     }
 
     /**
@@ -226,7 +260,9 @@ public final class SE3 {
         double ax = T[0] * wx + T[1] * wy + T[2] * wz;
         double ay = T[4] * wx + T[5] * wy + T[6] * wz;
         double az = T[8] * wx + T[9] * wy + T[10] * wz;
-        out[0] = ax; out[1] = ay; out[2] = az;
+        out[0] = ax;
+        out[1] = ay;
+        out[2] = az;
         out[3] = py * az - pz * ay + T[0] * vx + T[1] * vy + T[2] * vz;
         out[4] = pz * ax - px * az + T[4] * vx + T[5] * vy + T[6] * vz;
         out[5] = px * ay - py * ax + T[8] * vx + T[9] * vy + T[10] * vz;

@@ -13,8 +13,7 @@ public final class SO3 {
     /** Below this angle the series forms replace the closed forms. */
     static final double SMALL_ANGLE = 0.1;
 
-    private SO3() {
-    }
+    private SO3() {}
 
     /**
      * Skew matrix, {@code [w] x = w × x}.
@@ -27,9 +26,15 @@ public final class SO3 {
         Check.length(w, 3, "w");
         Check.length(out, 9, "out");
         double x = w[0], y = w[1], z = w[2];
-        out[0] = 0; out[1] = -z; out[2] = y;
-        out[3] = z; out[4] = 0; out[5] = -x;
-        out[6] = -y; out[7] = x; out[8] = 0;
+        out[0] = 0;
+        out[1] = -z;
+        out[2] = y;
+        out[3] = z;
+        out[4] = 0;
+        out[5] = -x;
+        out[6] = -y;
+        out[7] = x;
+        out[8] = 0;
         return out;
     }
 
@@ -44,7 +49,9 @@ public final class SO3 {
         Check.length(W, 9, "W");
         Check.length(out, 3, "out");
         double x = 0.5 * (W[7] - W[5]), y = 0.5 * (W[2] - W[6]), z = 0.5 * (W[3] - W[1]);
-        out[0] = x; out[1] = y; out[2] = z;
+        out[0] = x;
+        out[1] = y;
+        out[2] = z;
         return out;
     }
 
@@ -109,7 +116,9 @@ public final class SO3 {
         double t = Math.atan2(sinT, cosT);
         if (cosT >= 0) {
             double k = t < SMALL_ANGLE ? tOverSin(t * t) : t / sinT;
-            out[0] = k * sx; out[1] = k * sy; out[2] = k * sz;
+            out[0] = k * sx;
+            out[1] = k * sy;
+            out[2] = k * sz;
             return;
         }
         double oneMinusCos = 1 - cosT;
@@ -129,7 +138,9 @@ public final class SO3 {
         }
         double sign = ux * sx + uy * sy + uz * sz < 0 ? -1 : 1;
         double k = sign * t / Math.sqrt(ux * ux + uy * uy + uz * uz);
-        out[0] = k * ux; out[1] = k * uy; out[2] = k * uz;
+        out[0] = k * ux;
+        out[1] = k * uy;
+        out[2] = k * uz;
     }
 
     /** {@code sin t / t}. */

@@ -14,6 +14,5 @@ public final class Twist {
     /** First index of the linear half {@code v} in order {@code wv}. */
     public static final int LINEAR = 3;
 
-    private Twist() {
-    }
+    private Twist() {}
 }

@@ -38,9 +38,11 @@ final class Urdf {
     /** What C's {@code strtod} reads as a decimal number. */
     private static final Pattern NUMBER = Pattern.compile("[+-]?(\\d+\\.?\\d*|\\.\\d+)([eE][+-]?\\d+)?");
     /** What {@code strtod} reads as a hexadecimal number; Java needs its binary exponent. */
-    private static final Pattern HEX = Pattern.compile("[+-]?0[xX]([\\da-fA-F]+\\.?[\\da-fA-F]*|\\.[\\da-fA-F]+)([pP][+-]?\\d+)?");
+    private static final Pattern HEX =
+            Pattern.compile("[+-]?0[xX]([\\da-fA-F]+\\.?[\\da-fA-F]*|\\.[\\da-fA-F]+)([pP][+-]?\\d+)?");
     /** What {@code strtod} reads as an infinity or a NaN. */
     private static final Pattern NOT_FINITE = Pattern.compile("[+-]?(inf|infinity|nan)", Pattern.CASE_INSENSITIVE);
+
     private static final Set<String> MOVING = Set.of("revolute", "continuous", "prismatic");
     /**
      * The bound that stands for none in an exported URDF (spec/CONVENTIONS.md, section 8):
@@ -49,13 +51,21 @@ final class Urdf {
     static final String NO_LIMIT = "1e9";
 
     /** One {@code <joint>}; {@code leader} is null without a {@code <mimic>}. */
-    private record Joint(String name, String type, String parent, String child, double[] origin, double[] axis,
-                         double lower, double upper, String leader, double multiplier, double offset) {
-    }
+    private record Joint(
+            String name,
+            String type,
+            String parent,
+            String child,
+            double[] origin,
+            double[] axis,
+            double lower,
+            double upper,
+            String leader,
+            double multiplier,
+            double offset) {}
 
     /** The links (sorted), the joints by name (sorted), and the joint above each child link. */
-    private record Tree(Set<String> links, Map<String, Joint> joints, Map<String, String> parentJoint) {
-    }
+    private record Tree(Set<String> links, Map<String, Joint> joints, Map<String, String> parentJoint) {}
 
     private final String source;
 
@@ -93,7 +103,8 @@ final class Urdf {
         List<Joint> chain = chain(tree, from, to);
         List<String> links = new ArrayList<>(List.of(from));
         chain.stream().filter(j -> !j.type().equals("fixed")).forEach(j -> links.add(j.child()));
-        return build(chain, tree.joints()).withName(robot.getAttribute("name"))
+        return build(chain, tree.joints())
+                .withName(robot.getAttribute("name"))
                 .withLinks(links, namedFrames(tree, links), source + ": ");
     }
 
@@ -118,7 +129,8 @@ final class Urdf {
         }
         String below = links.get(0);
         double[] belowInBase = SE3.identity(new double[16]);
-        for (String up = tree.parentJoint().get(below); up != null && tree.joints().get(up).type().equals("fixed");
+        for (String up = tree.parentJoint().get(below);
+                up != null && tree.joints().get(up).type().equals("fixed");
                 up = tree.parentJoint().get(below)) {
             Joint j = tree.joints().get(up);
             double[] T = SE3.multiply(belowInBase, SE3.inverse(j.origin(), new double[16]), new double[16]);
@@ -133,7 +145,11 @@ final class Urdf {
     }
 
     /** Adds every link below {@code from} through fixed joints, but {@code skip}, breadth first. */
-    private void hang(NamedFrame from, String skip, Map<String, List<Joint>> fixedBelow, Set<String> chainLinks,
+    private void hang(
+            NamedFrame from,
+            String skip,
+            Map<String, List<Joint>> fixedBelow,
+            Set<String> chainLinks,
             List<NamedFrame> frames) {
         Deque<NamedFrame> todo = new ArrayDeque<>();
         todo.add(from);
@@ -165,14 +181,18 @@ final class Urdf {
             Joint j = joint(e);
             for (String link : List.of(j.parent(), j.child())) {
                 if (!tree.links().contains(link)) {
-                    throw fail("urdf_missing_link", "joint " + Names.quote(j.name()) + " names link "
-                            + Names.quote(link) + ", which is not defined");
+                    throw fail(
+                            "urdf_missing_link",
+                            "joint " + Names.quote(j.name()) + " names link " + Names.quote(link)
+                                    + ", which is not defined");
                 }
             }
             String other = tree.parentJoint().putIfAbsent(j.child(), j.name());
             if (other != null) {
-                throw fail("urdf_two_parents", "link " + Names.quote(j.child()) + " has two parents, through joints "
-                        + Names.quote(other) + " and " + Names.quote(j.name()));
+                throw fail(
+                        "urdf_two_parents",
+                        "link " + Names.quote(j.child()) + " has two parents, through joints " + Names.quote(other)
+                                + " and " + Names.quote(j.name()));
             }
             if (tree.joints().putIfAbsent(j.name(), j) != null) {
                 throw fail("duplicate_name", "joint " + Names.quote(j.name()) + " is defined twice");
@@ -184,12 +204,16 @@ final class Urdf {
     /** The joints from link {@code from} down to link {@code to}, in chain order. */
     private List<Joint> chain(Tree tree, String from, String to) {
         List<Joint> chain = new ArrayList<>();
-        for (String link = to; !link.equals(from); link = chain.get(chain.size() - 1).parent()) {
+        for (String link = to;
+                !link.equals(from);
+                link = chain.get(chain.size() - 1).parent()) {
             String joint = tree.parentJoint().get(link);
             if (joint == null) {
-                throw fail("not_in_chain", "tip link " + Names.quote(to) + " is not a descendant of base link "
-                        + Names.quote(from) + "; descendants of " + Names.quote(from) + ": "
-                        + list(descendants(tree.joints(), from)));
+                throw fail(
+                        "not_in_chain",
+                        "tip link " + Names.quote(to) + " is not a descendant of base link "
+                                + Names.quote(from) + "; descendants of " + Names.quote(from) + ": "
+                                + list(descendants(tree.joints(), from)));
             }
             chain.add(tree.joints().get(joint));
         }
@@ -237,8 +261,8 @@ final class Urdf {
 
     /** The {@code link} attribute of a {@code <parent>} or {@code <child>}, else the {@code name}. */
     private String name(Element e, String where) {
-        String attribute = e != null && (e.getTagName().equals("parent") || e.getTagName().equals("child"))
-                ? "link" : "name";
+        String attribute =
+                e != null && (e.getTagName().equals("parent") || e.getTagName().equals("child")) ? "link" : "name";
         if (e == null || e.getAttribute(attribute).isEmpty()) {
             throw fail("missing_field", where + ": the name is missing");
         }
@@ -288,10 +312,23 @@ final class Urdf {
         double cp = Math.cos(rpy[1]), sp = Math.sin(rpy[1]);
         double cy = Math.cos(rpy[2]), sy = Math.sin(rpy[2]);
         return new double[] {
-            cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, p[0],
-            sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, p[1],
-            -sp, cp * sr, cp * cr, p[2],
-            0, 0, 0, 1};
+            cy * cp,
+            cy * sp * sr - sy * cr,
+            cy * sp * cr + sy * sr,
+            p[0],
+            sy * cp,
+            sy * sp * sr + cy * cr,
+            sy * sp * cr - cy * sr,
+            p[1],
+            -sp,
+            cp * sr,
+            cp * cr,
+            p[2],
+            0,
+            0,
+            0,
+            1
+        };
     }
 
     private Joint joint(Element e) {
@@ -316,8 +353,18 @@ final class Urdf {
         if (!mimic.hasAttribute("joint")) {
             throw fail("bad_mimic", where + " <mimic>: the leading joint is missing");
         }
-        return new Joint(name, type, parent, childLink, origin, axis, lower, upper, mimic.getAttribute("joint"),
-                number(mimic, "multiplier", 1, where + " <mimic>"), number(mimic, "offset", 0, where + " <mimic>"));
+        return new Joint(
+                name,
+                type,
+                parent,
+                childLink,
+                origin,
+                axis,
+                lower,
+                upper,
+                mimic.getAttribute("joint"),
+                number(mimic, "multiplier", 1, where + " <mimic>"),
+                number(mimic, "offset", 0, where + " <mimic>"));
     }
 
     private void checkAcyclic(Tree tree) {
@@ -339,7 +386,8 @@ final class Urdf {
         Set<String> roots = new TreeSet<>(tree.links());
         roots.removeAll(tree.parentJoint().keySet());
         if (roots.size() != 1) {
-            throw fail("not_in_chain", "no base link given and the URDF has " + roots.size() + " roots: " + list(roots));
+            throw fail(
+                    "not_in_chain", "no base link given and the URDF has " + roots.size() + " roots: " + list(roots));
         }
         return roots.iterator().next();
     }
@@ -366,15 +414,18 @@ final class Urdf {
         Set<String> leaves = descendants(joints, base);
         joints.values().forEach(j -> leaves.remove(j.parent()));
         if (leaves.size() != 1) {
-            throw fail("not_in_chain", "no tip link given and the tree under " + Names.quote(base) + " has "
-                    + leaves.size() + " leaves: " + list(leaves));
+            throw fail(
+                    "not_in_chain",
+                    "no tip link given and the tree under " + Names.quote(base) + " has " + leaves.size() + " leaves: "
+                            + list(leaves));
         }
         return leaves.iterator().next();
     }
 
     private void requireLink(String role, String link, Set<String> links) {
         if (!links.contains(link)) {
-            throw fail("not_in_chain", role + " link " + Names.quote(link) + " is not in the URDF; links: " + list(links));
+            throw fail(
+                    "not_in_chain", role + " link " + Names.quote(link) + " is not in the URDF; links: " + list(links));
         }
     }
 
@@ -399,8 +450,10 @@ final class Urdf {
             }
             String where = "joint " + Names.quote(j.name());
             if (!MOVING.contains(j.type())) {
-                throw fail("unsupported_joint", where + ": type " + Names.quote(j.type())
-                        + " is not a serial-manipulator joint (revolute, continuous, prismatic or fixed)");
+                throw fail(
+                        "unsupported_joint",
+                        where + ": type " + Names.quote(j.type())
+                                + " is not a serial-manipulator joint (revolute, continuous, prismatic or fixed)");
             }
             double[] a = j.axis();
             double norm = Math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
@@ -422,8 +475,13 @@ final class Urdf {
         JointType[] types = moving.stream()
                 .map(j -> j.type().equals("prismatic") ? JointType.PRISMATIC : JointType.REVOLUTE)
                 .toArray(JointType[]::new);
-        return new Robot(concat(F, "chain joint "), types, new double[types.length], concat(L, "link offset "),
-                SE3.identity(new double[16]), SE3.identity(new double[16]))
+        return new Robot(
+                        concat(F, "chain joint "),
+                        types,
+                        new double[types.length],
+                        concat(L, "link offset "),
+                        SE3.identity(new double[16]),
+                        SE3.identity(new double[16]))
                 .withJointInfo(info, offChain, source + ": ", source + ": ");
     }
 
@@ -478,12 +536,16 @@ final class Urdf {
             throw fail("bad_mimic", what + ", which is not in the URDF");
         }
         if (!MOVING.contains(leader.type())) {
-            throw fail("bad_mimic", what + ", a " + Names.quote(leader.type()) + " joint that is not a moving "
-                    + "joint of the chain; a leader off the chain must be revolute, continuous or prismatic");
+            throw fail(
+                    "bad_mimic",
+                    what + ", a " + Names.quote(leader.type()) + " joint that is not a moving "
+                            + "joint of the chain; a leader off the chain must be revolute, continuous or prismatic");
         }
         if (leader.leader() != null) {
-            throw fail("bad_mimic", what + ", a joint off the chain which itself mimics "
-                    + Names.quote(leader.leader()) + "; a leader is never a follower");
+            throw fail(
+                    "bad_mimic",
+                    what + ", a joint off the chain which itself mimics " + Names.quote(leader.leader())
+                            + "; a leader is never a follower");
         }
         JointType type = leader.type().equals("prismatic") ? JointType.PRISMATIC : JointType.REVOLUTE;
         return new OffChainJoint(leader.name(), type, leader.lower(), leader.upper());
@@ -511,11 +573,7 @@ final class Urdf {
         }
         double tx = 2 * x, ty = 2 * y;
         double twx = tx * w, twy = ty * w, txx = tx * x, txy = ty * x, tyy = ty * y;
-        return new double[] {
-            1 - tyy, txy, twy, 0,
-            txy, 1 - txx, -twx, 0,
-            -twy, twx, 1 - (txx + tyy), 0,
-            0, 0, 0, 1};
+        return new double[] {1 - tyy, txy, twy, 0, txy, 1 - txx, -twx, 0, -twy, twx, 1 - (txx + tyy), 0, 0, 0, 0, 1};
     }
 
     /**
@@ -547,12 +605,15 @@ final class Urdf {
             toolJoint = "tool0_fixed_" + k;
         }
         StringBuilder out = new StringBuilder("<?xml version=\"1.0\"?>\n<robot name=\"")
-                .append(escape(robot.name().isEmpty() ? "robot" : robot.name())).append("\">\n")
+                .append(escape(robot.name().isEmpty() ? "robot" : robot.name()))
+                .append("\">\n")
                 .append("  <link name=\"base_link\"/>\n");
         String parent = "base_link";
         if (chainMount != null) {
-            out.append("  <link name=\"chain_base\"/>\n  <joint name=\"").append(escape(chainMount))
-                    .append("\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n");
+            out.append("  <link name=\"chain_base\"/>\n  <joint name=\"")
+                    .append(escape(chainMount))
+                    .append(
+                            "\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n");
             parent = "chain_base";
         }
         double[] T_parent_w = SE3.identity(new double[16]);
@@ -560,34 +621,59 @@ final class Urdf {
         for (int i = 0; i < robot.chainSize(); i++) {
             JointInfo j = info.get(i);
             if (robot.chainJointType(i) == JointType.SCREW) {
-                throw new DiffkinException("unsupported_joint", "joint " + Names.quote(j.name())
-                        + ": a screw joint (pitch " + robot.chainJointPitch(i) + " m/rad) has no URDF equivalent");
+                throw new DiffkinException(
+                        "unsupported_joint",
+                        "joint " + Names.quote(j.name()) + ": a screw joint (pitch " + robot.chainJointPitch(i)
+                                + " m/rad) has no URDF equivalent");
             }
             String child = "link" + (i + 1);
             SE3.multiply(T_parent_w, 0, home, 16 * i, origin, 0);
             out.append("  <link name=\"").append(child).append("\"/>\n");
-            joint(out, j.name(), robot.chainJointType(i), j.lower(), j.upper(), limitedToNoLimit.contains(j.name()),
-                    parent, child, origin(origin));
+            joint(
+                    out,
+                    j.name(),
+                    robot.chainJointType(i),
+                    j.lower(),
+                    j.upper(),
+                    limitedToNoLimit.contains(j.name()),
+                    parent,
+                    child,
+                    origin(origin));
             if (j.mimic() != null) {
-                out.append("    <mimic joint=\"").append(escape(robot.leaderName(j.mimic())))
-                        .append("\" multiplier=\"").append(number(j.mimic().multiplier()))
-                        .append("\" offset=\"").append(number(j.mimic().offset())).append("\"/>\n");
+                out.append("    <mimic joint=\"")
+                        .append(escape(robot.leaderName(j.mimic())))
+                        .append("\" multiplier=\"")
+                        .append(number(j.mimic().multiplier()))
+                        .append("\" offset=\"")
+                        .append(number(j.mimic().offset()))
+                        .append("\"/>\n");
             }
             out.append("  </joint>\n");
             parent = child;
             SE3.inverse(Arrays.copyOfRange(home, 16 * i, 16 * i + 16), T_parent_w);
         }
         SE3.multiply(T_parent_w, 0, home, 16 * robot.chainSize(), origin, 0);
-        out.append("  <link name=\"tool0\"/>\n  <joint name=\"").append(escape(toolJoint))
+        out.append("  <link name=\"tool0\"/>\n  <joint name=\"")
+                .append(escape(toolJoint))
                 .append("\" type=\"fixed\">\n    <parent link=\"")
-                .append(parent).append("\"/>\n    <child link=\"tool0\"/>\n    ").append(origin(origin))
+                .append(parent)
+                .append("\"/>\n    <child link=\"tool0\"/>\n    ")
+                .append(origin(origin))
                 .append("\n  </joint>\n");
         List<OffChainJoint> offChain = robot.offChain();
         for (int l = 0; l < offChain.size(); l++) {
             OffChainJoint j = offChain.get(l);
             String child = "off_chain" + (l + 1);
             out.append("  <link name=\"").append(child).append("\"/>\n");
-            joint(out, j.name(), j.type(), j.lower(), j.upper(), limitedToNoLimit.contains(j.name()), "base_link", child,
+            joint(
+                    out,
+                    j.name(),
+                    j.type(),
+                    j.lower(),
+                    j.upper(),
+                    limitedToNoLimit.contains(j.name()),
+                    "base_link",
+                    child,
                     origin(SE3.identity(new double[16])));
             out.append("  </joint>\n");
         }
@@ -631,18 +717,23 @@ final class Urdf {
         List<JointInfo> info = robot.chainJointInfo();
         for (int i = 0; i < robot.chainSize(); i++) {
             JointInfo j = info.get(i);
-            unlimitedRevolute.put(j.name(), robot.chainJointType(i) == JointType.REVOLUTE
-                    && !Double.isFinite(j.lower()) && !Double.isFinite(j.upper()));
+            unlimitedRevolute.put(
+                    j.name(),
+                    robot.chainJointType(i) == JointType.REVOLUTE
+                            && !Double.isFinite(j.lower())
+                            && !Double.isFinite(j.upper()));
         }
         for (OffChainJoint j : robot.offChain()) {
-            unlimitedRevolute.put(j.name(), j.type() == JointType.REVOLUTE
-                    && !Double.isFinite(j.lower()) && !Double.isFinite(j.upper()));
+            unlimitedRevolute.put(
+                    j.name(),
+                    j.type() == JointType.REVOLUTE && !Double.isFinite(j.lower()) && !Double.isFinite(j.upper()));
         }
         Map<String, List<String>> groups = new LinkedHashMap<>();
         for (JointInfo j : info) {
             if (j.mimic() != null) {
                 String leader = robot.leaderName(j.mimic());
-                groups.computeIfAbsent(leader, name -> new ArrayList<>(List.of(name))).add(j.name());
+                groups.computeIfAbsent(leader, name -> new ArrayList<>(List.of(name)))
+                        .add(j.name());
             }
         }
         Set<String> out = new HashSet<>();
@@ -660,16 +751,39 @@ final class Urdf {
      * continuous (a revolute joint without limits, not {@code coupled} to a joint of another
      * kind), {@code <limit>}, {@link #NO_LIMIT} standing for a side without one.
      */
-    private static void joint(StringBuilder out, String name, JointType type, double lower, double upper,
-                              boolean coupled, String parent, String child, String origin) {
-        String kind = type == JointType.PRISMATIC ? "prismatic"
+    private static void joint(
+            StringBuilder out,
+            String name,
+            JointType type,
+            double lower,
+            double upper,
+            boolean coupled,
+            String parent,
+            String child,
+            String origin) {
+        String kind = type == JointType.PRISMATIC
+                ? "prismatic"
                 : coupled || Double.isFinite(lower) || Double.isFinite(upper) ? "revolute" : "continuous";
-        out.append("  <joint name=\"").append(escape(name)).append("\" type=\"").append(kind)
-                .append("\">\n    <parent link=\"").append(parent).append("\"/>\n    <child link=\"").append(child)
-                .append("\"/>\n    ").append(origin).append("\n    <axis xyz=\"0 0 1\"/>\n");
+        out.append("  <joint name=\"")
+                .append(escape(name))
+                .append("\" type=\"")
+                .append(kind)
+                .append("\">\n    <parent link=\"")
+                .append(parent)
+                .append("\"/>\n    <child link=\"")
+                .append(child)
+                .append("\"/>\n    ")
+                .append(origin)
+                .append("\n    <axis xyz=\"0 0 1\"/>\n");
         if (!kind.equals("continuous")) {
-            out.append("    <limit lower=\"").append(limit(lower)).append("\" upper=\"").append(limit(upper))
-                    .append("\" effort=\"").append(NO_LIMIT).append("\" velocity=\"").append(NO_LIMIT)
+            out.append("    <limit lower=\"")
+                    .append(limit(lower))
+                    .append("\" upper=\"")
+                    .append(limit(upper))
+                    .append("\" effort=\"")
+                    .append(NO_LIMIT)
+                    .append("\" velocity=\"")
+                    .append(NO_LIMIT)
                     .append("\"/>\n");
         }
     }
@@ -681,8 +795,8 @@ final class Urdf {
         boolean lock = cosPitch < 1e-12;
         double roll = lock ? 0 : Math.atan2(T[9], T[10]);
         double yaw = lock ? Math.atan2(-T[1], T[5]) : Math.atan2(T[4], T[0]);
-        return "<origin xyz=\"" + number(T[3]) + " " + number(T[7]) + " " + number(T[11]) + "\" rpy=\""
-                + number(roll) + " " + number(pitch) + " " + number(yaw) + "\"/>";
+        return "<origin xyz=\"" + number(T[3]) + " " + number(T[7]) + " " + number(T[11]) + "\" rpy=\"" + number(roll)
+                + " " + number(pitch) + " " + number(yaw) + "\"/>";
     }
 
     /** The shortest decimal that reads back as {@code x}. */
@@ -705,15 +819,32 @@ final class Urdf {
         for (int i = 0; i < s.length(); i++) {
             char c = s.charAt(i);
             switch (c) {
-                case '&': out.append("&amp;"); break;
-                case '<': out.append("&lt;"); break;
-                case '>': out.append("&gt;"); break;
-                case '"': out.append("&quot;"); break;
-                case '\'': out.append("&apos;"); break;
-                case '\t': out.append("&#9;"); break;
-                case '\n': out.append("&#10;"); break;
-                case '\r': out.append("&#13;"); break;
-                default: out.append(c);
+                case '&':
+                    out.append("&amp;");
+                    break;
+                case '<':
+                    out.append("&lt;");
+                    break;
+                case '>':
+                    out.append("&gt;");
+                    break;
+                case '"':
+                    out.append("&quot;");
+                    break;
+                case '\'':
+                    out.append("&apos;");
+                    break;
+                case '\t':
+                    out.append("&#9;");
+                    break;
+                case '\n':
+                    out.append("&#10;");
+                    break;
+                case '\r':
+                    out.append("&#13;");
+                    break;
+                default:
+                    out.append(c);
             }
         }
         return out.toString();

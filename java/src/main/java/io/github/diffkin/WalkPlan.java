@@ -15,6 +15,7 @@ final class WalkPlan {
     final double[] start;
     /** Per joint: whether the step before it is the general product {@code G[16 i ..]}. */
     final boolean[] general;
+
     final double[] G;
     final double[] a, cosAlpha, sinAlpha, theta0, cosTheta0, sinTheta0, d0;
     /**
@@ -47,7 +48,7 @@ final class WalkPlan {
         for (int i = 0; i < n; i++) {
             moves[16 * i] = moves[16 * i + 5] = moves[16 * i + 10] = moves[16 * i + 15] = 1;
         }
-        for (int i = 0; i + 1 < n; i++) {  // the last frame stays: F_{n+1} follows it
+        for (int i = 0; i + 1 < n; i++) { // the last frame stays: F_{n+1} follows it
             moveToCommonNormal(F, i, moves);
         }
         start = new double[16];
@@ -84,7 +85,7 @@ final class WalkPlan {
         double[] normal = cross(z, zNext);
         double normalNorm = norm(normal), dNorm = norm(d);
         double[] x;
-        double t = 0;  // the foot t z
+        double t = 0; // the foot t z
         if (normalNorm > 1e-9) {
             x = scale(normal, 1 / normalNorm);
             t = dot(cross(d, zNext), normal) / (normalNorm * normalNorm);
@@ -93,7 +94,7 @@ final class WalkPlan {
             double acrossNorm = norm(across);
             x = acrossNorm > 1e-12 * (1 + dNorm) ? scale(across, 1 / acrossNorm) : new double[] {1, 0, 0};
         }
-        if (Math.abs(t) > 10 * (1 + dNorm)) {  // far away, the step would lose digits
+        if (Math.abs(t) > 10 * (1 + dNorm)) { // far away, the step would lose digits
             return;
         }
         // x is taken into the plane z = 0 again, so that the move is rigid whatever x's direction.
@@ -117,10 +118,8 @@ final class WalkPlan {
         double ca = turnAlpha[0], sa = turnAlpha[1], ct = turnTheta[0], st = turnTheta[1];
         double length = exact(D[3], scale), offset = exact(ca * D[11] - sa * D[7], scale);
         double[] form = {
-            ct, -st, 0, length,
-            ca * st, ca * ct, -sa, -sa * offset,
-            sa * st, sa * ct, ca, ca * offset,
-            0, 0, 0, 1};
+            ct, -st, 0, length, ca * st, ca * ct, -sa, -sa * offset, sa * st, sa * ct, ca, ca * offset, 0, 0, 0, 1
+        };
         double rotation = 0, translation = 0;
         for (int r = 0; r < 3; r++) {
             for (int k = 0; k < 3; k++) {

@@ -19,6 +19,7 @@ public final class Workspace {
     final double[] o;
     /** Joint value, angle of its turn, and that angle's sine and cosine, {@code capacity} each. */
     final double[] value;
+
     final double[] angle;
     final double[] s;
     final double[] c;
@@ -30,6 +31,7 @@ public final class Workspace {
     double[] space = new double[0];
     /** One pose of a frame on a link. */
     final double[] frame = new double[16];
+
     private final int capacity;
 
     /**
@@ -66,8 +68,9 @@ public final class Workspace {
     /** {@code wrong_shape} unless this workspace serves a chain of {@code chainSize} joints. */
     void require(int chainSize) {
         if (chainSize > capacity) {
-            throw new DiffkinException("wrong_shape", "workspace: made for a chain of at most " + capacity
-                    + " joints, this robot has " + chainSize);
+            throw new DiffkinException(
+                    "wrong_shape",
+                    "workspace: made for a chain of at most " + capacity + " joints, this robot has " + chainSize);
         }
     }
 }

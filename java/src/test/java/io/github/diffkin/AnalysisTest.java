@@ -55,7 +55,8 @@ class AnalysisTest {
         Fixtures.assertClose(Fixtures.rowMajor(c.get("J_hybrid")), J, n, tol, id + " J_hybrid");
         for (JsonNode task : c.get("tasks")) {
             JsonNode part = task.get("part");
-            double length = task.get("length").isNull() ? 1.0 : task.get("length").doubleValue();
+            double length =
+                    task.get("length").isNull() ? 1.0 : task.get("length").doubleValue();
             for (Analysis.Measure measure : Analysis.Measure.values()) {
                 double value;
                 if (part.isTextual()) {
@@ -71,7 +72,8 @@ class AnalysisTest {
                 JsonNode expected = task.get("measures").get(measure.id());
                 String what = id + " " + part + " " + measure.id();
                 if (expected.isNull()) {
-                    assertTrue(measure == Analysis.Measure.CONDITION ? value > 1e12 : value < 1e-4, what + ": " + value);
+                    assertTrue(
+                            measure == Analysis.Measure.CONDITION ? value > 1e12 : value < 1e-4, what + ": " + value);
                 } else {
                     assertEquals(expected.doubleValue(), value, tol, what);
                 }
@@ -85,8 +87,11 @@ class AnalysisTest {
                 }
                 JsonNode condition = task.get("measures").get("condition");
                 if (!condition.isNull()) {
-                    assertEquals(condition.doubleValue(),
-                            Analysis.conditionNumber(J, n, Analysis.Part.of(part.asText()), length), tol, id);
+                    assertEquals(
+                            condition.doubleValue(),
+                            Analysis.conditionNumber(J, n, Analysis.Part.of(part.asText()), length),
+                            tol,
+                            id);
                 }
             }
         }
@@ -99,14 +104,24 @@ class AnalysisTest {
         double[] J = arm.jacobian(new double[] {0.5, q2}, Frame.HYBRID, Order.WV, arm.newWorkspace(), new double[12]);
         double expected = L1 * L2 * Math.abs(Math.sin(q2));
         // The translational rows include v_z = 0: the measure is that of the two directions reached.
-        assertEquals(expected, Analysis.manipulability(J, 2, Analysis.Measure.YOSHIKAWA, Analysis.Part.TRANSLATIONAL), 1e-15);
+        assertEquals(
+                expected,
+                Analysis.manipulability(J, 2, Analysis.Measure.YOSHIKAWA, Analysis.Part.TRANSLATIONAL),
+                1e-15);
         double[] xy = new double[4];
         System.arraycopy(J, 2 * Twist.LINEAR, xy, 0, 4);
         assertEquals(expected, Analysis.measure(xy, 2, 2, Analysis.Measure.YOSHIKAWA), 1e-15);
-        double[] stretched = arm.jacobian(new double[] {0.5, 0.0}, Frame.HYBRID, Order.WV, arm.newWorkspace(), new double[12]);
-        assertEquals(0.0, Analysis.manipulability(stretched, 2, Analysis.Measure.MIN_SINGULAR_VALUE, Analysis.Part.TRANSLATIONAL), 1e-15);
+        double[] stretched =
+                arm.jacobian(new double[] {0.5, 0.0}, Frame.HYBRID, Order.WV, arm.newWorkspace(), new double[12]);
+        assertEquals(
+                0.0,
+                Analysis.manipulability(stretched, 2, Analysis.Measure.MIN_SINGULAR_VALUE, Analysis.Part.TRANSLATIONAL),
+                1e-15);
         assertTrue(Analysis.conditionNumber(stretched, 2, Analysis.Part.TRANSLATIONAL, 1.0) > 1e15);
-        assertEquals(0.0, Analysis.manipulability(stretched, 2, Analysis.Measure.ISOTROPY, Analysis.Part.TRANSLATIONAL), 1e-7);
+        assertEquals(
+                0.0,
+                Analysis.manipulability(stretched, 2, Analysis.Measure.ISOTROPY, Analysis.Part.TRANSLATIONAL),
+                1e-7);
     }
 
     @Test
@@ -132,34 +147,39 @@ class AnalysisTest {
             paths = files.filter(p -> p.toString().endsWith(".json")).sorted().toList();
         }
         assertFalse(paths.isEmpty());
-        return paths.stream().map(path -> DynamicTest.dynamicTest(path.getFileName().toString(), () -> {
-            Robot robot = ModelLoader.load(path);
-            Random rng = new Random(7);
-            for (int trial = 0; trial < 3; trial++) {
-                double[] q = new double[robot.dof()];
-                for (int i = 0; i < q.length; i++) {
-                    q[i] = (2 * rng.nextDouble() - 1) * Math.PI;
-                }
-                Analysis.CheckReport report = Analysis.check(robot, q);
-                assertTrue(report.passed(), report.toString());
-                assertEquals(3, report.entries().size());
-            }
-        }));
+        return paths.stream()
+                .map(path -> DynamicTest.dynamicTest(path.getFileName().toString(), () -> {
+                    Robot robot = ModelLoader.load(path);
+                    Random rng = new Random(7);
+                    for (int trial = 0; trial < 3; trial++) {
+                        double[] q = new double[robot.dof()];
+                        for (int i = 0; i < q.length; i++) {
+                            q[i] = (2 * rng.nextDouble() - 1) * Math.PI;
+                        }
+                        Analysis.CheckReport report = Analysis.check(robot, q);
+                        assertTrue(report.passed(), report.toString());
+                        assertEquals(3, report.entries().size());
+                    }
+                }));
     }
 
     @Test
     void checkCatchesASpaceJacobianGivenAsHybrid() {
         Robot puma = ModelLoader.load(MODELS.resolve("puma560.json"));
         double[] q = {0.1, -0.5, 0.8, 0.3, 0.6, -0.2};
-        Analysis.JacobianFunction space = x -> puma.jacobian(x, Frame.SPACE, Order.WV, puma.newWorkspace(), new double[36]);
+        Analysis.JacobianFunction space =
+                x -> puma.jacobian(x, Frame.SPACE, Order.WV, puma.newWorkspace(), new double[36]);
         Analysis.CheckReport wrong = Analysis.check(puma, q, space, Frame.HYBRID, Order.WV, 0);
         assertFalse(wrong.passed());
         assertTrue(wrong.toString().contains("FAIL"));
         Analysis.CheckReport identified = Analysis.check(puma, q, space, null, Order.WV, 0);
         assertTrue(identified.passed());
         assertEquals(List.of("space/wv"), identified.matches());
-        Analysis.JacobianFunction hybridVw = x -> puma.jacobian(x, Frame.HYBRID, Order.VW, puma.newWorkspace(), new double[36]);
-        assertEquals(List.of("hybrid/vw"), Analysis.check(puma, q, hybridVw, null, Order.WV, 0).matches());
+        Analysis.JacobianFunction hybridVw =
+                x -> puma.jacobian(x, Frame.HYBRID, Order.VW, puma.newWorkspace(), new double[36]);
+        assertEquals(
+                List.of("hybrid/vw"),
+                Analysis.check(puma, q, hybridVw, null, Order.WV, 0).matches());
         assertTrue(Analysis.check(puma, q, hybridVw, Frame.HYBRID, Order.VW, 0).passed());
     }
 
@@ -178,21 +198,53 @@ class AnalysisTest {
     @Test
     void badInputRaisesStableCodes() {
         double[] J = new double[36];
-        assertEquals("unknown_measure", assertThrows(DiffkinException.class, () -> Analysis.Measure.of("volume")).code());
-        assertEquals("unknown_part", assertThrows(DiffkinException.class, () -> Analysis.Part.of("linear")).code());
-        assertEquals("out_of_range", assertThrows(DiffkinException.class,
-                () -> Analysis.manipulability(J, 6, Analysis.Measure.YOSHIKAWA, Analysis.Part.FULL, 0.0)).code());
-        assertEquals("wrong_shape", assertThrows(DiffkinException.class,
-                () -> Analysis.manipulability(new double[30], 6, Analysis.Measure.YOSHIKAWA, Analysis.Part.FULL)).code());
+        assertEquals(
+                "unknown_measure",
+                assertThrows(DiffkinException.class, () -> Analysis.Measure.of("volume"))
+                        .code());
+        assertEquals(
+                "unknown_part",
+                assertThrows(DiffkinException.class, () -> Analysis.Part.of("linear"))
+                        .code());
+        assertEquals(
+                "out_of_range",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Analysis.manipulability(
+                                        J, 6, Analysis.Measure.YOSHIKAWA, Analysis.Part.FULL, 0.0))
+                        .code());
+        assertEquals(
+                "wrong_shape",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Analysis.manipulability(
+                                        new double[30], 6, Analysis.Measure.YOSHIKAWA, Analysis.Part.FULL))
+                        .code());
         double[] bad = J.clone();
         bad[4] = Double.NaN;
-        assertEquals("non_finite", assertThrows(DiffkinException.class,
-                () -> Analysis.manipulability(bad, 6, Analysis.Measure.ISOTROPY, Analysis.Part.FULL)).code());
+        assertEquals(
+                "non_finite",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Analysis.manipulability(bad, 6, Analysis.Measure.ISOTROPY, Analysis.Part.FULL))
+                        .code());
         Robot puma = ModelLoader.load(MODELS.resolve("puma560.json"));
-        assertEquals("q_shape", assertThrows(DiffkinException.class, () -> Analysis.check(puma, new double[5])).code());
-        assertEquals("wrong_shape", assertThrows(DiffkinException.class,
-                () -> Analysis.check(puma, new double[6], x -> new double[30], Frame.SPACE, Order.WV, 0)).code());
-        assertEquals("out_of_range", assertThrows(DiffkinException.class,
-                () -> Analysis.check(puma, new double[6], null, null, Order.WV, -1)).code());
+        assertEquals(
+                "q_shape",
+                assertThrows(DiffkinException.class, () -> Analysis.check(puma, new double[5]))
+                        .code());
+        assertEquals(
+                "wrong_shape",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Analysis.check(
+                                        puma, new double[6], x -> new double[30], Frame.SPACE, Order.WV, 0))
+                        .code());
+        assertEquals(
+                "out_of_range",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Analysis.check(puma, new double[6], null, null, Order.WV, -1))
+                        .code());
     }
 }

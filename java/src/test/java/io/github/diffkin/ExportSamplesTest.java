@@ -45,13 +45,17 @@ class ExportSamplesTest {
             JsonNode groups = JSON.readTree(file.toFile()).path("groups");
             String stem = file.getFileName().toString().replaceFirst("\\.json$", "");
             for (int g = 0; g < groups.size(); g++) {
-                samples.put(stem + "-" + (g + 1),
+                samples.put(
+                        stem + "-" + (g + 1),
                         ModelLoader.loadJson(groups.get(g).get("model").toString(), file.toString(), VECTORS));
             }
         }
-        JsonNode names = JSON.readTree(VECTORS.resolve("export/names.json").toFile()).get("models");
+        JsonNode names =
+                JSON.readTree(VECTORS.resolve("export/names.json").toFile()).get("models");
         for (int m = 0; m < names.size(); m++) {
-            samples.put("names-" + (m + 1), ModelLoader.loadJson(names.get(m).toString(), "spec/vectors/export/names.json"));
+            samples.put(
+                    "names-" + (m + 1),
+                    ModelLoader.loadJson(names.get(m).toString(), "spec/vectors/export/names.json"));
         }
         return samples;
     }
@@ -87,7 +91,9 @@ class ExportSamplesTest {
             for (int c = 0; c < 4; c++) {
                 double[] q = new double[robot.dof()];
                 for (int k = 0; c > 0 && k < q.length; k++) {
-                    q[k] = robot.variableType(k) == JointType.PRISMATIC ? rng.nextDouble() - 0.5 : Math.PI * (2 * rng.nextDouble() - 1);
+                    q[k] = robot.variableType(k) == JointType.PRISMATIC
+                            ? rng.nextDouble() - 0.5
+                            : Math.PI * (2 * rng.nextDouble() - 1);
                 }
                 double[] T = robot.fk(q, ws, new double[16]);
                 Fixtures.assertClose(T, again.fk(q, wsAgain, new double[16]), 4, 1e-9, label + ": pose read back");
@@ -110,7 +116,8 @@ class ExportSamplesTest {
                 robot.variableNames().forEach(variables::add);
                 sidecar.set("cases", cases);
                 Files.writeString(out.resolve(label + ".urdf"), text, StandardCharsets.UTF_8);
-                Files.writeString(out.resolve(label + ".json"), JSON.writeValueAsString(sidecar), StandardCharsets.UTF_8);
+                Files.writeString(
+                        out.resolve(label + ".json"), JSON.writeValueAsString(sidecar), StandardCharsets.UTF_8);
             }
             written++;
         }

@@ -59,11 +59,15 @@ class ExportTest {
         for (int k = 0; k < robot.dof(); k++) {
             assertEquals(robot.variableName(k), urdf.variableName(k), "toUrdf variable " + k);
             assertEquals(robot.variableType(k), urdf.variableType(k), "toUrdf variable " + k + " type");
-            assertEquals(robot.variableChainIndex(k), urdf.variableChainIndex(k), "toUrdf variable " + k + " chain index");
+            assertEquals(
+                    robot.variableChainIndex(k), urdf.variableChainIndex(k), "toUrdf variable " + k + " chain index");
             boolean slide = held.contains(robot.variableName(k));
-            assertEquals(List.of(slide ? urdfLimit(robot.variableLower(k)) : robot.variableLower(k),
-                    slide ? urdfLimit(robot.variableUpper(k)) : robot.variableUpper(k)),
-                    List.of(urdf.variableLower(k), urdf.variableUpper(k)), "toUrdf variable " + k + " limits");
+            assertEquals(
+                    List.of(
+                            slide ? urdfLimit(robot.variableLower(k)) : robot.variableLower(k),
+                            slide ? urdfLimit(robot.variableUpper(k)) : robot.variableUpper(k)),
+                    List.of(urdf.variableLower(k), urdf.variableUpper(k)),
+                    "toUrdf variable " + k + " limits");
         }
         assertEquals(robot.name().isEmpty() ? "robot" : robot.name(), urdf.name(), "toUrdf name");
     }
@@ -78,14 +82,19 @@ class ExportTest {
         Set<String> held = new HashSet<>();
         for (int i = 0; i < robot.chainSize(); i++) {
             JointInfo j = robot.chainJointInfo().get(i);
-            free.put(j.name(), robot.chainJointType(i) == JointType.REVOLUTE && Double.isInfinite(j.lower())
-                    && Double.isInfinite(j.upper()));
+            free.put(
+                    j.name(),
+                    robot.chainJointType(i) == JointType.REVOLUTE
+                            && Double.isInfinite(j.lower())
+                            && Double.isInfinite(j.upper()));
             if (robot.chainJointType(i) == JointType.PRISMATIC) {
                 held.add(j.name());
             }
         }
         for (OffChainJoint j : robot.offChain()) {
-            free.put(j.name(), j.type() == JointType.REVOLUTE && Double.isInfinite(j.lower()) && Double.isInfinite(j.upper()));
+            free.put(
+                    j.name(),
+                    j.type() == JointType.REVOLUTE && Double.isInfinite(j.lower()) && Double.isInfinite(j.upper()));
             if (j.type() == JointType.PRISMATIC) {
                 held.add(j.name());
             }
@@ -94,7 +103,9 @@ class ExportTest {
         for (JointInfo j : robot.chainJointInfo()) {
             if (j.mimic() != null) {
                 String leader = leaderName(robot, j.mimic());
-                couplings.computeIfAbsent(leader, name -> new ArrayList<>(List.of(name))).add(j.name());
+                couplings
+                        .computeIfAbsent(leader, name -> new ArrayList<>(List.of(name)))
+                        .add(j.name());
             }
         }
         for (List<String> coupled : couplings.values()) {
@@ -106,7 +117,9 @@ class ExportTest {
     }
 
     private static String leaderName(Robot robot, Mimic m) {
-        return m.leaderOffChain() ? robot.offChain().get(m.leader()).name() : robot.chainJointInfo().get(m.leader()).name();
+        return m.leaderOffChain()
+                ? robot.offChain().get(m.leader()).name()
+                : robot.chainJointInfo().get(m.leader()).name();
     }
 
     /**
@@ -129,15 +142,26 @@ class ExportTest {
 
     @Test
     void anyNameRoundTrips() {
-        String[] names = {"q\"uote", "<tag>", "a&b", "it's", "&amp;", "tab\there", "two\nlines", "cr\rlf", "\u00e9\u4e2d\ud83d\ude00",
-            "\"/><joint name=\"x"};
+        String[] names = {
+            "q\"uote",
+            "<tag>",
+            "a&b",
+            "it's",
+            "&amp;",
+            "tab\there",
+            "two\nlines",
+            "cr\rlf",
+            "\u00e9\u4e2d\ud83d\ude00",
+            "\"/><joint name=\"x"
+        };
         List<JointInfo> info = new ArrayList<>();
         List<DHJoint> rows = new ArrayList<>();
         for (int i = 0; i < names.length; i++) {
             info.add(i == 1 ? new JointInfo(names[i], -1, 1, new Mimic(0, 0.5, 0)) : JointInfo.unlimited(names[i]));
             rows.add(DHJoint.revolute(0.1 * (i + 1), 0.2, 0.05, 0.1));
         }
-        Robot robot = Robot.fromDh(rows, DHConvention.STANDARD, null, null).withJointInfo(info)
+        Robot robot = Robot.fromDh(rows, DHConvention.STANDARD, null, null)
+                .withJointInfo(info)
                 .withName("a \"robot\" & <'arm'>\n");
         assertRoundTrips(robot);
         String urdf = ModelLoader.toUrdf(robot);
@@ -148,11 +172,21 @@ class ExportTest {
 
     @Test
     void limitsAsUrdfdomAndPinocchioRequire() {
-        Robot robot = Robot.fromDh(List.of(DHJoint.revolute(0.3, 0.2, 0.1, 0), DHJoint.revolute(0.2, 0, 0, 0),
-                DHJoint.prismatic(0.1, 0.3, 0.2, 0), DHJoint.prismatic(0, 0, 0.1, 0), DHJoint.prismatic(0, 0.4, 0, 0)),
-                DHConvention.STANDARD, null, null)
-                .withJointInfo(List.of(new JointInfo("r", -1.5, 2.5, null), JointInfo.unlimited("c"),
-                        new JointInfo("p", -0.25, 0.5, null), JointInfo.unlimited("free"),
+        Robot robot = Robot.fromDh(
+                        List.of(
+                                DHJoint.revolute(0.3, 0.2, 0.1, 0),
+                                DHJoint.revolute(0.2, 0, 0, 0),
+                                DHJoint.prismatic(0.1, 0.3, 0.2, 0),
+                                DHJoint.prismatic(0, 0, 0.1, 0),
+                                DHJoint.prismatic(0, 0.4, 0, 0)),
+                        DHConvention.STANDARD,
+                        null,
+                        null)
+                .withJointInfo(List.of(
+                        new JointInfo("r", -1.5, 2.5, null),
+                        JointInfo.unlimited("c"),
+                        new JointInfo("p", -0.25, 0.5, null),
+                        JointInfo.unlimited("free"),
                         new JointInfo("half", 0, Double.POSITIVE_INFINITY, null)));
         String urdf = ModelLoader.toUrdf(robot);
         assertTrue(urdf.contains("<joint name=\"r\" type=\"revolute\">"), urdf);
@@ -166,14 +200,15 @@ class ExportTest {
         Robot back = ModelLoader.loadUrdf(urdf, "base_link", "tool0", "export.urdf");
         KinematicsProperties.assertSameKinematics(robot, back, new double[] {0.4, -0.3, 0.2, 0.1, -0.2}, TOL);
         assertEquals(new JointInfo("half", 0, 1e9, null), back.chainJointInfo().get(4));
-        assertEquals(new JointInfo("free", -1e9, 1e9, null), back.chainJointInfo().get(3));
+        assertEquals(
+                new JointInfo("free", -1e9, 1e9, null), back.chainJointInfo().get(3));
         assertEquals(JointInfo.unlimited("c"), back.chainJointInfo().get(1));
     }
 
     @TestFactory
     Stream<DynamicTest> builtInModels() {
-        return ModelLoader.models().stream().map(name -> DynamicTest.dynamicTest(name,
-                () -> assertRoundTrips(ModelLoader.load(name))));
+        return ModelLoader.models().stream()
+                .map(name -> DynamicTest.dynamicTest(name, () -> assertRoundTrips(ModelLoader.load(name))));
     }
 
     @Test
@@ -181,18 +216,28 @@ class ExportTest {
         assertRoundTrips(ModelLoader.load(URDFS.resolve("ur5.urdf"), "base_link", "tool0"));
         assertRoundTrips(ModelLoader.load(URDFS.resolve("panda.urdf"), null, "panda_leftfinger"));
         assertRoundTrips(ModelLoader.load(URDFS.resolve("panda.urdf"), null, "panda_rightfinger"));
-        assertRoundTrips(ModelLoader.load(URDFS.resolve("tiago_pro.urdf"), "base_footprint",
-                "gripper_left_fingertip_left_link"));
+        assertRoundTrips(ModelLoader.load(
+                URDFS.resolve("tiago_pro.urdf"), "base_footprint", "gripper_left_fingertip_left_link"));
     }
 
     @Test
     void limitsMimicsBaseAndTool() {
         double[] base = SE3.exp(new double[] {0.3, -0.2, 1.1, 0.5, 0.1, -0.4}, new double[16]);
         double[] tool = SE3.exp(new double[] {0, 0.4, 0, 0, 0, 0.12}, new double[16]);
-        Robot robot = Robot.fromDh(List.of(DHJoint.revolute(0.3, Math.PI / 2, 0.2, 0.1), DHJoint.prismatic(0, 0, 0.1, 0.4),
-                DHJoint.revolute(0.2, -Math.PI / 2, 0, 0), DHJoint.revolute(0.1, 0, 0, 0)), DHConvention.MODIFIED, base, tool)
-                .withJointInfo(List.of(new JointInfo("shoulder", -1.5, 2.5, null), new JointInfo("slide", 0, 0.3, null),
-                        JointInfo.unlimited("elbow"), new JointInfo("follower", -1, 1, new Mimic(2, -0.75, 0.3))))
+        Robot robot = Robot.fromDh(
+                        List.of(
+                                DHJoint.revolute(0.3, Math.PI / 2, 0.2, 0.1),
+                                DHJoint.prismatic(0, 0, 0.1, 0.4),
+                                DHJoint.revolute(0.2, -Math.PI / 2, 0, 0),
+                                DHJoint.revolute(0.1, 0, 0, 0)),
+                        DHConvention.MODIFIED,
+                        base,
+                        tool)
+                .withJointInfo(List.of(
+                        new JointInfo("shoulder", -1.5, 2.5, null),
+                        new JointInfo("slide", 0, 0.3, null),
+                        JointInfo.unlimited("elbow"),
+                        new JointInfo("follower", -1, 1, new Mimic(2, -0.75, 0.3))))
                 .withName("arm & \"hand\" <1>");
         assertRoundTrips(robot);
         String urdf = ModelLoader.toUrdf(robot);
@@ -207,39 +252,69 @@ class ExportTest {
     void offChainLeadersRoundTrip() throws Exception {
         String slide = "q\"uote' <&>", turn = "a&b<c>";
         double[] base = SE3.exp(new double[] {0.2, 0.1, -0.3, 0.1, 0, 0.3}, new double[16]);
-        Robot robot = Robot.fromDh(List.of(DHJoint.revolute(0.3, Math.PI / 2, 0.2, 0.1), DHJoint.revolute(0.2, 0, 0.1, 0),
-                DHJoint.prismatic(0.1, -Math.PI / 2, 0.05, 0.3), DHJoint.revolute(0.1, 0.4, 0, 0)),
-                DHConvention.MODIFIED, base, null)
-                .withJointInfo(List.of(new JointInfo("shoulder", -2, 2, null),
-                        new JointInfo("coupled", -1, 1, Mimic.offChain(1, 0.5, 0.1)),
-                        new JointInfo("finger", 0, 0.05, Mimic.offChain(0, -1, 0.01)),
-                        new JointInfo("wrist", -3, 3, new Mimic(0, 2, 0))),
-                        List.of(new OffChainJoint(slide, JointType.PRISMATIC, 0, 0.04),
+        Robot robot = Robot.fromDh(
+                        List.of(
+                                DHJoint.revolute(0.3, Math.PI / 2, 0.2, 0.1),
+                                DHJoint.revolute(0.2, 0, 0.1, 0),
+                                DHJoint.prismatic(0.1, -Math.PI / 2, 0.05, 0.3),
+                                DHJoint.revolute(0.1, 0.4, 0, 0)),
+                        DHConvention.MODIFIED,
+                        base,
+                        null)
+                .withJointInfo(
+                        List.of(
+                                new JointInfo("shoulder", -2, 2, null),
+                                new JointInfo("coupled", -1, 1, Mimic.offChain(1, 0.5, 0.1)),
+                                new JointInfo("finger", 0, 0.05, Mimic.offChain(0, -1, 0.01)),
+                                new JointInfo("wrist", -3, 3, new Mimic(0, 2, 0))),
+                        List.of(
+                                new OffChainJoint(slide, JointType.PRISMATIC, 0, 0.04),
                                 OffChainJoint.unlimited(turn, JointType.REVOLUTE)))
                 .withName("off & \"chain\"");
         assertEquals(List.of("shoulder", turn, slide), robot.variableNames(), "each leader at its first follower");
         assertRoundTrips(robot);
         String urdf = ModelLoader.toUrdf(robot);
-        assertTrue(urdf.contains("  <link name=\"off_chain1\"/>\n  <joint name=\"q&quot;uote&apos; &lt;&amp;&gt;\" "
-                + "type=\"prismatic\">\n    <parent link=\"base_link\"/>\n    <child link=\"off_chain1\"/>\n"
-                + "    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n"
-                + "    <limit lower=\"0\" upper=\"0.04\" effort=\"1e9\" velocity=\"1e9\"/>\n  </joint>\n"), urdf);
-        assertTrue(urdf.contains("<joint name=\"a&amp;b&lt;c&gt;\" type=\"revolute\">\n    <parent link=\"base_link\"/>\n"
-                + "    <child link=\"off_chain2\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n"
-                + "    <limit lower=\"-1e9\" upper=\"1e9\" effort=\"1e9\" velocity=\"1e9\"/>"), urdf);
+        assertTrue(
+                urdf.contains("  <link name=\"off_chain1\"/>\n  <joint name=\"q&quot;uote&apos; &lt;&amp;&gt;\" "
+                        + "type=\"prismatic\">\n    <parent link=\"base_link\"/>\n    <child link=\"off_chain1\"/>\n"
+                        + "    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n"
+                        + "    <limit lower=\"0\" upper=\"0.04\" effort=\"1e9\" velocity=\"1e9\"/>\n  </joint>\n"),
+                urdf);
+        assertTrue(
+                urdf.contains("<joint name=\"a&amp;b&lt;c&gt;\" type=\"revolute\">\n    <parent link=\"base_link\"/>\n"
+                        + "    <child link=\"off_chain2\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n"
+                        + "    <limit lower=\"-1e9\" upper=\"1e9\" effort=\"1e9\" velocity=\"1e9\"/>"),
+                urdf);
         assertTrue(urdf.contains("<mimic joint=\"a&amp;b&lt;c&gt;\" multiplier=\"0.5\" offset=\"0.1\"/>"), urdf);
-        assertTrue(urdf.contains("<joint name=\"q&quot;uote&apos; &lt;&amp;&gt;_chain\" type=\"fixed\">\n"
-                + "    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n"), "named after the greatest leader: " + urdf);
+        assertTrue(
+                urdf.contains("<joint name=\"q&quot;uote&apos; &lt;&amp;&gt;_chain\" type=\"fixed\">\n"
+                        + "    <parent link=\"base_link\"/>\n    <child link=\"chain_base\"/>\n  </joint>\n"),
+                "named after the greatest leader: " + urdf);
         assertTrue(urdf.contains("<parent link=\"chain_base\"/>\n    <child link=\"link1\"/>"), urdf);
-        assertFalse(ModelLoader.toUrdf(Robot.fromDh(List.of(DHJoint.revolute(0.3, 0, 0, 0)), DHConvention.STANDARD, null, null))
-                .contains("chain_base"), "only with off-chain leaders");
-        assertTrue(urdf.contains("<mimic joint=\"q&quot;uote&apos; &lt;&amp;&gt;\" multiplier=\"-1\" offset=\"0.01\"/>"), urdf);
+        assertFalse(
+                ModelLoader.toUrdf(Robot.fromDh(
+                                List.of(DHJoint.revolute(0.3, 0, 0, 0)), DHConvention.STANDARD, null, null))
+                        .contains("chain_base"),
+                "only with off-chain leaders");
+        assertTrue(
+                urdf.contains("<mimic joint=\"q&quot;uote&apos; &lt;&amp;&gt;\" multiplier=\"-1\" offset=\"0.01\"/>"),
+                urdf);
         Robot back = ModelLoader.loadUrdf(urdf, "base_link", "tool0", "export.urdf");
-        assertEquals(List.of(new OffChainJoint(turn, JointType.REVOLUTE, -1e9, 1e9),
-                new OffChainJoint(slide, JointType.PRISMATIC, 0, 0.04)), back.offChain(), "in the order of first followers");
-        JsonNode offChain = new ObjectMapper().readTree(ModelLoader.toJson(robot)).get("poe").get("off_chain");
-        assertEquals(new ObjectMapper().readTree("[{\"name\": \"q\\\"uote' <&>\", \"type\": \"prismatic\", "
-                + "\"limits\": [0.0, 0.04]}, {\"name\": \"a&b<c>\", \"type\": \"revolute\"}]"), offChain);
+        assertEquals(
+                List.of(
+                        new OffChainJoint(turn, JointType.REVOLUTE, -1e9, 1e9),
+                        new OffChainJoint(slide, JointType.PRISMATIC, 0, 0.04)),
+                back.offChain(),
+                "in the order of first followers");
+        JsonNode offChain = new ObjectMapper()
+                .readTree(ModelLoader.toJson(robot))
+                .get("poe")
+                .get("off_chain");
+        assertEquals(
+                new ObjectMapper()
+                        .readTree("[{\"name\": \"q\\\"uote' <&>\", \"type\": \"prismatic\", "
+                                + "\"limits\": [0.0, 0.04]}, {\"name\": \"a&b<c>\", \"type\": \"revolute\"}]"),
+                offChain);
     }
 
     @Test
@@ -257,10 +332,17 @@ class ExportTest {
 
     @Test
     void screwJointsHaveNoUrdf() {
-        Robot helical = Robot.fromPoe(new double[][] {{0, 0, 1, 0, 0, 0.05}, {1, 0, 0, 0, 0, 0}},
-                SE3.identity(new double[16]), PoeForm.SPACE, null, null);
-        KinematicsProperties.assertSameKinematics(helical,
-                ModelLoader.loadJson(ModelLoader.toJson(helical), "export.json"), new double[] {0.3, 0.2}, TOL);
+        Robot helical = Robot.fromPoe(
+                new double[][] {{0, 0, 1, 0, 0, 0.05}, {1, 0, 0, 0, 0, 0}},
+                SE3.identity(new double[16]),
+                PoeForm.SPACE,
+                null,
+                null);
+        KinematicsProperties.assertSameKinematics(
+                helical,
+                ModelLoader.loadJson(ModelLoader.toJson(helical), "export.json"),
+                new double[] {0.3, 0.2},
+                TOL);
         DiffkinException e = assertThrows(DiffkinException.class, () -> ModelLoader.toUrdf(helical));
         assertEquals("unsupported_joint", e.code());
         assertTrue(e.getMessage().contains("joint \"joint1\"") && e.getMessage().contains("0.05"), e.getMessage());
@@ -268,8 +350,9 @@ class ExportTest {
 
     @Test
     void aModelFileHoldsTwoLimitsOrNone() {
-        Robot robot = ModelLoader.load("planar2r").withJointInfo(List.of(
-                new JointInfo("a", -1, Double.POSITIVE_INFINITY, null), JointInfo.unlimited("b")));
+        Robot robot = ModelLoader.load("planar2r")
+                .withJointInfo(
+                        List.of(new JointInfo("a", -1, Double.POSITIVE_INFINITY, null), JointInfo.unlimited("b")));
         DiffkinException e = assertThrows(DiffkinException.class, () -> ModelLoader.toJson(robot));
         assertEquals("bad_limits", e.code());
         assertTrue(e.getMessage().contains("joint \"a\""), e.getMessage());

@@ -7,12 +7,14 @@ import java.nio.file.Path;
 
 /** Paths and small matrix helpers shared by the tests; results come from outside the code under test. */
 final class Fixtures {
-    private Fixtures() {
-    }
+    private Fixtures() {}
 
     /** The repository root: the parent of java/. */
     static Path repo() {
-        return Path.of(System.getProperty("basedir", ".")).toAbsolutePath().resolve("..").normalize();
+        return Path.of(System.getProperty("basedir", "."))
+                .toAbsolutePath()
+                .resolve("..")
+                .normalize();
     }
 
     /** A JSON matrix (list of rows) to a row-major array. */
@@ -50,8 +52,8 @@ final class Fixtures {
         for (int i = 0; i < expected.length; i++) {
             double err = Math.abs(expected[i] - actual[i]);
             if (!(err <= tol)) {
-                fail(what + ": entry (" + i / n + ", " + i % n + "): expected " + expected[i]
-                        + ", got " + actual[i] + " (|error| " + err + " > " + tol + ")");
+                fail(what + ": entry (" + i / n + ", " + i % n + "): expected " + expected[i] + ", got " + actual[i]
+                        + " (|error| " + err + " > " + tol + ")");
             }
         }
     }

@@ -36,8 +36,8 @@ class FrameProperties {
     }
 
     @Property(tries = 200)
-    void everyFrameIsTheFiniteDifferenceOfItsPose(@ForAll("anyRobots") KinematicsProperties.Sample s,
-                                                  @ForAll("transforms") double[] X) {
+    void everyFrameIsTheFiniteDifferenceOfItsPose(
+            @ForAll("anyRobots") KinematicsProperties.Sample s, @ForAll("transforms") double[] X) {
         Robot robot = s.robot();
         int n = robot.dof();
         List<FrameOnLink> frames = new ArrayList<>();
@@ -54,7 +54,8 @@ class FrameProperties {
             J[kind] = FramesTest.evaluate(robot, s.q(), FRAMES[kind], Order.WV, frames)[0];
         }
         for (int f = 0; f < frames.size(); f++) {
-            double[] Tp = FramesTest.pose(robot, plus, frames.get(f)), Tm = FramesTest.pose(robot, minus, frames.get(f));
+            double[] Tp = FramesTest.pose(robot, plus, frames.get(f)),
+                    Tm = FramesTest.pose(robot, minus, frames.get(f));
             double[] Tm_inv = SE3.inverse(Tm, new double[16]);
             double[] Vs = SE3.log(SE3.multiply(Tp, Tm_inv, new double[16]), new double[6]);
             double[] Vb = SE3.log(SE3.multiply(Tm_inv, Tp, new double[16]), new double[6]);
@@ -62,16 +63,19 @@ class FrameProperties {
             double[][] V = {Vs, Vb, Vh};
             for (int kind = 0; kind < 3; kind++) {
                 double[] Jf = java.util.Arrays.copyOfRange(J[kind], 6 * n * f, 6 * n * (f + 1));
-                Fixtures.assertClose(Fixtures.matmul(Jf, s.qdot(), 6, n, 1),
-                        KinematicsProperties.scale(V[kind], 1 / (2 * FD_STEP)), 1, FD_TOL,
+                Fixtures.assertClose(
+                        Fixtures.matmul(Jf, s.qdot(), 6, n, 1),
+                        KinematicsProperties.scale(V[kind], 1 / (2 * FD_STEP)),
+                        1,
+                        FD_TOL,
                         "frame on link " + f + " " + FRAMES[kind] + ": J qdot");
             }
         }
     }
 
     @Property(tries = 200)
-    void aFollowerMovesOnlyTheFramesAfterIt(@ForAll("mimicRobots") MimicProperties.Sample s,
-                                             @ForAll("transforms") double[] X) {
+    void aFollowerMovesOnlyTheFramesAfterIt(
+            @ForAll("mimicRobots") MimicProperties.Sample s, @ForAll("transforms") double[] X) {
         Robot mimic = s.mimic(), free = s.free();
         int n = mimic.chainSize(), dof = mimic.dof();
         List<FrameOnLink> frames = new ArrayList<>();
@@ -96,8 +100,12 @@ class FrameProperties {
                         expected[dof * row + column[i]] += multiplier[i] * unconstrained[6 * n * k + n * row + i];
                     }
                 }
-                Fixtures.assertClose(expected, java.util.Arrays.copyOfRange(got, 6 * dof * k, 6 * dof * (k + 1)), dof,
-                        TOL * (1 + maxAbs(unconstrained)), "link " + k + " " + kind);
+                Fixtures.assertClose(
+                        expected,
+                        java.util.Arrays.copyOfRange(got, 6 * dof * k, 6 * dof * (k + 1)),
+                        dof,
+                        TOL * (1 + maxAbs(unconstrained)),
+                        "link " + k + " " + kind);
             }
         }
     }

@@ -35,7 +35,9 @@ class FrameVectorTest {
         assertTrue(Files.isDirectory(FRAMES), "no frame vectors: " + FRAMES + " is missing");
         List<Path> files;
         try (Stream<Path> paths = Files.list(FRAMES)) {
-            files = paths.filter(p -> p.toString().endsWith(".json") && Files.isRegularFile(p)).sorted().toList();
+            files = paths.filter(p -> p.toString().endsWith(".json") && Files.isRegularFile(p))
+                    .sorted()
+                    .toList();
         }
         assertFalse(files.isEmpty(), "no frame vector files in " + FRAMES);
         List<DynamicNode> nodes = new ArrayList<>();
@@ -65,7 +67,9 @@ class FrameVectorTest {
                 int index = k;
                 JsonNode c = cases.get(k);
                 tests.add(DynamicTest.dynamicTest(c.get("id").asText(), () -> {
-                    JsonNode result = Conformance.respond(JSON.writeValueAsString(request)).get("results").get(index);
+                    JsonNode result = Conformance.respond(JSON.writeValueAsString(request))
+                            .get("results")
+                            .get(index);
                     checkCase(c, result, group.get("frames").size(), tol, where);
                 }));
             }
@@ -79,7 +83,9 @@ class FrameVectorTest {
         ObjectNode copy = model.deepCopy();
         if (copy.has("urdf")) {
             ObjectNode urdf = (ObjectNode) copy.get("urdf");
-            urdf.put("path", dir.resolve(urdf.get("path").textValue()).normalize().toString());
+            urdf.put(
+                    "path",
+                    dir.resolve(urdf.get("path").textValue()).normalize().toString());
         }
         return copy;
     }
@@ -91,8 +97,12 @@ class FrameVectorTest {
         for (int f = 0; f < frames; f++) {
             for (String quantity : QUANTITIES) {
                 JsonNode expected = c.get("frames").get(f).get(quantity);
-                Fixtures.assertClose(Fixtures.rowMajor(expected), Fixtures.rowMajor(result.get("frames").get(f).get(quantity)),
-                        expected.get(0).size(), tol, id + " frames[" + f + "] " + quantity);
+                Fixtures.assertClose(
+                        Fixtures.rowMajor(expected),
+                        Fixtures.rowMajor(result.get("frames").get(f).get(quantity)),
+                        expected.get(0).size(),
+                        tol,
+                        id + " frames[" + f + "] " + quantity);
             }
         }
     }

@@ -71,18 +71,35 @@ class FramesTest {
         Robot puma = ModelLoader.load("puma560");
         assertEquals(List.of("base", "link1", "link2", "link3", "link4", "link5", "link6"), puma.linkNames());
         assertEquals(List.of(), puma.namedFrames());
-        Robot poe = Robot.fromPoe(new double[][] {{0, 0, 1, 0, 0, 0}}, SE3.identity(new double[16]), PoeForm.SPACE,
-                null, null);
+        Robot poe = Robot.fromPoe(
+                new double[][] {{0, 0, 1, 0, 0, 0}}, SE3.identity(new double[16]), PoeForm.SPACE, null, null);
         assertEquals(List.of("base", "link1"), poe.linkNames());
         assertEquals(List.of(), poe.namedFrames());
     }
 
     @Test
     void urdfLinkNamesAreTheBaseAndTheChildrenOfMovingJoints() {
-        assertEquals(List.of("panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5",
-                "panda_link6", "panda_link7"), panda().linkNames());
-        assertEquals(List.of("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",
-                "wrist_2_link", "wrist_3_link"), ur5().linkNames());
+        assertEquals(
+                List.of(
+                        "panda_link0",
+                        "panda_link1",
+                        "panda_link2",
+                        "panda_link3",
+                        "panda_link4",
+                        "panda_link5",
+                        "panda_link6",
+                        "panda_link7"),
+                panda().linkNames());
+        assertEquals(
+                List.of(
+                        "base_link",
+                        "shoulder_link",
+                        "upper_arm_link",
+                        "forearm_link",
+                        "wrist_1_link",
+                        "wrist_2_link",
+                        "wrist_3_link"),
+                ur5().linkNames());
         Robot branched = ModelLoader.loadUrdf(BRANCHED, "world", "tcp", "branched.urdf");
         assertEquals(List.of("world", "l1", "l2"), branched.linkNames());
     }
@@ -91,16 +108,21 @@ class FramesTest {
     void namedFramesHangFromTheChainThroughFixedJointsOnly() {
         Robot r = ModelLoader.loadUrdf(BRANCHED, "world", "tcp", "branched.urdf");
         List<NamedFrame> frames = r.namedFrames();
-        assertEquals(List.of("base", "camera", "flange", "tcp"), frames.stream().map(NamedFrame::name).toList(),
+        assertEquals(
+                List.of("base", "camera", "flange", "tcp"),
+                frames.stream().map(NamedFrame::name).toList(),
                 "gripper and pad hang behind the moving joint j9");
         assertEquals(List.of(0, 1, 2, 2), frames.stream().map(NamedFrame::link).toList());
         Fixtures.assertClose(origin(0.1, 0, 0.2, 0, 0, 0.5), frames.get(0).T_link_frame(), 4, TOL, "base");
-        Fixtures.assertClose(origin(0, 0.05, 0.02, 0, 0, 1.2), frames.get(1).T_link_frame(), 4, TOL,
-                "camera");
+        Fixtures.assertClose(origin(0, 0.05, 0.02, 0, 0, 1.2), frames.get(1).T_link_frame(), 4, TOL, "camera");
         double[] flange = origin(0, 0, 0.05, 0, 0.3, 0);
         Fixtures.assertClose(flange, frames.get(2).T_link_frame(), 4, TOL, "flange");
-        Fixtures.assertClose(SE3.multiply(flange, origin(0.02, 0, 0.1, 0.1, 0, 0), new double[16]),
-                frames.get(3).T_link_frame(), 4, TOL, "tcp: the product of the fixed origins");
+        Fixtures.assertClose(
+                SE3.multiply(flange, origin(0.02, 0, 0.1, 0.1, 0, 0), new double[16]),
+                frames.get(3).T_link_frame(),
+                4,
+                TOL,
+                "tcp: the product of the fixed origins");
         assertThrows(DiffkinException.class, () -> r.frame("gripper"));
         assertEquals(new FrameOnLink(2, frames.get(3).T_link_frame()), r.frame("tcp"));
         assertEquals(FrameOnLink.of(1), r.frame("l1"));
@@ -111,7 +133,9 @@ class FramesTest {
         Robot r = ModelLoader.loadUrdf(BRANCHED, "base", "tcp", "branched.urdf");
         assertEquals(List.of("base", "l1", "l2"), r.linkNames());
         List<NamedFrame> frames = r.namedFrames();
-        assertEquals(List.of("camera", "flange", "tcp", "world"), frames.stream().map(NamedFrame::name).toList(),
+        assertEquals(
+                List.of("camera", "flange", "tcp", "world"),
+                frames.stream().map(NamedFrame::name).toList(),
                 "world, which base hangs from, follows the links below the chain");
         assertEquals(List.of(1, 2, 2, 0), frames.stream().map(NamedFrame::link).toList());
         double[] worldInBase = SE3.inverse(origin(0.1, 0, 0.2, 0, 0, 0.5), new double[16]);
@@ -130,18 +154,28 @@ class FramesTest {
     @Test
     void pandaAndUr5NamedFrames() {
         Robot panda = panda();
-        assertEquals(List.of("panda_link8", "panda_hand", "panda_hand_tcp"),
-                panda.namedFrames().stream().map(NamedFrame::name).toList(), "the fingers move");
+        assertEquals(
+                List.of("panda_link8", "panda_hand", "panda_hand_tcp"),
+                panda.namedFrames().stream().map(NamedFrame::name).toList(),
+                "the fingers move");
         double[] link8 = origin(0, 0, 0.107, 0, 0, 0);
         double[] hand = SE3.multiply(link8, origin(0, 0, 0, 0, 0, -Math.PI / 4), new double[16]);
         Fixtures.assertClose(hand, panda.frame("panda_hand").T_link_frame(), 4, TOL, "panda_hand");
         assertEquals(7, panda.frame("panda_hand_tcp").link());
-        Fixtures.assertClose(SE3.multiply(hand, origin(0, 0, 0.1034, 0, 0, 0), new double[16]),
-                panda.frame("panda_hand_tcp").T_link_frame(), 4, TOL, "panda_hand_tcp");
+        Fixtures.assertClose(
+                SE3.multiply(hand, origin(0, 0, 0.1034, 0, 0, 0), new double[16]),
+                panda.frame("panda_hand_tcp").T_link_frame(),
+                4,
+                TOL,
+                "panda_hand_tcp");
         Robot ur5 = ur5();
-        assertEquals(List.of("base", "ee_link", "tool0", "world"),
-                ur5.namedFrames().stream().map(NamedFrame::name).toList(), "base_link hangs from world");
-        assertEquals(List.of(0, 6, 6, 0), ur5.namedFrames().stream().map(NamedFrame::link).toList());
+        assertEquals(
+                List.of("base", "ee_link", "tool0", "world"),
+                ur5.namedFrames().stream().map(NamedFrame::name).toList(),
+                "base_link hangs from world");
+        assertEquals(
+                List.of(0, 6, 6, 0),
+                ur5.namedFrames().stream().map(NamedFrame::link).toList());
         // A chain that runs through fixed joints: the fixed links on it are named frames too.
         Robot toHand = ModelLoader.load(URDFS.resolve("panda.urdf"), "panda_link0", "panda_hand");
         assertEquals(panda.linkNames(), toHand.linkNames());
@@ -170,7 +204,8 @@ class FramesTest {
         List<Robot> copies = List.of(panda.withName("p"), panda.withBaseTool(null, tool), panda.withJointInfo(info));
         for (Robot copy : copies) {
             assertEquals(panda.linkNames(), copy.linkNames());
-            assertEquals(panda.namedFrames().stream().map(NamedFrame::name).toList(),
+            assertEquals(
+                    panda.namedFrames().stream().map(NamedFrame::name).toList(),
                     copy.namedFrames().stream().map(NamedFrame::name).toList());
         }
         assertEquals(panda.namedFrames(), copies.get(2).namedFrames(), "withJointInfo keeps the transforms");
@@ -178,7 +213,8 @@ class FramesTest {
         // toPoe's link frames are joint frames: the default names, no named frames.
         for (PoeForm form : PoeForm.values()) {
             Robot poe = panda.toPoe(form);
-            assertEquals(List.of("base", "link1", "link2", "link3", "link4", "link5", "link6", "link7"), poe.linkNames());
+            assertEquals(
+                    List.of("base", "link1", "link2", "link3", "link4", "link5", "link6", "link7"), poe.linkNames());
             assertEquals(List.of(), poe.namedFrames());
         }
         Robot moved = panda.withBaseTool(base, null);
@@ -220,18 +256,23 @@ class FramesTest {
         double X1 = a1 * c1 + px * c1 - py * s1, Y1 = a1 * s1 + px * s1 + py * c1;
         double ex = a1 * c1 + a2 * c12, ey = a1 * s1 + a2 * s12;
         double X2 = ex + ux * c12 - uy * s12, Y2 = ey + ux * s12 + uy * c12;
-        List<FrameOnLink> points = List.of(r.point(1, new double[] {px, py, pz}), r.point("link2", new double[] {ux, uy, uz}));
+        List<FrameOnLink> points =
+                List.of(r.point(1, new double[] {px, py, pz}), r.point("link2", new double[] {ux, uy, uz}));
         double[][] hybrid = evaluate(r, q, Frame.HYBRID, Order.WV, points);
         double[] onLink1 = {0, 0, 0, 0, 0, 0, 1, 0, 0, -Y1, 0, 0, X1, 0, 0, 0, 0, 0};
         double[] onLink2 = {0, 0, 0, 0, 0, 0, 1, 1, 0, -Y2, -(Y2 - a1 * s1), 0, X2, X2 - a1 * c1, 0, 0, 0, 0};
         Fixtures.assertClose(onLink1, Arrays.copyOfRange(hybrid[0], 0, 18), 3, TOL, "point on link 1");
         Fixtures.assertClose(onLink2, Arrays.copyOfRange(hybrid[0], 18, 36), 3, TOL, "point on link 2");
-        Fixtures.assertClose(new double[] {X1, Y1, pz}, new double[] {hybrid[1][3], hybrid[1][7], hybrid[1][11]}, 3,
-                TOL, "where the point on link 1 is");
+        Fixtures.assertClose(
+                new double[] {X1, Y1, pz},
+                new double[] {hybrid[1][3], hybrid[1][7], hybrid[1][11]},
+                3,
+                TOL,
+                "where the point on link 1 is");
         // Body: the point frame keeps its link's axes, rotated by q1 (link 1) about z.
         double[][] body = evaluate(r, q, Frame.BODY, Order.WV, points);
-        double[] bodyOnLink1 = {0, 0, 0, 0, 0, 0, 1, 0, 0,
-            c1 * -Y1 + s1 * X1, 0, 0, -s1 * -Y1 + c1 * X1, 0, 0, 0, 0, 0};
+        double[] bodyOnLink1 = {0, 0, 0, 0, 0, 0, 1, 0, 0, c1 * -Y1 + s1 * X1, 0, 0, -s1 * -Y1 + c1 * X1, 0, 0, 0, 0, 0
+        };
         Fixtures.assertClose(bodyOnLink1, Arrays.copyOfRange(body[0], 0, 18), 3, TOL, "body J of the point on link 1");
     }
 
@@ -240,11 +281,15 @@ class FramesTest {
         Robot puma = ModelLoader.load("puma560").withBaseTool(origin(0.1, 0.2, 0.3, 0.4, 0.5, 0.6), null);
         double[] X = origin(0.5, 0, 0, 0, 0.2, 0);
         for (Frame frame : FRAMES) {
-            double[][] got = evaluate(puma, new double[] {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, frame, Order.WV,
+            double[][] got = evaluate(
+                    puma,
+                    new double[] {0.1, 0.2, 0.3, 0.4, 0.5, 0.6},
+                    frame,
+                    Order.WV,
                     List.of(puma.frame(0, X), puma.frame("base")));
             Fixtures.assertClose(new double[72], got[0], 6, 0, "base " + frame);
-            Fixtures.assertClose(SE3.multiply(puma.base(), X, new double[16]), Arrays.copyOfRange(got[1], 0, 16), 4,
-                    TOL, "pose");
+            Fixtures.assertClose(
+                    SE3.multiply(puma.base(), X, new double[16]), Arrays.copyOfRange(got[1], 0, 16), 4, TOL, "pose");
         }
     }
 
@@ -258,8 +303,9 @@ class FramesTest {
                 double[] q = randomQ(random, robot.dof());
                 List<FrameOnLink> frames = new ArrayList<>(robot.linkFrames());
                 for (int k = 0; k <= robot.chainSize(); k++) {
-                    frames.add(robot.point(k, new double[] {random.nextGaussian() * 0.2, random.nextGaussian() * 0.2,
-                        random.nextGaussian() * 0.2}));
+                    frames.add(robot.point(k, new double[] {
+                        random.nextGaussian() * 0.2, random.nextGaussian() * 0.2, random.nextGaussian() * 0.2
+                    }));
                     frames.add(robot.frame(k, randomTransform(random)));
                 }
                 robot.namedFrames().forEach(f -> frames.add(f.frame()));
@@ -295,9 +341,10 @@ class FramesTest {
             for (int f = 0; f < count; f++) {
                 FrameOnLink frame = frames.get(f);
                 String name = what + " frame " + f + " on link " + frame.link() + " " + FRAMES[kind];
-                Fixtures.assertClose(fd[kind][f], Arrays.copyOfRange(got[0], 6 * n * f, 6 * n * (f + 1)), n, FD_TOL, name);
-                Fixtures.assertClose(pose(robot, q, frame), Arrays.copyOfRange(got[1], 16 * f, 16 * f + 16), 4, TOL,
-                        name + " pose");
+                Fixtures.assertClose(
+                        fd[kind][f], Arrays.copyOfRange(got[0], 6 * n * f, 6 * n * (f + 1)), n, FD_TOL, name);
+                Fixtures.assertClose(
+                        pose(robot, q, frame), Arrays.copyOfRange(got[1], 16 * f, 16 * f + 16), 4, TOL, name + " pose");
             }
         }
     }
@@ -324,17 +371,30 @@ class FramesTest {
                 String what = robot.name() + " frame " + f;
                 double[] Ad = SE3.adjoint(SE3.inverse(T, new double[16]), new double[36]);
                 Fixtures.assertClose(Fixtures.matmul(Ad, Js, 6, 6, n), Jb, n, 1e-12, what + ": Jb = Ad(T^-1) Js");
-                Fixtures.assertClose(Fixtures.matmul(Fixtures.pointShift(T), Js, 6, 6, n), Jh, n, 1e-12,
+                Fixtures.assertClose(
+                        Fixtures.matmul(Fixtures.pointShift(T), Js, 6, 6, n),
+                        Jh,
+                        n,
+                        1e-12,
                         what + ": Jh = [[I, 0], [-[p], I]] Js");
-                Fixtures.assertClose(Fixtures.matmul(Fixtures.blockDiagonalRotation(T), Jb, 6, 6, n), Jh, n, 1e-12,
+                Fixtures.assertClose(
+                        Fixtures.matmul(Fixtures.blockDiagonalRotation(T), Jb, 6, 6, n),
+                        Jh,
+                        n,
+                        1e-12,
                         what + ": Jh = blkdiag(R, R) Jb");
                 Fixtures.assertClose(Arrays.copyOfRange(body[1], 16 * f, 16 * f + 16), T, 4, 0, what + ": one pose");
             }
             for (Frame frame : FRAMES) {
-                double[][] wv = evaluate(robot, q, frame, Order.WV, frames), vw = evaluate(robot, q, frame, Order.VW, frames);
+                double[][] wv = evaluate(robot, q, frame, Order.WV, frames),
+                        vw = evaluate(robot, q, frame, Order.VW, frames);
                 for (int f = 0; f < frames.size(); f++) {
-                    Fixtures.assertClose(Fixtures.swapHalves(Arrays.copyOfRange(wv[0], 6 * n * f, 6 * n * (f + 1)), n),
-                            Arrays.copyOfRange(vw[0], 6 * n * f, 6 * n * (f + 1)), n, 0, frame + " vw");
+                    Fixtures.assertClose(
+                            Fixtures.swapHalves(Arrays.copyOfRange(wv[0], 6 * n * f, 6 * n * (f + 1)), n),
+                            Arrays.copyOfRange(vw[0], 6 * n * f, 6 * n * (f + 1)),
+                            n,
+                            0,
+                            frame + " vw");
                 }
             }
         }
@@ -350,7 +410,8 @@ class FramesTest {
                 double[] T = new double[16], J = new double[42];
                 assertTrue(J == robot.fkJacobian(q, frame, order, ws, T, J));
                 Fixtures.assertClose(robot.fk(q, ws, new double[16]), T, 4, 0, "T");
-                Fixtures.assertClose(robot.jacobian(q, frame, order, ws, new double[42]), J, 7, 0, "J " + frame + " " + order);
+                Fixtures.assertClose(
+                        robot.jacobian(q, frame, order, ws, new double[42]), J, 7, 0, "J " + frame + " " + order);
             }
         }
     }
@@ -361,9 +422,12 @@ class FramesTest {
     void linkKIsTheEndEffectorOfTheChainCutAtK() throws Exception {
         Random random = new Random(6);
         // DH: the first k rows of the table, same base, no tool.
-        List<DHJoint> rows = List.of(new DHJoint(JointType.REVOLUTE, 0.1, 0.4, 0.3, 0.2),
-                new DHJoint(JointType.PRISMATIC, -0.2, -1.1, 0.5, 0.7), new DHJoint(JointType.REVOLUTE, 0.6, 1.5707963267948966, 0, 0),
-                new DHJoint(JointType.REVOLUTE, 0, -0.9, 0.2, -0.3), new DHJoint(JointType.REVOLUTE, 0.3, 0, 0.1, 1.0));
+        List<DHJoint> rows = List.of(
+                new DHJoint(JointType.REVOLUTE, 0.1, 0.4, 0.3, 0.2),
+                new DHJoint(JointType.PRISMATIC, -0.2, -1.1, 0.5, 0.7),
+                new DHJoint(JointType.REVOLUTE, 0.6, 1.5707963267948966, 0, 0),
+                new DHJoint(JointType.REVOLUTE, 0, -0.9, 0.2, -0.3),
+                new DHJoint(JointType.REVOLUTE, 0.3, 0, 0.1, 1.0));
         double[] base = randomTransform(random), tool = randomTransform(random);
         for (DHConvention convention : DHConvention.values()) {
             Robot full = Robot.fromDh(rows, convention, base, tool);
@@ -384,8 +448,9 @@ class FramesTest {
         }
         // URDF: the chain from the same base to link k's name, and to each named frame's.
         String panda = Files.readString(URDFS.resolve("panda.urdf")), ur5 = Files.readString(URDFS.resolve("ur5.urdf"));
-        for (String[] urdf : new String[][] {{panda, "panda_link0", "panda_link8"}, {ur5, "base_link", "tool0"},
-                {BRANCHED, "world", "tcp"}}) {
+        for (String[] urdf : new String[][] {
+            {panda, "panda_link0", "panda_link8"}, {ur5, "base_link", "tool0"}, {BRANCHED, "world", "tcp"}
+        }) {
             Robot full = ModelLoader.loadUrdf(urdf[0], urdf[1], urdf[2], "full.urdf");
             List<String> tips = new ArrayList<>(full.linkNames().subList(1, full.chainSize() + 1));
             full.namedFrames().stream().filter(f -> f.link() > 0).forEach(f -> tips.add(f.name()));
@@ -464,8 +529,12 @@ class FramesTest {
     void everyErrorCode() {
         Robot panda = panda();
         double[] I = SE3.identity(new double[16]);
-        assertCode("not_in_chain", () -> panda.frame("panda_leftfinger"), "frame \"panda_leftfinger\"",
-                "panda_link0", "panda_hand_tcp");
+        assertCode(
+                "not_in_chain",
+                () -> panda.frame("panda_leftfinger"),
+                "frame \"panda_leftfinger\"",
+                "panda_link0",
+                "panda_hand_tcp");
         assertCode("not_in_chain", () -> panda.point("nope", new double[3]), "\"nope\"");
         assertCode("not_in_chain", () -> panda.frame("nope", I), "\"nope\"");
         assertCode("out_of_range", () -> panda.frame(8), "link", "0..7", "got 8");
@@ -473,23 +542,71 @@ class FramesTest {
         assertCode("out_of_range", () -> panda.point(9, new double[3]), "got 9");
         assertCode("out_of_range", () -> panda.frame(8, I), "got 8");
         assertCode("out_of_range", () -> FrameOnLink.of(-2), "link", "got -2");
-        assertCode("out_of_range", () -> panda.jacobians(new double[7], Frame.SPACE, Order.WV,
-                List.of(FrameOnLink.of(8)), panda.newWorkspace(), new double[42], null), "frames[0].link", "0..7", "got 8");
+        assertCode(
+                "out_of_range",
+                () -> panda.jacobians(
+                        new double[7],
+                        Frame.SPACE,
+                        Order.WV,
+                        List.of(FrameOnLink.of(8)),
+                        panda.newWorkspace(),
+                        new double[42],
+                        null),
+                "frames[0].link",
+                "0..7",
+                "got 8");
         assertCode("wrong_shape", () -> panda.point(1, new double[2]), "point", "3 numbers", "got 2");
         assertCode("wrong_shape", () -> panda.point("panda_hand", null), "point", "got null");
         assertCode("wrong_shape", () -> panda.frame(1, new double[9]), "X", "4x4", "got 9");
         assertCode("wrong_shape", () -> panda.frame("panda_hand", new double[12]), "X", "got 12");
         assertCode("wrong_shape", () -> new FrameOnLink(1, null), "T_link_frame", "got null");
-        assertCode("wrong_shape", () -> panda.jacobians(new double[7], Frame.SPACE, Order.WV, panda.linkFrames(),
-                panda.newWorkspace(), new double[42], null), "jacobians outJ", "double[294]", "got double[42]");
-        assertCode("wrong_shape", () -> panda.jacobians(new double[7], Frame.SPACE, Order.WV, panda.linkFrames(),
-                panda.newWorkspace(), new double[294], new double[16]), "jacobians outT", "double[112]");
-        assertCode("wrong_shape", () -> panda.jacobians(new double[7], Frame.SPACE, Order.WV, null,
-                panda.newWorkspace(), new double[0], null), "frames", "got null");
-        assertCode("wrong_shape", () -> panda.jacobians(new double[7], Frame.SPACE, Order.WV, panda.linkFrames(),
-                new Workspace(3), new double[294], null), "workspace");
-        assertCode("wrong_shape", () -> panda.fkJacobian(new double[7], Frame.SPACE, Order.WV, panda.newWorkspace(),
-                new double[12], new double[42]), "fkJacobian outT");
+        assertCode(
+                "wrong_shape",
+                () -> panda.jacobians(
+                        new double[7],
+                        Frame.SPACE,
+                        Order.WV,
+                        panda.linkFrames(),
+                        panda.newWorkspace(),
+                        new double[42],
+                        null),
+                "jacobians outJ",
+                "double[294]",
+                "got double[42]");
+        assertCode(
+                "wrong_shape",
+                () -> panda.jacobians(
+                        new double[7],
+                        Frame.SPACE,
+                        Order.WV,
+                        panda.linkFrames(),
+                        panda.newWorkspace(),
+                        new double[294],
+                        new double[16]),
+                "jacobians outT",
+                "double[112]");
+        assertCode(
+                "wrong_shape",
+                () -> panda.jacobians(
+                        new double[7], Frame.SPACE, Order.WV, null, panda.newWorkspace(), new double[0], null),
+                "frames",
+                "got null");
+        assertCode(
+                "wrong_shape",
+                () -> panda.jacobians(
+                        new double[7],
+                        Frame.SPACE,
+                        Order.WV,
+                        panda.linkFrames(),
+                        new Workspace(3),
+                        new double[294],
+                        null),
+                "workspace");
+        assertCode(
+                "wrong_shape",
+                () -> panda.fkJacobian(
+                        new double[7], Frame.SPACE, Order.WV, panda.newWorkspace(), new double[12], new double[42]),
+                "fkJacobian outT");
         assertCode("non_finite", () -> panda.point(1, new double[] {0, Double.NaN, 0}), "point[1]", "NaN");
         double[] infinite = I.clone();
         infinite[7] = Double.POSITIVE_INFINITY;
@@ -503,16 +620,34 @@ class FramesTest {
         assertCode("not_rigid", () -> new FrameOnLink(2, mirrored), "T_link_frame", "det R");
         List<FrameOnLink> withNull = new ArrayList<>(panda.linkFrames());
         withNull.set(3, null);
-        assertCode("wrong_type", () -> panda.jacobians(new double[7], Frame.SPACE, Order.WV, withNull,
-                panda.newWorkspace(), new double[294], null), "frames[3]", "got null");
-        assertCode("unknown_frame", () -> panda.jacobians(new double[7], null, Order.WV, panda.newWorkspace(),
-                new double[294], null), "frame");
-        assertCode("unknown_order", () -> panda.jacobians(new double[7], Frame.BODY, null, panda.newWorkspace(),
-                new double[294], null), "order");
-        assertCode("q_shape", () -> panda.jacobians(new double[6], Frame.BODY, Order.WV, panda.newWorkspace(),
-                new double[294], null), "q");
-        assertCode("non_finite", () -> panda.jacobians(new double[] {0, 0, Double.NaN, 0, 0, 0, 0}, Frame.BODY,
-                Order.WV, panda.newWorkspace(), new double[294], null), "q[2]");
+        assertCode(
+                "wrong_type",
+                () -> panda.jacobians(
+                        new double[7], Frame.SPACE, Order.WV, withNull, panda.newWorkspace(), new double[294], null),
+                "frames[3]",
+                "got null");
+        assertCode(
+                "unknown_frame",
+                () -> panda.jacobians(new double[7], null, Order.WV, panda.newWorkspace(), new double[294], null),
+                "frame");
+        assertCode(
+                "unknown_order",
+                () -> panda.jacobians(new double[7], Frame.BODY, null, panda.newWorkspace(), new double[294], null),
+                "order");
+        assertCode(
+                "q_shape",
+                () -> panda.jacobians(new double[6], Frame.BODY, Order.WV, panda.newWorkspace(), new double[294], null),
+                "q");
+        assertCode(
+                "non_finite",
+                () -> panda.jacobians(
+                        new double[] {0, 0, Double.NaN, 0, 0, 0, 0},
+                        Frame.BODY,
+                        Order.WV,
+                        panda.newWorkspace(),
+                        new double[294],
+                        null),
+                "q[2]");
     }
 
     // ---- shared helpers

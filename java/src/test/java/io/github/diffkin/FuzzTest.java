@@ -45,16 +45,82 @@ class FuzzTest {
     private static final int DEFAULT_ITERATIONS = 20000;
     private static final long INPUT_SECONDS = 10;
     private static final String[] TOKENS = {
-        "{", "}", "[", "]", ",", ":", "\"", "\\", "\\u", "\\ud800", "\\u0000", "null", "true", "false",
-        "0", "-0", "1e999", "1e-999", "-1e308", "1e100", "1.0000000000000002", "123456789012345678901234567890",
-        "NaN", "Infinity", "\"\"", "[]", "{}", "[[", "]]", "\"q\"", "\"model\"", "\"frames\"", "\"link\"",
-        "\"dh\"", "\"poe\"", "\"urdf\"", "\"mimic\"", "\"joint\"", "\"limits\"", "\"screws\"", "\"M\"",
-        "\"base\"", "\"tool\"", "\"revolute\"", "\"prismatic\"", "\"deg\"", "\"modified\"", "\"body\"",
-        "<", ">", "/>", "</", "<!--", "-->", "<![CDATA[", "]]>", "&amp;", "&#0;", "&#x110000;", "&bogus;",
-        "<link name=\"x\"/>", "<joint name=\"j\" type=\"revolute\">", "</joint>", "<parent link=\"x\"/>",
-        "<child link=\"x\"/>", "<axis xyz=\"0 0 0\"/>", "<origin xyz=\"0,5 0 0\" rpy=\"nan 0 0\"/>",
-        "<mimic joint=\"j\" multiplier=\"1e308\"/>", "<limit lower=\"1\" upper=\"-1\"/>", "type=\"floating\"",
-        "\uFEFF", "\u00e9", "\uD83D\uDE00", "\u0000", "\n", "\t",
+        "{",
+        "}",
+        "[",
+        "]",
+        ",",
+        ":",
+        "\"",
+        "\\",
+        "\\u",
+        "\\ud800",
+        "\\u0000",
+        "null",
+        "true",
+        "false",
+        "0",
+        "-0",
+        "1e999",
+        "1e-999",
+        "-1e308",
+        "1e100",
+        "1.0000000000000002",
+        "123456789012345678901234567890",
+        "NaN",
+        "Infinity",
+        "\"\"",
+        "[]",
+        "{}",
+        "[[",
+        "]]",
+        "\"q\"",
+        "\"model\"",
+        "\"frames\"",
+        "\"link\"",
+        "\"dh\"",
+        "\"poe\"",
+        "\"urdf\"",
+        "\"mimic\"",
+        "\"joint\"",
+        "\"limits\"",
+        "\"screws\"",
+        "\"M\"",
+        "\"base\"",
+        "\"tool\"",
+        "\"revolute\"",
+        "\"prismatic\"",
+        "\"deg\"",
+        "\"modified\"",
+        "\"body\"",
+        "<",
+        ">",
+        "/>",
+        "</",
+        "<!--",
+        "-->",
+        "<![CDATA[",
+        "]]>",
+        "&amp;",
+        "&#0;",
+        "&#x110000;",
+        "&bogus;",
+        "<link name=\"x\"/>",
+        "<joint name=\"j\" type=\"revolute\">",
+        "</joint>",
+        "<parent link=\"x\"/>",
+        "<child link=\"x\"/>",
+        "<axis xyz=\"0 0 0\"/>",
+        "<origin xyz=\"0,5 0 0\" rpy=\"nan 0 0\"/>",
+        "<mimic joint=\"j\" multiplier=\"1e308\"/>",
+        "<limit lower=\"1\" upper=\"-1\"/>",
+        "type=\"floating\"",
+        "\uFEFF",
+        "\u00e9",
+        "\uD83D\uDE00",
+        "\u0000",
+        "\n",
+        "\t",
     };
 
     private static final List<byte[]> MODELS = new ArrayList<>();
@@ -92,7 +158,8 @@ class FuzzTest {
             REQUESTS.add(utf8(JSON.writeValueAsString(request(model))));
         }
         try (Stream<Path> files = Files.walk(repo.resolve("spec"))) {
-            for (Path file : files.filter(p -> p.toString().endsWith(".urdf")).sorted().toList()) {
+            for (Path file :
+                    files.filter(p -> p.toString().endsWith(".urdf")).sorted().toList()) {
                 URDFS.add(Files.readAllBytes(file));
             }
         }
@@ -101,7 +168,10 @@ class FuzzTest {
 
     @Test
     void modelText() throws Exception {
-        fuzz(MODELS, 1, bytes -> evaluate(ModelLoader.loadJson(ModelLoader.utf8(bytes, "<fuzz>", "json_syntax"), "<fuzz>")));
+        fuzz(
+                MODELS,
+                1,
+                bytes -> evaluate(ModelLoader.loadJson(ModelLoader.utf8(bytes, "<fuzz>", "json_syntax"), "<fuzz>")));
     }
 
     @Test
@@ -115,7 +185,7 @@ class FuzzTest {
                 reads.add(() -> evaluate(ModelLoader.loadUrdf(text, links.get(0), links.get(1), "<fuzz>")));
                 reads.add(() -> evaluate(ModelLoader.loadUrdf(text, links.get(1), links.get(0), "<fuzz>")));
             }
-            for (Runnable read : reads) {  // each read refused or accepted on its own
+            for (Runnable read : reads) { // each read refused or accepted on its own
                 try {
                     read.run();
                 } catch (DiffkinException expected) {
@@ -159,7 +229,7 @@ class FuzzTest {
                         reader.read(input);
                     } catch (DiffkinException expected) {
                         return;
-                    } catch (Throwable t) {  // a finding, StackOverflowError and OutOfMemoryError included
+                    } catch (Throwable t) { // a finding, StackOverflowError and OutOfMemoryError included
                         finding.set(t);
                     }
                 });
@@ -175,7 +245,7 @@ class FuzzTest {
                     throw new AssertionError(finding.get() + " for the input " + escape(input), finding.get());
                 }
                 if (k >= seeds.size() && corpus.size() < 4 * seeds.size() + 256 && random.nextInt(8) == 0) {
-                    corpus.add(input);  // mutants breed too, for deeper changes
+                    corpus.add(input); // mutants breed too, for deeper changes
                 }
             }
         } finally {
@@ -201,12 +271,12 @@ class FuzzTest {
                     data = splice(data, at, length, new byte[0]);
                 }
                 case 3, 4 -> data = insert(data, at, utf8(TOKENS[random.nextInt(TOKENS.length)]));
-                case 5 -> {  // this text up to `at`, another from one of its points on
+                case 5 -> { // this text up to `at`, another from one of its points on
                     byte[] other = corpus.get(random.nextInt(corpus.size()));
                     int from = other.length == 0 ? 0 : random.nextInt(other.length);
                     data = splice(data, at, data.length - at, java.util.Arrays.copyOfRange(other, from, other.length));
                 }
-                default -> {  // a piece of the text repeated
+                default -> { // a piece of the text repeated
                     int length = Math.min(data.length - Math.min(at, data.length), 1 + random.nextInt(64));
                     byte[] piece = java.util.Arrays.copyOfRange(data, at, at + length);
                     for (int times = random.nextInt(8); times > 0; times--) {

@@ -16,8 +16,8 @@ import java.nio.file.Path;
 import java.time.Duration;
 import java.util.List;
 import org.junit.jupiter.api.Test;
-import org.junit.jupiter.api.io.TempDir;
 import org.junit.jupiter.api.function.Executable;
+import org.junit.jupiter.api.io.TempDir;
 
 /**
  * Reading files and JSON text by the rules of spec/CONVENTIONS.md, section 8.1: what is not
@@ -27,8 +27,9 @@ import org.junit.jupiter.api.function.Executable;
  */
 class HardeningTest {
     private static final Duration PROMPTLY = Duration.ofSeconds(20);
-    private static final String JOINTS = "[{\"type\": \"revolute\", \"a\": 0.5, \"alpha\": 0.3, \"d\": 0.1, \"theta\": 0.0}, "
-            + "{\"type\": \"prismatic\", \"a\": 0.2, \"alpha\": -0.4, \"d\": D, \"theta\": 0.1}]";
+    private static final String JOINTS =
+            "[{\"type\": \"revolute\", \"a\": 0.5, \"alpha\": 0.3, \"d\": 0.1, \"theta\": 0.0}, "
+                    + "{\"type\": \"prismatic\", \"a\": 0.2, \"alpha\": -0.4, \"d\": D, \"theta\": 0.1}]";
     private static final String URDF = "<?xml version=\"1.0\"?>\n<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>"
             + "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0.5 0 0\"/>"
             + "<axis xyz=\"0 0 1\"/></joint></robot>\n";
@@ -40,8 +41,11 @@ class HardeningTest {
 
     /** The same two joints built in code, {@code d} given as a double. */
     private static Robot expected(double d) {
-        return Robot.fromDh(List.of(DHJoint.revolute(0.5, 0.3, 0.1, 0), DHJoint.prismatic(0.2, -0.4, d, 0.1)),
-                DHConvention.STANDARD, null, null);
+        return Robot.fromDh(
+                List.of(DHJoint.revolute(0.5, 0.3, 0.1, 0), DHJoint.prismatic(0.2, -0.4, d, 0.1)),
+                DHConvention.STANDARD,
+                null,
+                null);
     }
 
     private static DiffkinException assertCode(String code, Executable call, String... mentions) {
@@ -55,11 +59,15 @@ class HardeningTest {
 
     private static void assertSame(Robot expected, Robot actual) {
         double[] q = {0.3, -0.2};
-        assertArrayEquals(expected.fk(q, expected.newWorkspace(), new double[16]),
-                actual.fk(q, actual.newWorkspace(), new double[16]), "T");
+        assertArrayEquals(
+                expected.fk(q, expected.newWorkspace(), new double[16]),
+                actual.fk(q, actual.newWorkspace(), new double[16]),
+                "T");
         for (Frame frame : Frame.values()) {
-            assertArrayEquals(expected.jacobian(q, frame, expected.newWorkspace(), new double[12]),
-                    actual.jacobian(q, frame, actual.newWorkspace(), new double[12]), "J " + frame);
+            assertArrayEquals(
+                    expected.jacobian(q, frame, expected.newWorkspace(), new double[12]),
+                    actual.jacobian(q, frame, actual.newWorkspace(), new double[12]),
+                    "J " + frame);
         }
     }
 
@@ -77,8 +85,10 @@ class HardeningTest {
     void aDirectoryIsNoFile(@TempDir Path dir) throws Exception {
         Path json = Files.createDirectory(dir.resolve("arm.json"));
         Path urdf = Files.createDirectory(dir.resolve("arm.urdf"));
-        assertCode("io_error", () -> ModelLoader.load(json), json.toString(), "expected a regular file, got a directory");
-        assertCode("io_error", () -> ModelLoader.load(urdf), urdf.toString(), "expected a regular file, got a directory");
+        assertCode(
+                "io_error", () -> ModelLoader.load(json), json.toString(), "expected a regular file, got a directory");
+        assertCode(
+                "io_error", () -> ModelLoader.load(urdf), urdf.toString(), "expected a regular file, got a directory");
     }
 
     @Test
@@ -119,8 +129,14 @@ class HardeningTest {
             try (RandomAccessFile file = new RandomAccessFile(big.toFile(), "rw")) {
                 file.setLength(ModelLoader.MAX_FILE_BYTES + 1);
             }
-            assertTimeoutPreemptively(PROMPTLY, () -> assertCode("io_error", () -> ModelLoader.load(big),
-                    big.toString(), "at most 64 MiB", String.valueOf(ModelLoader.MAX_FILE_BYTES + 1)));
+            assertTimeoutPreemptively(
+                    PROMPTLY,
+                    () -> assertCode(
+                            "io_error",
+                            () -> ModelLoader.load(big),
+                            big.toString(),
+                            "at most 64 MiB",
+                            String.valueOf(ModelLoader.MAX_FILE_BYTES + 1)));
         }
         assertEquals(64L * 1024 * 1024, ModelLoader.MAX_FILE_BYTES);
     }
@@ -137,9 +153,11 @@ class HardeningTest {
         Files.write(urdf, concat(BOM, URDF.getBytes(StandardCharsets.UTF_8)));
         Robot plain = ModelLoader.loadUrdf(URDF, null, null, "plain.urdf");
         double[] q = {0.7};
-        assertArrayEquals(plain.fk(q, plain.newWorkspace(), new double[16]),
+        assertArrayEquals(
+                plain.fk(q, plain.newWorkspace(), new double[16]),
                 ModelLoader.load(urdf).fk(q, plain.newWorkspace(), new double[16]));
-        assertEquals(1, ModelLoader.loadUrdf("\uFEFF" + URDF, null, null, "bom.urdf").dof());
+        assertEquals(
+                1, ModelLoader.loadUrdf("\uFEFF" + URDF, null, null, "bom.urdf").dof());
         assertCode("xml_syntax", () -> ModelLoader.loadUrdf("\uFEFF\uFEFF" + URDF, null, null, "bom.urdf"), "bom.urdf");
     }
 
@@ -151,8 +169,8 @@ class HardeningTest {
         json[at] = (byte) 0xff;
         Path file = dir.resolve("arm.json");
         Files.write(file, json);
-        DiffkinException e = assertCode("json_syntax", () -> ModelLoader.load(file), file.toString(), "not UTF-8",
-                "byte " + at, "0xff");
+        DiffkinException e = assertCode(
+                "json_syntax", () -> ModelLoader.load(file), file.toString(), "not UTF-8", "byte " + at, "0xff");
         assertFalse(e.getMessage().contains("\uFFFD"), e.getMessage());
 
         byte[] urdf = URDF.replace("name=\"r\"", "name=\"\u0001\"").getBytes(StandardCharsets.UTF_8);
@@ -165,9 +183,16 @@ class HardeningTest {
     @Test
     void aKeyGivenTwiceIsNamed() {
         String twice = model("0.25").replace("\"a\": 0.2", "\"a\": 0.2, \"a\": 0.9");
-        assertCode("json_syntax", () -> ModelLoader.loadJson(twice, "twice.json"), "twice.json", "\"a\"", "twice",
+        assertCode(
+                "json_syntax",
+                () -> ModelLoader.loadJson(twice, "twice.json"),
+                "twice.json",
+                "\"a\"",
+                "twice",
                 "line 1");
-        assertCode("json_syntax", () -> ModelLoader.loadJson("{\"name\": \"x\", \"name\": \"x\", \"dh\": {}}", "twice.json"),
+        assertCode(
+                "json_syntax",
+                () -> ModelLoader.loadJson("{\"name\": \"x\", \"name\": \"x\", \"dh\": {}}", "twice.json"),
                 "\"name\"");
     }
 
@@ -181,8 +206,8 @@ class HardeningTest {
         String objects = "{\"a\": ".repeat(65) + "1" + "}".repeat(65);
         assertCode("json_syntax", () -> ModelLoader.loadJson(objects, "deep.json"), "64 levels");
         String huge = "[".repeat(1_000_000) + "]".repeat(1_000_000);
-        assertTimeoutPreemptively(PROMPTLY, () -> assertCode("json_syntax", () -> ModelLoader.loadJson(huge, "deep.json"),
-                "64 levels"));
+        assertTimeoutPreemptively(
+                PROMPTLY, () -> assertCode("json_syntax", () -> ModelLoader.loadJson(huge, "deep.json"), "64 levels"));
         assertEquals(64, ModelLoader.MAX_DEPTH);
     }
 
@@ -197,47 +222,81 @@ class HardeningTest {
         // 2^53 + 1 lies halfway between two doubles: ties go to the even one, 2^53.
         assertSame(expected(9007199254740992.0), ModelLoader.loadJson(model("9007199254740993"), "tie.json"));
         assertSame(expected(9007199254740992.0), ModelLoader.loadJson(model("9007199254740993.0"), "tie.json"));
-        assertSame(expected(9007199254740994.0), ModelLoader.loadJson(model("9007199254740993.0000000001"), "tie.json"));
+        assertSame(
+                expected(9007199254740994.0), ModelLoader.loadJson(model("9007199254740993.0000000001"), "tie.json"));
     }
 
     @Test
     void aNumberBeyondTheDoubleRangeIsNonFinite() {
-        assertCode("non_finite", () -> ModelLoader.loadJson(model("1e2147483648"), "big.json"), "dh.joints[1].d",
+        assertCode(
+                "non_finite",
+                () -> ModelLoader.loadJson(model("1e2147483648"), "big.json"),
+                "dh.joints[1].d",
                 "got 1e2147483648,");
-        assertCode("non_finite", () -> ModelLoader.loadJson(model("-1e400"), "big.json"), "dh.joints[1].d", "got -1e400,");
-        assertCode("non_finite", () -> ModelLoader.loadJson(model("9".repeat(400)), "big.json"), "dh.joints[1].d",
+        assertCode(
+                "non_finite", () -> ModelLoader.loadJson(model("-1e400"), "big.json"), "dh.joints[1].d", "got -1e400,");
+        assertCode(
+                "non_finite",
+                () -> ModelLoader.loadJson(model("9".repeat(400)), "big.json"),
+                "dh.joints[1].d",
                 "(400 digits)");
-        assertCode("non_finite", () -> ModelLoader.loadJson(model("1".repeat(5000)), "big.json"), "dh.joints[1].d",
+        assertCode(
+                "non_finite",
+                () -> ModelLoader.loadJson(model("1".repeat(5000)), "big.json"),
+                "dh.joints[1].d",
                 "(5000 digits)");
-        assertCode("non_finite", () -> ModelLoader.loadJson(model("1".repeat(5000) + ".5"), "big.json"), "dh.joints[1].d");
+        assertCode(
+                "non_finite", () -> ModelLoader.loadJson(model("1".repeat(5000) + ".5"), "big.json"), "dh.joints[1].d");
         String millions = "7".repeat(5_000_000);
-        assertTimeoutPreemptively(PROMPTLY, () -> assertCode("non_finite",
-                () -> ModelLoader.loadJson(model(millions), "big.json"), "dh.joints[1].d"));
+        assertTimeoutPreemptively(
+                PROMPTLY,
+                () -> assertCode(
+                        "non_finite", () -> ModelLoader.loadJson(model(millions), "big.json"), "dh.joints[1].d"));
     }
 
     @Test
     void loneSurrogatesAreRefused() {
-        assertCode("json_syntax", () -> ModelLoader.loadJson("{\"name\": \"\\ud800\", " + model("0").substring(1), "s.json"),
-                "s.json", "lone surrogate", "\\ud800");
-        assertCode("json_syntax", () -> ModelLoader.loadJson("{\"name\": \"x\\udc00y\", " + model("0").substring(1), "s.json"),
+        assertCode(
+                "json_syntax",
+                () -> ModelLoader.loadJson(
+                        "{\"name\": \"\\ud800\", " + model("0").substring(1), "s.json"),
+                "s.json",
+                "lone surrogate",
+                "\\ud800");
+        assertCode(
+                "json_syntax",
+                () -> ModelLoader.loadJson(
+                        "{\"name\": \"x\\udc00y\", " + model("0").substring(1), "s.json"),
                 "lone surrogate");
-        assertCode("json_syntax", () -> ModelLoader.loadJson("{\"\\ud83d\": 1, " + model("0").substring(1), "s.json"),
+        assertCode(
+                "json_syntax",
+                () -> ModelLoader.loadJson("{\"\\ud83d\": 1, " + model("0").substring(1), "s.json"),
                 "lone surrogate");
-        assertCode("json_syntax", () -> ModelLoader.loadJson("{\"name\": \"\ud800\", " + model("0").substring(1), "s.json"),
+        assertCode(
+                "json_syntax",
+                () -> ModelLoader.loadJson(
+                        "{\"name\": \"\ud800\", " + model("0").substring(1), "s.json"),
                 "lone surrogate");
-        assertEquals("\ud83d\ude00", ModelLoader.loadJson("{\"name\": \"\\ud83d\\ude00\", " + model("0").substring(1),
-                "s.json").name());
+        assertEquals(
+                "\ud83d\ude00",
+                ModelLoader.loadJson(
+                                "{\"name\": \"\\ud83d\\ude00\", " + model("0").substring(1), "s.json")
+                        .name());
     }
 
     @Test
     void messagesQuoteWithoutRawCharacters() {
-        DiffkinException e = assertCode("unknown_field", () -> ModelLoader.loadJson(
-                model("0").replace("\"alpha\": 0.3", "\"alph\u00e4\": 0.3"), "m.json"), "\"alph\\u00e4\"");
+        DiffkinException e = assertCode(
+                "unknown_field",
+                () -> ModelLoader.loadJson(model("0").replace("\"alpha\": 0.3", "\"alph\u00e4\": 0.3"), "m.json"),
+                "\"alph\\u00e4\"");
         assertTrue(e.getMessage().chars().allMatch(c -> c >= 0x20 && c < 0x7f), e.getMessage());
         e = assertCode("json_syntax", () -> ModelLoader.loadJson("{\"name\": \"x\"} \u00e4\u0007", "m.json"), "m.json");
         assertTrue(e.getMessage().chars().allMatch(c -> c >= 0x20 && c < 0x7f), e.getMessage());
-        e = assertCode("unknown_convention", () -> ModelLoader.loadJson(
-                model("0").replace("standard", "st\\\"and\\n"), "m.json"), "\"st\\\"and\\u000a\"");
+        e = assertCode(
+                "unknown_convention",
+                () -> ModelLoader.loadJson(model("0").replace("standard", "st\\\"and\\n"), "m.json"),
+                "\"st\\\"and\\u000a\"");
         assertEquals("\"a\\\\b\"", Names.quote("a\\b"));
     }
 
@@ -249,15 +308,18 @@ class HardeningTest {
             double[] q = {0.1, big};
             assertCode("out_of_range", () -> robot.fk(q, ws, new double[16]), "q[1]", "1e100");
             assertCode("out_of_range", () -> robot.frames(q, ws, new double[48]), "q[1]");
-            assertCode("out_of_range", () -> robot.fkJacobian(q, Frame.SPACE, Order.WV, ws, new double[16],
-                    new double[12]), "q[1]");
+            assertCode(
+                    "out_of_range",
+                    () -> robot.fkJacobian(q, Frame.SPACE, Order.WV, ws, new double[16], new double[12]),
+                    "q[1]");
             for (Frame frame : Frame.values()) {
                 assertCode("out_of_range", () -> robot.jacobian(q, frame, ws, new double[12]), "q[1]");
             }
             double[] first = {big, 0};
             assertCode("out_of_range", () -> robot.fk(first, ws, new double[16]), "q[0] (joint 0)");
         }
-        assertCode("non_finite", () -> robot.fk(new double[] {0, Double.POSITIVE_INFINITY}, ws, new double[16]), "q[1]");
+        assertCode(
+                "non_finite", () -> robot.fk(new double[] {0, Double.POSITIVE_INFINITY}, ws, new double[16]), "q[1]");
         double[] T = robot.fk(new double[] {1e100, -1e100}, ws, new double[16]);
         for (double x : T) {
             assertTrue(Double.isFinite(x), "a joint value of 1e100 is accepted and gives a finite pose");

@@ -14,8 +14,8 @@ import org.junit.jupiter.api.Test;
  * unreachable and invalid targets.
  */
 class IkTest {
-    private static final Robot PANDA = ModelLoader.load(
-            Fixtures.repo().resolve("spec/vectors/urdf/panda.urdf"), "panda_link0", "panda_link8");
+    private static final Robot PANDA =
+            ModelLoader.load(Fixtures.repo().resolve("spec/vectors/urdf/panda.urdf"), "panda_link0", "panda_link8");
 
     private static double[] within(Random random, double[][] limits) {
         double[] q = new double[limits.length];
@@ -30,7 +30,8 @@ class IkTest {
     }
 
     private static double positionError(double[] T, double[] target) {
-        return Math.sqrt(Math.pow(T[3] - target[3], 2) + Math.pow(T[7] - target[7], 2) + Math.pow(T[11] - target[11], 2));
+        return Math.sqrt(
+                Math.pow(T[3] - target[3], 2) + Math.pow(T[7] - target[7], 2) + Math.pow(T[11] - target[11], 2));
     }
 
     /** The angle of R^T R_target from its trace. */
@@ -77,8 +78,8 @@ class IkTest {
         options.rows = new boolean[] {false, false, false, true, true, true};
         for (int trial = 0; trial < 10; trial++) {
             double[] target = fk(within(random, PANDA.variableLimits()));
-            double[] turned = SE3.multiply(target, SE3.exp(new double[] {0.3, -0.2, 0.5, 0, 0, 0}, new double[16]),
-                    new double[16]);
+            double[] turned = SE3.multiply(
+                    target, SE3.exp(new double[] {0.3, -0.2, 0.5, 0, 0, 0}, new double[16]), new double[16]);
             Ik.Result result = Ik.solve(PANDA, turned, Ik.nominalConfiguration(PANDA, null), options);
             assertTrue(result.converged());
             assertTrue(positionError(fk(result.q()), turned) <= 1e-6);
@@ -104,16 +105,24 @@ class IkTest {
     void aTargetThatIsNotRigidIsRefused() {
         double[] q0 = new double[7];
         double[] scaled = {1.1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-        assertEquals("not_rigid", assertThrows(DiffkinException.class,
-                () -> Ik.solve(PANDA, scaled, q0, new Ik.Options())).code());
+        assertEquals(
+                "not_rigid",
+                assertThrows(DiffkinException.class, () -> Ik.solve(PANDA, scaled, q0, new Ik.Options()))
+                        .code());
         double[] nan = {1, 0, 0, Double.NaN, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-        assertEquals("non_finite", assertThrows(DiffkinException.class,
-                () -> Ik.solve(PANDA, nan, q0, new Ik.Options())).code());
-        assertEquals("wrong_shape", assertThrows(DiffkinException.class,
-                () -> Ik.solve(PANDA, new double[12], q0, new Ik.Options())).code());
+        assertEquals(
+                "non_finite",
+                assertThrows(DiffkinException.class, () -> Ik.solve(PANDA, nan, q0, new Ik.Options()))
+                        .code());
+        assertEquals(
+                "wrong_shape",
+                assertThrows(DiffkinException.class, () -> Ik.solve(PANDA, new double[12], q0, new Ik.Options()))
+                        .code());
         Ik.Options bad = new Ik.Options();
         bad.positionTolerance = 0;
-        assertEquals("out_of_range", assertThrows(DiffkinException.class,
-                () -> Ik.solve(PANDA, fk(q0), q0, bad)).code());
+        assertEquals(
+                "out_of_range",
+                assertThrows(DiffkinException.class, () -> Ik.solve(PANDA, fk(q0), q0, bad))
+                        .code());
     }
 }

@@ -28,8 +28,7 @@ class KinematicsProperties {
     }
 
     /** A robot with a configuration and a joint velocity, and the description it came from. */
-    record Sample(Robot robot, double[] q, double[] qdot, DHConvention convention, List<DHJoint> joints,
-                  PoeModel poe) {
+    record Sample(Robot robot, double[] q, double[] qdot, DHConvention convention, List<DHJoint> joints, PoeModel poe) {
         int n() {
             return robot.dof();
         }
@@ -46,27 +45,44 @@ class KinematicsProperties {
     @Provide
     Arbitrary<Sample> dhRobots() {
         Arbitrary<DHJoint> joint = Combinators.combine(
-                Arbitraries.of(JointType.REVOLUTE, JointType.PRISMATIC).withoutEdgeCases(),
-                length(), angle(), length(), angle()).as(DHJoint::new);
-        return joint.list().ofMinSize(1).ofMaxSize(7).flatMap(joints -> Combinators.combine(
-                Arbitraries.of(DHConvention.class), transform(), transform(),
-                joints(joints.size()), joints(joints.size()))
-                .as((convention, base, tool, q, qdot) ->
-                        new Sample(Robot.fromDh(joints, convention, base, tool), q, qdot, convention, joints, null)));
+                        Arbitraries.of(JointType.REVOLUTE, JointType.PRISMATIC).withoutEdgeCases(),
+                        length(),
+                        angle(),
+                        length(),
+                        angle())
+                .as(DHJoint::new);
+        return joint.list()
+                .ofMinSize(1)
+                .ofMaxSize(7)
+                .flatMap(joints -> Combinators.combine(
+                                Arbitraries.of(DHConvention.class),
+                                transform(),
+                                transform(),
+                                joints(joints.size()),
+                                joints(joints.size()))
+                        .as((convention, base, tool, q, qdot) -> new Sample(
+                                Robot.fromDh(joints, convention, base, tool), q, qdot, convention, joints, null)));
     }
 
     @Provide
     Arbitrary<Sample> poeRobots() {
         Arbitrary<double[]> screw = Combinators.combine(
-                Arbitraries.of(JointType.class), unitVector(), point(),
-                real(-0.5, 0.5)).as(KinematicsProperties::screw);
-        return screw.list().ofMinSize(1).ofMaxSize(7).flatMap(screws -> Combinators.combine(
-                Arbitraries.of(PoeForm.class), transform(), transform(), transform(),
-                joints(screws.size()), joints(screws.size()))
-                .as((form, M, base, tool, q, qdot) -> {
-                    PoeModel poe = new PoeModel(screws.toArray(new double[0][]), M, form, base, tool);
-                    return new Sample(poe.robot(), q, qdot, null, null, poe);
-                }));
+                        Arbitraries.of(JointType.class), unitVector(), point(), real(-0.5, 0.5))
+                .as(KinematicsProperties::screw);
+        return screw.list()
+                .ofMinSize(1)
+                .ofMaxSize(7)
+                .flatMap(screws -> Combinators.combine(
+                                Arbitraries.of(PoeForm.class),
+                                transform(),
+                                transform(),
+                                transform(),
+                                joints(screws.size()),
+                                joints(screws.size()))
+                        .as((form, M, base, tool, q, qdot) -> {
+                            PoeModel poe = new PoeModel(screws.toArray(new double[0][]), M, form, base, tool);
+                            return new Sample(poe.robot(), q, qdot, null, null, poe);
+                        }));
     }
 
     @Provide
@@ -77,20 +93,28 @@ class KinematicsProperties {
     @Property
     void bodyIsAdjointOfInverseTimesSpace(@ForAll("anyRobots") Sample s) {
         double[] Ad = SE3.adjoint(SE3.inverse(s.T(), new double[16]), new double[36]);
-        Fixtures.assertClose(Fixtures.matmul(Ad, s.J(Frame.SPACE), 6, 6, s.n()), s.J(Frame.BODY), s.n(), TOL,
-                "Jb = Ad(T^-1) Js");
+        Fixtures.assertClose(
+                Fixtures.matmul(Ad, s.J(Frame.SPACE), 6, 6, s.n()), s.J(Frame.BODY), s.n(), TOL, "Jb = Ad(T^-1) Js");
     }
 
     @Property
     void hybridIsSpaceShiftedToTheEndEffector(@ForAll("anyRobots") Sample s) {
-        Fixtures.assertClose(Fixtures.matmul(Fixtures.pointShift(s.T()), s.J(Frame.SPACE), 6, 6, s.n()),
-                s.J(Frame.HYBRID), s.n(), TOL, "Jh = [[I, 0], [-[p], I]] Js");
+        Fixtures.assertClose(
+                Fixtures.matmul(Fixtures.pointShift(s.T()), s.J(Frame.SPACE), 6, 6, s.n()),
+                s.J(Frame.HYBRID),
+                s.n(),
+                TOL,
+                "Jh = [[I, 0], [-[p], I]] Js");
     }
 
     @Property
     void hybridIsBodyRotatedToWorldAxes(@ForAll("anyRobots") Sample s) {
-        Fixtures.assertClose(Fixtures.matmul(Fixtures.blockDiagonalRotation(s.T()), s.J(Frame.BODY), 6, 6, s.n()),
-                s.J(Frame.HYBRID), s.n(), TOL, "Jh = blkdiag(R, R) Jb");
+        Fixtures.assertClose(
+                Fixtures.matmul(Fixtures.blockDiagonalRotation(s.T()), s.J(Frame.BODY), 6, 6, s.n()),
+                s.J(Frame.HYBRID),
+                s.n(),
+                TOL,
+                "Jh = blkdiag(R, R) Jb");
     }
 
     @Property
@@ -111,8 +135,12 @@ class KinematicsProperties {
     @Property
     void poeSurvivesARoundTripThroughTheOtherForm(@ForAll("poeRobots") Sample s) {
         for (PoeForm form : PoeForm.values()) {
-            Robot again = Robot.fromPoe(s.robot().screws(form), s.robot().home(), form,
-                    s.robot().base(), s.robot().tool());
+            Robot again = Robot.fromPoe(
+                    s.robot().screws(form),
+                    s.robot().home(),
+                    form,
+                    s.robot().base(),
+                    s.robot().tool());
             assertSameKinematics(s.robot(), again, s.q(), TOL);
         }
     }
@@ -123,7 +151,11 @@ class KinematicsProperties {
         double[] T_minus_inv = SE3.inverse(T[1], new double[16]);
         double[] V_s = SE3.log(SE3.multiply(T[0], T_minus_inv, new double[16]), new double[6]);
         double[] expected = Fixtures.matmul(s.J(Frame.SPACE), s.qdot(), 6, s.n(), 1);
-        Fixtures.assertClose(expected, scale(V_s, 1 / (2 * FD_STEP)), 1, FD_TOL,
+        Fixtures.assertClose(
+                expected,
+                scale(V_s, 1 / (2 * FD_STEP)),
+                1,
+                FD_TOL,
                 "log(T(q + h qdot) T(q - h qdot)^-1) / 2h = Js qdot");
     }
 
@@ -133,7 +165,11 @@ class KinematicsProperties {
         double[] T_minus_inv = SE3.inverse(T[1], new double[16]);
         double[] V_b = SE3.log(SE3.multiply(T_minus_inv, T[0], new double[16]), new double[6]);
         double[] expected = Fixtures.matmul(s.J(Frame.BODY), s.qdot(), 6, s.n(), 1);
-        Fixtures.assertClose(expected, scale(V_b, 1 / (2 * FD_STEP)), 1, FD_TOL,
+        Fixtures.assertClose(
+                expected,
+                scale(V_b, 1 / (2 * FD_STEP)),
+                1,
+                FD_TOL,
                 "log(T(q - h qdot)^-1 T(q + h qdot)) / 2h = Jb qdot");
     }
 
@@ -144,12 +180,12 @@ class KinematicsProperties {
         double[] expected = s.robot().base();
         Fixtures.assertClose(expected, slice(frames, 0), 4, 0, "frames[0] = base");
         for (int i = 0; i < n; i++) {
-            expected = SE3.multiply(expected, linkTransform(s.convention(), s.joints().get(i), s.q()[i]),
-                    new double[16]);
+            expected = SE3.multiply(
+                    expected, linkTransform(s.convention(), s.joints().get(i), s.q()[i]), new double[16]);
             Fixtures.assertClose(expected, slice(frames, i + 1), 4, TOL, "frames[" + (i + 1) + "]");
         }
-        Fixtures.assertClose(SE3.multiply(expected, s.robot().tool(), new double[16]), s.T(), 4, TOL,
-                "fk = frames[n] tool");
+        Fixtures.assertClose(
+                SE3.multiply(expected, s.robot().tool(), new double[16]), s.T(), 4, TOL, "fk = frames[n] tool");
     }
 
     @Property
@@ -200,8 +236,12 @@ class KinematicsProperties {
         Workspace ws = new Workspace(expected.chainSize());
         Fixtures.assertClose(expected.fk(q, ws, new double[16]), actual.fk(q, ws, new double[16]), 4, tol, "T");
         for (Frame frame : Frame.values()) {
-            Fixtures.assertClose(expected.jacobian(q, frame, Order.WV, ws, new double[6 * n]),
-                    actual.jacobian(q, frame, Order.WV, ws, new double[6 * n]), n, tol, "J " + frame);
+            Fixtures.assertClose(
+                    expected.jacobian(q, frame, Order.WV, ws, new double[6 * n]),
+                    actual.jacobian(q, frame, Order.WV, ws, new double[6 * n]),
+                    n,
+                    tol,
+                    "J " + frame);
         }
         for (int i = 0; i < expected.chainSize(); i++) {
             assertEquals(expected.chainJointType(i), actual.chainJointType(i), "joint " + i + " type");
@@ -225,8 +265,8 @@ class KinematicsProperties {
         double[] Tz = SE3.exp(new double[] {0, 0, 0, 0, 0, j.d() + (revolute ? 0 : q)}, new double[16]);
         double[] Tx = SE3.exp(new double[] {0, 0, 0, j.a(), 0, 0}, new double[16]);
         double[] Rx = SE3.exp(new double[] {j.alpha(), 0, 0, 0, 0, 0}, new double[16]);
-        double[][] order = convention == DHConvention.STANDARD
-                ? new double[][] {Rz, Tz, Tx, Rx} : new double[][] {Rx, Tx, Rz, Tz};
+        double[][] order =
+                convention == DHConvention.STANDARD ? new double[][] {Rz, Tz, Tx, Rx} : new double[][] {Rx, Tx, Rz, Tz};
         double[] A = SE3.identity(new double[16]);
         for (double[] factor : order) {
             A = SE3.multiply(A, factor, new double[16]);
@@ -270,8 +310,7 @@ class KinematicsProperties {
 
     /** A random rigid transform, the exponential of a random twist. */
     static Arbitrary<double[]> transform() {
-        return real(-2, 2).array(double[].class).ofSize(6)
-                .map(V -> SE3.exp(V, new double[16]));
+        return real(-2, 2).array(double[].class).ofSize(6).map(V -> SE3.exp(V, new double[16]));
     }
 
     static double norm(double[] a) {

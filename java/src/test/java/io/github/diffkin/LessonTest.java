@@ -15,8 +15,7 @@ class LessonTest {
     private static final int OMEGA_Z = Twist.ANGULAR + 2, V_X = Twist.LINEAR, V_Y = Twist.LINEAR + 1;
 
     private static final Robot DH = Robot.fromDh(
-            List.of(DHJoint.revolute(L1, 0, 0, 0), DHJoint.revolute(L2, 0, 0, 0)),
-            DHConvention.STANDARD, null, null);
+            List.of(DHJoint.revolute(L1, 0, 0, 0), DHJoint.revolute(L2, 0, 0, 0)), DHConvention.STANDARD, null, null);
 
     private static double entry(double[] J, int row, int col) {
         return J[2 * row + col];
@@ -33,7 +32,8 @@ class LessonTest {
         for (int r = 0; r < 3; r++) {
             for (int c = 0; c < 2; c++) {
                 assertEquals(lesson[r][c], entry(J_hybrid, rows[r], c), 1e-4, "lesson row " + r + " col " + c);
-                assertEquals(closedForm[r][c], entry(J_hybrid, rows[r], c), 1e-12, "closed form row " + r + " col " + c);
+                assertEquals(
+                        closedForm[r][c], entry(J_hybrid, rows[r], c), 1e-12, "closed form row " + r + " col " + c);
             }
         }
     }

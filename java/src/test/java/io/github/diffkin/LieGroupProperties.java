@@ -25,7 +25,8 @@ class LieGroupProperties {
                 KinematicsProperties.real(0, Math.PI),
                 KinematicsProperties.real(-12, -1).map(e -> Math.pow(10, e)),
                 KinematicsProperties.real(-12, -1).map(e -> Math.PI - Math.pow(10, e)),
-                Arbitraries.just(0.0), Arbitraries.just(Math.PI));
+                Arbitraries.just(0.0),
+                Arbitraries.just(Math.PI));
     }
 
     @Provide
@@ -67,8 +68,7 @@ class LieGroupProperties {
     }
 
     @Property
-    void se3ExpLogRoundTrip(@ForAll("axes") double[] u, @ForAll("angles") double t,
-                            @ForAll("twists") double[] V0) {
+    void se3ExpLogRoundTrip(@ForAll("axes") double[] u, @ForAll("angles") double t, @ForAll("twists") double[] V0) {
         double[] w = KinematicsProperties.scale(u, t);
         double[] V = {w[0], w[1], w[2], V0[3], V0[4], V0[5]};
         double[] T = SE3.exp(V, new double[16]);
@@ -100,19 +100,22 @@ class LieGroupProperties {
     void adjointConjugates(@ForAll("transforms") double[] T, @ForAll("twists") double[] V) {
         double[] AdV = Fixtures.matmul(SE3.adjoint(T, new double[36]), V, 6, 6, 1);
         Fixtures.assertClose(AdV, SE3.adjointTimes(T, V, new double[6]), 1, 1e-12, "adjointTimes");
-        double[] conjugate = Fixtures.matmul(Fixtures.matmul(T, SE3.hat(V, new double[16]), 4, 4, 4),
-                SE3.inverse(T, new double[16]), 4, 4, 4);
+        double[] conjugate = Fixtures.matmul(
+                Fixtures.matmul(T, SE3.hat(V, new double[16]), 4, 4, 4), SE3.inverse(T, new double[16]), 4, 4, 4);
         Fixtures.assertClose(conjugate, SE3.hat(AdV, new double[16]), 4, 1e-12, "[Ad_T V] = T [V] T^-1");
     }
 
     @Property
     void inverseAndMultiply(@ForAll("transforms") double[] A, @ForAll("transforms") double[] B) {
-        Fixtures.assertClose(SE3.identity(new double[16]),
-                SE3.multiply(A, SE3.inverse(A, new double[16]), new double[16]), 4, 1e-12, "T T^-1");
+        Fixtures.assertClose(
+                SE3.identity(new double[16]),
+                SE3.multiply(A, SE3.inverse(A, new double[16]), new double[16]),
+                4,
+                1e-12,
+                "T T^-1");
         Fixtures.assertClose(Fixtures.matmul(A, B, 4, 4, 4), SE3.multiply(A, B, new double[16]), 4, 1e-12, "A B");
         double[] inPlace = A.clone();
-        Fixtures.assertClose(Fixtures.matmul(A, B, 4, 4, 4), SE3.multiply(inPlace, B, inPlace), 4, 1e-12,
-                "A B into A");
+        Fixtures.assertClose(Fixtures.matmul(A, B, 4, 4, 4), SE3.multiply(inPlace, B, inPlace), 4, 1e-12, "A B into A");
     }
 
     @Provide

@@ -32,11 +32,12 @@ class LongChainTest {
         double tol = root.get("tolerance").get("T_abs").doubleValue();
         double rigid = root.get("tolerance").get("rigid").doubleValue();
         List<DynamicTest> tests = new ArrayList<>();
-        Map<JsonNode, Robot> chains = new HashMap<>();  // each chain built once for all its cases
+        Map<JsonNode, Robot> chains = new HashMap<>(); // each chain built once for all its cases
         int longest = 0;
         for (JsonNode c : root.get("cases")) {
             longest = Math.max(longest, c.get("generate").get("joints").intValue());
-            tests.add(DynamicTest.dynamicTest(c.get("id").asText(),
+            tests.add(DynamicTest.dynamicTest(
+                    c.get("id").asText(),
                     () -> check(chains.computeIfAbsent(c.get("generate"), LongChainTest::chain), c, tol, rigid)));
         }
         assertEquals(100000, longest, "the longest chain");
@@ -48,10 +49,14 @@ class LongChainTest {
         assertEquals("modified_dh_chain", spec.get("kind").asText(), "generate.kind");
         JsonNode row = spec.get("row");
         assertEquals("revolute", row.get("type").asText(), "generate.row.type");
-        DHJoint joint = new DHJoint(JointType.REVOLUTE, row.get("a").doubleValue(), row.get("alpha").doubleValue(),
-                row.get("d").doubleValue(), row.get("theta").doubleValue());
-        return Robot.fromDh(Collections.nCopies(spec.get("joints").intValue(), joint), DHConvention.MODIFIED,
-                null, null);
+        DHJoint joint = new DHJoint(
+                JointType.REVOLUTE,
+                row.get("a").doubleValue(),
+                row.get("alpha").doubleValue(),
+                row.get("d").doubleValue(),
+                row.get("theta").doubleValue());
+        return Robot.fromDh(
+                Collections.nCopies(spec.get("joints").intValue(), joint), DHConvention.MODIFIED, null, null);
     }
 
     private static void check(Robot robot, JsonNode c, double tol, double rigid) {
@@ -66,7 +71,7 @@ class LongChainTest {
             error = Math.max(error, Math.abs(T[k] - expected[k]));
         }
         assertTrue(error <= tol, id + ": |T - T_exact| = " + error + " > " + tol);
-        double drift = 0;  // max |R^T R - I|
+        double drift = 0; // max |R^T R - I|
         for (int i = 0; i < 3; i++) {
             for (int j = 0; j < 3; j++) {
                 double dot = T[i] * T[j] + T[4 + i] * T[4 + j] + T[8 + i] * T[8 + j];

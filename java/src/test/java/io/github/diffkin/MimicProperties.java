@@ -74,27 +74,52 @@ class MimicProperties {
     @Provide
     Arbitrary<Sample> mimicRobots() {
         Arbitrary<DHJoint> joint = Combinators.combine(
-                Arbitraries.of(JointType.REVOLUTE, JointType.PRISMATIC).withoutEdgeCases(),
-                KinematicsProperties.real(-1, 1), KinematicsProperties.real(-Math.PI, Math.PI),
-                KinematicsProperties.real(-1, 1), KinematicsProperties.real(-Math.PI, Math.PI)).as(DHJoint::new);
-        return joint.list().ofMinSize(2).ofMaxSize(7).flatMap(joints -> Combinators.combine(
-                Arbitraries.of(DHConvention.class), Arbitraries.of(false, true),
-                KinematicsProperties.transform(), KinematicsProperties.transform(),
-                Arbitraries.integers().between(-2, joints.size() - 1).list().ofSize(joints.size()),
-                KinematicsProperties.real(-2, 2).list().ofSize(joints.size()),
-                KinematicsProperties.real(-1, 1).list().ofSize(joints.size()),
-                KinematicsProperties.real(-Math.PI, Math.PI).list().ofSize(joints.size()))
-                .as((convention, asPoe, base, tool, leaders, multipliers, offsets, values) -> {
-                    Robot dh = Robot.fromDh(joints, convention, base, tool);
-                    Robot free = asPoe ? dh.toPoe(PoeForm.BODY) : dh;
-                    List<JointInfo> info = mimics(leaders, multipliers, offsets);
-                    boolean led = info.stream().anyMatch(j -> j.mimic() != null && j.mimic().leaderOffChain());
-                    List<OffChainJoint> offChain = led ? List.of(new OffChainJoint("off", joints.get(0).type(), -2, 2))
-                            : List.of();
-                    int dof = (int) info.stream().filter(j -> j.mimic() == null).count() + offChain.size();
-                    return new Sample(free, info, offChain,
-                            values.subList(0, dof).stream().mapToDouble(x -> x).toArray());
-                }));
+                        Arbitraries.of(JointType.REVOLUTE, JointType.PRISMATIC).withoutEdgeCases(),
+                        KinematicsProperties.real(-1, 1),
+                        KinematicsProperties.real(-Math.PI, Math.PI),
+                        KinematicsProperties.real(-1, 1),
+                        KinematicsProperties.real(-Math.PI, Math.PI))
+                .as(DHJoint::new);
+        return joint.list()
+                .ofMinSize(2)
+                .ofMaxSize(7)
+                .flatMap(joints -> Combinators.combine(
+                                Arbitraries.of(DHConvention.class),
+                                Arbitraries.of(false, true),
+                                KinematicsProperties.transform(),
+                                KinematicsProperties.transform(),
+                                Arbitraries.integers()
+                                        .between(-2, joints.size() - 1)
+                                        .list()
+                                        .ofSize(joints.size()),
+                                KinematicsProperties.real(-2, 2).list().ofSize(joints.size()),
+                                KinematicsProperties.real(-1, 1).list().ofSize(joints.size()),
+                                KinematicsProperties.real(-Math.PI, Math.PI)
+                                        .list()
+                                        .ofSize(joints.size()))
+                        .as((convention, asPoe, base, tool, leaders, multipliers, offsets, values) -> {
+                            Robot dh = Robot.fromDh(joints, convention, base, tool);
+                            Robot free = asPoe ? dh.toPoe(PoeForm.BODY) : dh;
+                            List<JointInfo> info = mimics(leaders, multipliers, offsets);
+                            boolean led = info.stream()
+                                    .anyMatch(
+                                            j -> j.mimic() != null && j.mimic().leaderOffChain());
+                            List<OffChainJoint> offChain = led
+                                    ? List.of(new OffChainJoint(
+                                            "off", joints.get(0).type(), -2, 2))
+                                    : List.of();
+                            int dof = (int) info.stream()
+                                            .filter(j -> j.mimic() == null)
+                                            .count()
+                                    + offChain.size();
+                            return new Sample(
+                                    free,
+                                    info,
+                                    offChain,
+                                    values.subList(0, dof).stream()
+                                            .mapToDouble(x -> x)
+                                            .toArray());
+                        }));
     }
 
     /**
@@ -128,11 +153,19 @@ class MimicProperties {
         double[] full = s.expanded();
         assertEquals(s.q().length, mimic.dof(), "dof counts the independent joints");
         assertEquals(full.length, mimic.chainSize(), "chainSize counts every joint");
-        Fixtures.assertClose(s.free().fk(full, s.free().newWorkspace(), new double[16]),
-                mimic.fk(s.q(), mimic.newWorkspace(), new double[16]), 4, TOL, "T");
+        Fixtures.assertClose(
+                s.free().fk(full, s.free().newWorkspace(), new double[16]),
+                mimic.fk(s.q(), mimic.newWorkspace(), new double[16]),
+                4,
+                TOL,
+                "T");
         int frames = 16 * (full.length + 1);
-        Fixtures.assertClose(s.free().frames(full, s.free().newWorkspace(), new double[frames]),
-                mimic.frames(s.q(), mimic.newWorkspace(), new double[frames]), 4, TOL, "frames");
+        Fixtures.assertClose(
+                s.free().frames(full, s.free().newWorkspace(), new double[frames]),
+                mimic.frames(s.q(), mimic.newWorkspace(), new double[frames]),
+                4,
+                TOL,
+                "frames");
     }
 
     @Property
@@ -153,8 +186,12 @@ class MimicProperties {
                         expected[dof * r + k] += scale * J_free[n * r + i];
                     }
                 }
-                Fixtures.assertClose(expected, mimic.jacobian(s.q(), frame, order, mimic.newWorkspace(),
-                        new double[6 * dof]), dof, TOL, "J " + frame + " " + order);
+                Fixtures.assertClose(
+                        expected,
+                        mimic.jacobian(s.q(), frame, order, mimic.newWorkspace(), new double[6 * dof]),
+                        dof,
+                        TOL,
+                        "J " + frame + " " + order);
             }
         }
     }

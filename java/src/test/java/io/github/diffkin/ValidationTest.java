@@ -14,7 +14,8 @@ import org.junit.jupiter.params.provider.CsvSource;
 
 /** Every error code of spec/CONVENTIONS.md, section 9, and what its message names. */
 class ValidationTest {
-    private static final String JOINT = "{\"type\": \"revolute\", \"a\": 1.0, \"alpha\": 0.0, \"d\": 0.0, \"theta\": 0.0}";
+    private static final String JOINT =
+            "{\"type\": \"revolute\", \"a\": 1.0, \"alpha\": 0.0, \"d\": 0.0, \"theta\": 0.0}";
     private static final String I4 = "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]";
 
     private static String dh(String joints) {
@@ -40,8 +41,10 @@ class ValidationTest {
 
     @Test
     void validModelsLoad() {
-        assertEquals(2, ModelLoader.loadJson(dh(JOINT + ", " + JOINT), "model.json").dof());
-        assertEquals(1, ModelLoader.loadJson(poe("[0,0,1,0,0,0]", I4), "model.json").dof());
+        assertEquals(
+                2, ModelLoader.loadJson(dh(JOINT + ", " + JOINT), "model.json").dof());
+        assertEquals(
+                1, ModelLoader.loadJson(poe("[0,0,1,0,0,0]", I4), "model.json").dof());
     }
 
     @Test
@@ -62,17 +65,19 @@ class ValidationTest {
     }
 
     @ParameterizedTest(name = "json_syntax: {0}")
-    @CsvSource(delimiter = '|', value = {
-        "truncated            | '{\"dh\": {\"convention\": \"standard\"'",
-        "trailing garbage     | '{\"name\": \"x\"} x'",
-        "second value         | '{\"name\": \"x\"} {}'",
-        "empty                | ''",
-        "blank                | '   '",
-        "NaN token            | '{\"dh\": {\"convention\": \"standard\", \"joints\": [{\"type\": \"revolute\", \"a\": NaN}]}}'",
-        "Infinity token       | '{\"dh\": {\"convention\": \"standard\", \"joints\": [{\"type\": \"revolute\", \"a\": -Infinity}]}}'",
-        "duplicate key        | '{\"name\": \"x\", \"name\": \"y\"}'",
-        "comment              | '{\"name\": \"x\" /* c */}'",
-    })
+    @CsvSource(
+            delimiter = '|',
+            value = {
+                "truncated            | '{\"dh\": {\"convention\": \"standard\"'",
+                "trailing garbage     | '{\"name\": \"x\"} x'",
+                "second value         | '{\"name\": \"x\"} {}'",
+                "empty                | ''",
+                "blank                | '   '",
+                "NaN token            | '{\"dh\": {\"convention\": \"standard\", \"joints\": [{\"type\": \"revolute\", \"a\": NaN}]}}'",
+                "Infinity token       | '{\"dh\": {\"convention\": \"standard\", \"joints\": [{\"type\": \"revolute\", \"a\": -Infinity}]}}'",
+                "duplicate key        | '{\"name\": \"x\", \"name\": \"y\"}'",
+                "comment              | '{\"name\": \"x\" /* c */}'",
+            })
     void jsonSyntax(String what, String text) {
         DiffkinException e = load(text);
         assertEquals("json_syntax", e.code(), what + ": " + e.getMessage());
@@ -93,7 +98,11 @@ class ValidationTest {
 
     @Test
     void unknownField() {
-        assertCode("unknown_field", dh(JOINT + ", " + JOINT.replace("\"alpha\"", "\"alpah\"")), "dh.joints[1]", "\"alpah\"");
+        assertCode(
+                "unknown_field",
+                dh(JOINT + ", " + JOINT.replace("\"alpha\"", "\"alpah\"")),
+                "dh.joints[1]",
+                "\"alpah\"");
         assertCode("unknown_field", "{\"nmae\": \"x\", " + dh(JOINT).substring(1), "\"nmae\"");
     }
 
@@ -111,13 +120,21 @@ class ValidationTest {
     void wrongShape() {
         assertCode("wrong_shape", poe("[0,0,1,0,0]", I4), "poe.screws[0]", "6", "5");
         assertCode("wrong_shape", poe("[0,0,1,0,0,0]", "[[1,0,0,0],[0,1,0,0],[0,0,1,0]]"), "poe.M", "4x4", "3 rows");
-        assertCode("wrong_shape", dh(JOINT).replace("}}", "}, \"base\": [[1,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}"),
-                "base[0]", "4", "3");
+        assertCode(
+                "wrong_shape",
+                dh(JOINT).replace("}}", "}, \"base\": [[1,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}"),
+                "base[0]",
+                "4",
+                "3");
     }
 
     @Test
     void nonFinite() {
-        assertCode("non_finite", dh(JOINT + ", " + JOINT.replace("\"d\": 0.0", "\"d\": 1e400")), "dh.joints[1].d", "got 1e400,");
+        assertCode(
+                "non_finite",
+                dh(JOINT + ", " + JOINT.replace("\"d\": 0.0", "\"d\": 1e400")),
+                "dh.joints[1].d",
+                "got 1e400,");
         assertCode("non_finite", poe("[0,0,1,0,0,-1e999]", I4), "poe.screws[0][5]");
         StringBuilder huge = new StringBuilder("1");
         huge.append("0".repeat(400));
@@ -127,9 +144,14 @@ class ValidationTest {
     @Test
     void modelForm() {
         assertCode("model_form", "{\"name\": \"x\"}", "\"urdf\"", "got none");
-        assertCode("model_form", "{\"dh\": {\"convention\": \"standard\", \"joints\": [" + JOINT + "]}, "
-                + poe("[0,0,1,0,0,0]", I4).substring(1), "got 2 of them");
-        assertCode("model_form", "{\"urdf\": {\"path\": \"x.urdf\"}, " + poe("[0,0,1,0,0,0]", I4).substring(1),
+        assertCode(
+                "model_form",
+                "{\"dh\": {\"convention\": \"standard\", \"joints\": [" + JOINT + "]}, "
+                        + poe("[0,0,1,0,0,0]", I4).substring(1),
+                "got 2 of them");
+        assertCode(
+                "model_form",
+                "{\"urdf\": {\"path\": \"x.urdf\"}, " + poe("[0,0,1,0,0,0]", I4).substring(1),
                 "got 2 of them");
     }
 
@@ -137,23 +159,45 @@ class ValidationTest {
     void emptyChain() {
         assertCode("empty_chain", dh(""), "dh.joints");
         assertCode("empty_chain", poe("", I4), "poe.screws");
-        assertEquals("empty_chain", assertThrows(DiffkinException.class,
-                () -> Robot.fromDh(List.of(), DHConvention.STANDARD, null, null)).code());
-        assertEquals("empty_chain", assertThrows(DiffkinException.class,
-                () -> Robot.fromPoe(new double[0][], SE3.identity(new double[16]), PoeForm.SPACE, null, null)).code());
+        assertEquals(
+                "empty_chain",
+                assertThrows(DiffkinException.class, () -> Robot.fromDh(List.of(), DHConvention.STANDARD, null, null))
+                        .code());
+        assertEquals(
+                "empty_chain",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Robot.fromPoe(
+                                        new double[0][], SE3.identity(new double[16]), PoeForm.SPACE, null, null))
+                        .code());
     }
 
     @Test
     void unknownNames() {
-        assertCode("unknown_convention", dh(JOINT).replace("standard", "craig"), "dh.convention", "\"craig\"", "\"modified\"");
+        assertCode(
+                "unknown_convention",
+                dh(JOINT).replace("standard", "craig"),
+                "dh.convention",
+                "\"craig\"",
+                "\"modified\"");
         assertCode("unknown_joint_type", dh(JOINT.replace("revolute", "helical")), "dh.joints[0].type", "\"helical\"");
         assertCode("unknown_joint_type", dh(JOINT.replace("revolute", "screw")), "dh.joints[0].type");
         assertCode("unknown_form", poe("[0,0,1,0,0,0]", I4).replace("space", "hybrid"), "poe.form", "\"hybrid\"");
-        assertCode("unknown_angle_unit", "{\"angle_unit\": \"grad\", " + dh(JOINT).substring(1), "angle_unit", "\"grad\"");
-        assertEquals("unknown_frame", assertThrows(DiffkinException.class, () -> Frame.of("world")).code());
-        assertEquals("unknown_order", assertThrows(DiffkinException.class, () -> Order.of("xyz")).code());
-        assertEquals("unknown_convention", assertThrows(DiffkinException.class, () -> DHConvention.of("craig")).code());
-        assertEquals("unknown_form", assertThrows(DiffkinException.class, () -> PoeForm.of("world")).code());
+        assertCode(
+                "unknown_angle_unit", "{\"angle_unit\": \"grad\", " + dh(JOINT).substring(1), "angle_unit", "\"grad\"");
+        assertEquals(
+                "unknown_frame",
+                assertThrows(DiffkinException.class, () -> Frame.of("world")).code());
+        assertEquals(
+                "unknown_order",
+                assertThrows(DiffkinException.class, () -> Order.of("xyz")).code());
+        assertEquals(
+                "unknown_convention",
+                assertThrows(DiffkinException.class, () -> DHConvention.of("craig"))
+                        .code());
+        assertEquals(
+                "unknown_form",
+                assertThrows(DiffkinException.class, () -> PoeForm.of("world")).code());
         assertEquals(Frame.HYBRID, Frame.of("hybrid"));
         assertEquals(Order.VW, Order.of("vw"));
     }
@@ -163,8 +207,17 @@ class ValidationTest {
         assertCode("bad_screw_axis", poe("[0,0,1,0,0,0], [0,0,2,0,0,0]", I4), "poe.screws[1]", "|omega| = 2");
         assertCode("bad_screw_axis", poe("[0,0,1.000000002,0,0,0]", I4), "poe.screws[0]");
         ModelLoader.loadJson(poe("[0,0,1.0000000005,0,0,0]", I4), "within 1e-9");
-        assertEquals("bad_screw_axis", assertThrows(DiffkinException.class, () -> Robot.fromPoe(
-                new double[][] {{0, 0.5, 0, 0, 0, 0}}, SE3.identity(new double[16]), PoeForm.BODY, null, null)).code());
+        assertEquals(
+                "bad_screw_axis",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Robot.fromPoe(
+                                        new double[][] {{0, 0.5, 0, 0, 0, 0}},
+                                        SE3.identity(new double[16]),
+                                        PoeForm.BODY,
+                                        null,
+                                        null))
+                        .code());
     }
 
     @Test
@@ -177,13 +230,21 @@ class ValidationTest {
     void notRigid() {
         assertCode("not_rigid", poe("[0,0,1,0,0,0]", "[[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"), "poe.M");
         assertCode("not_rigid", poe("[0,0,1,0,0,0]", "[[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"), "poe.M", "det");
-        assertCode("not_rigid", dh(JOINT).replace("}}", "}, \"tool\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1e-6,1]]}"), "tool");
+        assertCode(
+                "not_rigid",
+                dh(JOINT).replace("}}", "}, \"tool\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1e-6,1]]}"),
+                "tool");
         assertCode("not_rigid", poe("[0,0,1,0,0,0]", "[[1,0,0,0],[0,1,2e-9,0],[0,0,1,0],[0,0,0,1]]"), "poe.M");
         ModelLoader.loadJson(poe("[0,0,1,0,0,0]", "[[1,0,0,0],[0,1,5e-10,0],[0,0,1,0],[0,0,0,1]]"), "within 1e-9");
         double[] scaled = SE3.identity(new double[16]);
         scaled[10] = 1.1;
-        assertEquals("not_rigid", assertThrows(DiffkinException.class, () -> Robot.fromDh(
-                List.of(DHJoint.revolute(1, 0, 0, 0)), DHConvention.STANDARD, scaled, null)).code());
+        assertEquals(
+                "not_rigid",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> Robot.fromDh(
+                                        List.of(DHJoint.revolute(1, 0, 0, 0)), DHConvention.STANDARD, scaled, null))
+                        .code());
     }
 
     @Test
@@ -193,31 +254,52 @@ class ValidationTest {
         DiffkinException e = assertThrows(DiffkinException.class, () -> robot.fk(new double[3], ws, new double[16]));
         assertEquals("q_shape", e.code());
         assertTrue(e.getMessage().contains("expected 2") && e.getMessage().contains("got 3"), e.getMessage());
-        assertEquals("q_shape", assertThrows(DiffkinException.class,
-                () -> robot.jacobian(null, Frame.SPACE, Order.WV, ws, new double[12])).code());
-        e = assertThrows(DiffkinException.class,
+        assertEquals(
+                "q_shape",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> robot.jacobian(null, Frame.SPACE, Order.WV, ws, new double[12]))
+                        .code());
+        e = assertThrows(
+                DiffkinException.class,
                 () -> robot.jacobian(new double[] {0, Double.NaN}, Frame.BODY, Order.WV, ws, new double[12]));
         assertEquals("non_finite", e.code());
         assertTrue(e.getMessage().contains("q[1]"), e.getMessage());
-        assertEquals("non_finite", assertThrows(DiffkinException.class,
-                () -> robot.frames(new double[] {Double.POSITIVE_INFINITY, 0}, ws, new double[48])).code());
+        assertEquals(
+                "non_finite",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> robot.frames(new double[] {Double.POSITIVE_INFINITY, 0}, ws, new double[48]))
+                        .code());
     }
 
     @Test
     void nullFrameOrOrder() {
         Robot robot = ModelLoader.loadJson(dh(JOINT), "model.json");
-        assertEquals("unknown_frame", assertThrows(DiffkinException.class,
-                () -> robot.jacobian(new double[1], null, Order.WV, robot.newWorkspace(), new double[6])).code());
-        assertEquals("unknown_order", assertThrows(DiffkinException.class,
-                () -> robot.jacobian(new double[1], Frame.SPACE, null, robot.newWorkspace(), new double[6])).code());
+        assertEquals(
+                "unknown_frame",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> robot.jacobian(
+                                        new double[1], null, Order.WV, robot.newWorkspace(), new double[6]))
+                        .code());
+        assertEquals(
+                "unknown_order",
+                assertThrows(
+                                DiffkinException.class,
+                                () -> robot.jacobian(
+                                        new double[1], Frame.SPACE, null, robot.newWorkspace(), new double[6]))
+                        .code());
     }
 
     @Test
     void buffersAndWorkspacesOfTheWrongSize() {
         Robot robot = ModelLoader.loadJson(dh(JOINT + ", " + JOINT), "model.json");
         assertWrongShape(() -> robot.fk(new double[2], robot.newWorkspace(), new double[9]), "fk out", "double[9]");
-        assertWrongShape(() -> robot.jacobian(new double[2], Frame.SPACE, robot.newWorkspace(), new double[6]),
-                "jacobian out", "double[12]");
+        assertWrongShape(
+                () -> robot.jacobian(new double[2], Frame.SPACE, robot.newWorkspace(), new double[6]),
+                "jacobian out",
+                "double[12]");
         assertWrongShape(() -> robot.frames(new double[2], robot.newWorkspace(), null), "frames out", "null");
         assertWrongShape(() -> robot.fk(new double[2], new Workspace(1), new double[16]), "workspace", "2");
         assertWrongShape(() -> robot.fk(new double[2], null, new double[16]), "workspace");
@@ -242,9 +324,13 @@ class ValidationTest {
                 + "{\"type\": \"revolute\", \"a\": 0.5, \"alpha\": 90, \"d\": 0.1, \"theta\": 30},"
                 + "{\"type\": \"prismatic\", \"a\": 0.2, \"alpha\": -45, \"d\": 0.3, \"theta\": 0}]}}";
         Robot fromFile = ModelLoader.loadJson(deg, "deg.json");
-        Robot inRadians = Robot.fromDh(List.of(
-                DHJoint.revolute(0.5, Math.PI / 2, 0.1, Math.PI / 6),
-                DHJoint.prismatic(0.2, -Math.PI / 4, 0.3, 0)), DHConvention.MODIFIED, null, null);
+        Robot inRadians = Robot.fromDh(
+                List.of(
+                        DHJoint.revolute(0.5, Math.PI / 2, 0.1, Math.PI / 6),
+                        DHJoint.prismatic(0.2, -Math.PI / 4, 0.3, 0)),
+                DHConvention.MODIFIED,
+                null,
+                null);
         KinematicsProperties.assertSameKinematics(inRadians, fromFile, new double[] {0.4, 0.25}, 1e-12);
     }
 }

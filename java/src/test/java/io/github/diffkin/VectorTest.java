@@ -61,8 +61,8 @@ class VectorTest {
                 cases.add(DynamicTest.dynamicTest(c.get("id").asText(), () -> checkCase(robot, c, tol)));
             }
             assertFalse(cases.isEmpty(), file + " groups[" + g + "]: no cases");
-            containers.add(DynamicContainer.dynamicContainer("groups[" + g + "] "
-                    + group.get("model").path("name").asText(), cases));
+            containers.add(DynamicContainer.dynamicContainer(
+                    "groups[" + g + "] " + group.get("model").path("name").asText(), cases));
         }
         assertEquals(groups.size(), containers.size(), file + ": every group");
         assertEquals(root.get("number_of_cases").intValue(), count, file + ": number_of_cases");
@@ -92,14 +92,21 @@ class VectorTest {
             }
             if (offChain) {
                 Robot robot = groupRobot(file, g, group);
-                tests.add(DynamicTest.dynamicTest(group.get("model").path("name").asText(), () -> {
-                    assertEquals(1, robot.offChain().size(), "one off-chain leader");
-                    assertEquals(-1, robot.variableChainIndex(robot.dof() - 1), "the last variable is off the chain");
-                    assertEquals(robot.offChain().get(0).name(), robot.variableName(robot.dof() - 1));
-                    for (JsonNode c : group.get("cases")) {
-                        assertEquals(robot.dof(), c.get("q").size(), c.get("id").asText() + ": q");
-                    }
-                }));
+                tests.add(DynamicTest.dynamicTest(
+                        group.get("model").path("name").asText(), () -> {
+                            assertEquals(1, robot.offChain().size(), "one off-chain leader");
+                            assertEquals(
+                                    -1,
+                                    robot.variableChainIndex(robot.dof() - 1),
+                                    "the last variable is off the chain");
+                            assertEquals(robot.offChain().get(0).name(), robot.variableName(robot.dof() - 1));
+                            for (JsonNode c : group.get("cases")) {
+                                assertEquals(
+                                        robot.dof(),
+                                        c.get("q").size(),
+                                        c.get("id").asText() + ": q");
+                            }
+                        }));
             }
         }
         assertEquals(2, tests.size(), "the Panda's right finger and Tiago Pro's fingertip");
@@ -173,7 +180,9 @@ class VectorTest {
             assertSameRobot(ModelLoader.loadJson(c.get("same_as").toString(), id + " same_as"), robot(c), id);
         }
         if (expected.isNull()) {
-            assertTimeout(Duration.ofSeconds(30), () -> evaluate(robot(c), c.has("q") ? c.get("q") : null, id),
+            assertTimeout(
+                    Duration.ofSeconds(30),
+                    () -> evaluate(robot(c), c.has("q") ? c.get("q") : null, id),
                     id + ": bounded time");
             return;
         }
@@ -191,8 +200,10 @@ class VectorTest {
                 double[] values = vector(q);
                 assertCode(code, () -> robot.fk(values, robot.newWorkspace(), new double[16]), id + " fk");
                 for (Frame frame : Frame.values()) {
-                    assertCode(code, () -> robot.jacobian(values, frame, robot.newWorkspace(),
-                            new double[6 * robot.dof()]), id + " jacobian " + frame);
+                    assertCode(
+                            code,
+                            () -> robot.jacobian(values, frame, robot.newWorkspace(), new double[6 * robot.dof()]),
+                            id + " jacobian " + frame);
                 }
             }
         }
@@ -208,11 +219,19 @@ class VectorTest {
         }
         for (double[] q : List.of(new double[n], ramp)) {
             String at = id + " at q = " + Arrays.toString(q);
-            Fixtures.assertClose(expected.fk(q, expected.newWorkspace(), new double[16]),
-                    actual.fk(q, actual.newWorkspace(), new double[16]), 4, 1e-12, at + " T");
+            Fixtures.assertClose(
+                    expected.fk(q, expected.newWorkspace(), new double[16]),
+                    actual.fk(q, actual.newWorkspace(), new double[16]),
+                    4,
+                    1e-12,
+                    at + " T");
             for (Frame frame : Frame.values()) {
-                Fixtures.assertClose(expected.jacobian(q, frame, expected.newWorkspace(), new double[6 * n]),
-                        actual.jacobian(q, frame, actual.newWorkspace(), new double[6 * n]), n, 1e-12, at + " J " + frame);
+                Fixtures.assertClose(
+                        expected.jacobian(q, frame, expected.newWorkspace(), new double[6 * n]),
+                        actual.jacobian(q, frame, actual.newWorkspace(), new double[6 * n]),
+                        n,
+                        1e-12,
+                        at + " J " + frame);
             }
         }
     }
@@ -221,8 +240,11 @@ class VectorTest {
     private static Robot robot(JsonNode c) {
         String id = c.get("id").asText();
         if (c.has("urdf")) {
-            return ModelLoader.loadUrdf(c.get("urdf").textValue(), c.path("base").textValue(),
-                    c.path("tip").textValue(), id + ".urdf");
+            return ModelLoader.loadUrdf(
+                    c.get("urdf").textValue(),
+                    c.path("base").textValue(),
+                    c.path("tip").textValue(),
+                    id + ".urdf");
         }
         if (c.has("generate")) {
             return ModelLoader.fromTree(generated(c.get("generate")), Where.root(id), null);
@@ -240,8 +262,12 @@ class VectorTest {
         ObjectNode dh = JSON.createObjectNode().putObject("dh").put("convention", "standard");
         ArrayNode rows = dh.putArray("joints");
         for (int i = 0; i < spec.get("joints").intValue(); i++) {
-            rows.addObject().put("type", "revolute").put("a", spec.get("a").doubleValue())
-                    .put("alpha", spec.get("alpha").doubleValue()).put("d", 0.0).put("theta", 0.0);
+            rows.addObject()
+                    .put("type", "revolute")
+                    .put("a", spec.get("a").doubleValue())
+                    .put("alpha", spec.get("alpha").doubleValue())
+                    .put("d", 0.0)
+                    .put("theta", 0.0);
         }
         return JSON.createObjectNode().set("dh", dh);
     }
@@ -260,7 +286,8 @@ class VectorTest {
         for (double[] q : configurations) {
             assertTrue(Arrays.stream(robot.fk(q, ws, T)).allMatch(Double::isFinite), id + ": finite T");
             for (Frame frame : Frame.values()) {
-                assertTrue(Arrays.stream(robot.jacobian(q, frame, ws, J)).allMatch(Double::isFinite),
+                assertTrue(
+                        Arrays.stream(robot.jacobian(q, frame, ws, J)).allMatch(Double::isFinite),
                         id + ": finite J " + frame);
             }
         }
@@ -284,7 +311,9 @@ class VectorTest {
             return List.of();
         }
         try (Stream<Path> paths = Files.list(dir)) {
-            return paths.filter(p -> p.toString().endsWith(".json") && Files.isRegularFile(p)).sorted().toList();
+            return paths.filter(p -> p.toString().endsWith(".json") && Files.isRegularFile(p))
+                    .sorted()
+                    .toList();
         }
     }
 }

@@ -40,13 +40,17 @@ public class HybridJacobianBench {
     /** UR5 standard DH: d1 = 0.089159, a2 = -0.425, a3 = -0.39225, d4 = 0.10915, d5 = 0.09465, d6 = 0.0823. */
     @Setup
     public void setUp() {
-        ur5 = Robot.fromDh(List.of(
-                DHJoint.revolute(0, HALF_PI, 0.089159, 0),
-                DHJoint.revolute(-0.425, 0, 0, 0),
-                DHJoint.revolute(-0.39225, 0, 0, 0),
-                DHJoint.revolute(0, HALF_PI, 0.10915, 0),
-                DHJoint.revolute(0, -HALF_PI, 0.09465, 0),
-                DHJoint.revolute(0, 0, 0.0823, 0)), DHConvention.STANDARD, null, null);
+        ur5 = Robot.fromDh(
+                List.of(
+                        DHJoint.revolute(0, HALF_PI, 0.089159, 0),
+                        DHJoint.revolute(-0.425, 0, 0, 0),
+                        DHJoint.revolute(-0.39225, 0, 0, 0),
+                        DHJoint.revolute(0, HALF_PI, 0.10915, 0),
+                        DHJoint.revolute(0, -HALF_PI, 0.09465, 0),
+                        DHJoint.revolute(0, 0, 0.0823, 0)),
+                DHConvention.STANDARD,
+                null,
+                null);
         ws = ur5.newWorkspace();
         q = new double[] {0.1, -1.2, 1.4, -0.3, 0.8, 0.5};
         J_hybrid = new double[6 * ur5.dof()];
