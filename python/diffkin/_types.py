@@ -4,7 +4,7 @@ checker refuses a misspelt name, such as ``frame="hybird"``, before the code run
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Literal
+from typing import Literal, Union
 
 Frame = Literal["space", "body", "hybrid"]
 """A Jacobian's frame (spec/CONVENTIONS.md §4)."""
@@ -16,5 +16,5 @@ Representation = Literal["rpy", "zyx", "exp", "quat"]
 """An orientation representation of an analytic Jacobian (:func:`diffkin.analytic_jacobian`)."""
 EllipsoidKind = Literal["velocity", "force"]
 """A manipulability ellipsoid's kind (:func:`diffkin.ellipsoid`)."""
-Part = Literal["translational", "rotational", "full"] | Sequence[int]
+Part = Union[Literal["translational", "rotational", "full"], Sequence[int]]
 """The rows of a Jacobian that a measure takes: a named part, or row indices in order wv."""

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,7 +37,7 @@ FRAMES = ("space", "body", "hybrid")
 ANGULAR_ROWS = 0b000111
 """The bit mask of the angular rows (order wv)."""
 
-Secondary = None | str | Callable[[NDArray[np.float64]], ArrayLike]
+Secondary = Union[None, str, Callable[[NDArray[np.float64]], ArrayLike]]
 
 
 def _limits(limits: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
