@@ -170,7 +170,7 @@ public final class Analysis {
                     "A: expected a row-major k x n matrix with 1 <= k <= 6, got "
                             + (A == null ? "null" : A.length + " numbers for " + k + " x " + n));
         }
-        Check.finite(A, "A");
+        Validation.finite(A, "A");
         double[][] W = new double[k][n];
         for (int t = 0; t < k; t++) {
             System.arraycopy(A, n * t, W[t], 0, n);
@@ -255,7 +255,7 @@ public final class Analysis {
                     "J: expected a row-major 6 x " + n + " matrix (" + 6 * Math.max(n, 0) + " numbers), got "
                             + (J == null ? "null" : J.length + " numbers"));
         }
-        Check.finite(J, "J");
+        Validation.finite(J, "J");
         int k = part.rows.length;
         double[][] W = new double[k][n];
         for (int t = 0; t < k; t++) {
@@ -365,7 +365,7 @@ public final class Analysis {
      */
     public static double[] finiteDifference(Robot robot, double[] q, Frame frame, Order order, double[] steps) {
         int n = robot.dof();
-        Check.q(q, n);
+        Validation.q(q, n);
         if (steps == null || steps.length != n) {
             throw new DiffkinException("q_shape", "steps: expected " + n + " steps");
         }
@@ -541,7 +541,7 @@ public final class Analysis {
     public static CheckReport check(
             Robot robot, double[] q, JacobianFunction jacobian, Frame frame, Order order, double tolerance) {
         int n = robot.dof();
-        Check.q(q, n);
+        Validation.q(q, n);
         if (!(tolerance >= 0) || !Double.isFinite(tolerance)) {
             throw new DiffkinException("out_of_range", "tolerance: expected 0 or a positive number, got " + tolerance);
         }

@@ -12,8 +12,8 @@ import java.util.List;
  * leader's column is the sum over its followers. For frames on links (section 6.7) each
  * joint's space column is taken once and moved to each frame.
  */
-final class Jacobian {
-    private Jacobian() {}
+final class Columns {
+    private Columns() {}
 
     /**
      * @param column the joint variable (output column) that drives each chain joint, or null

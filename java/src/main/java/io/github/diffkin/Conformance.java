@@ -134,7 +134,7 @@ public final class Conformance {
             double[] point = spec.has("point") ? ModelLoader.vector(spec.get("point"), at.at("point"), 3) : null;
             double[] X = spec.has("X") ? ModelLoader.matrix4(spec.get("X"), at.at("X")) : null;
             if (X != null) {
-                Check.rigid(X, at.at("X").toString());
+                Validation.rigid(X, at.at("X").toString());
             }
             frames.add(frame(robot, link, at.at("link"), point, X));
         }
@@ -162,7 +162,7 @@ public final class Conformance {
         return point != null ? robot.point(k, point) : X != null ? robot.frame(k, X) : robot.frame(k);
     }
 
-    /** One row of {@code q}: {@code n} JSON numbers, each at most {@link Check#MAX_JOINT_VALUE} in magnitude. */
+    /** One row of {@code q}: {@code n} JSON numbers, each at most {@link Validation#MAX_JOINT_VALUE} in magnitude. */
     private static double[] jointVector(JsonNode node, Where where, int n) {
         if (!node.isArray() || node.size() != n) {
             throw where.error(
@@ -181,7 +181,7 @@ public final class Conformance {
                                         + ": q is a list of lists of numbers");
             }
             q[i] = ModelLoader.number(value, where.index(i));
-            if (Math.abs(q[i]) > Check.MAX_JOINT_VALUE) {
+            if (Math.abs(q[i]) > Validation.MAX_JOINT_VALUE) {
                 throw where.index(i)
                         .error("out_of_range", "expected a magnitude of at most 1e100, got " + value.asText());
             }

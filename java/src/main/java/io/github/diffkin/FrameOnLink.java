@@ -23,7 +23,7 @@ public record FrameOnLink(int link, double[] T_link_frame) {
         if (link < 0) {
             throw new DiffkinException("out_of_range", "link: expected a link index >= 0, got " + link);
         }
-        Check.rigid(T_link_frame, "T_link_frame");
+        Validation.rigid(T_link_frame, "T_link_frame");
         T_link_frame = T_link_frame.clone();
     }
 

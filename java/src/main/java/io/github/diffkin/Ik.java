@@ -66,8 +66,8 @@ public final class Ik {
      */
     public static Result solve(Robot robot, double[] T_target, double[] q0, Options options) {
         int n = robot.dof();
-        Check.rigid(T_target, "target");
-        Check.q(q0, n);
+        Validation.rigid(T_target, "target");
+        Validation.q(q0, n);
         checkOptions(options);
         double[][] box = limits(robot, options.limits);
         double[] lower = box[0], upper = box[1], drawLower = box[2], drawUpper = box[3];
@@ -178,7 +178,7 @@ public final class Ik {
         if (options.frame == null) {
             throw new DiffkinException("unknown_frame", "frame: expected space, body or hybrid, got null");
         }
-        Check.length(options.taskWeights, 6, "taskWeights");
+        Validation.length(options.taskWeights, 6, "taskWeights");
         if (options.rows == null || options.rows.length != 6) {
             throw new DiffkinException("wrong_shape", "rows: expected boolean[6] (order wv)");
         }
@@ -194,7 +194,7 @@ public final class Ik {
         for (int r = 0; r < 6; r++) {
             positive(options.taskWeights[r], "taskWeights[" + r + "]");
         }
-        Check.finite(options.damping, "damping");
+        Validation.finite(options.damping, "damping");
         if (options.damping < 0
                 || options.maxIterations < 1
                 || options.maxRestarts < 0
@@ -208,7 +208,7 @@ public final class Ik {
     }
 
     private static void positive(double x, String where) {
-        Check.finite(x, where);
+        Validation.finite(x, where);
         if (x <= 0) {
             throw new DiffkinException("out_of_range", where + ": expected a positive number, got " + x);
         }

@@ -26,7 +26,7 @@ public record NamedFrame(String name, int link, double[] T_link_frame) {
             throw new DiffkinException(
                     "out_of_range", "frame " + Names.quote(name) + " link: expected a link index >= 0, got " + link);
         }
-        Check.rigid(T_link_frame, "frame " + Names.quote(name) + " T_link_frame");
+        Validation.rigid(T_link_frame, "frame " + Names.quote(name) + " T_link_frame");
         T_link_frame = T_link_frame.clone();
     }
 

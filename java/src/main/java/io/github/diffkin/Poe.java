@@ -18,7 +18,7 @@ final class Poe {
         if (screws == null || screws.length == 0) {
             throw where.at("screws").error("empty_chain", "expected at least one screw, got none");
         }
-        Check.rigid(M, where.at("M").toString());
+        Validation.rigid(M, where.at("M").toString());
         double[] T_base = Robot.transformOrIdentity(base, root.at("base"));
         double[] T_tool = Robot.transformOrIdentity(tool, root.at("tool"));
         int n = screws.length;
@@ -55,7 +55,7 @@ final class Poe {
                     "expected a screw of 6 numbers (wx, wy, wz, vx, vy, vz), got "
                             + (s == null ? "null" : s.length + " numbers"));
         }
-        Check.finite(s, ws.toString());
+        Validation.finite(s, ws.toString());
     }
 
     /**
@@ -65,20 +65,20 @@ final class Poe {
     static JointType classify(double[] S, Where ws) {
         double nw = Math.sqrt(S[0] * S[0] + S[1] * S[1] + S[2] * S[2]);
         double nv = Math.sqrt(S[3] * S[3] + S[4] * S[4] + S[5] * S[5]);
-        if (nw <= Check.ZERO_TOL) {
-            if (Math.abs(nv - 1) > Check.UNIT_TOL) {
+        if (nw <= Validation.ZERO_TOL) {
+            if (Math.abs(nv - 1) > Validation.UNIT_TOL) {
                 throw ws.error("bad_prismatic_axis", "omega = 0, so expected a unit v (|v| = 1), got |v| = " + nv);
             }
             return JointType.PRISMATIC;
         }
-        if (Math.abs(nw - 1) > Check.UNIT_TOL) {
+        if (Math.abs(nw - 1) > Validation.UNIT_TOL) {
             throw ws.error(
                     "bad_screw_axis",
                     "expected |omega| = 1 (revolute or screw) or 0 (prismatic), got |omega| = " + nw
                             + " (diffkin never normalises a screw)");
         }
         double h = S[0] * S[3] + S[1] * S[4] + S[2] * S[5];
-        return Math.abs(h) <= Check.ZERO_TOL ? JointType.REVOLUTE : JointType.SCREW;
+        return Math.abs(h) <= Validation.ZERO_TOL ? JointType.REVOLUTE : JointType.SCREW;
     }
 
     /**

@@ -603,7 +603,7 @@ public final class Robot {
      * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape}
      */
     public double[] fk(double[] q, Workspace ws, double[] out) {
-        Check.length(out, 16, "fk out");
+        Validation.length(out, 16, "fk out");
         walk(q, ws, null, null);
         System.arraycopy(ws.T, 0, out, 0, 16);
         return out;
@@ -624,7 +624,7 @@ public final class Robot {
      * @throws DiffkinException {@code q_shape}, {@code non_finite}, {@code out_of_range} (q), {@code wrong_shape}
      */
     public double[] frames(double[] q, Workspace ws, double[] out) {
-        Check.length(out, 16 * (n + 1), "frames out");
+        Validation.length(out, 16 * (n + 1), "frames out");
         walk(q, ws, out, null);
         return out;
     }
@@ -646,9 +646,9 @@ public final class Robot {
      */
     public double[] jacobian(double[] q, Frame frame, Order order, Workspace ws, double[] out) {
         requireFrameOrder(frame, order);
-        Check.length(out, 6 * variableChain.length, "jacobian out");
+        Validation.length(out, 6 * variableChain.length, "jacobian out");
         walk(q, ws, null, null);
-        Jacobian.fill(types, pitch, column, multiplier, variableChain.length, ws.T, ws.z, ws.o, frame, order, out);
+        Columns.fill(types, pitch, column, multiplier, variableChain.length, ws.T, ws.z, ws.o, frame, order, out);
         return out;
     }
 
@@ -677,11 +677,11 @@ public final class Robot {
      */
     public double[] fkJacobian(double[] q, Frame frame, Order order, Workspace ws, double[] outT, double[] outJ) {
         requireFrameOrder(frame, order);
-        Check.length(outT, 16, "fkJacobian outT");
-        Check.length(outJ, 6 * variableChain.length, "fkJacobian outJ");
+        Validation.length(outT, 16, "fkJacobian outT");
+        Validation.length(outJ, 6 * variableChain.length, "fkJacobian outJ");
         walk(q, ws, null, null);
         System.arraycopy(ws.T, 0, outT, 0, 16);
-        Jacobian.fill(types, pitch, column, multiplier, variableChain.length, ws.T, ws.z, ws.o, frame, order, outJ);
+        Columns.fill(types, pitch, column, multiplier, variableChain.length, ws.T, ws.z, ws.o, frame, order, outJ);
         return outJ;
     }
 
@@ -726,9 +726,9 @@ public final class Robot {
             throw new DiffkinException("wrong_shape", "frames: expected a list of frames on links, got null");
         }
         int count = frames.size();
-        Check.length(outJ, count * 6 * variableChain.length, "jacobians outJ");
+        Validation.length(outJ, count * 6 * variableChain.length, "jacobians outJ");
         if (outT != null) {
-            Check.length(outT, 16 * count, "jacobians outT");
+            Validation.length(outT, 16 * count, "jacobians outT");
         }
         if (ws == null) {
             throw new DiffkinException("wrong_shape", "workspace: expected a workspace, got null");
@@ -750,8 +750,8 @@ public final class Robot {
             needed[on.link()] = true;
         }
         walk(q, ws, ws.links, needed);
-        Jacobian.spaceColumns(types, pitch, ws.z, ws.o, ws.space);
-        Jacobian.frames(
+        Columns.spaceColumns(types, pitch, ws.z, ws.o, ws.space);
+        Columns.frames(
                 column,
                 multiplier,
                 variableChain.length,
@@ -853,7 +853,7 @@ public final class Robot {
      *                          or {@code not_rigid} for {@code X}
      */
     public FrameOnLink frame(String name, double[] X) {
-        Check.rigid(X, "X");
+        Validation.rigid(X, "X");
         FrameOnLink named = frame(name);
         return new FrameOnLink(named.link(), SE3.multiply(named.transform(), X, new double[16]));
     }
@@ -888,7 +888,7 @@ public final class Robot {
      *                          or {@code not_rigid} for {@code X}
      */
     public FrameOnLink frame(int link, double[] X) {
-        Check.rigid(X, "X");
+        Validation.rigid(X, "X");
         return new FrameOnLink(linkIndex(link), X);
     }
 
@@ -1074,7 +1074,7 @@ public final class Robot {
         if (T == null) {
             return SE3.identity(new double[16]);
         }
-        Check.rigid(T, where.toString());
+        Validation.rigid(T, where.toString());
         return T.clone();
     }
 
@@ -1105,7 +1105,7 @@ public final class Robot {
             throw new DiffkinException("wrong_shape", "workspace: expected a workspace, got null");
         }
         ws.require(n);
-        Check.q(q, variableChain.length);
+        Validation.q(q, variableChain.length);
         final WalkPlan p = plan;
         double[] value = ws.value, angle = ws.angle, s = ws.s, c = ws.c, z = ws.z, o = ws.o;
         for (int i = 0; i < n; i++) {

@@ -21,7 +21,7 @@ public final class SE3 {
      * @return {@code out} set to the identity
      */
     public static double[] identity(double[] out) {
-        Check.length(out, 16, "out");
+        Validation.length(out, 16, "out");
         java.util.Arrays.fill(out, 0);
         out[0] = 1;
         out[5] = 1;
@@ -38,8 +38,8 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] hat(double[] V, double[] out) {
-        Check.length(V, 6, "V");
-        Check.length(out, 16, "out");
+        Validation.length(V, 6, "V");
+        Validation.length(out, 16, "out");
         double wx = V[0], wy = V[1], wz = V[2], vx = V[3], vy = V[4], vz = V[5];
         out[0] = 0;
         out[1] = -wz;
@@ -68,8 +68,8 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] vee(double[] X, double[] out) {
-        Check.length(X, 16, "X");
-        Check.length(out, 6, "out");
+        Validation.length(X, 16, "X");
+        Validation.length(out, 6, "out");
         double wx = 0.5 * (X[9] - X[6]), wy = 0.5 * (X[2] - X[8]), wz = 0.5 * (X[4] - X[1]);
         double vx = X[3], vy = X[7], vz = X[11];
         out[0] = wx;
@@ -91,8 +91,8 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] exp(double[] V, double[] out) {
-        Check.length(V, 6, "V");
-        Check.length(out, 16, "out");
+        Validation.length(V, 6, "V");
+        Validation.length(out, 16, "out");
         double wx = V[0], wy = V[1], wz = V[2], vx = V[3], vy = V[4], vz = V[5];
         double t2 = wx * wx + wy * wy + wz * wz, t = Math.sqrt(t2);
         double a = SO3.sinc(t, t2), b = SO3.oneMinusCosOverT2(t, t2), c = SO3.tMinusSinOverT3(t, t2);
@@ -127,8 +127,8 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] log(double[] T, double[] out) {
-        Check.length(T, 16, "T");
-        Check.length(out, 6, "out");
+        Validation.length(T, 16, "T");
+        Validation.length(out, 6, "out");
         double px = T[3], py = T[7], pz = T[11];
         SO3.log(T, 4, out);
         double wx = out[0], wy = out[1], wz = out[2];
@@ -152,8 +152,8 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] inverse(double[] T, double[] out) {
-        Check.length(T, 16, "T");
-        Check.length(out, 16, "out");
+        Validation.length(T, 16, "T");
+        Validation.length(out, 16, "out");
         double r00 = T[0], r01 = T[1], r02 = T[2], r10 = T[4], r11 = T[5], r12 = T[6];
         double r20 = T[8], r21 = T[9], r22 = T[10], px = T[3], py = T[7], pz = T[11];
         out[0] = r00;
@@ -186,9 +186,9 @@ public final class SE3 {
      * @throws IllegalArgumentException when {@code out == B}
      */
     public static double[] multiply(double[] A, double[] B, double[] out) {
-        Check.length(A, 16, "A");
-        Check.length(B, 16, "B");
-        Check.length(out, 16, "out");
+        Validation.length(A, 16, "A");
+        Validation.length(B, 16, "B");
+        Validation.length(out, 16, "out");
         if (out == B) {
             throw new IllegalArgumentException("multiply: out must not be the array B");
         }
@@ -225,8 +225,8 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] adjoint(double[] T, double[] out) {
-        Check.length(T, 16, "T");
-        Check.length(out, 36, "out");
+        Validation.length(T, 16, "T");
+        Validation.length(out, 36, "out");
         double px = T[3], py = T[7], pz = T[11];
         for (int j = 0; j < 3; j++) {
             double rx = T[j], ry = T[4 + j], rz = T[8 + j];
@@ -252,9 +252,9 @@ public final class SE3 {
      * @return {@code out}
      */
     public static double[] adjointTimes(double[] T, double[] V, double[] out) {
-        Check.length(T, 16, "T");
-        Check.length(V, 6, "V");
-        Check.length(out, 6, "out");
+        Validation.length(T, 16, "T");
+        Validation.length(V, 6, "V");
+        Validation.length(out, 6, "out");
         double wx = V[0], wy = V[1], wz = V[2], vx = V[3], vy = V[4], vz = V[5];
         double px = T[3], py = T[7], pz = T[11];
         double ax = T[0] * wx + T[1] * wy + T[2] * wz;

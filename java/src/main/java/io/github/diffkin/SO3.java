@@ -23,8 +23,8 @@ public final class SO3 {
      * @return {@code out}
      */
     public static double[] hat(double[] w, double[] out) {
-        Check.length(w, 3, "w");
-        Check.length(out, 9, "out");
+        Validation.length(w, 3, "w");
+        Validation.length(out, 9, "out");
         double x = w[0], y = w[1], z = w[2];
         out[0] = 0;
         out[1] = -z;
@@ -46,8 +46,8 @@ public final class SO3 {
      * @return {@code out}
      */
     public static double[] vee(double[] W, double[] out) {
-        Check.length(W, 9, "W");
-        Check.length(out, 3, "out");
+        Validation.length(W, 9, "W");
+        Validation.length(out, 3, "out");
         double x = 0.5 * (W[7] - W[5]), y = 0.5 * (W[2] - W[6]), z = 0.5 * (W[3] - W[1]);
         out[0] = x;
         out[1] = y;
@@ -64,8 +64,8 @@ public final class SO3 {
      * @return {@code out}
      */
     public static double[] exp(double[] w, double[] out) {
-        Check.length(w, 3, "w");
-        Check.length(out, 9, "out");
+        Validation.length(w, 3, "w");
+        Validation.length(out, 9, "out");
         double x = w[0], y = w[1], z = w[2];
         double t2 = x * x + y * y + z * z;
         double t = Math.sqrt(t2);
@@ -95,8 +95,8 @@ public final class SO3 {
      * @return {@code out}
      */
     public static double[] log(double[] R, double[] out) {
-        Check.length(R, 9, "R");
-        Check.length(out, 3, "out");
+        Validation.length(R, 9, "R");
+        Validation.length(out, 3, "out");
         log(R, 3, out);
         return out;
     }

@@ -134,7 +134,7 @@ final class Urdf {
                 up = tree.parentJoint().get(below)) {
             Joint j = tree.joints().get(up);
             double[] T = SE3.multiply(belowInBase, SE3.inverse(j.origin(), new double[16]), new double[16]);
-            Check.rigid(T, source + ": frame " + Names.quote(j.parent()));
+            Validation.rigid(T, source + ": frame " + Names.quote(j.parent()));
             NamedFrame parent = new NamedFrame(j.parent(), 0, T);
             frames.add(parent);
             hang(parent, below, fixedBelow, chainLinks, frames);
@@ -160,7 +160,7 @@ final class Urdf {
                     continue;
                 }
                 double[] T = SE3.multiply(above.transform(), j.origin(), new double[16]);
-                Check.rigid(T, source + ": frame " + Names.quote(j.child()));
+                Validation.rigid(T, source + ": frame " + Names.quote(j.child()));
                 NamedFrame frame = new NamedFrame(j.child(), from.link(), T);
                 frames.add(frame);
                 todo.add(frame);
@@ -457,7 +457,7 @@ final class Urdf {
             }
             double[] a = j.axis();
             double norm = Math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-            if (norm <= Check.ZERO_TOL) {
+            if (norm <= Validation.ZERO_TOL) {
                 throw fail("zero_axis", where + " <axis>: the axis is zero");
             }
             double[] A = alignZ(new double[] {a[0] / norm, a[1] / norm, a[2] / norm});
@@ -489,7 +489,7 @@ final class Urdf {
     private double[] concat(List<double[]> transforms, String what) {
         double[] out = new double[16 * transforms.size()];
         for (int i = 0; i < transforms.size(); i++) {
-            Check.rigid(transforms.get(i), source + ": " + what + i);
+            Validation.rigid(transforms.get(i), source + ": " + what + i);
             System.arraycopy(transforms.get(i), 0, out, 16 * i, 16);
         }
         return out;

@@ -1,7 +1,7 @@
 package io.github.diffkin;
 
 /** Validation shared by the public calls and the loader (spec/CONVENTIONS.md, sections 1 and 9). */
-final class Check {
+final class Validation {
     /** Orthonormality and last-row tolerance of a rigid transform. */
     static final double RIGID_TOL = 1e-9;
     /** Tolerance of a unit axis, {@code ||w| - 1|}. */
@@ -9,7 +9,7 @@ final class Check {
     /** Norm at or below which a vector is zero. */
     static final double ZERO_TOL = 1e-12;
 
-    private Check() {}
+    private Validation() {}
 
     /** {@code wrong_shape} check of an array's length (an output buffer, a transform). */
     static void length(double[] a, int n, String name) {
