@@ -81,3 +81,4 @@ nav:
   - SIMD levels and threads: simd.md
   - Performance: performance.md
   - API reference: api.md
+  - Contributing: contributing.md
