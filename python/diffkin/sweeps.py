@@ -179,7 +179,8 @@ class Grid(Samples):
         >>> dk.sweeps.Grid({1: 100, 3: np.linspace(-1, 1, 21)}, q=q0)
     """
 
-    joints: Sequence[int | str] | Mapping[int | str, Any]
+    # Mapping is invariant in its keys: a dict[int, ...] is no Mapping[int | str, ...], so each is named
+    joints: Sequence[int | str] | Mapping[int, Any] | Mapping[str, Any] | Mapping[int | str, Any]
     steps: int = 60
     q: Any = None
     _indices: tuple[int, ...] = field(default=(), repr=False)

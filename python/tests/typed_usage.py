@@ -47,6 +47,10 @@ assert_type(dk.hessian(robot, q, "body"), NDArray[np.float64])
 assert_type(dk.jacobian_dot(robot, q, np.ones(6), "hybrid", "vw"), NDArray[np.float64])
 assert_type(dk.analytic_jacobian(robot, q, "quat"), NDArray[np.float64])
 manipulability: Any = dk.manipulability(robot, q, measure="condition", part="full", length=0.5)
+steps_by_index = {1: 20, 2: 10}  # a grid's joints in a dict made before the call
+steps_by_name = {name: 5 for name in robot.variable_names[:2]}
+assert_type(dk.sweeps.Grid(steps_by_index), dk.sweeps.Grid)
+assert_type(dk.sweeps.Grid(steps_by_name), dk.sweeps.Grid)
 
 assert_type(dk.models(), list[str])
 model = dk.to_model(robot)
