@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,3 +52,10 @@ def as_array(value: Any, shape: tuple[int, ...], name: str) -> NDArray[np.float6
     if not np.all(np.isfinite(array)):
         raise DiffkinError("non_finite", f"{name}: contains NaN or infinity")
     return array
+
+
+def core_array(result: object) -> NDArray[np.float64]:
+    """A float64 array that the compiled core returned from a binding declared to return
+    ``nb::object`` (one case's array or a batch's, by the shape of q), which its stub, made by
+    nanobind's stubgen, can only call ``object``."""
+    return cast("NDArray[np.float64]", result)

@@ -91,6 +91,7 @@ def _chunk_task(
     """One chunk on a worker: evaluated, written to the store; returns its partial reductions."""
     _set_threads(threads, default)
     if rows is not None:
+        assert isinstance(plan.samples, _RowsGiven)  # run sends rows only with the plan of a user's array
         start, _ = plan.bounds(index)
         plan = replace(plan, samples=replace(plan.samples, first=start, given=rows))
     return sw.run_chunk(plan, index)

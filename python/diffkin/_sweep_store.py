@@ -137,8 +137,9 @@ class Writer:
     def write_chunk(self, plan: sw.Plan, index: int, values: Mapping[str, NDArray[Any]]) -> None:
         raise NotImplementedError
 
-    def write_reductions(self, plan: sw.Plan, root: Mapping[str, Any] | None) -> dict[str, Any]:
-        """Writes the reductions of the tree's root partial; returns them as JSON (small)."""
+    def write_reductions(self, plan: sw.Plan, root: Mapping[str, Any]) -> dict[str, Any]:
+        """Writes the reductions of the tree's root partial (a sweep has at least one chunk, so
+        the tree has a root); returns them as JSON (small)."""
         summary: dict[str, Any] = {}
         reductions = self.reductions_of(plan, root)
         for name, value in reductions.items():
@@ -156,11 +157,11 @@ class Writer:
         self.save_reductions(plan, reductions)
         return summary
 
-    def reductions_of(self, plan: sw.Plan, root: Mapping[str, Any] | None) -> dict[str, Any]:
+    def reductions_of(self, plan: sw.Plan, root: Mapping[str, Any]) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for name in plan.reductions:
             kind, _, measure = name.partition(":")
-            partial = root[name] if root is not None else None
+            partial = root[name]
             if kind == "voxels":
                 out[name] = sw.voxel_map(partial, measure, plan.voxel_size)
             else:
@@ -470,8 +471,8 @@ PARQUET_META = "diffkin.json"
 
 
 def _filesystem(path: str) -> tuple[Any, str]:
-    pyarrow, _ = _arrow()
-    import pyarrow.fs  # noqa: F811 (the submodule of the package _arrow imported)
+    _arrow()  # pyarrow is there, or the error that names diffkin[sweep]
+    import pyarrow.fs
 
     if "://" in path:
         return pyarrow.fs.FileSystem.from_uri(path)

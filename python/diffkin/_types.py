@@ -16,5 +16,7 @@ Representation = Literal["rpy", "zyx", "exp", "quat"]
 """An orientation representation of an analytic Jacobian (:func:`diffkin.analytic_jacobian`)."""
 EllipsoidKind = Literal["velocity", "force"]
 """A manipulability ellipsoid's kind (:func:`diffkin.ellipsoid`)."""
-Part = Union[Literal["translational", "rotational", "full"], Sequence[int]]
+PartName = Literal["translational", "rotational", "full"]
+"""A named part of a Jacobian's rows (:data:`diffkin.analysis.PARTS`)."""
+Part = Union[PartName, Sequence[int]]
 """The rows of a Jacobian that a measure takes: a named part, or row indices in order wv."""

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._arrays import float_array
+from ._arrays import core_array, float_array
 from ._core import Robot
 from ._errors import DiffkinError
 from ._types import EllipsoidKind, Frame, Measure, Order, Part, Representation
@@ -53,8 +53,8 @@ __all__ = [
 
 PARTS = {"translational": (3, 4, 5), "rotational": (0, 1, 2), "full": (0, 1, 2, 3, 4, 5)}
 """The rows (order wv) of each named part of a Jacobian."""
-MEASURES = ("yoshikawa", "condition", "inverse_condition", "min_singular_value", "isotropy")
-REPRESENTATIONS = ("rpy", "zyx", "exp", "quat")
+MEASURES: tuple[Measure, ...] = ("yoshikawa", "condition", "inverse_condition", "min_singular_value", "isotropy")
+REPRESENTATIONS: tuple[Representation, ...] = ("rpy", "zyx", "exp", "quat")
 SINGULAR_TOLERANCE = 1e-9
 """Relative tolerance on singular values below which a direction counts as lost."""
 REPRESENTATION_TOLERANCE = 1e-9
@@ -192,7 +192,7 @@ def jacobian_dot(
     qdot = _joint_array(qdot, robot.dof, "qdot")
     if qdot.shape != q.shape:
         raise DiffkinError("q_shape", f"qdot: expected the shape of q, {q.shape}, got {qdot.shape}")
-    return _core.analysis_jacobian_dot(robot, q, qdot, frame, order)
+    return core_array(_core.analysis_jacobian_dot(robot, q, qdot, frame, order))
 
 
 def hessian(robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "wv") -> NDArray[np.float64]:
@@ -208,7 +208,7 @@ def hessian(robot: Robot, q: ArrayLike, frame: Frame = "space", order: Order = "
         DiffkinError: q_shape, non_finite, unknown_frame, unknown_order, mimic_unsupported.
     """
     robot = _robot(robot)
-    return _core.analysis_hessian(robot, _joint_array(q, robot.dof, "q"), frame, order)
+    return core_array(_core.analysis_hessian(robot, _joint_array(q, robot.dof, "q"), frame, order))
 
 
 def finite_difference(
@@ -312,7 +312,7 @@ def manipulability_gradient(
     """
     robot = _robot(robot)
     q = _joint_array(q, robot.dof, "q")
-    return _core.analysis_gradient(robot, q, measure, _rows_mask(part), _length(length), frame)
+    return core_array(_core.analysis_gradient(robot, q, measure, _rows_mask(part), _length(length), frame))
 
 
 @dataclass(frozen=True)
@@ -456,7 +456,9 @@ def analytic_jacobian(
     """
     robot = _robot(robot)
     q = _joint_array(q, robot.dof, "q")
-    return _core.analysis_analytic_jacobian(robot, q, representation, order, _positive(tolerance, "tolerance"))
+    return core_array(
+        _core.analysis_analytic_jacobian(robot, q, representation, order, _positive(tolerance, "tolerance"))
+    )
 
 
 # ----------------------------------------------------------------------------------------

@@ -22,13 +22,14 @@ import math
 import pathlib
 import sys
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 import diffkin as dk
 from diffkin._extras import EXTRAS, missing_extra
+from diffkin._types import Frame, Measure, Order, PartName  # click.Choice passes the commands one of these names
 
 try:
     import click
@@ -37,6 +38,10 @@ try:
     from rich.table import Table
 except ModuleNotFoundError as error:
     raise missing_extra(error, "cli", "the diffkin command") from error
+if TYPE_CHECKING:
+    import distributed
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 FAILED = 3
 """Exit status of a check that failed, of robots that are not equivalent, of an IK that did not converge."""
@@ -217,8 +222,8 @@ def jacobian(
     tip: str | None,
     q: NDArray[np.float64] | None,
     deg: bool,
-    frame: str,
-    order: str,
+    frame: Frame,
+    order: Order,
     fmt: str,
     precision: int,
 ) -> None:
@@ -428,10 +433,10 @@ def manipulability(
     tip: str | None,
     q: NDArray[np.float64] | None,
     deg: bool,
-    measure: str,
-    part: str,
+    measure: Measure,
+    part: PartName,
     length: float | None,
-    frame: str,
+    frame: Frame,
     fmt: str,
     precision: int,
 ) -> None:
@@ -480,7 +485,12 @@ def plot(
         plots.plot_ellipsoid(arm, q, ax=ax)
     if screws:
         plots.plot_screws(arm, q, ax=ax)
-    ax.figure.savefig(output)
+    save_picture(ax, output)
+
+
+def save_picture(ax: Axes, path: str) -> None:
+    """Writes the figure of axes that diffkin.plots drew on a new pyplot figure."""
+    cast("Figure", ax.figure).savefig(path)  # a Figure, not a SubFigure (which has no savefig)
 
 
 class JointList(click.ParamType):
@@ -524,10 +534,10 @@ def sweep_samples(
     per_joint = int(float(count)) if count else steps
     swept = [j - 1 for j in joints]
     if limits:
-        values = {
-            j: np.linspace(*(np.deg2rad(limits) if deg and arm.variable_types[j] != "prismatic" else limits), per_joint)
-            for j in swept
-        }
+        values: dict[int, NDArray[np.float64]] = {}
+        for j in swept:
+            lo, hi = np.deg2rad(limits) if deg and arm.variable_types[j] != "prismatic" else limits
+            values[j] = np.linspace(lo, hi, per_joint)
         return dk.sweeps.Grid(values, q=q_fixed)
     return dk.sweeps.Grid(swept, steps=per_joint, q=q_fixed)
 
@@ -558,7 +568,7 @@ def sweep_picture(result: Any, picture: str, space: str) -> None:
             label=measure,
             log=measure == "condition",
         )
-    ax.figure.savefig(picture)
+    save_picture(ax, picture)
 
 
 @app.command()
@@ -652,9 +662,9 @@ def sweep(
     steps: int,
     seed: int,
     quantities: str,
-    measure: str,
-    part: str,
-    frame: str,
+    measure: Measure,
+    part: PartName,
+    frame: Frame,
     voxel_size: float | None,
     chunk: int,
     output: str,
@@ -708,7 +718,9 @@ class _dask_client:
     """A Dask client of the --scheduler cluster, of a local cluster of --workers processes, or None."""
 
     def __init__(self, scheduler: str | None, workers: int | None) -> None:
-        self.scheduler, self.workers, self.client, self.cluster = scheduler, workers, None, None
+        self.scheduler, self.workers = scheduler, workers
+        self.client: distributed.Client | None = None
+        self.cluster: distributed.LocalCluster | None = None
 
     def __enter__(self) -> Any:
         if self.scheduler is None and self.workers is None:
@@ -818,7 +830,7 @@ def ik_command(
     pose: NDArray[np.float64],
     q0: NDArray[np.float64] | None,
     deg: bool,
-    rows: str | None,
+    rows: PartName | None,
     frame: str | None,
     tolerance: float,
     rotation_tolerance: float,

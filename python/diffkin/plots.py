@@ -18,7 +18,7 @@ matplotlib comes with the extra ``diffkin[plot]``; ``dk.plots`` imports this mod
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Literal
+from typing import TYPE_CHECKING, Any, Literal, TypeGuard
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,6 +32,9 @@ try:
     from matplotlib.axes import Axes
 except ModuleNotFoundError as error:
     raise missing_extra(error, "plot", "diffkin.plots") from error
+if TYPE_CHECKING:
+    from matplotlib.collections import Collection
+    from mpl_toolkits.mplot3d import Axes3D
 
 LINK_COLOR = "#303030"
 """Colour of the links."""
@@ -73,11 +76,16 @@ def new_axes(robot: dk.Robot) -> Axes:
     return ax
 
 
-def _is_3d(ax: Axes) -> bool:
+def _is_3d(ax: Axes) -> TypeGuard[Axes3D]:
     return ax.name == "3d"
 
 
-def _line(ax: Axes, points: ArrayLike, **style: object) -> None:
+def _xy(point: NDArray[np.float64]) -> tuple[float, float]:
+    """The x and y of a world point, the position on 2D axes."""
+    return float(point[0]), float(point[1])
+
+
+def _line(ax: Axes, points: ArrayLike, **style: Any) -> None:
     """Draws a polyline through (k, 3) world points, projected on xy for 2D axes."""
     points = np.asarray(points)
     ax.plot(*(points.T if _is_3d(ax) else points[:, :2].T), **style)
@@ -90,8 +98,8 @@ def _arrow(ax: Axes, origin: NDArray[np.float64], direction: NDArray[np.float64]
     elif np.linalg.norm(direction[:2]) > 1e-12:
         ax.annotate(
             "",
-            xy=origin[:2] + direction[:2],
-            xytext=origin[:2],
+            xy=_xy(origin + direction),
+            xytext=_xy(origin),
             arrowprops={"arrowstyle": "->", "color": color, "linewidth": 1.5},
         )
 
@@ -102,7 +110,7 @@ def _label(ax: Axes, point: NDArray[np.float64], text: str, color: str, below: b
         ax.text(*point, text, color=color, fontsize=9)
     else:
         ax.annotate(
-            text, point[:2], xytext=(8, -14 if below else 6), textcoords="offset points", color=color, fontsize=9
+            text, _xy(point), xytext=(8, -14 if below else 6), textcoords="offset points", color=color, fontsize=9
         )
 
 
@@ -336,6 +344,7 @@ def plot_manipulability_map(
     if ax is None:
         ax = plt.figure(figsize=(6.5, 5.5), layout="constrained").add_subplot()
     finite = np.isfinite(values)  # a condition number is infinite at a singularity: left blank
+    image: Collection
     if workspace:
         positions = robot.fk(Q[finite])[:, :3, 3]
         cells = int(np.clip(np.sqrt(len(Q)) / 2, 10, 60))  # about four configurations per cell

@@ -28,19 +28,20 @@ import time
 import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+from ._arrays import core_array
 from ._core import Robot
 from ._errors import DiffkinError
 from ._extras import missing_extra
 from .analysis import MEASURES, SINGULAR_TOLERANCE, _joint_array, _length, _positive, _rows_mask, sampling_limits
 
 if TYPE_CHECKING:
-    from .analysis import Frame, Part
+    from .analysis import Frame, Order, Part
 
 __all__ = [
     "CHUNK",
@@ -74,7 +75,7 @@ MEASURE_BETTER = {
 }
 """Which end of each manipulability measure is better: the condition number is best at 1."""
 
-FRAMES = ("space", "body", "hybrid")
+FRAMES: tuple[Frame, ...] = ("space", "body", "hybrid")
 JACOBIANS = tuple(f"J_{frame}{suffix}" for frame in FRAMES for suffix in ("", "_vw"))
 """The Jacobian quantities: ``J_space``, ``J_body``, ``J_hybrid`` (rows (omega, v)) and the
 same with ``_vw`` (rows (v, omega)); spec/CONVENTIONS.md §4."""
@@ -293,7 +294,8 @@ class Uniform(Samples):
         return len(self._box)
 
     def rows(self, start: int, stop: int) -> NDArray[np.float64]:
-        key = np.random.SeedSequence(self.seed).generate_state(2, np.uint64)
+        # numpy's stub types generate_state as uint32 | uint64 whatever dtype it is asked for
+        key = cast("NDArray[np.uint64]", np.random.SeedSequence(self.seed).generate_state(2, np.uint64))
         u = _philox_uniform(key, start * self.dof, (stop - start) * self.dof).reshape(stop - start, self.dof)
         lo, hi = self._box[:, 0], self._box[:, 1]
         return lo + u * (hi - lo)
@@ -494,10 +496,10 @@ def _quantity_names(quantities: str | Iterable[str], measure: str) -> tuple[str,
     return tuple(names)
 
 
-def _jacobian_of(name: str) -> tuple[str, str]:
-    """(frame, order) of a Jacobian quantity such as ``J_hybrid_vw``."""
+def _jacobian_of(name: str) -> tuple[Frame, Order]:
+    """(frame, order) of a Jacobian quantity such as ``J_hybrid_vw``, a name of JACOBIANS."""
     frame, _, order = name[2:].partition("_")
-    return frame, order or "wv"
+    return cast("Frame", frame), "vw" if order else "wv"  # JACOBIANS' names are made from FRAMES
 
 
 def quantity_layout(name: str, dof: int) -> tuple[tuple[int, ...], str]:
@@ -707,7 +709,7 @@ class Plan:
     measure: str
     mask: int
     length: float
-    frame: str
+    frame: Frame
     singular_tolerance: float
     chunk: int
     voxel_size: float
@@ -748,7 +750,7 @@ def evaluate_chunk(plan: Plan, index: int) -> tuple[dict[str, NDArray[Any]], dic
     T = robot.fk(Q) if wanted & {"pose", "position"} or any(q.startswith("voxels:") for q in plan.reductions) else None
     if T is not None and "pose" in wanted:
         out["pose"] = T
-    jacobians: dict[tuple[str, str], NDArray[np.float64]] = {}
+    jacobians: dict[tuple[Frame, Order], NDArray[np.float64]] = {}
     for name in sorted(wanted & set(JACOBIANS)):
         jacobians[_jacobian_of(name)] = out[name] = robot.jacobian(Q, *_jacobian_of(name))
     values: dict[str, NDArray[np.float64]] = {}
@@ -756,7 +758,7 @@ def evaluate_chunk(plan: Plan, index: int) -> tuple[dict[str, NDArray[Any]], dic
         J_task = jacobians.get((plan.frame, "wv"))
         if J_task is None:
             J_task = robot.jacobian(Q, plan.frame, "wv")
-        s = _core.analysis_task_singular_values(J_task, plan.mask, plan.length)
+        s = core_array(_core.analysis_task_singular_values(J_task, plan.mask, plan.length))
         del J_task
         for measure in sorted(measures_needed):
             values[measure] = measures_of_singular_values(s, measure)
@@ -770,11 +772,13 @@ def evaluate_chunk(plan: Plan, index: int) -> tuple[dict[str, NDArray[Any]], dic
     for measure in wanted & set(MEASURES):
         out[measure] = values[measure]
     if "position" in wanted:
+        assert T is not None  # fk ran: position was wanted
         out["position"] = np.ascontiguousarray(T[:, :3, 3])
     partial: dict[str, Any] = {}
     for name in plan.reductions:
         kind, _, measure = name.partition(":")
         if kind == "voxels":
+            assert T is not None  # fk ran: a voxel map was wanted
             ids = voxel_ids(T[:, :3, 3], plan.voxel_size)
             partial[name] = _reduce_voxels(
                 ids,
@@ -1136,7 +1140,7 @@ class _Progress:
         self.done += configurations
         if self.callback is not None:
             self.callback(self.done, self.total)
-        elif self.bar is not None:
+        elif self.bar is not None and self.task is not None:  # the bar has its task from its start
             self.bar.advance(self.task, configurations)
 
     def close(self) -> None:

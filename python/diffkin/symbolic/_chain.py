@@ -267,6 +267,16 @@ def _urdf_vector(
     ]
 
 
+def _urdf_name(element: ET.Element | None, attribute: str, where: str) -> str:
+    """The name that a URDF element must give (a joint's or a link's ``name``, the ``link`` of
+    a joint's <parent> or <child>). diffkin's loader has read the file first and refused it
+    with this missing_field when one is absent, so here it is always there."""
+    text = element.get(attribute) if element is not None else None
+    if not text:
+        raise DiffkinError("missing_field", f"{where}: the name is missing")
+    return text
+
+
 def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[list[Any], list[Joint], list[Variable]]:
     """The URDF chain from link ``base`` to link ``tip`` (spec/CONVENTIONS.md §6.4): each
     joint's origin Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then its motion about or along
@@ -280,13 +290,19 @@ def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[lis
     """
     path = pathlib.Path(base_dir) / spec["path"]
     root = ET.fromstring(path.read_text(encoding="utf-8"))
-    joints = {j.get("name"): j for j in root.findall("joint")}
-    parent_joint = {j.find("child").get("link"): j for j in joints.values()}
-    links = [link.get("name") for link in root.findall("link")]
+    joints = {_urdf_name(j, "name", f"{numbers.source}: <joint>"): j for j in root.findall("joint")}
+    parent_joint = {
+        _urdf_name(j.find("child"), "link", f'{numbers.source}: joint "{name}" <child>'): j
+        for name, j in joints.items()
+    }
+    links = [_urdf_name(link, "name", f"{numbers.source}: <link>") for link in root.findall("link")]
     base = spec.get("base") or next(name for name in links if name not in parent_joint)
     tip = spec.get("tip")
     if not tip:
-        parents = {j.find("parent").get("link") for j in joints.values()}
+        parents = {
+            _urdf_name(j.find("parent"), "link", f'{numbers.source}: joint "{name}" <parent>')
+            for name, j in joints.items()
+        }
         below = [name for name in links if name not in parents and _reaches(name, base, parent_joint)]
         tip = below[0]
     chain: list[ET.Element] = []
@@ -294,11 +310,11 @@ def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[lis
     while link != base:
         joint = parent_joint[link]
         chain.append(joint)
-        link = joint.find("parent").get("link")
+        link = _urdf_name(joint.find("parent"), "link", f'{numbers.source}: the joint above link "{link}" <parent>')
     factors: list[Any] = []
     infos: list[Joint] = []
     for joint in reversed(chain):
-        name, kind = joint.get("name"), joint.get("type")
+        name, kind = _urdf_name(joint, "name", f"{numbers.source}: <joint>"), joint.get("type")
         at = f"urdf.joints[{name}]"
         origin = joint.find("origin")
         x, y, z = _urdf_vector(origin, "xyz", "0 0 0", f"{at}.origin.xyz", numbers)
@@ -341,9 +357,10 @@ def _urdf(spec: Mapping[str, Any], base_dir: str, numbers: Numbers) -> tuple[lis
                 f'{where}, which is off the chain and of type "{kind}"; an off-chain '
                 f"leader is revolute, continuous or prismatic",
             )
-        if leader.find("mimic") is not None:
+        follows = leader.find("mimic")
+        if follows is not None:
             raise DiffkinError(
-                "bad_mimic", f'{where}, which is off the chain and itself follows "{leader.find("mimic").get("joint")}"'
+                "bad_mimic", f'{where}, which is off the chain and itself follows "{follows.get("joint")}"'
             )
         off_chain[info.leader] = Variable(info.leader, "prismatic" if kind == "prismatic" else "revolute")
     return factors, infos, list(off_chain.values())
@@ -354,7 +371,7 @@ def _reaches(link: str, base: str, parent_joint: Mapping[str, ET.Element]) -> bo
     while link != base:
         if link not in parent_joint:
             return False
-        link = parent_joint[link].find("parent").get("link")
+        link = _urdf_name(parent_joint[link].find("parent"), "link", f'the joint above link "{link}" <parent>')
     return True
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import symengine as se
 import sympy as sp
@@ -100,7 +101,15 @@ def _literal(value: float) -> str:
     return text if any(c in text for c in ".en") else text + ".0"
 
 
-class _Numbers:
+# The mixins below come before one of SymPy's code printers in each printer's bases: to a
+# type checker they are printers themselves, so that super() and the printer's methods resolve.
+if TYPE_CHECKING:
+    from sympy.printing.codeprinter import CodePrinter as _Printer
+else:
+    _Printer = object
+
+
+class _Numbers(_Printer):
     """Prints rationals and floats as double literals (never 1/20000), integers as they are."""
 
     def _print_Rational(self, expr: sp.Rational) -> str:
@@ -126,7 +135,7 @@ class _Numbers:
         return super()._print_Pow(expr)
 
 
-class _Names:
+class _Names(_Printer):
     """Prints the joint variables as the language's q entries and other symbols by name."""
 
     def __init__(self, q_names: dict[sp.Symbol, str], **settings: object) -> None:

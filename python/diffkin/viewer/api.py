@@ -15,13 +15,14 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 import diffkin as dk
 from diffkin import plots
+from diffkin._types import EllipsoidKind, Frame, Order
 
 NEAR_SINGULAR = 0.02
 """s_min / s_max of the watched rows below which the page warns: from about 7 degrees
@@ -32,7 +33,9 @@ INVOLVED = 0.1
 RANK_TOLERANCE = dk.analysis.SINGULAR_TOLERANCE
 """Relative tolerance of the numerical rank reported beside the warning."""
 MEASURES = dk.analysis.MEASURES
-FRAMES = ("space", "body", "hybrid")
+FRAMES: tuple[Frame, ...] = ("space", "body", "hybrid")
+ELLIPSOIDS: tuple[EllipsoidKind, ...] = ("velocity", "force")
+"""The ellipsoids of a state: :func:`diffkin.ellipsoid` of each kind."""
 TWIST_ROWS = {
     "wv": ("omega_x", "omega_y", "omega_z", "v_x", "v_y", "v_z"),
     "vw": ("v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z"),
@@ -101,7 +104,7 @@ def parse_q(text: str, robot: dk.Robot, where: str = "q") -> NDArray[np.float64]
     return q
 
 
-def parse_order(text: str) -> str:
+def parse_order(text: str) -> Order:
     """``wv`` or ``vw``.
 
     Raises:
@@ -109,7 +112,7 @@ def parse_order(text: str) -> str:
     """
     if text not in TWIST_ROWS:
         raise dk.DiffkinError("unknown_order", f'order: expected "wv" or "vw", got {text!r}')
-    return text
+    return cast("Order", text)  # one of TWIST_ROWS' keys, checked above
 
 
 # ----------------------------------------------------------------------------------------
@@ -179,7 +182,7 @@ def _reorder(twists: NDArray[np.float64], order: str) -> NDArray[np.float64]:
 
 
 def _ellipsoid(
-    robot: dk.Robot, q: NDArray[np.float64], kind: str, rows: list[int], center: NDArray[np.float64]
+    robot: dk.Robot, q: NDArray[np.float64], kind: EllipsoidKind, rows: list[int], center: NDArray[np.float64]
 ) -> dict[str, Any]:
     """An ellipsoid of the translational rows as world axes: axes[:, i] (3,) unit, lengths[i]."""
     ellipsoid = dk.ellipsoid(robot, q, kind=kind, part=rows)
@@ -265,7 +268,7 @@ def _singularity(robot: dk.Robot, q: NDArray[np.float64], J_hybrid: NDArray[np.f
     }
 
 
-def state(key: str, robot: dk.Robot, q: NDArray[np.float64], order: str = "wv") -> dict[str, Any]:
+def state(key: str, robot: dk.Robot, q: NDArray[np.float64], order: Order = "wv") -> dict[str, Any]:
     """``GET /api/state``: everything the page shows at q, twists in ``order``.
 
     ``T`` is ``robot.fk(q)``, ``frames`` ``robot.frames(q)``, ``J_space``, ``J_body`` and
@@ -290,7 +293,7 @@ def state(key: str, robot: dk.Robot, q: NDArray[np.float64], order: str = "wv") 
     for frame in FRAMES:
         record[f"J_{frame}"] = _floats(robot.jacobian(q, frame, order))
     record["screws"] = _screw_axes(robot, q, J_space)
-    record["ellipsoids"] = {kind: _ellipsoid(robot, q, kind, rows, T_w_e[:3, 3]) for kind in ("velocity", "force")}
+    record["ellipsoids"] = {kind: _ellipsoid(robot, q, kind, rows, T_w_e[:3, 3]) for kind in ELLIPSOIDS}
     record["manipulability"] = {
         "rows": rows,
         "frame": "hybrid",
