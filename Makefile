@@ -1,6 +1,8 @@
 # diffkin: the two commands of the README, and their parts.
 #   make demo   FK and the three Jacobians of a built-in robot (installs what it needs)
 #   make test   every test of every language (installs what it needs)
+#   make lint   the formatters' checks and the linters of every language (in make test)
+#   make format the formatters, applied
 #   make docs   the documentation site, into build/site (mkdocs build --strict)
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
 #   make extras the Python package with and without its extras, in fresh environments, and their sizes
@@ -17,6 +19,7 @@ CPP_BUILD := build/cpp
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
 .PHONY: test-sweep bench-sweep bench-frames
+.PHONY: lint format
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -24,8 +27,28 @@ demo: setup
 setup:
 	scripts/setup python
 
-test: test-cpp test-cpp-clang test-cpp-tsan test-fuzz test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-export test-consumer test-packaging test-octave test-codegen docs
+test: lint test-cpp test-cpp-clang test-cpp-tsan test-fuzz test-ik-cpp test-python test-viewer test-examples test-conformance test-java test-java-consumer test-export test-consumer test-packaging test-octave test-codegen docs
 	@echo "make test: all suites passed"
+
+# The formatters' checks and the linters: clang-format (.clang-format) on the C++, ruff
+# (ruff.toml) and mypy on the Python, spotless (palantir-java-format, java/pom.xml) on the Java;
+# MISS_HIT checks the MATLAB in test-octave. `make format` applies the three formatters.
+SOURCES = git ls-files --cached --others --exclude-standard
+CPP_SOURCES = $(SOURCES) '*.cpp' '*.hpp' '*.h' '*.inl' '*.cc' '*.c'
+lint:
+	scripts/setup lint
+	$(CPP_SOURCES) | xargs .venv/bin/clang-format --dry-run -Werror
+	.venv/bin/ruff format --check --quiet
+	.venv/bin/ruff check --quiet
+	.venv/bin/mypy --config-file python/pyproject.toml --cache-dir build/mypy-cache python/diffkin
+	cd java && mvn -q -B spotless:check
+
+format:
+	scripts/setup lint
+	$(CPP_SOURCES) | xargs .venv/bin/clang-format -i
+	.venv/bin/ruff format --quiet
+	.venv/bin/ruff check --fix --quiet
+	cd java && mvn -q -B spotless:apply
 
 test-cpp:
 	scripts/setup system
