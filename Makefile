@@ -85,10 +85,10 @@ test-examples: setup
 docs: setup
 	NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict
 
+# Every runner of spec/conformance/runners/ against the vectors (a slow runner, the Wolfram
+# Language's in Mathics3, on two cases of each frames group; make test-symbolic sends it all).
 test-conformance: setup
-	python3 spec/conformance/check.py python
-	python3 spec/conformance/check.py cpp
-	if [ -x java/conformance ]; then python3 spec/conformance/check.py java; fi
+	python3 spec/conformance/check.py --all
 
 test-java:
 	if [ -f java/pom.xml ]; then cd java && mvn -q -B test; fi
@@ -97,15 +97,14 @@ test-java:
 test-java-consumer:
 	examples/java-consumer/check
 
-# The MATLAB/Octave package (matlab/): its tests with the compiled file and in pure M, the
-# conformance check, and the linters (MISS_HIT as MATLAB and as Octave, its style, and the
-# functions one of the two lacks).
+# The MATLAB/Octave package (matlab/): its tests with the compiled file and in pure M, and
+# the linters (MISS_HIT as MATLAB and as Octave, its style, and the functions one of the two
+# lacks); its conformance runs in test-conformance.
 OCTAVE := octave-cli --no-history --quiet -p matlab -p matlab/tests
 test-octave:
 	scripts/setup octave
 	$(OCTAVE) --eval "exit(run_tests() > 0)"
 	DIFFKIN_NO_COMPILED=1 $(OCTAVE) --eval "exit(run_tests() > 0)"
-	python3 spec/conformance/check.py octave
 	.venv/bin/mh_lint --matlab 2020b matlab bench/octave
 	.venv/bin/mh_lint --octave 7.2 matlab bench/octave
 	.venv/bin/mh_style --matlab 2020b matlab
@@ -180,13 +179,12 @@ extras:
 	scripts/extras
 
 # Generated code (docs/symbolic.md) for one robot of each form in C, C++, Java, Octave and
-# the Wolfram Language, each run in its own toolchain against spec/vectors, and the Wolfram
-# Language package's conformance in Mathics3 (two cases of each frames group: Mathics3
-# takes some 3 s a case). test-symbolic runs every vector robot and every frames case.
+# the Wolfram Language, each run in its own toolchain against spec/vectors (the Wolfram
+# Language package's conformance runs in test-conformance). test-symbolic runs every vector
+# robot, and the package's conformance on every frames case (Mathics3 takes some 3 s a case).
 test-codegen:
 	scripts/setup symbolic
 	$(PYTHON) spec/codegen/check.py
-	python3 spec/conformance/check.py wolfram --frame-cases 2
 
 test-symbolic:
 	scripts/setup symbolic

@@ -81,4 +81,5 @@ nav:
   - SIMD levels and threads: simd.md
   - Performance: performance.md
   - API reference: api.md
+  - The conformance protocol: conformance.md
   - Contributing: contributing.md

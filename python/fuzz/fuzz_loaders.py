@@ -3,24 +3,31 @@
     python python/fuzz/fuzz_loaders.py LOADER [libFuzzer options] [corpus folders]
 
 LOADER is ``model`` (``dk.load_json``), ``urdf`` (``dk.load_urdf`` with base and tip None) or
-``request`` (``diffkin.conformance.respond``). The fuzzer's bytes are decoded as UTF-8 with
-``surrogateescape``, so bytes that are not UTF-8 reach the reader as lone surrogates. A
-``dk.DiffkinError`` is the expected refusal; any other exception, a crash, or a non-finite
+``request`` (``respond`` of the Python conformance runner, spec/conformance/runners/python.py).
+The fuzzer's bytes are decoded as UTF-8 with ``surrogateescape``, so bytes that are not
+UTF-8 reach the reader as lone surrogates. A ``dk.DiffkinError`` is the expected refusal; any other exception, a crash, or a non-finite
 number in what an accepted input gives is a finding: atheris stops and writes the input to
 a crash-* file. The diffkin package is instrumented for coverage (the C++ extension is
 not: cpp/fuzz fuzzes the same readers there under libFuzzer). ``make test-fuzz`` runs each
 loader for a bounded time over the seeds of cpp/fuzz/seeds.py.
 """
 
+import importlib.util
 import json
 import math
+import pathlib
 import sys
 
 import atheris
 
+RUNNER = pathlib.Path(__file__).resolve().parents[2] / "spec" / "conformance" / "runners" / "python.py"
+
 with atheris.instrument_imports(include=["diffkin"]):
     import diffkin as dk
-    import diffkin.conformance
+
+    _spec = importlib.util.spec_from_file_location("conformance_python", RUNNER)
+    conformance = importlib.util.module_from_spec(_spec)
+    _spec.loader.exec_module(conformance)
 
 LOADERS = ("model", "urdf", "request")
 
@@ -50,7 +57,7 @@ def _urdf(text: str) -> None:
 
 
 def _request(text: str) -> None:
-    response, status = diffkin.conformance.respond(text)
+    response, status = conformance.respond(text)
     if status not in (0, 1) or (status == 1) != ("error" in response):
         raise AssertionError(f"status {status} for the response {response!r}")
     # As the runner writes it; allow_nan=False: a NaN or infinity is a finding.

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib.util
 import pathlib
+import types
 
 import diffkin as dk
 import numpy as np
@@ -11,6 +13,17 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SPEC = REPO / "spec"
 MODELS = REPO / "models"
+
+
+def conformance_runner(lang: str) -> types.ModuleType:
+    """The conformance runner spec/conformance/runners/LANG.py as a module, for its functions."""
+    spec = importlib.util.spec_from_file_location(
+        f"conformance_{lang}", SPEC / "conformance" / "runners" / f"{lang}.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def finite_difference_of(pose_of, q: np.ndarray, frame: str, h: float = 1e-6) -> np.ndarray:

@@ -15,7 +15,7 @@ import sys
 import diffkin as dk
 import numpy as np
 import pytest
-from diffkin import conformance
+from conftest import conformance_runner
 
 UR5 = dk.load("ur5")
 Q = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
@@ -282,6 +282,8 @@ def test_an_error_in_a_worker_process_arrives_as_a_diffkin_error() -> None:
 
 # ---------------------------------------------------------------------------------------
 # The conformance runner's request (§11)
+
+conformance = conformance_runner("python")
 
 
 @pytest.mark.parametrize(

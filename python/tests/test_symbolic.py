@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 import symengine as se
 import sympy as sp
-from conftest import MODELS, REPO, SPEC
+from conftest import MODELS, REPO, SPEC, conformance_runner
 from diffkin.symbolic import _exact
 from diffkin.symbolic._chain import read_chain
 from diffkin.symbolic.codegen import LANGUAGES, fold_constants, generate, wolfram_number
@@ -477,8 +477,7 @@ def test_the_wolfram_package_routes_agree(tmp_path: pathlib.Path) -> None:
     """wolfram/Diffkin.wl: J_space factored (Ad of each joint's twist) equals J_space with
     every dT/dq_k T^-1 multiplied out, for a DH arm with a prismatic joint and a PoE arm
     with mimic-free screw joints; and the errata's planar 2R values (docs/errata.md)."""
-    sys.path.insert(0, str(REPO / "wolfram"))
-    import conformance as wl  # the runner's JSON-to-Wolfram conversion
+    wl = conformance_runner("wolfram")  # the runner's JSON-to-Wolfram conversion
 
     stanford = json.loads((MODELS / "stanford.json").read_text())
     book = json.loads((SPEC / "vectors" / "modern_robotics.json").read_text())["groups"][0]["model"]
@@ -504,8 +503,7 @@ def test_the_wolfram_package_gives_frames_on_links(tmp_path: pathlib.Path) -> No
     """DiffkinFrames (spec/CONVENTIONS.md §6.7) of the planar 2R, from its DH rows and from its
     PoE screws with poe.link_frames, against the closed forms: link 1, a point on link 2 and
     the base; and its Failures."""
-    sys.path.insert(0, str(REPO / "wolfram"))
-    import conformance as wl
+    wl = conformance_runner("wolfram")
 
     planar = json.loads((MODELS / "planar2r.json").read_text())
     shift = lambda x: [[1, 0, 0, x], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]  # noqa: E731
@@ -562,8 +560,7 @@ def test_the_wolfram_package_reads_off_chain_leaders(tmp_path: pathlib.Path) -> 
     """wolfram/Diffkin.wl orders the variables as spec/CONVENTIONS.md §6.5 says (an off-chain
     leader at its first follower's place) and sums the followers' columns, for dh.off_chain
     and poe.off_chain; a mimic of no joint is a Failure with code bad_mimic."""
-    sys.path.insert(0, str(REPO / "wolfram"))
-    import conformance as wl
+    wl = conformance_runner("wolfram")
 
     q = [0.3, -0.7]
     program = [f'Get["{REPO / "wolfram" / "Diffkin.wl"}"];']

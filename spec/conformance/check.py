@@ -1,16 +1,19 @@
 """Checks an implementation's conformance runner against spec/vectors.
 
     python3 spec/conformance/check.py LANG [--only PART[,PART...]] [--frame-cases N]
+    python3 spec/conformance/check.py --all
 
 Sends every group of every vector file, every case of spec/vectors/invalid, every raw
 request of spec/vectors/requests and every group of spec/vectors/frames (with its
 "frames", spec/CONVENTIONS.md §6.7) to `spec/conformance/run LANG` and compares the answers
 with the stored peer values, error codes and plain requests' answers. --only limits the
 check to some of these parts: vectors, invalid, requests, frames; --frame-cases N sends only
-the first N cases of each frames group (a sample, for a slow runner in make test). A
-runner in LINE_MODE (one whose start is slow) gets all requests in one process,
-`spec/conformance/run LANG --lines` (spec/CONVENTIONS.md §11). Standard library only;
-prints 'N passed, N failed' and exits non-zero on any failure.
+the first N cases of each frames group. The runners are the files of
+spec/conformance/runners/; one whose file says `conformance: lines` gets all requests in one
+process, `spec/conformance/run LANG --lines` (spec/CONVENTIONS.md §11), and one whose file
+says `conformance: slow` gets a sample of SLOW_FRAME_CASES cases of each frames group from
+--all, which checks every runner in turn (make test). Standard library only; prints
+'N passed, N failed' and exits non-zero on any failure.
 """
 
 from __future__ import annotations
@@ -20,13 +23,30 @@ import json
 import math
 import os
 import pathlib
+import re
 import subprocess
 import sys
 
 SPEC = pathlib.Path(__file__).resolve().parents[1]
 RUN = SPEC / "conformance" / "run"
+RUNNERS = SPEC / "conformance" / "runners"
 QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
-LINE_MODE: set[str] = {"octave", "wolfram"}
+SLOW_FRAME_CASES = 2
+"""The cases of each frames group that --all sends a slow runner."""
+
+
+def runners() -> dict[str, set[str]]:
+    """Each runner of spec/conformance/runners/ (LANG.sh, LANG.py) and what its file says of
+    itself on a `conformance: ...` line: lines (it answers --lines), slow."""
+    found = {}
+    for path in sorted(RUNNERS.iterdir()):
+        if path.suffix in (".sh", ".py"):
+            said = re.findall(r"^\W*conformance: ([a-z, ]+)$", path.read_text(encoding="utf-8"), re.MULTILINE)
+            found[path.stem] = {word.strip() for line in said for word in line.split(",") if word.strip()}
+    return found
+
+
+LINE_MODE: set[str] = {lang for lang, said in runners().items() if "lines" in said}
 """The languages whose runners take every request in one process (`run LANG --lines`)."""
 
 
@@ -258,7 +278,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("lang", help="the implementation: python, cpp, java, octave, wolfram")
+    parser.add_argument("lang", nargs="?", help="the implementation: " + ", ".join(runners()))
+    parser.add_argument("--all", action="store_true", help="check every runner of spec/conformance/runners/ in turn")
     parser.add_argument(
         "--only",
         metavar="PART[,PART...]",
@@ -269,28 +290,43 @@ def main() -> int:
         "--frame-cases", type=int, metavar="N", help="send only the first N cases of each frames group (default: all)"
     )
     args = parser.parse_args()
+    if args.all == (args.lang is not None):
+        parser.error("expected LANG or --all")
+    if args.lang is not None and args.lang not in runners():
+        parser.error(f"LANG: expected one of {', '.join(runners())}, got {args.lang!r}")
     if args.frame_cases is not None and args.frame_cases < 1:
         parser.error(f"--frame-cases: expected a whole number of cases from 1, got {args.frame_cases}")
     parts = [part for part in args.only.split(",") if part]
     unknown = [part for part in parts if part not in PARTS]
     if unknown or not parts:
         parser.error(f"--only: expected parts among {', '.join(PARTS)}, got {args.only!r}")
+    if args.all:
+        status = 0
+        for lang, said in runners().items():
+            frame_cases = args.frame_cases or (SLOW_FRAME_CASES if "slow" in said else None)
+            status |= check(lang, parts, frame_cases)
+        return status
+    return check(args.lang, parts, args.frame_cases)
+
+
+def check(lang: str, parts: list[str], frame_cases: int | None) -> int:
+    """Checks one runner on `parts`; prints its failures and counts, returns the exit status."""
     failures, failed, total = [], 0, 0
     if "vectors" in parts:
-        vector_failures, vector_count = check_vectors(args.lang)
+        vector_failures, vector_count = check_vectors(lang)
         failures, failed, total = failures + vector_failures, failed + len(vector_failures), total + vector_count
     if "invalid" in parts:
-        invalid_failures, invalid_count = check_invalid(args.lang)
+        invalid_failures, invalid_count = check_invalid(lang)
         failures, failed, total = failures + invalid_failures, failed + len(invalid_failures), total + invalid_count
     if "requests" in parts:
-        request_failures, request_count = check_requests(args.lang)
+        request_failures, request_count = check_requests(lang)
         failures, failed, total = failures + request_failures, failed + len(request_failures), total + request_count
     if "frames" in parts:
-        frame_failures, frame_failed, frame_count = check_frames(args.lang, args.frame_cases)
+        frame_failures, frame_failed, frame_count = check_frames(lang, frame_cases)
         failures, failed, total = failures + frame_failures, failed + frame_failed, total + frame_count
     for failure in failures:
         print(f"FAIL {failure}")
-    print(f"conformance-{args.lang}: {total - failed} passed, {failed} failed")
+    print(f"conformance-{lang}: {total - failed} passed, {failed} failed")
     return 1 if failures or total == 0 else 0
 
 

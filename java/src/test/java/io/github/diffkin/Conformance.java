@@ -13,7 +13,7 @@ import java.util.List;
 import java.util.Set;
 
 /**
- * The conformance runner of spec/CONVENTIONS.md, section 11, run by {@code java/conformance}:
+ * The conformance runner of spec/CONVENTIONS.md, section 11, run by {@code spec/conformance/run java}:
  * reads {@code {"model": <model object>, "q": [[q_1, ..., q_n], ...]}} on standard input and
  * writes {@code {"results": [{"T", "J_space", "J_body", "J_hybrid"}, ...]}} (order wv, nested
  * row-major lists) and exits 0, or writes {@code {"error": {"code", "message"}}} and exits 1.

@@ -4,6 +4,10 @@ from wolfram/Diffkin.wl, evaluated by one Mathics3 process for all requests.
     spec/conformance/run wolfram < request.json
     spec/conformance/run wolfram --lines < requests.lines
 
+One Mathics3 process answers every request (--lines), and Mathics3 is slow: check.py --all
+sends a sample of the frames cases.
+conformance: lines, slow
+
 Models are read by diffkin's loader, which answers a bad model with its error and code,
 as every runner does; a URDF robot goes to the package as the loader's PoE export (with
 poe.off_chain for a follower's leader off the chain). The package gets the model object
@@ -31,9 +35,12 @@ from typing import Any
 
 import diffkin as dk
 import numpy as np
-from diffkin.conformance import read_frames, read_request
 
-PACKAGE = pathlib.Path(__file__).resolve().with_name("Diffkin.wl")
+REPO = pathlib.Path(__file__).resolve().parents[3]
+sys.path.insert(0, str(REPO / "spec" / "conformance"))
+from protocol import read_frames, read_request  # noqa: E402  (spec/conformance/protocol.py)
+
+PACKAGE = REPO / "wolfram" / "Diffkin.wl"
 MATHICS = pathlib.Path(sys.executable).with_name("mathics")
 QUANTITIES = ("T", "J_space", "J_body", "J_hybrid")
 
@@ -181,6 +188,8 @@ def respond_all(request_texts: list[str]) -> list[tuple[dict, int]]:
 
 
 def main() -> int:
+    # Mathics3, the extra diffkin[symbolic], in .venv (a second run only checks).
+    subprocess.run([str(REPO / "scripts" / "setup"), "symbolic"], stdout=sys.stderr, check=True)
     if sys.argv[1:] == ["--lines"]:
         texts = [json.loads(line) for line in sys.stdin if line.strip()]
         for response, status in respond_all(texts):

@@ -1,14 +1,9 @@
-"""The conformance runner's Python side (spec/CONVENTIONS.md §11).
-
-Reads {"model": <model object>, "q": [[...], ...]} on standard input and writes
-{"results": [{"T", "J_space", "J_body", "J_hybrid"}, ...]} (order wv), or
-{"error": {"code", "message"}} and exit status 1.
-"""
+"""The conformance request (spec/CONVENTIONS.md §11) read in Python, for the runners that
+run in Python (spec/conformance/runners/python.py and wolfram.py): the model through
+diffkin's loader, which answers a bad one with its code, as every runner does, then q and
+the frames on links."""
 
 from __future__ import annotations
-
-import json
-import sys
 
 import diffkin as dk
 from diffkin._io import _load_parsed, parse_strict
@@ -112,47 +107,3 @@ def read_frames(specs: object) -> tuple[list, list]:
         links.append(link)
         offsets.append(offset)
     return links, offsets
-
-
-def respond(request_text: str) -> tuple[dict, int]:
-    """The response object and exit status for one request."""
-    try:
-        request, robot, qs = read_request(request_text)
-        frames = read_frames(request["frames"]) if "frames" in request else None
-        results = []
-        for q in qs:
-            result = {
-                "T": robot.fk(q).tolist(),
-                "J_space": robot.jacobian(q, "space").tolist(),
-                "J_body": robot.jacobian(q, "body").tolist(),
-                "J_hybrid": robot.jacobian(q, "hybrid").tolist(),
-            }
-            if frames is not None:
-                links, offsets = frames
-                T, J_space = robot.jacobians(q, "space", links=links, offsets=offsets, poses=True)
-                J_body = robot.jacobians(q, "body", links=links, offsets=offsets)
-                J_hybrid = robot.jacobians(q, "hybrid", links=links, offsets=offsets)
-                result["frames"] = [
-                    {
-                        "T": T[f].tolist(),
-                        "J_space": J_space[f].tolist(),
-                        "J_body": J_body[f].tolist(),
-                        "J_hybrid": J_hybrid[f].tolist(),
-                    }
-                    for f in range(len(links))
-                ]
-            results.append(result)
-    except dk.DiffkinError as e:
-        return {"error": {"code": e.code, "message": str(e)}}, 1
-    return {"results": results}, 0
-
-
-def main() -> int:
-    response, status = respond(sys.stdin.read())
-    json.dump(response, sys.stdout)
-    sys.stdout.write("\n")
-    return status
-
-
-if __name__ == "__main__":
-    sys.exit(main())
