@@ -14,6 +14,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <set>
 #include <string>
 #include <string_view>
@@ -491,4 +492,24 @@ inline Robot from_urdf(const std::string& text, const std::string& base = "", co
 }
 
 }  // namespace urdf
+
+/// The robot as URDF text (spec/CONVENTIONS.md §8): links "base_link", one link per chain
+/// joint (its joint frame), and "tool0"; names escaped for XML, so that any name round-trips.
+/// Revolute joints with limits as "revolute", without as "continuous" (unless a mimic
+/// couples them to a joint of another kind: then "revolute" with -1e9 and 1e9); prismatic
+/// joints with their limits, or with -1e9 and 1e9 when they have none (URDF has no unlimited
+/// prismatic joint); a missing side of a limit as -1e9 or 1e9; effort and velocity limits
+/// of 1e9, the bound that stands for none.
+/// Numbers are written in the C locale's spelling whatever the process's locale.
+/// Each off-chain leader is a joint of its type about z from base_link to a link "off_chain1",
+/// "off_chain2", ... (a branch beside the chain), which its followers' <mimic> names; the
+/// chain then hangs from base_link by a fixed joint to a link "chain_base", its name the
+/// greatest leader name (in byte order) and "_chain", so that a reader walking the children
+/// of base_link in the order of their joint names, as Pinocchio does, meets the leaders first.
+/// Loading it with base "base_link" and tip "tool0" gives the same T(q) and Jacobians.
+/// Throws Error(unsupported_joint) for a screw joint, which URDF cannot describe.
+inline std::string to_urdf(const Robot& robot);
+
 }  // namespace diffkin
+
+#include "detail/urdf_writer.inl"
