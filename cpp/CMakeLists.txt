@@ -157,4 +157,19 @@ if(DIFFKIN_BUILD_TESTS)
       target_compile_definitions(diffkin_direct_${arch} PRIVATE DIFFKIN_SIMD_DISPATCH=0)
     endforeach()
   endif()
+  # Every header compiles alone: a translation unit per header (tests/header_alone.cpp.in) that
+  # includes only it, so that a header that forgets an include fails the build. The kernel's
+  # levels are compiled elsewhere (DIFFKIN_SEPARATE_KERNEL), not in each of these.
+  file(GLOB_RECURSE diffkin_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include
+       ${CMAKE_CURRENT_SOURCE_DIR}/include/diffkin/*.hpp)
+  set(header_units)
+  foreach(DIFFKIN_HEADER ${diffkin_headers})
+    string(MAKE_C_IDENTIFIER ${DIFFKIN_HEADER} unit)
+    configure_file(tests/header_alone.cpp.in header_alone/${unit}.cpp @ONLY)
+    list(APPEND header_units ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${unit}.cpp)
+  endforeach()
+  add_library(diffkin_header_alone OBJECT ${header_units})
+  target_link_libraries(diffkin_header_alone PRIVATE diffkin)
+  target_compile_options(diffkin_header_alone PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(diffkin_header_alone PRIVATE DIFFKIN_SEPARATE_KERNEL)
 endif()
