@@ -119,7 +119,7 @@ test-cpp-clang:
 	scripts/setup clang
 	cmake -S cpp -B build/cpp-clang -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -gline-tables-only -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
 	  "-DCMAKE_CXX_FLAGS=-stdlib=libc++ $(SANITIZERS)" "-DCMAKE_EXE_LINKER_FLAGS=$(SANITIZERS)" -DDIFFKIN_KERNEL_TEST_OPTIONS=-O0 \
-	  -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF >/dev/null
+	  -DDIFFKIN_GTEST_SOURCE_DIR=/usr/src/googletest -DDIFFKIN_BUILD_TOOLS=OFF -DDIFFKIN_HEADER_CHECK=OFF >/dev/null
 	cmake --build build/cpp-clang
 	cd build/cpp-clang && ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure

@@ -10,6 +10,7 @@ else()
 endif()
 option(DIFFKIN_INSTALL "Install the headers, the models, the CMake package and the pkg-config files" ${DIFFKIN_TOP_LEVEL})
 option(DIFFKIN_BUILD_TOOLS "Build the conformance runner" ${DIFFKIN_TOP_LEVEL})
+option(DIFFKIN_HEADER_CHECK "With the tests, compile each header alone (make test-cpp; some 5 CPU minutes)" ON)
 option(DIFFKIN_IO "diffkin::io and diffkin::diffkin: model files (nlohmann-json) and URDF (tinyxml2)" ON)
 # The tests follow CMake's BUILD_TESTING (include(CTest), on by default) in diffkin's own
 # build and are off in another project's; DIFFKIN_BUILD_TESTS, when given, decides instead.
@@ -157,11 +158,15 @@ if(DIFFKIN_BUILD_TESTS)
       target_compile_definitions(diffkin_direct_${arch} PRIVATE DIFFKIN_SIMD_DISPATCH=0)
     endforeach()
   endif()
+endif()
+if(DIFFKIN_BUILD_TESTS AND DIFFKIN_HEADER_CHECK)
   # Every header compiles alone: a translation unit per header (tests/header_alone.cpp.in) that
   # includes only it, so that a header that forgets an include fails the build. The kernel's
-  # levels are compiled elsewhere (DIFFKIN_SEPARATE_KERNEL), not in each of these.
+  # levels are compiled elsewhere (DIFFKIN_SEPARATE_KERNEL), not in each of these; the umbrella
+  # headers, which the tests include first, are left out.
   file(GLOB_RECURSE diffkin_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include
        ${CMAKE_CURRENT_SOURCE_DIR}/include/diffkin/*.hpp)
+  list(REMOVE_ITEM diffkin_headers diffkin/diffkin.hpp diffkin/core.hpp diffkin/analysis.hpp)
   set(header_units)
   foreach(DIFFKIN_HEADER ${diffkin_headers})
     string(MAKE_C_IDENTIFIER ${DIFFKIN_HEADER} unit)
