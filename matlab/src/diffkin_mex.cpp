@@ -13,9 +13,10 @@
 //   chain = diffkin_mex('urdf', text, base, tip, source)   with link_names, named_frames, off_chain
 //   n = diffkin_mex('count')                       how many robots it holds (for the tests)
 //
-// Errors are MATLAB errors 'diffkin:<code>' with the codes of section 9; an id that this
-// load of the file does not know (after `clear mex`, or from a saved robot) gives
-// 'diffkin:unregistered', on which diffkin.Robot registers its chain again.
+// Errors are MATLAB errors 'diffkin:<code>' with the codes of section 9, or of spec/names.json's
+// other_codes: 'diffkin:out_of_memory', 'diffkin:internal_error' (an exception that is no
+// diffkin error), and 'diffkin:unregistered' for an id that this load of the file does not know
+// (after `clear mex`, or from a saved robot), on which diffkin.Robot registers its chain again.
 
 #include "mex.h"
 
@@ -466,7 +467,7 @@ void mexFunction(int nlhs, mxArray* plhs[], int nrhs, const mxArray* prhs[]) {
   } catch (const std::bad_alloc&) {
     failure = {"out_of_memory", "diffkin_mex: out of memory"};
   } catch (const std::exception& e) {
-    failure = {"internal", std::string("diffkin_mex: ") + e.what()};
+    failure = {"internal_error", std::string("diffkin_mex: ") + e.what()};
   }
   const std::string id = "diffkin:" + failure.code;
   mexErrMsgIdAndTxt(id.c_str(), "%s", failure.message.c_str());
