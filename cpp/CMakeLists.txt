@@ -104,7 +104,8 @@ if(DIFFKIN_BUILD_TESTS)
     tests/test_long_chain.cpp
     tests/test_hardening.cpp
     tests/test_concurrency.cpp
-    tests/test_kernel.cpp)
+    tests/test_kernel.cpp
+    tests/test_names.cpp)
   # The thread pool and batches from several threads at once, alone: the program that
   # make test-cpp-tsan builds with ThreadSanitizer (not built by default).
   add_executable(diffkin_thread_tests EXCLUDE_FROM_ALL

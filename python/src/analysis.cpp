@@ -12,32 +12,13 @@ namespace dka = diffkin::analysis;
 
 namespace {
 
-dka::Measure measure_of(const std::string& name) {
-  for (dka::Measure m : {dka::Measure::Yoshikawa, dka::Measure::Condition, dka::Measure::InverseCondition,
-                         dka::Measure::MinSingularValue, dka::Measure::Isotropy}) {
-    if (name == dka::to_string(m)) return m;
-  }
-  if (name == "min_singular") return dka::Measure::MinSingularValue;  // the CLI's name
-  raise(diffkin::errc::unknown_measure,
-        "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
-        "\"min_singular_value\" or \"isotropy\", got \"" +
-            name + "\"");
-}
+dka::Measure measure_of(const std::string& name) { return dka::measure_names.parse(name, "measure"); }
 
 dka::Representation representation_of(const std::string& name) {
-  for (dka::Representation r : {dka::Representation::RPY, dka::Representation::ZYX,
-                                dka::Representation::ExponentialCoordinates, dka::Representation::Quaternion}) {
-    if (name == dka::to_string(r)) return r;
-  }
-  raise(diffkin::errc::unknown_representation,
-        "representation: expected \"rpy\", \"zyx\", \"exp\" or \"quat\", got \"" + name + "\"");
+  return dka::representation_names.parse(name, "representation");
 }
 
-dka::EllipsoidKind kind_of(const std::string& name) {
-  if (name == "velocity") return dka::EllipsoidKind::Velocity;
-  if (name == "force") return dka::EllipsoidKind::Force;
-  raise(diffkin::errc::unknown_ellipsoid, "kind: expected \"velocity\" or \"force\", got \"" + name + "\"");
-}
+dka::EllipsoidKind kind_of(const std::string& name) { return dka::ellipsoid_kind_names.parse(name, "kind"); }
 
 dka::Task task_of(int mask, double length, const std::string& frame) {
   if (mask < 1 || mask > 63) raise(diffkin::errc::unknown_part, "part: expected a non-empty set of rows 0..5");

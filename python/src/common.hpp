@@ -45,41 +45,11 @@ std::string shape_string(const Extent* extents, size_t ndim) {
 }
 inline std::string shape_string(const InArray& a) { return shape_string(a.shape_ptr(), a.ndim()); }
 
-/// A string as a message quotes it: in double quotes, control characters escaped (a NUL
-/// inside a frame name shows as \x00 rather than ending the message).
-inline std::string quoted(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      static constexpr char hex[] = "0123456789abcdef";
-      out += "\\x";
-      out += hex[(static_cast<unsigned char>(c) >> 4) & 0xf];
-      out += hex[static_cast<unsigned char>(c) & 0xf];
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-inline diffkin::Frame frame_of(std::string_view name) {
-  if (name == "space") return diffkin::Frame::Space;
-  if (name == "body") return diffkin::Frame::Body;
-  if (name == "hybrid") return diffkin::Frame::Hybrid;
-  raise(diffkin::errc::unknown_frame, "frame: expected \"space\", \"body\" or \"hybrid\", got " + quoted(name));
-}
-
-inline diffkin::Order order_of(std::string_view name) {
-  if (name == "wv") return diffkin::Order::WV;
-  if (name == "vw") return diffkin::Order::VW;
-  raise(diffkin::errc::unknown_order, "order: expected \"wv\" or \"vw\", got " + quoted(name));
-}
-
-inline diffkin::PoeForm form_of(std::string_view name) {
-  if (name == "space") return diffkin::PoeForm::Space;
-  if (name == "body") return diffkin::PoeForm::Body;
-  raise(diffkin::errc::unknown_form, "form: expected \"space\" or \"body\", got " + quoted(name));
-}
+// Names of enumerations, read by the core's tables (spec/names.json); a diffkin::Error becomes
+// a DiffkinError with its code.
+inline diffkin::Frame frame_of(std::string_view name) { return diffkin::frame_names.parse(name, "frame"); }
+inline diffkin::Order order_of(std::string_view name) { return diffkin::order_names.parse(name, "order"); }
+inline diffkin::PoeForm form_of(std::string_view name) { return diffkin::poe_form_names.parse(name, "form"); }
 
 /// A Python str as UTF-8, or Error(wrong_type) naming `path` for one holding lone surrogates.
 inline std::string utf8_of(nb::handle str, const std::string& path) {

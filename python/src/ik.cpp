@@ -50,16 +50,7 @@ Array vector_out(const Eigen::VectorXd& v) {
   return out;
 }
 
-dka::Measure measure_of(const std::string& name) {
-  for (dka::Measure m : {dka::Measure::Yoshikawa, dka::Measure::Condition, dka::Measure::InverseCondition,
-                         dka::Measure::MinSingularValue, dka::Measure::Isotropy}) {
-    if (name == dka::to_string(m)) return m;
-  }
-  raise(diffkin::errc::unknown_measure,
-        "measure: expected \"yoshikawa\", \"condition\", \"inverse_condition\", "
-        "\"min_singular_value\" or \"isotropy\", got \"" +
-            name + "\"");
-}
+dka::Measure measure_of(const std::string& name) { return dka::measure_names.parse(name, "measure"); }
 
 /// Solves one target (T of shape (4, 4), q0 (n,)) or N (T (N, 4, 4), q0 (n,) or (N, n)).
 /// Returns (q, T, converged, iterations, restart, position_error, rotation_error): arrays
@@ -126,16 +117,11 @@ nb::tuple joint_rates(PyRobot& self, const InArray& q, const InArray& V, const s
   options.gain = gain;
   options.limits = limits_of(limits, n);
   options.velocity_limits = vector_of(velocity_limits, n, "velocity_limits");
-  if (secondary == "none") {
-    options.secondary = dki::Secondary::None;
-  } else if (secondary == "centering") {
-    options.secondary = dki::Secondary::Centering;
-  } else if (secondary == "manipulability") {
-    options.secondary = dki::Secondary::Manipulability;
+  options.secondary = dki::secondary_names.parse(secondary, "secondary");
+  if (options.secondary == dki::Secondary::Manipulability) {
     options.measure = measure_of(measure);
     options.manipulability_task = dka::Task(rows_of(measure_rows, "part"), frame_of(measure_frame), length);
-  } else if (secondary == "gradient") {
-    options.secondary = dki::Secondary::Gradient;
+  } else if (options.secondary == dki::Secondary::Gradient) {
     // The user's function runs under the GIL, which this call holds; its result is checked
     // for shape here and for finite values by joint_rates.
     options.gradient = [gradient, n](const Eigen::Ref<const Eigen::VectorXd>& at, Eigen::Ref<Eigen::VectorXd> out) {
@@ -156,9 +142,6 @@ nb::tuple joint_rates(PyRobot& self, const InArray& q, const InArray& V, const s
       }
       out = MapVector(g.data(), n);
     };
-  } else {
-    raise(diffkin::errc::unknown_secondary,
-          "secondary: expected \"centering\", \"manipulability\", a function or None, got \"" + secondary + "\"");
   }
   dki::IkWorkspace ws(self.robot);
   Eigen::VectorXd qdot(n);

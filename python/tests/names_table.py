@@ -58,10 +58,15 @@ class Found:
 
 def difference(what: str, found: dict[str, list[Found]], expected: set[str]) -> list[str]:
     """Lines naming each code found but not expected (with where) and each expected but not found."""
-    lines = [f"{what}: {code!r} at {', '.join(f.where() for f in found[code][:3])} is not in spec/names.json "
-             f"for this language" for code in sorted(set(found) - expected)]
-    lines += [f"{what}: spec/names.json lists {code!r} for this language, which its code never names"
-              for code in sorted(expected - set(found))]
+    lines = [
+        f"{what}: {code!r} at {', '.join(f.where() for f in found[code][:3])} is not in spec/names.json "
+        f"for this language"
+        for code in sorted(set(found) - expected)
+    ]
+    lines += [
+        f"{what}: spec/names.json lists {code!r} for this language, which its code never names"
+        for code in sorted(expected - set(found))
+    ]
     return lines
 
 
@@ -94,8 +99,13 @@ def _strings(node: ast.AST, assigned: dict[str, list[ast.AST]], dicts: dict[str,
         for value in assigned[node.id]:
             out += _strings(value, assigned, dicts) or []
         return out
-    if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "get" \
-            and isinstance(node.func.value, ast.Name) and node.func.value.id in dicts:
+    if (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Attribute)
+        and node.func.attr == "get"
+        and isinstance(node.func.value, ast.Name)
+        and node.func.value.id in dicts
+    ):
         values = [v.value for v in dicts[node.func.value.id].values if isinstance(v, ast.Constant)]
         return values + (_strings(node.args[1], assigned, dicts) or [] if len(node.args) > 1 else [])
     return None
@@ -116,8 +126,13 @@ def _code_parameters(trees: dict[pathlib.Path, ast.Module]) -> dict[str, int]:
 def _calls_with_codes(calls: list[ast.Call], takes_code: dict[str, int]):
     """The expressions that these calls give as a code."""
     for node in calls:
-        name = node.func.id if isinstance(node.func, ast.Name) else \
-            node.func.attr if isinstance(node.func, ast.Attribute) else ""
+        name = (
+            node.func.id
+            if isinstance(node.func, ast.Name)
+            else node.func.attr
+            if isinstance(node.func, ast.Attribute)
+            else ""
+        )
         if name in takes_code:
             given = [k.value for k in node.keywords if k.arg == "code"]
             if len(node.args) > takes_code[name]:
@@ -144,8 +159,13 @@ def python_codes() -> list[Found]:
     takes_code = _code_parameters(trees)
     found: dict[tuple, Found] = {}
     for path, tree in trees.items():
-        dicts = {t.id: node.value for node in tree.body if isinstance(node, ast.Assign)
-                 and isinstance(node.value, ast.Dict) for t in node.targets if isinstance(t, ast.Name)}
+        dicts = {
+            t.id: node.value
+            for node in tree.body
+            if isinstance(node, ast.Assign) and isinstance(node.value, ast.Dict)
+            for t in node.targets
+            if isinstance(t, ast.Name)
+        }
         functions = [n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
         in_functions = {id(c) for f in functions for c in ast.walk(f) if isinstance(c, ast.Call)}
         scopes = [(list(ast.walk(f)), _assignments(ast.walk(f))) for f in functions]
@@ -175,7 +195,7 @@ def _m_string_end(text: str, i: int) -> int:
     """The offset of the quote that ends the M string starting at ``i`` ('' and "" stand for a quote)."""
     quote, j = text[i], i + 1
     while j < len(text) and text[j] != "\n":
-        if text[j] == quote and text[j + 1:j + 2] == quote:
+        if text[j] == quote and text[j + 1 : j + 2] == quote:
             j += 2
         elif text[j] == quote:
             return j
@@ -195,7 +215,7 @@ def _without_comments(text: str) -> str:
             c = line[i]
             if c in "'\"" and not (c == "'" and _is_transpose(line, i)):
                 end = _m_string_end(line, i)
-                code.append(line[i:end + 1])
+                code.append(line[i : end + 1])
                 i = end + 1
                 continue
             if c == "%":
@@ -220,7 +240,7 @@ def _m_arguments(text: str, start: int) -> list[str]:
         c = text[i]
         if c in "'\"" and not (c == "'" and _is_transpose(text, i)):
             end = _m_string_end(text, i)
-            current.append(text[i:end + 1])
+            current.append(text[i : end + 1])
             i = end + 1
             continue
         if c in "([{":
@@ -279,7 +299,7 @@ def _m_calls(sources: dict[pathlib.Path, str], names: set[str]):
     pattern = re.compile(r"(?<![\w.])(?:[\w]+\.)*(" + "|".join(sorted(names)) + r")\s*\(")
     for path, text in sources.items():
         for m in pattern.finditer(text):
-            if re.match(r"\s*function\b", text[text.rfind("\n", 0, m.start()) + 1:m.start()]):
+            if re.match(r"\s*function\b", text[text.rfind("\n", 0, m.start()) + 1 : m.start()]):
                 continue  # the declaration
             yield path, line_of(text, m.start()), m.group(1), _m_arguments(text, m.end() - 1)
 
@@ -295,11 +315,14 @@ def matlab_codes() -> list[Found]:
         if code is not None:
             found.append(Found(code, path, line))
     for path, text in sources.items():
-        found += [Found(m.group(1), path, line_of(text, m.start()))
-                  for m in re.finditer(r"['\"]diffkin:(\w+)['\"]", text)]
+        found += [
+            Found(m.group(1), path, line_of(text, m.start())) for m in re.finditer(r"['\"]diffkin:(\w+)['\"]", text)
+        ]
     text = MEX.read_text()
-    found += [Found(m.group(1), MEX, line_of(text, m.start()))
-              for m in re.finditer(r"\b(?:fail\(|failure = \{)\"(\w+)\"", text)]
+    found += [
+        Found(m.group(1), MEX, line_of(text, m.start()))
+        for m in re.finditer(r"\b(?:fail\(|failure = \{)\"(\w+)\"", text)
+    ]
     return found
 
 
@@ -322,8 +345,9 @@ def matlab_tables() -> list[Found]:
             found.append(Found(table, path, line_of(text, m.start()), raised.group(1)))
     text = MEX.read_text()
     for m in re.finditer(r"((?:\s*if \(id == \"\w+\"\) return [^;]+;)+)\s*fail\(\"(\w+)\"", text):
-        found.append(Found(tuple(re.findall(r"id == \"(\w+)\"", m.group(1))), MEX, line_of(text, m.start()),
-                           m.group(2)))
+        found.append(
+            Found(tuple(re.findall(r"id == \"(\w+)\"", m.group(1))), MEX, line_of(text, m.start()), m.group(2))
+        )
     return found
 
 
@@ -336,8 +360,10 @@ WOLFRAM = REPO / "wolfram" / "Diffkin.wl"
 def wolfram_codes() -> list[Found]:
     """Every code of a Failure that the package makes, itself or through its fail."""
     text = WOLFRAM.read_text()
-    return [Found(m.group(1), WOLFRAM, line_of(text, m.start()))
-            for m in re.finditer(r"\b(?:fail|Failure)\[\s*\"(\w+)\"", text)]
+    return [
+        Found(m.group(1), WOLFRAM, line_of(text, m.start()))
+        for m in re.finditer(r"\b(?:fail|Failure)\[\s*\"(\w+)\"", text)
+    ]
 
 
 def wolfram_tables() -> list[Found]:
@@ -347,8 +373,9 @@ def wolfram_tables() -> list[Found]:
     for m in re.finditer(r"MemberQ\[\{((?:\s*\"\w+\"\s*,?)+)\}", text):
         failure = re.compile(r"\b(?:fail|Failure)\[\s*\"(\w+)\"").search(text, m.end())
         assert failure is not None, f"{WOLFRAM}:{line_of(text, m.start())}: a list of ids without a Failure"
-        found.append(Found(tuple(re.findall(r"\"(\w+)\"", m.group(1))), WOLFRAM, line_of(text, m.start()),
-                           failure.group(1)))
+        found.append(
+            Found(tuple(re.findall(r"\"(\w+)\"", m.group(1))), WOLFRAM, line_of(text, m.start()), failure.group(1))
+        )
     return found
 
 
@@ -366,13 +393,21 @@ def table_differences(language: str, tables: list[Found]) -> list[str]:
                 problems.append(f"{table.where()}: {table.value} names an id twice")
         elif candidates:
             listed = ids(candidates[0], "reported_only")
-            problems.append(f"{table.where()}: the ids {list(table.value)} of {table.code} are not those of "
-                            f"spec/names.json's {candidates[0]}, {listed}: missing "
-                            f"{sorted(set(listed) - set(table.value))}, not in the table "
-                            f"{sorted(set(table.value) - set(listed))}")
+            problems.append(
+                f"{table.where()}: the ids {list(table.value)} of {table.code} are not those of "
+                f"spec/names.json's {candidates[0]}, {listed}: missing "
+                f"{sorted(set(listed) - set(table.value))}, not in the table "
+                f"{sorted(set(table.value) - set(listed))}"
+            )
         else:
-            problems.append(f"{table.where()}: the ids {list(table.value)} are refused with {table.code}, the code of "
-                            f"no {language} enumeration of spec/names.json")
-    problems += [f"spec/names.json: the {language} enumeration {name} ({enum['code']}) is spelt out nowhere in the "
-                 f"{language} code" for name, enum in enums_of(language).items() if name not in seen]
+            problems.append(
+                f"{table.where()}: the ids {list(table.value)} are refused with {table.code}, the code of "
+                f"no {language} enumeration of spec/names.json"
+            )
+    problems += [
+        f"spec/names.json: the {language} enumeration {name} ({enum['code']}) is spelt out nowhere in the "
+        f"{language} code"
+        for name, enum in enums_of(language).items()
+        if name not in seen
+    ]
     return problems

@@ -759,9 +759,3 @@ def test_bad_arguments_raise_stable_codes() -> None:
             call()
         assert error.value.code == code, (code, str(error.value))
         assert isinstance(error.value, ValueError)
-
-
-def test_the_cli_measure_name_is_accepted() -> None:
-    puma = dk.load(MODELS / "puma560.json")
-    q = np.array([0.2, -0.6, 0.9, 0.3, 0.7, -0.4])
-    assert dk.manipulability(puma, q, "min_singular") == dk.manipulability(puma, q, "min_singular_value")

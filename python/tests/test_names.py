@@ -12,22 +12,41 @@ import pathlib
 import re
 import typing
 
+import diffkin as dk
 import jsonschema
 import numpy as np
 import pytest
-
-import diffkin as dk
 from conftest import REPO, SPEC
-from names_table import (ALL_CODES, ENUMS, ERROR_CODES, NAMES, OTHER_CODES, Found, by_value, bogus, codes_of,
-                         difference, flagged, ids, line_of, python_codes)
+from names_table import (
+    ALL_CODES,
+    ENUMS,
+    ERROR_CODES,
+    NAMES,
+    OTHER_CODES,
+    Found,
+    bogus,
+    by_value,
+    codes_of,
+    difference,
+    flagged,
+    ids,
+    line_of,
+    python_codes,
+)
 
 SCHEMA = json.loads((SPEC / "names.schema.json").read_text())
 # The smallest models that every model-file enumeration's field (model_field) fits into.
 BASE_MODELS = {
-    "dh": {"dh": {"convention": "standard",
-                  "joints": [{"type": "revolute", "a": 0.5, "alpha": 0, "d": 0, "theta": 0}]}},
-    "poe": {"poe": {"form": "space", "screws": [[0, 0, 1, 0, 0, 0]],
-                    "M": [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}},
+    "dh": {
+        "dh": {"convention": "standard", "joints": [{"type": "revolute", "a": 0.5, "alpha": 0, "d": 0, "theta": 0}]}
+    },
+    "poe": {
+        "poe": {
+            "form": "space",
+            "screws": [[0, 0, 1, 0, 0, 0]],
+            "M": [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+        }
+    },
 }
 
 
@@ -107,11 +126,17 @@ def test_section_9_is_the_table_of_error_codes() -> None:
     in_table, in_markdown = dict(table), dict(markdown)
     problems = [f"§9 lacks {code!r}" for code in in_table.keys() - in_markdown.keys()]
     problems += [f"§9 has {code!r}, which spec/names.json lacks" for code in in_markdown.keys() - in_table.keys()]
-    problems += [f"{code!r}: §9 says {in_markdown[code]!r}, spec/names.json {meaning!r}" for code, meaning in table
-                 if code in in_markdown and in_markdown[code] != meaning]
+    problems += [
+        f"{code!r}: §9 says {in_markdown[code]!r}, spec/names.json {meaning!r}"
+        for code, meaning in table
+        if code in in_markdown and in_markdown[code] != meaning
+    ]
     if not problems:
-        problems = [f"row {i + 1}: §9 has {a[0]!r} where spec/names.json has {b[0]!r}"
-                    for i, (a, b) in enumerate(zip(markdown, table)) if a[0] != b[0]][:1]
+        problems = [
+            f"row {i + 1}: §9 has {a[0]!r} where spec/names.json has {b[0]!r}"
+            for i, (a, b) in enumerate(zip(markdown, table))
+            if a[0] != b[0]
+        ][:1]
     assert not problems, "\n".join(problems)
 
 
@@ -146,8 +171,21 @@ DH_ROWS = [[0.5, 0, 0, 0], [0.4, 0, 0, 0]]
 M = np.array([[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
 
 
-PROBED = ("frame", "order", "dh_convention", "poe_form", "joint_type", "angle_unit", "measure", "part",
-          "representation", "ellipsoid_kind", "secondary", "sweep_samples", "sweep_quantity")
+PROBED = (
+    "frame",
+    "order",
+    "dh_convention",
+    "poe_form",
+    "joint_type",
+    "angle_unit",
+    "measure",
+    "part",
+    "representation",
+    "ellipsoid_kind",
+    "secondary",
+    "sweep_samples",
+    "sweep_quantity",
+)
 
 
 def calls(robot: dk.Robot) -> dict[str, list]:
@@ -155,25 +193,48 @@ def calls(robot: dk.Robot) -> dict[str, list]:
     J = robot.jacobian(Q, "hybrid")
     R = robot.fk(Q)[:3, :3]
     return {
-        "frame": [lambda f: robot.jacobian(Q, f), lambda f: dk.hessian(robot, Q, frame=f),
-                  lambda f: dk.manipulability(robot, Q, frame=f),
-                  lambda f: dk.ik.joint_rates(robot, Q, TWIST, frame=f)],
-        "order": [lambda o: robot.jacobian(Q, "space", o), lambda o: dk.analytic_jacobian(robot, Q, order=o),
-                  lambda o: dk.ik.joint_rates(robot, Q, TWIST, order=o)],
-        "dh_convention": [lambda c: dk.Robot.from_dh(DH_ROWS, c),
-                          lambda c: dk.load_model(model_with("dh_convention", c))],
-        "poe_form": [lambda f: dk.Robot.from_poe([[0, 0, 1, 0, 0, 0]], M, f), robot.to_poe, robot.screws,
-                     lambda f: dk.load_model(model_with("poe_form", f))],
+        "frame": [
+            lambda f: robot.jacobian(Q, f),
+            lambda f: dk.hessian(robot, Q, frame=f),
+            lambda f: dk.manipulability(robot, Q, frame=f),
+            lambda f: dk.ik.joint_rates(robot, Q, TWIST, frame=f),
+        ],
+        "order": [
+            lambda o: robot.jacobian(Q, "space", o),
+            lambda o: dk.analytic_jacobian(robot, Q, order=o),
+            lambda o: dk.ik.joint_rates(robot, Q, TWIST, order=o),
+        ],
+        "dh_convention": [
+            lambda c: dk.Robot.from_dh(DH_ROWS, c),
+            lambda c: dk.load_model(model_with("dh_convention", c)),
+        ],
+        "poe_form": [
+            lambda f: dk.Robot.from_poe([[0, 0, 1, 0, 0, 0]], M, f),
+            robot.to_poe,
+            robot.screws,
+            lambda f: dk.load_model(model_with("poe_form", f)),
+        ],
         "joint_type": [lambda t: dk.load_model(model_with("joint_type", t))],
-        "angle_unit": [lambda u: dk.Robot.from_dh(DH_ROWS, angle_unit=u),
-                       lambda u: dk.load_model(model_with("angle_unit", u))],
-        "measure": [lambda m: dk.manipulability(robot, Q, m), lambda m: dk.manipulability(J, measure=m),
-                    lambda m: dk.manipulability_gradient(robot, Q, m),
-                    lambda m: dk.ik.joint_rates(robot, Q, TWIST, secondary="manipulability", measure=m)],
-        "part": [lambda p: dk.manipulability(robot, Q, part=p), lambda p: dk.ellipsoid(J, part=p),
-                 lambda p: dk.ik.joint_rates(robot, Q, TWIST, rows=p)],
-        "representation": [lambda r: dk.analytic_jacobian(robot, Q, r), lambda r: dk.analysis.orientation(R, r),
-                           lambda r: dk.analysis.representation_margin(R, r)],
+        "angle_unit": [
+            lambda u: dk.Robot.from_dh(DH_ROWS, angle_unit=u),
+            lambda u: dk.load_model(model_with("angle_unit", u)),
+        ],
+        "measure": [
+            lambda m: dk.manipulability(robot, Q, m),
+            lambda m: dk.manipulability(J, measure=m),
+            lambda m: dk.manipulability_gradient(robot, Q, m),
+            lambda m: dk.ik.joint_rates(robot, Q, TWIST, secondary="manipulability", measure=m),
+        ],
+        "part": [
+            lambda p: dk.manipulability(robot, Q, part=p),
+            lambda p: dk.ellipsoid(J, part=p),
+            lambda p: dk.ik.joint_rates(robot, Q, TWIST, rows=p),
+        ],
+        "representation": [
+            lambda r: dk.analytic_jacobian(robot, Q, r),
+            lambda r: dk.analysis.orientation(R, r),
+            lambda r: dk.analysis.representation_margin(R, r),
+        ],
         "ellipsoid_kind": [lambda k: dk.ellipsoid(robot, Q, kind=k), lambda k: dk.ellipsoid(J, kind=k)],
         "secondary": [lambda s: dk.ik.joint_rates(robot, Q, TWIST, secondary=s)],
         "sweep_samples": [lambda s: dk.sweeps.samples_of(f"{s}:4", robot)],
@@ -230,6 +291,7 @@ def test_the_simd_levels_are_the_tables() -> None:
 
 def test_the_sweep_stores_are_the_tables() -> None:
     from diffkin._sweep_store import writer_for
+
     for store in ids("sweep_store"):
         assert writer_for(f"sweep.{store}", ["q"], False).format == store
     code = refused(lambda store: writer_for(f"sweep.{store}", ["q"], False), bogus("sweep_store"))
@@ -239,6 +301,7 @@ def test_the_sweep_stores_are_the_tables() -> None:
 def test_the_codegen_languages_are_the_tables() -> None:
     symbolic = pytest.importorskip("diffkin.symbolic")
     from diffkin.symbolic.codegen import generate
+
     robot = symbolic.load("planar2r")
     for lang in ids("codegen_language"):
         assert generate(robot, lang, name="arm")
@@ -272,12 +335,21 @@ def attribute(path: str):
 
 
 # Lists of ids that the package spells out besides its types (the types come from the table).
-COPIES = [("diffkin.analysis.MEASURES", "measure"), ("diffkin.analysis.REPRESENTATIONS", "representation"),
-          ("diffkin.analysis.PARTS", "part"), ("diffkin.ik.FRAMES", "frame"), ("diffkin.sweeps.FRAMES", "frame"),
-          ("diffkin.sweeps.MEASURE_BETTER", "measure"), ("diffkin.sweeps.QUANTITIES", "sweep_quantity"),
-          ("diffkin.symbolic.FRAMES", "frame"), ("diffkin.symbolic.ORDERS", "order"),
-          ("diffkin.symbolic.codegen.LANGUAGES", "codegen_language"), ("diffkin.viewer.api.TWIST_ROWS", "order"),
-          ("diffkin.cli.TWIST_ROWS", "order"), ("diffkin.cli.JOINT_LETTERS", "joint_type")]
+COPIES = [
+    ("diffkin.analysis.MEASURES", "measure"),
+    ("diffkin.analysis.REPRESENTATIONS", "representation"),
+    ("diffkin.analysis.PARTS", "part"),
+    ("diffkin.ik.FRAMES", "frame"),
+    ("diffkin.sweeps.FRAMES", "frame"),
+    ("diffkin.sweeps.MEASURE_BETTER", "measure"),
+    ("diffkin.sweeps.QUANTITIES", "sweep_quantity"),
+    ("diffkin.symbolic.FRAMES", "frame"),
+    ("diffkin.symbolic.ORDERS", "order"),
+    ("diffkin.symbolic.codegen.LANGUAGES", "codegen_language"),
+    ("diffkin.viewer.api.TWIST_ROWS", "order"),
+    ("diffkin.cli.TWIST_ROWS", "order"),
+    ("diffkin.cli.JOINT_LETTERS", "joint_type"),
+]
 TYPES = [(enum["types"]["python"], name) for name, enum in ENUMS.items() if "python" in enum["types"]]
 NEEDS = {"diffkin.symbolic": "symengine", "diffkin.cli": "click"}  # the optional packages of those modules
 
@@ -290,26 +362,36 @@ def test_the_packages_lists_and_types_of_ids_are_the_tables(path: str, enum: str
     spelt = strings_of(attribute(path))
     assert len(spelt) == len(set(spelt)), f"{path}: {spelt} names an id twice"
     listed = set(ids(enum))
-    assert set(spelt) == listed, (f"{path}: not in spec/names.json's {enum}: {sorted(set(spelt) - listed)}; "
-                                  f"missing: {sorted(listed - set(spelt))}")
+    assert set(spelt) == listed, (
+        f"{path}: not in spec/names.json's {enum}: {sorted(set(spelt) - listed)}; "
+        f"missing: {sorted(listed - set(spelt))}"
+    )
 
 
 # The options of the command line that take a name of an enumeration; "all" stands for every id.
-OPTIONS = {"frame": "frame", "order": "order", "measure": "measure", "part": "part", "rows": "part",
-           "lang": "codegen_language"}
+OPTIONS = {
+    "frame": "frame",
+    "order": "order",
+    "measure": "measure",
+    "part": "part",
+    "rows": "part",
+    "lang": "codegen_language",
+}
 
 
 def test_the_command_lines_choices_are_the_tables() -> None:
     click = pytest.importorskip("click")
     from diffkin.cli import app
+
     seen = set()
     for command_name, command in app.commands.items():
         for option in command.params:
             if option.name in OPTIONS and isinstance(option.type, click.Choice):
                 enum = OPTIONS[option.name]
                 choices = set(option.type.choices) - {"all"}
-                assert choices == set(ids(enum)), (f"diffkin {command_name} --{option.name}: {sorted(choices)}, "
-                                                   f"spec/names.json's {enum}: {ids(enum)}")
+                assert choices == set(ids(enum)), (
+                    f"diffkin {command_name} --{option.name}: {sorted(choices)}, spec/names.json's {enum}: {ids(enum)}"
+                )
                 seen.add(enum)
     assert seen == set(OPTIONS.values())
 
@@ -317,6 +399,7 @@ def test_the_command_lines_choices_are_the_tables() -> None:
 def test_the_model_readers_codes_of_enumerations_are_the_tables() -> None:
     """diffkin._io maps a field of a model file that the schema refuses to the field's code."""
     from diffkin._io import _ENUM_CODES
+
     expected = {enum["model_field"].split("/")[-1]: enum["code"] for enum in ENUMS.values() if "model_field" in enum}
     assert _ENUM_CODES == expected
 
@@ -330,6 +413,7 @@ def test_the_codes_the_python_package_raises_are_the_tables() -> None:
     it) and every errc code of python/src is listed for Python, and every code listed for Python
     is raised there; the viewer's HTTP codes are other codes listed for Python."""
     from diffkin.viewer import server
+
     text = pathlib.Path(server.__file__).read_text()
     path = REPO / "python" / "diffkin" / "viewer" / "server.py"
     http = [Found(code, path, line_of(text, text.index(f'"{code}"'))) for code in server.HTTP_CODES.values()]

@@ -7,9 +7,17 @@ Read from the sources, so that they run without MATLAB, Octave or Mathics3."""
 from __future__ import annotations
 
 import pytest
-
-from names_table import (ALL_CODES, by_value, codes_of, difference, matlab_codes, matlab_tables, table_differences,
-                         wolfram_codes, wolfram_tables)
+from names_table import (
+    ALL_CODES,
+    by_value,
+    codes_of,
+    difference,
+    matlab_codes,
+    matlab_tables,
+    table_differences,
+    wolfram_codes,
+    wolfram_tables,
+)
 
 LANGUAGES = {"matlab": (matlab_codes, matlab_tables), "wolfram": (wolfram_codes, wolfram_tables)}
 
@@ -19,8 +27,11 @@ def test_the_codes_raised_are_the_tables(language: str) -> None:
     found = by_value(LANGUAGES[language][0]())
     assert found, f"no code found in the {language} sources: the reader no longer sees them"
     problems = difference(language, found, codes_of(language))
-    problems += [f"{language}: {code!r} at {found[code][0].where()} is no code of spec/names.json"
-                 for code in found if code not in ALL_CODES]
+    problems += [
+        f"{language}: {code!r} at {found[code][0].where()} is no code of spec/names.json"
+        for code in found
+        if code not in ALL_CODES
+    ]
     assert not problems, "\n".join(problems)
 
 

@@ -12,6 +12,9 @@ namespace diffkin {
 /// Modified (Craig): A_i = Rx(alpha) Tx(a) Rz(theta) Tz(d), joint i about z_i.
 enum class DHConvention { Standard, Modified };
 
+inline constexpr Names<DHConvention, 2> dh_convention_names{
+    errc::unknown_convention, {{{DHConvention::Standard, "standard"}, {DHConvention::Modified, "modified"}}}};
+
 /// One DH row. Lengths in metres, angles in radians; theta (revolute) or d (prismatic)
 /// is the offset that the joint variable adds to. type is Revolute or Prismatic.
 struct DHJoint {

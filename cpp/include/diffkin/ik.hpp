@@ -49,19 +49,13 @@ inline Rows all_rows() { return Rows().set(); }
 ///   Gradient        descends the user's cost, whose gradient RateOptions::gradient gives
 enum class Secondary { None, Centering, Manipulability, Gradient };
 
-inline const char* to_string(Secondary secondary) {
-  switch (secondary) {
-    case Secondary::None:
-      return "none";
-    case Secondary::Centering:
-      return "centering";
-    case Secondary::Manipulability:
-      return "manipulability";
-    case Secondary::Gradient:
-      return "gradient";
-  }
-  return "?";
-}
+inline constexpr Names<Secondary, 4> secondary_names{errc::unknown_secondary,
+                                                     {{{Secondary::None, "none"},
+                                                       {Secondary::Centering, "centering"},
+                                                       {Secondary::Manipulability, "manipulability"},
+                                                       {Secondary::Gradient, "gradient"}}}};
+
+inline const char* to_string(Secondary secondary) { return secondary_names.id(secondary); }
 
 /// What joint_rates does. Rows and task weights are in order wv whatever the twist's order.
 struct RateOptions {

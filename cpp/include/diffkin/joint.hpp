@@ -12,17 +12,13 @@ namespace diffkin {
 /// Revolute (pitch 0), Screw (revolute with pitch h, metres per radian), Prismatic.
 enum class JointType { Revolute, Prismatic, Screw };
 
-inline const char* to_string(JointType type) {
-  switch (type) {
-    case JointType::Revolute:
-      return "revolute";
-    case JointType::Prismatic:
-      return "prismatic";
-    case JointType::Screw:
-      return "screw";
-  }
-  return "?";
-}
+/// The ids of the joint types. A model file's DH row or off-chain leader takes only revolute
+/// and prismatic (diffkin::from_json); a screw joint comes from a PoE screw of nonzero pitch.
+inline constexpr Names<JointType, 3> joint_type_names{
+    errc::unknown_joint_type,
+    {{{JointType::Revolute, "revolute"}, {JointType::Prismatic, "prismatic"}, {JointType::Screw, "screw"}}}};
+
+inline const char* to_string(JointType type) { return joint_type_names.id(type); }
 
 /// A joint axis in some frame: unit direction, a point on the axis, type and pitch.
 struct ScrewAxis {

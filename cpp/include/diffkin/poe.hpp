@@ -10,6 +10,9 @@ namespace diffkin {
 /// Space form: T = e^{[S_1] q_1} ... e^{[S_n] q_n} M. Body form: T = M e^{[B_1] q_1} ... e^{[B_n] q_n}.
 enum class PoeForm { Space, Body };
 
+inline constexpr Names<PoeForm, 2> poe_form_names{errc::unknown_form,
+                                                  {{{PoeForm::Space, "space"}, {PoeForm::Body, "body"}}}};
+
 /// n screws, one per row, each in order (omega, v).
 using Screws = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 

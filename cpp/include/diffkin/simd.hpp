@@ -14,28 +14,24 @@
 
 namespace diffkin {
 
+inline constexpr Names<SimdLevel, 4> simd_level_names{errc::unknown_simd_level,
+                                                      {{{SimdLevel::Scalar, "scalar"},
+                                                        {SimdLevel::SSE2, "sse2"},
+                                                        {SimdLevel::AVX2, "avx2"},
+                                                        {SimdLevel::AVX512, "avx512"}}}};
+
 /// The id of a level: "scalar", "sse2", "avx2" or "avx512".
-inline const char* simd_level_id(SimdLevel level) {
-  switch (level) {
-    case SimdLevel::Scalar:
-      return "scalar";
-    case SimdLevel::SSE2:
-      return "sse2";
-    case SimdLevel::AVX2:
-      return "avx2";
-    case SimdLevel::AVX512:
-      return "avx512";
-  }
-  return "scalar";
-}
+inline const char* simd_level_id(SimdLevel level) { return simd_level_names.id(level); }
 
 /// The level of the given id; `where` names its source in the error. Throws
-/// Error(unknown_simd_level).
+/// Error(unknown_simd_level): "<where>: expected one of scalar, sse2, avx2, avx512, got "x"".
 inline SimdLevel simd_level_of(const std::string& id, const std::string& where = "simd level") {
-  for (SimdLevel level : {SimdLevel::Scalar, SimdLevel::SSE2, SimdLevel::AVX2, SimdLevel::AVX512}) {
-    if (id == simd_level_id(level)) return level;
+  std::string ids;
+  for (const Named<SimdLevel>& entry : simd_level_names.entries) {
+    if (id == entry.id) return entry.value;
+    ids += (ids.empty() ? "" : ", ") + std::string(entry.id);
   }
-  throw Error(errc::unknown_simd_level, where + ": expected one of scalar, sse2, avx2, avx512, got \"" + id + "\"");
+  throw Error(errc::unknown_simd_level, where + ": expected one of " + ids + ", got " + names_detail::quoted(id));
 }
 
 /// Whether this processor runs the level's instructions (and the system saves their registers).
@@ -63,8 +59,8 @@ inline bool processor_runs(SimdLevel level) {
 /// one used unless DIFFKIN_SIMD or set_simd_level says otherwise.
 inline std::vector<SimdLevel> simd_levels() {
   std::vector<SimdLevel> out;
-  for (SimdLevel level : {SimdLevel::Scalar, SimdLevel::SSE2, SimdLevel::AVX2, SimdLevel::AVX512}) {
-    if (kernel::compiled_level(level) && processor_runs(level)) out.push_back(level);
+  for (const Named<SimdLevel>& entry : simd_level_names.entries) {
+    if (kernel::compiled_level(entry.value) && processor_runs(entry.value)) out.push_back(entry.value);
   }
   return out;
 }

@@ -57,53 +57,30 @@ enum class Representation { RPY, ZYX, ExponentialCoordinates, Quaternion };
 /// Velocity ellipsoid {J qdot : |qdot| <= 1} or force ellipsoid {F : |J^T F| <= 1}.
 enum class EllipsoidKind { Velocity, Force };
 
-inline const char* to_string(Measure measure) {
-  switch (measure) {
-    case Measure::Yoshikawa:
-      return "yoshikawa";
-    case Measure::Condition:
-      return "condition";
-    case Measure::InverseCondition:
-      return "inverse_condition";
-    case Measure::MinSingularValue:
-      return "min_singular_value";
-    case Measure::Isotropy:
-      return "isotropy";
-  }
-  return "?";
-}
+/// The ids of the enumerations above (spec/names.json).
+inline constexpr Names<Measure, 5> measure_names{errc::unknown_measure,
+                                                 {{{Measure::Yoshikawa, "yoshikawa"},
+                                                   {Measure::Condition, "condition"},
+                                                   {Measure::InverseCondition, "inverse_condition"},
+                                                   {Measure::MinSingularValue, "min_singular_value"},
+                                                   {Measure::Isotropy, "isotropy"}}}};
+inline constexpr Names<Part, 3> part_names{
+    errc::unknown_part,
+    {{{Part::Translational, "translational"}, {Part::Rotational, "rotational"}, {Part::Full, "full"}}}};
+inline constexpr Names<Representation, 4> representation_names{errc::unknown_representation,
+                                                               {{{Representation::RPY, "rpy"},
+                                                                 {Representation::ZYX, "zyx"},
+                                                                 {Representation::ExponentialCoordinates, "exp"},
+                                                                 {Representation::Quaternion, "quat"}}}};
+inline constexpr Names<EllipsoidKind, 2> ellipsoid_kind_names{
+    errc::unknown_ellipsoid, {{{EllipsoidKind::Velocity, "velocity"}, {EllipsoidKind::Force, "force"}}}};
 
-inline const char* to_string(Part part) {
-  switch (part) {
-    case Part::Translational:
-      return "translational";
-    case Part::Rotational:
-      return "rotational";
-    case Part::Full:
-      return "full";
-  }
-  return "?";
-}
-
-inline const char* to_string(Representation representation) {
-  switch (representation) {
-    case Representation::RPY:
-      return "rpy";
-    case Representation::ZYX:
-      return "zyx";
-    case Representation::ExponentialCoordinates:
-      return "exp";
-    case Representation::Quaternion:
-      return "quat";
-  }
-  return "?";
-}
-
-inline const char* to_string(EllipsoidKind kind) { return kind == EllipsoidKind::Velocity ? "velocity" : "force"; }
-inline const char* to_string(Frame frame) {
-  return frame == Frame::Space ? "space" : frame == Frame::Body ? "body" : "hybrid";
-}
-inline const char* to_string(Order order) { return order == Order::WV ? "wv" : "vw"; }
+inline const char* to_string(Measure measure) { return measure_names.id(measure); }
+inline const char* to_string(Part part) { return part_names.id(part); }
+inline const char* to_string(Representation representation) { return representation_names.id(representation); }
+inline const char* to_string(EllipsoidKind kind) { return ellipsoid_kind_names.id(kind); }
+inline const char* to_string(Frame frame) { return frame_names.id(frame); }
+inline const char* to_string(Order order) { return order_names.id(order); }
 
 /// A set of Jacobian rows in order wv: bit r is row r (ANGULAR + 0..2, LINEAR + 0..2).
 using Rows = std::bitset<6>;

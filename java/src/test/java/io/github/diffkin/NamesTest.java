@@ -74,7 +74,8 @@ class NamesTest {
         extra.removeAll(inTable);
         Set<String> missing = new TreeSet<>(inTable);
         missing.removeAll(inJava);
-        return extra.isEmpty() && missing.isEmpty() ? ""
+        return extra.isEmpty() && missing.isEmpty()
+                ? ""
                 : "not in spec/names.json: " + extra + "; in spec/names.json, not in Java: " + missing;
     }
 
@@ -184,7 +185,9 @@ class NamesTest {
             for (JsonNode language : e.getValue().get("languages")) {
                 inJava |= language.asText().equals("java");
             }
-            if (inJava && !e.getValue().get("types").has("java") && !e.getValue().has("model_field")) {
+            if (inJava
+                    && !e.getValue().get("types").has("java")
+                    && !e.getValue().has("model_field")) {
                 problems.add(e.getKey() + ": taken by Java, with neither a type nor a model field to check");
             }
             JsonNode java = e.getValue().get("types").get("java");
@@ -218,7 +221,7 @@ class NamesTest {
             try {
                 of = type.getMethod("of", String.class);
             } catch (NoSuchMethodException e) {
-                continue;  // an enumeration that Java only reports (JointType)
+                continue; // an enumeration that Java only reports (JointType)
             }
             for (String id : ids(enumeration)) {
                 try {
@@ -284,8 +287,8 @@ class NamesTest {
             }
             for (String id : refused) {
                 String model = modelWith(field, id);
-                DiffkinException error = assertThrows(DiffkinException.class, () -> ModelLoader.loadJson(model, "m"),
-                        e.getKey() + " " + id);
+                DiffkinException error = assertThrows(
+                        DiffkinException.class, () -> ModelLoader.loadJson(model, "m"), e.getKey() + " " + id);
                 assertEquals(enumeration.get("code").asText(), error.code(), error.getMessage());
             }
         }
@@ -297,8 +300,8 @@ class NamesTest {
         Map<Path, String> sources = sources();
         // The methods that take a code, and the position of that parameter.
         Map<String, Integer> takesCode = new HashMap<>();
-        Pattern declaration = Pattern.compile(
-                "(\\w+)\\s*\\(([^()]*\\bString\\s+code\\b[^()]*)\\)\\s*(throws[\\w\\s,.]+)?\\{");
+        Pattern declaration =
+                Pattern.compile("(\\w+)\\s*\\(([^()]*\\bString\\s+code\\b[^()]*)\\)\\s*(throws[\\w\\s,.]+)?\\{");
         for (String text : sources.values()) {
             Matcher m = declaration.matcher(text);
             while (m.find()) {
@@ -341,8 +344,10 @@ class NamesTest {
         List<String> problems = new ArrayList<>();
         for (Map.Entry<String, List<String>> f : found.entrySet()) {
             if (!listed.contains(f.getKey())) {
-                problems.add("\"" + f.getKey() + "\" at " + f.getValue() + (known.contains(f.getKey())
-                        ? " is not listed for Java in spec/names.json" : " is no code of spec/names.json"));
+                problems.add("\"" + f.getKey() + "\" at " + f.getValue()
+                        + (known.contains(f.getKey())
+                                ? " is not listed for Java in spec/names.json"
+                                : " is no code of spec/names.json"));
             }
         }
         for (String code : listed) {
