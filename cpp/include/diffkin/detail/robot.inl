@@ -1,5 +1,6 @@
-// The bodies of robot.hpp's declarations, in the order declared there; robot.hpp includes this
-// file at its end, and it is not meant to be included alone.
+// The bodies of robot.hpp's declarations, in the order declared there, but for the compilation
+// of DH and PoE descriptions (compile_dh.inl, compile_poe.inl). robot.hpp includes this file at
+// its end; it is not meant to be included alone.
 #pragma once
 
 #include <algorithm>
@@ -32,75 +33,6 @@ inline Eigen::Matrix4d Workspace::end_effector() const {
   }
   for (int row = 0; row < 3; ++row) T(row, 3) = buffers_.T_w_e.p[row];
   return T;
-}
-
-inline Robot Robot::from_dh(const std::vector<DHJoint>& joints, DHConvention convention, const Eigen::Matrix4d& base,
-                            const Eigen::Matrix4d& tool) {
-  if (joints.empty()) throw Error(errc::empty_chain, "dh.joints: a robot needs at least one joint");
-  se3::check_rigid(base, "base");
-  se3::check_rigid(tool, "tool");
-  Robot robot;
-  robot.base_ = base;
-  robot.tool_ = tool;
-  const int n = static_cast<int>(joints.size());
-  std::vector<Eigen::Isometry3d> C(n);
-  for (int i = 0; i < n; ++i) {
-    const DHJoint& row = joints[i];
-    const std::string where = "dh.joints[" + std::to_string(i) + "]";
-    const std::pair<const char*, double> fields[] = {
-        {"a", row.a}, {"alpha", row.alpha}, {"d", row.d}, {"theta", row.theta}};
-    for (const auto& [field, value] : fields) {
-      if (!std::isfinite(value)) {
-        throw Error(errc::non_finite, where + "." + field + ": expected a finite number");
-      }
-    }
-    if (row.type == JointType::Screw) {
-      throw Error(errc::unknown_joint_type, where + ".type: a DH joint is revolute or prismatic, got screw");
-    }
-    C[i] = dh::fixed_transform(row, convention);
-  }
-  const Eigen::Isometry3d T_base(base);
-  const Eigen::Isometry3d T_tool(tool);
-  for (int i = 0; i < n; ++i) {
-    Link link;
-    link.type = joints[i].type;
-    link.pitch = 0.0;
-    if (convention == DHConvention::Standard) {
-      link.F = i == 0 ? T_base : C[i - 1];
-      link.L = C[i];
-    } else {
-      link.F = i == 0 ? T_base * C[0] : C[i];
-      link.L = Eigen::Isometry3d::Identity();
-    }
-    robot.links_.push_back(link);
-  }
-  robot.F_end_ = convention == DHConvention::Standard ? C[n - 1] * T_tool : T_tool;
-  return robot.finish();
-}
-
-inline Robot Robot::from_poe(const Screws& screws, const Eigen::Matrix4d& M, PoeForm form, const Eigen::Matrix4d& base,
-                             const Eigen::Matrix4d& tool) {
-  if (screws.rows() == 0) throw Error(errc::empty_chain, "poe.screws: a robot needs at least one joint");
-  se3::check_rigid(M, "poe.M");
-  se3::check_rigid(base, "base");
-  se3::check_rigid(tool, "tool");
-  Robot robot;
-  robot.base_ = base;
-  robot.tool_ = tool;
-  const Eigen::Isometry3d T_b_M(M);
-  Eigen::Isometry3d G_prev = Eigen::Isometry3d::Identity();  // world pose of the previous joint frame
-  for (Eigen::Index i = 0; i < screws.rows(); ++i) {
-    const ScrewAxis axis = classify_screw(screws.row(i).transpose(), "poe.screws[" + std::to_string(i) + "]");
-    // The axis in base coordinates: body screws are given in the home end-effector frame.
-    const Eigen::Vector3d direction_b =
-        form == PoeForm::Space ? axis.direction : Eigen::Vector3d(T_b_M.linear() * axis.direction);
-    const Eigen::Vector3d point_b = form == PoeForm::Space ? axis.point : Eigen::Vector3d(T_b_M * axis.point);
-    const Eigen::Isometry3d G = Eigen::Isometry3d(base) * frame_on_axis(direction_b, point_b);
-    robot.links_.push_back({G_prev.inverse() * G, Eigen::Isometry3d::Identity(), axis.type, axis.pitch});
-    G_prev = G;
-  }
-  robot.F_end_ = G_prev.inverse() * Eigen::Isometry3d(base) * T_b_M * Eigen::Isometry3d(tool);
-  return robot.finish();
 }
 
 inline Robot Robot::from_chain(const std::vector<ChainJoint>& joints, const Eigen::Isometry3d& F_end,
@@ -488,16 +420,6 @@ inline Robot Robot::finish() const {
   robot.link_names_ = {"base"};
   for (int i = 1; i <= chain_size(); ++i) robot.link_names_.push_back("link" + std::to_string(i));
   return robot;
-}
-
-inline Eigen::Isometry3d Robot::frame_on_axis(const Eigen::Vector3d& direction, const Eigen::Vector3d& point) {
-  const Eigen::Vector3d z = direction.normalized();
-  const Eigen::Vector3d helper = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d x = (helper - helper.dot(z) * z).normalized();
-  Eigen::Isometry3d G = Eigen::Isometry3d::Identity();
-  G.linear() << x, z.cross(x), z;
-  G.translation() = point;
-  return G;
 }
 
 inline void Robot::joint_values(const double* q, double* value) const {
