@@ -1,8 +1,8 @@
 // diffkin::Robot: an immutable serial chain, its forward kinematics and its Jacobians.
 // Conventions (twist order, frames, DH, the canonical chain): spec/CONVENTIONS.md.
 // The declarations and their documentation; the bodies are in detail/, included at the end:
-// the compilation of DH and PoE descriptions in compile_dh.inl and compile_poe.inl, the rest in
-// robot.inl.
+// the compilation of DH and PoE descriptions in compile_dh.inl and compile_poe.inl, the
+// batches' split over packs and threads in batch.inl, the rest in robot.inl.
 #pragma once
 
 #include <Eigen/Core>
@@ -373,3 +373,4 @@ class Robot {
 #include "detail/compile_dh.inl"
 #include "detail/compile_poe.inl"
 #include "detail/robot.inl"
+#include "detail/batch.inl"
