@@ -3,6 +3,7 @@
 #   make test   every test of every language (installs what it needs)
 #   make lint   the formatters' checks and the linters of every language (in make test)
 #   make format the formatters, applied
+#   make test-headers  each public header compiled alone
 #   make docs   the documentation site, into build/site (mkdocs build --strict)
 #   make bench  diffkin against the peers, side by side; writes docs/performance.md
 #   make extras the Python package with and without its extras, in fresh environments, and their sizes
@@ -19,7 +20,7 @@ CPP_BUILD := build/cpp
 .PHONY: test-viewer viewer-pictures
 .PHONY: test-codegen test-symbolic bench-symbolic
 .PHONY: test-sweep bench-sweep bench-frames
-.PHONY: lint format
+.PHONY: lint format test-headers
 
 demo: setup
 	$(PYTHON) examples/demo.py
@@ -52,9 +53,16 @@ format:
 
 test-cpp:
 	scripts/setup system
-	cmake -S cpp -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake -S cpp -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DDIFFKIN_HEADER_CHECK=OFF >/dev/null
 	cmake --build $(CPP_BUILD)
 	cd $(CPP_BUILD) && ctest --output-on-failure
+
+# Each public header compiled alone (DIFFKIN_HEADER_CHECK, cpp/CMakeLists.txt): one that
+# forgets an include fails. Some 2.5 CPU minutes, so not in make test.
+test-headers:
+	scripts/setup system
+	cmake -S cpp -B build/cpp-headers -G Ninja -DCMAKE_BUILD_TYPE=Release -DDIFFKIN_HEADER_CHECK=ON >/dev/null
+	cmake --build build/cpp-headers --target diffkin_header_alone
 
 # diffkin::ik's GoogleTest suite, a CMake project of its own over the library (cpp/tests/ik).
 test-ik-cpp:

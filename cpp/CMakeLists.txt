@@ -10,7 +10,7 @@ else()
 endif()
 option(DIFFKIN_INSTALL "Install the headers, the models, the CMake package and the pkg-config files" ${DIFFKIN_TOP_LEVEL})
 option(DIFFKIN_BUILD_TOOLS "Build the conformance runner" ${DIFFKIN_TOP_LEVEL})
-option(DIFFKIN_HEADER_CHECK "With the tests, compile each header alone (make test-cpp; some 5 CPU minutes)" ON)
+option(DIFFKIN_HEADER_CHECK "With the tests, compile each header alone (make test-headers; some 2.5 CPU minutes)" ON)
 option(DIFFKIN_IO "diffkin::io and diffkin::diffkin: model files (nlohmann-json) and URDF (tinyxml2)" ON)
 # The tests follow CMake's BUILD_TESTING (include(CTest), on by default) in diffkin's own
 # build and are off in another project's; DIFFKIN_BUILD_TESTS, when given, decides instead.
