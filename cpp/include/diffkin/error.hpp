@@ -1,10 +1,35 @@
 // diffkin: the one exception type, with the stable error codes of spec/CONVENTIONS.md §9.
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace diffkin {
+
+namespace io_detail {
+
+/// `text` with every control character and every byte outside ASCII written as \xHH, so
+/// that a message quotes what came without raw bytes (spec/CONVENTIONS.md §8.1). Applying
+/// it twice changes nothing.
+inline std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f) {
+      out += c;
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+      out += escaped;
+    }
+  }
+  return out;
+}
+
+}  // namespace io_detail
 
 /// Stable error codes (spec/CONVENTIONS.md §9). Every language uses the same strings.
 namespace errc {

@@ -5,7 +5,6 @@
 
 #include <array>
 #include <cstddef>
-#include <cstdio>
 #include <string>
 #include <string_view>
 
@@ -22,22 +21,8 @@ struct Named {
 
 namespace names_detail {
 
-/// `text` in double quotes, with control characters and bytes outside ASCII written as \xHH,
-/// so that a message quotes what came without raw bytes (spec/CONVENTIONS.md §8.1).
-inline std::string quoted(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte >= 0x20 && byte < 0x7f) {
-      out += c;
-    } else {
-      char escaped[5];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
-      out += escaped;
-    }
-  }
-  return out + "\"";
-}
+/// `text` in double quotes, written as io_detail::printable writes it (spec/CONVENTIONS.md §8.1).
+inline std::string quoted(std::string_view text) { return "\"" + io_detail::printable(text) + "\""; }
 
 }  // namespace names_detail
 

@@ -9,7 +9,6 @@
 #include <charconv>
 #include <clocale>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <limits>
@@ -25,25 +24,6 @@
 
 namespace diffkin {
 namespace io_detail {
-
-/// `text` with every control character and every byte outside ASCII written as \xHH, so
-/// that a message quotes what came without raw bytes (spec/CONVENTIONS.md §8.1). Applying
-/// it twice changes nothing.
-inline std::string printable(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte >= 0x20 && byte < 0x7f) {
-      out += c;
-    } else {
-      char escaped[5];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
-      out += escaped;
-    }
-  }
-  return out;
-}
 
 /// Parses one number as C spells it, [+-]digits[.digits][(e|E)[+-]digits] (or inf,
 /// infinity, nan in any case), whatever the process's locale: "0,5" is no number. False
