@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import pathlib
+import re
 import types
 
 import diffkin as dk
@@ -13,6 +14,22 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SPEC = REPO / "spec"
 MODELS = REPO / "models"
+
+
+def markdown_tables(text: str) -> list[list[list[str]]]:
+    """The markdown tables of text, each a list of rows of cells (escaped bars read as bars),
+    the separator rows left out."""
+    found: list[list[list[str]]] = []
+    current: list[list[str]] = []
+    for line in text.splitlines() + [""]:
+        if line.startswith("|"):
+            cells = [cell.strip().replace("\\|", "|") for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+            if not all(re.fullmatch(r":?-+:?", cell) for cell in cells):
+                current.append(cells)
+        elif current:
+            found.append(current)
+            current = []
+    return found
 
 
 def conformance_runner(lang: str) -> types.ModuleType:

@@ -7,6 +7,7 @@ import pathlib
 import re
 
 import pytest
+from conftest import markdown_tables
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 LAYOUT = REPO / "spec" / "LAYOUT.md"
@@ -21,28 +22,13 @@ LIBRARY = {
 }
 
 
-def tables(text: str) -> list[list[list[str]]]:
-    """The markdown tables of text, each a list of rows of cells, the separator row left out."""
-    found: list[list[list[str]]] = []
-    current: list[list[str]] = []
-    for line in text.splitlines() + [""]:
-        if line.startswith("|"):
-            cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
-            if not all(re.fullmatch(r":?-+:?", cell) for cell in cells):
-                current.append(cells)
-        elif current:
-            found.append(current)
-            current = []
-    return found
-
-
 def names_in(cell: str) -> list[str]:
     return re.findall(r"`([^`]+)`", cell)
 
 
 def layout() -> tuple[dict[str, pathlib.Path], list[str], list[list[str]]]:
     """The root of each language, the header of the map and its rows."""
-    roots_table, map_table = tables(LAYOUT.read_text(encoding="utf-8"))
+    roots_table, map_table = markdown_tables(LAYOUT.read_text(encoding="utf-8"))
     roots = {row[0]: REPO / names_in(row[1])[0] for row in roots_table[1:]}
     return roots, map_table[0], map_table[1:]
 

@@ -16,7 +16,7 @@ import diffkin as dk
 import jsonschema
 import numpy as np
 import pytest
-from conftest import REPO, SPEC
+from conftest import REPO, SPEC, markdown_tables
 from names_table import (
     ALL_CODES,
     ENUMS,
@@ -111,11 +111,11 @@ def section_9() -> list[tuple[str, str]]:
     section = re.search(r"^## 9\. Error codes\n(.*?)^## ", text, re.S | re.M)
     assert section, "spec/CONVENTIONS.md has no section '## 9. Error codes'"
     rows = []
-    for line in section.group(1).splitlines():
-        cells = [cell.strip().replace("\\|", "|") for cell in re.split(r"(?<!\\)\|", line)[1:-1]]
-        if len(cells) == 2 and cells[0] not in ("code", "") and not set(cells[0]) <= set("-:"):
-            assert re.fullmatch(r"`[a-z0-9_]+`", cells[0]), f"§9: {line!r}: the code is not one `code`"
-            rows.append((cells[0].strip("`"), cells[1]))
+    for table in markdown_tables(section.group(1)):
+        for cells in table:
+            if len(cells) == 2 and cells[0] not in ("code", ""):
+                assert re.fullmatch(r"`[a-z0-9_]+`", cells[0]), f"§9: {cells!r}: the code is not one `code`"
+                rows.append((cells[0].strip("`"), cells[1]))
     return rows
 
 

@@ -46,7 +46,9 @@ def runners() -> dict[str, set[str]]:
     return found
 
 
-LINE_MODE: set[str] = {lang for lang, said in runners().items() if "lines" in said}
+RUNNER_TRAITS = runners()
+"""Each runner found and what its file says of itself."""
+LINE_MODE: set[str] = {lang for lang, said in RUNNER_TRAITS.items() if "lines" in said}
 """The languages whose runners take every request in one process (`run LANG --lines`)."""
 
 
@@ -278,7 +280,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("lang", nargs="?", help="the implementation: " + ", ".join(runners()))
+    parser.add_argument("lang", nargs="?", help="the implementation: " + ", ".join(RUNNER_TRAITS))
     parser.add_argument("--all", action="store_true", help="check every runner of spec/conformance/runners/ in turn")
     parser.add_argument(
         "--only",
@@ -292,8 +294,8 @@ def main() -> int:
     args = parser.parse_args()
     if args.all == (args.lang is not None):
         parser.error("expected LANG or --all")
-    if args.lang is not None and args.lang not in runners():
-        parser.error(f"LANG: expected one of {', '.join(runners())}, got {args.lang!r}")
+    if args.lang is not None and args.lang not in RUNNER_TRAITS:
+        parser.error(f"LANG: expected one of {', '.join(RUNNER_TRAITS)}, got {args.lang!r}")
     if args.frame_cases is not None and args.frame_cases < 1:
         parser.error(f"--frame-cases: expected a whole number of cases from 1, got {args.frame_cases}")
     parts = [part for part in args.only.split(",") if part]
@@ -302,7 +304,7 @@ def main() -> int:
         parser.error(f"--only: expected parts among {', '.join(PARTS)}, got {args.only!r}")
     if args.all:
         status = 0
-        for lang, said in runners().items():
+        for lang, said in RUNNER_TRAITS.items():
             frame_cases = args.frame_cases or (SLOW_FRAME_CASES if "slow" in said else None)
             status |= check(lang, parts, frame_cases)
         return status
