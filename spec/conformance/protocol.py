@@ -30,19 +30,13 @@ def read_request(request_text: str) -> tuple[dict, dk.Robot, list]:
 
 
 def _json_type(value: object) -> str:
-    return (
-        "null"
-        if value is None
-        else "a boolean"
-        if isinstance(value, bool)
-        else "a string"
-        if isinstance(value, str)
-        else "a number"
-        if isinstance(value, (int, float))
-        else "a list"
-        if isinstance(value, list)
-        else "an object"
-    )
+    """The JSON type of a parsed value, as a message names it."""
+    if value is None:
+        return "null"
+    for kind, name in ((bool, "a boolean"), (str, "a string"), ((int, float), "a number"), (list, "a list")):
+        if isinstance(value, kind):
+            return name
+    return "an object"
 
 
 def read_q(qs: object) -> list[list[float]]:
