@@ -43,9 +43,11 @@ struct Names {
 
   /// The value whose id is `id`. Throws Error(code): "<where>: expected "a", "b" or "c", got "x"".
   E parse(std::string_view id, const std::string& where) const {
-    std::string expected;
+    for (const Named<E>& entry : entries) {
+      if (id == entry.id) return entry.value;
+    }
+    std::string expected;  // only for the message: the calls that parse a name per evaluation stay free of it
     for (std::size_t i = 0; i < N; ++i) {
-      if (id == entries[i].id) return entries[i].value;
       expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + names_detail::quoted(entries[i].id);
     }
     throw Error(code, where + ": expected " + expected + ", got " + names_detail::quoted(id));
